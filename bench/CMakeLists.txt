@@ -1,0 +1,11 @@
+# Benchmarks: timings live here, never in pass/fail tests. See docs/benchmarks.md.
+find_package(benchmark REQUIRED)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pitwall_api pitwall_engine benchmark::benchmark
+                        pitwall_warnings)
+  target_compile_definitions(${name} PRIVATE PITWALL_SOURCE_DIR="${PITWALL_SOURCE_DIR}"
+                             PITWALL_SHARED_DIR="${PITWALL_SHARED_DIR}")
+endforeach()

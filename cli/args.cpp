@@ -1,0 +1,112 @@
+#include "cli/args.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "engine/model/error.hpp"
+
+namespace pitwall::cli {
+namespace {
+
+const FlagSpec kFormatFlag{"format", "table|json|csv", "output format", "table"};
+
+const FlagSpec* find_flag(const CommandSpec& spec, const std::string& name) {
+  if (name == kFormatFlag.name) return &kFormatFlag;
+  for (const auto& f : spec.flags) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+Args Args::parse(const CommandSpec& spec, const std::vector<std::string>& argv) {
+  Args args;
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a == "--help" || a == "-h") {
+      args.help_ = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) {
+      if (args.positionals_.size() >= spec.max_positionals) {
+        throw engine::InputError("argument '" + a + "'",
+                                 "unexpected argument for 'pitwall " + spec.path + "'",
+                                 std::to_string(spec.max_positionals) + " positional argument(s)");
+      }
+      args.positionals_.push_back(a);
+      continue;
+    }
+    std::string name = a.substr(2);
+    std::optional<std::string> inline_value;
+    if (const auto eq = name.find('='); eq != std::string::npos) {
+      inline_value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    }
+    const FlagSpec* flag = find_flag(spec, name);
+    if (flag == nullptr) {
+      throw engine::InputError("--" + name, "unknown flag for 'pitwall " + spec.path + "'",
+                               "see 'pitwall " + spec.path + " --help'");
+    }
+    if (flag->placeholder.empty()) {
+      if (inline_value) throw engine::InputError("--" + name, "is a switch and takes no value");
+      args.values_[name] = "true";
+      continue;
+    }
+    if (inline_value) {
+      args.values_[name] = *inline_value;
+    } else if (i + 1 < argv.size()) {
+      args.values_[name] = argv[++i];
+    } else {
+      throw engine::InputError("--" + name, "needs a value", flag->placeholder);
+    }
+  }
+  if (const auto f = args.get("format"); f && *f != "table" && *f != "json" && *f != "csv") {
+    throw engine::InputError("--format", "unknown format '" + *f + "'", "table, json or csv");
+  }
+  return args;
+}
+
+std::optional<std::string> Args::get(const std::string& flag) const {
+  const auto it = values_.find(flag);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string Args::get_or(const std::string& flag, const std::string& fallback) const {
+  return get(flag).value_or(fallback);
+}
+
+std::optional<double> Args::number(const std::string& flag) const {
+  const auto text = get(flag);
+  if (!text) return std::nullopt;
+  char* end = nullptr;
+  const double value = std::strtod(text->c_str(), &end);
+  if (text->empty() || end != text->c_str() + text->size() || !std::isfinite(value)) {
+    throw engine::InputError("--" + flag, "'" + *text + "' is not a finite number");
+  }
+  return value;
+}
+
+double Args::number_or(const std::string& flag, double fallback) const {
+  return number(flag).value_or(fallback);
+}
+
+std::string help_text(const CommandSpec& spec) {
+  std::ostringstream out;
+  out << spec.summary << "\n\nUsage: " << spec.usage << "\n\nFlags:\n";
+  std::vector<FlagSpec> flags = spec.flags;
+  flags.push_back(kFormatFlag);
+  flags.push_back({"help", "", "show this help", ""});
+  for (const auto& f : flags) {
+    std::string left = "  --" + f.name + (f.placeholder.empty() ? "" : " " + f.placeholder);
+    if (left.size() < 28) left.resize(28, ' ');
+    out << left << " " << f.help;
+    if (!f.default_value.empty()) out << " (default: " << f.default_value << ")";
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace pitwall::cli

@@ -1,0 +1,50 @@
+#pragma once
+// A small declarative flag parser for the pitwall subcommands: each command declares its flags
+// (name, value placeholder, help, default), so --help is generated, unknown flags are rejected
+// and every bad value is reported as an InputError naming the flag and its limit.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pitwall::cli {
+
+struct FlagSpec {
+  std::string name;         // without the leading "--", e.g. "step-m"
+  std::string placeholder;  // e.g. "M"; empty for a boolean switch
+  std::string help;
+  std::string default_value;  // shown in --help; empty when there is none
+};
+
+struct CommandSpec {
+  std::string path;     // e.g. "lap" or "track import"
+  std::string summary;  // one line
+  std::string usage;    // e.g. "pitwall track import FILE [flags]"
+  std::vector<FlagSpec> flags;
+  std::size_t max_positionals = 0;
+};
+
+class Args {
+ public:
+  // Parses argv after the command path. Throws engine::InputError on unknown flags, missing
+  // values or too many positional arguments. "--format" is accepted by every command.
+  static Args parse(const CommandSpec& spec, const std::vector<std::string>& argv);
+
+  bool help() const { return help_; }
+  bool has(const std::string& flag) const { return values_.count(flag) != 0; }
+  std::optional<std::string> get(const std::string& flag) const;
+  std::string get_or(const std::string& flag, const std::string& fallback) const;
+  // Numeric flags: the value must parse completely and be finite, else InputError.
+  std::optional<double> number(const std::string& flag) const;
+  double number_or(const std::string& flag, double fallback) const;
+  const std::vector<std::string>& positionals() const { return positionals_; }
+
+ private:
+  bool help_ = false;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positionals_;
+};
+
+std::string help_text(const CommandSpec& spec);
+
+}  // namespace pitwall::cli

@@ -1,0 +1,23 @@
+# engine/: pure computation. No HTTP, JSON or SQL here; each area is its own library.
+add_library(pitwall_model INTERFACE)
+target_include_directories(pitwall_model INTERFACE ${PITWALL_SOURCE_DIR})
+
+# pitwall_engine_library(NAME [DEPENDENCY ...]): a static library from the area's *.cpp files
+# (header-only while an area has none), linked publicly to its dependencies.
+function(pitwall_engine_library name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(NOT sources)
+    add_library(${name} INTERFACE)
+    target_link_libraries(${name} INTERFACE pitwall_model ${ARGN})
+    return()
+  endif()
+  add_library(${name} STATIC ${sources})
+  target_link_libraries(${name} PUBLIC pitwall_model ${ARGN} PRIVATE pitwall_warnings)
+endfunction()
+
+add_subdirectory(track)
+add_subdirectory(qss)
+add_subdirectory(lap)
+
+add_library(pitwall_engine INTERFACE)
+target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap)

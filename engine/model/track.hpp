@@ -1,0 +1,24 @@
+#pragma once
+// A track as the solvers see it: the racing line sampled at a constant step along the path,
+// with curvature and slope at each sample. Built from a segment description or a public
+// racing-line CSV by engine/track/.
+#include <string>
+#include <vector>
+
+namespace pitwall::engine {
+
+struct Track {
+  std::string name;
+  double length_m = 0.0;  // closed-loop length S of the driven line
+  double step_m = 0.0;    // sample spacing; samples sit at s = i * step_m, i = 0..n-1
+  std::vector<double> s_m;              // n samples, s_m[0] = 0, s_m[n-1] = S - step
+  std::vector<double> curvature_per_m;  // gamma(s), signed (left turn > 0)
+  std::vector<double> slope_rad;        // theta(s), uphill > 0
+  double pit_entry_m = -1.0;            // s where the pit lane leaves the line (eq. 70); < 0: none
+  double pit_exit_m = -1.0;             // s where it rejoins (eq. 71); < 0: none
+
+  std::size_t size() const { return s_m.size(); }
+  bool has_pit_lane() const { return pit_entry_m >= 0.0 && pit_exit_m >= 0.0; }
+};
+
+}  // namespace pitwall::engine

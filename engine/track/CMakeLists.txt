@@ -1,0 +1,1 @@
+pitwall_engine_library(pitwall_track Eigen3::Eigen)
