@@ -32,6 +32,7 @@ set(PITWALL_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 set(PITWALL_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Shared data (paper, tracks)")
 
 add_subdirectory(engine)
+add_subdirectory(storage)
 add_subdirectory(api)
 add_subdirectory(cli)
 
