@@ -24,6 +24,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 
 # The repository root, so that tools find data/ from any build directory, and the shared

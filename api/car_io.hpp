@@ -1,24 +1,44 @@
 #pragma once
 // Cars and regulation sets from their JSON files (data/cars, data/regulations), validated
-// strictly: a missing or unknown field or a value outside its physical range is an
-// engine::InputError naming the file, the field and the limit.
+// strictly: a missing or unknown field, a value of the wrong type or outside its physical range
+// is an engine::InputError naming "<file>: <json/path>" and the limit. All problems of a
+// document are collected and reported together. Formats and ranges: docs/model.md.
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "api/json_fields.hpp"
 #include "engine/model/car.hpp"
+#include "engine/model/error.hpp"
 #include "engine/model/regulations.hpp"
 
 namespace pitwall::api {
 
-// `source` names the document in errors (a file path, or e.g. "request body").
+// `source` names the document in errors (a file path, or e.g. "request body: car").
 engine::Car car_from_json(const nlohmann::json& doc, const std::string& source);
 engine::Regulations regulations_from_json(const nlohmann::json& doc, const std::string& source);
+// The file formats again (to_json then from_json gives back the same values).
 nlohmann::json to_json(const engine::Car& car);
 nlohmann::json to_json(const engine::Regulations& rules);
 
-// A built-in name ("f1-2021") or a path to a JSON file. `field` names the input in errors.
+// A built-in name ("f1-2021") or a path to a JSON file (anything with a '/' or ending in
+// ".json"). `field` names the input in errors (e.g. "--car").
+std::filesystem::path car_file(const std::string& name_or_path, const std::string& field);
+std::filesystem::path regulations_file(const std::string& name_or_path, const std::string& field);
 engine::Car resolve_car(const std::string& name_or_path, const std::string& field);
 engine::Regulations resolve_regulations(const std::string& name_or_path, const std::string& field);
+
+// Checks that a car may race under a regulation set: its mass (car and driver, no fuel) is at
+// least the regulation's minimum mass and its engine makes power at the regulation's fuel
+// limit. The sources name the two documents in the error.
+void check_car_against_regulations(const engine::Car& car, const std::string& car_source,
+                                   const engine::Regulations& rules,
+                                   const std::string& rules_source);
 
 }  // namespace pitwall::api

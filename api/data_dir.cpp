@@ -15,6 +15,26 @@ std::filesystem::path data_dir() {
   return PITWALL_DEFAULT_DATA_DIR;
 }
 
+std::filesystem::path cache_dir() {
+  std::filesystem::path dir;
+  if (const char* env = std::getenv("PITWALL_CACHE_DIR"); env != nullptr && *env != '\0') {
+    dir = env;
+  } else if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
+    dir = std::filesystem::path(xdg) / "pitwall";
+  } else if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    dir = std::filesystem::path(home) / ".cache" / "pitwall";
+  } else {
+    dir = std::filesystem::temp_directory_path() / "pitwall-cache";
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    throw engine::InputError("PITWALL_CACHE_DIR",
+                             "cannot create cache folder " + dir.string() + ": " + ec.message());
+  }
+  return dir;
+}
+
 std::filesystem::path builtin_file(const std::string& kind, const std::string& name,
                                    const std::string& field) {
   const auto dir = data_dir() / kind;
@@ -28,8 +48,8 @@ std::filesystem::path builtin_file(const std::string& kind, const std::string& n
   std::sort(names.begin(), names.end());
   std::string known;
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-  throw engine::InputError(field, "no built-in " + kind + " named '" + name + "' in " +
-                                      dir.string(),
+  throw engine::InputError(field,
+                           "no built-in " + kind + " named '" + name + "' in " + dir.string(),
                            known.empty() ? "none found" : "one of: " + known);
 }
 

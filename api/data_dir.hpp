@@ -8,6 +8,10 @@ namespace pitwall::api {
 // else the repository's data/ (the container sets PITWALL_DATA_DIR to its installed copy).
 std::filesystem::path data_dir();
 
+// Where computed artifacts are kept between runs (map builds and fitted maps): $PITWALL_CACHE_DIR
+// when set, else $XDG_CACHE_HOME/pitwall, else ~/.cache/pitwall. Created on first use.
+std::filesystem::path cache_dir();
+
 // data_dir() / kind / (name + ".json"), e.g. ("cars", "f1-2021"). Throws engine::InputError
 // naming the field and the names that exist when there is no such file.
 std::filesystem::path builtin_file(const std::string& kind, const std::string& name,

@@ -4,10 +4,23 @@
 // new data file plus the switches below, not a new model. Shipped sets: data/regulations/.
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace pitwall::engine {
 
 inline constexpr double kUnlimited = std::numeric_limits<double>::infinity();
+
+// Where the MGU-K power limit is measured: at the shaft (2014-21, "120 kW") or at the DC side
+// of the inverter (2026, "350 kW absolute DC", C5.2.7). Converted to a shaft limit through the
+// loss model (31) by physics::mgu_k_deploy_limit_w / mgu_k_harvest_limit_w.
+enum class PowerMeasurePoint { kMechanical, kDc };
+
+// One point of a speed-dependent deploy limit: at v_mps the MGU-K may deploy at most p_max_w
+// (measured at mgu_k_limit_point). Linear between points, flat beyond the first and last.
+struct SpeedPowerPoint {
+  double v_mps = 0.0;
+  double p_max_w = 0.0;
+};
 
 struct Regulations {
   std::string name;
@@ -16,9 +29,12 @@ struct Regulations {
   double fuel_mass_flow_max_kg_per_s = kUnlimited;  // 2014-21: 100 kg/h
   double fuel_energy_flow_max_w = kUnlimited;       // 2026: 3000 MJ/h
 
-  // MGU-K power limit (mechanical, applies to deploy and harvest alike).
+  // MGU-K power limit (applies to deploy and harvest alike), measured at mgu_k_limit_point.
   double mgu_k_power_max_w = kUnlimited;
   bool mgu_h_allowed = true;
+  PowerMeasurePoint mgu_k_limit_point = PowerMeasurePoint::kMechanical;
+  // 2026 C5.2.8(i): deploy tapers to zero near top speed. Empty: no taper (2014-21).
+  std::vector<SpeedPowerPoint> mgu_k_deploy_taper;
 
   // Energy store: usable window, max - min state of energy on track (10)-(11), (40)-(41).
   double battery_window_j = 0.0;

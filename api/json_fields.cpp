@@ -1,0 +1,231 @@
+#include "api/json_fields.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace pitwall::api {
+namespace {
+
+using engine::FieldProblem;
+using engine::InputError;
+using nlohmann::json;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+}  // namespace
+
+// ---- Range and JsonFields.
+
+std::string Range::text(const std::string& name) const {
+  const bool has_lo = std::isfinite(lo);
+  const bool has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) {
+    return fmt(lo) + (lo_open ? " < " : " <= ") + name + (hi_open ? " < " : " <= ") + fmt(hi);
+  }
+  if (has_lo) return name + (lo_open ? " > " : " >= ") + fmt(lo);
+  if (has_hi) return name + (hi_open ? " < " : " <= ") + fmt(hi);
+  return name + " finite";
+}
+
+JsonFields::JsonFields(const json* object, std::string source, std::string path,
+                       std::vector<FieldProblem>& problems)
+    : object_(object != nullptr && object->is_object() ? object : nullptr),
+      source_(std::move(source)),
+      path_(std::move(path)),
+      problems_(&problems) {}
+
+std::string JsonFields::field(const std::string& key) const {
+  const std::string p = path_.empty() ? key : (key.empty() ? path_ : path_ + "/" + key);
+  return p.empty() ? source_ : source_ + ": " + p;
+}
+
+void JsonFields::problem(const std::string& key, const std::string& message,
+                         const std::string& limit) {
+  problems_->push_back({field(key), message, limit});
+}
+
+const json* JsonFields::member(const std::string& key) {
+  if (object_ == nullptr) return nullptr;
+  known_.insert(key);
+  const auto it = object_->find(key);
+  return it == object_->end() ? nullptr : &*it;
+}
+
+double JsonFields::checked(const std::string& key, const json& value, const Range& range) {
+  if (!value.is_number()) {
+    problem(key, "must be a number, not " + std::string(value.type_name()), range.text(key));
+    return kNaN;
+  }
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) {
+    problem(key, "is not a finite number", range.text(key));
+    return kNaN;
+  }
+  if (!range.contains(x)) {
+    problem(key, "is " + fmt(x) + ", outside its physical range", range.text(key));
+    return kNaN;
+  }
+  return x;
+}
+
+double JsonFields::number(const std::string& key, const Range& range) {
+  if (object_ == nullptr) return kNaN;
+  const json* v = member(key);
+  if (v == nullptr) {
+    problem(key, "is missing", range.text(key));
+    return kNaN;
+  }
+  return checked(key, *v, range);
+}
+
+double JsonFields::number_or_null(const std::string& key, const Range& range) {
+  if (object_ == nullptr) return kNaN;
+  const json* v = member(key);
+  if (v == nullptr) {
+    problem(key, "is missing (null means unlimited)", range.text(key) + " or null");
+    return kNaN;
+  }
+  if (v->is_null()) return kInf;
+  return checked(key, *v, range);
+}
+
+std::optional<double> JsonFields::optional_number(const std::string& key, const Range& range) {
+  const json* v = member(key);
+  if (v == nullptr) return std::nullopt;
+  return checked(key, *v, range);
+}
+
+bool JsonFields::boolean(const std::string& key) {
+  if (object_ == nullptr) return false;
+  const json* v = member(key);
+  if (v == nullptr) {
+    problem(key, "is missing", "true or false");
+    return false;
+  }
+  if (!v->is_boolean()) {
+    problem(key, "must be true or false, not " + std::string(v->type_name()), "true or false");
+    return false;
+  }
+  return v->get<bool>();
+}
+
+std::optional<bool> JsonFields::optional_boolean(const std::string& key) {
+  const json* v = member(key);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_boolean()) {
+    problem(key, "must be true or false, not " + std::string(v->type_name()), "true or false");
+    return false;
+  }
+  return v->get<bool>();
+}
+
+std::string JsonFields::text(const std::string& key) {
+  if (object_ == nullptr) return {};
+  const json* v = member(key);
+  if (v == nullptr) {
+    problem(key, "is missing", "a non-empty string");
+    return {};
+  }
+  if (!v->is_string() || v->get<std::string>().empty()) {
+    problem(key, "must be a non-empty string", "a non-empty string");
+    return {};
+  }
+  return v->get<std::string>();
+}
+
+std::optional<std::string> JsonFields::optional_text(const std::string& key) {
+  const json* v = member(key);
+  if (v == nullptr) return std::nullopt;
+  if (!v->is_string()) {
+    problem(key, "must be a string, not " + std::string(v->type_name()), "a string");
+    return std::string{};
+  }
+  return v->get<std::string>();
+}
+
+JsonFields JsonFields::object(const std::string& key) {
+  const std::string path = path_.empty() ? key : path_ + "/" + key;
+  if (object_ == nullptr) return JsonFields(nullptr, source_, path, *problems_);
+  const json* v = member(key);
+  if (v == nullptr) {
+    problem(key, "is missing", "a JSON object");
+  } else if (!v->is_object()) {
+    problem(key, "must be a JSON object, not " + std::string(v->type_name()), "a JSON object");
+  }
+  return JsonFields(v, source_, path, *problems_);
+}
+
+void JsonFields::finish() {
+  if (object_ == nullptr) return;
+  for (const auto& [key, value] : object_->items()) {
+    if (known_.count(key) == 0) {
+      std::string allowed;
+      for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+      problem(key, "is not a known field", "one of: " + allowed);
+    }
+  }
+}
+
+// ---- Files.
+
+json read_json_file(const std::filesystem::path& path, const std::string& field) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(field, "cannot read file '" + path.string() + "'");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  // Duplicate keys would silently keep the last value; report them instead.
+  std::vector<std::set<std::string>> open_objects;
+  std::vector<FieldProblem> duplicates;
+  auto callback = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      open_objects.emplace_back();
+    } else if (event == json::parse_event_t::object_end && !open_objects.empty()) {
+      open_objects.pop_back();
+    } else if (event == json::parse_event_t::key && !open_objects.empty()) {
+      const auto key = parsed.get<std::string>();
+      if (!open_objects.back().insert(key).second) {
+        duplicates.push_back(
+            {path.string() + ": " + key, "is given twice in one object", "each key once"});
+      }
+    }
+    return true;
+  };
+  try {
+    json doc = json::parse(text, callback);
+    if (!duplicates.empty()) throw InputError(std::move(duplicates));
+    return doc;
+  } catch (const json::parse_error& e) {
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string what = e.what();
+    if (const auto c = what.find(": ", what.find("column")); c != std::string::npos) {
+      what = what.substr(c + 2);
+    }
+    throw InputError(path.string() + ":" + std::to_string(line) + ":" + std::to_string(column),
+                     "invalid JSON: " + what);
+  } catch (const json::out_of_range& e) {
+    // nlohmann reports a number too large for a double (e.g. 1e999) this way, without a
+    // position.
+    std::string what = e.what();
+    if (const auto c = what.find("] "); c != std::string::npos) what = what.substr(c + 2);
+    throw InputError(path.string(), "invalid JSON: " + what, "finite numbers");
+  }
+}
+
+}  // namespace pitwall::api

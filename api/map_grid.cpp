@@ -1,0 +1,159 @@
+#include "api/map_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "api/data_dir.hpp"
+#include "api/json_fields.hpp"
+
+namespace pitwall::api {
+namespace {
+
+using engine::FieldProblem;
+using nlohmann::json;
+
+constexpr std::size_t kMaxPoints = 200'000;
+constexpr std::size_t kMaxAxisValues = 10'000;
+
+// One axis: numbers and {"from", "to", "count"} ranges, merged, sorted, de-duplicated. Values
+// are in the axis's display unit (MJ, kg); `scale` converts to SI.
+std::vector<double> read_axis(JsonFields& set, const std::string& key, const Range& range,
+                              double scale) {
+  std::vector<double> out;
+  const json* axis = set.member(key);
+  if (axis == nullptr) {
+    set.problem(key, "is missing", "");
+    return out;
+  }
+  if (!axis->is_array() || axis->empty()) {
+    set.problem(key, "must be a non-empty array of numbers and {from, to, count} ranges", "");
+    return out;
+  }
+  for (std::size_t i = 0; i < axis->size(); ++i) {
+    const json& item = (*axis)[i];
+    const std::string where = key + "/" + std::to_string(i);
+    if (item.is_number()) {
+      const double v = item.get<double>();
+      if (!std::isfinite(v) || !range.contains(v)) {
+        set.problem(where, "is out of range", range.text(key));
+        continue;
+      }
+      out.push_back(v);
+      continue;
+    }
+    std::vector<FieldProblem> local;
+    JsonFields r(&item, "", "", local);
+    if (!r.valid()) {
+      set.problem(where, "must be a number or an object {from, to, count}", "");
+      continue;
+    }
+    const double from = r.number("from", range);
+    const double to = r.number("to", range);
+    const double count = r.number("count", Range::closed(2, static_cast<double>(kMaxAxisValues)));
+    r.finish();
+    for (const auto& p : local) set.problem(where + "/" + p.field, p.message, p.limit);
+    if (!local.empty()) continue;
+    if (!(to > from)) {
+      set.problem(where + "/to", "must be greater than from", "to > " + std::to_string(from));
+      continue;
+    }
+    if (count != std::floor(count)) {
+      set.problem(where + "/count", "must be a whole number", "integer >= 2");
+      continue;
+    }
+    const int n = static_cast<int>(count);
+    for (int k = 0; k < n; ++k) out.push_back(from + (to - from) * k / (n - 1));
+  }
+  for (auto& v : out) v *= scale;
+  std::sort(out.begin(), out.end());
+  // Values closer than a part in 10^9 of the axis span are the same grid line.
+  const double span = out.empty() ? 0.0 : out.back() - out.front();
+  out.erase(std::unique(out.begin(), out.end(),
+                        [&](double a, double b) { return std::abs(a - b) <= 1e-9 * span; }),
+            out.end());
+  if (out.size() > kMaxAxisValues) {
+    set.problem(key, "has too many values", "<= " + std::to_string(kMaxAxisValues));
+  }
+  return out;
+}
+
+const Range kFuelMj = Range::positive(1000.0);
+const Range kBatteryDeltaMj = Range::closed(-20.0, 20.0);
+const Range kBatteryInitMj = Range::closed(0.0, 20.0);
+const Range kMassKg = Range::positive(5000.0);
+
+}  // namespace
+
+MapGrid grid_from_json(const json& doc, const std::string& source) {
+  std::vector<FieldProblem> problems;
+  JsonFields top(&doc, source, "", problems);
+  if (!top.valid()) throw engine::InputError(source, "a grid must be a JSON object", "");
+  MapGrid grid;
+  grid.spec = doc;
+  grid.name = top.text("name");
+  top.optional_text("description");
+  struct Set {
+    bool bounds;
+    std::vector<double> fuel, delta, mass, init;
+  };
+  std::vector<Set> sets;
+  for (const bool bounds : {false, true}) {
+    const std::string key = bounds ? "battery" : "nominal";
+    JsonFields s = top.object(key);
+    if (!s.valid()) continue;
+    Set set{bounds,
+            read_axis(s, "fuel_mj", kFuelMj, 1e6),
+            read_axis(s, "battery_delta_mj", kBatteryDeltaMj, 1e6),
+            read_axis(s, "mass_kg", kMassKg, 1.0),
+            {}};
+    if (bounds) {
+      set.init = read_axis(s, "battery_init_mj", kBatteryInitMj, 1e6);
+    } else {
+      set.init = {grid.nominal_battery_init_j};
+    }
+    s.finish();
+    sets.push_back(std::move(set));
+  }
+  top.finish();
+  if (!problems.empty()) throw engine::InputError(problems);
+
+  std::size_t total = 0;
+  for (const auto& s : sets)
+    total += s.fuel.size() * s.delta.size() * s.mass.size() * s.init.size();
+  if (total == 0) throw engine::InputError(source, "the grid has no points", ">= 1 point");
+  if (total > kMaxPoints) {
+    throw engine::InputError(source, "the grid has " + std::to_string(total) + " points",
+                             "<= " + std::to_string(kMaxPoints));
+  }
+  grid.points.reserve(total);
+  for (const auto& s : sets) {
+    for (double delta : s.delta) {
+      for (double mass : s.mass) {
+        for (double init : s.init) {
+          GridChain chain;
+          chain.index = grid.chains.size();
+          for (double fuel : s.fuel) {
+            chain.points.push_back(grid.points.size());
+            grid.points.push_back(GridPoint{static_cast<std::int64_t>(grid.points.size()), s.bounds,
+                                            fuel, delta, mass, init});
+          }
+          grid.chains.push_back(std::move(chain));
+        }
+      }
+    }
+  }
+  return grid;
+}
+
+MapGrid resolve_grid(const std::string& name_or_path, const std::string& field) {
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.compare(name_or_path.size() - 5, 5, ".json") == 0);
+  const auto path =
+      is_path ? std::filesystem::path(name_or_path) : builtin_file("grids", name_or_path, field);
+  return grid_from_json(read_json_file(path, field), path.string());
+}
+
+}  // namespace pitwall::api
