@@ -18,6 +18,7 @@ endfunction()
 add_subdirectory(track)
 add_subdirectory(qss)
 add_subdirectory(lap)
+add_subdirectory(map)
 
 add_library(pitwall_engine INTERFACE)
-target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap)
+target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap pitwall_map)

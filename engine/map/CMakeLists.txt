@@ -1,0 +1,3 @@
+# map/: the fitted lap-time map of §V (eqs. 56-65): tanh networks, their Levenberg-Marquardt
+# training, the nominal two-branch fit, the battery-limit correction and evaluation.
+pitwall_engine_library(pitwall_map Eigen3::Eigen)

@@ -1,0 +1,120 @@
+#include "engine/map/branches.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+namespace pitwall::engine {
+
+namespace {
+
+struct Box {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY);
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-INFINITY);
+};
+
+Eigen::Vector3d features(const MapPoint& p) {
+  return {p.fuel_j, p.battery_delta_j, p.mass_kg};
+}
+
+Box box_of(const std::vector<MapPoint>& points) {
+  Box b;
+  for (const MapPoint& p : points) {
+    b.lo = b.lo.cwiseMin(features(p));
+    b.hi = b.hi.cwiseMax(features(p));
+  }
+  return b;
+}
+
+long long quantise(double v, double lo, double width) {
+  return width > 0.0 ? std::llround((v - lo) / (1e-6 * width)) : 0;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::size_t>> constant_lines(const std::vector<MapPoint>& points,
+                                                     std::size_t min_points) {
+  const Box b = box_of(points);
+  const Eigen::Vector3d w = b.hi - b.lo;
+  std::map<std::pair<long long, long long>, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto key = std::make_pair(quantise(points[i].battery_delta_j, b.lo(1), w(1)),
+                                    quantise(points[i].mass_kg, b.lo(2), w(2)));
+    groups[key].push_back(i);
+  }
+  std::vector<std::vector<std::size_t>> lines;
+  for (auto& [key, idx] : groups) {
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t c) {
+      return points[a].fuel_j < points[c].fuel_j;
+    });
+    std::size_t distinct = idx.empty() ? 0 : 1;
+    for (std::size_t k = 1; k < idx.size(); ++k)
+      if (points[idx[k]].fuel_j != points[idx[k - 1]].fuel_j) ++distinct;
+    if (distinct >= min_points) lines.push_back(std::move(idx));
+  }
+  return lines;
+}
+
+namespace {
+
+// dT/dΔE_f of the least-squares plane through the k nearest neighbours of point i.
+double local_fuel_slope(const std::vector<MapPoint>& points, std::size_t i, int k,
+                        const Eigen::Vector3d& scale) {
+  const Eigen::Vector3d xi = features(points[i]).cwiseQuotient(scale);
+  std::vector<std::pair<double, std::size_t>> dist;
+  dist.reserve(points.size());
+  for (std::size_t j = 0; j < points.size(); ++j)
+    if (j != i) dist.emplace_back((features(points[j]).cwiseQuotient(scale) - xi).squaredNorm(), j);
+  const std::size_t kk = std::min<std::size_t>(static_cast<std::size_t>(k), dist.size());
+  std::partial_sort(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(kk), dist.end());
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(kk) + 1, 4);
+  Eigen::VectorXd t(static_cast<Eigen::Index>(kk) + 1);
+  a.row(0) << 1.0, 0.0, 0.0, 0.0;
+  t(0) = points[i].lap_time_s;
+  for (std::size_t r = 0; r < kk; ++r) {
+    const std::size_t j = dist[r].second;
+    const Eigen::Vector3d d = features(points[j]).cwiseQuotient(scale) - xi;
+    a.row(static_cast<Eigen::Index>(r) + 1) << 1.0, d.transpose();
+    t(static_cast<Eigen::Index>(r) + 1) = points[j].lap_time_s;
+  }
+  const Eigen::VectorXd g = a.colPivHouseholderQr().solve(t);
+  return g(1);  // sign is all that matters; scaled units
+}
+
+}  // namespace
+
+BranchAssignment assign_branches(const std::vector<MapPoint>& points,
+                                 const BranchOptions& options) {
+  BranchAssignment out;
+  out.branch.assign(points.size(), Branch::kBoth);
+  std::vector<bool> assigned(points.size(), false);
+  const auto lines =
+      constant_lines(points, static_cast<std::size_t>(std::max(options.min_line_points, 2)));
+  for (const auto& line : lines) {
+    std::size_t best = line.front();
+    for (std::size_t i : line)
+      if (points[i].lap_time_s < points[best].lap_time_s) best = i;
+    const double kink_j = points[best].fuel_j;
+    for (std::size_t i : line) {
+      const double f = points[i].fuel_j;
+      out.branch[i] = f <= kink_j ? Branch::kFalling : Branch::kRising;
+      assigned[i] = true;
+    }
+    ++out.lines;
+    out.on_lines += line.size();
+  }
+  const Box b = box_of(points);
+  Eigen::Vector3d scale = b.hi - b.lo;
+  for (int d = 0; d < 3; ++d)
+    if (!(scale(d) > 0.0)) scale(d) = 1.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (assigned[i]) continue;
+    const double slope = local_fuel_slope(points, i, options.neighbours, scale);
+    out.branch[i] = slope < 0.0 ? Branch::kFalling : slope > 0.0 ? Branch::kRising : Branch::kBoth;
+    ++out.by_slope;
+  }
+  return out;
+}
+
+}  // namespace pitwall::engine

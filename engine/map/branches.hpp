@@ -1,0 +1,44 @@
+#pragma once
+// Assignment of nominal points to the two branches of eq. (58): N1 fits the falling branch
+// (more fuel, lower lap time), N2 the rising branch past the kink where burning all the fuel
+// costs lap time (Fig. 8).
+//
+// On a grid: for each line of constant (ΔE_b, m) with at least min_line_points distinct ΔE_f,
+// the kink is the ΔE_f of the line's minimal lap time; points below it go to N1, points above
+// it to N2, the point at the kink to both.
+// Off a grid (a point whose (ΔE_b, m) line is too short): the sign of the local slope
+// dT/dΔE_f of a least-squares plane through the point's `neighbours` nearest neighbours
+// (distances in inputs scaled to their data range): < 0 -> N1, > 0 -> N2, 0 -> both.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/map/map_fit_options.hpp"
+#include "engine/map/map_point.hpp"
+
+namespace pitwall::engine {
+
+enum class Branch : std::uint8_t { kFalling = 1, kRising = 2, kBoth = 3 };
+
+inline bool on_falling(Branch b) {
+  return b == Branch::kFalling || b == Branch::kBoth;
+}
+inline bool on_rising(Branch b) {
+  return b == Branch::kRising || b == Branch::kBoth;
+}
+
+struct BranchAssignment {
+  std::vector<Branch> branch;  // one per point
+  std::size_t lines = 0;       // lines of constant (ΔE_b, m) used
+  std::size_t on_lines = 0;    // points assigned by their line's kink
+  std::size_t by_slope = 0;    // points assigned by the local-slope rule
+};
+
+// Groups points into lines of constant (ΔE_b, m) (equal to 1e-6 of the data range), each line
+// sorted by ΔE_f. Lines with fewer than min_points points are left out.
+std::vector<std::vector<std::size_t>> constant_lines(const std::vector<MapPoint>& points,
+                                                     std::size_t min_points);
+
+BranchAssignment assign_branches(const std::vector<MapPoint>& points, const BranchOptions& options);
+
+}  // namespace pitwall::engine

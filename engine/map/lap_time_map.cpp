@@ -1,0 +1,97 @@
+#include "engine/map/lap_time_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pitwall::engine {
+
+bool InputRange::contains(double v) const {
+  const double tol = 1e-9 * std::max(std::abs(max - min), std::max(std::abs(min), std::abs(max)));
+  return v >= min - tol && v <= max + tol;
+}
+
+const InputRange& MapRanges::operator[](int i) const {
+  switch (i) {
+    case 0:
+      return fuel_j;
+    case 1:
+      return battery_delta_j;
+    case 2:
+      return mass_kg;
+    default:
+      return battery_init_j;
+  }
+}
+
+PieceEval BatteryCorrection::eval(double battery_delta_j, double battery_init_j) const {
+  PieceEval out;
+  if (!enabled) {
+    out.value = kDisabledCorrection_s;
+    return out;
+  }
+  const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, battery_delta_j);
+  const NetworkEval z = zeta.eval(x);
+  out.value = kappa_s_per_j * battery_init_j + z.value;
+  out.gradient(1) = z.gradient(0);
+  out.gradient(3) = kappa_s_per_j;
+  out.hessian(1, 1) = z.hessian(0, 0);
+  return out;
+}
+
+double BatteryCorrection::value(double battery_delta_j, double battery_init_j) const {
+  if (!enabled) return kDisabledCorrection_s;
+  return kappa_s_per_j * battery_init_j + zeta.value(Eigen::VectorXd::Constant(1, battery_delta_j));
+}
+
+PieceEval nominal_piece(const TanhNetwork& net, const MapInput& in) {
+  const Eigen::Vector3d x(in.fuel_j, in.battery_delta_j, in.mass_kg);
+  const NetworkEval e = net.eval(x);
+  PieceEval out;
+  out.value = e.value;
+  out.gradient.head<3>() = e.gradient;
+  out.hessian.topLeftCorner<3, 3>() = e.hessian;
+  return out;
+}
+
+std::vector<std::string> out_of_range_inputs(const MapRanges& ranges, const MapInput& in) {
+  std::vector<std::string> out;
+  const Eigen::Vector4d v = in.vector();
+  for (int i = 0; i < kMapInputs; ++i)
+    if (!std::isfinite(v(i)) || !ranges[i].contains(v(i))) out.emplace_back(kMapInputNames[i]);
+  return out;
+}
+
+MapEval evaluate_map(const LapTimeMap& map, const MapInput& in) {
+  MapEval out;
+  out.n1 = nominal_piece(map.n1, in);
+  out.n2 = nominal_piece(map.n2, in);
+  out.lower = map.lower.eval(in.battery_delta_j, in.battery_init_j);
+  out.upper = map.upper.eval(in.battery_delta_j, in.battery_init_j);
+  out.nominal = out.n1.value >= out.n2.value ? out.n1 : out.n2;
+  // ΔT_b = max{0, lower, upper}: the zero piece has zero derivatives.
+  PieceEval correction;
+  if (out.lower.value > correction.value) correction = out.lower;
+  if (out.upper.value > correction.value) correction = out.upper;
+  out.battery_correction_s = correction.value;
+  out.total.value = out.nominal.value + correction.value;
+  out.total.gradient = out.nominal.gradient + correction.gradient;
+  out.total.hessian = out.nominal.hessian + correction.hessian;
+  out.lap_time_s = out.total.value;
+  out.out_of_range = out_of_range_inputs(map.ranges, in);
+  out.in_range = out.out_of_range.empty();
+  return out;
+}
+
+double nominal_lap_time_s(const LapTimeMap& map, double fuel_j, double battery_delta_j,
+                          double mass_kg) {
+  const Eigen::Vector3d x(fuel_j, battery_delta_j, mass_kg);
+  return std::max(map.n1.value(x), map.n2.value(x));
+}
+
+double map_lap_time_s(const LapTimeMap& map, const MapInput& in) {
+  const double correction = std::max({0.0, map.lower.value(in.battery_delta_j, in.battery_init_j),
+                                      map.upper.value(in.battery_delta_j, in.battery_init_j)});
+  return nominal_lap_time_s(map, in.fuel_j, in.battery_delta_j, in.mass_kg) + correction;
+}
+
+}  // namespace pitwall::engine

@@ -1,0 +1,82 @@
+#pragma once
+// Levenberg-Marquardt training of a TanhNetwork (the second-order least-squares method the paper
+// uses through Matlab's trainlm), written here because no Debian package trains tiny networks by
+// LM; with ~100 weights the normal matrix J^T J is small and dense (Eigen).
+//
+// Samples are of three kinds so that one trainer serves the two-branch fit (eq. 58) and the
+// conservative battery correction (eqs. 59-62):
+//   equality:     residual  sqrt(w) (y - t)
+//   upper bound:  residual  sqrt(w) max(0, y - t)   (the network must stay at or below t)
+//   lower bound:  residual  sqrt(w) min(0, y - t)   (the network must stay at or above t)
+// The one-sided residuals are squared hinges: the loss stays C1 and Gauss-Newton applies on the
+// currently violated set.
+//
+// Determinism: the initial weights come from FitRng (raw mt19937_64 words), restarts use derived
+// seeds, and everything else is plain sequential arithmetic: two runs give identical weights.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/map/tanh_network.hpp"
+
+namespace pitwall::engine {
+
+enum class SampleKind : std::uint8_t { kEquality, kUpperBound, kLowerBound };
+
+struct TrainingSamples {
+  Eigen::Index inputs = 0;
+  std::vector<double> x;  // inputs * size(), sample-major, SI units
+  std::vector<double> target;
+  std::vector<double> weight;
+  std::vector<SampleKind> kind;
+
+  explicit TrainingSamples(Eigen::Index n = 0) : inputs(n) {}
+  std::size_t size() const { return target.size(); }
+  void add(const double* values, double t, double w, SampleKind k);
+  void add(std::initializer_list<double> values, double t, double w, SampleKind k) {
+    add(values.begin(), t, w, k);
+  }
+};
+
+struct LmOptions {
+  int max_epochs = 400;  // LM iterations per restart
+  int patience = 12;     // early stopping: epochs without a validation improvement
+  int min_epochs = 30;   // no early stopping before this (LM's first steps are erratic and a
+                         // small validation set is noisy)
+  int restarts = 3;      // deterministic restarts, screened on screen_epochs epochs each;
+                         // the best on validation is continued to the end
+  int screen_epochs = 25;
+  double mu_initial = 1e-3;
+  double mu_decrease = 0.1;
+  double mu_increase = 10.0;
+  double mu_max = 1e10;
+  double weight_decay = 0.0;      // lambda * |p|^2 added to the loss (normalised units)
+  double min_gradient = 1e-12;    // stop when |J^T e| falls below this
+  double min_improvement = 1e-9;  // stop after `patience` epochs with relative train gain below it
+  // An epoch counts as a validation improvement (resetting `patience`) only when the validation
+  // loss falls by more than this fraction; the best weights are kept regardless.
+  double min_validation_gain = 1e-3;
+  std::uint64_t seed = 1;
+};
+
+struct LmReport {
+  int restart_used = -1;
+  int epochs = 0;                // epochs run by the kept restart (screening included)
+  int best_epoch = 0;            // epoch whose weights were kept
+  double train_rmse = 0.0;       // sqrt(loss / sum of weights), output units (SI)
+  double validation_rmse = 0.0;  // same on the validation samples; 0 when there are none
+  std::string stop_reason;       // of the kept restart
+  std::vector<double> restart_validation_rmse;  // best of each restart (after screening)
+};
+
+// Trains `net` in place. Its shape and scalings must be set (set_scalings); its weights are
+// overwritten. With an empty `validation`, no early stopping: each restart runs to convergence
+// (or max_epochs) and restarts are compared on the training loss.
+LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
+                       const TrainingSamples& validation, const LmOptions& options);
+
+// Weighted RMSE of the residuals above, in output (SI) units.
+double samples_rmse(const TanhNetwork& net, const TrainingSamples& samples);
+
+}  // namespace pitwall::engine

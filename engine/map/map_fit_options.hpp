@@ -1,0 +1,52 @@
+#pragma once
+// Options of the map fit (§V), kept with the fitted map so that a map records how it was made.
+#include <cstdint>
+
+#include "engine/map/lm_trainer.hpp"
+
+namespace pitwall::engine {
+
+// How nominal points are assigned to N1 (falling branch) and N2 (rising branch), eq. (58).
+struct BranchOptions {
+  int min_line_points = 3;  // a line of constant (ΔE_b, m) needs this many distinct ΔE_f
+  int neighbours = 12;      // points off such lines: local slope from this many neighbours
+};
+
+struct NominalFitOptions {
+  int hidden = 20;  // neurons per network, as in the paper
+  // Weight of the one-sided hinge that keeps each network at or below the data of the other
+  // branch, so that the max in (58) picks the right branch (1 = same weight as a data point).
+  double hinge_weight = 1.0;
+  int min_branch_points = 8;  // fewer rising-branch points: N2 = N1 (and a warning)
+  // A branch with fewer training points than this many per weight gets fewer neurons (>= 2).
+  double min_points_per_weight = 2.0;
+  BranchOptions branches;
+  LmOptions lm;
+};
+
+struct BatteryFitOptions {
+  // A battery-limit point is "affected" by a bound when its residual over T_nom exceeds
+  // max(affected_min_s, affected_rmse_factor * training RMSE of T_nom).
+  double affected_min_s = 0.02;
+  double affected_rmse_factor = 3.0;
+  // Weighted squared-hinge loss for (κ_x, ζ_x) (see battery_fit.hpp): affected points count
+  // affected_weight when the correction overestimates them and affected_weight *
+  // underestimate_factor when it underestimates them; unaffected points count unaffected_weight
+  // when the correction is active (> 0) at them.
+  double affected_weight = 1.0;
+  double underestimate_factor = 10.0;
+  double unaffected_weight = 1.0;
+  int min_affected_points = 3;  // fewer points affected by a bound: that correction is disabled
+  int max_slices = 64;          // more distinct ΔE_b values than this: equal-count bins
+  int zeta_hidden = 5;          // neurons of ζ_x(ΔE_b), eq. (61)
+  LmOptions zeta_lm{.max_epochs = 300, .patience = 20, .restarts = 4, .weight_decay = 1e-6};
+};
+
+struct MapFitOptions {
+  std::uint64_t seed = 2023;          // split and restarts derive from it
+  double validation_fraction = 0.25;  // the paper's 75/25 split
+  NominalFitOptions nominal;
+  BatteryFitOptions battery;
+};
+
+}  // namespace pitwall::engine

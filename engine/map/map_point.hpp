@@ -1,0 +1,42 @@
+#pragma once
+// One solved lap (Problem 2) as the map fit sees it, and the map's input vector.
+#include <Eigen/Dense>
+
+namespace pitwall::engine {
+
+// A data point of §V. Nominal points were solved without the battery path bounds (40), (41)
+// (an infinitely large battery), so their battery_init_j is not used; battery-limit points were
+// solved with the bounds from the initial battery energy battery_init_j.
+struct MapPoint {
+  double fuel_j = 0.0;           // ΔE_f, fuel energy allocated to the lap
+  double battery_delta_j = 0.0;  // ΔE_b, battery charge target over the lap (< 0: discharge)
+  double mass_kg = 0.0;          // car mass m
+  double battery_init_j = 0.0;   // E_b,init, battery energy at the start of the lap
+  double lap_time_s = 0.0;       // T_lap from Problem 2
+  bool nominal = true;           // true: solved without battery path bounds
+  bool ok = true;                // false: infeasible or failed solve; excluded from the fit
+};
+
+// The map's four inputs in the order used by gradients and Hessians.
+struct MapInput {
+  double fuel_j = 0.0;
+  double battery_delta_j = 0.0;
+  double mass_kg = 0.0;
+  double battery_init_j = 0.0;
+
+  Eigen::Vector4d vector() const { return {fuel_j, battery_delta_j, mass_kg, battery_init_j}; }
+};
+
+inline constexpr int kMapInputs = 4;
+inline constexpr const char* kMapInputNames[kMapInputs] = {"fuel_j", "battery_delta_j", "mass_kg",
+                                                           "battery_init_j"};
+
+// One smooth piece of the map (N1, N2, ΔT_lower, ΔT_upper) or the whole map: value, gradient
+// and Hessian with respect to (ΔE_f, ΔE_b, m, E_b,init) in SI units.
+struct PieceEval {
+  double value = 0.0;
+  Eigen::Vector4d gradient = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d hessian = Eigen::Matrix4d::Zero();
+};
+
+}  // namespace pitwall::engine

@@ -1,0 +1,108 @@
+// Battery-limit correction (59)-(62): signs of the slopes, conservativeness against the known
+// penalty, noise rejection and disabled corrections.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/map/battery_fit.hpp"
+#include "engine/map/rng.hpp"
+#include "fit_support.hpp"
+
+namespace pitwall::engine {
+namespace {
+
+using test::surface;
+
+double true_penalty(double db, double e) {
+  return std::max(surface().lower_penalty_s(db, e), surface().upper_penalty_s(db, e));
+}
+
+TEST(BatteryFit, SlopesHaveThePhysicalSigns) {
+  const LapTimeMap& map = test::noisy_fit().map;
+  ASSERT_TRUE(map.lower.enabled);
+  ASSERT_TRUE(map.upper.enabled);
+  EXPECT_LT(map.lower.kappa_s_per_j, 0.0);  // lower bound bites at low initial energy
+  EXPECT_GT(map.upper.kappa_s_per_j, 0.0);  // upper bound at high initial energy
+  EXPECT_GE(map.counts.battery_affected_lower, 5u);
+  EXPECT_GE(map.counts.battery_affected_upper, 10u);
+}
+
+TEST(BatteryFit, CorrectionIsConservative) {
+  // Over the feasible (ΔE_b, E_b,init) range of the data, wherever the true penalty is clearly
+  // present the fitted correction does not underestimate it (beyond two noise levels), and on
+  // average it overestimates: the map errs towards keeping away from the bounds.
+  const LapTimeMap& map = test::noisy_fit().map;
+  const double noise = test::test_grid().noise_s;
+  FitRng rng(5);
+  int affected = 0, under = 0;
+  double bias = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const double db = rng.uniform(-2e6, 2e6);
+    const double e = rng.uniform(0.0, 4e6);
+    if (!surface().feasible(db, e)) continue;
+    const double truth = true_penalty(db, e);
+    if (truth < 0.05) continue;
+    const double fit = std::max({0.0, map.lower.value(db, e), map.upper.value(db, e)});
+    ++affected;
+    under += fit < truth - 2.0 * noise;
+    bias += fit - truth;
+  }
+  ASSERT_GT(affected, 1000);
+  EXPECT_LE(under, affected / 20) << "underestimated at " << under << " of " << affected;
+  EXPECT_GT(bias / affected, 0.0);
+  std::printf("[ metrics  ] affected %d underestimated %d mean overestimate %.4f s\n", affected,
+              under, bias / affected);
+}
+
+TEST(BatteryFit, InactiveWhereTheBoundsDoNotBite) {
+  // In the middle of the battery window neither bound is hit: the correction must be 0 there.
+  const LapTimeMap& map = test::noisy_fit().map;
+  for (double db : {-1e6, 0.0, 1e6})
+    for (double e = 1.6e6; e <= 2.4e6; e += 0.1e6) {
+      if (true_penalty(db, e) > 0.0) continue;
+      EXPECT_LE(map.lower.value(db, e), 0.0) << db << " " << e;
+      EXPECT_LE(map.upper.value(db, e), 1e-3) << db << " " << e;
+    }
+}
+
+TEST(BatteryFit, IsolatedNoisyResidualIsIgnored) {
+  // One slice, residuals 0 except a clear upper-bound hit at the top and one large noisy value
+  // in the middle: the noise must not flatten the slope.
+  std::vector<MapPoint> pts;
+  std::vector<double> r;
+  for (int k = 0; k <= 10; ++k) {
+    const double e = 0.4e6 * k;
+    pts.push_back({75e6, 0.0, 750.0, e, 90.0, false, true});
+    r.push_back(e > 3.3e6 ? 0.3 * (e - 3.3e6) / 1e6 : 0.0);
+  }
+  r[5] = 0.08;  // noise at E = 2 MJ
+  // Two more slices so that a slope is shared.
+  for (double db : {-1e6, 1e6})
+    for (int k = 0; k <= 10; ++k) {
+      const double e = 0.4e6 * k;
+      pts.push_back({75e6, db, 750.0, e, 90.0, false, true});
+      r.push_back(e > 3.3e6 ? 0.3 * (e - 3.3e6) / 1e6 : 0.0);
+    }
+  const BatteryFit fit = fit_battery_correction(pts, r, 0.02, BatteryFitOptions{}, 1);
+  EXPECT_EQ(fit.report.ignored, 1u);
+  EXPECT_FALSE(fit.lower.enabled);
+  ASSERT_TRUE(fit.upper.enabled);
+  EXPECT_NEAR(fit.upper.kappa_s_per_j * 1e6, 0.3, 0.05);
+}
+
+TEST(BatteryFit, NoBatteryDataDisablesBothCorrections) {
+  std::vector<MapPoint> nominal;
+  for (const MapPoint& p : test::noisy_points())
+    if (p.nominal) nominal.push_back(p);
+  const MapFit fit = fit_lap_time_map(nominal, MapFitOptions{});
+  EXPECT_FALSE(fit.map.lower.enabled);
+  EXPECT_FALSE(fit.map.upper.enabled);
+  const MapEval e = evaluate_map(fit.map, {75e6, 0.0, 750.0, 2e6});
+  EXPECT_EQ(e.battery_correction_s, 0.0);
+  EXPECT_EQ(e.lower.value, kDisabledCorrection_s);
+  EXPECT_FALSE(fit.report.warnings.empty());
+}
+
+}  // namespace
+}  // namespace pitwall::engine
