@@ -1,0 +1,146 @@
+#include "engine/race/fuel_sweep.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/model/error.hpp"
+#include "engine/race/race_bounds.hpp"
+#include "engine/race/race_feasibility.hpp"
+
+namespace pitwall::engine {
+namespace {
+
+using race::fmt;
+
+void validate_sweep(const RaceProblem& base, const FuelSweepOptions& s) {
+  std::vector<FieldProblem> out;
+  if (!std::isfinite(s.fuel_min_kg) || s.fuel_min_kg < 0.0)
+    out.push_back(
+        {"sweep.fuel_min_kg", "must be a non-negative mass, got " + fmt(s.fuel_min_kg), ">= 0 kg"});
+  if (!std::isfinite(s.fuel_max_kg) || s.fuel_max_kg <= s.fuel_min_kg)
+    out.push_back({"sweep.fuel_max_kg", "must exceed fuel_min_kg, got " + fmt(s.fuel_max_kg),
+                   "> " + fmt(s.fuel_min_kg) + " kg"});
+  else if (s.fuel_max_kg > base.fuel_load_max_kg)
+    out.push_back({"sweep.fuel_max_kg",
+                   fmt(s.fuel_max_kg) + " kg exceeds the tank capacity / fuel allowance",
+                   "<= " + fmt(base.fuel_load_max_kg) + " kg"});
+  if (s.points < 2 || s.points > 1000)
+    out.push_back({"sweep.points", "got " + std::to_string(s.points), "2..1000"});
+  if (s.refine && (!std::isfinite(s.refine_tolerance_kg) || s.refine_tolerance_kg <= 0.0))
+    out.push_back({"sweep.refine_tolerance_kg",
+                   "must be positive, got " + fmt(s.refine_tolerance_kg), "> 0 kg"});
+  if (!out.empty()) throw InputError(out);
+  if (base.laps.empty() || !base.laps.front().model) validate_race_problem(base);
+  const InputRange& mr = base.laps.front().model->ranges().mass_kg;
+  const double lo = mr.min - base.car_mass_kg, hi = mr.max - base.car_mass_kg;
+  if (!mr.contains(base.car_mass_kg + s.fuel_min_kg))
+    out.push_back({"sweep.fuel_min_kg", "car mass + fuel leaves the map's mass range",
+                   race::interval(fmt(lo), fmt(hi), " kg")});
+  if (!mr.contains(base.car_mass_kg + s.fuel_max_kg))
+    out.push_back({"sweep.fuel_max_kg", "car mass + fuel leaves the map's mass range",
+                   race::interval(fmt(lo), fmt(hi), " kg")});
+  if (!out.empty()) throw InputError(out);
+}
+
+}  // namespace
+
+FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions& sweep,
+                                const RaceOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate_sweep(base, sweep);
+  FuelSweepResult out;
+  RaceProblem p = base;
+  p.fuel_load_kg = sweep.fuel_min_kg;
+  validate_race_problem(p, "sweep.");
+  out.minimum_fuel_load_kg = check_race_feasibility(p).minimum_fuel_load_kg;
+
+  RaceWarmStart warm;  // from the last solved point
+  auto solve_at = [&](double fuel_kg, RaceSolution* keep) {
+    p.fuel_load_kg = fuel_kg;
+    RaceSolution s = solve_race(p, options, warm.empty() ? nullptr : &warm);
+    FuelSweepPoint pt;
+    pt.fuel_load_kg = fuel_kg;
+    pt.status = s.status;
+    pt.iterations = s.diagnostics.iterations;
+    pt.wall_time_s = s.diagnostics.wall_time_s;
+    if (s.ok()) {
+      pt.race_time_s = s.plan.race_time_s;
+      warm = s.warm;
+      if (keep != nullptr) *keep = std::move(s);
+    } else if (s.status != RaceStatus::kInfeasible) {
+      out.warnings.push_back("m_f = " + fmt(fuel_kg) + " kg: " + race_status_name(s.status) + ": " +
+                             s.reason);
+    }
+    return pt;
+  };
+
+  int best = -1;
+  std::vector<RaceWarmStart> grid_warm(sweep.points);
+  for (int j = 0; j < sweep.points; ++j) {
+    const double f =
+        sweep.fuel_min_kg + (sweep.fuel_max_kg - sweep.fuel_min_kg) * j / (sweep.points - 1);
+    out.points.push_back(solve_at(f, nullptr));
+    grid_warm[j] = warm;
+    const FuelSweepPoint& pt = out.points.back();
+    if (std::isfinite(pt.race_time_s) &&
+        (best < 0 || pt.race_time_s < out.points[best].race_time_s))
+      best = j;
+  }
+  if (best < 0) {
+    out.warnings.push_back("no fuel load of the range finishes the race; the least that does is " +
+                           fmt(out.minimum_fuel_load_kg) + " kg");
+    out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
+  out.optimum_at_edge =
+      best == 0 || best == sweep.points - 1 || !std::isfinite(out.points[best - 1].race_time_s);
+  out.optimal_fuel_load_kg = out.points[best].fuel_load_kg;
+  out.optimal_race_time_s = out.points[best].race_time_s;
+
+  if (sweep.refine) {
+    // Golden section on the bracket of the best grid point's neighbours (the feasible part).
+    const double step = (sweep.fuel_max_kg - sweep.fuel_min_kg) / (sweep.points - 1);
+    double a = std::max(out.points[best].fuel_load_kg - step, sweep.fuel_min_kg);
+    if (std::isfinite(out.minimum_fuel_load_kg)) a = std::max(a, out.minimum_fuel_load_kg);
+    double b = std::min(out.points[best].fuel_load_kg + step, sweep.fuel_max_kg);
+    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+    auto value = [&](double f) {
+      out.refinement.push_back(solve_at(f, nullptr));
+      const double t = out.refinement.back().race_time_s;
+      if (std::isfinite(t) && t < out.optimal_race_time_s) {
+        out.optimal_race_time_s = t;
+        out.optimal_fuel_load_kg = f;
+      }
+      return std::isfinite(t) ? t : std::numeric_limits<double>::infinity();
+    };
+    warm = grid_warm[best];  // the refinement chain starts from the best grid point
+    double c = b - r * (b - a), d = a + r * (b - a);
+    double fc = value(c), fd = value(d);
+    while (b - a > sweep.refine_tolerance_kg) {
+      if (fc < fd) {
+        b = d;
+        d = c;
+        fd = fc;
+        c = b - r * (b - a);
+        fc = value(c);
+      } else {
+        a = c;
+        c = d;
+        fc = fd;
+        d = a + r * (b - a);
+        fd = value(d);
+      }
+    }
+  }
+  // The plan at the optimum (a warm re-solve).
+  p.fuel_load_kg = out.optimal_fuel_load_kg;
+  out.optimum = solve_race(p, options, warm.empty() ? nullptr : &warm);
+  if (out.optimum.ok() && out.optimum.plan.race_time_s > out.optimal_race_time_s + 1e-6)
+    out.warnings.push_back("the re-solve at the optimum found a plan " +
+                           fmt(out.optimum.plan.race_time_s - out.optimal_race_time_s) +
+                           " s slower (another local optimum of the map)");
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace pitwall::engine

@@ -1,0 +1,50 @@
+#pragma once
+// The fuel-load study of §VI-D (Fig. 13): Problem 1 over a range of fuel loads m_f, each solve
+// warm-started from its neighbour, the race-time curve, and its minimum refined by golden-section
+// search to a given tolerance. A fuel load too small to finish is a point of the curve with
+// status infeasible (and the least fuel load that finishes is reported), not an error.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/race/race_solver.hpp"
+
+namespace pitwall::engine {
+
+struct FuelSweepOptions {
+  double fuel_min_kg = 0.0;
+  double fuel_max_kg = 0.0;
+  int points = 21;                   // evenly spaced, both ends included
+  bool refine = true;                // golden-section search around the best point
+  double refine_tolerance_kg = 0.1;  // the bracket's final width
+};
+
+struct FuelSweepPoint {
+  double fuel_load_kg = 0.0;
+  RaceStatus status = RaceStatus::kNumericalFailure;
+  double race_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN unless solved
+  int iterations = 0;
+  double wall_time_s = 0.0;
+};
+
+struct FuelSweepResult {
+  std::vector<FuelSweepPoint> points;      // the grid, ascending fuel load
+  std::vector<FuelSweepPoint> refinement;  // the golden-section evaluations, in order
+  // The least fuel load with which the maps can finish the race (from the feasibility check).
+  double minimum_fuel_load_kg = std::numeric_limits<double>::quiet_NaN();
+  double optimal_fuel_load_kg = std::numeric_limits<double>::quiet_NaN();
+  double optimal_race_time_s = std::numeric_limits<double>::quiet_NaN();
+  bool optimum_at_edge = false;  // the best grid point is an end of the range: widen it
+  RaceSolution optimum;          // Problem 1 at optimal_fuel_load_kg
+  std::vector<std::string> warnings;
+  double wall_time_s = 0.0;
+};
+
+// `base` supplies everything but the fuel load. Throws InputError naming "sweep.fuel_min_kg",
+// "sweep.fuel_max_kg", "sweep.points", "sweep.refine_tolerance_kg" (a range that is empty,
+// negative, above base.fuel_load_max_kg, or whose car mass leaves the first lap's map mass range)
+// and base's fields.
+FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions& sweep,
+                                const RaceOptions& options = {});
+
+}  // namespace pitwall::engine
