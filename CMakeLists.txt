@@ -12,8 +12,10 @@ option(PITWALL_SANITIZE "Build with address and undefined-behaviour sanitizers" 
 
 # Warnings are errors on our own code only; third-party headers come in as SYSTEM.
 add_library(pitwall_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports false -Wrestrict overlaps inside std::string concatenation at
+# -O3 (GCC bug 105329, fixed in GCC 13); the warning is not about our code.
 target_compile_options(pitwall_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                                  -Wno-sign-conversion -Werror)
+                                                  -Wno-sign-conversion -Wno-restrict -Werror)
 if(PITWALL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -6,4 +6,5 @@ target_include_directories(pitwall_api PUBLIC ${PITWALL_SOURCE_DIR})
 target_link_libraries(pitwall_api PUBLIC pitwall_engine pitwall_storage nlohmann_json::nlohmann_json
                       PRIVATE OpenSSL::Crypto pitwall_warnings)
 # Where built-in data (cars, regulations, tracks, maps) is found unless PITWALL_DATA_DIR is set.
-target_compile_definitions(pitwall_api PRIVATE PITWALL_DEFAULT_DATA_DIR="${PITWALL_SOURCE_DIR}/data")
+target_compile_definitions(pitwall_api PRIVATE PITWALL_DEFAULT_DATA_DIR="${PITWALL_SOURCE_DIR}/data"
+                           PITWALL_VERSION="${PROJECT_VERSION}")

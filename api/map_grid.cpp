@@ -94,6 +94,7 @@ MapGrid grid_from_json(const json& doc, const std::string& source) {
   grid.spec = doc;
   grid.name = top.text("name");
   top.optional_text("description");
+  grid.nominal_fuel_j = top.optional_number("nominal_fuel_mj", kFuelMj).value_or(0.0) * 1e6;
   struct Set {
     bool bounds;
     std::vector<double> fuel, delta, mass, init;

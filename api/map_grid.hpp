@@ -5,7 +5,7 @@
 //   "battery": with the path bounds (40)-(41), adding E_b,init.
 // Each axis is a list whose items are numbers or ranges {"from", "to", "count"} (count points
 // from..to inclusive), so a grid is dense where races live and sparse elsewhere:
-//   {"name": "default", "description": "...",
+//   {"name": "default", "description": "...", "nominal_fuel_mj": 83.83,
 //    "nominal": {"fuel_mj": [60, {"from": 70, "to": 90, "count": 21}, 100],
 //                "battery_delta_mj": [...], "mass_kg": [...]},
 //    "battery": {"fuel_mj": [...], "battery_delta_mj": [...], "mass_kg": [...],
@@ -41,6 +41,9 @@ struct MapGrid {
   std::vector<GridPoint> points;
   std::vector<GridChain> chains;
   double nominal_battery_init_j = 2e6;  // E_b,init of the nominal set (bounds off: irrelevant)
+  // 100 % of ΔE_f for the track the grid is for (race fuel energy / race laps): where the
+  // ripple check of the fitted map looks (95-105 %). Optional "nominal_fuel_mj"; 0 when absent.
+  double nominal_fuel_j = 0.0;
 };
 
 // Parses and expands a grid document; `source` names it in errors. Every axis value is checked

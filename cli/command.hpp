@@ -17,7 +17,9 @@ struct Command {
   std::function<int(const Args&, std::ostream&)> run;
 };
 
-std::vector<Command> track_commands();  // cmd_track.cpp
-std::vector<Command> lap_commands();    // cmd_lap.cpp
+std::vector<Command> track_commands();     // cmd_track.cpp
+std::vector<Command> lap_commands();       // cmd_lap.cpp
+std::vector<Command> map_commands();       // cmd_map.cpp
+std::vector<Command> worker_commands();    // cmd_worker.cpp
 
 }  // namespace pitwall::cli

@@ -16,23 +16,35 @@ Database::Database(const std::string& path, const std::vector<Migration>& migrat
   // Several processes (shards, a CLI beside the server) may share a file: wait for the lock
   // instead of failing at once.
   sqlite3_busy_timeout(db_, 10'000);
+  try {
+    configure(migrations);
+  } catch (...) {
+    sqlite3_close_v2(db_);  // the destructor does not run for a throwing constructor
+    throw;
+  }
+}
+
+void Database::configure(const std::vector<Migration>& migrations) {
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA synchronous=FULL");
   exec("PRAGMA foreign_keys=ON");
-  const int current = schema_version();
+  // Migrate under the write lock, reading the version again once it is held: two processes
+  // opening a new file at the same moment (a build and its resume, two shards) must not both
+  // create the schema.
   const int latest = migrations.empty() ? 0 : migrations.back().version;
+  Transaction tx(*this);
+  const int current = schema_version();
   if (current > latest) {
-    throw StorageError(path + " has schema version " + std::to_string(current) +
+    throw StorageError(path_ + " has schema version " + std::to_string(current) +
                        ", newer than this Pitwall knows (" + std::to_string(latest) +
                        "): upgrade Pitwall to open it");
   }
   for (const auto& m : migrations) {
     if (m.version <= current) continue;
-    Transaction tx(*this);
     exec(m.sql);
     exec("PRAGMA user_version=" + std::to_string(m.version));
-    tx.commit();
   }
+  tx.commit();
 }
 
 Database::~Database() {

@@ -58,6 +58,7 @@ class Database {
 
  private:
   friend class Statement;
+  void configure(const std::vector<Migration>& migrations);  // pragmas and migrations
   [[noreturn]] void fail(const std::string& what);
   sqlite3* db_ = nullptr;
   std::string path_;

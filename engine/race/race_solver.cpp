@@ -17,7 +17,7 @@
 #include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_nlp.hpp"
 #include "engine/race/race_plan.hpp"
-#include "engine/race/solve_guard.hpp"
+#include "engine/model/ipopt_guard.hpp"
 
 namespace pitwall::engine {
 
@@ -205,7 +205,7 @@ RaceSolution solve_race(const RaceProblem& problem, const RaceOptions& options,
     return finish();
   }
 
-  race::SolveGuard guard;
+  IpoptSolveGuard guard;
   if (!guard.acquired()) {
     sol.status = RaceStatus::kBusy;
     sol.reason =

@@ -1,0 +1,265 @@
+#include "api/map_build.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "api/car_io.hpp"
+#include "api/content_hash.hpp"
+#include "api/data_dir.hpp"
+#include "api/lap_json.hpp"
+#include "api/track_io.hpp"
+#include "api/worker_pool.hpp"
+#include "api/worker_protocol.hpp"
+#include "storage/map_build_store.hpp"
+
+namespace pitwall::api {
+namespace {
+
+using nlohmann::json;
+
+// Bump when the lap formulation changes what a point's lap time is: old maps then no longer
+// match a request and are rebuilt instead of reused.
+constexpr const char* kLapSolverRevision = "lap-nlp-1";
+
+engine::PitVariant pit_variant(const std::string& name) {
+  if (name == "nominal") return engine::PitVariant::kNone;
+  if (name == "in-lap") return engine::PitVariant::kInLap;
+  if (name == "out-lap") return engine::PitVariant::kOutLap;
+  throw engine::InputError("variant", "must be nominal, in-lap or out-lap, not '" + name + "'",
+                           "nominal | in-lap | out-lap");
+}
+
+storage::MapPointRecord record_of(const GridPoint& p) {
+  storage::MapPointRecord r;
+  r.index = p.index;
+  r.dataset = p.battery_bounds ? "battery" : "nominal";
+  r.fuel_j = p.fuel_j;
+  r.battery_delta_j = p.battery_delta_j;
+  r.mass_kg = p.mass_kg;
+  r.battery_init_j = p.battery_init_j;
+  return r;
+}
+
+bool is_success(const std::string& status) {
+  return status == "optimal" || status == "acceptable";
+}
+
+}  // namespace
+
+Shard parse_shard(const std::string& text, const std::string& field) {
+  const auto slash = text.find('/');
+  Shard s;
+  try {
+    std::size_t used = 0;
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    s.k = std::stoul(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("k");
+    s.n = std::stoul(text.substr(slash + 1), &used);
+    if (used != text.size() - slash - 1) throw std::invalid_argument("n");
+  } catch (const std::exception&) {
+    throw engine::InputError(field, "must be k/n, e.g. 2/4, not '" + text + "'", "1 <= k <= n");
+  }
+  if (s.k < 1 || s.k > s.n || s.n > 10000) {
+    throw engine::InputError(field, "shard " + text + " does not exist", "1 <= k <= n <= 10000");
+  }
+  return s;
+}
+
+ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
+  ResolvedMapInputs r;
+  if (!(in.step_m >= 0.5 && in.step_m <= 50.0)) {
+    throw engine::InputError("step_m", "is out of range", "0.5 <= step_m <= 50");
+  }
+  const auto pit = pit_variant(in.variant);
+  r.setup.track = resolve_track(in.track, in.step_m, "track");
+  r.setup.car = resolve_car(in.car, "car");
+  r.setup.rules = resolve_regulations(in.regulations, "regulations");
+  check_car_against_regulations(r.setup.car, in.car, r.setup.rules, in.regulations);
+  r.setup.variant.pit = pit;
+  if (pit != engine::PitVariant::kNone && !r.setup.track.has_pit_lane()) {
+    throw engine::InputError("variant", "track '" + in.track + "' has no pit lane",
+                             "a track with pit_entry_m and pit_exit_m");
+  }
+  r.grid = resolve_grid(in.grid, "grid");
+  r.inputs = {{"format", "pitwall-map-inputs/1"},
+              {"setup", lap_setup_to_json(r.setup)},
+              {"grid", r.grid.spec},
+              {"variant", in.variant},
+              {"step_m", in.step_m},
+              {"options", to_json(r.options)},
+              {"solver", kLapSolverRevision}};
+  r.id = content_hash(r.inputs);
+  return r;
+}
+
+std::string default_build_db(const std::string& id, const Shard& shard) {
+  auto dir = cache_dir() / "builds";
+  std::filesystem::create_directories(dir);
+  std::string name = id.substr(0, 16);
+  if (shard.n > 1) name += ".shard-" + std::to_string(shard.k) + "-of-" + std::to_string(shard.n);
+  return (dir / (name + ".db")).string();
+}
+
+std::size_t merge_build_shard(const ResolvedMapInputs& inputs, const std::string& into,
+                              const std::string& shard_path) {
+  storage::MapBuildStore store(into, inputs.id, inputs.inputs.dump());
+  try {
+    return store.merge_from(shard_path);
+  } catch (const storage::StorageError& e) {
+    throw engine::InputError(shard_path, e.what());
+  }
+}
+
+Report build_map_points(const MapBuildRequest& request,
+                        const std::function<void(const MapBuildProgress&)>& progress,
+                        const std::function<bool()>& cancelled) {
+  if (request.worker_command.empty()) {
+    throw std::invalid_argument("build_map_points: no worker command");
+  }
+  const auto started = std::chrono::steady_clock::now();
+  const auto in = resolve_map_inputs(request.inputs);
+  const auto db_path =
+      request.db_path.empty() ? default_build_db(in.id, request.shard) : request.db_path;
+  storage::MapBuildStore store(db_path, in.id, in.inputs.dump());
+  const auto setup_json = lap_setup_to_json(in.setup);
+  const double window_j = in.setup.rules.battery_window_j;
+
+  // This shard's chains, and within them the points not stored yet.
+  const auto stored = store.stored_indices();
+  MapBuildProgress prog;
+  std::vector<std::vector<GridPoint>> pending;  // per chain, fuel ascending
+  std::size_t inadmissible = 0;
+  for (const auto& chain : in.grid.chains) {
+    if (chain.index % request.shard.n != request.shard.k - 1) continue;
+    std::vector<GridPoint> todo;
+    for (const auto i : chain.points) {
+      const auto& p = in.grid.points[i];
+      ++prog.total;
+      if (stored.count(p.index)) {
+        ++prog.stored;
+        continue;
+      }
+      // With path bounds, a lap must start and end inside the window (10)-(11): such points
+      // are inadmissible by definition and stored as such without a solve.
+      const double end_j = p.battery_init_j + p.battery_delta_j;
+      if (p.battery_bounds && (p.battery_init_j > window_j || end_j < 0.0 || end_j > window_j)) {
+        auto r = record_of(p);
+        r.status = "inadmissible";
+        r.reason = "E_b,init + ΔE_b outside the battery window [0, " +
+                   std::to_string(window_j / 1e6) + " MJ] (eqs. 10-11)";
+        store.put(r);
+        ++prog.stored;
+        ++inadmissible;
+        continue;
+      }
+      todo.push_back(p);
+    }
+    if (!todo.empty()) pending.push_back(std::move(todo));
+  }
+  for (const auto& r : store.points()) {
+    if (!is_success(r.status) && r.status != "inadmissible") ++prog.failed;
+  }
+
+  std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
+  WorkerPoolOptions pool_options;
+  pool_options.argv = request.worker_command;
+  pool_options.task_timeout = request.chain_timeout;
+  const auto run_started = std::chrono::steady_clock::now();
+  auto report_progress = [&] {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started).count();
+    prog.points_per_s = elapsed > 0 ? static_cast<double>(prog.done) / elapsed : 0.0;
+    const auto left = prog.total - prog.stored - prog.done;
+    prog.eta_s = prog.points_per_s > 0 ? static_cast<double>(left) / prog.points_per_s : 0.0;
+    progress(prog);
+  };
+  report_progress();
+
+  // Rounds: a chain whose worker died or failed is resumed after the point it was on, which is
+  // stored as failed with the reason, so one point that crashes the solver cannot stall a build.
+  while (!pending.empty() && !cancelled()) {
+    pool_options.workers =
+        std::min<std::size_t>(request.jobs ? request.jobs : hardware, pending.size());
+    WorkerPool pool(pool_options);
+    std::vector<std::string> tasks;
+    for (const auto& chain : pending)
+      tasks.push_back(lap_chain_task(setup_json, in.options, chain).dump());
+    std::vector<std::size_t> finished(pending.size(), 0);  // points answered per chain
+    std::map<std::size_t, std::string> broken;             // chain -> why it ended early
+    pool.run(
+        tasks,
+        [&](const WorkerLine& line) {
+          const auto msg = json::parse(line.json);
+          const auto type = msg.at("type").get<std::string>();
+          if (type == "point") {
+            auto r = record_of(pending[line.task][finished[line.task]]);
+            if (msg.at("index").get<std::int64_t>() != r.index) {
+              broken[line.task] = "worker answered point " + msg.at("index").dump() +
+                                  " instead of " + std::to_string(r.index);
+              return;
+            }
+            r.status = msg.at("status").get<std::string>();
+            r.reason = msg.at("reason").get<std::string>();
+            if (!msg.at("lap_time_s").is_null()) r.lap_time_s = msg.at("lap_time_s").get<double>();
+            r.iterations = msg.at("iterations").get<std::int64_t>();
+            r.solve_time_s = msg.at("solve_time_s").get<double>();
+            store.put(r);
+            ++finished[line.task];
+            ++prog.done;
+            if (!is_success(r.status)) ++prog.failed;
+            report_progress();
+          } else if (type == "error") {
+            broken[line.task] = msg.value("message", std::string("worker error"));
+          }
+        },
+        [&](const WorkerFailure& f) { broken[f.task] = f.reason; }, cancelled);
+    std::vector<std::vector<GridPoint>> next;
+    for (const auto& [chain, reason] : broken) {
+      auto& points = pending[chain];
+      if (finished[chain] >= points.size()) continue;
+      auto r = record_of(points[finished[chain]]);
+      r.status = "worker_failure";
+      r.reason = reason;
+      store.put(r);
+      ++prog.done;
+      ++prog.failed;
+      std::vector<GridPoint> rest(points.begin() + static_cast<long>(finished[chain]) + 1,
+                                  points.end());
+      if (!rest.empty()) next.push_back(std::move(rest));
+    }
+    report_progress();
+    pending = std::move(next);
+  }
+
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  Report report;
+  report.document = {
+      {"map_id", in.id},
+      {"database", db_path},
+      {"grid", in.grid.name},
+      {"variant", request.inputs.variant},
+      {"shard", std::to_string(request.shard.k) + "/" + std::to_string(request.shard.n)},
+      {"points_total", prog.total},
+      {"points_stored_before", prog.stored - inadmissible},
+      {"points_inadmissible", inadmissible},
+      {"points_solved", prog.done},
+      {"points_failed", prog.failed},
+      {"complete", prog.stored + prog.done == prog.total},
+      {"cancelled", cancelled()},
+      {"wall_time_s", wall_s},
+      {"points_per_s", prog.points_per_s}};
+  Table t{"map build", {"quantity", "value"}, {}};
+  for (const auto& key : {"map_id", "database", "grid", "variant", "shard", "points_total",
+                          "points_stored_before", "points_inadmissible", "points_solved",
+                          "points_failed", "complete", "wall_time_s", "points_per_s"}) {
+    t.rows.push_back({key, report.document[key]});
+  }
+  report.tables.push_back(std::move(t));
+  return report;
+}
+
+}  // namespace pitwall::api

@@ -1,0 +1,80 @@
+#pragma once
+// The map-build use case (issue 4, "Data generation"): run the lap solver over a grid in
+// worker processes and store every point durably as it finishes. Resumable (a restarted build
+// solves only what is not stored), shardable (--shard k/n runs every n-th chain), and the
+// same code path for the CLI and the server's map jobs.
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/map_grid.hpp"
+#include "api/report.hpp"
+#include "engine/lap/lap_problem.hpp"
+
+namespace pitwall::api {
+
+struct Shard {
+  std::size_t k = 1;  // 1-based
+  std::size_t n = 1;
+};
+// Parses "k/n" (1 <= k <= n <= 10000); InputError naming `field` otherwise.
+Shard parse_shard(const std::string& text, const std::string& field);
+
+struct MapInputs {
+  std::string track = "bahrain";
+  std::string car = "f1-2021";
+  std::string regulations = "f1-2014-2021";
+  std::string grid = "default";
+  std::string variant = "nominal";  // nominal | in-lap | out-lap
+  double step_m = 5.0;
+};
+
+// Everything a map depends on, resolved: the lap setup, the grid, the solver options and the
+// content hash that is the map's id.
+struct ResolvedMapInputs {
+  engine::LapProblem setup;  // fuel, battery and mass are set per point
+  MapGrid grid;
+  engine::LapOptions options;
+  nlohmann::json inputs;  // hashed: track samples, car, rules, grid, variant, solver settings
+  std::string id;         // content_hash(inputs)
+};
+ResolvedMapInputs resolve_map_inputs(const MapInputs& inputs);
+
+struct MapBuildRequest {
+  MapInputs inputs;
+  std::size_t jobs = 0;  // worker processes; 0: one per core
+  Shard shard;
+  std::string db_path;                      // empty: <cache>/builds/<id>[.shard-k-of-n].db
+  std::vector<std::string> worker_command;  // e.g. {"/usr/bin/pitwall", "worker"}
+  std::chrono::milliseconds chain_timeout{std::chrono::minutes(20)};
+};
+
+struct MapBuildProgress {
+  std::size_t total = 0;      // points in this shard
+  std::size_t stored = 0;     // stored before this run (resumed)
+  std::size_t done = 0;       // finished in this run
+  std::size_t failed = 0;     // of all stored + done: not optimal/acceptable
+  double points_per_s = 0.0;  // this run
+  double eta_s = 0.0;
+};
+
+// Runs the build. `progress` is called after every point; `cancelled` is polled. Returns a
+// report with the database path, counts and timing.
+Report build_map_points(
+    const MapBuildRequest& request, const std::function<void(const MapBuildProgress&)>& progress,
+    const std::function<bool()>& cancelled = [] { return false; });
+
+// Copies the points of a shard database into the build database `into` (created if needed);
+// both must belong to the build `inputs` identifies. Returns the number of points added.
+std::size_t merge_build_shard(const ResolvedMapInputs& inputs, const std::string& into,
+                              const std::string& shard_path);
+
+// The default database file of a build (and shard).
+std::string default_build_db(const std::string& id, const Shard& shard);
+
+}  // namespace pitwall::api

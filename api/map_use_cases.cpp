@@ -1,0 +1,352 @@
+#include "api/map_use_cases.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "api/content_hash.hpp"
+#include "api/data_dir.hpp"
+#include "api/json_fields.hpp"
+#include "api/lap_json.hpp"
+#include "engine/map/map_fit.hpp"
+#include "engine/map/ripple.hpp"
+#include "storage/map_build_store.hpp"
+
+namespace pitwall::api {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::vector<fs::path> map_dirs() {
+  return {data_dir() / "maps", cache_dir() / "maps"};
+}
+
+fs::path points_path(const fs::path& map_path) {
+  auto p = map_path;
+  p.replace_extension(".points.csv");
+  return p;
+}
+
+std::optional<StoredMap> load_if_map(const fs::path& path) {
+  if (path.extension() != ".json" || !fs::is_regular_file(path)) return std::nullopt;
+  const auto doc = read_json_file(path, path.string());
+  if (!doc.is_object() || doc.value("format", "") != kMapFormat) return std::nullopt;
+  StoredMap m;
+  m.document = map_from_json(doc, path.string());
+  m.path = path;
+  m.id = m.document.provenance.value("map_id", "");
+  return m;
+}
+
+std::string fmt(double x, const char* spec = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, x);
+  return buf;
+}
+
+engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
+  engine::MapPoint p;
+  p.fuel_j = r.fuel_j;
+  p.battery_delta_j = r.battery_delta_j;
+  p.mass_kg = r.mass_kg;
+  p.battery_init_j = r.battery_init_j;
+  p.nominal = r.dataset == "nominal";
+  p.ok = (r.status == "optimal" || r.status == "acceptable") && r.lap_time_s.has_value();
+  p.lap_time_s = p.ok ? *r.lap_time_s : 0.0;
+  return p;
+}
+
+json metrics_json(const engine::MapMetrics& m) {
+  return {{"rmse_nominal_s", m.rmse_nominal_s},
+          {"max_abs_nominal_s", m.max_abs_nominal_s},
+          {"rmse_battery_s", m.rmse_battery_s},
+          {"max_abs_battery_s", m.max_abs_battery_s},
+          {"rmse_full_s", m.rmse_full_s},
+          {"max_abs_full_s", m.max_abs_full_s},
+          {"train_rmse_nominal_s", m.train_rmse_nominal_s},
+          {"mean_lap_time_s", m.mean_lap_time_s},
+          {"battery_conservative_fraction", m.battery_conservative_fraction}};
+}
+
+json range_json(const engine::InputRange& r, double scale) {
+  return json::array({r.min / scale, r.max / scale});
+}
+
+json piece_json(const engine::PieceEval& p, bool derivatives) {
+  json out{{"value_s", p.value}};
+  if (derivatives) {
+    out["gradient"] = json::array();
+    out["hessian"] = json::array();
+    for (int i = 0; i < 4; ++i) {
+      out["gradient"].push_back(p.gradient(i));
+      json row = json::array();
+      for (int j = 0; j < 4; ++j) row.push_back(p.hessian(i, j));
+      out["hessian"].push_back(row);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<StoredMap> find_map(const std::string& id) {
+  for (const auto& dir : map_dirs()) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      // Cheap filter first: artifacts are named by id prefix or carry the id in provenance.
+      auto m = load_if_map(e.path());
+      if (m && m->id == id) return m;
+    }
+  }
+  return std::nullopt;
+}
+
+StoredMap resolve_map(const std::string& file_or_id, const std::string& field) {
+  if (file_or_id.find('/') != std::string::npos || fs::path(file_or_id).extension() == ".json") {
+    auto m = load_if_map(file_or_id);
+    if (!m) throw engine::InputError(field, "'" + file_or_id + "' is not a lap-time map file");
+    return *m;
+  }
+  if (file_or_id.size() < 8) {
+    throw engine::InputError(field, "a map id prefix needs at least 8 characters", ">= 8");
+  }
+  std::vector<StoredMap> found;
+  for (const auto& dir : map_dirs()) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      auto m = load_if_map(e.path());
+      if (m && m->id.rfind(file_or_id, 0) == 0) found.push_back(std::move(*m));
+    }
+  }
+  if (found.empty()) throw engine::InputError(field, "no stored map with id " + file_or_id);
+  if (found.size() > 1 && found[0].id != found[1].id) {
+    throw engine::InputError(field, "id prefix " + file_or_id + " matches several maps",
+                             "a longer prefix");
+  }
+  return std::move(found.front());
+}
+
+StoredMap map_for_inputs(const MapInputs& inputs) {
+  const auto resolved = resolve_map_inputs(inputs);
+  if (auto m = find_map(resolved.id)) return *m;
+  throw engine::InputError("map",
+                           "no map is stored for track " + inputs.track + ", car " + inputs.car +
+                               ", rules " + inputs.regulations + ", grid " + inputs.grid +
+                               ", variant " + inputs.variant + " (id " + resolved.id.substr(0, 16) +
+                               "): build it with `pitwall map build`",
+                           "");
+}
+
+std::vector<engine::MapPoint> read_map_points(const StoredMap& map) {
+  const auto path = points_path(map.path);
+  std::ifstream in(path);
+  if (!in) throw engine::InputError("map", "cannot read the map's points file " + path.string());
+  std::vector<engine::MapPoint> out;
+  std::string line;
+  std::getline(in, line);  // header
+  std::size_t number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    engine::MapPoint p;
+    try {
+      if (cells.size() != 7) throw std::invalid_argument("columns");
+      p.nominal = cells[0] == "nominal";
+      p.fuel_j = std::stod(cells[1]);
+      p.battery_delta_j = std::stod(cells[2]);
+      p.mass_kg = std::stod(cells[3]);
+      p.battery_init_j = std::stod(cells[4]);
+      p.lap_time_s = std::stod(cells[5]);
+      p.ok = cells[6] == "1";
+    } catch (const std::exception&) {
+      throw engine::InputError(path.string() + ":" + std::to_string(number),
+                               "malformed row (7 columns expected)");
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+Report fit_map(const MapFitRequest& request) {
+  const auto started = std::chrono::steady_clock::now();
+  const auto in = resolve_map_inputs(request.inputs);
+  const auto db_path = request.db_path.empty() ? default_build_db(in.id, Shard{}) : request.db_path;
+  if (!fs::exists(db_path)) {
+    throw engine::InputError("db", "no build database " + db_path + ": run `pitwall map build`");
+  }
+  storage::MapBuildStore store(db_path, in.id, in.inputs.dump());
+  std::vector<engine::MapPoint> points;
+  std::size_t failed = 0, inadmissible = 0;
+  for (const auto& r : store.points()) {
+    if (r.status == "inadmissible") {
+      ++inadmissible;
+      continue;
+    }
+    points.push_back(to_map_point(r));
+    if (!points.back().ok) ++failed;
+  }
+  if (store.count() < in.grid.points.size()) {
+    throw engine::InputError("db",
+                             "the build is incomplete: " + std::to_string(store.count()) + " of " +
+                                 std::to_string(in.grid.points.size()) +
+                                 " points stored; run `pitwall map build` again to finish it",
+                             "all grid points");
+  }
+  engine::MapFitOptions options;
+  const auto fit = engine::fit_lap_time_map(points, options);
+
+  json ripple = nullptr;
+  if (in.grid.nominal_fuel_j > 0) {
+    engine::RippleCheckOptions ro;
+    ro.nominal_fuel_j = in.grid.nominal_fuel_j;
+    const auto rr = engine::check_ripples(fit.map, points, ro);
+    ripple = {{"lines_checked", rr.lines_checked},
+              {"unexplained_minima", rr.unexplained},
+              {"max_unexplained_depth_s", rr.max_unexplained_depth_s},
+              {"ok", rr.ok()}};
+  }
+  const auto& setup = in.inputs.at("setup");
+  json provenance{
+      {"map_id", in.id},
+      {"inputs_hash", in.id},
+      {"track", {{"name", request.inputs.track}, {"hash", content_hash(setup.at("track"))}}},
+      {"car", {{"name", request.inputs.car}, {"hash", content_hash(setup.at("car"))}}},
+      {"regulations",
+       {{"name", request.inputs.regulations}, {"hash", content_hash(setup.at("regulations"))}}},
+      {"grid", {{"name", in.grid.name}, {"hash", content_hash(in.grid.spec)}}},
+      {"variant", request.inputs.variant},
+      {"step_m", request.inputs.step_m},
+      {"solver", in.inputs.at("solver")},
+      {"solver_options_hash", content_hash(in.inputs.at("options"))},
+      {"software", std::string("pitwall ") + PITWALL_VERSION},
+      {"data_points",
+       {{"total", points.size()},
+        {"failed", failed},
+        {"inadmissible", inadmissible},
+        {"file", "points.csv beside this file"}}},
+      {"ripple_check", ripple},
+      {"fit_warnings", fit.report.warnings}};
+
+  const fs::path dir = request.out_dir.empty() ? cache_dir() / "maps" : fs::path(request.out_dir);
+  fs::create_directories(dir);
+  const auto stem = request.name.empty() ? in.id.substr(0, 16) : request.name;
+  const auto map_path = dir / (stem + ".json");
+  {
+    std::ofstream csv(points_path(map_path));
+    csv << "dataset,fuel_j,battery_delta_j,mass_kg,battery_init_j,lap_time_s,ok\n";
+    char buf[256];
+    for (const auto& p : points) {
+      std::snprintf(buf, sizeof buf, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
+                    p.nominal ? "nominal" : "battery", p.fuel_j, p.battery_delta_j, p.mass_kg,
+                    p.battery_init_j, p.lap_time_s, p.ok ? 1 : 0);
+      csv << buf;
+    }
+    if (!csv) throw engine::InputError("out", "cannot write " + points_path(map_path).string());
+  }
+  {
+    std::ofstream out(map_path);
+    out << map_to_json(fit.map, provenance).dump(1) << "\n";
+    if (!out) throw engine::InputError("out", "cannot write " + map_path.string());
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  StoredMap stored;
+  stored.document = MapDocument{fit.map, provenance};
+  stored.path = map_path;
+  stored.id = in.id;
+  Report report = show_map(stored);
+  report.document["fit_time_s"] = seconds;
+  report.notes.push_back("wrote " + map_path.string() + " and " + points_path(map_path).string());
+  for (const auto& w : fit.report.warnings) report.notes.push_back("fit warning: " + w);
+  return report;
+}
+
+Report show_map(const StoredMap& m) {
+  const auto& map = m.document.map;
+  const auto& prov = m.document.provenance;
+  Report r;
+  r.document = {{"map_id", m.id},
+                {"file", m.path.string()},
+                {"metrics", metrics_json(map.metrics)},
+                {"ranges",
+                 {{"fuel_mj", range_json(map.ranges.fuel_j, 1e6)},
+                  {"battery_delta_mj", range_json(map.ranges.battery_delta_j, 1e6)},
+                  {"mass_kg", range_json(map.ranges.mass_kg, 1.0)},
+                  {"battery_init_mj", range_json(map.ranges.battery_init_j, 1e6)}}},
+                {"points",
+                 {{"nominal", map.counts.nominal_total},
+                  {"battery", map.counts.battery_total},
+                  {"excluded", map.counts.excluded}}},
+                {"provenance", prov}};
+  Table t{"map " + m.id.substr(0, 16), {"quantity", "value"}, {}};
+  auto row = [&](const std::string& k, const json& v) { t.rows.push_back({k, v}); };
+  row("track", prov.contains("track") ? prov["track"].value("name", "") : "");
+  row("car", prov.contains("car") ? prov["car"].value("name", "") : "");
+  row("regulations", prov.contains("regulations") ? prov["regulations"].value("name", "") : "");
+  row("variant", prov.value("variant", ""));
+  row("rmse_nominal_s", map.metrics.rmse_nominal_s);
+  row("rmse_full_s", map.metrics.rmse_full_s);
+  row("max_abs_nominal_s", map.metrics.max_abs_nominal_s);
+  row("points_nominal", map.counts.nominal_total);
+  row("points_battery", map.counts.battery_total);
+  row("points_excluded", map.counts.excluded);
+  row("fuel_mj",
+      fmt(map.ranges.fuel_j.min / 1e6, "%.2f") + " .. " + fmt(map.ranges.fuel_j.max / 1e6, "%.2f"));
+  row("battery_delta_mj", fmt(map.ranges.battery_delta_j.min / 1e6, "%.2f") + " .. " +
+                              fmt(map.ranges.battery_delta_j.max / 1e6, "%.2f"));
+  row("mass_kg",
+      fmt(map.ranges.mass_kg.min, "%.1f") + " .. " + fmt(map.ranges.mass_kg.max, "%.1f"));
+  row("battery_init_mj", fmt(map.ranges.battery_init_j.min / 1e6, "%.2f") + " .. " +
+                             fmt(map.ranges.battery_init_j.max / 1e6, "%.2f"));
+  r.tables.push_back(std::move(t));
+  return r;
+}
+
+Report evaluate_map_points(const StoredMap& m, const MapEvalRequest& request) {
+  Report r;
+  json list = json::array();
+  Table t{"map evaluation",
+          {"fuel_mj", "battery_delta_mj", "mass_kg", "battery_init_mj", "lap_time_s", "nominal_s",
+           "battery_correction_s", "in_range"},
+          {}};
+  for (const auto& p : request.points) {
+    const auto e = engine::evaluate_map(m.document.map, p);
+    json item{{"fuel_mj", p.fuel_j / 1e6},
+              {"battery_delta_mj", p.battery_delta_j / 1e6},
+              {"mass_kg", p.mass_kg},
+              {"battery_init_mj", p.battery_init_j / 1e6},
+              {"lap_time_s", e.lap_time_s},
+              {"nominal_s", e.nominal.value},
+              {"battery_correction_s", e.battery_correction_s},
+              {"in_range", e.in_range},
+              {"out_of_range", e.out_of_range}};
+    if (request.derivatives) {
+      item["inputs"] = {"fuel_j", "battery_delta_j", "mass_kg", "battery_init_j"};
+      item["pieces"] = {{"total", piece_json(e.total, true)},
+                        {"n1", piece_json(e.n1, true)},
+                        {"n2", piece_json(e.n2, true)},
+                        {"lower", piece_json(e.lower, true)},
+                        {"upper", piece_json(e.upper, true)}};
+    }
+    list.push_back(item);
+    t.rows.push_back({p.fuel_j / 1e6, p.battery_delta_j / 1e6, p.mass_kg, p.battery_init_j / 1e6,
+                      e.lap_time_s, e.nominal.value, e.battery_correction_s, e.in_range});
+  }
+  r.document = {{"map_id", m.id}, {"points", list}};
+  r.tables.push_back(std::move(t));
+  for (const auto& item : list) {
+    if (!item["in_range"].get<bool>()) {
+      r.notes.push_back(
+          "warning: some points are outside the map's data range (the map does "
+          "not extrapolate reliably)");
+      break;
+    }
+  }
+  return r;
+}
+
+}  // namespace pitwall::api

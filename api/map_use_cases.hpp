@@ -1,0 +1,55 @@
+#pragma once
+// Map use cases after the build (issue 4): fit a build's points into the paper's map and keep it
+// as an artifact, find a map by its id (the hash of its inputs), show and evaluate it. Both
+// front ends call these.
+//
+// Artifacts: <name>.json (api/map_json.hpp, provenance filled here) and <name>.points.csv (the
+// solved points it was fitted on, so its metrics can be recomputed). They are looked up first in
+// data/maps/ (shipped) and then in <cache>/maps/.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/map_build.hpp"
+#include "api/map_json.hpp"
+#include "api/report.hpp"
+#include "engine/map/map_point.hpp"
+
+namespace pitwall::api {
+
+struct StoredMap {
+  MapDocument document;
+  std::filesystem::path path;
+  std::string id;
+};
+
+// The map with this id, if one is stored (shipped or cached).
+std::optional<StoredMap> find_map(const std::string& id);
+// A map named by a file path, an id (or a unique id prefix of at least 8 characters), or the
+// inputs that identify it. InputError naming `field` when there is none, saying how to build it.
+StoredMap resolve_map(const std::string& file_or_id, const std::string& field);
+StoredMap map_for_inputs(const MapInputs& inputs);
+
+// The solved points of a stored map, in the order it was fitted on.
+std::vector<engine::MapPoint> read_map_points(const StoredMap& map);
+
+struct MapFitRequest {
+  MapInputs inputs;
+  std::string db_path;  // empty: the build's default database
+  std::string out_dir;  // empty: <cache>/maps
+  std::string name;     // file stem; empty: the first 16 characters of the id
+};
+// Fits the build's points and writes the artifact. InputError when the build has too few
+// successful points, naming how many and how many are needed.
+Report fit_map(const MapFitRequest& request);
+
+Report show_map(const StoredMap& map);
+
+struct MapEvalRequest {
+  std::vector<engine::MapInput> points;
+  bool derivatives = false;  // gradient and Hessian of every piece
+};
+Report evaluate_map_points(const StoredMap& map, const MapEvalRequest& request);
+
+}  // namespace pitwall::api

@@ -1,0 +1,105 @@
+#include "api/worker_protocol.hpp"
+
+#include <chrono>
+
+#include "api/lap_json.hpp"
+#include "engine/lap/lap_solver.hpp"
+
+namespace pitwall::api {
+namespace {
+
+using nlohmann::json;
+
+void write_line(std::ostream& out, const json& line) {
+  out << line.dump() << '\n' << std::flush;
+}
+
+json problems_json(const std::vector<engine::FieldProblem>& problems) {
+  json out = json::array();
+  for (const auto& p : problems) {
+    out.push_back({{"field", p.field}, {"message", p.message}, {"limit", p.limit}});
+  }
+  return out;
+}
+
+double number_at(const json& point, const char* key) {
+  const auto it = point.find(key);
+  if (it == point.end() || !it->is_number()) {
+    throw engine::InputError(std::string("task: points/") + key, "must be a number", "");
+  }
+  return it->get<double>();
+}
+
+void run_lap_chain(const json& task, std::ostream& out) {
+  auto problem = lap_setup_from_json(task.at("setup"), "task: setup");
+  const auto options = lap_options_from_json(task.at("options"), "task: options");
+  const auto& points = task.at("points");
+  engine::WarmStart warm;
+  std::size_t done = 0;
+  for (const auto& point : points) {
+    problem.fuel_j = number_at(point, "fuel_j");
+    problem.battery_delta_j = number_at(point, "battery_delta_j");
+    problem.mass_kg = number_at(point, "mass_kg");
+    problem.battery_init_j = number_at(point, "battery_init_j");
+    problem.variant.battery_path_bounds = point.at("battery_bounds").get<bool>();
+    const auto started = std::chrono::steady_clock::now();
+    const auto solution = engine::solve_lap(problem, options, warm.empty() ? nullptr : &warm);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    // Warm-start the next point from the last converged one only: a failed solve's iterate
+    // is a worse start than an older good one.
+    if (solution.converged()) warm = solution.warm_start;
+    write_line(out, {{"type", "point"},
+                     {"index", point.at("index")},
+                     {"status", engine::to_string(solution.status)},
+                     {"reason", solution.reason},
+                     {"lap_time_s", solution.converged() ? json(solution.lap_time_s) : json()},
+                     {"iterations", solution.diagnostics.iterations},
+                     {"solve_time_s", seconds}});
+    ++done;
+  }
+  write_line(out, {{"type", "result"}, {"points", done}});
+}
+
+}  // namespace
+
+json lap_chain_task(const json& setup, const engine::LapOptions& options,
+                    const std::vector<GridPoint>& points) {
+  json list = json::array();
+  for (const auto& p : points) {
+    list.push_back({{"index", p.index},
+                    {"fuel_j", p.fuel_j},
+                    {"battery_delta_j", p.battery_delta_j},
+                    {"mass_kg", p.mass_kg},
+                    {"battery_init_j", p.battery_init_j},
+                    {"battery_bounds", p.battery_bounds}});
+  }
+  return {{"kind", "lap_chain"}, {"setup", setup}, {"options", to_json(options)}, {"points", list}};
+}
+
+void handle_worker_task(const std::string& line, std::ostream& out) {
+  try {
+    const auto task = json::parse(line);
+    const auto kind = task.at("kind").get<std::string>();
+    if (kind == "lap_chain") {
+      run_lap_chain(task, out);
+    } else {
+      write_line(out, {{"type", "error"}, {"message", "unknown task kind '" + kind + "'"}});
+    }
+  } catch (const engine::InputError& e) {
+    write_line(
+        out, {{"type", "error"}, {"message", e.what()}, {"problems", problems_json(e.problems())}});
+  } catch (const std::exception& e) {
+    write_line(out, {{"type", "error"}, {"message", e.what()}});
+  }
+}
+
+int run_worker(std::istream& in, std::ostream& out) {
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) handle_worker_task(line, out);
+  }
+  return 0;
+}
+
+}  // namespace pitwall::api

@@ -1,0 +1,34 @@
+#pragma once
+// What `pitwall worker` speaks (the child side of api/worker_pool.hpp): one JSON task per line
+// on stdin, JSON lines on stdout, one solve at a time (Ipopt here is not thread-safe).
+//
+//   {"kind": "lap_chain", "setup": {lap setup, api/lap_json.hpp}, "options": {lap options},
+//    "points": [{"index", "fuel_j", "battery_delta_j", "mass_kg", "battery_init_j",
+//                "battery_bounds"}, ...]}
+//     -> {"type": "point", "index", "status", "reason", "lap_time_s" | null, "iterations",
+//         "solve_time_s"} per point, in order, each solve warm-started from the last
+//         converged one, then {"type": "result", "points": n}.
+//   Anything wrong with a task -> {"type": "error", "message", "problems": [...]}.
+// The worker exits when stdin closes.
+#include <istream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/map_grid.hpp"
+#include "engine/lap/lap_problem.hpp"
+
+namespace pitwall::api {
+
+int run_worker(std::istream& in, std::ostream& out);
+
+// Handles one task line and writes its answer lines (exposed for tests and for running a
+// chain in-process when a single solve is all that is needed).
+void handle_worker_task(const std::string& line, std::ostream& out);
+
+nlohmann::json lap_chain_task(const nlohmann::json& setup, const engine::LapOptions& options,
+                              const std::vector<GridPoint>& points);
+
+}  // namespace pitwall::api

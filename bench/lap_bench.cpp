@@ -1,0 +1,190 @@
+// Lap-solver benchmark (docs/benchmarks.md, docs/lap-solver.md): Bahrain racing line at
+// Delta s = 5 m, nominal allocation (Delta E_f = 110 kg * 43.44 MJ/kg / 57 = 83.83 MJ,
+// Delta E_b = 0, m = 807 kg, E_b,init = 2 MJ). Cold solve from the QSS-style guess and warm
+// re-solve after Delta E_f + 1 MJ from the cold solution; median of N runs of each; iterations,
+// wall time and the share of it spent in our function evaluations, as a markdown table.
+//
+//   OPENBLAS_NUM_THREADS=1 build/<dir>/bench/lap_bench [--shared DIR] [--runs N] [--step-m S]
+//                                                      [--print-level L] [--timing]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "engine/lap/lap_solver.hpp"
+#include "tests/lap/lap_fixtures.hpp"
+
+namespace {
+
+using pitwall::engine::LapOptions;
+using pitwall::engine::LapProblem;
+using pitwall::engine::LapSolution;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Runs {
+  std::vector<double> wall, ipopt, eval, iterations, lap, cpu;
+  std::string status;
+  void add(const LapSolution& s) {
+    wall.push_back(s.diagnostics.wall_time_s);
+    cpu.push_back(s.diagnostics.cpu_time_s);
+    ipopt.push_back(s.diagnostics.ipopt_time_s);
+    eval.push_back(s.diagnostics.evaluation_time_s);
+    iterations.push_back(s.diagnostics.iterations);
+    lap.push_back(s.lap_time_s);
+    status = pitwall::engine::to_string(s.status);
+  }
+};
+
+void row(const char* name, const Runs& r) {
+  const double wall = median(r.wall);
+  std::printf("| %s | %s | %.0f | %.3f | %.3f | %.3f | %.0f %% | %.4f |\n", name, r.status.c_str(),
+              median(r.iterations), wall, median(r.cpu), median(r.ipopt),
+              100.0 * median(r.eval) / wall, median(r.lap));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string shared = PITWALL_SHARED_DIR;
+  int runs = 5;
+  double step = 5.0;
+  LapOptions options;
+  std::string warm_extra;
+  double fuel_delta_j = 1e6;
+  double fuel_mj = -1.0, battery_mj = 0.0, mass_kg = -1.0;
+  pitwall::engine::LapModelSwitches model;
+  bool warm_runs_on = true;
+  bool battery_bounds = false;
+  bool convergence = false;
+  double battery_init_mj = -1.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--shared")
+      shared = next();
+    else if (a == "--runs")
+      runs = std::atoi(next().c_str());
+    else if (a == "--step-m")
+      step = std::atof(next().c_str());
+    else if (a == "--print-level")
+      options.print_level = std::atoi(next().c_str());
+    else if (a == "--timing")
+      options.print_timing_statistics = true;
+    else if (a == "--pivot-order")
+      options.mumps_pivot_order = std::atoi(next().c_str());
+    else if (a == "--fuel-delta-mj")
+      fuel_delta_j = 1e6 * std::atof(next().c_str());
+    else if (a == "--fuel-mj")
+      fuel_mj = std::atof(next().c_str());
+    else if (a == "--battery-mj")
+      battery_mj = std::atof(next().c_str());
+    else if (a == "--mass-kg")
+      mass_kg = std::atof(next().c_str());
+    else if (a == "--tol")
+      options.tolerance = std::atof(next().c_str());
+    else if (a == "--reg")
+      options.relaxation.control_regularization_s = std::atof(next().c_str());
+    else if (a == "--bb-tol")
+      options.relaxation.brake_balance_tolerance_w = std::atof(next().c_str());
+    else if (a == "--split-weight")
+      options.relaxation.mgu_k_split_weight_s = std::atof(next().c_str());
+    else if (a == "--max-iter")
+      options.max_iterations = std::atoi(next().c_str());
+    else if (a == "--no-fuel")
+      model.fuel_energy = false;
+    else if (a == "--no-battery")
+      model.battery_energy = false;
+    else if (a == "--no-per-lap")
+      model.per_lap_mgu_k_limits = false;
+    else if (a == "--no-brake-balance")
+      model.brake_balance = false;
+    else if (a == "--cold-only")
+      warm_runs_on = false;
+    else if (a == "--battery-bounds")
+      battery_bounds = true;
+    else if (a == "--convergence")
+      convergence = true;
+    else if (a == "--battery-init-mj")
+      battery_init_mj = std::atof(next().c_str());
+    else if (a == "--ipopt")
+      options.ipopt_options += next() + "\n";
+    else if (a == "--warm-ipopt")
+      warm_extra += next() + "\n";
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  LapProblem cold =
+      pitwall::lap_fixtures::nominal_problem(pitwall::lap_fixtures::sakhir_track(step, shared));
+  if (fuel_mj >= 0.0) cold.fuel_j = fuel_mj * 1e6;
+  if (mass_kg > 0.0) cold.mass_kg = mass_kg;
+  cold.battery_delta_j = battery_mj * 1e6;
+  cold.model = model;
+  cold.variant.battery_path_bounds = battery_bounds;
+  if (battery_init_mj >= 0.0) cold.battery_init_j = battery_init_mj * 1e6;
+  LapProblem warm = cold;
+  warm.fuel_j += fuel_delta_j;
+
+  Runs cold_runs, warm_runs;
+  LapSolution last;
+  for (int k = 0; k < runs; ++k) {
+    LapSolution c = pitwall::engine::solve_lap(cold, options);
+    cold_runs.add(c);
+    if (warm_runs_on) {
+      LapOptions warm_options = options;
+      warm_options.ipopt_options += warm_extra;
+      LapSolution w = pitwall::engine::solve_lap(warm, warm_options, &c.warm_start);
+      warm_runs.add(w);
+    }
+    last = c;
+  }
+  std::printf("Bahrain (Sakhir raceline), step %.3f m, %zu nodes, %d variables, %d constraints\n",
+              cold.track.step_m, cold.track.size(), last.diagnostics.variables,
+              last.diagnostics.constraints);
+  std::printf("Delta E_f = %.2f MJ (warm: +%.2f MJ), Delta E_b = 0, m = %.0f kg; median of %d\n\n",
+              cold.fuel_j / 1e6, fuel_delta_j / 1e6, cold.mass_kg, runs);
+  std::printf(
+      "| solve | status | iterations | wall s | CPU s | Ipopt wall s | in evaluations | lap time s "
+      "|\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  row("cold", cold_runs);
+  if (warm_runs_on) row("warm (+fuel)", warm_runs);
+  const auto& s = last.sensitivities;
+  std::printf("\ndT/dE_f = %.4f s/MJ, dT/dE_b = %.4f s/MJ, dT/dm = %.4f s/kg\n",
+              s.dt_dfuel_s_per_j * 1e6, s.dt_dbattery_s_per_j * 1e6, s.dt_dmass_s_per_kg);
+  std::printf("fuel %.3f MJ, deploy %.3f MJ, harvest %.3f MJ, MGU-H %.3f MJ, battery %.4f MJ\n",
+              last.energy.fuel_j / 1e6, last.energy.es_to_k_j / 1e6, last.energy.k_to_es_j / 1e6,
+              last.energy.mgu_h_j / 1e6, last.energy.battery_delta_j / 1e6);
+  std::printf("complementarity max %.3g W, split max %.3g W, penalty %.3g s, max grip %.6f\n",
+              last.diagnostics.complementarity_max_w, last.diagnostics.mgu_k_split_max_w,
+              last.diagnostics.penalty_s, last.diagnostics.max_grip_usage);
+  std::printf("reason: %s\n", last.reason.c_str());
+  if (convergence) {
+    // Discretisation: the same lap at half the step.
+    LapProblem fine = cold;
+    fine.track = pitwall::lap_fixtures::sakhir_track(0.5 * step, shared);
+    const LapSolution f = pitwall::engine::solve_lap(fine, options);
+    std::printf("\n| step m | status | iterations | lap time s |\n|---|---|---|---|\n");
+    std::printf("| %.3f | %s | %d | %.4f |\n", cold.track.step_m,
+                pitwall::engine::to_string(last.status), last.diagnostics.iterations,
+                last.lap_time_s);
+    std::printf("| %.3f | %s | %d | %.4f |\n", fine.track.step_m,
+                pitwall::engine::to_string(f.status), f.diagnostics.iterations, f.lap_time_s);
+    std::printf("\nrelative difference %.4f %%\n",
+                100.0 * (last.lap_time_s - f.lap_time_s) / f.lap_time_s);
+  }
+  return 0;
+}

@@ -1,0 +1,236 @@
+// pitwall map ...: lap-time maps (issue 4). Flag parsing only; the work is in api/map_*.cpp,
+// which the server's map jobs call too.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "api/map_build.hpp"
+#include "api/map_use_cases.hpp"
+#include "cli/command.hpp"
+#include "cli/output.hpp"
+#include "engine/model/error.hpp"
+
+namespace pitwall::cli {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+std::string self_path() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the pitwall binary: " + ec.message());
+  return p.string();
+}
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds <= 0) return "-";
+  const long s = std::lround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ldh%02ldm%02lds", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+api::MapInputs map_inputs(const Args& args) {
+  api::MapInputs in;
+  in.track = args.get_or("track", in.track);
+  in.car = args.get_or("car", in.car);
+  in.regulations = args.get_or("regulations", in.regulations);
+  in.grid = args.get_or("grid", in.grid);
+  in.variant = args.get_or("variant", in.variant);
+  in.step_m = args.number_or("step-m", in.step_m);
+  return in;
+}
+
+int run_map_build(const Args& args, std::ostream& out) {
+  api::MapBuildRequest req;
+  req.inputs = map_inputs(args);
+  const auto format = args.get_or("format", "table");
+  // A map is identified by its inputs: one that exists is returned without a single solve.
+  if (!args.has("force")) {
+    if (auto existing = api::find_map(api::resolve_map_inputs(req.inputs).id)) {
+      auto report = api::show_map(*existing);
+      report.notes.push_back("map already built: no solve needed (use --force to rebuild)");
+      print_report(report, format, out);
+      return 0;
+    }
+  }
+  if (const auto jobs = args.number("jobs")) {
+    if (*jobs < 1 || *jobs > 256 || *jobs != std::floor(*jobs)) {
+      throw engine::InputError("--jobs", "must be a whole number of worker processes", "1..256");
+    }
+    req.jobs = static_cast<std::size_t>(*jobs);
+  }
+  if (const auto shard = args.get("shard")) req.shard = api::parse_shard(*shard, "--shard");
+  req.db_path = args.get_or("db", "");
+  req.worker_command = {self_path(), "worker"};
+  // Ctrl-C stops the workers; every point finished so far is stored and the next run resumes.
+  std::signal(SIGINT, [](int) { g_interrupted = 1; });
+  std::signal(SIGTERM, [](int) { g_interrupted = 1; });
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+  auto progress = [&](const api::MapBuildProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool finished = p.stored + p.done == p.total;
+    if (!finished && now - last < std::chrono::seconds(tty ? 1 : 10)) return;
+    last = now;
+    std::fprintf(stderr,
+                 "%smap build: %zu/%zu points (%zu resumed), %zu failed, %.2f points/s, ETA %s%s",
+                 tty ? "\r" : "", p.stored + p.done, p.total, p.stored, p.failed, p.points_per_s,
+                 clock_text(p.eta_s).c_str(), tty && !finished ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  auto report = api::build_map_points(req, progress, [] { return g_interrupted != 0; });
+  if (g_interrupted) {
+    report.notes.push_back(
+        "interrupted: the points solved so far are stored; run the same "
+        "command again to resume");
+    print_report(report, format, out);
+    return 130;
+  }
+  const bool complete = report.document.value("complete", false);
+  if (!complete || args.has("no-fit") || req.shard.n > 1) {
+    if (req.shard.n > 1)
+      report.notes.push_back("shard done: merge shards with `pitwall map merge`");
+    print_report(report, format, out);
+    return 0;
+  }
+  api::MapFitRequest fit;
+  fit.inputs = req.inputs;
+  fit.db_path = report.document.value("database", "");
+  fit.out_dir = args.get_or("out-dir", "");
+  fit.name = args.get_or("name", "");
+  auto fitted = api::fit_map(fit);
+  fitted.document["build"] = report.document;
+  fitted.notes.insert(fitted.notes.begin(),
+                      "built " + report.document["points_solved"].dump() + " points in " +
+                          clock_text(report.document["wall_time_s"].get<double>()));
+  print_report(fitted, format, out);
+  return 0;
+}
+
+int run_map_fit(const Args& args, std::ostream& out) {
+  api::MapFitRequest req;
+  req.inputs = map_inputs(args);
+  req.db_path = args.get_or("db", "");
+  req.out_dir = args.get_or("out-dir", "");
+  req.name = args.get_or("name", "");
+  print_report(api::fit_map(req), args.get_or("format", "table"), out);
+  return 0;
+}
+
+int run_map_merge(const Args& args, std::ostream& out) {
+  const auto inputs = api::resolve_map_inputs(map_inputs(args));
+  const auto into = args.get_or("db", api::default_build_db(inputs.id, api::Shard{}));
+  api::Report report;
+  std::size_t added = 0;
+  report.tables.push_back({"merge", {"shard", "points_added"}, {}});
+  for (const auto& shard : args.positionals()) {
+    const auto n = api::merge_build_shard(inputs, into, shard);
+    added += n;
+    report.tables.back().rows.push_back({shard, n});
+  }
+  report.document = {{"map_id", inputs.id}, {"database", into}, {"points_added", added}};
+  print_report(report, args.get_or("format", "table"), out);
+  return 0;
+}
+
+api::StoredMap selected_map(const Args& args) {
+  if (const auto m = args.get("map")) return api::resolve_map(*m, "--map");
+  return api::map_for_inputs(map_inputs(args));
+}
+
+int run_map_show(const Args& args, std::ostream& out) {
+  print_report(api::show_map(selected_map(args)), args.get_or("format", "table"), out);
+  return 0;
+}
+
+int run_map_eval(const Args& args, std::ostream& out) {
+  const auto map = selected_map(args);
+  api::MapEvalRequest req;
+  const auto& ranges = map.document.map.ranges;
+  engine::MapInput p;
+  // Defaults: the middle of the map's data range, so `map eval` alone shows a typical lap.
+  p.fuel_j = args.number_or("fuel-mj", (ranges.fuel_j.min + ranges.fuel_j.max) / 2e6) * 1e6;
+  p.battery_delta_j = args.number_or("battery-mj", 0.0) * 1e6;
+  p.mass_kg = args.number_or("mass-kg", (ranges.mass_kg.min + ranges.mass_kg.max) / 2);
+  p.battery_init_j = args.number_or("battery-init-mj", 2.0) * 1e6;
+  req.points.push_back(p);
+  req.derivatives = args.has("derivatives");
+  print_report(api::evaluate_map_points(map, req), args.get_or("format", "table"), out);
+  return 0;
+}
+
+std::vector<FlagSpec> input_flags() {
+  return {
+      {"track", "NAME|FILE", "built-in track or track / racing-line file", "bahrain"},
+      {"car", "NAME|FILE", "built-in car or car JSON file", "f1-2021"},
+      {"regulations", "NAME|FILE", "built-in regulation set or JSON file", "f1-2014-2021"},
+      {"grid", "NAME|FILE", "built-in grid (data/grids: default, paper) or grid file", "default"},
+      {"variant", "nominal|in-lap|out-lap", "lap variant", "nominal"},
+      {"step-m", "DS", "discretisation step along the line, m", "5"},
+  };
+}
+
+}  // namespace
+
+std::vector<Command> map_commands() {
+  auto build_flags = input_flags();
+  build_flags.push_back({"jobs", "N", "worker processes", "one per core"});
+  build_flags.push_back(
+      {"shard", "K/N", "solve only every N-th chain of the grid, from the K-th", "1/1"});
+  build_flags.push_back({"db", "FILE", "build database (resumed if it exists)",
+                         "$PITWALL_CACHE_DIR/builds/<map id>.db"});
+  build_flags.push_back({"no-fit", "", "only solve the points; fit later with `map fit`", ""});
+  build_flags.push_back({"force", "", "rebuild even if the map exists", ""});
+  build_flags.push_back(
+      {"out-dir", "DIR", "where to write the fitted map", "$PITWALL_CACHE_DIR/maps"});
+  build_flags.push_back({"name", "STEM", "file name of the fitted map", "the map id"});
+  auto fit_flags = input_flags();
+  fit_flags.push_back({"db", "FILE", "build database", "$PITWALL_CACHE_DIR/builds/<map id>.db"});
+  fit_flags.push_back(
+      {"out-dir", "DIR", "where to write the fitted map", "$PITWALL_CACHE_DIR/maps"});
+  fit_flags.push_back({"name", "STEM", "file name of the fitted map", "the map id"});
+  auto merge_flags = input_flags();
+  merge_flags.push_back(
+      {"db", "FILE", "database to merge into", "$PITWALL_CACHE_DIR/builds/<map id>.db"});
+  auto show_flags = input_flags();
+  show_flags.push_back({"map", "FILE|ID", "a map file or id (instead of the inputs)", ""});
+  auto eval_flags = show_flags;
+  eval_flags.push_back({"fuel-mj", "E", "fuel allocation ΔE_f, MJ", "middle of the map's range"});
+  eval_flags.push_back({"battery-mj", "E", "battery allocation ΔE_b, MJ (+ charges)", "0"});
+  eval_flags.push_back({"mass-kg", "M", "car mass, kg", "middle of the map's range"});
+  eval_flags.push_back({"battery-init-mj", "E", "battery energy at the lap's start, MJ", "2"});
+  eval_flags.push_back({"derivatives", "", "also report gradient and Hessian of every piece", ""});
+  return {
+      Command{{"map build",
+               "solve the lap problem over a grid in worker processes (resumable), then fit",
+               "pitwall map build [--track T] [--car C] [--grid G] [--variant V] [--jobs N] "
+               "[--shard K/N] [--db FILE]",
+               build_flags, 0},
+              run_map_build},
+      Command{{"map fit", "fit the map (eqs. 56-62) to a finished build's points",
+               "pitwall map fit [--track T] [--car C] [--grid G] [--variant V] [--db FILE]",
+               fit_flags, 0},
+              run_map_fit},
+      Command{{"map merge", "merge shard databases of one build into one",
+               "pitwall map merge SHARD.db... [--track T] [--car C] [--grid G] [--variant V]",
+               merge_flags, 1000},
+              run_map_merge},
+      Command{{"map show", "a map's metrics, ranges and provenance",
+               "pitwall map show [--track T] [--car C] [--grid G] [--variant V] | --map FILE|ID",
+               show_flags, 0},
+              run_map_show},
+      Command{{"map eval", "evaluate a map: lap time, pieces, optionally derivatives",
+               "pitwall map eval [--map FILE|ID | inputs] [--fuel-mj E] [--battery-mj E] "
+               "[--mass-kg M] [--battery-init-mj E] [--derivatives]",
+               eval_flags, 0},
+              run_map_eval},
+  };
+}
+
+}  // namespace pitwall::cli

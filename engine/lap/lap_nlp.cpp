@@ -1,0 +1,489 @@
+#include "engine/lap/lap_nlp.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <functional>
+#include <type_traits>
+#include <utility>
+
+namespace pitwall::engine::lap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Adds the time spent in a callback to a counter when it goes out of scope.
+class EvalTimer {
+ public:
+  explicit EvalTimer(double& total) : total_(total), start_(Clock::now()) {}
+  ~EvalTimer() { total_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+  EvalTimer(const EvalTimer&) = delete;
+  EvalTimer& operator=(const EvalTimer&) = delete;
+
+ private:
+  double& total_;
+  Clock::time_point start_;
+};
+
+std::uint64_t entry_key(int row, int col) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(row)) << 32) |
+         static_cast<std::uint32_t>(col);
+}
+
+int find_entry(const std::vector<std::uint64_t>& keys, int row, int col) {
+  const auto it = std::lower_bound(keys.begin(), keys.end(), entry_key(row, col));
+  return static_cast<int>(it - keys.begin());
+}
+
+template <typename P, typename T>
+std::array<T, P::K> gather(const std::vector<int>& vars, int interval, const double* x) {
+  std::array<T, P::K> a{};
+  for (int k = 0; k < P::K; ++k) a[k] = T(x[vars[interval * P::K + k]]);
+  return a;
+}
+
+}  // namespace
+
+std::size_t NlpLayout::key() const {
+  std::size_t h = std::hash<int>{}(nodes);
+  const int parts[] = {vars_per_node,
+                       battery_states ? 1 : 0,
+                       row_brake_balance,
+                       row_battery_state,
+                       rows_per_interval,
+                       row_fuel,
+                       row_deploy,
+                       row_harvest,
+                       row_battery,
+                       n,
+                       m};
+  for (int p : parts) h = h * 1000003u ^ std::hash<int>{}(p);
+  return h;
+}
+
+NlpLayout make_layout(int nodes, bool battery_states, bool brake_balance, bool fuel_row,
+                      bool deploy_row, bool harvest_row, bool battery_row) {
+  NlpLayout l;
+  l.nodes = nodes;
+  l.battery_states = battery_states;
+  l.vars_per_node = battery_states ? 7 : 6;
+  int next = 6;
+  l.row_rear_brake = brake_balance ? next++ : -1;
+  l.row_brake_balance = brake_balance ? next++ : -1;
+  l.row_battery_state = battery_states ? next++ : -1;
+  l.rows_per_interval = next;
+  int row = nodes * l.rows_per_interval;
+  if (fuel_row) l.row_fuel = row++;
+  if (deploy_row) l.row_deploy = row++;
+  if (harvest_row) l.row_harvest = row++;
+  if (battery_row && !battery_states) l.row_battery = row++;
+  l.n = nodes * l.vars_per_node;
+  l.m = row;
+  return l;
+}
+
+LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
+  setup_.ctx.car = &setup_.car;
+  configure_pieces();
+  build_structure();
+  x_.assign(setup_.layout.n, 0.0);
+  z_l_.assign(setup_.layout.n, 0.0);
+  z_u_.assign(setup_.layout.n, 0.0);
+  lambda_.assign(setup_.layout.m, 0.0);
+  g_.assign(setup_.layout.m, 0.0);
+  start_ = Clock::now();
+}
+
+void LapNlp::configure_pieces() {
+  const NlpLayout& l = setup_.layout;
+  const int nodes = l.nodes;
+  auto configure = [&](auto& d, bool active, bool objective, int row_offset, int fixed_row) {
+    d.active = active;
+    d.objective = objective;
+    d.row_offset = row_offset;
+    d.fixed_row = fixed_row;
+  };
+  auto& p = pieces_;
+  const PieceContext& c = setup_.ctx;
+  configure(std::get<PieceData<TimePiece>>(p), true, true, -1, -1);
+  configure(std::get<PieceData<PenaltyPiece>>(p),
+            c.mgu_k_split_weight > 0.0 || c.control_regularization > 0.0, true, -1, -1);
+  configure(std::get<PieceData<KineticForcePiece>>(p), true, false, l.row_power, -1);
+  configure(std::get<PieceData<ControlForcePiece>>(p), true, false, l.row_power, -1);
+  configure(std::get<PieceData<FuelPowerPiece>>(p), true, false, l.row_fuel_power, -1);
+  configure(std::get<PieceData<MguKPowerPiece<1>>>(p), true, false, l.row_deploy_power, -1);
+  configure(std::get<PieceData<MguKPowerPiece<2>>>(p), true, false, l.row_harvest_power, -1);
+  configure(std::get<PieceData<IntervalGripPiece>>(p), true, false, l.row_interval_grip, -1);
+  configure(std::get<PieceData<NodeGripPiece>>(p), true, false, l.row_node_grip, -1);
+  configure(std::get<PieceData<RearBrakePiece>>(p), l.row_rear_brake >= 0, false, l.row_rear_brake,
+            -1);
+  configure(std::get<PieceData<BrakeBalancePiece>>(p), l.row_brake_balance >= 0, false,
+            l.row_brake_balance, -1);
+  configure(std::get<PieceData<FuelPiece>>(p), l.row_fuel >= 0, false, -1, l.row_fuel);
+  configure(std::get<PieceData<DeployPiece>>(p), l.row_deploy >= 0, false, -1, l.row_deploy);
+  configure(std::get<PieceData<HarvestPiece>>(p), l.row_harvest >= 0, false, -1, l.row_harvest);
+  if (l.battery_states) {
+    configure(std::get<PieceData<BatteryPiece>>(p), true, false, l.row_battery_state, -1);
+  } else {
+    configure(std::get<PieceData<BatteryPiece>>(p), l.row_battery >= 0, false, -1, l.row_battery);
+  }
+
+  for_each_piece([&](auto& d) {
+    using D = std::remove_reference_t<decltype(d)>;
+    using P = typename D::PieceType;
+    if (!d.active) return;
+    constexpr int K = P::K;
+    constexpr int KK = K * (K + 1) / 2;
+    d.vars.resize(static_cast<std::size_t>(nodes) * K);
+    for (int i = 0; i < nodes; ++i)
+      for (int k = 0; k < K; ++k) d.vars[i * K + k] = l.local_var(i, P::locals[k]);
+    d.val.assign(nodes, 0.0);
+    if constexpr (LinearPiece<P>) {
+      // Constant gradient and offset, from the same function the row is defined by.
+      std::array<Dual2<K>, K> zero;
+      for (int k = 0; k < K; ++k) zero[k] = Dual2<K>::input(0.0, k);
+      const Dual2<K> r = P::eval(zero, c, setup_.geometry[0], setup_.mass_kg);
+      for (int k = 0; k < K; ++k) d.coef[k] = r.g[k];
+      d.offset = r.v;
+    } else {
+      d.grad.assign(static_cast<std::size_t>(nodes) * K, 0.0);
+      d.hess.assign(static_cast<std::size_t>(nodes) * KK, 0.0);
+    }
+  });
+}
+
+void LapNlp::build_structure() {
+  const NlpLayout& l = setup_.layout;
+  const int nodes = l.nodes;
+  std::vector<std::uint64_t> jac, hess;
+  for_each_piece([&](auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active) return;
+    constexpr int K = P::K;
+    for (int i = 0; i < nodes; ++i) {
+      const int row = piece_row(d, i);
+      for (int k = 0; k < K; ++k) {
+        if (row >= 0) jac.push_back(entry_key(row, d.vars[i * K + k]));
+      }
+      if constexpr (!LinearPiece<P>) {
+        for (int a = 0; a < K; ++a)
+          for (int b = 0; b <= a; ++b) {
+            const int ga = d.vars[i * K + a], gb = d.vars[i * K + b];
+            hess.push_back(entry_key(std::max(ga, gb), std::min(ga, gb)));
+          }
+      }
+    }
+  });
+  if (l.battery_states) {
+    for (int i = 0; i < nodes; ++i) {
+      const int row = l.interval_row(i, l.row_battery_state);
+      jac.push_back(entry_key(row, l.var(i, kSlotEb)));
+      if (i + 1 < nodes) jac.push_back(entry_key(row, l.var(i + 1, kSlotEb)));
+    }
+  }
+  std::sort(jac.begin(), jac.end());
+  jac.erase(std::unique(jac.begin(), jac.end()), jac.end());
+  std::sort(hess.begin(), hess.end());
+  hess.erase(std::unique(hess.begin(), hess.end()), hess.end());
+  for (auto key : jac) {
+    jac_rows_.push_back(static_cast<int>(key >> 32));
+    jac_cols_.push_back(static_cast<int>(key & 0xffffffffu));
+  }
+  for (auto key : hess) {
+    hess_rows_.push_back(static_cast<int>(key >> 32));
+    hess_cols_.push_back(static_cast<int>(key & 0xffffffffu));
+  }
+  for_each_piece([&](auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active) return;
+    constexpr int K = P::K;
+    if (!d.objective) {
+      d.jac_dest.resize(static_cast<std::size_t>(nodes) * K);
+      for (int i = 0; i < nodes; ++i)
+        for (int k = 0; k < K; ++k)
+          d.jac_dest[i * K + k] = find_entry(jac, piece_row(d, i), d.vars[i * K + k]);
+    }
+    if constexpr (!LinearPiece<P>) {
+      d.hess_dest.resize(static_cast<std::size_t>(nodes) * K * (K + 1) / 2);
+      for (int i = 0; i < nodes; ++i)
+        for (int a = 0; a < K; ++a)
+          for (int b = 0; b <= a; ++b) {
+            const int ga = d.vars[i * K + a], gb = d.vars[i * K + b];
+            d.hess_dest[i * K * (K + 1) / 2 + packed_index(a, b)] =
+                find_entry(hess, std::max(ga, gb), std::min(ga, gb));
+          }
+    }
+  });
+  if (l.battery_states) {
+    battery_jac_dest_.assign(static_cast<std::size_t>(nodes) * 2, -1);
+    for (int i = 0; i < nodes; ++i) {
+      const int row = l.interval_row(i, l.row_battery_state);
+      battery_jac_dest_[2 * i] = find_entry(jac, row, l.var(i, kSlotEb));
+      if (i + 1 < nodes) battery_jac_dest_[2 * i + 1] = find_entry(jac, row, l.var(i + 1, kSlotEb));
+    }
+  }
+}
+
+void LapNlp::compute_values(const double* x) {
+  const int nodes = setup_.layout.nodes;
+  for_each_piece([&](auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active) return;
+    constexpr int K = P::K;
+    for (int i = 0; i < nodes; ++i) {
+      if constexpr (LinearPiece<P>) {
+        double v = d.offset;
+        for (int k = 0; k < K; ++k) v += d.coef[k] * x[d.vars[i * K + k]];
+        d.val[i] = v;
+      } else {
+        const auto a = gather<P, double>(d.vars, i, x);
+        d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
+      }
+    }
+  });
+  values_valid_ = true;
+}
+
+void LapNlp::compute_derivatives(const double* x) {
+  const int nodes = setup_.layout.nodes;
+  for_each_piece([&](auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active) return;
+    constexpr int K = P::K;
+    constexpr int KK = K * (K + 1) / 2;
+    for (int i = 0; i < nodes; ++i) {
+      if constexpr (LinearPiece<P>) {
+        double v = d.offset;
+        for (int k = 0; k < K; ++k) v += d.coef[k] * x[d.vars[i * K + k]];
+        d.val[i] = v;
+      } else {
+        std::array<Dual2<K>, K> a;
+        for (int k = 0; k < K; ++k) a[k] = Dual2<K>::input(x[d.vars[i * K + k]], k);
+        const Dual2<K> r = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
+        d.val[i] = r.v;
+        std::copy(r.g.begin(), r.g.end(), d.grad.begin() + i * K);
+        std::copy(r.h.begin(), r.h.end(), d.hess.begin() + i * KK);
+      }
+    }
+  });
+  values_valid_ = true;
+  derivatives_valid_ = true;
+}
+
+bool LapNlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                          Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) {
+  n = setup_.layout.n;
+  m = setup_.layout.m;
+  nnz_jac_g = static_cast<Ipopt::Index>(jac_rows_.size());
+  nnz_h_lag = static_cast<Ipopt::Index>(hess_rows_.size());
+  index_style = C_STYLE;
+  return true;
+}
+
+bool LapNlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                             Ipopt::Number* g_l, Ipopt::Number* g_u) {
+  std::copy(setup_.x_l.begin(), setup_.x_l.begin() + n, x_l);
+  std::copy(setup_.x_u.begin(), setup_.x_u.begin() + n, x_u);
+  std::copy(setup_.g_l.begin(), setup_.g_l.begin() + m, g_l);
+  std::copy(setup_.g_u.begin(), setup_.g_u.begin() + m, g_u);
+  return true;
+}
+
+bool LapNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                                Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m,
+                                bool init_lambda, Ipopt::Number* lambda) {
+  if (init_x) std::copy(setup_.x0.begin(), setup_.x0.begin() + n, x);
+  if (init_z) {
+    if (!setup_.warm_start) return false;
+    std::copy(setup_.z_l0.begin(), setup_.z_l0.begin() + n, z_L);
+    std::copy(setup_.z_u0.begin(), setup_.z_u0.begin() + n, z_U);
+  }
+  if (init_lambda) {
+    if (!setup_.warm_start) return false;
+    std::copy(setup_.lambda0.begin(), setup_.lambda0.begin() + m, lambda);
+  }
+  return true;
+}
+
+bool LapNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj_value) {
+  EvalTimer timer(eval_seconds_);
+  if (new_x) values_valid_ = derivatives_valid_ = false;
+  if (!values_valid_) compute_values(x);
+  double f = 0.0;
+  for_each_piece([&](const auto& d) {
+    if (!d.active || !d.objective) return;
+    for (double v : d.val) f += v;
+  });
+  obj_value = f;
+  return true;
+}
+
+bool LapNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+                         Ipopt::Number* grad_f) {
+  EvalTimer timer(eval_seconds_);
+  if (new_x) values_valid_ = derivatives_valid_ = false;
+  if (!derivatives_valid_) compute_derivatives(x);
+  std::fill(grad_f, grad_f + n, 0.0);
+  for_each_piece([&](const auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active || !d.objective) return;
+    if constexpr (!LinearPiece<P>) {
+      for (std::size_t k = 0; k < d.vars.size(); ++k) grad_f[d.vars[k]] += d.grad[k];
+    }
+  });
+  return true;
+}
+
+bool LapNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+                    Ipopt::Number* g) {
+  EvalTimer timer(eval_seconds_);
+  if (new_x) values_valid_ = derivatives_valid_ = false;
+  if (!values_valid_) compute_values(x);
+  std::fill(g, g + m, 0.0);
+  const NlpLayout& l = setup_.layout;
+  for_each_piece([&](const auto& d) {
+    if (!d.active || d.objective) return;
+    for (int i = 0; i < l.nodes; ++i) g[piece_row(d, i)] += d.val[i];
+  });
+  if (l.battery_states) {
+    for (int i = 0; i < l.nodes; ++i) {
+      double& gi = g[l.interval_row(i, l.row_battery_state)];
+      gi -= x[l.var(i, kSlotEb)];
+      if (i + 1 < l.nodes) gi += x[l.var(i + 1, kSlotEb)];
+    }
+  }
+  return true;
+}
+
+bool LapNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
+                        Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                        Ipopt::Number* values) {
+  EvalTimer timer(eval_seconds_);
+  if (values == nullptr) {
+    std::copy(jac_rows_.begin(), jac_rows_.end(), iRow);
+    std::copy(jac_cols_.begin(), jac_cols_.end(), jCol);
+    return true;
+  }
+  if (new_x) values_valid_ = derivatives_valid_ = false;
+  if (!derivatives_valid_) compute_derivatives(x);
+  std::fill(values, values + nele_jac, 0.0);
+  const int nodes = setup_.layout.nodes;
+  for_each_piece([&](const auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active || d.objective) return;
+    constexpr int K = P::K;
+    for (int i = 0; i < nodes; ++i) {
+      for (int k = 0; k < K; ++k) {
+        if constexpr (LinearPiece<P>) {
+          values[d.jac_dest[i * K + k]] += d.coef[k];
+        } else {
+          values[d.jac_dest[i * K + k]] += d.grad[i * K + k];
+        }
+      }
+    }
+  });
+  if (setup_.layout.battery_states) {
+    for (int i = 0; i < nodes; ++i) {
+      values[battery_jac_dest_[2 * i]] -= 1.0;
+      if (i + 1 < nodes) values[battery_jac_dest_[2 * i + 1]] += 1.0;
+    }
+  }
+  return true;
+}
+
+bool LapNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+                    Ipopt::Index, const Ipopt::Number* lambda, bool, Ipopt::Index nele_hess,
+                    Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) {
+  EvalTimer timer(eval_seconds_);
+  if (values == nullptr) {
+    std::copy(hess_rows_.begin(), hess_rows_.end(), iRow);
+    std::copy(hess_cols_.begin(), hess_cols_.end(), jCol);
+    return true;
+  }
+  if (new_x) values_valid_ = derivatives_valid_ = false;
+  if (!derivatives_valid_) compute_derivatives(x);
+  std::fill(values, values + nele_hess, 0.0);
+  const int nodes = setup_.layout.nodes;
+  for_each_piece([&](const auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active) return;
+    if constexpr (!LinearPiece<P>) {
+      constexpr int KK = P::K * (P::K + 1) / 2;
+      for (int i = 0; i < nodes; ++i) {
+        const double w = d.objective ? obj_factor : lambda[piece_row(d, i)];
+        if (w == 0.0) continue;
+        const double* h = d.hess.data() + i * KK;
+        const int* dest = d.hess_dest.data() + i * KK;
+        for (int k = 0; k < KK; ++k) values[dest[k]] += w * h[k];
+      }
+    }
+  });
+  return true;
+}
+
+void LapNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
+                               const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                               const Ipopt::Number* g, const Ipopt::Number* lambda,
+                               Ipopt::Number obj_value, const Ipopt::IpoptData*,
+                               Ipopt::IpoptCalculatedQuantities*) {
+  status_ = status;
+  x_.assign(x, x + n);
+  z_l_.assign(z_L, z_L + n);
+  z_u_.assign(z_U, z_U + n);
+  lambda_.assign(lambda, lambda + m);
+  g_.assign(g, g + m);
+  objective_ = obj_value;
+}
+
+bool LapNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
+                                   Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                                   Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                                   const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
+  iterations_ = iter;
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+  if (elapsed > setup_.wall_time_limit_s) {
+    stopped_by_time_ = true;
+    return false;
+  }
+  return true;
+}
+
+double LapNlp::mass_derivative(const double* x, const double* lambda, double obj_factor) const {
+  using D = Dual2<1>;
+  const D mass = D::input(setup_.mass_kg, 0);
+  double total = 0.0;
+  const int nodes = setup_.layout.nodes;
+  for_each_piece([&](const auto& d) {
+    using P = typename std::remove_reference_t<decltype(d)>::PieceType;
+    if (!d.active) return;
+    if constexpr (!LinearPiece<P>) {
+      for (int i = 0; i < nodes; ++i) {
+        const auto a = gather<P, D>(d.vars, i, x);
+        const D r = P::eval(a, setup_.ctx, setup_.geometry[i], mass);
+        const double w = d.objective ? obj_factor : lambda[piece_row(d, i)];
+        total += w * r.g[0];
+      }
+    }
+  });
+  return total;
+}
+
+double LapNlp::lap_time(const double* x) const {
+  const auto& d = std::get<PieceData<TimePiece>>(pieces_);
+  double t = 0.0;
+  for (int i = 0; i < setup_.layout.nodes; ++i)
+    t += TimePiece::eval(gather<TimePiece, double>(d.vars, i, x), setup_.ctx, setup_.geometry[i],
+                         setup_.mass_kg);
+  return t;
+}
+
+double LapNlp::penalty(const double* x) const {
+  const auto& d = std::get<PieceData<PenaltyPiece>>(pieces_);
+  if (!d.active) return 0.0;
+  double t = 0.0;
+  for (int i = 0; i < setup_.layout.nodes; ++i)
+    t += PenaltyPiece::eval(gather<PenaltyPiece, double>(d.vars, i, x), setup_.ctx,
+                            setup_.geometry[i], setup_.mass_kg);
+  return t;
+}
+
+}  // namespace pitwall::engine::lap

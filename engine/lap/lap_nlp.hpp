@@ -1,0 +1,184 @@
+#pragma once
+// The lap NLP as an Ipopt::TNLP: variable and row layout, sparsity built once, exact
+// derivatives from the templated pieces (lap_pieces.hpp), all buffers allocated in the
+// constructor so that no callback allocates. Internal to engine/lap; tests use it directly to
+// check every derivative block.
+#include <IpTNLP.hpp>
+
+#include <chrono>
+#include <cstddef>
+#include <tuple>
+#include <vector>
+
+#include "engine/lap/lap_pieces.hpp"
+
+namespace pitwall::engine::lap {
+
+// Variables of node i (its speed) and of interval i = [s_i, s_{i+1}] (its controls), stored
+// together so that the KKT matrix is banded apart from the periodic wrap and the lap sums.
+enum Slot : int { kSlotY, kSlotFa, kSlotFw, kSlotFkp, kSlotFkm, kSlotFb, kSlotEb };
+
+struct NlpLayout {
+  int nodes = 0;
+  int vars_per_node = 6;  // 7 with battery states E_b (variant battery_path_bounds)
+  bool battery_states = false;
+  // Row offsets within an interval's block; -1 when absent.
+  int row_power = 0, row_interval_grip = 1, row_node_grip = 2, row_fuel_power = 3,
+      row_deploy_power = 4, row_harvest_power = 5, row_rear_brake = -1, row_brake_balance = -1,
+      row_battery_state = -1;
+  int rows_per_interval = 6;
+  // Lap rows after the interval blocks; -1 when absent.
+  int row_fuel = -1, row_deploy = -1, row_harvest = -1, row_battery = -1;
+  int n = 0, m = 0;
+
+  int var(int node, int slot) const { return node * vars_per_node + slot; }
+  int interval_row(int interval, int offset) const { return interval * rows_per_interval + offset; }
+  // Global variable of interval i's local variable (lap_pieces.hpp, Local).
+  int local_var(int interval, int local) const {
+    if (local == kY0) return var(interval, kSlotY);
+    if (local == kY1) return var((interval + 1) % nodes, kSlotY);
+    if (local == kYm) return var((interval + nodes - 1) % nodes, kSlotY);
+    return var(interval, local - 1);
+  }
+  // A number that changes whenever the layout does (warm starts must match it).
+  std::size_t key() const;
+};
+
+// Builds the layout for `nodes` intervals and the given rows.
+NlpLayout make_layout(int nodes, bool battery_states, bool brake_balance, bool fuel_row,
+                      bool deploy_row, bool harvest_row, bool battery_row);
+
+// Everything the NLP needs, prepared by lap_solver.cpp.
+struct NlpSetup {
+  NlpLayout layout;
+  Car car;  // effective car; ctx.car is pointed at the NLP's own copy
+  PieceContext ctx;
+  std::vector<IntervalGeometry> geometry;  // one per interval
+  double mass_kg = 0.0;
+  std::vector<double> x_l, x_u, g_l, g_u;
+  std::vector<double> x0;
+  bool warm_start = false;
+  std::vector<double> z_l0, z_u0, lambda0;
+  double wall_time_limit_s = 30.0;
+};
+
+template <typename P>
+concept LinearPiece = P::kLinear;
+
+class LapNlp : public Ipopt::TNLP {
+ public:
+  explicit LapNlp(NlpSetup setup);
+
+  // Ipopt::TNLP.
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda,
+                          Ipopt::Number* lambda) override;
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+              Ipopt::Number& obj_value) override;
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+                   Ipopt::Number* grad_f) override;
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+              Ipopt::Number* g) override;
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+                  Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                  Ipopt::Number* values) override;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess,
+              Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                         const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
+                             Ipopt::Number d_norm, Ipopt::Number regularization_size,
+                             Ipopt::Number alpha_du, Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+
+  const NlpLayout& layout() const { return setup_.layout; }
+  const NlpSetup& setup() const { return setup_; }
+  int jacobian_nonzeros() const { return static_cast<int>(jac_rows_.size()); }
+  int hessian_nonzeros() const { return static_cast<int>(hess_rows_.size()); }
+
+  // d/dm of the Lagrangian obj_factor * f + lambda^T g at x (f and g do not depend on m
+  // elsewhere): the multiplier of the equality m = m0 if m were a variable.
+  double mass_derivative(const double* x, const double* lambda, double obj_factor) const;
+  // The objective's parts at x: the lap time and the penalty.
+  double lap_time(const double* x) const;
+  double penalty(const double* x) const;
+
+  // Results (after finalize_solution).
+  Ipopt::SolverReturn status() const { return status_; }
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& z_l() const { return z_l_; }
+  const std::vector<double>& z_u() const { return z_u_; }
+  const std::vector<double>& lambda() const { return lambda_; }
+  const std::vector<double>& g() const { return g_; }
+  double objective() const { return objective_; }
+  int iterations() const { return iterations_; }
+  double evaluation_seconds() const { return eval_seconds_; }
+  bool stopped_by_time_limit() const { return stopped_by_time_; }
+
+ private:
+  template <typename P>
+  struct PieceData {
+    using PieceType = P;
+    bool active = false;
+    bool objective = false;
+    int row_offset = -1;         // per-interval row offset, or
+    int fixed_row = -1;          // a lap row shared by all intervals
+    std::vector<int> vars;       // nodes * K global variables
+    std::vector<int> jac_dest;   // nodes * K positions in the Jacobian values
+    std::vector<int> hess_dest;  // nodes * K(K+1)/2 positions in the Hessian values
+    std::vector<double> val, grad, hess;
+    std::array<double, P::K> coef{};  // linear pieces: constant gradient
+    double offset = 0.0;              // linear pieces: value at 0
+  };
+  using Pieces =
+      std::tuple<PieceData<TimePiece>, PieceData<PenaltyPiece>, PieceData<KineticForcePiece>,
+                 PieceData<ControlForcePiece>, PieceData<IntervalGripPiece>,
+                 PieceData<NodeGripPiece>, PieceData<FuelPowerPiece>, PieceData<MguKPowerPiece<1>>,
+                 PieceData<MguKPowerPiece<2>>, PieceData<RearBrakePiece>,
+                 PieceData<BrakeBalancePiece>, PieceData<FuelPiece>, PieceData<DeployPiece>,
+                 PieceData<HarvestPiece>, PieceData<BatteryPiece>>;
+
+  void configure_pieces();
+  void build_structure();
+  template <typename P>
+  int piece_row(const PieceData<P>& d, int interval) const {
+    if (d.objective) return -1;
+    return d.fixed_row >= 0 ? d.fixed_row : setup_.layout.interval_row(interval, d.row_offset);
+  }
+  void compute_values(const double* x);
+  void compute_derivatives(const double* x);
+  template <typename F>
+  void for_each_piece(F&& f) {
+    std::apply([&](auto&... d) { (f(d), ...); }, pieces_);
+  }
+  template <typename F>
+  void for_each_piece(F&& f) const {
+    std::apply([&](const auto&... d) { (f(d), ...); }, pieces_);
+  }
+
+  NlpSetup setup_;
+  Pieces pieces_;
+  std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
+  std::vector<int> battery_jac_dest_;  // E_b state terms: 2 per interval (E_i, E_{i+1})
+  bool values_valid_ = false, derivatives_valid_ = false;
+
+  Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
+  std::vector<double> x_, z_l_, z_u_, lambda_, g_;
+  double objective_ = 0.0;
+  int iterations_ = 0;
+  double eval_seconds_ = 0.0;
+  bool stopped_by_time_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace pitwall::engine::lap

@@ -1,0 +1,252 @@
+#pragma once
+// The lap NLP's functions of one interval, in Ipopt's scaled variables: each "piece" is a
+// small function of a few of the interval's local variables that adds to one objective or
+// constraint row. Written once, templated on the scalar type (double for values, Dual2<K> for
+// the exact gradient and Hessian, Dual2<1> in the mass for dT/dm).
+//
+// Variables (docs/lap-solver.md, "Formulation"): at each node the squared speed y = v^2 (in
+// units of sc.v2); on each interval the controls as energies per metre, f = P / v_mean (in
+// units of sc.f_n): fuel through the closed waste-gate f_a >= 0 and through the open one
+// f_w >= 0 (so P_f = (f_a + f_w) v_mean, w = r_wg P_f = f_w v_mean), MGU-K deploy f_k+ >= 0 and
+// harvest f_k- <= 0, and the total friction brake force f_b = (P_brk,f + P_brk,r) / v_mean >= 0
+// (split between the axles by the brake balance, lap_model.hpp). Powers are P = f v_mean;
+// every power-unit expression is evaluated by the shared model functions on those powers.
+#include <array>
+
+#include "engine/lap/lap_model.hpp"
+
+namespace pitwall::engine::lap {
+
+struct Scales {
+  double v2 = 1000.0;  // squared speed, m^2/s^2
+  double f_n = 1e4;    // energy per metre, N
+  double e_j = 1e6;    // energy, J
+};
+
+// The interval's local variables: squared node speeds at both ends, then its controls.
+enum Local : int { kY0, kY1, kFa, kFw, kFkp, kFkm, kFb, kYm, kLocalCount };  // kYm: node i-1
+
+struct PieceContext {
+  const Car* car = nullptr;  // the effective car (MGU-H off if the rules forbid it)
+  BrakeBalance bb;
+  Scales sc;
+  double fuel_power_max_w = 0.0;  // (27)
+  double deploy_max_w = 0.0;      // MGU-K shaft limits
+  double harvest_max_w = 0.0;
+  double mgu_k_split_weight = 0.0;      // penalty weight of P_k+ P_k- (0: term absent)
+  double control_regularization = 0.0;  // weight of the controls' squares, s per (sc.f_n)^2
+};
+
+// Node speeds and the interval's mean speed v_mean = (v0 + v1) / 2 = ds / dt.
+template <typename T>
+struct Speeds {
+  T v0, v1, mean;
+};
+template <typename T>
+Speeds<T> speeds(const T& y0, const T& y1, const PieceContext& c) {
+  Speeds<T> s{sqrt(c.sc.v2 * y0), sqrt(c.sc.v2 * y1), T(0.0)};
+  s.mean = 0.5 * (s.v0 + s.v1);
+  return s;
+}
+
+// Objective: interval time dt (14), seconds.
+struct TimePiece {
+  static constexpr int K = 2;
+  static constexpr std::array<int, K> locals{kY0, kY1};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M&) {
+    const auto s = speeds(x[0], x[1], c);
+    return interval_time_s(s.v0, s.v1, g.ds_m);
+  }
+};
+
+// Longitudinal dynamics (15)-(24) per metre: P_p / v_mean = F_p, split into a part of the
+// speeds (this one: -F_p and the engine drag -c_s P_e0 / v_mean of (28)) and a linear part of
+// the controls (ControlForcePiece), in units of sc.f_n.
+struct KineticForcePiece {
+  static constexpr int K = 2;
+  static constexpr std::array<int, K> locals{kY0, kY1};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M& m) {
+    const auto s = speeds(x[0], x[1], c);
+    const Car& car = *c.car;
+    return (propulsive_force_n(car, g, s.v0, s.v1, m) + car.c_s * car.p_e0_w / s.mean) *
+           (-1.0 / c.sc.f_n);
+  }
+};
+
+// The controls' part: P_p / v_mean + c_s P_e0 / v_mean, i.e. (22) + (24) with (28) in flow form
+// evaluated on the per-metre controls (the expression is linear in the powers apart from the
+// constant -P_e0, which the kinetic piece carries).
+struct ControlForcePiece {
+  static constexpr bool kLinear = true;
+  static constexpr int K = 5;
+  static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+                const M&) {
+    const Car& car = *c.car;
+    return propulsive_power_w(car, x[0] + x[1], x[1], x[2], x[3], x[4]) + car.c_s * car.p_e0_w;
+  }
+};
+
+// (43)-(47), second-order accurate and checked where the speed is (docs/lap-solver.md,
+// "Grip"): on each interval, its force at its mean speed against the envelope there; ...
+struct IntervalGripPiece {
+  static constexpr int K = 2;
+  static constexpr std::array<int, K> locals{kY0, kY1};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M& m) {
+    const auto s = speeds(x[0], x[1], c);
+    const T f_p = propulsive_force_n(*c.car, g, s.v0, s.v1, m);
+    return grip_usage(*c.car, f_p, s.mean, g.mean_curvature_per_m(), m);
+  }
+};
+// ... and at each node, the mean of the two adjacent intervals' forces at the node's speed and
+// curvature (the force a continuous profile has there, to second order).
+struct NodeGripPiece {
+  static constexpr int K = 3;
+  static constexpr std::array<int, K> locals{kYm, kY0, kY1};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M& m) {
+    const T vm = sqrt(c.sc.v2 * x[0]), v0 = sqrt(c.sc.v2 * x[1]), v1 = sqrt(c.sc.v2 * x[2]);
+    const T f_node = 0.5 * (propulsive_force_n(*c.car, g.previous(), vm, v0, m) +
+                            propulsive_force_n(*c.car, g, v0, v1, m));
+    return grip_usage(*c.car, f_node, v0, g.curvature0_per_m, m);
+  }
+};
+
+// Fuel power (27): f_a + f_w - P_f,max / v_mean <= 0.
+struct FuelPowerPiece {
+  static constexpr int K = 4;
+  static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+                const M&) {
+    const auto s = speeds(x[0], x[1], c);
+    return x[2] + x[3] - (c.fuel_power_max_w / c.sc.f_n) / s.mean;
+  }
+};
+template <int Which>  // 1 deploy: f_k+ - P_max / v_mean <= 0; 2 harvest: -f_k- - P_max / v_mean
+struct MguKPowerPiece {
+  static constexpr int K = 3;
+  static constexpr std::array<int, K> locals{kY0, kY1, Which == 1 ? kFkp : kFkm};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+                const M&) {
+    const auto s = speeds(x[0], x[1], c);
+    const double p_max = Which == 1 ? c.deploy_max_w : c.harvest_max_w;
+    const T f = Which == 2 ? -x[2] : x[2];
+    return f - (p_max / c.sc.f_n) / s.mean;
+  }
+};
+
+// The power unit's rear-axle power beyond the engine drag, u / v_mean (lap_model.hpp): the
+// expression is homogeneous linear in the powers, so it applies to the per-metre controls.
+template <typename T>
+T pu_rear_force(const std::array<T, 5>& x, const PieceContext& c) {
+  return pu_rear_power_w(*c.car, x[0] + x[1], x[1], x[2], x[3]);
+}
+
+// (23) for the rear brake while braking: P_brk,r = (u + k_tot B) / (1 + k_tot) >= 0.
+struct RearBrakePiece {
+  static constexpr bool kLinear = true;
+  static constexpr int K = 5;
+  static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+                const M&) {
+    return rear_brake_power_w(c.bb, pu_rear_force(x, c), x[4]);
+  }
+};
+
+// (55) while braking: P_brk,f - k_fric P_brk,r >= 0, linear in the per-metre controls. Only
+// intervals the solver classifies as braking get the bound (lap_solver.cpp, "brake phases");
+// elsewhere the row is inactive and the brakes are fixed at 0 or left free.
+struct BrakeBalancePiece {
+  static constexpr bool kLinear = true;
+  static constexpr int K = 5;
+  static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+                const M&) {
+    const T u = pu_rear_force(x, c);
+    return front_brake_power_w(c.bb, u, x[4]) - c.bb.k_fric * rear_brake_power_w(c.bb, u, x[4]);
+  }
+};
+
+// Objective: exact penalty of the MGU-K split complementarity P_k+ P_k- = 0 (one machine
+// cannot deploy and harvest at once), seconds per (sc.f_n)^2 per interval. The product is >= 0
+// on the feasible set and only matters where wasting battery energy would pay. Plus a small
+// Tikhonov term on the controls, which makes the optimum unique where the lap time alone does
+// not fix it (e.g. where surplus fuel is burned against the brakes): docs/lap-solver.md.
+struct PenaltyPiece {
+  static constexpr int K = 5;
+  static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+                const M&) {
+    return c.mgu_k_split_weight * (x[2] * (-x[3])) +
+           c.control_regularization *
+               (square(x[0]) + square(x[1]) + square(x[2]) + square(x[3]) + square(x[4]));
+  }
+};
+
+// (34)-(36): fuel energy (f_a + f_w) ds, MJ.
+struct FuelPiece {
+  static constexpr bool kLinear = true;
+  static constexpr int K = 2;
+  static constexpr std::array<int, K> locals{kFa, kFw};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M&) {
+    return (x[0] + x[1]) * (c.sc.f_n * g.ds_m / c.sc.e_j);
+  }
+};
+
+// Store -> MGU-K DC energy of the deploy part (31), P_k,dc dt, MJ.
+struct DeployPiece {
+  static constexpr int K = 3;
+  static constexpr std::array<int, K> locals{kY0, kY1, kFkp};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M&) {
+    const auto s = speeds(x[0], x[1], c);
+    const T p = (c.sc.f_n * x[2]) * s.mean;
+    return physics::with_quadratic_loss(c.car->alpha_k_per_w, p) / s.mean * (g.ds_m / c.sc.e_j);
+  }
+};
+
+// MGU-K -> store DC energy of the harvest part (31), MJ (positive).
+struct HarvestPiece {
+  static constexpr int K = 3;
+  static constexpr std::array<int, K> locals{kY0, kY1, kFkm};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M&) {
+    const auto s = speeds(x[0], x[1], c);
+    const T p = (c.sc.f_n * x[2]) * s.mean;
+    return physics::with_quadratic_loss(c.car->alpha_k_per_w, p) / s.mean * (-g.ds_m / c.sc.e_j);
+  }
+};
+
+// (37): battery internal energy P_i dt, MJ (the store loses it).
+struct BatteryPiece {
+  static constexpr int K = 6;
+  static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw, kFkp, kFkm};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M&) {
+    const auto s = speeds(x[0], x[1], c);
+    const T f = c.sc.f_n * s.mean;  // force unit -> power
+    return battery_internal_power_from_controls_w(*c.car, (x[2] + x[3]) * f, x[3] * f, x[4] * f,
+                                                  x[5] * f) /
+           s.mean * (g.ds_m / c.sc.e_j);
+  }
+};
+
+}  // namespace pitwall::engine::lap

@@ -1,0 +1,306 @@
+#include "engine/lap/lap_postprocess.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "engine/model/physics.hpp"
+
+namespace pitwall::engine::lap {
+namespace {
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+std::string mj(double j) {
+  return fmt(j / 1e6) + " MJ";
+}
+
+// The most violated row of Ipopt's final point, described for a person.
+std::string describe_violation(const LapProblem& p, const ProblemData& d, const LapNlp& nlp,
+                               const LapSolution& sol) {
+  const NlpLayout& l = nlp.layout();
+  const auto& g = nlp.g();
+  const auto& lo = nlp.setup().g_l;
+  const auto& hi = nlp.setup().g_u;
+  int worst = -1;
+  double worst_v = 0.0;
+  for (int r = 0; r < l.m; ++r) {
+    const double v = std::max({lo[r] - g[r], g[r] - hi[r], 0.0});
+    if (v > worst_v) {
+      worst_v = v;
+      worst = r;
+    }
+  }
+  const double se = d.sc.e_j;
+  if (worst < 0 || worst_v < 1e-6) return "no constraint is violated at the final point";
+  if (worst == l.row_fuel) {
+    const double used = g[worst] * se;
+    std::string s = "fuel energy (36): the closest lap Ipopt found burns " + mj(used) +
+                    " against the allocation Delta E_f = " + mj(p.fuel_j);
+    s += used > p.fuel_j
+             ? " - too little fuel to drive the periodic lap"
+             : " - more fuel than the car can burn in a lap (the engine can run against the "
+               "brakes only as far as the brake balance (51)-(55) allows)";
+    return s;
+  }
+  if (worst == l.row_battery || (l.battery_states && l.row_battery_state >= 0 &&
+                                 worst == l.interval_row(l.nodes - 1, l.row_battery_state))) {
+    const double got = sol.energy.battery_delta_j;
+    std::string s = "battery energy (39): the closest lap Ipopt found changes the store by " +
+                    mj(got) + " against the allocation Delta E_b = " + mj(p.battery_delta_j);
+    s += got < p.battery_delta_j
+             ? " - the fuel allocation Delta E_f = " + mj(p.fuel_j) +
+                   " and what the MGU-K and MGU-H recover cannot both drive the periodic lap and "
+                   "leave that much in the store (too little fuel or too much charge)"
+             : " - the lap cannot spend that much battery energy (store -> MGU-K limit " +
+                   mj(p.rules.es_to_k_max_per_lap_j) + " per lap)";
+    return s;
+  }
+  if (worst == l.row_deploy)
+    return "per-lap store -> MGU-K energy limit " + mj(p.rules.es_to_k_max_per_lap_j) +
+           " cannot be kept: the closest lap deploys " + mj(g[worst] * se);
+  if (worst == l.row_harvest)
+    return "per-lap MGU-K -> store energy limit " + mj(p.rules.k_to_es_max_per_lap_j) +
+           " cannot be kept: the closest lap harvests " + mj(g[worst] * se);
+  const int interval = worst / l.rows_per_interval;
+  const int offset = worst % l.rows_per_interval;
+  const std::string at = " at s = " + fmt(p.track.s_m[interval], 6) + " m";
+  std::string what;
+  if (offset == l.row_power)
+    what = "power balance (20)-(24)";
+  else if (offset == l.row_interval_grip || offset == l.row_node_grip)
+    what = "grip (46)-(47)";
+  else if (offset == l.row_fuel_power)
+    what = "fuel power limit (27)";
+  else if (offset == l.row_deploy_power)
+    what = "MGU-K deploy power limit";
+  else if (offset == l.row_harvest_power)
+    what = "MGU-K harvest power limit";
+  else if (offset == l.row_rear_brake)
+    what = "rear friction brake (23) under the balance (51)-(52)";
+  else if (offset == l.row_brake_balance)
+    what = "brake balance (54)-(55)";
+  else if (offset == l.row_battery_state)
+    what = "battery energy state (37) within (40)-(41)";
+  std::string s = what + at + " is violated by " + fmt(worst_v, 3) + " (scaled)";
+  if (p.variant.pit != PitVariant::kNone) s += "; the pit-lane speed limit applies";
+  return s;
+}
+
+// Physical controls of interval i at Ipopt's point.
+struct IntervalState {
+  double v0, v1, pf, w, kp, km, brakes;
+};
+IntervalState interval_state(const LapNlp& nlp, const Scales& sc, int i) {
+  const NlpLayout& l = nlp.layout();
+  const auto& x = nlp.x();
+  const int j = (i + 1) % l.nodes;
+  auto at = [&](int node, int slot) { return x[l.var(node, slot)]; };
+  IntervalState s{};
+  s.v0 = std::sqrt(at(i, kSlotY) * sc.v2);
+  s.v1 = std::sqrt(at(j, kSlotY) * sc.v2);
+  const double to_w = 0.5 * (s.v0 + s.v1) * sc.f_n;  // energy per metre -> power
+  s.w = at(i, kSlotFw) * to_w;
+  s.pf = at(i, kSlotFa) * to_w + s.w;
+  s.kp = at(i, kSlotFkp) * to_w;
+  s.km = at(i, kSlotFkm) * to_w;
+  s.brakes = at(i, kSlotFb) * to_w;
+  return s;
+}
+
+}  // namespace
+
+BrakeCheck check_brake_balance(const LapProblem& p, const Car& car, const ProblemData& d,
+                               const LapNlp& nlp) {
+  BrakeCheck out;
+  const int n = nlp.layout().nodes;
+  std::vector<double> v(n);
+  for (int i = 0; i < n; ++i) {
+    const IntervalState s = interval_state(nlp, d.sc, i);
+    v[i] = s.v0;
+    const double u = pu_rear_power_w(car, s.pf, s.w, s.kp, s.km);
+    const double front = front_brake_power_w(d.bb, u, s.brakes);
+    const double rear = rear_brake_power_w(d.bb, u, s.brakes);
+    out.residual_w = std::max(out.residual_w, std::min(s.brakes, d.bb.k_fric * rear - front));
+  }
+  out.regime = regime_of_profile(car, d, v, p.mass_kg);
+  return out;
+}
+
+bool brake_balance_binds(const Car& car, const ProblemData& d,
+                         const std::vector<signed char>& regime, const LapNlp& nlp) {
+  constexpr double kActiveW = 1.0;
+  for (int i = 0; i < nlp.layout().nodes; ++i) {
+    if (regime[i] != kRegimeBraking) continue;
+    const IntervalState s = interval_state(nlp, d.sc, i);
+    if (s.brakes < kActiveW) continue;
+    const double u = pu_rear_power_w(car, s.pf, s.w, s.kp, s.km);
+    const double margin = front_brake_power_w(d.bb, u, s.brakes) -
+                          d.bb.k_fric * rear_brake_power_w(d.bb, u, s.brakes);
+    if (margin < kActiveW) return true;
+  }
+  return false;
+}
+
+void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, const LapNlp& nlp,
+                 LapSolution& sol) {
+  const NlpLayout& l = nlp.layout();
+  const Scales& sc = d.sc;
+  const auto& x = nlp.x();
+  const int n = l.nodes;
+  const BrakeBalance& bb = d.bb;
+
+  LapTrajectory& tr = sol.trajectory;
+  for (auto* v : {&tr.s_m, &tr.t_s, &tr.v_mps, &tr.p_f_w, &tr.p_e_w, &tr.p_k_w, &tr.p_h_w,
+                  &tr.p_b_w, &tr.e_f_j, &tr.e_b_j, &tr.p_brake_front_w, &tr.p_brake_rear_w,
+                  &tr.r_wg, &tr.brake_balance_slack_w, &tr.grip_traction, &tr.grip_braking})
+    v->assign(n, 0.0);
+  LapEnergy& en = sol.energy;
+  en = LapEnergy{};
+  LapDiagnostics& dg = sol.diagnostics;
+  double t = 0.0, e_f = 0.0, e_b = p.battery_init_j;
+  double comp = 0.0, split = 0.0, interval_grip_max = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const IntervalGeometry& g = d.geometry[i];
+    const IntervalState st = interval_state(nlp, sc, i);
+    const double v0 = st.v0, v1 = st.v1, pf = st.pf, w = st.w, kp = st.kp, km = st.km;
+    const double brakes = st.brakes;
+    const double dt = interval_time_s(v0, v1, g.ds_m);
+
+    const double p_e = physics::engine_power_from_flows_w(car, pf, w);
+    const double p_h = physics::mgu_h_power_from_flows_w(car, pf, w);
+    const double p_kdc_plus = physics::with_quadratic_loss(car.alpha_k_per_w, kp);
+    const double p_kdc_minus = physics::with_quadratic_loss(car.alpha_k_per_w, km);
+    const double p_hdc = physics::with_quadratic_loss(car.alpha_h_per_w, p_h);
+    const double p_b = p_kdc_plus + p_kdc_minus + p_hdc + car.p_aux_w;
+    const double p_i = physics::battery_internal_power_w(car, p_b);
+
+    tr.s_m[i] = p.track.s_m[i];
+    tr.t_s[i] = t;
+    tr.v_mps[i] = v0;
+    tr.e_f_j[i] = e_f;
+    tr.e_b_j[i] = e_b;
+    tr.p_f_w[i] = pf;
+    tr.p_e_w[i] = p_e;
+    tr.p_k_w[i] = kp + km;
+    tr.p_h_w[i] = p_h;
+    tr.p_b_w[i] = p_b;
+    // The axle split (lap_model.hpp): while braking (B above the relaxation scale, or (55)
+    // holding), eps = 0 and (51)-(52) split B; otherwise the car is not braking in the sense of
+    // (54) and the few watts of B are split at the limit of (55), leaving eps = u + ... > 0.
+    const double u = pu_rear_power_w(car, pf, w, kp, km);
+    double front = front_brake_power_w(bb, u, brakes), rear = rear_brake_power_w(bb, u, brakes);
+    if (!p.model.brake_balance) {
+      front = brakes;
+      rear = 0.0;
+    } else if (front < bb.k_fric * rear) {
+      rear = brakes / (1.0 + bb.k_fric);
+      front = brakes - rear;
+    }
+    tr.p_brake_front_w[i] = front;
+    tr.p_brake_rear_w[i] = rear;
+    tr.r_wg[i] = pf > 1.0 ? std::clamp(w / pf, 0.0, 1.0) : 0.0;
+    const double eps = u - rear + bb.k_tot * front;  // (52)
+    tr.brake_balance_slack_w[i] = eps;
+
+    // Grip usage at node i: the mean of its two intervals' forces at its speed (lap_pieces.hpp),
+    // reported on the half-ellipse of that force's sign; the interval's own check at its mean
+    // speed enters the maximum.
+    const IntervalGeometry& gp = d.geometry[(i + n - 1) % n];
+    const double vm = interval_state(nlp, sc, (i + n - 1) % n).v0;
+    const double f_p = propulsive_force_n(car, g, v0, v1, p.mass_kg);
+    const double f_node = 0.5 * (propulsive_force_n(car, gp, vm, v0, p.mass_kg) + f_p);
+    const double node_usage = grip_usage(car, f_node, v0, g.curvature0_per_m, p.mass_kg);
+    const double lateral = lateral_usage(car, v0, g.curvature0_per_m, p.mass_kg);
+    tr.grip_traction[i] = f_node >= 0.0 ? node_usage : lateral;
+    tr.grip_braking[i] = f_node < 0.0 ? node_usage : lateral;
+    interval_grip_max =
+        std::max(interval_grip_max,
+                 grip_usage(car, f_p, 0.5 * (v0 + v1), g.mean_curvature_per_m(), p.mass_kg));
+
+    en.fuel_j += pf * dt;
+    en.es_to_k_j += p_kdc_plus * dt;
+    en.k_to_es_j -= p_kdc_minus * dt;
+    en.mgu_h_j -= p_hdc * dt;
+    en.aux_j += car.p_aux_w * dt;
+    en.battery_delta_j -= p_i * dt;
+    if (p.model.brake_balance) {
+      comp = std::max(comp, std::min(brakes, eps));  // (54)
+      comp =
+          std::max(comp, std::min(brakes, bb.k_fric * (u + bb.k_tot * brakes) / (1.0 + bb.k_tot) -
+                                              (brakes - u) / (1.0 + bb.k_tot)));  // (55)
+    }
+    split = std::max(split, std::min(kp, -km));
+    t += dt;
+    e_f += pf * dt;
+    e_b -= p_i * dt;
+  }
+  sol.lap_time_s = t;
+  dg.complementarity_max_w = comp;
+  dg.mgu_k_split_max_w = split;
+  dg.penalty_s = nlp.penalty(x.data());
+  dg.fuel_residual_j = p.model.fuel_energy ? en.fuel_j - p.fuel_j : 0.0;
+  dg.battery_residual_j = p.model.battery_energy ? en.battery_delta_j - p.battery_delta_j : 0.0;
+  dg.max_grip_usage = interval_grip_max;
+  for (int i = 0; i < n; ++i)
+    dg.max_grip_usage = std::max({dg.max_grip_usage, tr.grip_traction[i], tr.grip_braking[i]});
+  {
+    const auto& g = nlp.g();
+    const auto& lo = nlp.setup().g_l;
+    const auto& hi = nlp.setup().g_u;
+    double worst = 0.0;
+    for (int r = 0; r < l.m; ++r) worst = std::max({worst, lo[r] - g[r], g[r] - hi[r]});
+    dg.max_constraint_violation = worst;
+  }
+
+  const auto& lambda = nlp.lambda();
+  if (sol.converged()) {
+    LapSensitivities& s = sol.sensitivities;
+    s.valid = true;
+    if (l.row_fuel >= 0) s.dt_dfuel_s_per_j = -lambda[l.row_fuel] / sc.e_j;
+    if (l.row_battery >= 0) {
+      s.dt_dbattery_s_per_j = lambda[l.row_battery] / sc.e_j;
+    } else if (l.battery_states && p.model.battery_energy) {
+      s.dt_dbattery_s_per_j = lambda[l.interval_row(n - 1, l.row_battery_state)] / sc.e_j;
+    }
+    s.dt_dmass_s_per_kg = nlp.mass_derivative(x.data(), lambda.data(), 1.0);
+  }
+
+  sol.warm_start.x = x;
+  sol.warm_start.z_l = nlp.z_l();
+  sol.warm_start.z_u = nlp.z_u();
+  sol.warm_start.lambda = lambda;
+  sol.warm_start.nodes = static_cast<std::size_t>(n);
+  sol.warm_start.layout_key = l.key();
+
+  switch (sol.status) {
+    case LapStatus::kOptimal:
+      sol.reason = "optimal: lap time " + fmt(t, 7) + " s";
+      break;
+    case LapStatus::kAcceptable:
+      sol.reason = "converged to Ipopt's acceptable tolerance only: lap time " + fmt(t, 7) + " s";
+      break;
+    case LapStatus::kInfeasible:
+      sol.reason = "infeasible: " + describe_violation(p, d, nlp, sol);
+      break;
+    case LapStatus::kIterationLimit:
+      sol.reason = "iteration limit reached after " + std::to_string(dg.iterations) +
+                   " iterations; at the last point: " + describe_violation(p, d, nlp, sol);
+      break;
+    case LapStatus::kTimeLimit:
+      sol.reason = "time limit reached after " + std::to_string(dg.iterations) +
+                   " iterations; at the last point: " + describe_violation(p, d, nlp, sol);
+      break;
+    default:
+      sol.reason = "numerical failure (Ipopt return code " + std::to_string(dg.ipopt_return_code) +
+                   "); at the last point: " + describe_violation(p, d, nlp, sol);
+      break;
+  }
+}
+
+}  // namespace pitwall::engine::lap

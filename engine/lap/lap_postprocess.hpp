@@ -1,0 +1,31 @@
+#pragma once
+// From Ipopt's final point to a LapSolution: physical trajectories, energy totals, residuals of
+// the constraints, sensitivities, the warm start, and a reason for every status (internal to
+// engine/lap).
+#include "engine/lap/lap_nlp.hpp"
+#include "engine/lap/lap_problem.hpp"
+#include "engine/lap/lap_setup.hpp"
+#include "engine/lap/lap_solution.hpp"
+
+namespace pitwall::engine::lap {
+
+// The brake-balance check of a phase-1 solution (no (55) coupling): the largest natural
+// residual min(B, (55) violation) in W of the vanishing constraint "B = 0 or (55)", and the
+// regime each interval must have by the sign of r = P_p + c_s P_e0 (lap_setup.hpp).
+struct BrakeCheck {
+  double residual_w = 0.0;
+  std::vector<signed char> regime;
+};
+BrakeCheck check_brake_balance(const LapProblem& problem, const Car& effective_car,
+                               const ProblemData& data, const LapNlp& nlp);
+
+// Whether (55) is active on any braking interval of a regime-fixed solution (within 1 W).
+bool brake_balance_binds(const Car& effective_car, const ProblemData& data,
+                         const std::vector<signed char>& regime, const LapNlp& nlp);
+
+// Fills everything but the Ipopt diagnostics already set by the caller; keeps sol.status and
+// writes sol.reason (for kInfeasible: the violated limit with its numbers).
+void postprocess(const LapProblem& problem, const Car& effective_car, const ProblemData& data,
+                 const LapNlp& nlp, LapSolution& sol);
+
+}  // namespace pitwall::engine::lap

@@ -1,0 +1,85 @@
+#pragma once
+// The minimum-lap-time problem (Duhr et al. 2023, Problem 2, eqs. 14-55) as plain structs:
+// what to solve (LapProblem) and how (LapOptions). The solver is engine/lap/lap_solver.hpp;
+// the formulation is documented in docs/lap-solver.md.
+#include <string>
+#include <vector>
+
+#include "engine/model/car.hpp"
+#include "engine/model/error.hpp"
+#include "engine/model/regulations.hpp"
+#include "engine/model/track.hpp"
+
+namespace pitwall::engine {
+
+// Pit-stop laps (paper, Appendix A): the pit-lane speed limit on [s_pit_entry, S] (in-lap,
+// eq. 70) or on [0, s_pit_exit] (out-lap, eq. 71). The track must have a pit lane.
+enum class PitVariant { kNone, kInLap, kOutLap };
+
+// Variants are switches on one problem, not copies of it.
+struct LapVariant {
+  bool battery_path_bounds = false;  // eqs. (40)-(41): 0 <= E_b(s) <= window on the whole lap
+  PitVariant pit = PitVariant::kNone;
+};
+
+// Limits that can be switched off, for validation runs (e.g. the NLP against the QSS lap,
+// which has unlimited energy and no brake-balance coupling). Production solves keep all on.
+struct LapModelSwitches {
+  bool fuel_energy = true;           // (36): E_f(S) = Delta E_f
+  bool battery_energy = true;        // (39): E_b(S) = E_b,init + Delta E_b
+  bool per_lap_mgu_k_limits = true;  // store -> MGU-K and MGU-K -> store DC energy per lap
+  bool brake_balance = true;         // (51)-(55); off: friction brakes free, no coupling
+};
+
+struct LapProblem {
+  Track track;  // sampled at the step of the discretisation (docs/lap-solver.md)
+  Car car;
+  Regulations rules;
+  double fuel_j = 0.0;           // Delta E_f, chemical fuel energy of the lap (36)
+  double battery_delta_j = 0.0;  // Delta E_b (39), > 0 charges the store
+  double mass_kg = 0.0;          // car mass for the lap (constant over it, as in the paper)
+  double battery_init_j = 0.0;   // E_b,init (38); matters only with battery_path_bounds
+  LapVariant variant;
+  LapModelSwitches model;
+};
+
+// Brake balance and MGU-K split (docs/lap-solver.md, "Brake balance", "MGU-K split").
+// (54)-(55) bind only where fuel is burned against the brakes (the rising branch of Fig. 8).
+// The solver first solves without the (55) coupling; if the result puts more than
+// brake_balance_tolerance_w of PU power against the friction brakes beyond (55), it fixes each
+// interval's regime from the sign of r = P_p + c_s P_e0 (braking where the car decelerates
+// faster than engine-drag coasting, which (22)-(23), (51)-(55) require) and solves again with
+// (55) as a linear row on the braking intervals and no friction braking elsewhere: exact, no
+// relaxation. The MGU-K split P_k = P_k+ + P_k- is kept complementary by the exact penalty
+// mgu_k_split_weight_s * sum_i P_k+ (-P_k-) (forces in 10 kN).
+struct LapRelaxation {
+  double brake_balance_tolerance_w = 10.0;
+  double mgu_k_split_weight_s = 1e-2;
+  double control_regularization_s = 0.0;  // s per (10 kN)^2 per interval
+};
+
+struct LapOptions {
+  double tolerance = 1e-6;       // Ipopt tol (scaled KKT error)
+  int max_iterations = 500;      // Ipopt max_iter
+  double max_cpu_time_s = 30.0;  // wall-clock limit of one solve; always set
+  LapRelaxation relaxation;
+  int print_level = 0;  // Ipopt print_level (0 = silent, 5 = per iteration)
+  bool print_timing_statistics = false;
+  bool derivative_check = false;  // Ipopt derivative_test = second-order (slow; small tracks)
+  // Linear-solver ordering for MUMPS (Ipopt mumps_pivot_order): 0 AMD, 2 AMF, 4 PORD, 6 QAMD,
+  // 7 automatic.
+  int mumps_pivot_order = 7;
+  // Expert: extra Ipopt options in ipopt.opt syntax ("name value" per line), applied last.
+  std::string ipopt_options;
+
+  std::vector<FieldProblem> problems() const;  // empty when valid
+  bool IsValid() const { return problems().empty(); }
+  void validate() const;  // throws InputError naming each bad field
+};
+
+// Checks the problem (track sampling, car and rule values the NLP needs, mass, allocations,
+// variant against the track). Throws InputError naming the fields.
+void validate_lap_problem(const LapProblem& problem);
+std::vector<FieldProblem> lap_problem_problems(const LapProblem& problem);
+
+}  // namespace pitwall::engine

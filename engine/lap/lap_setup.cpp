@@ -1,0 +1,184 @@
+#include "engine/lap/lap_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/model/physics.hpp"
+
+namespace pitwall::engine::lap {
+namespace {
+
+constexpr double kInf = 1e20;  // Ipopt treats |bound| >= 1e19 as no bound
+constexpr double kMinSpeedMps = 1.0;
+constexpr double kMaxSpeedMps = 150.0;
+
+}  // namespace
+
+PowerLimits power_limits(const Car& car, const Regulations& rules) {
+  PowerLimits l;
+  l.fuel_power_max_w = fuel_power_max_w(rules, car.h_lhv_j_per_kg);
+  l.deploy_max_w = physics::mgu_k_deploy_limit_w(car, rules, 0.0);
+  l.harvest_max_w = physics::mgu_k_harvest_limit_w(car, rules);
+  return l;
+}
+
+ProblemData build_problem_data(const LapProblem& p, const Car& car, const PowerLimits& limits) {
+  ProblemData d;
+  const Track& t = p.track;
+  const int n = static_cast<int>(t.size());
+  d.geometry.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    IntervalGeometry& g = d.geometry[i];
+    g.ds_m = t.step_m;
+    g.curvature0_per_m = t.curvature_per_m[i];
+    g.curvature1_per_m = t.curvature_per_m[j];
+    g.drag_curvature_per_m =
+        0.5 * (std::abs(t.curvature_per_m[i]) + std::abs(t.curvature_per_m[j]));
+    g.slope_rad = 0.5 * (t.slope_rad[i] + t.slope_rad[j]);
+  }
+  for (int i = 0; i < n; ++i) {
+    const IntervalGeometry& prev = d.geometry[(i + n - 1) % n];
+    d.geometry[i].prev_drag_curvature_per_m = prev.drag_curvature_per_m;
+    d.geometry[i].prev_slope_rad = prev.slope_rad;
+  }
+  d.v_cap_mps.assign(n, kMaxSpeedMps);
+  const double v_pit = p.rules.pit_lane_speed_limit_mps;
+  if (p.variant.pit == PitVariant::kInLap) {
+    // (70): v <= v_pit on [s_pit_entry, S]; s = S is node 0 (periodic lap).
+    for (int j = 0; j < n; ++j)
+      if (t.s_m[j] >= t.pit_entry_m) d.v_cap_mps[j] = v_pit;
+    d.v_cap_mps[0] = v_pit;
+  } else if (p.variant.pit == PitVariant::kOutLap) {
+    // (71): v <= v_pit on [0, s_pit_exit].
+    for (int j = 0; j < n; ++j)
+      if (t.s_m[j] <= t.pit_exit_m) d.v_cap_mps[j] = v_pit;
+  }
+  d.bb.k_tot = car.k_bb_tot;
+  d.bb.k_fric = car.k_bb_fric;
+  d.r_wg_guess = physics::wastegate_for_max_power(car);
+
+  GuessInputs in;
+  in.car = &car;
+  in.bb = d.bb;
+  in.brake_balance = p.model.brake_balance;
+  in.geometry = &d.geometry;
+  in.v_cap_mps = d.v_cap_mps;
+  in.mass_kg = p.mass_kg;
+  in.fuel_power_max_w = limits.fuel_power_max_w;
+  in.deploy_max_w = limits.deploy_max_w;
+  in.harvest_max_w = limits.harvest_max_w;
+  in.r_wg = d.r_wg_guess;
+  d.guess = make_initial_guess(in);
+  return d;
+}
+
+std::vector<signed char> regime_of_profile(const Car& car, const ProblemData& d,
+                                           const std::vector<double>& v, double mass_kg) {
+  constexpr double kCoastingW = 100.0;  // |r| below this counts as coasting, not braking
+  const int n = static_cast<int>(v.size());
+  std::vector<signed char> regime(n, kRegimeNotBraking);
+  for (int i = 0; i < n; ++i) {
+    const double v0 = v[i], v1 = v[(i + 1) % n];
+    const double p_p = propulsive_force_n(car, d.geometry[i], v0, v1, mass_kg) * 0.5 * (v0 + v1);
+    if (p_p + car.c_s * car.p_e0_w < -kCoastingW) regime[i] = kRegimeBraking;
+  }
+  return regime;
+}
+
+NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& limits,
+                     const ProblemData& d, const LapOptions& options,
+                     const std::vector<signed char>& regime) {
+  const Regulations& r = p.rules;
+  const int n = static_cast<int>(d.geometry.size());
+  const bool per_lap = p.model.per_lap_mgu_k_limits;
+  NlpSetup s;
+  s.layout = make_layout(n, p.variant.battery_path_bounds, p.model.brake_balance,
+                         p.model.fuel_energy, per_lap && std::isfinite(r.es_to_k_max_per_lap_j),
+                         per_lap && std::isfinite(r.k_to_es_max_per_lap_j), p.model.battery_energy);
+  const NlpLayout& l = s.layout;
+  s.car = car;
+  s.ctx.bb = d.bb;
+  s.ctx.sc = d.sc;
+  s.ctx.mgu_k_split_weight = options.relaxation.mgu_k_split_weight_s;
+  s.ctx.control_regularization = options.relaxation.control_regularization_s;
+  s.ctx.fuel_power_max_w = limits.fuel_power_max_w;
+  s.ctx.deploy_max_w = limits.deploy_max_w;
+  s.ctx.harvest_max_w = limits.harvest_max_w;
+  s.geometry = d.geometry;
+  s.mass_kg = p.mass_kg;
+
+  const Scales& sc = d.sc;
+  s.x_l.assign(l.n, 0.0);
+  s.x_u.assign(l.n, 0.0);
+  s.x0.assign(l.n, 0.0);
+  const Guess& g = d.guess;
+  const double e_end = p.battery_init_j + p.battery_delta_j;
+  for (int i = 0; i < n; ++i) {
+    auto set = [&](int slot, double lo, double hi, double x0) {
+      const int k = l.var(i, slot);
+      s.x_l[k] = lo;
+      s.x_u[k] = hi;
+      s.x0[k] = std::clamp(x0, lo, hi);
+    };
+    // Guess controls as energies per metre over the guess's mean speed.
+    const double v_mean = 0.5 * (g.v_mps[i] + g.v_mps[(i + 1) % n]);
+    const double to_f = 1.0 / (v_mean * sc.f_n);
+    set(kSlotY, kMinSpeedMps * kMinSpeedMps / sc.v2, d.v_cap_mps[i] * d.v_cap_mps[i] / sc.v2,
+        g.v_mps[i] * g.v_mps[i] / sc.v2);
+    set(kSlotFa, 0.0, kInf, (g.p_f_w[i] - g.w_w[i]) * to_f);
+    set(kSlotFw, 0.0, kInf, g.w_w[i] * to_f);
+    set(kSlotFkp, 0.0, limits.deploy_max_w > 0.0 ? kInf : 0.0, g.p_k_plus_w[i] * to_f);
+    set(kSlotFkm, limits.harvest_max_w > 0.0 ? -kInf : 0.0, 0.0, g.p_k_minus_w[i] * to_f);
+    const signed char mode = regime.empty() ? static_cast<signed char>(kRegimeFree) : regime[i];
+    set(kSlotFb, 0.0, mode == kRegimeNotBraking ? 0.0 : kInf, g.brakes_w[i] * to_f);
+    if (l.battery_states) {
+      const double e0 = p.battery_init_j / sc.e_j;
+      const double ramp = (p.battery_init_j + p.battery_delta_j * i / n) / sc.e_j;
+      if (i == 0)
+        set(kSlotEb, e0, e0, e0);  // (38), fixed
+      else
+        set(kSlotEb, 0.0, r.battery_window_j / sc.e_j, ramp);  // (40)-(41)
+    }
+  }
+
+  s.g_l.assign(l.m, 0.0);
+  s.g_u.assign(l.m, 0.0);
+  for (int i = 0; i < n; ++i) {
+    auto row = [&](int offset, double lo, double hi) {
+      if (offset < 0) return;
+      s.g_l[l.interval_row(i, offset)] = lo;
+      s.g_u[l.interval_row(i, offset)] = hi;
+    };
+    row(l.row_power, 0.0, 0.0);            // (20), (22)
+    row(l.row_interval_grip, -kInf, 1.0);  // (43)-(47) on the interval
+    row(l.row_node_grip, -kInf, 1.0);      // (43)-(47) at its start node
+    row(l.row_fuel_power, -kInf, 0.0);     // (27)
+    row(l.row_deploy_power, -kInf, 0.0);   // MGU-K deploy power limit
+    row(l.row_harvest_power, -kInf, 0.0);  // MGU-K harvest power limit
+    row(l.row_rear_brake, 0.0, kInf);      // (23) rear, from (51)-(52)
+    // (55) on braking intervals; elsewhere a bound that never binds keeps the row's shape.
+    row(l.row_brake_balance, !regime.empty() && regime[i] == kRegimeBraking ? 0.0 : -1e6, kInf);
+    if (l.battery_states) {
+      // (37) per interval; the last one ends at E_b(S) = E_b,init + Delta E_b (39).
+      if (i + 1 < n)
+        row(l.row_battery_state, 0.0, 0.0);
+      else if (p.model.battery_energy)
+        row(l.row_battery_state, -e_end / sc.e_j, -e_end / sc.e_j);
+      else
+        row(l.row_battery_state, -kInf, kInf);
+    }
+  }
+  auto lap_row = [&](int row, double lo, double hi) {
+    if (row < 0) return;
+    s.g_l[row] = lo;
+    s.g_u[row] = hi;
+  };
+  lap_row(l.row_fuel, p.fuel_j / sc.e_j, p.fuel_j / sc.e_j);  // (36)
+  lap_row(l.row_deploy, -kInf, r.es_to_k_max_per_lap_j / sc.e_j);
+  lap_row(l.row_harvest, -kInf, r.k_to_es_max_per_lap_j / sc.e_j);
+  lap_row(l.row_battery, -p.battery_delta_j / sc.e_j, -p.battery_delta_j / sc.e_j);  // (39)
+  return s;
+}
+
+}  // namespace pitwall::engine::lap

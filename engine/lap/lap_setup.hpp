@@ -1,0 +1,50 @@
+#pragma once
+// From a LapProblem to the NLP's data: interval geometry, speed caps of the variants, power
+// limits, the initial guess, variable and row bounds (internal to engine/lap).
+#include <vector>
+
+#include "engine/lap/lap_guess.hpp"
+#include "engine/lap/lap_nlp.hpp"
+#include "engine/lap/lap_problem.hpp"
+
+namespace pitwall::engine::lap {
+
+struct PowerLimits {
+  double fuel_power_max_w = 0.0;  // (27)
+  double deploy_max_w = 0.0;      // MGU-K shaft deploy limit, min(car, rules)
+  double harvest_max_w = 0.0;     // MGU-K shaft harvest limit (magnitude)
+};
+
+PowerLimits power_limits(const Car& effective_car, const Regulations& rules);
+
+struct ProblemData {
+  std::vector<IntervalGeometry> geometry;  // interval i = [s_i, s_{i+1 mod n}]
+  std::vector<double> v_cap_mps;           // per node: pit-lane limit of the variant, or none
+  BrakeBalance bb;
+  Scales sc;
+  double r_wg_guess = 1.0;
+  Guess guess;
+};
+
+ProblemData build_problem_data(const LapProblem& problem, const Car& effective_car,
+                               const PowerLimits& limits);
+
+// Per-interval brake regime (docs/lap-solver.md, "Brake balance").
+enum BrakeRegime : signed char {
+  kRegimeFree = 0,        // friction brakes free, (55) not imposed (phase 1)
+  kRegimeBraking = 1,     // (55) imposed as a row; the car decelerates at least as in coasting
+  kRegimeNotBraking = 2,  // no friction braking, B = 0
+};
+
+// The regime each interval of a speed profile (node speeds) must have: braking where
+// r = P_p + c_s P_e0 < 0, i.e. where the car decelerates faster than coasting against the
+// engine drag, which (22)-(23) and (51)-(55) allow only with the friction brakes on.
+std::vector<signed char> regime_of_profile(const Car& effective_car, const ProblemData& data,
+                                           const std::vector<double>& v_mps, double mass_kg);
+
+// `regime`: one entry per interval, or empty for all kRegimeFree.
+NlpSetup build_setup(const LapProblem& problem, const Car& effective_car, const PowerLimits& limits,
+                     const ProblemData& data, const LapOptions& options,
+                     const std::vector<signed char>& regime);
+
+}  // namespace pitwall::engine::lap

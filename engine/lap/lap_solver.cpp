@@ -1,0 +1,375 @@
+#include "engine/lap/lap_solver.hpp"
+
+#include <malloc.h>
+#include <IpIpoptApplication.hpp>
+#include <IpJournalist.hpp>
+#include <IpSolveStatistics.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+#include <string>
+
+#include "engine/lap/lap_guess.hpp"
+#include "engine/lap/lap_nlp.hpp"
+#include "engine/lap/lap_postprocess.hpp"
+#include "engine/lap/lap_setup.hpp"
+#include "engine/model/physics.hpp"
+
+namespace pitwall::engine {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using lap::NlpLayout;
+using lap::NlpSetup;
+
+// Collects what Ipopt prints at warning level (the derivative checker's report).
+class CaptureJournal : public Ipopt::Journal {
+ public:
+  CaptureJournal() : Ipopt::Journal("pitwall-capture", Ipopt::J_WARNING) {}
+  std::string text;
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
+    text += str;
+  }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
+                  va_list ap) override {
+    char buffer[2048];
+    std::vsnprintf(buffer, sizeof buffer, format, ap);
+    text += buffer;
+  }
+  void FlushBufferImpl() override {}
+};
+
+// MUMPS allocates and clears its factor storage at every factorisation; with glibc's default
+// thresholds those blocks are mmap'ed and returned to the kernel each time, and the page faults
+// cost 10-15 % of a solve. Keep them in the heap instead (process-wide, set once; the service
+// runs solves in dedicated worker processes).
+void keep_large_allocations_in_heap() {
+  static const bool done = [] {
+    mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+    return true;
+  }();
+  (void)done;
+}
+
+Car effective_car(const Car& car, const Regulations& rules) {
+  Car out = car;
+  out.has_mgu_h = car.has_mgu_h && rules.mgu_h_allowed;
+  return out;
+}
+
+std::string mj(double j) {
+  std::ostringstream s;
+  s.precision(4);
+  s << j / 1e6 << " MJ";
+  return s.str();
+}
+
+// Cheap necessary conditions, checked before Ipopt. Empty when none is violated.
+std::string precheck(const LapProblem& p, const Car& car, const lap::PowerLimits& limits) {
+  const Regulations& r = p.rules;
+  if (p.variant.battery_path_bounds) {
+    const double end = p.battery_init_j + p.battery_delta_j;
+    if (end < 0.0 || end > r.battery_window_j)
+      return "battery path bounds (40)-(41): E_b,init + Delta E_b = " + mj(end) +
+             " lies outside the store window [0, " + mj(r.battery_window_j) + "]";
+  }
+  if (p.model.battery_energy && p.battery_delta_j > 0.0 && p.model.per_lap_mgu_k_limits &&
+      std::isfinite(r.k_to_es_max_per_lap_j)) {
+    // Charge sources: MGU-K DC harvest (per-lap limit) and MGU-H DC harvest, at most
+    // |eta_h,closed| of the fuel energy; auxiliaries and losses only take energy away.
+    const double h_max = car.has_mgu_h ? -std::min(car.eta_h_wg_closed, car.eta_h_wg_open) : 0.0;
+    const double recoverable = r.k_to_es_max_per_lap_j + h_max * p.fuel_j;
+    if (p.battery_delta_j > recoverable)
+      return "battery charge Delta E_b = " + mj(p.battery_delta_j) +
+             " exceeds what the MGUs can recover in a lap: MGU-K -> store limit " +
+             mj(r.k_to_es_max_per_lap_j) + " + MGU-H at most " + mj(h_max * p.fuel_j) +
+             " from the allocated fuel";
+  }
+  if (p.model.battery_energy && p.battery_delta_j < 0.0 && p.model.per_lap_mgu_k_limits &&
+      std::isfinite(r.es_to_k_max_per_lap_j) && limits.deploy_max_w <= 0.0 && car.p_aux_w <= 0.0)
+    return "battery discharge Delta E_b = " + mj(p.battery_delta_j) +
+           " but the MGU-K cannot deploy (power limit 0) and there are no auxiliaries";
+  return {};
+}
+
+LapStatus map_status(Ipopt::ApplicationReturnStatus s, bool time_stop) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return LapStatus::kOptimal;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return LapStatus::kAcceptable;
+    case Ipopt::Infeasible_Problem_Detected:
+      return LapStatus::kInfeasible;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return LapStatus::kIterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return LapStatus::kTimeLimit;
+    case Ipopt::User_Requested_Stop:
+      return time_stop ? LapStatus::kTimeLimit : LapStatus::kNumericalFailure;
+    default:
+      return LapStatus::kNumericalFailure;
+  }
+}
+
+int count_derivative_errors(const std::string& text) {
+  if (text.find("No errors detected by derivative checker") != std::string::npos) return 0;
+  const auto pos = text.find("Derivative checker detected");
+  if (pos == std::string::npos) return -1;
+  return std::atoi(text.c_str() + pos + std::string("Derivative checker detected").size());
+}
+
+// Ipopt settings, tuned on the Bahrain lap (docs/lap-solver.md, "Solver settings"). The lap
+// time's multipliers are ~1e-3..1e-1 s per unit, so the objective is scaled up to make them
+// O(1); a cold start sits on many bounds, so it is pushed 1 % inside; a monotone barrier avoids
+// the adaptive rule's extra factorisations and detours. MUMPS's own scalings cost more than they
+// help on this system, which is scaled by construction (lap_pieces.hpp).
+void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, bool warm,
+                     double time_limit_s) {
+  o.SetStringValue("sb", "yes");
+  o.SetIntegerValue("print_level", options.print_level);
+  o.SetNumericValue("tol", options.tolerance);
+  o.SetNumericValue("acceptable_tol", std::max(1e-4, 100.0 * options.tolerance));
+  o.SetIntegerValue("max_iter", options.max_iterations);
+  o.SetNumericValue("max_cpu_time", time_limit_s);
+  o.SetStringValue("linear_solver", "mumps");
+  o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
+  o.SetIntegerValue("mumps_permuting_scaling", 0);
+  o.SetIntegerValue("mumps_scaling", 0);
+  o.SetIntegerValue("mumps_mem_percent", 5);
+  o.SetStringValue("print_timing_statistics", options.print_timing_statistics ? "yes" : "no");
+  o.SetStringValue("nlp_scaling_method", "none");
+  o.SetNumericValue("obj_scaling_factor", 100.0);
+  o.SetStringValue("mu_strategy", "monotone");
+  if (warm) {
+    o.SetNumericValue("mu_init", 1e-3);
+    o.SetStringValue("warm_start_init_point", "yes");
+    o.SetNumericValue("warm_start_bound_push", 1e-3);
+    o.SetNumericValue("warm_start_bound_frac", 1e-3);
+    o.SetNumericValue("warm_start_slack_bound_push", 1e-3);
+    o.SetNumericValue("warm_start_slack_bound_frac", 1e-3);
+    o.SetNumericValue("warm_start_mult_bound_push", 1e-3);
+  } else {
+    o.SetStringValue("warm_start_init_point", "no");
+    o.SetNumericValue("mu_init", 1e-2);
+    o.SetNumericValue("bound_push", 1e-2);
+    o.SetNumericValue("bound_frac", 1e-2);
+  }
+  if (options.derivative_check) {
+    o.SetStringValue("derivative_test", "second-order");
+    o.SetNumericValue("derivative_test_tol", 1e-4);
+    o.SetNumericValue("derivative_test_perturbation", 1e-7);
+  }
+}
+
+// One Ipopt run on the NLP with the given brake regimes, from the guess or a warm start.
+struct Phase {
+  Ipopt::SmartPtr<lap::LapNlp> nlp;
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+  double ipopt_s = 0.0;
+  int iterations = 0;
+  bool warm = false;
+  bool init_failed = false;
+  std::string checker_text;
+};
+
+Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimits& limits,
+                const lap::ProblemData& data, const LapOptions& options,
+                const std::vector<signed char>& regime, const WarmStart* warm, double time_limit_s,
+                LapSolution& sol) {
+  Phase out;
+  NlpSetup setup = lap::build_setup(problem, car, limits, data, options, regime);
+  const NlpLayout& layout = setup.layout;
+  if (warm != nullptr && !warm->empty()) {
+    if (warm->layout_key == layout.key() && warm->x.size() == static_cast<std::size_t>(layout.n) &&
+        warm->lambda.size() == static_cast<std::size_t>(layout.m)) {
+      out.warm = true;
+      setup.x0 = warm->x;
+      // Keep the start inside the (possibly changed) bounds.
+      for (int k = 0; k < layout.n; ++k)
+        setup.x0[k] = std::clamp(setup.x0[k], setup.x_l[k], setup.x_u[k]);
+      setup.z_l0 = warm->z_l;
+      setup.z_u0 = warm->z_u;
+      setup.lambda0 = warm->lambda;
+      setup.warm_start = true;
+    } else {
+      sol.warnings.push_back(
+          "warm start ignored: it belongs to another track sampling, variant or switch set");
+    }
+  }
+  setup.wall_time_limit_s = time_limit_s;
+
+  out.nlp = new lap::LapNlp(std::move(setup));
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
+  Ipopt::SmartPtr<CaptureJournal> capture;
+  configure_ipopt(*app->Options(), options, out.warm, time_limit_s);
+  if (options.derivative_check) {
+    capture = new CaptureJournal();
+    capture->SetAllPrintLevels(Ipopt::J_WARNING);
+  }
+  if (!options.ipopt_options.empty()) {
+    std::istringstream extra(options.ipopt_options);
+    if (!app->Options()->ReadFromStream(*app->Jnlst(), extra)) {
+      sol.status = LapStatus::kInvalidInput;
+      sol.reason = "options.ipopt_options: Ipopt rejected the extra options";
+      sol.input_problems.push_back(
+          {"options.ipopt_options", "Ipopt rejected them", "valid Ipopt options"});
+      out.init_failed = true;
+      return out;
+    }
+  }
+  const Ipopt::ApplicationReturnStatus init = app->Initialize(std::string());
+  if (init != Ipopt::Solve_Succeeded) {
+    sol.status = LapStatus::kNumericalFailure;
+    sol.reason = "Ipopt failed to initialise (return code " + std::to_string(init) + ")";
+    out.init_failed = true;
+    return out;
+  }
+  if (Ipopt::IsValid(capture))
+    app->Jnlst()->AddJournal(Ipopt::SmartPtr<Ipopt::Journal>(Ipopt::GetRawPtr(capture)));
+  const auto t_ipopt = Clock::now();
+  out.status = app->OptimizeTNLP(Ipopt::GetRawPtr(out.nlp));
+  out.ipopt_s = std::chrono::duration<double>(Clock::now() - t_ipopt).count();
+  out.iterations = out.nlp->iterations();
+  if (auto stats = app->Statistics(); Ipopt::IsValid(stats))
+    out.iterations = stats->IterationCount();
+  if (Ipopt::IsValid(capture)) out.checker_text = capture->text;
+  return out;
+}
+
+}  // namespace
+
+LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, const WarmStart* warm) {
+  const auto t0 = Clock::now();
+  const std::clock_t c0 = std::clock();
+  LapSolution sol;
+  const IpoptSolveGuard guard;
+  if (!guard.acquired()) {
+    sol.status = LapStatus::kBusy;
+    sol.reason =
+        "another solve is running in this process; Ipopt 3.11.9 with MUMPS is not "
+        "thread-safe, so run one solve per process at a time (use worker processes)";
+    return sol;
+  }
+  sol.input_problems = lap_problem_problems(problem);
+  for (auto& p : options.problems())
+    sol.input_problems.push_back({"options." + p.field, p.message, p.limit});
+  if (!sol.input_problems.empty()) {
+    sol.status = LapStatus::kInvalidInput;
+    sol.reason = InputError(sol.input_problems).what();
+    return sol;
+  }
+
+  keep_large_allocations_in_heap();
+  const Car car = effective_car(problem.car, problem.rules);
+  const lap::PowerLimits limits = lap::power_limits(car, problem.rules);
+  if (car.k_bb_tot * car.k_bb_fric >= 1.0 && problem.model.brake_balance) {
+    sol.warnings.push_back(
+        "k_bb_tot * k_bb_fric >= 1: (52) and (55) together cap the friction braking at a few "
+        "times the MGU-K harvest power, forcing harvest in every braking zone");
+  }
+  if (!problem.rules.mgu_k_deploy_taper.empty()) {
+    sol.warnings.push_back(
+        "the regulation's speed-dependent MGU-K deploy taper is not modelled by the lap NLP; "
+        "its low-speed limit is used as a constant bound");
+  }
+  if (const std::string why = precheck(problem, car, limits); !why.empty()) {
+    sol.status = LapStatus::kInfeasible;
+    sol.reason = why;
+    sol.diagnostics.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return sol;
+  }
+
+  // ---- The NLP: phase 1 without the (55) coupling (or with the warm start's regimes), phase 2
+  // with the brake regimes fixed if phase 1 burned fuel against the brakes beyond (55).
+  const lap::ProblemData data = lap::build_problem_data(problem, car, limits);
+  std::vector<signed char> regime;
+  if (warm != nullptr && problem.model.brake_balance &&
+      warm->brake_regime.size() == problem.track.size())
+    regime = warm->brake_regime;
+  Phase phase =
+      run_phase(problem, car, limits, data, options, regime, warm, options.max_cpu_time_s, sol);
+  int iterations = phase.iterations;
+  double ipopt_s = phase.ipopt_s, eval_s = phase.nlp->evaluation_seconds();
+  const bool phase1_converged =
+      phase.status == Ipopt::Solve_Succeeded || phase.status == Ipopt::Solved_To_Acceptable_Level;
+  auto converged = [](const Phase& ph) {
+    return ph.status == Ipopt::Solve_Succeeded || ph.status == Ipopt::Solved_To_Acceptable_Level;
+  };
+  auto warm_from = [](const Phase& ph) {
+    WarmStart w;
+    w.x = ph.nlp->x();
+    w.z_l = ph.nlp->z_l();
+    w.z_u = ph.nlp->z_u();
+    w.lambda = ph.nlp->lambda();
+    w.layout_key = ph.nlp->layout().key();
+    return w;
+  };
+  auto time_left = [&] {
+    return std::max(
+        1e-3, options.max_cpu_time_s - std::chrono::duration<double>(Clock::now() - t0).count());
+  };
+  // Regimes inherited from a warm start hold the solution on its side of the kink of Fig. 8.
+  // If (55) binds nowhere, fuel is not burned against the brakes any more: solve again without
+  // the coupling from here, and keep that solution when it passes the brake check.
+  if (!regime.empty() && converged(phase) &&
+      !lap::brake_balance_binds(car, data, regime, *phase.nlp)) {
+    const WarmStart from = warm_from(phase);
+    Phase free = run_phase(problem, car, limits, data, options, {}, &from, time_left(), sol);
+    iterations += free.iterations;
+    ipopt_s += free.ipopt_s;
+    eval_s += free.nlp->evaluation_seconds();
+    if (converged(free) && lap::check_brake_balance(problem, car, data, *free.nlp).residual_w <=
+                               options.relaxation.brake_balance_tolerance_w) {
+      phase = std::move(free);
+      regime.clear();
+    }
+  }
+  if (problem.model.brake_balance && regime.empty() && phase1_converged) {
+    const lap::BrakeCheck check = lap::check_brake_balance(problem, car, data, *phase.nlp);
+    if (check.residual_w > options.relaxation.brake_balance_tolerance_w) {
+      const WarmStart from1 = warm_from(phase);
+      regime = check.regime;
+      phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol);
+      iterations += phase.iterations;
+      ipopt_s += phase.ipopt_s;
+      eval_s += phase.nlp->evaluation_seconds();
+      sol.diagnostics.brake_phases = 2;
+    }
+  }
+  if (phase.init_failed) return sol;
+
+  const lap::NlpLayout& layout = phase.nlp->layout();
+  sol.status = map_status(phase.status, phase.nlp->stopped_by_time_limit());
+  sol.diagnostics.ipopt_return_code = static_cast<int>(phase.status);
+  sol.diagnostics.iterations = iterations;
+  sol.diagnostics.ipopt_time_s = ipopt_s;
+  sol.diagnostics.evaluation_time_s = eval_s;
+  sol.diagnostics.variables = layout.n;
+  sol.diagnostics.constraints = layout.m;
+  sol.diagnostics.warm_started = phase.warm;
+  if (options.derivative_check) {
+    sol.diagnostics.derivative_check_output = phase.checker_text;
+    sol.diagnostics.derivative_check_errors = count_derivative_errors(phase.checker_text);
+  }
+  if (phase.nlp->x().empty() || phase.nlp->status() == Ipopt::UNASSIGNED) {
+    if (sol.status == LapStatus::kOptimal) sol.status = LapStatus::kNumericalFailure;
+    sol.reason = "Ipopt stopped before producing a point (return code " +
+                 std::to_string(static_cast<int>(phase.status)) + ")";
+  } else {
+    lap::postprocess(problem, car, data, *phase.nlp, sol);
+    sol.warm_start.brake_regime = regime;
+  }
+  sol.diagnostics.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  sol.diagnostics.cpu_time_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  return sol;
+}
+
+}  // namespace pitwall::engine

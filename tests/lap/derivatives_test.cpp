@@ -1,0 +1,268 @@
+// Exact derivatives of the lap NLP against central finite differences, block by block, at
+// random points; the mass sensitivity of the Lagrangian; and Ipopt's own second-order
+// derivative checker on a small track.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/lap/lap_nlp.hpp"
+#include "engine/lap/lap_setup.hpp"
+#include "engine/lap/lap_solver.hpp"
+#include "tests/lap/lap_fixtures.hpp"
+
+namespace pitwall {
+namespace {
+
+using engine::LapProblem;
+using engine::lap::LapNlp;
+using engine::lap::NlpSetup;
+
+// A small problem: a 300 m oval sampled at 10 m with every row type present.
+LapProblem small_problem(bool battery_states) {
+  LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(60.0, 25.0, 10.0));
+  p.fuel_j = 2.5e6;
+  p.variant.battery_path_bounds = battery_states;
+  return p;
+}
+
+// Half the intervals braking (so the (55) row is live), half not.
+std::vector<signed char> mixed_regime(std::size_t n) {
+  std::vector<signed char> r(n);
+  for (std::size_t i = 0; i < n; ++i)
+    r[i] = i % 2 ? engine::lap::kRegimeBraking : engine::lap::kRegimeFree;
+  return r;
+}
+
+NlpSetup make_setup(const LapProblem& p) {
+  const engine::Car car = p.car;
+  const auto limits = engine::lap::power_limits(car, p.rules);
+  const auto data = engine::lap::build_problem_data(p, car, limits);
+  engine::LapOptions options;
+  options.relaxation.control_regularization_s = 1e-4;  // exercise the term
+  return engine::lap::build_setup(p, car, limits, data, options, mixed_regime(p.track.size()));
+}
+
+struct Sizes {
+  int n = 0, m = 0, nnz_jac = 0, nnz_h = 0;
+};
+
+Sizes sizes(LapNlp& nlp) {
+  Sizes s;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp.get_nlp_info(s.n, s.m, s.nnz_jac, s.nnz_h, style);
+  return s;
+}
+
+// A random point around the guess: squared speeds within +-20 %, controls random in a box, so
+// that all terms are active and no grip function sits on its F_p = 0 seam.
+std::vector<double> random_point(const NlpSetup& setup, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.8, 1.2), c(0.05, 1.5);
+  std::vector<double> x = setup.x0;
+  const auto& l = setup.layout;
+  for (int i = 0; i < l.nodes; ++i) {
+    x[l.var(i, engine::lap::kSlotY)] *= u(rng);
+    x[l.var(i, engine::lap::kSlotFa)] = c(rng);
+    x[l.var(i, engine::lap::kSlotFw)] = c(rng);
+    x[l.var(i, engine::lap::kSlotFkp)] = 0.3 * c(rng);
+    x[l.var(i, engine::lap::kSlotFkm)] = -0.3 * c(rng);
+    x[l.var(i, engine::lap::kSlotFb)] = c(rng);
+    if (l.battery_states) x[l.var(i, engine::lap::kSlotEb)] = 2.0 + 0.5 * c(rng);
+  }
+  return x;
+}
+
+std::vector<double> dense_jacobian(LapNlp& nlp, const Sizes& s, const std::vector<double>& x) {
+  std::vector<int> rows(s.nnz_jac), cols(s.nnz_jac);
+  std::vector<double> vals(s.nnz_jac);
+  nlp.eval_jac_g(s.n, x.data(), true, s.m, s.nnz_jac, rows.data(), cols.data(), nullptr);
+  nlp.eval_jac_g(s.n, x.data(), true, s.m, s.nnz_jac, nullptr, nullptr, vals.data());
+  std::vector<double> dense(static_cast<std::size_t>(s.m) * s.n, 0.0);
+  for (int k = 0; k < s.nnz_jac; ++k) dense[rows[k] * s.n + cols[k]] += vals[k];
+  return dense;
+}
+
+// sigma grad f + J^T lambda.
+std::vector<double> lagrangian_gradient(LapNlp& nlp, const Sizes& s, const std::vector<double>& x,
+                                        double sigma, const std::vector<double>& lambda) {
+  std::vector<double> grad(s.n);
+  nlp.eval_grad_f(s.n, x.data(), true, grad.data());
+  for (double& g : grad) g *= sigma;
+  const auto jac = dense_jacobian(nlp, s, x);
+  for (int r = 0; r < s.m; ++r)
+    for (int k = 0; k < s.n; ++k) grad[k] += lambda[r] * jac[r * s.n + k];
+  return grad;
+}
+
+std::vector<double> dense_hessian(LapNlp& nlp, const Sizes& s, const std::vector<double>& x,
+                                  double sigma, const std::vector<double>& lambda) {
+  std::vector<int> rows(s.nnz_h), cols(s.nnz_h);
+  std::vector<double> vals(s.nnz_h);
+  nlp.eval_h(s.n, x.data(), true, sigma, s.m, lambda.data(), true, s.nnz_h, rows.data(),
+             cols.data(), nullptr);
+  nlp.eval_h(s.n, x.data(), true, sigma, s.m, lambda.data(), true, s.nnz_h, nullptr, nullptr,
+             vals.data());
+  std::vector<double> dense(static_cast<std::size_t>(s.n) * s.n, 0.0);
+  for (int k = 0; k < s.nnz_h; ++k) {
+    EXPECT_GE(rows[k], cols[k]) << "Hessian entries must be in the lower triangle";
+    dense[rows[k] * s.n + cols[k]] += vals[k];
+    if (rows[k] != cols[k]) dense[cols[k] * s.n + rows[k]] += vals[k];
+  }
+  return dense;
+}
+
+double scale_of(double a, double b) {
+  return std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+class DerivativesTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(DerivativesTest, JacobianMatchesFiniteDifferences) {
+  const NlpSetup setup = make_setup(small_problem(GetParam()));
+  LapNlp nlp(setup);
+  const Sizes s = sizes(nlp);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> x = random_point(setup, rng);
+    const auto jac = dense_jacobian(nlp, s, x);
+    std::vector<double> gp(s.m), gm(s.m);
+    double worst = 0.0;
+    for (int k = 0; k < s.n; ++k) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
+      const double xk = x[k];
+      x[k] = xk + h;
+      nlp.eval_g(s.n, x.data(), true, s.m, gp.data());
+      x[k] = xk - h;
+      nlp.eval_g(s.n, x.data(), true, s.m, gm.data());
+      x[k] = xk;
+      for (int r = 0; r < s.m; ++r) {
+        const double fd = (gp[r] - gm[r]) / (2.0 * h);
+        const double exact = jac[r * s.n + k];
+        const double err = std::abs(fd - exact) / scale_of(fd, exact);
+        worst = std::max(worst, err);
+        ASSERT_LT(err, 1e-6) << "row " << r << " (offset " << r % setup.layout.rows_per_interval
+                             << ") column " << k << ": exact " << exact << " fd " << fd;
+      }
+    }
+    EXPECT_LT(worst, 1e-6);
+  }
+}
+
+TEST_P(DerivativesTest, ObjectiveGradientMatchesFiniteDifferences) {
+  const NlpSetup setup = make_setup(small_problem(GetParam()));
+  LapNlp nlp(setup);
+  const Sizes s = sizes(nlp);
+  std::mt19937 rng(11);
+  std::vector<double> x = random_point(setup, rng);
+  std::vector<double> grad(s.n);
+  nlp.eval_grad_f(s.n, x.data(), true, grad.data());
+  for (int k = 0; k < s.n; ++k) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
+    const double xk = x[k];
+    double fp = 0.0, fm = 0.0;
+    x[k] = xk + h;
+    nlp.eval_f(s.n, x.data(), true, fp);
+    x[k] = xk - h;
+    nlp.eval_f(s.n, x.data(), true, fm);
+    x[k] = xk;
+    const double fd = (fp - fm) / (2.0 * h);
+    EXPECT_LT(std::abs(fd - grad[k]) / scale_of(fd, grad[k]), 1e-7) << "column " << k;
+  }
+}
+
+// Each block of the Lagrangian's Hessian on its own: the objective (sigma = 1) and each kind of
+// row (multipliers random on that kind only), against differences of the exact gradient.
+TEST_P(DerivativesTest, HessianBlocksMatchFiniteDifferences) {
+  const NlpSetup setup = make_setup(small_problem(GetParam()));
+  LapNlp nlp(setup);
+  const Sizes s = sizes(nlp);
+  const auto& l = setup.layout;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> lam(-1.0, 1.0);
+  std::vector<double> x = random_point(setup, rng);
+  // Blocks: -1 = objective, 0..rows_per_interval-1 = interval row kinds, and each lap row.
+  std::vector<int> blocks = {-1};
+  for (int r = 0; r < l.rows_per_interval; ++r) blocks.push_back(r);
+  for (int r = l.nodes * l.rows_per_interval; r < l.m; ++r) blocks.push_back(100 + r);
+  for (int block : blocks) {
+    std::vector<double> lambda(s.m, 0.0);
+    double sigma = 0.0;
+    if (block == -1) {
+      sigma = 1.0;
+    } else if (block < 100) {
+      for (int i = 0; i < l.nodes; ++i) lambda[l.interval_row(i, block)] = lam(rng);
+    } else {
+      lambda[block - 100] = lam(rng);
+    }
+    const auto hess = dense_hessian(nlp, s, x, sigma, lambda);
+    for (int k = 0; k < s.n; ++k) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
+      const double xk = x[k];
+      x[k] = xk + h;
+      const auto gp = lagrangian_gradient(nlp, s, x, sigma, lambda);
+      x[k] = xk - h;
+      const auto gm = lagrangian_gradient(nlp, s, x, sigma, lambda);
+      x[k] = xk;
+      for (int j = 0; j < s.n; ++j) {
+        const double fd = (gp[j] - gm[j]) / (2.0 * h);
+        const double exact = hess[j * s.n + k];
+        ASSERT_LT(std::abs(fd - exact) / scale_of(fd, exact), 1e-5)
+            << "block " << block << " entry (" << j << ", " << k << "): exact " << exact << " fd "
+            << fd;
+      }
+    }
+  }
+}
+
+// dT/dm comes from d/dm of the Lagrangian at fixed x and multipliers.
+TEST_P(DerivativesTest, MassDerivativeMatchesFiniteDifferences) {
+  LapProblem p = small_problem(GetParam());
+  const NlpSetup setup = make_setup(p);
+  LapNlp nlp(setup);
+  const Sizes s = sizes(nlp);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> lam(-1.0, 1.0);
+  const std::vector<double> x = random_point(setup, rng);
+  std::vector<double> lambda(s.m);
+  for (double& v : lambda) v = lam(rng);
+  auto lagrangian = [&](double mass) {
+    NlpSetup other = setup;
+    other.mass_kg = mass;
+    LapNlp n2(other);
+    double f = 0.0;
+    std::vector<double> g(s.m);
+    n2.eval_f(s.n, x.data(), true, f);
+    n2.eval_g(s.n, x.data(), true, s.m, g.data());
+    double total = 0.5 * f;
+    for (int r = 0; r < s.m; ++r) total += lambda[r] * g[r];
+    return total;
+  };
+  const double h = 1e-3;
+  const double fd = (lagrangian(p.mass_kg + h) - lagrangian(p.mass_kg - h)) / (2.0 * h);
+  const double exact = nlp.mass_derivative(x.data(), lambda.data(), 0.5);
+  EXPECT_NEAR(exact, fd, 1e-6 * scale_of(exact, fd));
+}
+
+INSTANTIATE_TEST_SUITE_P(BatterySumOrStates, DerivativesTest, ::testing::Bool());
+
+// Ipopt's own checker (derivative_test = second-order) at the starting point of a small lap
+// (12 nodes: the checker's cost grows with the number of variables times rows).
+TEST(IpoptDerivativeChecker, FindsNoErrorsOnASmallTrack) {
+  for (bool states : {false, true}) {
+    LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(20.0, 12.0, 10.0));
+    p.fuel_j = 1.0e6;
+    p.variant.battery_path_bounds = states;
+    engine::LapOptions o;
+    o.derivative_check = true;
+    o.max_iterations = 1;
+    const auto sol = engine::solve_lap(p, o);
+    EXPECT_EQ(sol.diagnostics.derivative_check_errors, 0)
+        << sol.diagnostics.derivative_check_output;
+  }
+}
+
+}  // namespace
+}  // namespace pitwall

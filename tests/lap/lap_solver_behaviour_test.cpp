@@ -1,0 +1,260 @@
+// How the solver behaves: sensitivities against finite differences of two solves, warm starts,
+// reproducibility, named statuses for infeasible and invalid input, the one-solve-per-process
+// lock, the variants, and tightening of the relaxations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/lap/lap_solver.hpp"
+#include "tests/lap/lap_fixtures.hpp"
+
+namespace pitwall {
+namespace {
+
+using engine::LapProblem;
+using engine::LapSolution;
+using engine::LapStatus;
+
+// Bahrain at 10 m keeps these tests quick; the physics is the same as at 5 m.
+LapProblem bahrain(double fuel_j = 65e6) {
+  LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::sakhir_track(10.0));
+  p.fuel_j = fuel_j;
+  return p;
+}
+
+const LapSolution& base_solution() {
+  static const LapSolution s = engine::solve_lap(bahrain());
+  return s;
+}
+
+bool has_field(const LapSolution& s, const std::string& field) {
+  return std::any_of(s.input_problems.begin(), s.input_problems.end(),
+                     [&](const auto& p) { return p.field == field; });
+}
+
+// Central difference of two warm-started solves around the base problem.
+template <typename Change>
+double finite_difference(double h, Change change) {
+  LapProblem plus = bahrain(), minus = bahrain();
+  change(plus, h);
+  change(minus, -h);
+  const LapSolution a = engine::solve_lap(plus, {}, &base_solution().warm_start);
+  const LapSolution b = engine::solve_lap(minus, {}, &base_solution().warm_start);
+  EXPECT_TRUE(a.converged()) << a.reason;
+  EXPECT_TRUE(b.converged()) << b.reason;
+  return (a.lap_time_s - b.lap_time_s) / (2.0 * h);
+}
+
+TEST(Sensitivities, FuelMatchesFiniteDifference) {
+  ASSERT_TRUE(base_solution().converged());
+  const double fd = finite_difference(0.25e6, [](LapProblem& p, double h) { p.fuel_j += h; });
+  const double mult = base_solution().sensitivities.dt_dfuel_s_per_j;
+  EXPECT_LT(mult, 0.0);
+  EXPECT_NEAR(mult, fd, 0.05 * std::abs(fd));
+}
+
+TEST(Sensitivities, BatteryMatchesFiniteDifference) {
+  const double fd =
+      finite_difference(0.1e6, [](LapProblem& p, double h) { p.battery_delta_j += h; });
+  const double mult = base_solution().sensitivities.dt_dbattery_s_per_j;
+  EXPECT_GT(mult, 0.0);  // charging the store costs time
+  EXPECT_NEAR(mult, fd, 0.05 * std::abs(fd));
+}
+
+TEST(Sensitivities, MassMatchesFiniteDifference) {
+  const double fd = finite_difference(2.0, [](LapProblem& p, double h) { p.mass_kg += h; });
+  const double mult = base_solution().sensitivities.dt_dmass_s_per_kg;
+  EXPECT_GT(mult, 0.0);
+  EXPECT_NEAR(mult, fd, 0.05 * std::abs(fd));
+}
+
+TEST(WarmStart, ReachesTheSameOptimumInFewerIterations) {
+  const LapSolution& cold = base_solution();
+  const LapSolution again = engine::solve_lap(bahrain(), {}, &cold.warm_start);
+  ASSERT_TRUE(again.converged()) << again.reason;
+  EXPECT_TRUE(again.diagnostics.warm_started);
+  EXPECT_NEAR(again.lap_time_s, cold.lap_time_s, 1e-5);
+  EXPECT_LT(again.diagnostics.iterations, cold.diagnostics.iterations / 2);
+
+  // A changed allocation: the same optimum as a cold solve of it, in fewer iterations.
+  const LapProblem more = bahrain(66e6);
+  const LapSolution warm = engine::solve_lap(more, {}, &cold.warm_start);
+  const LapSolution fresh = engine::solve_lap(more);
+  ASSERT_TRUE(warm.converged()) << warm.reason;
+  ASSERT_TRUE(fresh.converged()) << fresh.reason;
+  EXPECT_NEAR(warm.lap_time_s, fresh.lap_time_s, 1e-4);
+  EXPECT_LT(warm.diagnostics.iterations, fresh.diagnostics.iterations);
+}
+
+TEST(WarmStart, IsIgnoredWithAWarningWhenTheLayoutDiffers) {
+  LapProblem other = bahrain();
+  other.variant.battery_path_bounds = true;
+  const LapSolution s = engine::solve_lap(other, {}, &base_solution().warm_start);
+  EXPECT_TRUE(s.converged()) << s.reason;
+  EXPECT_FALSE(s.diagnostics.warm_started);
+  EXPECT_FALSE(s.warnings.empty());
+}
+
+// Same inputs, same path, same answer. Within one process the BLAS under MUMPS may round
+// differently with the alignment of its buffers, so the points agree to ~1e-13, not bitwise.
+TEST(Reproducibility, SameInputsGiveTheSameAnswer) {
+  const LapSolution again = engine::solve_lap(bahrain());
+  EXPECT_NEAR(again.lap_time_s, base_solution().lap_time_s, 1e-9);
+  ASSERT_EQ(again.trajectory.v_mps.size(), base_solution().trajectory.v_mps.size());
+  for (std::size_t i = 0; i < again.trajectory.v_mps.size(); ++i)
+    EXPECT_NEAR(again.trajectory.v_mps[i], base_solution().trajectory.v_mps[i], 1e-9);
+  EXPECT_EQ(again.diagnostics.iterations, base_solution().diagnostics.iterations);
+}
+
+TEST(Infeasible, TooMuchChargeIsRefusedBeforeIpoptNamingTheLimit) {
+  LapProblem p = bahrain();
+  p.battery_delta_j = 6e6;
+  const LapSolution s = engine::solve_lap(p);
+  EXPECT_EQ(s.status, LapStatus::kInfeasible);
+  EXPECT_NE(s.reason.find("battery charge"), std::string::npos) << s.reason;
+  EXPECT_NE(s.reason.find("MGU-K -> store limit"), std::string::npos) << s.reason;
+  EXPECT_EQ(s.diagnostics.iterations, 0);
+}
+
+TEST(Infeasible, BatteryWindowIsCheckedWithPathBounds) {
+  LapProblem p = bahrain();
+  p.variant.battery_path_bounds = true;
+  p.battery_init_j = 3.5e6;
+  p.battery_delta_j = 1e6;
+  const LapSolution s = engine::solve_lap(p);
+  EXPECT_EQ(s.status, LapStatus::kInfeasible);
+  EXPECT_NE(s.reason.find("(40)-(41)"), std::string::npos) << s.reason;
+}
+
+TEST(Infeasible, TooLittleFuelIsReportedWithTheViolatedLimit) {
+  // A short oval on which 0.05 MJ cannot keep a periodic lap going (engine drag alone costs
+  // more over any lap time the battery balance allows).
+  LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(100.0, 30.0, 5.0));
+  p.fuel_j = 0.05e6;
+  const LapSolution s = engine::solve_lap(p);
+  EXPECT_EQ(s.status, LapStatus::kInfeasible) << s.reason;
+  EXPECT_NE(s.reason.find("infeasible:"), std::string::npos) << s.reason;
+  EXPECT_TRUE(s.reason.find("fuel") != std::string::npos ||
+              s.reason.find("battery") != std::string::npos)
+      << s.reason;
+}
+
+TEST(InvalidInput, NamesTheFields) {
+  LapProblem p = bahrain();
+  p.mass_kg = -1.0;
+  p.variant.pit = engine::PitVariant::kInLap;
+  p.track.pit_entry_m = -1.0;
+  engine::LapOptions o;
+  o.max_cpu_time_s = 0.0;
+  const LapSolution s = engine::solve_lap(p, o);
+  EXPECT_EQ(s.status, LapStatus::kInvalidInput);
+  EXPECT_TRUE(has_field(s, "mass_kg")) << s.reason;
+  EXPECT_TRUE(has_field(s, "variant.pit")) << s.reason;
+  EXPECT_TRUE(has_field(s, "options.max_cpu_time_s")) << s.reason;
+  EXPECT_THROW(engine::validate_lap_problem(p), engine::InputError);
+  EXPECT_FALSE(o.IsValid());
+  EXPECT_THROW(o.validate(), engine::InputError);
+}
+
+TEST(InvalidInput, ShortTrackIsRefused) {
+  LapProblem p = bahrain();
+  p.track = lap_fixtures::circle_track(10.0, 4);
+  const LapSolution s = engine::solve_lap(p);
+  EXPECT_EQ(s.status, LapStatus::kInvalidInput);
+  EXPECT_TRUE(has_field(s, "track.s_m")) << s.reason;
+}
+
+TEST(Concurrency, ASecondSolveWhileOneRunsIsRefused) {
+  const engine::IpoptSolveGuard held;  // as if another thread were solving
+  ASSERT_TRUE(held.acquired());
+  const LapSolution s = engine::solve_lap(bahrain());
+  EXPECT_EQ(s.status, LapStatus::kBusy);
+  EXPECT_NE(s.reason.find("thread-safe"), std::string::npos);
+  const engine::IpoptSolveGuard second;
+  EXPECT_FALSE(second.acquired());
+}
+
+TEST(Variants, BatteryPathBoundsBindOnlyNearTheTopOfTheWindow) {
+  // Fig. 6: Delta E_b = +1 MJ from 1, 2 and 3 MJ: 1 and 2 MJ give the same lap (the path never
+  // reaches a bound), 3 MJ hits the 4 MJ bound and is slower.
+  auto solve = [](double init_j) {
+    LapProblem p = bahrain();
+    p.variant.battery_path_bounds = true;
+    p.battery_delta_j = 1e6;
+    p.battery_init_j = init_j;
+    return engine::solve_lap(p);
+  };
+  const LapSolution a = solve(1e6), b = solve(2e6), c = solve(3e6);
+  ASSERT_TRUE(a.converged() && b.converged() && c.converged()) << c.reason;
+  EXPECT_NEAR(a.lap_time_s, b.lap_time_s, 1e-3);
+  EXPECT_GT(c.lap_time_s, b.lap_time_s + 0.01);
+  for (double e : c.trajectory.e_b_j) {
+    EXPECT_GE(e, -1e3);
+    EXPECT_LE(e, 4e6 + 1e3);
+  }
+  // Without path bounds the lap is the one of the unbounded store.
+  LapProblem free = bahrain();
+  free.battery_delta_j = 1e6;
+  const LapSolution f = engine::solve_lap(free);
+  EXPECT_NEAR(f.lap_time_s, b.lap_time_s, 1e-3);
+}
+
+TEST(Variants, PitLapsKeepThePitLaneSpeedLimit) {
+  const LapProblem base = bahrain();
+  const double v_pit = base.rules.pit_lane_speed_limit_mps;
+  for (auto pit : {engine::PitVariant::kInLap, engine::PitVariant::kOutLap}) {
+    LapProblem p = base;
+    p.variant.pit = pit;
+    const LapSolution s = engine::solve_lap(p);
+    ASSERT_TRUE(s.converged()) << s.reason;
+    EXPECT_GT(s.lap_time_s, base_solution().lap_time_s + 1.0);
+    const auto& t = s.trajectory;
+    for (std::size_t i = 0; i < t.s_m.size(); ++i) {
+      const bool in_zone = pit == engine::PitVariant::kInLap ? t.s_m[i] >= p.track.pit_entry_m
+                                                             : t.s_m[i] <= p.track.pit_exit_m;
+      if (in_zone) {
+        EXPECT_LE(t.v_mps[i], v_pit + 1e-6) << "s = " << t.s_m[i];
+      }
+    }
+    EXPECT_LE(t.v_mps[0], v_pit + 1e-6);  // s = 0 = S lies in both zones
+  }
+}
+
+// Tightening the relaxations (MGU-K split penalty x10, brake-balance acceptance /100, Ipopt
+// tolerance /100) moves the lap time by less than 1 ms, on the falling branch and on the rising
+// branch (84 MJ: more fuel than a full-power lap burns, so fuel is burned against the brakes).
+TEST(Relaxation, TighteningMovesTheLapTimeByLessThanOneMillisecond) {
+  engine::LapOptions tight;
+  tight.relaxation.mgu_k_split_weight_s *= 10.0;
+  tight.relaxation.brake_balance_tolerance_w /= 100.0;
+  tight.tolerance /= 100.0;
+  for (double fuel : {65e6, 84e6}) {
+    const LapSolution a = engine::solve_lap(bahrain(fuel));
+    const LapSolution b = engine::solve_lap(bahrain(fuel), tight);
+    ASSERT_TRUE(a.converged() && b.converged()) << a.reason << " / " << b.reason;
+    EXPECT_NEAR(a.lap_time_s, b.lap_time_s, 1e-3) << "fuel " << fuel;
+    EXPECT_LE(b.diagnostics.complementarity_max_w, 1.0);
+  }
+}
+
+TEST(RisingBranch, BurnsSurplusFuelAgainstTheBrakesWithinTheBalance) {
+  const LapSolution s = engine::solve_lap(bahrain(84e6));
+  ASSERT_TRUE(s.converged()) << s.reason;
+  EXPECT_EQ(s.diagnostics.brake_phases, 2);
+  EXPECT_GT(s.sensitivities.dt_dfuel_s_per_j, 0.0);  // right of the kink of Fig. 8
+  EXPECT_NEAR(s.energy.fuel_j, 84e6, 1e3);
+  EXPECT_LE(s.diagnostics.complementarity_max_w, 1.0);
+  // Slower than the fuel-limited lap at 65 MJ would be if fuel were free, faster than crawling.
+  EXPECT_LT(s.lap_time_s, base_solution().lap_time_s + 5.0);
+  // Fuel is burned while braking.
+  double burned_braking = 0.0;
+  const auto& t = s.trajectory;
+  for (std::size_t i = 0; i + 1 < t.s_m.size(); ++i)
+    if (t.p_brake_front_w[i] > 1e4) burned_braking += t.p_f_w[i] * (t.t_s[i + 1] - t.t_s[i]);
+  EXPECT_GT(burned_braking, 1e6);
+}
+
+}  // namespace
+}  // namespace pitwall

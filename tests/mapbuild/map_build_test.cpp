@@ -1,0 +1,189 @@
+// Map builds end to end with real worker processes (the pitwall binary) and real lap solves on
+// the built-in Bahrain track: every grid point is stored with its status, a build resumes
+// without solving a stored point again (also after SIGKILL), shards merge into the whole.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "api/map_build.hpp"
+#include "api/map_grid.hpp"
+#include "storage/map_build_store.hpp"
+
+namespace pitwall::api {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MapBuildTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pitwall-mapbuild-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    ::setenv("PITWALL_CACHE_DIR", (dir_ / "cache").c_str(), 1);
+    std::ofstream(dir_ / "grid.json") << R"({
+      "name": "test",
+      "nominal": {"fuel_mj": [76, 80, 84], "battery_delta_mj": [0], "mass_kg": [800]},
+      "battery": {"fuel_mj": [80], "battery_delta_mj": [1], "mass_kg": [800],
+                  "battery_init_mj": [1, 3.5]}})";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  MapBuildRequest request(const std::string& db) const {
+    MapBuildRequest r;
+    r.inputs.grid = (dir_ / "grid.json").string();
+    r.jobs = 2;
+    r.db_path = (dir_ / db).string();
+    r.worker_command = {PITWALL_CLI_PATH, "worker"};
+    return r;
+  }
+  // Every solved point converged: a build whose solves all fail must not pass for a
+  // complete one.
+  static void expect_solved(const std::vector<storage::MapPointRecord>& points) {
+    for (const auto& p : points) {
+      if (p.status == "inadmissible") continue;
+      EXPECT_EQ(p.status, "optimal") << "point " << p.index << ": " << p.reason;
+      EXPECT_TRUE(p.lap_time_s.has_value());
+    }
+  }
+  std::vector<storage::MapPointRecord> stored(const std::string& db) const {
+    const auto in = resolve_map_inputs(request(db).inputs);
+    storage::MapBuildStore store((dir_ / db).string(), in.id, in.inputs.dump());
+    EXPECT_EQ(store.integrity_check(), "ok");
+    return store.points();
+  }
+  fs::path dir_;
+};
+
+TEST_F(MapBuildTest, EveryPointIsStoredWithItsStatus) {
+  const auto report = build_map_points(request("a.db"), [](const MapBuildProgress&) {});
+  EXPECT_TRUE(report.document["complete"].get<bool>());
+  const auto points = stored("a.db");
+  ASSERT_EQ(points.size(), 5u);
+  // The lap solver converges on the nominal points, and more fuel is faster on the falling
+  // branch.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(points[i].status, "optimal") << points[i].reason;
+    ASSERT_TRUE(points[i].lap_time_s.has_value());
+  }
+  EXPECT_GT(*points[0].lap_time_s, *points[1].lap_time_s);
+  // E_b,init 3.5 MJ + 1 MJ charge leaves the 4 MJ window: inadmissible, not solved.
+  EXPECT_EQ(points[4].status, "inadmissible");
+  EXPECT_EQ(points[4].iterations, 0);
+  EXPECT_EQ(points[3].dataset, "battery");
+}
+
+TEST_F(MapBuildTest, ResumeSolvesNothingTwice) {
+  // Stop after the first solved point.
+  std::size_t solved = 0;
+  build_map_points(
+      request("b.db"), [&](const MapBuildProgress& p) { solved = p.done; },
+      [&] { return solved >= 1; });
+  const auto partial = stored("b.db");
+  ASSERT_GE(partial.size(), 2u);  // one solved + the inadmissible one
+  ASSERT_LT(partial.size(), 5u);
+  const auto report = build_map_points(request("b.db"), [](const MapBuildProgress&) {});
+  EXPECT_EQ(report.document["points_solved"].get<std::size_t>(), 5u - partial.size());
+  const auto all = stored("b.db");
+  ASSERT_EQ(all.size(), 5u);
+  expect_solved(all);
+  for (const auto& p : partial) {
+    EXPECT_EQ(all[static_cast<std::size_t>(p.index)].lap_time_s, p.lap_time_s);
+  }
+}
+
+TEST_F(MapBuildTest, SigkilledBuildResumesWithNoLostPoint) {
+  const auto db = (dir_ / "k.db").string();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::execl(PITWALL_CLI_PATH, PITWALL_CLI_PATH, "map", "build", "--grid",
+            (dir_ / "grid.json").c_str(), "--db", db.c_str(), "--jobs", "1", "--no-fit",
+            static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it as soon as something beyond the inadmissible point is stored.
+  const auto in = resolve_map_inputs(request("k.db").inputs);
+  for (int i = 0; i < 600; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!fs::exists(db)) continue;
+    storage::MapBuildStore store(db, in.id, in.inputs.dump());
+    if (store.count() >= 2) break;
+  }
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  const auto before = stored("k.db");
+  ASSERT_GE(before.size(), 1u);
+  const auto report = build_map_points(request("k.db"), [](const MapBuildProgress&) {});
+  EXPECT_TRUE(report.document["complete"].get<bool>());
+  EXPECT_EQ(report.document["points_solved"].get<std::size_t>() +
+                report.document["points_stored_before"].get<std::size_t>() +
+                report.document["points_inadmissible"].get<std::size_t>(),
+            5u);
+  EXPECT_EQ(stored("k.db").size(), 5u);
+  expect_solved(stored("k.db"));
+}
+
+TEST_F(MapBuildTest, ShardsMergeIntoTheWholeBuild) {
+  for (std::size_t k = 1; k <= 2; ++k) {
+    auto r = request("s" + std::to_string(k) + ".db");
+    r.shard = Shard{k, 2};
+    r.jobs = 1;
+    build_map_points(r, [](const MapBuildProgress&) {});
+  }
+  const auto s1 = stored("s1.db"), s2 = stored("s2.db");
+  EXPECT_EQ(s1.size() + s2.size(), 5u);
+  const auto in = resolve_map_inputs(request("m.db").inputs);
+  EXPECT_EQ(merge_build_shard(in, (dir_ / "m.db").string(), (dir_ / "s1.db").string()),
+            s1.size());
+  EXPECT_EQ(merge_build_shard(in, (dir_ / "m.db").string(), (dir_ / "s2.db").string()),
+            s2.size());
+  EXPECT_EQ(stored("m.db").size(), 5u);
+  expect_solved(stored("m.db"));
+}
+
+TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {
+  try {
+    grid_from_json(nlohmann::json::parse(R"({"name": "x", "nominal": {"fuel_mj": [-1],
+        "battery_delta_mj": [{"from": 1, "to": 0, "count": 3}], "mass_kg": [800], "extra": 1}})"),
+                   "g.json");
+    FAIL() << "accepted a bad grid";
+  } catch (const engine::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("g.json: nominal/fuel_mj/0"), std::string::npos) << what;
+    EXPECT_NE(what.find("nominal/battery_delta_mj/0/to"), std::string::npos) << what;
+    EXPECT_NE(what.find("nominal/extra"), std::string::npos) << what;
+  }
+}
+
+TEST(MapGrid, PaperGridHasThePapersSizeAndStableChains) {
+  const auto grid = resolve_grid("paper", "grid");
+  EXPECT_EQ(grid.points.size(), 17880u);
+  std::size_t in_chains = 0;
+  for (const auto& c : grid.chains) {
+    in_chains += c.points.size();
+    for (std::size_t i = 1; i < c.points.size(); ++i) {
+      const auto& a = grid.points[c.points[i - 1]];
+      const auto& b = grid.points[c.points[i]];
+      EXPECT_LT(a.fuel_j, b.fuel_j);
+      EXPECT_EQ(a.mass_kg, b.mass_kg);
+      EXPECT_EQ(a.battery_delta_j, b.battery_delta_j);
+    }
+  }
+  EXPECT_EQ(in_chains, grid.points.size());
+  for (std::size_t i = 0; i < grid.points.size(); ++i) {
+    EXPECT_EQ(grid.points[i].index, static_cast<std::int64_t>(i));
+  }
+}
+
+}  // namespace
+}  // namespace pitwall::api
