@@ -16,7 +16,6 @@ using engine::FieldProblem;
 using engine::InputError;
 using nlohmann::json;
 
-
 std::string fmt(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", x);

@@ -1,11 +1,16 @@
 #include "api/lap_use_case.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "api/car_io.hpp"
+#include "api/json_fields.hpp"
+#include "api/lap_json.hpp"
 #include "api/track_io.hpp"
+#include "engine/lap/lap_solver.hpp"
 #include "engine/model/error.hpp"
 #include "engine/qss/qss.hpp"
 
@@ -18,6 +23,7 @@ using nlohmann::json;
 
 constexpr double kMjPerJ = 1e-6;
 constexpr double kKphPerMps = 3.6;
+constexpr double kKwPerW = 1e-3;
 
 std::string fmt(double x, const char* spec = "%.6g") {
   char buf[48];
@@ -25,25 +31,53 @@ std::string fmt(double x, const char* spec = "%.6g") {
   return buf;
 }
 
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// ---- Inputs shared by both methods.
+
 struct Inputs {
   engine::Car car;
   std::string car_source;
   engine::Regulations rules;
   std::string rules_source;
-  double mass_kg = 0.0;
-  std::string mass_note;
 };
 
 Inputs load_inputs(const LapRequest& req) {
   std::vector<FieldProblem> problems;
   if (req.track.empty())
     problems.push_back({req.fields.track, "is required", "a track name or file"});
-  if (req.method != "qss") {
-    problems.push_back({req.fields.method, "unknown method '" + req.method + "'", "qss"});
+  if (req.method != "qss" && req.method != "nlp") {
+    problems.push_back({req.fields.method, "unknown method '" + req.method + "'", "nlp | qss"});
   }
   const Range step{kStepMinM, kStepMaxM, false, false};
   if (!(std::isfinite(req.step_m) && step.contains(req.step_m))) {
     problems.push_back({req.fields.step_m, "is " + fmt(req.step_m) + " m", step.text("step_m")});
+  }
+  if (req.laps && (*req.laps < 1 || *req.laps > kLapsMax)) {
+    problems.push_back({req.fields.laps, "is " + std::to_string(*req.laps),
+                        "1 <= laps <= " + std::to_string(kLapsMax)});
+  }
+  if (req.time_limit_s) {
+    const Range r{0.0, kTimeLimitMaxS, true, false};
+    if (!(std::isfinite(*req.time_limit_s) && r.contains(*req.time_limit_s)))
+      problems.push_back(
+          {req.fields.time_limit_s, "is " + fmt(*req.time_limit_s) + " s", r.text("time_limit_s")});
+  }
+  if (req.method == "qss") {
+    // The QSS lap has full power and unlimited energy: energy parameters do not apply.
+    auto nlp_only = [&](bool given, const std::string& field) {
+      if (given) problems.push_back({field, "applies to the nlp method only", "--method nlp"});
+    };
+    nlp_only(req.fuel_mj.has_value(), req.fields.fuel_mj);
+    nlp_only(req.battery_mj.has_value(), req.fields.battery_mj);
+    nlp_only(req.battery_init_mj.has_value(), req.fields.battery_init_mj);
+    nlp_only(req.variant != "nominal", req.fields.variant);
+    nlp_only(req.compare.has_value(), req.fields.compare_fuel_mj);
+    nlp_only(!req.plot_file.empty(), req.fields.plot);
+    nlp_only(req.time_limit_s.has_value(), req.fields.time_limit_s);
   }
   if (!problems.empty()) throw InputError(std::move(problems));
 
@@ -65,53 +99,79 @@ Inputs load_inputs(const LapRequest& req) {
     in.rules = regulations_from_json(read_json_file(path, req.fields.regulations), in.rules_source);
   }
   check_car_against_regulations(in.car, in.car_source, in.rules, in.rules_source);
-
-  const double fuel_max_kg = std::min(in.rules.race_fuel_max_kg, in.car.fuel_tank_capacity_kg);
-  if (req.mass_kg) {
-    const Range mass{in.car.mass_car_kg, in.car.mass_car_kg + in.car.fuel_tank_capacity_kg, false,
-                     false};
-    if (!(std::isfinite(*req.mass_kg) && mass.contains(*req.mass_kg))) {
-      throw InputError(req.fields.mass_kg,
-                       "is " + fmt(*req.mass_kg) + " kg; car '" + in.car.name + "' weighs " +
-                           fmt(in.car.mass_car_kg) + " kg empty and holds " +
-                           fmt(in.car.fuel_tank_capacity_kg) + " kg of fuel",
-                       mass.text("mass_kg"));
-    }
-    in.mass_kg = *req.mass_kg;
-    in.mass_note = "mass " + fmt(in.mass_kg) + " kg as requested";
-  } else {
-    in.mass_kg = in.car.mass_car_kg + 0.5 * fuel_max_kg;
-    in.mass_note =
-        "mass " + fmt(in.mass_kg) + " kg = car " + fmt(in.car.mass_car_kg) + " kg + half of " +
-        fmt(fuel_max_kg) + " kg of fuel (" +
-        (in.rules.race_fuel_max_kg <= in.car.fuel_tank_capacity_kg ? "race fuel allowance"
-                                                                   : "tank capacity") +
-        ")";
-  }
   return in;
 }
 
-void note_limit(std::vector<std::string>& notes, const std::string& what, double used_j,
-                double limit_j) {
-  if (std::isfinite(limit_j) && used_j > limit_j) {
-    notes.push_back("unlimited-energy QSS: " + what + " " + fmt(used_j * kMjPerJ, "%.2f") +
-                    " MJ exceeds the per-lap limit of " + fmt(limit_j * kMjPerJ, "%.2f") + " MJ");
+void check_mass(const engine::Car& car, double mass_kg, const std::string& field,
+                std::vector<FieldProblem>& problems) {
+  const Range mass{car.mass_car_kg, car.mass_car_kg + car.fuel_tank_capacity_kg, false, false};
+  if (!(std::isfinite(mass_kg) && mass.contains(mass_kg))) {
+    problems.push_back({field,
+                        "is " + fmt(mass_kg) + " kg; car '" + car.name + "' weighs " +
+                            fmt(car.mass_car_kg) + " kg empty and holds " +
+                            fmt(car.fuel_tank_capacity_kg) + " kg of fuel",
+                        mass.text("mass_kg")});
   }
 }
 
-}  // namespace
+std::string race_fuel_text(const NominalLap& nom) {
+  return fmt(nom.race_fuel_kg) + " kg (" + nom.race_fuel_source + ")";
+}
 
-Report run_lap(const LapRequest& req) {
-  const Inputs in = load_inputs(req);
+// Local speed minima whose speed rises by at least `prominence` on both sides before it falls
+// lower, on the periodic lap (as the QSS's apexes).
+std::vector<std::size_t> apexes(const std::vector<double>& v, double prominence) {
+  std::vector<std::size_t> out;
+  const std::size_t n = v.size();
+  if (n < 3) return out;
+  auto at = [&](long i) {
+    return v[static_cast<std::size_t>(((i % long(n)) + long(n)) % long(n))];
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const long li = static_cast<long>(i);
+    if (!(v[i] <= at(li - 1) && v[i] < at(li + 1))) continue;
+    auto rises = [&](int dir) {
+      for (long k = 1; k < long(n); ++k) {
+        const double w = at(li + dir * k);
+        if (w < v[i]) return false;
+        if (w >= v[i] + prominence) return true;
+      }
+      return false;
+    };
+    if (rises(1) && rises(-1)) out.push_back(i);
+  }
+  return out;
+}
+
+// ---- QSS.
+
+Report run_qss(const LapRequest& req, const Inputs& in) {
   const engine::Track track = resolve_track(req.track, req.step_m, req.fields.track);
+  const NominalLap nom = nominal_lap(in.car, in.rules, 1);
+  double mass_kg = nom.mass_kg;
+  std::string mass_note = "mass " + fmt(mass_kg) + " kg = car " + fmt(in.car.mass_car_kg) +
+                          " kg + half of " + race_fuel_text(nom);
+  if (req.mass_kg) {
+    std::vector<FieldProblem> problems;
+    check_mass(in.car, *req.mass_kg, req.fields.mass_kg, problems);
+    if (!problems.empty()) throw InputError(std::move(problems));
+    mass_kg = *req.mass_kg;
+    mass_note = "mass " + fmt(mass_kg) + " kg as requested";
+  }
   engine::QssOptions options;
-  options.mass_kg = in.mass_kg;
+  options.mass_kg = mass_kg;
   const engine::QssResult r = engine::simulate_qss(track, in.car, in.rules, options);
 
-  std::vector<std::string> notes{in.mass_note};
+  std::vector<std::string> notes{mass_note};
   for (const auto& n : r.notes) notes.push_back(n);
-  note_limit(notes, "store -> MGU-K", r.es_to_k_j, in.rules.es_to_k_max_per_lap_j);
-  note_limit(notes, "MGU-K -> store", r.k_to_es_j, in.rules.k_to_es_max_per_lap_j);
+  auto note_limit = [&](const std::string& what, double used_j, double limit_j) {
+    if (std::isfinite(limit_j) && used_j > limit_j) {
+      notes.push_back("unlimited-energy QSS: " + what + " " + fmt(used_j * kMjPerJ, "%.2f") +
+                      " MJ exceeds the per-lap limit of " + fmt(limit_j * kMjPerJ, "%.2f") + " MJ");
+    }
+  };
+  note_limit("store -> MGU-K", r.es_to_k_j, in.rules.es_to_k_max_per_lap_j);
+  note_limit("MGU-K -> store", r.k_to_es_j, in.rules.k_to_es_max_per_lap_j);
   if (std::abs(r.battery_delta_j) > in.rules.battery_window_j) {
     notes.push_back("unlimited-energy QSS: the store's net change of " +
                     fmt(r.battery_delta_j * kMjPerJ, "%.2f") + " MJ exceeds its " +
@@ -139,7 +199,7 @@ Report run_lap(const LapRequest& req) {
                 {"samples", track.size()}};
   d["car"] = in.car.name;
   d["regulations"] = in.rules.name;
-  d["mass_kg"] = in.mass_kg;
+  d["mass_kg"] = mass_kg;
   d["lap_time_s"] = r.lap_time_s;
   d["top_speed_mps"] = r.top_speed_mps;
   d["top_speed_kph"] = r.top_speed_mps * kKphPerMps;
@@ -172,7 +232,7 @@ Report run_lap(const LapRequest& req) {
   row("min_corner_speed_kph",
       std::isfinite(min_corner) ? json(min_corner * kKphPerMps) : json(nullptr));
   row("average_speed_kph", track.length_m / r.lap_time_s * kKphPerMps);
-  row("mass_kg", in.mass_kg);
+  row("mass_kg", mass_kg);
   row("fuel_kg", fuel_kg);
   row("fuel_mj", r.fuel_j * kMjPerJ);
   row("es_to_k_mj", r.es_to_k_j * kMjPerJ);
@@ -194,13 +254,435 @@ Report run_lap(const LapRequest& req) {
   return report;
 }
 
+// ---- NLP.
+
+engine::LapVariant parse_variant(const std::string& name, const std::string& field) {
+  engine::LapVariant v;
+  if (name == "nominal") return v;
+  if (name == "bounds") {
+    v.battery_path_bounds = true;
+    return v;
+  }
+  std::string base = name;
+  const std::string suffix = "-bounds";
+  if (base.size() > suffix.size() &&
+      base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    v.battery_path_bounds = true;
+    base.resize(base.size() - suffix.size());
+  }
+  if (base == "in-lap") {
+    v.pit = engine::PitVariant::kInLap;
+  } else if (base == "out-lap") {
+    v.pit = engine::PitVariant::kOutLap;
+  } else {
+    throw InputError(field, "unknown variant '" + name + "'",
+                     "nominal | bounds | in-lap | out-lap | in-lap-bounds | out-lap-bounds");
+  }
+  return v;
+}
+
+// The engine's field names for the per-solve parameters, as the request names them.
+std::string request_field(const std::string& engine_field, const LapRequestFields& f) {
+  if (engine_field == "fuel_j") return f.fuel_mj;
+  if (engine_field == "battery_delta_j") return f.battery_mj;
+  if (engine_field == "battery_init_j") return f.battery_init_mj;
+  if (engine_field == "mass_kg") return f.mass_kg;
+  if (engine_field.rfind("variant", 0) == 0) return f.variant;
+  if (engine_field.rfind("track", 0) == 0) return f.track + " (" + engine_field + ")";
+  return "lap problem: " + engine_field;
+}
+
+json summary_json(const engine::LapSolution& s, const engine::Car& car,
+                  const engine::Track& track) {
+  json out = lap_summary_to_json(s);
+  out["converged"] = s.converged();
+  out["energy"]["fuel_kg"] = s.energy.fuel_j / car.h_lhv_j_per_kg;
+  out["diagnostics"]["mgu_k_split_max_w"] = s.diagnostics.mgu_k_split_max_w;
+  out["diagnostics"]["penalty_s"] = s.diagnostics.penalty_s;
+  const auto& v = s.trajectory.v_mps;
+  if (s.converged() && !v.empty()) {
+    out["top_speed_kph"] = *std::max_element(v.begin(), v.end()) * kKphPerMps;
+    out["average_speed_kph"] = track.length_m / s.lap_time_s * kKphPerMps;
+    out["lift_and_coast_m"] = lift_and_coast_m(track, s.trajectory);
+  } else {
+    out["top_speed_kph"] = nullptr;
+    out["average_speed_kph"] = nullptr;
+    out["lift_and_coast_m"] = nullptr;
+  }
+  return out;
+}
+
+json parameters_json(const engine::LapProblem& p, const json& sources) {
+  return {{"fuel_mj", p.fuel_j * kMjPerJ},
+          {"battery_mj", p.battery_delta_j * kMjPerJ},
+          {"mass_kg", p.mass_kg},
+          {"battery_init_mj", p.battery_init_j * kMjPerJ},
+          {"sources", sources}};
+}
+
+json number_or_null(double x, bool valid) {
+  return valid ? json(x) : json(nullptr);
+}
+
+// One column of the summary table.
+std::vector<json> summary_column(const engine::LapSolution& s, const json& summary,
+                                 const engine::LapProblem& p) {
+  const bool ok = s.converged();
+  const auto& sens = summary["sensitivities"];
+  auto sens_value = [&](const char* key) { return sens.is_null() ? json(nullptr) : sens[key]; };
+  const auto& d = s.diagnostics;
+  return {number_or_null(s.lap_time_s, ok),
+          engine::to_string(s.status),
+          d.iterations,
+          d.wall_time_s,
+          d.evaluation_time_s,
+          p.fuel_j * kMjPerJ,
+          p.battery_delta_j * kMjPerJ,
+          p.mass_kg,
+          p.battery_init_j * kMjPerJ,
+          s.energy.fuel_j * kMjPerJ,
+          summary["energy"]["fuel_kg"],
+          s.energy.es_to_k_j * kMjPerJ,
+          s.energy.k_to_es_j * kMjPerJ,
+          s.energy.mgu_h_j * kMjPerJ,
+          s.energy.battery_delta_j * kMjPerJ,
+          sens_value("dt_dfuel_s_per_mj"),
+          sens_value("dt_dbattery_s_per_mj"),
+          sens_value("dt_dmass_s_per_kg"),
+          summary["top_speed_kph"],
+          summary["lift_and_coast_m"],
+          d.fuel_residual_j,
+          d.battery_residual_j,
+          d.max_constraint_violation,
+          d.complementarity_max_w,
+          d.max_grip_usage};
+}
+
+const char* const kSummaryRows[] = {"lap_time_s",
+                                    "status",
+                                    "iterations",
+                                    "wall_time_s",
+                                    "evaluation_time_s",
+                                    "fuel_allocation_mj",
+                                    "battery_allocation_mj",
+                                    "mass_kg",
+                                    "battery_init_mj",
+                                    "fuel_used_mj",
+                                    "fuel_used_kg",
+                                    "es_to_k_mj",
+                                    "k_to_es_mj",
+                                    "mgu_h_mj",
+                                    "battery_delta_mj",
+                                    "dt_dfuel_s_per_mj",
+                                    "dt_dbattery_s_per_mj",
+                                    "dt_dmass_s_per_kg",
+                                    "top_speed_kph",
+                                    "lift_and_coast_m",
+                                    "fuel_residual_j",
+                                    "battery_residual_j",
+                                    "max_constraint_violation",
+                                    "complementarity_max_w",
+                                    "max_grip_usage"};
+
+engine::LapSolution solve_or_throw(const engine::LapProblem& p, const engine::LapOptions& o,
+                                   const LapRequestFields& fields) {
+  engine::LapSolution s = engine::solve_lap(p, o);
+  if (s.status == engine::LapStatus::kInvalidInput) {
+    std::vector<FieldProblem> problems;
+    for (const auto& q : s.input_problems)
+      problems.push_back({request_field(q.field, fields), q.message, q.limit});
+    if (problems.empty()) problems.push_back({"lap problem", s.reason, ""});
+    throw InputError(std::move(problems));
+  }
+  return s;
+}
+
+Report run_nlp(const LapRequest& req) {
+  const ResolvedLap lap = resolve_lap(req);
+  const engine::LapProblem& p = lap.problem;
+  const engine::LapSolution main = solve_or_throw(p, lap.options, req.fields);
+  std::optional<engine::LapSolution> other;
+  // The compare lap is solved cold, like a lap of its own: the same inputs give the same answer
+  // whether a lap is the main or the compare lap.
+  if (lap.compare) other = solve_or_throw(*lap.compare, lap.options, req.fields);
+
+  Report report;
+  auto& d = report.document;
+  d["method"] = "nlp";
+  d["track"] = {{"name", p.track.name},
+                {"length_m", p.track.length_m},
+                {"step_m", p.track.step_m},
+                {"samples", p.track.size()}};
+  d["car"] = p.car.name;
+  d["regulations"] = p.rules.name;
+  d["variant"] = variant_name(p.variant);
+  d["parameters"] = lap.parameters;
+  const NominalLap& nom = lap.nominal;
+  const bool nominal_known = nom.race_laps > 0;
+  d["nominal"] = {{"race_laps", nominal_known ? json(nom.race_laps) : json(nullptr)},
+                  {"race_fuel_kg", nom.race_fuel_kg},
+                  {"fuel_mj", number_or_null(nom.fuel_j * kMjPerJ, nominal_known)},
+                  {"battery_mj", nom.battery_delta_j * kMjPerJ},
+                  {"mass_kg", nom.mass_kg},
+                  {"battery_init_mj", nom.battery_init_j * kMjPerJ}};
+  const json summary = summary_json(main, p.car, p.track);
+  for (auto it = summary.begin(); it != summary.end(); ++it) d[it.key()] = it.value();
+
+  json corners = json::array();
+  Table corner_table{"corners", {"corner", "s_m", "v_kph", "v_mps"}, {}};
+  if (main.converged()) {
+    const auto& tr = main.trajectory;
+    const auto idx = apexes(tr.v_mps, 2.0);
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const double s = tr.s_m[idx[k]];
+      const double v = tr.v_mps[idx[k]];
+      corners.push_back({{"number", k + 1}, {"s_m", s}, {"v_mps", v}, {"v_kph", v * kKphPerMps}});
+      corner_table.rows.push_back({json(k + 1), s, v * kKphPerMps, v});
+    }
+  }
+  d["corners"] = corners;
+  d["trajectory"] = trajectory_to_json(main.trajectory);
+
+  std::vector<std::string> notes = lap.notes;
+  auto add_solution_notes = [&](const engine::LapSolution& s, const std::string& who) {
+    if (!s.converged() || s.status != engine::LapStatus::kOptimal)
+      notes.push_back(who + std::string(engine::to_string(s.status)) + ": " + s.reason);
+    for (const auto& w : s.warnings) notes.push_back(who + "warning: " + w);
+  };
+  add_solution_notes(main, other ? "lap: " : "");
+
+  Table table{"summary: " + p.track.name + ", " + p.car.name + ", " + p.rules.name + " (nlp, " +
+                  variant_name(p.variant) + ")",
+              {"quantity", other ? "lap" : "value"},
+              {}};
+  const auto main_column = summary_column(main, summary, p);
+  for (std::size_t r = 0; r < main_column.size(); ++r) {
+    table.rows.push_back({kSummaryRows[r], main_column[r]});
+  }
+  if (other) {
+    const json cs = summary_json(*other, lap.compare->car, lap.compare->track);
+    json c = cs;
+    c["parameters"] = lap.compare_parameters;
+    const bool both = main.converged() && other->converged();
+    c["delta_lap_time_s"] = number_or_null(other->lap_time_s - main.lap_time_s, both);
+    c["trajectory"] = trajectory_to_json(other->trajectory);
+    d["compare"] = c;
+    table.columns.push_back("compare");
+    const auto col = summary_column(*other, cs, *lap.compare);
+    for (std::size_t r = 0; r < col.size(); ++r) table.rows[r].push_back(col[r]);
+    table.rows.push_back({"delta_lap_time_s", nullptr, c["delta_lap_time_s"]});
+    add_solution_notes(*other, "compare: ");
+  }
+  report.tables.push_back(std::move(table));
+  report.tables.push_back(std::move(corner_table));
+
+  if (req.trajectory_table) {
+    Table t{
+        "trajectory",
+        {"s_m", "t_s", "v_kph", "p_f_kw", "p_e_kw", "p_k_kw", "p_h_kw", "p_b_kw", "e_f_mj",
+         "e_b_mj", "p_brake_front_kw", "p_brake_rear_kw", "r_wg", "grip_traction", "grip_braking"},
+        {}};
+    const auto& tr = main.trajectory;
+    for (std::size_t i = 0; i < tr.s_m.size(); ++i) {
+      t.rows.push_back({tr.s_m[i], tr.t_s[i], tr.v_mps[i] * kKphPerMps, tr.p_f_w[i] * kKwPerW,
+                        tr.p_e_w[i] * kKwPerW, tr.p_k_w[i] * kKwPerW, tr.p_h_w[i] * kKwPerW,
+                        tr.p_b_w[i] * kKwPerW, tr.e_f_j[i] * kMjPerJ, tr.e_b_j[i] * kMjPerJ,
+                        tr.p_brake_front_w[i] * kKwPerW, tr.p_brake_rear_w[i] * kKwPerW, tr.r_wg[i],
+                        tr.grip_traction[i], tr.grip_braking[i]});
+    }
+    report.tables.push_back(std::move(t));
+  }
+
+  if (!req.plot_file.empty()) {
+    if (main.converged() && (!other || other->converged())) {
+      std::vector<PlotLap> laps{{other ? "lap" : p.track.name, &main}};
+      if (other) laps.push_back({"compare", &*other});
+      auto fig =
+          lap_plot_chart(p.track.name + ", " + p.car.name + ": " + fmt(main.lap_time_s, "%.3f") +
+                             " s" + (other ? " vs " + fmt(other->lap_time_s, "%.3f") + " s" : ""),
+                         p.track, laps);
+      svg::write_svg_file(fig, req.plot_file, req.fields.plot);
+      d["plot_file"] = req.plot_file;
+      notes.push_back("wrote " + req.plot_file);
+    } else {
+      d["plot_file"] = nullptr;
+      notes.push_back("no plot written: the solve did not converge");
+    }
+  }
+  d["notes"] = notes;
+  report.notes = notes;
+  return report;
+}
+
+}  // namespace
+
+std::optional<int> race_laps_of(const std::string& track_name) {
+  const std::string n = lower(track_name);
+  if (n == "bahrain" || n == "sakhir") return 57;
+  if (n == "spa" || n == "spa-francorchamps") return 44;
+  return std::nullopt;
+}
+
+NominalLap nominal_lap(const engine::Car& car, const engine::Regulations& rules, int race_laps) {
+  NominalLap nom;
+  nom.race_laps = race_laps;
+  const bool allowance = rules.race_fuel_max_kg <= car.fuel_tank_capacity_kg;
+  nom.race_fuel_kg = allowance ? rules.race_fuel_max_kg : car.fuel_tank_capacity_kg;
+  nom.race_fuel_source = allowance ? "race fuel allowance" : "tank capacity";
+  nom.fuel_j = race_laps > 0 ? nom.race_fuel_kg * car.h_lhv_j_per_kg / race_laps
+                             : std::numeric_limits<double>::quiet_NaN();
+  nom.mass_kg = car.mass_car_kg + 0.5 * nom.race_fuel_kg;
+  return nom;
+}
+
+ResolvedLap resolve_lap(const LapRequest& req) {
+  const Inputs in = load_inputs(req);
+  if (req.method != "nlp")
+    throw InputError(req.fields.method, "resolve_lap needs the nlp method", "nlp");
+  const engine::LapVariant variant = parse_variant(req.variant, req.fields.variant);
+  engine::Track track = resolve_track(req.track, req.step_m, req.fields.track);
+  if (variant.pit != engine::PitVariant::kNone && !track.has_pit_lane()) {
+    throw InputError(req.fields.variant,
+                     "track '" + track.name + "' has no pit lane for the " + req.variant,
+                     "nominal | bounds on this track");
+  }
+
+  const std::optional<int> laps = req.laps ? req.laps : race_laps_of(track.name);
+  ResolvedLap out;
+  out.nominal = nominal_lap(in.car, in.rules, laps.value_or(0));
+  const NominalLap& nom = out.nominal;
+  const bool fuel_needed = !req.fuel_mj;
+  if (fuel_needed && !laps) {
+    throw InputError(req.fields.laps,
+                     "track '" + track.name +
+                         "' has no known race laps, so the nominal fuel "
+                         "allocation is unknown: give the race laps or the fuel allocation (" +
+                         req.fields.fuel_mj + ")",
+                     "1 <= laps <= " + std::to_string(kLapsMax));
+  }
+
+  // One lap's parameters: requested, else `base` (nominal, or the main lap for a compare lap).
+  std::vector<FieldProblem> problems;
+  const double window_mj = in.rules.battery_window_j * kMjPerJ;
+  auto set_parameters = [&](engine::LapProblem& p, const LapParameters& given,
+                            const engine::LapProblem* base, const std::string& base_name,
+                            const std::string& f_fuel, const std::string& f_batt,
+                            const std::string& f_mass, const std::string& f_init) {
+    json sources;
+    auto pick = [&](const std::optional<double>& v, double fallback, double scale,
+                    const char* key) {
+      sources[key] = v ? "requested" : base_name;
+      return v ? *v * scale : fallback;
+    };
+    p.fuel_j = pick(given.fuel_mj, base ? base->fuel_j : nom.fuel_j, 1e6, "fuel_mj");
+    p.battery_delta_j = pick(given.battery_mj, base ? base->battery_delta_j : nom.battery_delta_j,
+                             1e6, "battery_mj");
+    p.mass_kg = pick(given.mass_kg, base ? base->mass_kg : nom.mass_kg, 1.0, "mass_kg");
+    p.battery_init_j = pick(given.battery_init_mj, base ? base->battery_init_j : nom.battery_init_j,
+                            1e6, "battery_init_mj");
+    const Range fuel{0.0, kFuelMaxMj, true, false};
+    if (!(std::isfinite(p.fuel_j) && fuel.contains(p.fuel_j * kMjPerJ)))
+      problems.push_back({f_fuel, "is " + fmt(p.fuel_j * kMjPerJ) + " MJ", fuel.text("fuel_mj")});
+    const Range batt{-window_mj, window_mj, false, false};
+    if (!(std::isfinite(p.battery_delta_j) && batt.contains(p.battery_delta_j * kMjPerJ)))
+      problems.push_back({f_batt,
+                          "is " + fmt(p.battery_delta_j * kMjPerJ) + " MJ; the store's window is " +
+                              fmt(window_mj) + " MJ",
+                          batt.text("battery_mj")});
+    check_mass(in.car, p.mass_kg, f_mass, problems);
+    const Range init{0.0, window_mj, false, false};
+    if (!f_init.empty() &&
+        !(std::isfinite(p.battery_init_j) && init.contains(p.battery_init_j * kMjPerJ)))
+      problems.push_back(
+          {f_init, "is " + fmt(p.battery_init_j * kMjPerJ) + " MJ", init.text("battery_init_mj")});
+    return sources;
+  };
+
+  engine::LapProblem& p = out.problem;
+  p.track = std::move(track);
+  p.car = in.car;
+  p.rules = in.rules;
+  p.variant = variant;
+  const json sources = set_parameters(
+      p, LapParameters{req.fuel_mj, req.battery_mj, req.mass_kg, req.battery_init_mj}, nullptr,
+      "nominal", req.fields.fuel_mj, req.fields.battery_mj, req.fields.mass_kg,
+      req.fields.battery_init_mj);
+  out.parameters = parameters_json(p, sources);
+  if (req.compare) {
+    engine::LapProblem c = p;
+    LapParameters given = *req.compare;
+    given.battery_init_mj.reset();  // the compare lap starts where the main lap does
+    const json cs = set_parameters(c, given, &p, "lap", req.fields.compare_fuel_mj,
+                                   req.fields.compare_battery_mj, req.fields.compare_mass_kg, "");
+    out.compare_parameters = parameters_json(c, cs);
+    out.compare = std::move(c);
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+
+  if (req.time_limit_s) out.options.max_cpu_time_s = *req.time_limit_s;
+  if (!req.fuel_mj) {
+    out.notes.push_back("fuel allocation " + fmt(p.fuel_j * kMjPerJ, "%.3f") + " MJ = " +
+                        race_fuel_text(nom) + " x " + fmt(in.car.h_lhv_j_per_kg * kMjPerJ) +
+                        " MJ/kg / " + std::to_string(nom.race_laps) + " laps");
+  }
+  if (!req.mass_kg) {
+    out.notes.push_back("mass " + fmt(p.mass_kg) + " kg = car " + fmt(in.car.mass_car_kg) +
+                        " kg + half of " + race_fuel_text(nom));
+  }
+  if (!req.battery_mj || !req.battery_init_mj) {
+    out.notes.push_back(
+        "battery allocation " + fmt(p.battery_delta_j * kMjPerJ) + " MJ, initial battery energy " +
+        fmt(p.battery_init_j * kMjPerJ) + " MJ" +
+        (req.battery_mj && !req.battery_init_mj ? " (nominal)" : "") +
+        (variant.battery_path_bounds ? "" : " (bounds off: E_b,init only shifts E_b)"));
+  }
+  return out;
+}
+
+Report run_lap(const LapRequest& req) {
+  if (req.method == "nlp") return run_nlp(req);
+  const Inputs in = load_inputs(req);
+  return run_qss(req, in);
+}
+
+std::string lap_failure(const Report& report) {
+  auto failed = [](const json& d) {
+    return d.is_object() && d.contains("converged") && !d["converged"].get<bool>();
+  };
+  const json& d = report.document;
+  auto text = [](const json& x, const std::string& who) {
+    const std::string status = x.value("status", std::string("failed"));
+    const std::string reason = x.value("reason", std::string());
+    // The solver's reasons often start with the status already.
+    if (reason.rfind(status, 0) == 0) return who + reason;
+    return who + status + ": " + reason;
+  };
+
+  if (failed(d)) return text(d, "");
+  if (d.contains("compare") && failed(d["compare"])) return text(d["compare"], "compare lap ");
+  return {};
+}
+
 LapRequest lap_request_from_json(const json& body, const std::string& source) {
   std::vector<FieldProblem> problems;
   JsonFields top(&body, source, "", problems);
   if (!top.valid()) throw InputError(source, "must be a JSON object (a lap request)");
   LapRequest req;
-  req.fields = {top.field("track"),  top.field("car"),    top.field("regulations"),
-                top.field("method"), top.field("step_m"), top.field("mass_kg")};
+  req.fields.track = top.field("track");
+  req.fields.car = top.field("car");
+  req.fields.regulations = top.field("regulations");
+  req.fields.method = top.field("method");
+  req.fields.step_m = top.field("step_m");
+  req.fields.mass_kg = top.field("mass_kg");
+  req.fields.fuel_mj = top.field("fuel_mj");
+  req.fields.battery_mj = top.field("battery_mj");
+  req.fields.battery_init_mj = top.field("battery_init_mj");
+  req.fields.variant = top.field("variant");
+  req.fields.laps = top.field("laps");
+  req.fields.time_limit_s = top.field("time_limit_s");
+  req.fields.compare_fuel_mj = top.field("compare/fuel_mj");
+  req.fields.compare_battery_mj = top.field("compare/battery_mj");
+  req.fields.compare_mass_kg = top.field("compare/mass_kg");
   req.track = top.text("track");
   // A name, a file, or the whole document inline.
   auto named_or_inline = [&](const std::string& key, std::string& name, auto parse) {
@@ -226,13 +708,185 @@ LapRequest lap_request_from_json(const json& body, const std::string& source) {
   });
   if (auto m = top.optional_text("method")) req.method = *m;
   if (auto s = top.optional_number("step_m", Range::closed(kStepMinM, kStepMaxM))) req.step_m = *s;
-  if (const json* m = top.member("mass_kg"); m != nullptr && !m->is_null()) {
-    req.mass_kg = top.optional_number("mass_kg", Range::positive(5000.0));
+  // Optional numbers; null means "the default".
+  auto nullable = [](JsonFields& f, const std::string& key,
+                     const Range& range) -> std::optional<double> {
+    const json* m = f.member(key);
+    if (m == nullptr || m->is_null()) return std::nullopt;
+    return f.optional_number(key, range);
+  };
+  req.mass_kg = nullable(top, "mass_kg", Range::positive(5000.0));
+  req.fuel_mj = nullable(top, "fuel_mj", {0.0, kFuelMaxMj, true, false});
+  req.battery_mj = nullable(top, "battery_mj", Range::closed(-100.0, 100.0));
+  req.battery_init_mj = nullable(top, "battery_init_mj", Range::closed(0.0, 100.0));
+  if (auto v = top.optional_text("variant")) req.variant = *v;
+  if (auto l = nullable(top, "laps", Range::closed(1.0, kLapsMax))) {
+    if (std::floor(*l) != *l) {
+      top.problem("laps", "must be a whole number", "1 <= laps <= " + std::to_string(kLapsMax));
+    } else {
+      req.laps = static_cast<int>(*l);
+    }
+  }
+  req.time_limit_s = nullable(top, "time_limit_s", {0.0, kTimeLimitMaxS, true, false});
+  if (const json* c = top.member("compare"); c != nullptr && !c->is_null()) {
+    JsonFields cf = top.object("compare");
+    if (cf.valid()) {
+      LapParameters cp;
+      cp.fuel_mj = nullable(cf, "fuel_mj", {0.0, kFuelMaxMj, true, false});
+      cp.battery_mj = nullable(cf, "battery_mj", Range::closed(-100.0, 100.0));
+      cp.mass_kg = nullable(cf, "mass_kg", Range::positive(5000.0));
+      cf.finish();
+      req.compare = cp;
+    }
   }
   if (auto t = top.optional_boolean("trajectory_table")) req.trajectory_table = *t;
   top.finish();
   if (!problems.empty()) throw InputError(std::move(problems));
   return req;
+}
+
+// ---- Plot.
+
+json trajectory_to_json(const engine::LapTrajectory& t) {
+  return {{"s_m", t.s_m},
+          {"t_s", t.t_s},
+          {"v_mps", t.v_mps},
+          {"p_f_w", t.p_f_w},
+          {"p_e_w", t.p_e_w},
+          {"p_k_w", t.p_k_w},
+          {"p_h_w", t.p_h_w},
+          {"p_b_w", t.p_b_w},
+          {"e_f_j", t.e_f_j},
+          {"e_b_j", t.e_b_j},
+          {"p_brake_front_w", t.p_brake_front_w},
+          {"p_brake_rear_w", t.p_brake_rear_w},
+          {"r_wg", t.r_wg},
+          {"brake_balance_slack_w", t.brake_balance_slack_w},
+          {"grip_traction", t.grip_traction},
+          {"grip_braking", t.grip_braking}};
+}
+
+std::vector<bool> corner_or_braking_mask(const engine::Track& track,
+                                         const engine::LapTrajectory& tr) {
+  const std::size_t n = tr.s_m.size();
+  std::vector<bool> mask(n, false);
+  const bool has_curvature = track.curvature_per_m.size() == n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool braking = tr.p_brake_front_w[i] + tr.p_brake_rear_w[i] > 1e3;
+    const bool corner = has_curvature && std::abs(track.curvature_per_m[i]) > 1.0 / 300.0;
+    mask[i] = braking || corner;
+  }
+  // Close gaps shorter than 20 m (a braking zone running into its corner).
+  const double step = n > 1 ? tr.s_m[1] - tr.s_m[0] : 1.0;
+  const std::size_t max_gap = static_cast<std::size_t>(std::max(1.0, 20.0 / step));
+  for (std::size_t i = 0; i < n;) {
+    if (mask[i]) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < n && !mask[j]) ++j;
+    if (i > 0 && j < n && j - i <= max_gap) {
+      for (std::size_t k = i; k < j; ++k) mask[k] = true;
+    }
+    i = j;
+  }
+  return mask;
+}
+
+double lift_and_coast_m(const engine::Track& track, const engine::LapTrajectory& tr) {
+  const std::vector<bool> corner = corner_or_braking_mask(track, tr);
+  double m = 0.0;
+  const std::size_t n = tr.s_m.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ds = (i + 1 < n ? tr.s_m[i + 1] : track.length_m) - tr.s_m[i];
+    if (!corner[i] && tr.p_e_w[i] <= 0.0 && tr.p_brake_front_w[i] + tr.p_brake_rear_w[i] < 1e3)
+      m += ds;
+  }
+  return m;
+}
+
+svg::Chart lap_plot_chart(const std::string& title, const engine::Track& track,
+                          const std::vector<PlotLap>& laps) {
+  svg::Chart chart;
+  chart.title = title;
+  chart.x_label = "s [m]";
+  chart.x_min = 0.0;
+  chart.x_max = track.length_m;
+  chart.band_label = "corner / braking zone";
+  if (laps.empty() || laps.front().solution == nullptr) return chart;
+  const engine::LapSolution& first = *laps.front().solution;
+  const auto& ft = first.trajectory;
+  const std::vector<bool> corner = corner_or_braking_mask(track, ft);
+  chart.bands = svg::bands_from_mask(ft.s_m, corner, track.length_m);
+  // Lift and coast of the first lap outside the corners and braking zones (as lift_and_coast_m).
+  std::vector<bool> coast(ft.s_m.size());
+  for (std::size_t i = 0; i < coast.size(); ++i) {
+    coast[i] =
+        !corner[i] && ft.p_e_w[i] <= 0.0 && ft.p_brake_front_w[i] + ft.p_brake_rear_w[i] < 1e3;
+  }
+  for (auto b : svg::bands_from_mask(ft.s_m, coast, track.length_m)) {
+    b.color = "#f9c58d";
+    b.label = "lift and coast (" + laps.front().label + ")";
+    chart.bands.push_back(b);
+  }
+
+  // Node values, closed at s = S (periodic states; controls held, so the last is repeated).
+  auto closed = [&](const std::vector<double>& y, double scale, std::optional<double> at_end) {
+    std::vector<double> out;
+    out.reserve(y.size() + 1);
+    for (double v : y) out.push_back(v * scale);
+    if (!y.empty()) out.push_back(at_end ? *at_end * scale : y.back() * scale);
+    return out;
+  };
+  const std::vector<double> s = closed(first.trajectory.s_m, 1.0, track.length_m);
+  const char* const colours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7"};
+
+  svg::Panel v{"v [km/h]", {}, {}, {}, 170.0, {}};
+  svg::Panel pe{"P_e [kW]", {}, {}, {}, 110.0, {0.0}};
+  svg::Panel pk{"P_k [kW]", {}, {}, {}, 110.0, {0.0}};
+  svg::Panel ph{"P_h [kW]", {}, {}, {}, 80.0, {0.0}};
+  svg::Panel pb{"P_brk fric. [kW]", {}, {}, {}, 90.0, {0.0}};
+  svg::Panel eb{"E_b [MJ]", {}, {}, {}, 110.0, {}};
+  svg::Panel dt{"accumulated Δt [s]", {}, {}, {}, 110.0, {0.0}};
+  for (std::size_t k = 0; k < laps.size(); ++k) {
+    const engine::LapSolution& sol = *laps[k].solution;
+    const auto& tr = sol.trajectory;
+    const std::string c = colours[k % 4];
+    const bool dashed = k > 0;
+    auto series = [&](const std::string& label, std::vector<double> y) {
+      svg::Series ser;
+      ser.label = label;
+      ser.x = s;
+      ser.y = std::move(y);
+      ser.color = c;
+      ser.dashed = dashed;
+      return ser;
+    };
+    const std::string label = laps[k].label + " (" + fmt(sol.lap_time_s, "%.3f") + " s)";
+    v.series.push_back(series(label, closed(tr.v_mps, kKphPerMps, tr.v_mps.front())));
+    pe.series.push_back(series(laps[k].label, closed(tr.p_e_w, kKwPerW, std::nullopt)));
+    pk.series.push_back(series(laps[k].label, closed(tr.p_k_w, kKwPerW, std::nullopt)));
+    ph.series.push_back(series(laps[k].label, closed(tr.p_h_w, kKwPerW, std::nullopt)));
+    std::vector<double> brake(tr.p_brake_front_w.size());
+    for (std::size_t i = 0; i < brake.size(); ++i)
+      brake[i] = tr.p_brake_front_w[i] + tr.p_brake_rear_w[i];
+    pb.series.push_back(series(laps[k].label, closed(brake, kKwPerW, std::nullopt)));
+    const double e_b_end_j = tr.e_b_j.empty() ? 0.0 : tr.e_b_j.front() + sol.energy.battery_delta_j;
+    eb.series.push_back(series(laps[k].label, closed(tr.e_b_j, kMjPerJ, e_b_end_j)));
+    if (k > 0) {
+      const auto& t0 = first.trajectory.t_s;
+      std::vector<double> diff(std::min(t0.size(), tr.t_s.size()));
+      for (std::size_t i = 0; i < diff.size(); ++i) diff[i] = tr.t_s[i] - t0[i];
+      diff.push_back(sol.lap_time_s - first.lap_time_s);
+      svg::Series ser = series(laps[k].label + " − " + laps[0].label, std::move(diff));
+      ser.x.resize(ser.y.size());
+      dt.series.push_back(std::move(ser));
+    }
+  }
+  chart.panels = {v, pe, pk, ph, pb, eb};
+  if (laps.size() > 1) chart.panels.push_back(dt);
+  return chart;
 }
 
 }  // namespace pitwall::api

@@ -1,5 +1,8 @@
 // pitwall lap: one flying lap. Parses the flags into an api::LapRequest; everything else is in
 // api/lap_use_case.cpp, which the server calls too.
+#include <cmath>
+#include <iostream>
+
 #include "api/lap_use_case.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
@@ -10,7 +13,22 @@ namespace {
 
 int run_lap_command(const Args& args, std::ostream& out) {
   api::LapRequest req;
-  req.fields = {"--track", "--car", "--regulations", "--method", "--step-m", "--mass-kg"};
+  req.fields = {"--track",
+                "--car",
+                "--regulations",
+                "--method",
+                "--step-m",
+                "--mass-kg",
+                "--fuel-mj",
+                "--battery-mj",
+                "--battery-init-mj",
+                "--variant",
+                "--laps",
+                "--time-limit-s",
+                "--compare-fuel-mj",
+                "--compare-battery-mj",
+                "--compare-mass-kg",
+                "--plot"};
   const auto track = args.get("track");
   if (!track) throw engine::InputError("--track", "is required", "a track name or file");
   req.track = *track;
@@ -19,8 +37,39 @@ int run_lap_command(const Args& args, std::ostream& out) {
   req.regulations = args.get_or("regulations", req.regulations);
   req.step_m = args.number_or("step-m", req.step_m);
   req.mass_kg = args.number("mass-kg");
+  req.fuel_mj = args.number("fuel-mj");
+  req.battery_mj = args.number("battery-mj");
+  req.battery_init_mj = args.number("battery-init-mj");
+  req.variant = args.get_or("variant", req.variant);
+  if (const auto laps = args.number("laps")) {
+    if (std::floor(*laps) != *laps || *laps < 1 || *laps > api::kLapsMax) {
+      throw engine::InputError("--laps", "must be a whole number of laps",
+                               "1 <= laps <= " + std::to_string(api::kLapsMax));
+    }
+    req.laps = static_cast<int>(*laps);
+  }
+  req.time_limit_s = args.number("time-limit-s");
+  if (args.has("compare-fuel-mj") || args.has("compare-battery-mj") ||
+      args.has("compare-mass-kg")) {
+    api::LapParameters c;
+    c.fuel_mj = args.number("compare-fuel-mj");
+    c.battery_mj = args.number("compare-battery-mj");
+    c.mass_kg = args.number("compare-mass-kg");
+    req.compare = c;
+  }
+  req.plot_file = args.get_or("plot", "");
   req.trajectory_table = args.has("trajectory");
-  print_report(api::run_lap(req), args.get_or("format", "table"), out);
+  const std::string format = args.get_or("format", "table");
+
+  const api::Report report = api::run_lap(req);
+  const std::string failure = api::lap_failure(report);
+  if (!failure.empty()) {
+    // A failed solve: the JSON document still tells what happened; tables would mislead.
+    if (format == "json") print_report(report, format, out);
+    std::cerr << "pitwall lap: the solve failed: " << failure << "\n";
+    return 1;
+  }
+  print_report(report, format, out);
   return 0;
 }
 
@@ -29,18 +78,39 @@ int run_lap_command(const Args& args, std::ostream& out) {
 std::vector<Command> lap_commands() {
   CommandSpec spec{
       "lap",
-      "simulate one flying lap (qss: full power, unlimited energy)",
-      "pitwall lap --track NAME|FILE [--method qss] [--car NAME|FILE] [--regulations NAME|FILE] "
-      "[--mass-kg M] [--step-m DS] [--trajectory] [--format table|json|csv]",
+      "minimum-time lap (nlp: Problem 2 at an energy allocation; qss: full power)",
+      "pitwall lap --track NAME|FILE [--fuel-mj F] [--battery-mj B] [--mass-kg M] "
+      "[--battery-init-mj E] [--variant nominal|bounds|in-lap|out-lap] [--method nlp|qss] "
+      "[--compare-fuel-mj F] [--compare-battery-mj B] [--compare-mass-kg M] [--plot FILE.svg] "
+      "[--step-m DS] [--laps N] [--trajectory] [--format table|json|csv]",
       {
           {"track", "NAME|FILE", "built-in track (e.g. bahrain) or track / racing-line file", ""},
-          {"method", "qss", "lap simulation method", "qss"},
+          {"method", "nlp|qss",
+           "nlp: minimum-lap-time NLP (Problem 2); qss: full power, unlimited energy", "nlp"},
+          {"fuel-mj", "F", "fuel energy allocation Delta E_f of the lap, MJ",
+           "race fuel x H_lhv / race laps"},
+          {"battery-mj", "B", "battery allocation Delta E_b, MJ (> 0 charges the store)", "0"},
+          {"mass-kg", "M", "total mass incl. fuel, kg", "car mass + half the race fuel"},
+          {"battery-init-mj", "E", "initial battery energy E_b,init, MJ (matters with bounds)",
+           "2"},
+          {"variant", "V",
+           "nominal | bounds (battery path bounds 40-41) | in-lap | out-lap | in-lap-bounds | "
+           "out-lap-bounds",
+           "nominal"},
+          {"laps", "N", "race laps for the nominal fuel allocation",
+           "57 bahrain, 44 spa (api/lap_use_case.hpp)"},
+          {"compare-fuel-mj", "F", "solve a second lap at this Delta E_f and compare", "the lap's"},
+          {"compare-battery-mj", "B", "second lap's Delta E_b", "the lap's"},
+          {"compare-mass-kg", "M", "second lap's mass", "the lap's"},
+          {"plot", "FILE.svg",
+           "write the lap plot (paper Fig. 5: speed, PU powers, E_b, accumulated time difference)",
+           ""},
+          {"time-limit-s", "T", "wall-clock limit of each solve, s", "30"},
           {"car", "NAME|FILE", "built-in car (data/cars) or car JSON file", "f1-2021"},
           {"regulations", "NAME|FILE", "built-in regulation set (data/regulations) or JSON file",
            "f1-2014-2021"},
-          {"mass-kg", "M", "total mass incl. fuel", "car mass + half the race fuel"},
           {"step-m", "DS", "sample spacing along the line, m", "5"},
-          {"trajectory", "", "also print the per-sample trajectory table", ""},
+          {"trajectory", "", "also print the per-node trajectory table", ""},
       },
       0};
   return {Command{spec, run_lap_command}};

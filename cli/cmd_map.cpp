@@ -13,19 +13,13 @@
 #include "api/map_use_cases.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
+#include "cli/self_exe.hpp"
 #include "engine/model/error.hpp"
 
 namespace pitwall::cli {
 namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
-
-std::string self_path() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find the pitwall binary: " + ec.message());
-  return p.string();
-}
 
 std::string clock_text(double seconds) {
   if (!std::isfinite(seconds) || seconds <= 0) return "-";
@@ -67,7 +61,7 @@ int run_map_build(const Args& args, std::ostream& out) {
   }
   if (const auto shard = args.get("shard")) req.shard = api::parse_shard(*shard, "--shard");
   req.db_path = args.get_or("db", "");
-  req.worker_command = {self_path(), "worker"};
+  req.worker_command = {self_exe(), "worker"};
   // Ctrl-C stops the workers; every point finished so far is stored and the next run resumes.
   std::signal(SIGINT, [](int) { g_interrupted = 1; });
   std::signal(SIGTERM, [](int) { g_interrupted = 1; });

@@ -21,5 +21,6 @@ std::vector<Command> track_commands();     // cmd_track.cpp
 std::vector<Command> lap_commands();       // cmd_lap.cpp
 std::vector<Command> map_commands();       // cmd_map.cpp
 std::vector<Command> worker_commands();    // cmd_worker.cpp
+std::vector<Command> validate_commands();  // cmd_validate.cpp
 
 }  // namespace pitwall::cli

@@ -19,6 +19,6 @@ function(pitwall_test_dir dir)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir model track qss lap api storage cli map race mapbuild lap_cli)
+foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api)
   pitwall_test_dir(${dir})
 endforeach()

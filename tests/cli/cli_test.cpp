@@ -2,30 +2,15 @@
 // named with its limit. Runs the real binary (PITWALL_CLI_PATH) through a shell.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
+
+#include "tests/support/run_cli.hpp"
 
 namespace {
 
-struct Run {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Run pitwall(const std::string& args) {
-  const std::string cmd = std::string(PITWALL_CLI_PATH) + " " + args + " 2>&1";
-  Run r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+pitwall::testing::CliRun pitwall(const std::string& args) {
+  return pitwall::testing::run_cli(args);
 }
 
 TEST(Cli, HelpListsCommandsAndExitsZero) {

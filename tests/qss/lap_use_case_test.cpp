@@ -29,6 +29,7 @@ api::LapRequest sakhir_request() {
   api::LapRequest req;
   req.track = kSakhir;
   req.car = "f1-2021-public";
+  req.method = "qss";
   return req;
 }
 
@@ -74,7 +75,7 @@ TEST(LapUseCase, BadRequestsNameTheirField) {
   auto problems = problems_of([&] { api::run_lap(req); });
   ASSERT_EQ(problems.size(), 2u);
   EXPECT_EQ(problems[0].field, "method");
-  EXPECT_EQ(problems[0].limit, "qss");
+  EXPECT_EQ(problems[0].limit, "nlp | qss");
   EXPECT_EQ(problems[1].field, "step_m");
 
   req = sakhir_request();

@@ -1,0 +1,38 @@
+#pragma once
+// `pitwall validate lap`: the lap solver against the paper (Duhr et al. 2023, §IV-V) and
+// against itself, written to docs/validation.md with SVG figures. Sections: the calibrated
+// nominal laps (Bahrain, Spa) and the binding fuel allocation; sensitivities from the
+// multipliers against finite differences of two solves, incl. the mass sensitivity vs the
+// paper's 0.0351 / 0.0528 s/kg; Fig. 5 (two scenarios), Fig. 6 (battery path bounds), Fig. 8
+// (the two branches of lap time vs Delta E_f); convergence in the step (5 m vs 2.5 m) and the
+// consistency of the NLP with the QSS lap.
+//
+// All solves run one after another in this process (Ipopt 3.11.9 + MUMPS is not thread-safe).
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "api/report.hpp"
+
+namespace pitwall::api {
+
+struct LapValidationRequest {
+  std::string car = "f1-2021";
+  std::string regulations = "f1-2014-2021";
+  std::string out_file = "docs/validation.md";  // empty: do not write the document
+  std::string img_dir = "docs/img";             // SVG figures; linked relative to out_file
+  double step_m = 5.0;
+  double fine_step_m = 2.5;                          // the convergence check's second step
+  std::optional<double> time_limit_s;                // per solve; default: the solver's (30 s)
+  std::function<void(const std::string&)> progress;  // one line per solve (may be empty)
+};
+
+// Runs every case. Report: document {cases [...], checks [...], files [...]}, tables
+// "checks" (check, value, expected, result) and "solves"; throws engine::InputError for bad
+// input (unknown car, unwritable output).
+Report validate_lap(const LapValidationRequest& request);
+
+// True when every check of a validate_lap report passed.
+bool validation_passed(const Report& report);
+
+}  // namespace pitwall::api

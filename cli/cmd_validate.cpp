@@ -1,0 +1,59 @@
+// pitwall validate lap: regenerates docs/validation.md and its figures (api/lap_validation.cpp).
+#include <iostream>
+
+#include "api/lap_validation.hpp"
+#include "cli/command.hpp"
+#include "cli/output.hpp"
+#include "engine/model/error.hpp"
+
+namespace pitwall::cli {
+namespace {
+
+int run_validate_lap(const Args& args, std::ostream& out) {
+  api::LapValidationRequest req;
+  req.car = args.get_or("car", req.car);
+  req.regulations = args.get_or("regulations", req.regulations);
+  req.out_file = args.get_or("out", req.out_file);
+  req.img_dir = args.get_or("img-dir", req.img_dir);
+  req.step_m = args.number_or("step-m", req.step_m);
+  req.fine_step_m = args.number_or("fine-step-m", req.fine_step_m);
+  if (!(req.fine_step_m > 0.0 && req.fine_step_m < req.step_m)) {
+    throw engine::InputError("--fine-step-m", "must be positive and below --step-m",
+                             "0 < fine-step-m < step-m");
+  }
+  req.time_limit_s = args.number("time-limit-s");
+  if (!args.has("quiet")) {
+    req.progress = [](const std::string& line) { std::cerr << line << std::endl; };
+  }
+  const api::Report report = api::validate_lap(req);
+  print_report(report, args.get_or("format", "table"), out);
+  if (!api::validation_passed(report)) {
+    std::cerr << "pitwall validate lap: some checks failed (see the checks table)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::vector<Command> validate_commands() {
+  CommandSpec lap{
+      "validate lap",
+      "regenerate docs/validation.md: the lap solver against the paper and itself",
+      "pitwall validate lap [--out docs/validation.md] [--img-dir docs/img] [--car NAME|FILE] "
+      "[--step-m 5] [--fine-step-m 2.5] [--quiet] [--format table|json|csv]",
+      {
+          {"out", "FILE.md", "the validation document to write", "docs/validation.md"},
+          {"img-dir", "DIR", "where the SVG figures go (linked relative to --out)", "docs/img"},
+          {"car", "NAME|FILE", "built-in car (data/cars) or car JSON file", "f1-2021"},
+          {"regulations", "NAME|FILE", "built-in regulation set or JSON file", "f1-2014-2021"},
+          {"step-m", "DS", "step of the lap solves, m", "5"},
+          {"fine-step-m", "DS", "second step of the convergence check, m", "2.5"},
+          {"time-limit-s", "T", "wall-clock limit of each solve, s", "30"},
+          {"quiet", "", "no progress lines on stderr", ""},
+      },
+      0};
+  return {Command{lap, run_validate_lap}};
+}
+
+}  // namespace pitwall::cli
