@@ -22,5 +22,6 @@ std::vector<Command> lap_commands();       // cmd_lap.cpp
 std::vector<Command> map_commands();       // cmd_map.cpp
 std::vector<Command> worker_commands();    // cmd_worker.cpp
 std::vector<Command> validate_commands();  // cmd_validate.cpp
+std::vector<Command> race_commands();      // cmd_race.cpp
 
 }  // namespace pitwall::cli

@@ -14,7 +14,7 @@ std::vector<pitwall::cli::Command> all_commands() {
   std::vector<pitwall::cli::Command> all;
   for (auto* group : {&pitwall::cli::track_commands, &pitwall::cli::lap_commands,
                       &pitwall::cli::map_commands, &pitwall::cli::worker_commands,
-                      &pitwall::cli::validate_commands}) {
+                      &pitwall::cli::validate_commands, &pitwall::cli::race_commands}) {
     for (auto& c : (*group)()) all.push_back(std::move(c));
   }
   return all;

@@ -1,0 +1,103 @@
+#include "api/race_report.hpp"
+
+#include <cmath>
+
+namespace pitwall::api {
+
+using nlohmann::json;
+
+namespace {
+constexpr double kMj = 1e-6;
+}  // namespace
+
+json finite_or_null(double x) {
+  return std::isfinite(x) ? json(x) : json();
+}
+
+json plan_lap_json(const engine::PlanLap& l) {
+  return {{"lap", l.lap},
+          {"kind", engine::lap_kind_name(l.kind)},
+          {"fuel_mj", l.fuel_j * kMj},
+          {"battery_mj", l.battery_delta_j * kMj},
+          {"battery_start_mj", l.battery_j * kMj},
+          {"fuel_used_start_mj", l.fuel_used_j * kMj},
+          {"mass_kg", l.mass_kg},
+          {"fuel_kg", l.fuel_mass_kg},
+          {"lap_time_s", finite_or_null(l.lap_time_s)},
+          {"nominal_s", finite_or_null(l.nominal_s)},
+          {"battery_correction_s", finite_or_null(l.battery_correction_s)},
+          {"forced", l.forced},
+          {"in_range", l.in_range}};
+}
+
+json plan_json(const engine::RacePlan& p) {
+  json laps = json::array();
+  for (const auto& l : p.laps) laps.push_back(plan_lap_json(l));
+  return {{"race_time_s", finite_or_null(p.race_time_s)},
+          {"fuel_mj", p.fuel_energy_j * kMj},
+          {"fuel_used_end_mj", p.final_fuel_used_j * kMj},
+          {"battery_end_mj", p.final_battery_j * kMj},
+          {"mass_end_kg", p.final_mass_kg},
+          {"fuel_left_kg", p.fuel_left_kg},
+          {"warnings", p.warnings},
+          {"laps", laps}};
+}
+
+json solution_json(const engine::RaceSolution& s) {
+  json out = plan_json(s.plan);
+  const auto& d = s.diagnostics;
+  out["ok"] = s.ok();
+  out["status"] = engine::race_status_name(s.status);
+  out["reason"] = s.reason;
+  out["binding_constraint"] = s.binding_constraint;
+  out["binding_lap"] = s.binding_lap;
+  out["minimum_fuel_load_kg"] = finite_or_null(s.minimum_fuel_load_kg);
+  out["diagnostics"] = {{"iterations", d.iterations},
+                        {"wall_time_s", d.wall_time_s},
+                        {"ipopt_time_s", d.ipopt_time_s},
+                        {"variables", d.variables},
+                        {"constraints", d.constraints},
+                        {"warm_started", d.warm_started},
+                        {"objective_s", d.objective_s},
+                        {"dual_infeasibility", d.dual_infeasibility},
+                        {"constraint_violation", d.constraint_violation},
+                        {"complementarity", d.complementarity},
+                        {"epigraph_gap_s", d.epigraph_gap_s}};
+  if (!s.ok()) out["race_time_s"] = nullptr;  // never a time for a plan that is not one
+  return out;
+}
+
+json comparison_json(const engine::RacePlan& x, const engine::PlanComparison& c) {
+  json laps = json::array();
+  for (std::size_t i = 0; i < x.laps.size(); ++i) {
+    laps.push_back({{"lap", x.laps[i].lap},
+                    {"fuel_diff_mj", c.fuel_diff_j[i] * kMj},
+                    {"battery_diff_mj", c.battery_delta_diff_j[i] * kMj},
+                    {"battery_start_diff_mj", c.battery_diff_j[i] * kMj},
+                    {"mass_diff_kg", c.mass_diff_kg[i]},
+                    {"lap_time_diff_s", c.lap_time_diff_s[i]},
+                    {"race_time_diff_s", c.race_time_diff_s[i + 1]}});
+  }
+  return {{"total_s", c.total_s}, {"laps", laps}};
+}
+
+std::string solution_failure(const std::string& what, const engine::RaceSolution& s) {
+  if (s.ok()) return {};
+  std::string out = what + ": " + engine::race_status_name(s.status);
+  if (!s.binding_constraint.empty()) out += ": binding constraint " + s.binding_constraint;
+  if (!s.reason.empty()) out += ": " + s.reason;
+  return out;
+}
+
+Table plan_table(const std::string& title, const engine::RacePlan& plan) {
+  Table t{title,
+          {"lap", "kind", "fuel_mj", "battery_mj", "battery_start_mj", "mass_kg", "lap_time_s"},
+          {}};
+  for (const auto& l : plan.laps) {
+    t.rows.push_back({l.lap, engine::lap_kind_name(l.kind), l.fuel_j * kMj, l.battery_delta_j * kMj,
+                      l.battery_j * kMj, l.mass_kg, finite_or_null(l.lap_time_s)});
+  }
+  return t;
+}
+
+}  // namespace pitwall::api

@@ -1,0 +1,482 @@
+#include "api/race_setup.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "api/car_io.hpp"
+#include "api/content_hash.hpp"
+#include "api/lap_json.hpp"
+#include "api/lap_use_case.hpp"
+#include "api/track_io.hpp"
+#include "engine/race/lap_time_model.hpp"
+
+namespace pitwall::api {
+namespace {
+
+using engine::FieldProblem;
+using engine::InputError;
+using engine::LapKind;
+using nlohmann::json;
+
+std::string fmt(double x, const char* spec = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, x);
+  return buf;
+}
+
+std::string kg(double x) {
+  return fmt(x, "%.4g") + " kg";
+}
+
+std::string mj(double x) {
+  return fmt(x, "%.4g") + " MJ";
+}
+
+const char* kind_label(LapKind kind) {
+  switch (kind) {
+    case LapKind::kInLap:
+      return "in-lap";
+    case LapKind::kOutLap:
+      return "out-lap";
+    case LapKind::kSafetyCar:
+      return "safety-car";
+    case LapKind::kNormal:
+      break;
+  }
+  return "normal";
+}
+
+const RaceMapRef& ref_of(const RaceMapRefs& refs, LapKind kind) {
+  switch (kind) {
+    case LapKind::kInLap:
+      return refs.in_lap;
+    case LapKind::kOutLap:
+      return refs.out_lap;
+    case LapKind::kSafetyCar:
+      return refs.safety_car;
+    case LapKind::kNormal:
+      break;
+  }
+  return refs.normal;
+}
+
+const std::string& field_of(const RaceFields& f, LapKind kind) {
+  switch (kind) {
+    case LapKind::kInLap:
+      return f.in_lap_map;
+    case LapKind::kOutLap:
+      return f.out_lap_map;
+    case LapKind::kSafetyCar:
+      return f.safety_car_map;
+    case LapKind::kNormal:
+      break;
+  }
+  return f.map;
+}
+
+// The hashes a map's provenance must carry for the request's documents. The track is sampled
+// at the map's own step, as the map build sampled it.
+struct Expected {
+  std::string track_hash, car_hash, rules_hash;
+};
+
+std::string short_hash(const std::string& h) {
+  return h.substr(0, 12);
+}
+
+void check_provenance(const StoredMap& m, LapKind kind, const RaceBase& base,
+                      const engine::Car& car, const engine::Regulations& rules,
+                      std::map<double, std::string>& track_hashes, std::vector<FieldProblem>& out) {
+  const std::string& field = field_of(base.fields, kind);
+  const json& prov = m.document.provenance;
+  const std::string where = m.path.empty() ? std::string("the map") : "map " + m.path.string();
+  if (!prov.is_object() || prov.empty()) {
+    out.push_back({field,
+                   where + " records no provenance (track, car, rules, variant), so it cannot be "
+                           "checked against the request",
+                   "a map made by `pitwall map build`"});
+    return;
+  }
+  double step_m = base.step_m;
+  if (prov.contains("step_m") && prov["step_m"].is_number()) step_m = prov["step_m"].get<double>();
+  if (!track_hashes.count(step_m)) {
+    track_hashes[step_m] =
+        content_hash(to_json(resolve_track(base.track, step_m, base.fields.track)));
+  }
+  const Expected want{track_hashes[step_m], content_hash(to_json(car)),
+                      content_hash(to_json(rules))};
+  auto check = [&](const char* key, const std::string& what, const std::string& requested,
+                   const std::string& hash) {
+    const json* block = prov.contains(key) && prov[key].is_object() ? &prov[key] : nullptr;
+    if (block == nullptr || !block->contains("hash") || !(*block)["hash"].is_string()) {
+      out.push_back(
+          {field,
+           where + " does not record which " + what +
+               " it was built for, so it cannot be checked against the request",
+           "a map made by `pitwall map build` (provenance " + std::string(key) + ".hash)"});
+      return;
+    }
+    const std::string name = block->value("name", std::string("?"));
+    const std::string got = (*block)["hash"].get<std::string>();
+    if (got == hash) return;
+    if (name == requested) {
+      out.push_back({field,
+                     where + " was built for " + what + " '" + name + "' as it was then (" +
+                         short_hash(got) + "); the " + what + " has changed since (" +
+                         short_hash(hash) + "): rebuild the map",
+                     "a map of the current " + what + " '" + requested + "'"});
+    } else {
+      out.push_back({field,
+                     where + " was built for " + what + " '" + name + "' (" + short_hash(got) +
+                         "), not for the requested '" + requested + "' (" + short_hash(hash) + ")",
+                     "a map of " + what + " '" + requested + "'"});
+    }
+  };
+  check("track", "track", base.track, want.track_hash);
+  check("car", "car", base.car, want.car_hash);
+  check("regulations", "regulations", base.regulations, want.rules_hash);
+  const std::string variant = prov.value("variant", std::string());
+  if (variant != map_variant_of(kind)) {
+    out.push_back({field,
+                   where + " is a map of variant '" +
+                       (variant.empty() ? std::string("?") : variant) + "', but it is used for " +
+                       kind_label(kind) + " laps",
+                   std::string("a map of variant ") + map_variant_of(kind)});
+  }
+}
+
+std::string build_hint(const RaceBase& base, LapKind kind) {
+  std::string cmd = "pitwall map build --track " + base.track;
+  if (base.car != "f1-2021") cmd += " --car " + base.car;
+  if (base.regulations != "f1-2014-2021") cmd += " --regulations " + base.regulations;
+  if (base.grid != "default") cmd += " --grid " + base.grid;
+  if (kind != LapKind::kNormal) cmd += std::string(" --variant ") + map_variant_of(kind);
+  return cmd;
+}
+
+StoredMap find_race_map(const RaceBase& base, LapKind kind, const std::string& why,
+                        std::string& how) {
+  const RaceMapRef& ref = ref_of(base.maps, kind);
+  const std::string& field = field_of(base.fields, kind);
+  if (ref.loaded) {
+    how = "loaded";
+    return *ref.loaded;
+  }
+  if (!ref.file_or_id.empty()) {
+    how = ref.file_or_id.find('/') != std::string::npos ||
+                  std::filesystem::path(ref.file_or_id).extension() == ".json"
+              ? "file"
+              : "id";
+    return resolve_map(ref.file_or_id, field);
+  }
+  const std::string needed = why.empty() ? std::string() : " (needed for " + why + ")";
+  if (kind == LapKind::kSafetyCar) {
+    throw InputError(field,
+                     "no safety-car map was given" + needed +
+                         "; the map build has no safety-car variant, so name a map file or id",
+                     "a map for every lap kind used");
+  }
+  MapInputs in;
+  in.track = base.track;
+  in.car = base.car;
+  in.regulations = base.regulations;
+  in.grid = base.grid;
+  in.variant = map_variant_of(kind);
+  in.step_m = base.step_m;
+  const auto resolved = resolve_map_inputs(in);
+  if (auto m = find_map(resolved.id)) {
+    how = "inputs";
+    return *m;
+  }
+  throw InputError(field,
+                   std::string("no ") + kind_label(kind) + " map is stored for track " +
+                       base.track + ", car " + base.car + ", rules " + base.regulations +
+                       ", grid " + base.grid + " (map id " + resolved.id.substr(0, 16) + ")" +
+                       needed + ": build it with `" + build_hint(base, kind) +
+                       "`, or name a map file or id",
+                   "a map for every lap kind used");
+}
+
+bool starts_with(const std::string& s, const std::string& p) {
+  return s.rfind(p, 0) == 0;
+}
+
+// "pit_stops[0].in_lap" -> "pit_stops/0/in_lap"; energies in J -> the request's MJ keys.
+std::string json_path(std::string s, bool scenario) {
+  std::string out;
+  for (char c : s) {
+    if (c == '[' || c == '.') {
+      out += '/';
+    } else if (c != ']') {
+      out += c;
+    }
+  }
+  auto replace_tail = [&](const std::string& from, const std::string& to) {
+    if (out.size() >= from.size() && out.compare(out.size() - from.size(), from.size(), from) == 0)
+      out = out.substr(0, out.size() - from.size()) + to;
+  };
+  replace_tail("battery_delta_j", "battery_mj");
+  replace_tail("fuel_j", "fuel_mj");
+  if (scenario && starts_with(out, "forced")) out = "overrides" + out.substr(6);
+  return out;
+}
+
+}  // namespace
+
+const char* map_variant_of(LapKind kind) {
+  switch (kind) {
+    case LapKind::kInLap:
+      return "in-lap";
+    case LapKind::kOutLap:
+      return "out-lap";
+    case LapKind::kSafetyCar:
+      return "safety-car";
+    case LapKind::kNormal:
+      break;
+  }
+  return "nominal";
+}
+
+const RaceMap* ResolvedRace::map_of(LapKind kind) const {
+  for (const auto& m : maps)
+    if (m.kind == kind) return &m;
+  return nullptr;
+}
+
+int race_laps(const RaceBase& base, std::vector<std::string>* notes) {
+  const RaceFields& f = base.fields;
+  int laps = 0;
+  if (base.laps) {
+    laps = *base.laps;
+  } else if (const auto known = race_laps_of(base.track)) {
+    laps = *known;
+    if (notes)
+      notes->push_back("laps: " + std::to_string(laps) + " (the race distance of " + base.track +
+                       ")");
+  } else {
+    throw InputError(f.laps, "track '" + base.track + "' has no known race distance: give the laps",
+                     "1 <= laps <= " + std::to_string(kRaceLapsMax));
+  }
+  if (laps < 1 || laps > kRaceLapsMax) {
+    throw InputError(f.laps, "a race of " + std::to_string(laps) + " laps is not possible",
+                     "1 <= laps <= " + std::to_string(kRaceLapsMax));
+  }
+  return laps;
+}
+
+ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
+                          const std::map<LapKind, std::string>& why) {
+  const RaceFields& f = base.fields;
+  ResolvedRace r;
+  const int laps = race_laps(base, &r.notes);
+  r.car = resolve_car(base.car, f.car);
+  r.rules = resolve_regulations(base.regulations, f.regulations);
+  check_car_against_regulations(r.car, base.car, r.rules, base.regulations);
+
+  // Fuel load: at most the tank and the race allowance (6), (13).
+  const NominalLap nominal = nominal_lap(r.car, r.rules, laps);
+  r.fuel_load_max_kg = nominal.race_fuel_kg;
+  r.fuel_load_max_source = nominal.race_fuel_source;
+  const double fuel_kg = base.fuel_kg.value_or(r.fuel_load_max_kg);
+  r.fuel_load_source = base.fuel_kg ? "requested" : r.fuel_load_max_source;
+  if (!std::isfinite(fuel_kg) || fuel_kg < 0.0) {
+    throw InputError(f.fuel_kg, "must be a non-negative fuel mass, got " + fmt(fuel_kg), ">= 0 kg");
+  }
+  if (fuel_kg > r.fuel_load_max_kg) {
+    throw InputError(f.fuel_kg,
+                     kg(fuel_kg) + " is more than the " + r.fuel_load_max_source + " of " +
+                         base.car + " under " + base.regulations,
+                     "<= " + kg(r.fuel_load_max_kg));
+  }
+  const double window_mj = r.rules.battery_window_j / 1e6;
+  if (base.battery_init_mj && (!std::isfinite(*base.battery_init_mj) ||
+                               *base.battery_init_mj < 0.0 || *base.battery_init_mj > window_mj)) {
+    throw InputError(f.battery_init_mj,
+                     "battery energy " + fmt(*base.battery_init_mj) +
+                         " MJ at the start is outside the battery window",
+                     "0 <= E_b <= " + mj(window_mj));
+  }
+  if (!std::isfinite(base.final_battery_min_mj) || base.final_battery_min_mj > window_mj) {
+    throw InputError(f.final_battery_min_mj, "is above the battery window", "<= " + mj(window_mj));
+  }
+  if (!std::isfinite(base.final_fuel_min_kg) || base.final_fuel_min_kg < 0.0 ||
+      base.final_fuel_min_kg > fuel_kg) {
+    throw InputError(f.final_fuel_min_kg, "the fuel reserve must be within the fuel load",
+                     "0 <= reserve <= " + kg(fuel_kg));
+  }
+
+  // Maps: normal always, the others when the race needs them.
+  std::set<LapKind> wanted = kinds;
+  wanted.insert(LapKind::kNormal);
+  std::vector<FieldProblem> problems;
+  std::map<double, std::string> track_hashes;
+  for (const LapKind kind :
+       {LapKind::kNormal, LapKind::kInLap, LapKind::kOutLap, LapKind::kSafetyCar}) {
+    if (!wanted.count(kind)) continue;
+    RaceMap m;
+    m.kind = kind;
+    const auto w = why.find(kind);
+    try {
+      m.stored = find_race_map(base, kind, w == why.end() ? std::string() : w->second, m.how);
+      check_provenance(m.stored, kind, base, r.car, r.rules, track_hashes, problems);
+      m.model = engine::make_map_model(m.stored.document.map);
+    } catch (const InputError& e) {
+      problems.insert(problems.end(), e.problems().begin(), e.problems().end());
+      continue;
+    }
+    r.maps.push_back(std::move(m));
+  }
+  if (!problems.empty()) throw InputError(problems);
+
+  // The first lap's map must cover the car at the start: m = m_car + m_f (13).
+  const RaceMap& normal = *r.map_of(LapKind::kNormal);
+  const auto& ranges = normal.model->ranges();
+  const double m0 = r.car.mass_car_kg + fuel_kg;
+  if (!ranges.mass_kg.contains(m0)) {
+    const double lo = std::max(0.0, ranges.mass_kg.min - r.car.mass_car_kg);
+    const double hi = std::min(r.fuel_load_max_kg, ranges.mass_kg.max - r.car.mass_car_kg);
+    throw InputError(f.fuel_kg,
+                     "car " + kg(r.car.mass_car_kg) + " + fuel " + kg(fuel_kg) + " = " + kg(m0) +
+                         " is outside the map's mass range [" + fmt(ranges.mass_kg.min) + ", " +
+                         fmt(ranges.mass_kg.max) + "] kg",
+                     lo <= hi ? "fuel load in [" + fmt(lo, "%.4g") + ", " + fmt(hi, "%.4g") + "] kg"
+                              : "no fuel load fits this map");
+  }
+  const double e_b0_j =
+      base.battery_init_mj ? *base.battery_init_mj * 1e6 : r.rules.battery_window_j;
+  if (!ranges.battery_init_j.contains(e_b0_j)) {
+    throw InputError(
+        f.battery_init_mj,
+        "battery energy " + mj(e_b0_j / 1e6) + " at the start is outside the map's E_b,init range",
+        "[" + fmt(ranges.battery_init_j.min / 1e6) + ", " + fmt(ranges.battery_init_j.max / 1e6) +
+            "] MJ");
+  }
+
+  engine::RaceSetup& s = r.setup;
+  s.laps = laps;
+  for (const auto& m : r.maps) {
+    switch (m.kind) {
+      case LapKind::kNormal:
+        s.maps.normal = m.model;
+        break;
+      case LapKind::kInLap:
+        s.maps.in_lap = m.model;
+        break;
+      case LapKind::kOutLap:
+        s.maps.out_lap = m.model;
+        break;
+      case LapKind::kSafetyCar:
+        s.maps.safety_car = m.model;
+        break;
+    }
+  }
+  s.fuel_load_kg = fuel_kg;
+  s.car_mass_kg = r.car.mass_car_kg;
+  s.h_lhv_j_per_kg = r.car.h_lhv_j_per_kg;
+  s.battery_window_j = r.rules.battery_window_j;
+  if (base.battery_init_mj) s.initial_battery_j = *base.battery_init_mj * 1e6;
+  s.final_battery_min_j = base.final_battery_min_mj * 1e6;
+  s.final_fuel_min_kg = base.final_fuel_min_kg;
+  s.fuel_load_max_kg = r.fuel_load_max_kg;
+
+  json maps = json::object();
+  for (const auto& m : r.maps) {
+    maps[engine::lap_kind_name(m.kind)] = {{"map_id", m.stored.id},
+                                           {"file", m.stored.path.string()},
+                                           {"variant", map_variant_of(m.kind)},
+                                           {"found_by", m.how}};
+  }
+  r.header = {{"track", base.track},
+              {"car", base.car},
+              {"regulations", base.regulations},
+              {"laps", laps},
+              {"fuel_load_kg", fuel_kg},
+              {"fuel_load_source", r.fuel_load_source},
+              {"fuel_load_max_kg", r.fuel_load_max_kg},
+              {"car_mass_kg", r.car.mass_car_kg},
+              {"h_lhv_mj_per_kg", r.car.h_lhv_j_per_kg / 1e6},
+              {"battery_window_mj", window_mj},
+              {"battery_init_mj", e_b0_j / 1e6},
+              {"final_battery_min_mj", base.final_battery_min_mj},
+              {"final_fuel_min_kg", base.final_fuel_min_kg},
+              {"maps", maps}};
+  r.base = base;
+  return r;
+}
+
+json race_map_provenance(const MapInputs& inputs) {
+  const auto in = resolve_map_inputs(inputs);
+  const auto& setup = in.inputs.at("setup");
+  return {{"map_id", in.id},
+          {"inputs_hash", in.id},
+          {"track", {{"name", inputs.track}, {"hash", content_hash(setup.at("track"))}}},
+          {"car", {{"name", inputs.car}, {"hash", content_hash(setup.at("car"))}}},
+          {"regulations",
+           {{"name", inputs.regulations}, {"hash", content_hash(setup.at("regulations"))}}},
+          {"grid", {{"name", in.grid.name}, {"hash", content_hash(in.grid.spec)}}},
+          {"variant", inputs.variant},
+          {"step_m", inputs.step_m}};
+}
+
+engine::LapProblem lap_setup_for(const ResolvedRace& race, LapKind kind) {
+  const RaceMap* m = race.map_of(kind);
+  const std::string& field = field_of(race.base.fields, kind);
+  if (m == nullptr) throw InputError(field, "no map of this lap kind was resolved");
+  if (kind == LapKind::kSafetyCar) {
+    throw InputError(field, "the lap solver has no safety-car variant to post-evaluate with",
+                     "normal, in-lap and out-lap laps");
+  }
+  double step_m = race.base.step_m;
+  const json& prov = m->stored.document.provenance;
+  if (prov.contains("step_m") && prov["step_m"].is_number()) step_m = prov["step_m"].get<double>();
+  engine::LapProblem p;
+  p.track = resolve_track(race.base.track, step_m, race.base.fields.track);
+  p.car = race.car;
+  p.rules = race.rules;
+  p.variant.battery_path_bounds = true;
+  p.variant.pit = kind == LapKind::kInLap    ? engine::PitVariant::kInLap
+                  : kind == LapKind::kOutLap ? engine::PitVariant::kOutLap
+                                             : engine::PitVariant::kNone;
+  return p;
+}
+
+InputError translate_race_error(const InputError& e, const RaceFields& f) {
+  std::vector<FieldProblem> out;
+  static const std::map<std::string, std::string RaceFields::*> exact = {
+      {"laps", &RaceFields::laps},
+      {"fuel_load_kg", &RaceFields::fuel_kg},
+      {"initial_battery_j", &RaceFields::battery_init_mj},
+      {"final_battery_min_j", &RaceFields::final_battery_min_mj},
+      {"final_fuel_min_kg", &RaceFields::final_fuel_min_kg},
+      {"maps.normal", &RaceFields::map},
+      {"maps.in_lap", &RaceFields::in_lap_map},
+      {"maps.out_lap", &RaceFields::out_lap_map},
+      {"maps.safety_car", &RaceFields::safety_car_map},
+      {"measured.lap", &RaceFields::lap},
+      {"measured.fuel_used_j", &RaceFields::fuel_used_mj},
+      {"measured.battery_j", &RaceFields::battery_mj},
+      {"mpc.initial_fuel_used_j", &RaceFields::fuel_used_mj},
+      {"mpc.initial_battery_j", &RaceFields::battery_mj},
+      {"mpc.fuel_load_kg", &RaceFields::fuel_kg},
+      {"sweep.fuel_min_kg", &RaceFields::from_kg},
+      {"sweep.fuel_max_kg", &RaceFields::to_kg},
+      {"sweep.points", &RaceFields::points},
+  };
+  for (FieldProblem p : e.problems()) {
+    if (const auto it = exact.find(p.field); it != exact.end()) {
+      p.field = f.*(it->second);
+    } else if (starts_with(p.field, "events.")) {
+      p.field = f.events + json_path(p.field.substr(7), false);
+    } else if (starts_with(p.field, "scenario.")) {
+      p.field = f.scenario + json_path(p.field.substr(9), true);
+    } else if (starts_with(p.field, "mpc.")) {
+      p.field = p.field.substr(4);
+      if (const auto it2 = exact.find(p.field); it2 != exact.end()) p.field = f.*(it2->second);
+    }
+    out.push_back(std::move(p));
+  }
+  return InputError(std::move(out));
+}
+
+}  // namespace pitwall::api

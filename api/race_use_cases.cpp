@@ -1,0 +1,725 @@
+#include "api/race_use_cases.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "api/post_evaluation.hpp"
+#include "api/race_plots.hpp"
+#include "api/race_report.hpp"
+#include "api/svg_plot.hpp"
+#include "engine/model/error.hpp"
+#include "engine/race/fuel_sweep.hpp"
+#include "engine/race/mpc.hpp"
+#include "engine/race/race_plan.hpp"
+#include "engine/race/race_solver.hpp"
+
+namespace pitwall::api {
+namespace {
+
+using engine::InputError;
+using engine::LapKind;
+using nlohmann::json;
+
+constexpr double kMj = 1e-6;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt(double x, const char* spec = "%.4g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, x);
+  return buf;
+}
+
+// Pit stops from in-lap numbers: each in 1..N-1 (the out-lap must exist), no two sharing a lap
+// (an in-lap right after another stop's in-lap would be that stop's out-lap).
+std::vector<engine::PitStop> pit_stops(const std::vector<int>& in_laps, int n,
+                                       const std::string& field) {
+  std::vector<engine::FieldProblem> problems;
+  std::vector<int> sorted = in_laps;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < in_laps.size(); ++i) {
+    const int l = in_laps[i];
+    if (l < 1 || l > n - 1)
+      problems.push_back({field,
+                          "in-lap " + std::to_string(l) +
+                              " does not exist or has no out-lap in a race of " +
+                              std::to_string(n) + " laps",
+                          "1.." + std::to_string(n - 1)});
+  }
+  for (std::size_t i = 1; i < sorted.size(); ++i) {
+    if (sorted[i] - sorted[i - 1] < 2)
+      problems.push_back({field,
+                          "pit stops after laps " + std::to_string(sorted[i - 1]) + " and " +
+                              std::to_string(sorted[i]) + " overlap (lap " +
+                              std::to_string(sorted[i - 1] + 1) + " is the first one's out-lap)",
+                          "in-laps at least 2 laps apart"});
+  }
+  if (!problems.empty()) throw InputError(problems);
+  std::vector<engine::PitStop> out;
+  for (int l : sorted) out.push_back({l});
+  return out;
+}
+
+// The lap kinds the events need, and which event needs each (for the missing-map message).
+std::set<LapKind> kinds_of(const engine::RaceEvents& e, std::map<LapKind, std::string>& why) {
+  std::set<LapKind> kinds;
+  for (const auto& p : e.pit_stops) {
+    kinds.insert(LapKind::kInLap);
+    kinds.insert(LapKind::kOutLap);
+    if (!why.count(LapKind::kInLap)) {
+      why[LapKind::kInLap] = "the pit stop at the end of lap " + std::to_string(p.in_lap);
+      why[LapKind::kOutLap] = "the out-lap " + std::to_string(p.in_lap + 1) +
+                              " of the pit stop at the end of lap " + std::to_string(p.in_lap);
+    }
+  }
+  for (const auto& s : e.safety_cars) {
+    kinds.insert(LapKind::kSafetyCar);
+    if (!why.count(LapKind::kSafetyCar))
+      why[LapKind::kSafetyCar] = "the safety car from lap " + std::to_string(s.first_lap);
+  }
+  return kinds;
+}
+
+json events_json(const engine::RaceEvents& e, const char* forced_key = "forced") {
+  json pits = json::array(), scs = json::array(), forced = json::array();
+  for (const auto& p : e.pit_stops) pits.push_back({{"in_lap", p.in_lap}});
+  for (const auto& s : e.safety_cars)
+    scs.push_back({{"first_lap", s.first_lap}, {"last_lap", s.last_lap}});
+  for (const auto& f : e.forced) {
+    json item{{"lap", f.lap}};
+    item["fuel_mj"] = f.fuel_j ? json(*f.fuel_j * kMj) : json();
+    item["battery_mj"] = f.battery_delta_j ? json(*f.battery_delta_j * kMj) : json();
+    forced.push_back(item);
+  }
+  return {{"pit_stops", pits}, {"safety_cars", scs}, {forced_key, forced}};
+}
+
+json start_document(const ResolvedRace& race) {
+  return race.header;
+}
+
+// The least fuel energy the laps need: each lap's smallest fuel allocation its map allows, or
+// its forced one. A lower bound on what finishes; exact when the map's mass range does not bind.
+double least_fuel_j(const engine::RaceProblem& p) {
+  double j = 0.0;
+  for (const auto& lap : p.laps)
+    j += lap.fixed_fuel_j ? *lap.fixed_fuel_j : std::max(0.0, lap.model->ranges().fuel_j.min);
+  return j;
+}
+
+// The least fuel load that finishes: the engine's exact figure, else the lower bound above.
+double least_fuel_load_kg(const engine::RaceProblem& p, double engine_kg) {
+  if (std::isfinite(engine_kg)) return engine_kg;
+  return (p.initial_fuel_used_j + least_fuel_j(p)) / p.h_lhv_j_per_kg + p.final_fuel_min_kg;
+}
+
+// A fuel load too small to finish is bad input naming it, with the least fuel that finishes.
+void check_fuel_lasts(const engine::RaceProblem& p, const std::string& field) {
+  const double need_j = least_fuel_j(p);
+  if (need_j <= p.fuel_budget_j() * (1.0 + 1e-12)) return;
+  const double need_kg = least_fuel_load_kg(p, kNaN);
+  throw InputError(
+      field,
+      "a fuel load of " + fmt(p.fuel_load_kg, "%.2f") +
+          " kg is too small to finish: the maps' smallest fuel allocations over laps " +
+          std::to_string(p.first_lap) + ".." + std::to_string(p.first_lap + p.lap_count() - 1) +
+          " need " + fmt(need_j / p.h_lhv_j_per_kg, "%.2f") + " kg (reserve " +
+          fmt(p.final_fuel_min_kg, "%.2f") + " kg)",
+      ">= " + fmt(need_kg, "%.2f") + " kg");
+}
+
+// The same for a measurement: the fuel used so far leaves too little for laps k..N.
+void check_fuel_remains(const engine::RaceProblem& p, const std::string& field) {
+  const double need_j = least_fuel_j(p);
+  if (need_j <= p.fuel_budget_j() * (1.0 + 1e-12)) return;
+  const double max_used_mj =
+      ((p.fuel_load_kg - p.final_fuel_min_kg) * p.h_lhv_j_per_kg - need_j) * kMj;
+  throw InputError(field,
+                   fmt(p.initial_fuel_used_j * kMj, "%.2f") + " MJ used leaves " +
+                       fmt(p.fuel_budget_j() * kMj, "%.2f") + " MJ of the " +
+                       fmt(p.fuel_load_kg, "%.2f") + " kg fuel load, but laps " +
+                       std::to_string(p.first_lap) + ".." +
+                       std::to_string(p.first_lap + p.lap_count() - 1) + " need at least " +
+                       fmt(need_j * kMj, "%.2f") + " MJ",
+                   "<= " + fmt(max_used_mj, "%.2f") + " MJ used");
+}
+
+// Infeasible for lack of fuel (the budget (6), or the car running out of the map's masses from
+// below) is the caller's fuel figure being too small: bad input naming it.
+void reject_fuel_shortage(const engine::RaceSolution& s, const std::string& field,
+                          const std::string& limit_prefix) {
+  if (s.status != engine::RaceStatus::kInfeasible) return;
+  const bool budget = s.binding_constraint.rfind("(6) fuel", 0) == 0;
+  const bool too_light = s.binding_constraint.rfind("map range: mass", 0) == 0 &&
+                         s.reason.find("below") != std::string::npos;
+  if (!budget && !too_light) return;
+  throw InputError(field, s.binding_constraint + ": " + s.reason,
+                   std::isfinite(s.minimum_fuel_load_kg)
+                       ? limit_prefix + fmt(s.minimum_fuel_load_kg, "%.2f") + " kg"
+                       : std::string("more fuel"));
+}
+
+void write_plot(const svg::Chart& chart, const std::string& file, const std::string& field,
+                Report& report) {
+  if (file.empty()) return;
+  svg::write_svg_file(chart, file, field);
+  report.document["plot_file"] = file;
+  report.notes.push_back("wrote " + file);
+}
+
+// Post-evaluation of plans (tags 0, 1, ...) with the lap solver in worker processes.
+struct PostEvalRun {
+  PostEvalRequest request;
+  PostEvaluation result;
+};
+PostEvalRun run_post_evaluation(const ResolvedRace& race, const PostEvalOptions& options,
+                                const std::vector<const engine::RacePlan*>& plans) {
+  if (options.worker_command.empty())
+    throw std::invalid_argument("post-evaluation needs the worker command");
+  PostEvalRun run;
+  run.request.worker_command = options.worker_command;
+  run.request.workers = options.workers;
+  for (std::size_t i = 0; i < plans.size(); ++i) add_plan_laps(run.request, *plans[i], i);
+  for (const auto& l : run.request.laps) {
+    if (!run.request.setups.count(l.kind)) run.request.setups[l.kind] = lap_setup_for(race, l.kind);
+  }
+  run.result = post_evaluate(run.request);
+  return run;
+}
+
+void add_maps_notes(const ResolvedRace& race, Report& report) {
+  for (const auto& m : race.maps) {
+    report.notes.push_back(std::string(engine::lap_kind_name(m.kind)) + " map: " +
+                           (m.stored.path.empty() ? m.stored.id : m.stored.path.string()));
+  }
+  for (const auto& n : race.notes) report.notes.push_back(n);
+  report.notes.push_back("fuel load " + fmt(race.setup.fuel_load_kg, "%.2f") + " kg (" +
+                         race.fuel_load_source + ")");
+}
+
+std::string no_failure() {
+  return {};
+}
+
+}  // namespace
+
+// ---- plan ----------------------------------------------------------------------------------
+
+Report plan_race(const PlanRequest& req) {
+  const RaceFields& f = req.race.fields;
+  return with_race_fields(f, [&] {
+    const int n = race_laps(req.race);
+    engine::RaceEvents events;
+    events.pit_stops = pit_stops(req.pit_laps, n, f.pit_laps);
+    std::map<LapKind, std::string> why;
+    const auto kinds = kinds_of(events, why);
+    const ResolvedRace race = resolve_race(req.race, kinds, why);
+    const engine::RaceProblem problem = engine::race_problem(race.setup, events);
+    check_fuel_lasts(problem, f.fuel_kg);
+
+    const engine::RaceSolution optimal = engine::solve_race(problem);
+    reject_fuel_shortage(optimal, f.fuel_kg, ">= ");
+    const engine::RacePlan heuristic = engine::heuristic_plan(problem);
+
+    Report report;
+    report.document = start_document(race);
+    json pits = json::array();
+    for (const auto& p : events.pit_stops) pits.push_back(p.in_lap);
+    report.document["pit_laps"] = pits;
+    report.document["optimal"] = solution_json(optimal);
+    report.document["heuristic"] = plan_json(heuristic);
+    const std::string failure = solution_failure("optimal plan (Problem 1)", optimal);
+    report.document["ok"] = failure.empty();
+    report.document["failure"] = failure;
+    add_maps_notes(race, report);
+    if (!optimal.ok()) {
+      report.document["gain_s"] = nullptr;
+      report.tables.push_back(plan_table("heuristic plan (69), map lap times", heuristic));
+      return report;
+    }
+    // Δ := heuristic - optimal, as in Fig. 12.
+    const engine::PlanComparison diff = engine::compare_plans(optimal.plan, heuristic);
+    report.document["gain_s"] = diff.total_s;
+    report.document["comparison"] = comparison_json(optimal.plan, diff);
+
+    std::optional<PostEvalRun> post;
+    if (req.post_evaluation.enabled) {
+      post = run_post_evaluation(race, req.post_evaluation, {&optimal.plan, &heuristic});
+      const auto so = summarize_post_evaluation(post->request, post->result, 0);
+      const auto sh = summarize_post_evaluation(post->request, post->result, 1);
+      const bool both = std::isfinite(so.race_time_s) && std::isfinite(sh.race_time_s);
+      report.document["post_evaluation"] = {
+          {"optimal", post_evaluation_json(post->request, post->result, 0)},
+          {"heuristic", post_evaluation_json(post->request, post->result, 1)},
+          {"gain_s", both ? json(sh.race_time_s - so.race_time_s) : json()},
+          {"failed", post->result.failed},
+          {"workers", post->result.workers},
+          {"chains", post->result.chains},
+          {"wall_time_s", post->result.wall_time_s}};
+      if (post->result.failed > 0) {
+        report.document["ok"] = false;
+        report.document["failure"] = "post-evaluation: " + std::to_string(post->result.failed) +
+                                     " lap solves failed (see post_evaluation.*.laps)";
+      }
+    }
+
+    // Tables: per lap, then the summary.
+    Table laps{
+        "optimal vs heuristic per lap (Δ := heuristic - optimal)",
+        {"lap", "kind", "opt_fuel_mj", "opt_battery_mj", "opt_battery_start_mj", "opt_mass_kg",
+         "opt_lap_time_s", "heur_fuel_mj", "heur_battery_mj", "heur_battery_start_mj",
+         "heur_lap_time_s", "delta_lap_time_s", "delta_race_time_s"},
+        {}};
+    if (post) {
+      laps.columns.push_back("opt_solver_lap_time_s");
+      laps.columns.push_back("heur_solver_lap_time_s");
+    }
+    const std::size_t count = optimal.plan.laps.size();
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto& o = optimal.plan.laps[i];
+      const auto& h = heuristic.laps[i];
+      std::vector<json> row{o.lap,
+                            engine::lap_kind_name(o.kind),
+                            o.fuel_j * kMj,
+                            o.battery_delta_j * kMj,
+                            o.battery_j * kMj,
+                            o.mass_kg,
+                            o.lap_time_s,
+                            h.fuel_j * kMj,
+                            h.battery_delta_j * kMj,
+                            h.battery_j * kMj,
+                            h.lap_time_s,
+                            diff.lap_time_diff_s[i],
+                            diff.race_time_diff_s[i + 1]};
+      if (post) {
+        row.push_back(finite_or_null(post->result.laps[i].lap_time_s));
+        row.push_back(finite_or_null(post->result.laps[count + i].lap_time_s));
+      }
+      laps.rows.push_back(std::move(row));
+    }
+    Table summary{
+        "race summary", {"quantity", "optimal", "heuristic", "heuristic_minus_optimal"}, {}};
+    auto row3 = [&](const std::string& q, double a, double b) {
+      summary.rows.push_back({q, finite_or_null(a), finite_or_null(b), finite_or_null(b - a)});
+    };
+    row3("race_time_s (map)", optimal.plan.race_time_s, heuristic.race_time_s);
+    row3("fuel_mj", optimal.plan.fuel_energy_j * kMj, heuristic.fuel_energy_j * kMj);
+    row3("fuel_left_kg", optimal.plan.fuel_left_kg, heuristic.fuel_left_kg);
+    row3("battery_end_mj", optimal.plan.final_battery_j * kMj, heuristic.final_battery_j * kMj);
+    row3("mass_end_kg", optimal.plan.final_mass_kg, heuristic.final_mass_kg);
+    if (post) {
+      const auto so = summarize_post_evaluation(post->request, post->result, 0);
+      const auto sh = summarize_post_evaluation(post->request, post->result, 1);
+      row3("race_time_s (lap solver)", so.race_time_s, sh.race_time_s);
+      summary.rows.push_back({"map_error_race_s (map - solver)",
+                              finite_or_null(so.race_time_error_s),
+                              finite_or_null(sh.race_time_error_s), nullptr});
+      summary.rows.push_back(
+          {"map_error_max_abs_lap_s", so.max_abs_error_s, sh.max_abs_error_s, nullptr});
+    }
+    summary.rows.push_back({"solver",
+                            std::string(engine::race_status_name(optimal.status)) + ", " +
+                                std::to_string(optimal.diagnostics.iterations) + " iterations, " +
+                                fmt(optimal.diagnostics.wall_time_s * 1e3, "%.1f") + " ms",
+                            "eq. (69)", nullptr});
+    report.tables.push_back(std::move(laps));
+    report.tables.push_back(std::move(summary));
+    report.notes.push_back("race-time gain of the optimal plan over the heuristic: " +
+                           fmt(diff.total_s, "%.3f") + " s (map lap times)");
+    if (post) {
+      const json& g = report.document["post_evaluation"]["gain_s"];
+      report.notes.push_back("race-time gain re-solved with the lap solver: " +
+                             (g.is_number() ? fmt(g.get<double>(), "%.3f") + " s" : "-"));
+    }
+    for (const auto& w : optimal.plan.warnings) report.notes.push_back("optimal: " + w);
+    for (const auto& w : heuristic.warnings) report.notes.push_back("heuristic: " + w);
+    write_plot(plan_chart("Optimal vs heuristic energy allocation (paper Fig. 12), " +
+                              req.race.track + ", " + std::to_string(n) + " laps",
+                          optimal.plan, heuristic, diff, req.pit_laps),
+               req.plot_file, f.plot, report);
+    return report;
+  });
+}
+
+// ---- sweep ---------------------------------------------------------------------------------
+
+Report sweep_fuel(const SweepRequest& req) {
+  RaceBase base = req.race;
+  RaceFields& f = base.fields;
+  return with_race_fields(f, [&] {
+    const int n = race_laps(base);
+    engine::RaceEvents events;
+    events.pit_stops = pit_stops(req.pit_laps, n, f.pit_laps);
+    if (req.points < 2 || req.points > kSweepPointsMax)
+      throw InputError(f.points, "a sweep needs at least two points",
+                       "2 <= points <= " + std::to_string(kSweepPointsMax));
+    // The race is resolved at the top of the range (errors about it name the range's end).
+    std::map<LapKind, std::string> why;
+    const auto kinds = kinds_of(events, why);
+    RaceBase probe = base;
+    probe.fuel_kg = req.to_kg;
+    probe.fields.fuel_kg = f.to_kg;
+    const ResolvedRace race = resolve_race(probe, kinds, why);
+    const double to = race.setup.fuel_load_kg;
+    const double from = req.from_kg.value_or(0.85 * race.fuel_load_max_kg);
+    const auto& mass = race.map_of(LapKind::kNormal)->model->ranges().mass_kg;
+    const double lo_kg = std::max(0.0, mass.min - race.setup.car_mass_kg);
+    if (!(from < to))
+      throw InputError(
+          f.from_kg,
+          "the sweep's range is empty: " + fmt(from) + " kg is not below " + fmt(to) + " kg",
+          "< " + fmt(to) + " kg (--to-kg)");
+    if (from < lo_kg)
+      throw InputError(f.from_kg,
+                       "car " + fmt(race.setup.car_mass_kg) + " kg + fuel " + fmt(from) +
+                           " kg is below the map's mass range [" + fmt(mass.min) + ", " +
+                           fmt(mass.max) + "] kg",
+                       ">= " + fmt(lo_kg) + " kg");
+    const engine::RaceProblem problem = engine::race_problem(race.setup, events);
+    engine::FuelSweepOptions options;
+    options.fuel_min_kg = from;
+    options.fuel_max_kg = to;
+    options.points = req.points;
+    options.refine = req.refine;
+    options.refine_tolerance_kg = req.refine_tolerance_kg;
+    engine::FuelSweepResult sweep = engine::sweep_fuel_load(problem, options);
+    {
+      engine::RaceProblem low = problem;
+      low.fuel_load_kg = from;
+      sweep.minimum_fuel_load_kg = least_fuel_load_kg(low, sweep.minimum_fuel_load_kg);
+    }
+
+    Report report;
+    report.document = start_document(race);
+    report.document.erase("fuel_load_kg");
+    report.document.erase("fuel_load_source");
+    auto point_json = [&](const engine::FuelSweepPoint& p) {
+      return json{{"fuel_load_kg", p.fuel_load_kg},
+                  {"status", engine::race_status_name(p.status)},
+                  {"race_time_s", finite_or_null(p.race_time_s)},
+                  {"iterations", p.iterations},
+                  {"wall_time_s", p.wall_time_s}};
+    };
+    json points = json::array(), refinement = json::array();
+    for (const auto& p : sweep.points) points.push_back(point_json(p));
+    for (const auto& p : sweep.refinement) refinement.push_back(point_json(p));
+    const bool found = std::isfinite(sweep.optimal_race_time_s);
+    // Fig. 13's reading: the cost of a fuel load 5 % off the optimum (linear between points).
+    auto time_at = [&](double kg) -> double {
+      for (std::size_t i = 1; i < sweep.points.size(); ++i) {
+        const auto& a = sweep.points[i - 1];
+        const auto& b = sweep.points[i];
+        if (kg >= a.fuel_load_kg && kg <= b.fuel_load_kg) {
+          const double t = (kg - a.fuel_load_kg) / (b.fuel_load_kg - a.fuel_load_kg);
+          return a.race_time_s + t * (b.race_time_s - a.race_time_s);
+        }
+      }
+      return kNaN;
+    };
+    json sensitivity = nullptr;
+    if (found) {
+      const double best = sweep.optimal_race_time_s, m = sweep.optimal_fuel_load_kg;
+      const double lo = time_at(0.95 * m), hi = time_at(1.05 * m);
+      sensitivity = {{"minus_5pct_fuel_kg", 0.95 * m},
+                     {"minus_5pct_cost_s", finite_or_null(lo - best)},
+                     {"minus_5pct_cost_pct", finite_or_null(100.0 * (lo / best - 1.0))},
+                     {"plus_5pct_fuel_kg", 1.05 * m},
+                     {"plus_5pct_cost_s", finite_or_null(hi - best)},
+                     {"plus_5pct_cost_pct", finite_or_null(100.0 * (hi / best - 1.0))}};
+    }
+    report.document["sweep"] = {{"from_kg", from},
+                                {"to_kg", to},
+                                {"points", req.points},
+                                {"refine", req.refine},
+                                {"refine_tolerance_kg", req.refine_tolerance_kg}};
+    report.document["points"] = points;
+    report.document["refinement"] = refinement;
+    report.document["minimum_fuel_load_kg"] = finite_or_null(sweep.minimum_fuel_load_kg);
+    report.document["optimal_fuel_load_kg"] = finite_or_null(sweep.optimal_fuel_load_kg);
+    report.document["optimal_race_time_s"] = finite_or_null(sweep.optimal_race_time_s);
+    report.document["optimum_at_edge"] = sweep.optimum_at_edge;
+    report.document["sensitivity"] = sensitivity;
+    report.document["warnings"] = sweep.warnings;
+    report.document["wall_time_s"] = sweep.wall_time_s;
+    report.document["ok"] = found;
+    report.document["failure"] =
+        found
+            ? no_failure()
+            : "no fuel load of the range gave a race plan (the least fuel load that finishes is " +
+                  fmt(sweep.minimum_fuel_load_kg, "%.2f") + " kg)";
+
+    Table t{
+        "race time against the fuel load (paper Fig. 13)",
+        {"fuel_load_kg", "status", "race_time_s", "vs_optimum_s", "vs_optimum_pct", "iterations"},
+        {}};
+    for (const auto& p : sweep.points) {
+      const bool ok = std::isfinite(p.race_time_s) && found;
+      t.rows.push_back(
+          {p.fuel_load_kg, engine::race_status_name(p.status), finite_or_null(p.race_time_s),
+           ok ? json(p.race_time_s - sweep.optimal_race_time_s) : json(),
+           ok ? json(100.0 * (p.race_time_s / sweep.optimal_race_time_s - 1.0)) : json(),
+           p.iterations});
+    }
+    Table s{"optimum", {"quantity", "value"}, {}};
+    s.rows.push_back({"optimal_fuel_load_kg", finite_or_null(sweep.optimal_fuel_load_kg)});
+    s.rows.push_back({"optimal_race_time_s", finite_or_null(sweep.optimal_race_time_s)});
+    s.rows.push_back(
+        {"minimum_fuel_load_kg (finishes)", finite_or_null(sweep.minimum_fuel_load_kg)});
+    s.rows.push_back({"optimum_at_edge", sweep.optimum_at_edge});
+    if (found) {
+      s.rows.push_back({"cost of -5 % fuel, s", sensitivity["minus_5pct_cost_s"]});
+      s.rows.push_back({"cost of +5 % fuel, s", sensitivity["plus_5pct_cost_s"]});
+    }
+    s.rows.push_back({"solves", static_cast<int>(sweep.points.size() + sweep.refinement.size())});
+    s.rows.push_back({"wall_time_s", sweep.wall_time_s});
+    report.tables.push_back(std::move(t));
+    report.tables.push_back(std::move(s));
+    add_maps_notes(race, report);
+    report.notes.pop_back();  // the fuel load note: the sweep varies it
+    for (const auto& w : sweep.warnings) report.notes.push_back("warning: " + w);
+    if (sweep.optimum_at_edge)
+      report.notes.push_back("the best fuel load is at an end of the range: widen it");
+    write_plot(sweep_chart("Race time against fuel load (paper Fig. 13), " + base.track + ", " +
+                               std::to_string(n) + " laps",
+                           sweep),
+               req.plot_file, f.plot, report);
+    return report;
+  });
+}
+
+// ---- mpc step ------------------------------------------------------------------------------
+
+Report mpc_step(const MpcStepRequest& req) {
+  const RaceFields& f = req.race.fields;
+  return with_race_fields(f, [&] {
+    const int n = race_laps(req.race);
+    if (req.lap < 1 || req.lap > n)
+      throw InputError(f.lap, "lap " + std::to_string(req.lap) + " does not exist",
+                       "1.." + std::to_string(n));
+    std::map<LapKind, std::string> why;
+    const auto kinds = kinds_of(req.events, why);
+    const ResolvedRace race = resolve_race(req.race, kinds, why);
+    const engine::MpcMeasurement measured{req.lap, req.fuel_used_mj * 1e6, req.battery_mj * 1e6};
+    check_fuel_remains(engine::mpc_problem(race.setup, req.events, measured), f.fuel_used_mj);
+    const engine::MpcUpdate u = engine::mpc_update(race.setup, req.events, measured);
+    reject_fuel_shortage(u.solution, f.fuel_used_mj, "a fuel load of at least ");
+
+    Report report;
+    report.document = start_document(race);
+    report.document["lap"] = req.lap;
+    report.document["measured"] = {{"fuel_used_mj", req.fuel_used_mj},
+                                   {"battery_mj", req.battery_mj}};
+    report.document["events"] = events_json(req.events);
+    const std::string failure =
+        solution_failure("MPC update (Problem 3) at lap " + std::to_string(req.lap), u.solution);
+    report.document["ok"] = failure.empty();
+    report.document["failure"] = failure;
+    report.document["status"] = engine::race_status_name(u.solution.status);
+    report.document["plan"] = solution_json(u.solution);
+    add_maps_notes(race, report);
+    if (!u.solution.ok()) {
+      report.document["targets"] = nullptr;
+      return report;
+    }
+    const double h = race.setup.h_lhv_j_per_kg;
+    report.document["targets"] = {{"lap", req.lap},
+                                  {"fuel_mj", u.allocation.fuel_j * kMj},
+                                  {"battery_mj", u.allocation.battery_delta_j * kMj},
+                                  {"fuel_kg", u.allocation.fuel_j / h}};
+    const auto& first = u.solution.plan.laps.front();
+    Table t{"lap " + std::to_string(req.lap) + " targets", {"quantity", "value"}, {}};
+    t.rows.push_back({"fuel_mj (ΔE_f)", u.allocation.fuel_j * kMj});
+    t.rows.push_back({"battery_mj (ΔE_b, + charges)", u.allocation.battery_delta_j * kMj});
+    t.rows.push_back({"fuel_kg", u.allocation.fuel_j / h});
+    t.rows.push_back({"lap_time_s (map)", first.lap_time_s});
+    t.rows.push_back({"remaining_race_time_s (map)", u.solution.plan.race_time_s});
+    t.rows.push_back({"fuel_left_at_flag_kg", u.solution.plan.fuel_left_kg});
+    t.rows.push_back({"battery_at_flag_mj", u.solution.plan.final_battery_j * kMj});
+    t.rows.push_back({"solver", std::string(engine::race_status_name(u.solution.status)) + ", " +
+                                    std::to_string(u.solution.diagnostics.iterations) +
+                                    " iterations, " +
+                                    fmt(u.solution.diagnostics.wall_time_s * 1e3, "%.1f") + " ms"});
+    report.tables.push_back(std::move(t));
+    report.tables.push_back(plan_table(
+        "plan for laps " + std::to_string(req.lap) + ".." + std::to_string(n), u.solution.plan));
+    for (const auto& w : u.solution.plan.warnings) report.notes.push_back("warning: " + w);
+    return report;
+  });
+}
+
+// ---- mpc simulate --------------------------------------------------------------------------
+
+namespace {
+
+// Fig. 14's laps, scaled from the paper's 57.
+int scaled_lap(int lap57, int n) {
+  return std::max(1, static_cast<int>(std::lround(lap57 * static_cast<double>(n) / 57.0)));
+}
+
+}  // namespace
+
+engine::SimulationScenario default_scenario(const ResolvedRace& race) {
+  const int n = race.setup.laps;
+  engine::SimulationScenario s;
+  s.pit_stops = {{scaled_lap(10, n)}, {scaled_lap(35, n)}};
+  const auto& r = race.map_of(LapKind::kNormal)->model->ranges();
+  // The battle for position of Fig. 14: more fuel than the even share, and the battery drawn
+  // almost empty over the two laps: 40 % of what the plan with the pit stops (and without the
+  // battle) has at its start, per lap, at most 1 MJ per lap.
+  const int overtake = scaled_lap(45, n);
+  double battery_start_j = race.setup.battery_window_j;
+  const engine::RaceSolution plan =
+      engine::solve_race(engine::race_problem(race.setup, {s.pit_stops, {}, {}}));
+  if (plan.ok() && overtake <= static_cast<int>(plan.plan.laps.size()))
+    battery_start_j = plan.plan.laps[overtake - 1].battery_j;
+  const double even_j = race.setup.fuel_load_kg * race.setup.h_lhv_j_per_kg / n;
+  const double fuel_j = std::clamp(1.05 * even_j, r.fuel_j.min, r.fuel_j.max);
+  const double battery_j = std::clamp(-std::min(1.0e6, 0.4 * battery_start_j),
+                                      r.battery_delta_j.min, std::min(0.0, r.battery_delta_j.max));
+  s.overrides = {{overtake, fuel_j, battery_j}, {overtake + 1, fuel_j, battery_j}};
+  return s;
+}
+
+Report simulate_mpc(const SimulateRequest& req) {
+  const RaceFields& f = req.race.fields;
+  return with_race_fields(f, [&] {
+    const int n = race_laps(req.race);
+    engine::SimulationScenario scenario;
+    const bool by_default = !req.scenario;
+    if (by_default) {
+      if (n < 8)
+        throw InputError(f.laps,
+                         "the default scenario (Fig. 14, scaled from 57 laps) needs at least 8 "
+                         "laps; give a scenario",
+                         ">= 8 laps or a scenario");
+      scenario.pit_stops = {{scaled_lap(10, n)}, {scaled_lap(35, n)}};
+    } else {
+      scenario = *req.scenario;
+    }
+    std::map<LapKind, std::string> why;
+    const auto kinds =
+        kinds_of(engine::RaceEvents{scenario.pit_stops, scenario.safety_cars, {}}, why);
+    const ResolvedRace race = resolve_race(req.race, kinds, why);
+    if (by_default) scenario = default_scenario(race);
+    const engine::SimulationResult r = engine::simulate_race(race.setup, scenario);
+
+    Report report;
+    report.document = start_document(race);
+    json sc =
+        events_json({scenario.pit_stops, scenario.safety_cars, scenario.overrides}, "overrides");
+    sc["source"] = by_default ? "default (paper Fig. 14)" : "request";
+    report.document["scenario"] = sc;
+    report.document["completed"] = r.completed;
+    std::string failure = r.completed ? std::string() : "simulation stopped: " + r.failure;
+    if (r.completed && !r.non_causal_solution.ok())
+      failure = solution_failure("non-causal plan (Problem 1)", r.non_causal_solution);
+    report.document["mpc"] = plan_json(r.mpc);
+    report.document["non_causal"] = plan_json(r.non_causal);
+    report.document["non_causal"]["status"] =
+        engine::race_status_name(r.non_causal_solution.status);
+    report.document["race_time_difference_s"] =
+        failure.empty() ? json(r.race_time_difference_s) : json();
+    json steps = json::array();
+    for (const auto& s : r.steps) {
+      steps.push_back({{"lap", s.lap},
+                       {"status", engine::race_status_name(s.status)},
+                       {"mpc_fuel_mj", s.mpc.fuel_j * kMj},
+                       {"mpc_battery_mj", s.mpc.battery_delta_j * kMj},
+                       {"applied_fuel_mj", s.applied.fuel_j * kMj},
+                       {"applied_battery_mj", s.applied.battery_delta_j * kMj},
+                       {"overridden", s.overridden},
+                       {"iterations", s.iterations},
+                       {"wall_time_s", s.wall_time_s},
+                       {"planned_race_time_s", s.planned_race_time_s}});
+    }
+    report.document["steps"] = steps;
+    report.document["max_update_s"] = r.max_update_s;
+    report.document["mean_update_s"] = r.mean_update_s;
+    const bool compared =
+        failure.empty() && r.comparison.lap_time_diff_s.size() == r.mpc.laps.size();
+    if (compared) report.document["comparison"] = comparison_json(r.mpc, r.comparison);
+    add_maps_notes(race, report);
+
+    std::optional<PostEvalRun> post;
+    if (req.post_evaluation.enabled && failure.empty()) {
+      post = run_post_evaluation(race, req.post_evaluation, {&r.mpc, &r.non_causal});
+      const auto sm = summarize_post_evaluation(post->request, post->result, 0);
+      const auto sn = summarize_post_evaluation(post->request, post->result, 1);
+      const bool both = std::isfinite(sm.race_time_s) && std::isfinite(sn.race_time_s);
+      report.document["post_evaluation"] = {
+          {"mpc", post_evaluation_json(post->request, post->result, 0)},
+          {"non_causal", post_evaluation_json(post->request, post->result, 1)},
+          {"race_time_difference_s", both ? json(sm.race_time_s - sn.race_time_s) : json()},
+          {"failed", post->result.failed},
+          {"wall_time_s", post->result.wall_time_s}};
+      if (post->result.failed > 0)
+        failure = "post-evaluation: " + std::to_string(post->result.failed) + " lap solves failed";
+    }
+    report.document["ok"] = failure.empty();
+    report.document["failure"] = failure;
+
+    Table laps{
+        "MPC vs non-causal per lap (Δ := non-causal - MPC)",
+        {"lap", "kind", "overridden", "mpc_fuel_mj", "mpc_battery_mj", "mpc_battery_start_mj",
+         "mpc_lap_time_s", "nc_fuel_mj", "nc_battery_mj", "nc_battery_start_mj", "nc_lap_time_s",
+         "delta_lap_time_s", "delta_race_time_s", "update_ms"},
+        {}};
+    for (std::size_t i = 0; i < r.mpc.laps.size(); ++i) {
+      const auto& m = r.mpc.laps[i];
+      std::vector<json> row{m.lap,
+                            engine::lap_kind_name(m.kind),
+                            i < r.steps.size() && r.steps[i].overridden,
+                            m.fuel_j * kMj,
+                            m.battery_delta_j * kMj,
+                            m.battery_j * kMj,
+                            m.lap_time_s};
+      if (i < r.non_causal.laps.size()) {
+        const auto& c = r.non_causal.laps[i];
+        row.insert(row.end(),
+                   {c.fuel_j * kMj, c.battery_delta_j * kMj, c.battery_j * kMj, c.lap_time_s});
+      } else {
+        row.insert(row.end(), {nullptr, nullptr, nullptr, nullptr});
+      }
+      if (compared) {
+        row.push_back(r.comparison.lap_time_diff_s[i]);
+        row.push_back(r.comparison.race_time_diff_s[i + 1]);
+      } else {
+        row.insert(row.end(), {nullptr, nullptr});
+      }
+      row.push_back(i < r.steps.size() ? json(r.steps[i].wall_time_s * 1e3) : json());
+      laps.rows.push_back(std::move(row));
+    }
+    Table summary{"summary", {"quantity", "value"}, {}};
+    summary.rows.push_back({"race_time_mpc_s (map)", r.mpc.race_time_s});
+    summary.rows.push_back({"race_time_non_causal_s (map)", r.non_causal.race_time_s});
+    summary.rows.push_back({"mpc_minus_non_causal_s", report.document["race_time_difference_s"]});
+    if (post) {
+      const json& d = report.document["post_evaluation"]["race_time_difference_s"];
+      summary.rows.push_back({"mpc_minus_non_causal_s (lap solver)", d});
+    }
+    summary.rows.push_back({"max_update_ms", r.max_update_s * 1e3});
+    summary.rows.push_back({"mean_update_ms", r.mean_update_s * 1e3});
+    summary.rows.push_back({"completed", r.completed});
+    report.tables.push_back(std::move(laps));
+    report.tables.push_back(std::move(summary));
+    for (const auto& w : r.mpc.warnings) report.notes.push_back("mpc: " + w);
+    if (!failure.empty()) report.notes.push_back(failure);
+    if (compared) {
+      write_plot(simulation_chart("MPC vs non-causal (paper Fig. 14), " + req.race.track + ", " +
+                                      std::to_string(n) + " laps",
+                                  r, scenario),
+                 req.plot_file, f.plot, report);
+    }
+    return report;
+  });
+}
+
+std::string race_failure(const Report& report) {
+  const auto& d = report.document;
+  if (!d.is_object()) return "no report";
+  if (d.contains("failure") && d["failure"].is_string()) return d["failure"].get<std::string>();
+  return {};
+}
+
+}  // namespace pitwall::api

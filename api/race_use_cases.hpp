@@ -1,0 +1,124 @@
+#pragma once
+// The race strategy use cases (issue 5), called by `pitwall plan | sweep | mpc step |
+// mpc simulate` and later by the server: typed requests, their JSON request bodies (strict:
+// unknown fields, wrong types and values out of range are InputErrors naming the field), and
+// functions returning an api::Report. The computation is engine/race (docs/race.md); maps,
+// car and rules come from api/race_setup.hpp; post-evaluation from api/post_evaluation.hpp.
+//
+// Report documents (keys carry units; energies in MJ, masses in kg, times in s):
+//   plan:     header (track, car, regulations, laps, fuel_load_kg, battery_init_mj, maps, ...),
+//             pit_laps, optimal {status, race_time_s, laps [plan lap], totals, diagnostics},
+//             heuristic {race_time_s, laps, totals}, gain_s (heuristic - optimal),
+//             comparison {laps [{lap, fuel_diff_mj, battery_diff_mj, battery_start_diff_mj,
+//             mass_diff_kg, lap_time_diff_s, race_time_diff_s}]}  (Δ := heuristic - optimal,
+//             Fig. 12), post_evaluation {optimal, heuristic, gain_s} | absent, plot_file.
+//     A plan lap: {lap, kind, fuel_mj, battery_mj, battery_start_mj, fuel_used_start_mj,
+//             mass_kg, fuel_kg, lap_time_s, nominal_s, battery_correction_s, forced, in_range}.
+//   sweep:    header, points [{fuel_load_kg, status, race_time_s, iterations}], refinement,
+//             minimum_fuel_load_kg, optimal_fuel_load_kg, optimal_race_time_s, optimum_at_edge,
+//             warnings, plot_file.
+//   mpc step: header, lap, measured {fuel_used_mj, battery_mj}, events, status, targets
+//             {fuel_mj, battery_mj, fuel_kg}, plan {race_time_s, laps [plan lap]}.
+//   simulate: header, scenario, completed, failure, mpc {race_time_s, laps}, non_causal
+//             {race_time_s, laps, status}, race_time_difference_s (MPC - non-causal), steps
+//             [{lap, status, mpc_fuel_mj, mpc_battery_mj, applied_fuel_mj, applied_battery_mj,
+//             overridden, iterations, wall_time_s, planned_race_time_s}], comparison (Δ :=
+//             non-causal - MPC, Fig. 14), max_update_s, mean_update_s, post_evaluation, plot_file.
+// A solve that fails is not an exception: the document holds "ok": false and "failure" (the
+// status and, when infeasible, the binding constraint); race_failure() reads it back (the CLI
+// exits 1). A fuel load too small to finish a plan is bad input (InputError naming the fuel
+// load and the least fuel that finishes); in a sweep it is a point of the curve.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/race_setup.hpp"
+#include "api/report.hpp"
+#include "engine/race/race_events.hpp"
+#include "engine/race/race_simulator.hpp"
+
+namespace pitwall::api {
+
+// Post-evaluation with the lap solver in worker processes (api/post_evaluation.hpp).
+struct PostEvalOptions {
+  bool enabled = false;
+  std::vector<std::string> worker_command;  // {"/path/pitwall", "worker"}; required if enabled
+  std::size_t workers = 0;                  // 0: one per core
+};
+
+struct PlanRequest {
+  RaceBase race;
+  std::vector<int> pit_laps;  // in-laps: a stop at the end of each (in-lap / out-lap maps)
+  PostEvalOptions post_evaluation;
+  std::string plot_file;  // Fig. 12 (SVG); empty: none (never from a request body)
+};
+Report plan_race(const PlanRequest& request);
+
+struct SweepRequest {
+  RaceBase race;
+  std::vector<int> pit_laps;
+  std::optional<double> from_kg;  // default: 85 % of the fuel load limit
+  std::optional<double> to_kg;    // default: the fuel load limit (tank / allowance)
+  int points = 21;
+  bool refine = true;
+  double refine_tolerance_kg = 0.1;
+  std::string plot_file;  // Fig. 13
+};
+inline constexpr int kSweepPointsMax = 201;
+Report sweep_fuel(const SweepRequest& request);
+
+struct MpcStepRequest {
+  RaceBase race;
+  int lap = 1;                // k
+  double fuel_used_mj = 0.0;  // E_f,measured: fuel energy used since the start
+  double battery_mj = 0.0;    // E_b,measured
+  engine::RaceEvents events;  // known so far (energies in J)
+};
+Report mpc_step(const MpcStepRequest& request);
+
+struct SimulateRequest {
+  RaceBase race;
+  // What the controller is not told in advance; nullopt: the paper's Fig. 14 scenario
+  // (default_scenario).
+  std::optional<engine::SimulationScenario> scenario;
+  PostEvalOptions post_evaluation;
+  std::string plot_file;  // Fig. 14
+};
+Report simulate_mpc(const SimulateRequest& request);
+
+// The paper's Fig. 14 for an N-lap race (laps scaled from 57): pit stops after laps 10 and 35,
+// and an overtake in laps 45-46 on which the driver burns 5 % more fuel than the even share and
+// draws 40 % of the battery energy that the plan with the pit stops has at lap 45, at most 1 MJ,
+// per lap (so the battery is nearly empty after it); both within the normal map's ranges.
+engine::SimulationScenario default_scenario(const ResolvedRace& race);
+
+// Empty when the report's solves succeeded; otherwise what failed.
+std::string race_failure(const Report& report);
+
+// ---- JSON (request bodies and the CLI's --events / --scenario files). Energies in MJ.
+
+// {"pit_stops": [{"in_lap": 10}], "safety_cars": [{"first_lap": 20, "last_lap": 22}],
+//  "forced": [{"lap": 45, "fuel_mj": 88, "battery_mj": -1}]}; every member optional.
+engine::RaceEvents race_events_from_json(const nlohmann::json& doc, const std::string& source);
+// The same with "overrides" instead of "forced" (the driver's, unknown to the controller).
+engine::SimulationScenario scenario_from_json(const nlohmann::json& doc, const std::string& source);
+
+// Request bodies: {"track", "car", "regulations", "grid", "step_m", "laps", "fuel_kg",
+// "battery_init_mj", "final_battery_min_mj", "final_fuel_min_kg", "maps": {"normal",
+// "in_lap", "out_lap", "safety_car"} (file paths or map ids), ...} plus:
+//   plan: "pit_laps": [10, 35], "post_evaluate": false
+//   sweep: "pit_laps", "from_kg", "to_kg", "points", "refine", "refine_tolerance_kg"
+//   mpc step: "lap", "fuel_used_mj", "battery_mj" (required), "events": {...}
+//   simulate: "scenario": {...} (absent: Fig. 14), "post_evaluate"
+// Everything but those marked required is optional.
+PlanRequest plan_request_from_json(const nlohmann::json& body, const std::string& source);
+SweepRequest sweep_request_from_json(const nlohmann::json& body, const std::string& source);
+MpcStepRequest mpc_step_request_from_json(const nlohmann::json& body, const std::string& source);
+SimulateRequest simulate_request_from_json(const nlohmann::json& body, const std::string& source);
+
+// "10,35" -> {10, 35}; InputError naming `field` for anything but whole numbers.
+std::vector<int> parse_lap_list(const std::string& text, const std::string& field);
+
+}  // namespace pitwall::api

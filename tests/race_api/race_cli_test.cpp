@@ -1,0 +1,131 @@
+// pitwall plan | sweep | mpc step | mpc simulate end to end on the real binary: the three
+// formats, the plots, exit codes (2 bad input naming the flag and its limit).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "race_api_support.hpp"
+
+namespace pitwall::race_api_test {
+namespace {
+
+using nlohmann::json;
+
+std::string maps() {
+  const auto& f = map_files();
+  return " --map " + f.normal + " --in-lap-map " + f.in_lap + " --out-lap-map " + f.out_lap;
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(RaceCli, PlanJsonTableCsvAndPlot) {
+  const auto svg = map_files().dir / "plan.svg";
+  CliRun r =
+      pitwall("plan --track bahrain --laps 57 --format json --plot " + svg.string() + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_TRUE(d["optimal"]["race_time_s"].is_number());
+  EXPECT_TRUE(d["heuristic"]["race_time_s"].is_number());
+  EXPECT_EQ(d["optimal"]["laps"].size(), 57u);
+  EXPECT_TRUE(d["optimal"]["laps"][0].contains("battery_start_mj"));
+  EXPECT_GT(d["gain_s"].get<double>(), 0.0);
+  const std::string plot = read(svg);
+  EXPECT_NE(plot.find("<svg"), std::string::npos);
+  EXPECT_NE(plot.find("ΔT_race"), std::string::npos);
+
+  r = pitwall("plan --laps 57" + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("race summary"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("race-time gain"), std::string::npos) << r.out;
+
+  r = pitwall("plan --laps 57 --pit-laps 10,35 --format csv" + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("# race summary"), std::string::npos);
+  EXPECT_NE(r.out.find("\n10,in_lap,"), std::string::npos) << r.out.substr(0, 600);
+}
+
+TEST(RaceCli, BadInputExitsTwoNamingTheFlagAndLimit) {
+  struct Case {
+    std::string args, flag, limit;
+  };
+  const std::vector<Case> cases = {
+      {"plan --laps 0", "--laps", "1 <= laps <= 200"},
+      {"plan --laps 57 --fuel-kg 111", "--fuel-kg", "<= 110 kg"},
+      {"plan --laps 57 --fuel-kg 60", "--fuel-kg", ">= 88"},
+      {"plan --laps 57 --battery-init-mj 5", "--battery-init-mj", "4 MJ"},
+      {"plan --laps 57 --pit-laps 57", "--pit-laps", "1..56"},
+      {"plan --laps 57 --pit-laps 10,x", "--pit-laps", "whole numbers"},
+      {"sweep --laps 57 --from-kg 100 --to-kg 120", "--to-kg", "<= 110 kg"},
+      {"sweep --laps 57 --points 1", "--points", "2 <= points"},
+      {"mpc step --laps 57 --lap 3 --fuel-used-mj 160 --battery-mj 4.5", "--battery-mj", "4 MJ"},
+      {"mpc step --laps 57 --lap 60 --fuel-used-mj 160 --battery-mj 3", "--lap", "1..57"},
+      {"mpc step --laps 57", "--fuel-used-mj", "is required"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = pitwall(c.args + maps());
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.flag + ":"), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.limit), std::string::npos) << c.args << "\n" << r.err;
+  }
+  // A map built for another track.
+  const CliRun r = pitwall("plan --laps 57 --map " + map_files().spa);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--map: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'spa'"), std::string::npos) << r.err;
+  // Pit stops without in-lap maps: which map, and how to build it.
+  const CliRun m = pitwall("plan --laps 57 --pit-laps 10 --map " + map_files().normal);
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.err.find("--in-lap-map: "), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("pitwall map build --track bahrain --variant in-lap"), std::string::npos)
+      << m.err;
+}
+
+TEST(RaceCli, SweepMpcStepAndSimulate) {
+  const auto dir = map_files().dir;
+  CliRun r = pitwall(
+      "sweep --laps 57 --from-kg 95 --to-kg 110 --points 4 --no-refine --format json "
+      "--plot " +
+      (dir / "sweep.svg").string() + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  json d = json::parse(r.out);
+  EXPECT_EQ(d["points"].size(), 4u);
+  EXPECT_TRUE(d["refinement"].empty());
+  EXPECT_NE(read(dir / "sweep.svg").find("<svg"), std::string::npos);
+
+  { std::ofstream(dir / "events.json") << R"({"pit_stops": [{"in_lap": 30}]})"; }
+  r = pitwall(
+      "mpc step --laps 57 --lap 20 --fuel-used-mj 1620 --battery-mj 3.2 --format json "
+      "--events " +
+      (dir / "events.json").string() + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  d = json::parse(r.out);
+  EXPECT_TRUE(d["targets"]["fuel_mj"].is_number());
+  EXPECT_EQ(d["plan"]["laps"].size(), 38u);
+  EXPECT_EQ(d["plan"]["laps"][10]["kind"], "in_lap");
+
+  { std::ofstream(dir / "bad-events.json") << R"({"pit_stops": [{"in_lap": 70}]})"; }
+  r = pitwall("mpc step --laps 57 --lap 20 --fuel-used-mj 1620 --battery-mj 3.2 --events " +
+              (dir / "bad-events.json").string() + maps());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad-events.json: pit_stops/0/in_lap"), std::string::npos) << r.err;
+
+  r = pitwall("mpc simulate --laps 57 --format csv --plot " + (dir / "mpc.svg").string() + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("# summary"), std::string::npos);
+  EXPECT_NE(read(dir / "mpc.svg").find("non-causal"), std::string::npos);
+}
+
+TEST(RaceCli, EveryRaceCommandHasHelp) {
+  for (const char* c : {"plan", "sweep", "mpc step", "mpc simulate"}) {
+    const CliRun r = pitwall(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find("--format"), std::string::npos) << c;
+    EXPECT_NE(r.out.find("--track"), std::string::npos) << c;
+  }
+}
+
+}  // namespace
+}  // namespace pitwall::race_api_test
