@@ -25,7 +25,7 @@ struct Series {
 struct Band {
   double x0 = 0.0;
   double x1 = 0.0;
-  std::string color;  // empty: the chart's band colour
+  std::string color;       // empty: the chart's band colour
   std::string label = {};  // legend entry (first panel), once per label; empty: band_label
 };
 

@@ -20,8 +20,8 @@ class InputError : public std::runtime_error {
   explicit InputError(std::vector<FieldProblem> problems)
       : std::runtime_error(format(problems)), problems_(std::move(problems)) {}
   InputError(std::string field, std::string message, std::string limit = {})
-      : InputError(std::vector<FieldProblem>{{std::move(field), std::move(message),
-                                              std::move(limit)}}) {}
+      : InputError(
+            std::vector<FieldProblem>{{std::move(field), std::move(message), std::move(limit)}}) {}
 
   const std::vector<FieldProblem>& problems() const { return problems_; }
 

@@ -9,8 +9,8 @@ namespace pitwall::engine {
 
 struct Track {
   std::string name;
-  double length_m = 0.0;  // closed-loop length S of the driven line
-  double step_m = 0.0;    // sample spacing; samples sit at s = i * step_m, i = 0..n-1
+  double length_m = 0.0;                // closed-loop length S of the driven line
+  double step_m = 0.0;                  // sample spacing; samples sit at s = i * step_m, i = 0..n-1
   std::vector<double> s_m;              // n samples, s_m[0] = 0, s_m[n-1] = S - step
   std::vector<double> curvature_per_m;  // gamma(s), signed (left turn > 0)
   std::vector<double> slope_rad;        // theta(s), uphill > 0

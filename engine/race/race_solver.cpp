@@ -13,11 +13,11 @@
 #include <sstream>
 
 #include "engine/model/error.hpp"
+#include "engine/model/ipopt_guard.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_nlp.hpp"
 #include "engine/race/race_plan.hpp"
-#include "engine/model/ipopt_guard.hpp"
 
 namespace pitwall::engine {
 

@@ -143,10 +143,8 @@ TEST_F(MapBuildTest, ShardsMergeIntoTheWholeBuild) {
   const auto s1 = stored("s1.db"), s2 = stored("s2.db");
   EXPECT_EQ(s1.size() + s2.size(), 5u);
   const auto in = resolve_map_inputs(request("m.db").inputs);
-  EXPECT_EQ(merge_build_shard(in, (dir_ / "m.db").string(), (dir_ / "s1.db").string()),
-            s1.size());
-  EXPECT_EQ(merge_build_shard(in, (dir_ / "m.db").string(), (dir_ / "s2.db").string()),
-            s2.size());
+  EXPECT_EQ(merge_build_shard(in, (dir_ / "m.db").string(), (dir_ / "s1.db").string()), s1.size());
+  EXPECT_EQ(merge_build_shard(in, (dir_ / "m.db").string(), (dir_ / "s2.db").string()), s2.size());
   EXPECT_EQ(stored("m.db").size(), 5u);
   expect_solved(stored("m.db"));
 }
