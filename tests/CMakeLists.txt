@@ -22,3 +22,6 @@ endfunction()
 foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api)
   pitwall_test_dir(${dir})
 endforeach()
+
+# Formatting is part of the quality bar: every C++ file must match .clang-format.
+add_test(NAME clang_format COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-format.sh)
