@@ -134,7 +134,7 @@ Report build_map_points(const MapBuildRequest& request,
   std::size_t inadmissible = 0;
   for (const auto& chain : in.grid.chains) {
     if (chain.index % request.shard.n != request.shard.k - 1) continue;
-    std::vector<GridPoint> todo;
+    std::vector<GridPoint> unsolved;
     for (const auto i : chain.points) {
       const auto& p = in.grid.points[i];
       ++prog.total;
@@ -155,9 +155,9 @@ Report build_map_points(const MapBuildRequest& request,
         ++inadmissible;
         continue;
       }
-      todo.push_back(p);
+      unsolved.push_back(p);
     }
-    if (!todo.empty()) pending.push_back(std::move(todo));
+    if (!unsolved.empty()) pending.push_back(std::move(unsolved));
   }
   for (const auto& r : store.points()) {
     if (!is_success(r.status) && r.status != "inadmissible") ++prog.failed;
