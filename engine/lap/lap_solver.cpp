@@ -18,6 +18,7 @@
 #include "engine/lap/lap_nlp.hpp"
 #include "engine/lap/lap_postprocess.hpp"
 #include "engine/lap/lap_setup.hpp"
+#include "engine/model/ipopt_capture.hpp"
 #include "engine/model/physics.hpp"
 
 namespace pitwall::engine {
@@ -26,25 +27,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using lap::NlpLayout;
 using lap::NlpSetup;
-
-// Collects what Ipopt prints at warning level (the derivative checker's report).
-class CaptureJournal : public Ipopt::Journal {
- public:
-  CaptureJournal() : Ipopt::Journal("pitwall-capture", Ipopt::J_WARNING) {}
-  std::string text;
-
- protected:
-  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
-    text += str;
-  }
-  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
-                  va_list ap) override {
-    char buffer[2048];
-    std::vsnprintf(buffer, sizeof buffer, format, ap);
-    text += buffer;
-  }
-  void FlushBufferImpl() override {}
-};
 
 // MUMPS allocates and clears its factor storage at every factorisation; with glibc's default
 // thresholds those blocks are mmap'ed and returned to the kernel each time, and the page faults
@@ -117,13 +99,6 @@ LapStatus map_status(Ipopt::ApplicationReturnStatus s, bool time_stop) {
     default:
       return LapStatus::kNumericalFailure;
   }
-}
-
-int count_derivative_errors(const std::string& text) {
-  if (text.find("No errors detected by derivative checker") != std::string::npos) return 0;
-  const auto pos = text.find("Derivative checker detected");
-  if (pos == std::string::npos) return -1;
-  return std::atoi(text.c_str() + pos + std::string("Derivative checker detected").size());
 }
 
 // Ipopt settings, tuned on the Bahrain lap (docs/lap-solver.md, "Solver settings"). The lap
@@ -208,10 +183,10 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
 
   out.nlp = new lap::LapNlp(std::move(setup));
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
-  Ipopt::SmartPtr<CaptureJournal> capture;
+  Ipopt::SmartPtr<IpoptCaptureJournal> capture;
   configure_ipopt(*app->Options(), options, out.warm, time_limit_s);
   if (options.derivative_check) {
-    capture = new CaptureJournal();
+    capture = new IpoptCaptureJournal("pitwall-lap-capture");
     capture->SetAllPrintLevels(Ipopt::J_WARNING);
   }
   if (!options.ipopt_options.empty()) {

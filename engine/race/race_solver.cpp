@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "engine/model/error.hpp"
+#include "engine/model/ipopt_capture.hpp"
 #include "engine/model/ipopt_guard.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
@@ -55,33 +56,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using race::kMJ;
-
-// Collects what Ipopt prints at warning level (the derivative checker's report).
-class CaptureJournal : public Ipopt::Journal {
- public:
-  CaptureJournal() : Ipopt::Journal("pitwall-race-capture", Ipopt::J_WARNING) {}
-  std::string text;
-
- protected:
-  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
-    text += str;
-  }
-  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
-                  va_list ap) override {
-    char buffer[2048];
-    std::vsnprintf(buffer, sizeof buffer, format, ap);
-    text += buffer;
-  }
-  void FlushBufferImpl() override {}
-};
-
-int count_derivative_errors(const std::string& text) {
-  if (text.find("No errors detected by derivative checker") != std::string::npos) return 0;
-  const std::string key = "Derivative checker detected";
-  const auto pos = text.find(key);
-  if (pos == std::string::npos) return -1;
-  return std::atoi(text.c_str() + pos + key.size());
-}
 
 RaceStatus map_status(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
@@ -239,9 +213,9 @@ RaceSolution solve_race(const RaceProblem& problem, const RaceOptions& options,
     sol.reason = "Ipopt failed to initialise";
     return finish();
   }
-  Ipopt::SmartPtr<CaptureJournal> capture;
+  Ipopt::SmartPtr<IpoptCaptureJournal> capture;
   if (options.derivative_check) {
-    capture = new CaptureJournal();
+    capture = new IpoptCaptureJournal("pitwall-race-capture");
     capture->SetAllPrintLevels(Ipopt::J_WARNING);
     app->Jnlst()->AddJournal(Ipopt::SmartPtr<Ipopt::Journal>(Ipopt::GetRawPtr(capture)));
   }
