@@ -329,11 +329,13 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
   }
   if (!problems.empty()) throw InputError(problems);
 
-  // The first lap's map must cover the car at the start: m = m_car + m_f (13).
+  // The first lap's map must cover the car at the start: m = m_car + m_f (13). Above its mass
+  // range is bad input here; below it the engine names the exact least fuel load that finishes
+  // (which depends on the events' laps and maps, not known here).
   const RaceMap& normal = *r.map_of(LapKind::kNormal);
   const auto& ranges = normal.model->ranges();
   const double m0 = r.car.mass_car_kg + fuel_kg;
-  if (!ranges.mass_kg.contains(m0)) {
+  if (m0 > ranges.mass_kg.max && !ranges.mass_kg.contains(m0)) {
     const double lo = std::max(0.0, ranges.mass_kg.min - r.car.mass_car_kg);
     const double hi = std::min(r.fuel_load_max_kg, ranges.mass_kg.max - r.car.mass_car_kg);
     throw InputError(f.fuel_kg,

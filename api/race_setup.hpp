@@ -117,9 +117,10 @@ int race_laps(const RaceBase& base, std::vector<std::string>* notes = nullptr);
 // Resolves car, rules and the maps of `kinds` (normal is always resolved). `why` says which
 // laps need the non-normal kinds, for the missing-map message (e.g. {in_lap: "the pit stop at
 // lap 10"}). Throws InputError naming the request's fields: unknown names, N outside
-// 1..kRaceLapsMax, a fuel load above the tank or the allowance or putting the car outside the
-// map's mass range, an initial battery energy outside the window, a map for another track, car,
-// rules or variant, a missing map.
+// 1..kRaceLapsMax, a fuel load above the tank or the allowance or putting the car above the
+// map's mass range (below it is engine::race_problem's error, with the exact least fuel load that
+// finishes), an initial battery energy outside the window, a map for another track, car, rules
+// or variant, a missing map.
 ResolvedRace resolve_race(const RaceBase& base, const std::set<engine::LapKind>& kinds,
                           const std::map<engine::LapKind, std::string>& why = {});
 

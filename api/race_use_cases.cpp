@@ -12,6 +12,7 @@
 #include "engine/model/error.hpp"
 #include "engine/race/fuel_sweep.hpp"
 #include "engine/race/mpc.hpp"
+#include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_plan.hpp"
 #include "engine/race/race_solver.hpp"
 
@@ -99,65 +100,41 @@ json start_document(const ResolvedRace& race) {
   return race.header;
 }
 
-// The least fuel energy the laps need: each lap's smallest fuel allocation its map allows, or
-// its forced one. A lower bound on what finishes; exact when the map's mass range does not bind.
-double least_fuel_j(const engine::RaceProblem& p) {
-  double j = 0.0;
-  for (const auto& lap : p.laps)
-    j += lap.fixed_fuel_j ? *lap.fixed_fuel_j : std::max(0.0, lap.model->ranges().fuel_j.min);
-  return j;
+// Round a kilogram figure up to the 0.01 kg the messages print, so ">= 88.01 kg" suffices.
+double ceil_centi(double kg) {
+  return std::ceil(kg * 100.0 - 1e-6) / 100.0;
 }
 
-// The least fuel load that finishes: the engine's exact figure, else the lower bound above.
-double least_fuel_load_kg(const engine::RaceProblem& p, double engine_kg) {
-  if (std::isfinite(engine_kg)) return engine_kg;
-  return (p.initial_fuel_used_j + least_fuel_j(p)) / p.h_lhv_j_per_kg + p.final_fuel_min_kg;
-}
-
-// A fuel load too small to finish is bad input naming it, with the least fuel that finishes.
+// A fuel load too small to finish is bad input naming it, with the least fuel load that
+// finishes: exact (engine::finishing_fuel_load_range: the maps' smallest allocations, the
+// reserve and every lap's map mass range). No fuel load at all finishing, or one too large,
+// is left to the solve, which reports it as infeasible with the binding constraint.
 void check_fuel_lasts(const engine::RaceProblem& p, const std::string& field) {
-  const double need_j = least_fuel_j(p);
-  if (need_j <= p.fuel_budget_j() * (1.0 + 1e-12)) return;
-  const double need_kg = least_fuel_load_kg(p, kNaN);
-  throw InputError(
-      field,
-      "a fuel load of " + fmt(p.fuel_load_kg, "%.2f") +
-          " kg is too small to finish: the maps' smallest fuel allocations over laps " +
-          std::to_string(p.first_lap) + ".." + std::to_string(p.first_lap + p.lap_count() - 1) +
-          " need " + fmt(need_j / p.h_lhv_j_per_kg, "%.2f") + " kg (reserve " +
-          fmt(p.final_fuel_min_kg, "%.2f") + " kg)",
-      ">= " + fmt(need_kg, "%.2f") + " kg");
+  const engine::FuelLoadRange r = engine::finishing_fuel_load_range(p);
+  if (r.empty() || r.contains(p.fuel_load_kg) || p.fuel_load_kg > r.max_kg) return;
+  throw InputError(field,
+                   "a fuel load of " + fmt(p.fuel_load_kg, "%.2f") +
+                       " kg is too small to finish: " + engine::explain_minimum_fuel_load(p, r) +
+                       "; the least fuel load that finishes is " + fmt(r.min_kg, "%.3f") + " kg" +
+                       engine::above_tank(p, r.min_kg),
+                   ">= " + fmt(ceil_centi(r.min_kg), "%.2f") + " kg");
 }
 
 // The same for a measurement: the fuel used so far leaves too little for laps k..N.
 void check_fuel_remains(const engine::RaceProblem& p, const std::string& field) {
-  const double need_j = least_fuel_j(p);
-  if (need_j <= p.fuel_budget_j() * (1.0 + 1e-12)) return;
-  const double max_used_mj =
-      ((p.fuel_load_kg - p.final_fuel_min_kg) * p.h_lhv_j_per_kg - need_j) * kMj;
-  throw InputError(field,
-                   fmt(p.initial_fuel_used_j * kMj, "%.2f") + " MJ used leaves " +
-                       fmt(p.fuel_budget_j() * kMj, "%.2f") + " MJ of the " +
-                       fmt(p.fuel_load_kg, "%.2f") + " kg fuel load, but laps " +
-                       std::to_string(p.first_lap) + ".." +
-                       std::to_string(p.first_lap + p.lap_count() - 1) + " need at least " +
-                       fmt(need_j * kMj, "%.2f") + " MJ",
-                   "<= " + fmt(max_used_mj, "%.2f") + " MJ used");
-}
-
-// Infeasible for lack of fuel (the budget (6), or the car running out of the map's masses from
-// below) is the caller's fuel figure being too small: bad input naming it.
-void reject_fuel_shortage(const engine::RaceSolution& s, const std::string& field,
-                          const std::string& limit_prefix) {
-  if (s.status != engine::RaceStatus::kInfeasible) return;
-  const bool budget = s.binding_constraint.rfind("(6) fuel", 0) == 0;
-  const bool too_light = s.binding_constraint.rfind("map range: mass", 0) == 0 &&
-                         s.reason.find("below") != std::string::npos;
-  if (!budget && !too_light) return;
-  throw InputError(field, s.binding_constraint + ": " + s.reason,
-                   std::isfinite(s.minimum_fuel_load_kg)
-                       ? limit_prefix + fmt(s.minimum_fuel_load_kg, "%.2f") + " kg"
-                       : std::string("more fuel"));
+  const engine::FuelLoadRange r = engine::finishing_fuel_load_range(p);
+  if (r.empty() || r.contains(p.fuel_load_kg) || p.fuel_load_kg > r.max_kg) return;
+  // R_k = m_f - used must be at least r.min_kg - used (finishing_fuel_load_range).
+  const double used_kg = p.initial_fuel_used_j / p.h_lhv_j_per_kg;
+  const double max_used_mj = (p.fuel_load_kg - (r.min_kg - used_kg)) * p.h_lhv_j_per_kg * kMj;
+  throw InputError(
+      field,
+      fmt(p.initial_fuel_used_j * kMj, "%.2f") + " MJ used leaves " +
+          fmt(p.fuel_budget_j() * kMj, "%.2f") + " MJ of the " + fmt(p.fuel_load_kg, "%.2f") +
+          " kg fuel load, too little for laps " + std::to_string(p.first_lap) + ".." +
+          std::to_string(p.first_lap + p.lap_count() - 1) + ": " +
+          engine::explain_minimum_fuel_load(p, r),
+      "<= " + fmt(std::floor(max_used_mj * 100.0 + 1e-6) / 100.0, "%.2f") + " MJ used");
 }
 
 void write_plot(const svg::Chart& chart, const std::string& file, const std::string& field,
@@ -198,10 +175,6 @@ void add_maps_notes(const ResolvedRace& race, Report& report) {
                          race.fuel_load_source + ")");
 }
 
-std::string no_failure() {
-  return {};
-}
-
 }  // namespace
 
 // ---- plan ----------------------------------------------------------------------------------
@@ -219,7 +192,6 @@ Report plan_race(const PlanRequest& req) {
     check_fuel_lasts(problem, f.fuel_kg);
 
     const engine::RaceSolution optimal = engine::solve_race(problem);
-    reject_fuel_shortage(optimal, f.fuel_kg, ">= ");
     const engine::RacePlan heuristic = engine::heuristic_plan(problem);
 
     Report report;
@@ -363,32 +335,28 @@ Report sweep_fuel(const SweepRequest& req) {
     const ResolvedRace race = resolve_race(probe, kinds, why);
     const double to = race.setup.fuel_load_kg;
     const double from = req.from_kg.value_or(0.85 * race.fuel_load_max_kg);
-    const auto& mass = race.map_of(LapKind::kNormal)->model->ranges().mass_kg;
-    const double lo_kg = std::max(0.0, mass.min - race.setup.car_mass_kg);
     if (!(from < to))
       throw InputError(
           f.from_kg,
           "the sweep's range is empty: " + fmt(from) + " kg is not below " + fmt(to) + " kg",
           "< " + fmt(to) + " kg (--to-kg)");
-    if (from < lo_kg)
-      throw InputError(f.from_kg,
-                       "car " + fmt(race.setup.car_mass_kg) + " kg + fuel " + fmt(from) +
-                           " kg is below the map's mass range [" + fmt(mass.min) + ", " +
-                           fmt(mass.max) + "] kg",
-                       ">= " + fmt(lo_kg) + " kg");
-    const engine::RaceProblem problem = engine::race_problem(race.setup, events);
+    // A range starting below the least fuel load that finishes (even below the map's mass
+    // range) is not an error: those points are infeasible, minimum_fuel_load_kg says where the
+    // curve starts.
+    // The problem is built (and validated) where the first lap's map has data, so that a range
+    // wholly below it still gives its infeasible points; the sweep sets each point's fuel load.
+    engine::RaceSetup at_top = race.setup;
+    const auto& mass = race.map_of(LapKind::kNormal)->model->ranges().mass_kg;
+    at_top.fuel_load_kg =
+        std::max(to, std::min(mass.min - at_top.car_mass_kg, at_top.fuel_load_max_kg));
+    const engine::RaceProblem problem = engine::race_problem(at_top, events);
     engine::FuelSweepOptions options;
     options.fuel_min_kg = from;
     options.fuel_max_kg = to;
     options.points = req.points;
     options.refine = req.refine;
     options.refine_tolerance_kg = req.refine_tolerance_kg;
-    engine::FuelSweepResult sweep = engine::sweep_fuel_load(problem, options);
-    {
-      engine::RaceProblem low = problem;
-      low.fuel_load_kg = from;
-      sweep.minimum_fuel_load_kg = least_fuel_load_kg(low, sweep.minimum_fuel_load_kg);
-    }
+    const engine::FuelSweepResult sweep = engine::sweep_fuel_load(problem, options);
 
     Report report;
     report.document = start_document(race);
@@ -436,6 +404,7 @@ Report sweep_fuel(const SweepRequest& req) {
     report.document["points"] = points;
     report.document["refinement"] = refinement;
     report.document["minimum_fuel_load_kg"] = finite_or_null(sweep.minimum_fuel_load_kg);
+    report.document["maximum_fuel_load_kg"] = finite_or_null(sweep.maximum_fuel_load_kg);
     report.document["optimal_fuel_load_kg"] = finite_or_null(sweep.optimal_fuel_load_kg);
     report.document["optimal_race_time_s"] = finite_or_null(sweep.optimal_race_time_s);
     report.document["optimum_at_edge"] = sweep.optimum_at_edge;
@@ -443,11 +412,14 @@ Report sweep_fuel(const SweepRequest& req) {
     report.document["warnings"] = sweep.warnings;
     report.document["wall_time_s"] = sweep.wall_time_s;
     report.document["ok"] = found;
-    report.document["failure"] =
-        found
-            ? no_failure()
-            : "no fuel load of the range gave a race plan (the least fuel load that finishes is " +
-                  fmt(sweep.minimum_fuel_load_kg, "%.2f") + " kg)";
+    std::string failure;
+    if (!found)
+      failure = std::isfinite(sweep.minimum_fuel_load_kg)
+                    ? "no fuel load of the range gave a race plan (the least fuel load that "
+                      "finishes is " +
+                          fmt(sweep.minimum_fuel_load_kg, "%.3f") + " kg)"
+                    : "no fuel load finishes the race on these maps";
+    report.document["failure"] = failure;
 
     Table t{
         "race time against the fuel load (paper Fig. 13)",
@@ -503,7 +475,6 @@ Report mpc_step(const MpcStepRequest& req) {
     const engine::MpcMeasurement measured{req.lap, req.fuel_used_mj * 1e6, req.battery_mj * 1e6};
     check_fuel_remains(engine::mpc_problem(race.setup, req.events, measured), f.fuel_used_mj);
     const engine::MpcUpdate u = engine::mpc_update(race.setup, req.events, measured);
-    reject_fuel_shortage(u.solution, f.fuel_used_mj, "a fuel load of at least ");
 
     Report report;
     report.document = start_document(race);

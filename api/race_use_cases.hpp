@@ -15,8 +15,8 @@
 //     A plan lap: {lap, kind, fuel_mj, battery_mj, battery_start_mj, fuel_used_start_mj,
 //             mass_kg, fuel_kg, lap_time_s, nominal_s, battery_correction_s, forced, in_range}.
 //   sweep:    header, points [{fuel_load_kg, status, race_time_s, iterations}], refinement,
-//             minimum_fuel_load_kg, optimal_fuel_load_kg, optimal_race_time_s, optimum_at_edge,
-//             warnings, plot_file.
+//             minimum_fuel_load_kg, maximum_fuel_load_kg (the exact range that finishes),
+//             optimal_fuel_load_kg, optimal_race_time_s, optimum_at_edge, warnings, plot_file.
 //   mpc step: header, lap, measured {fuel_used_mj, battery_mj}, events, status, targets
 //             {fuel_mj, battery_mj, fuel_kg}, plan {race_time_s, laps [plan lap]}.
 //   simulate: header, scenario, completed, failure, mpc {race_time_s, laps}, non_causal

@@ -31,14 +31,15 @@ void validate_sweep(const RaceProblem& base, const FuelSweepOptions& s) {
                    "must be positive, got " + fmt(s.refine_tolerance_kg), "> 0 kg"});
   if (!out.empty()) throw InputError(out);
   if (base.laps.empty() || !base.laps.front().model) validate_race_problem(base);
+  // Above the first lap's map mass range the map has no data: bad input. Below the least fuel
+  // load that finishes (exact, whatever sets it) the points are part of the curve, infeasible.
   const InputRange& mr = base.laps.front().model->ranges().mass_kg;
-  const double lo = mr.min - base.car_mass_kg, hi = mr.max - base.car_mass_kg;
-  if (!mr.contains(base.car_mass_kg + s.fuel_min_kg))
-    out.push_back({"sweep.fuel_min_kg", "car mass + fuel leaves the map's mass range",
-                   race::interval(fmt(lo), fmt(hi), " kg")});
-  if (!mr.contains(base.car_mass_kg + s.fuel_max_kg))
-    out.push_back({"sweep.fuel_max_kg", "car mass + fuel leaves the map's mass range",
-                   race::interval(fmt(lo), fmt(hi), " kg")});
+  if (base.car_mass_kg + s.fuel_max_kg > mr.max && !mr.contains(base.car_mass_kg + s.fuel_max_kg))
+    out.push_back({"sweep.fuel_max_kg",
+                   "car mass " + fmt(base.car_mass_kg) + " kg + fuel " + fmt(s.fuel_max_kg) +
+                       " kg is above the map's mass range " +
+                       race::interval(fmt(mr.min), fmt(mr.max), " kg"),
+                   "<= " + fmt(mr.max - base.car_mass_kg) + " kg"});
   if (!out.empty()) throw InputError(out);
 }
 
@@ -50,16 +51,22 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
   validate_sweep(base, sweep);
   FuelSweepResult out;
   RaceProblem p = base;
-  p.fuel_load_kg = sweep.fuel_min_kg;
-  validate_race_problem(p, "sweep.");
-  out.minimum_fuel_load_kg = check_race_feasibility(p).minimum_fuel_load_kg;
+  p.fuel_load_kg = sweep.fuel_max_kg;
+  validate_race_problem(p, "sweep.", /*check_fuel_load=*/false);
+  const FuelLoadRange finish = finishing_fuel_load_range(p);
+  out.minimum_fuel_load_kg = finish.min_kg;
+  out.maximum_fuel_load_kg = finish.max_kg;
 
   RaceWarmStart warm;  // from the last solved point
   auto solve_at = [&](double fuel_kg, RaceSolution* keep) {
-    p.fuel_load_kg = fuel_kg;
-    RaceSolution s = solve_race(p, options, warm.empty() ? nullptr : &warm);
     FuelSweepPoint pt;
     pt.fuel_load_kg = fuel_kg;
+    if (!finish.contains(fuel_kg)) {  // cannot finish: no solve (the problem may not validate)
+      pt.status = RaceStatus::kInfeasible;
+      return pt;
+    }
+    p.fuel_load_kg = fuel_kg;
+    RaceSolution s = solve_race(p, options, warm.empty() ? nullptr : &warm);
     pt.status = s.status;
     pt.iterations = s.diagnostics.iterations;
     pt.wall_time_s = s.diagnostics.wall_time_s;
@@ -87,8 +94,10 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
       best = j;
   }
   if (best < 0) {
-    out.warnings.push_back("no fuel load of the range finishes the race; the least that does is " +
-                           fmt(out.minimum_fuel_load_kg) + " kg");
+    out.warnings.push_back(
+        finish.empty() ? std::string("no fuel load finishes the race on these maps")
+                       : "no fuel load of the range finishes the race; the least that does is " +
+                             fmt(out.minimum_fuel_load_kg) + " kg");
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   }

@@ -30,8 +30,10 @@ struct FuelSweepPoint {
 struct FuelSweepResult {
   std::vector<FuelSweepPoint> points;      // the grid, ascending fuel load
   std::vector<FuelSweepPoint> refinement;  // the golden-section evaluations, in order
-  // The least fuel load with which the maps can finish the race (from the feasibility check).
+  // The fuel loads with which the maps can finish the race (finishing_fuel_load_range: exact,
+  // whatever sets them), NaN when none does. Grid points outside are infeasible points.
   double minimum_fuel_load_kg = std::numeric_limits<double>::quiet_NaN();
+  double maximum_fuel_load_kg = std::numeric_limits<double>::quiet_NaN();
   double optimal_fuel_load_kg = std::numeric_limits<double>::quiet_NaN();
   double optimal_race_time_s = std::numeric_limits<double>::quiet_NaN();
   bool optimum_at_edge = false;  // the best grid point is an end of the range: widen it
@@ -42,8 +44,9 @@ struct FuelSweepResult {
 
 // `base` supplies everything but the fuel load. Throws InputError naming "sweep.fuel_min_kg",
 // "sweep.fuel_max_kg", "sweep.points", "sweep.refine_tolerance_kg" (a range that is empty,
-// negative, above base.fuel_load_max_kg, or whose car mass leaves the first lap's map mass range)
-// and base's fields.
+// negative, above base.fuel_load_max_kg, or whose top puts the car above the first lap's map
+// mass range) and base's fields. A range reaching below the least fuel load that finishes (even
+// below the first lap's map mass range) is not an error: those points are infeasible.
 FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions& sweep,
                                 const RaceOptions& options = {});
 

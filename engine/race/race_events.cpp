@@ -4,6 +4,7 @@
 
 #include "engine/model/error.hpp"
 #include "engine/race/race_bounds.hpp"
+#include "engine/race/race_feasibility.hpp"
 
 namespace pitwall::engine {
 
@@ -216,12 +217,24 @@ RaceProblem mpc_problem(const RaceSetup& s, const RaceEvents& known, const MpcMe
                      "battery energy " + fmt_mj(m.battery_j) + " at lap " + std::to_string(m.lap) +
                          " is outside the map's E_b,init range",
                      race::interval(fmt_mj(r.battery_init_j.min), fmt_mj(r.battery_init_j.max)));
-  if (!r.mass_kg.contains(p.initial_mass_kg()))
+  if (!r.mass_kg.contains(p.initial_mass_kg())) {
+    // The limit is the exact range of consumed fuel with which laps k..N can still be finished
+    // (finishing_fuel_load_range), not just lap k's map range.
+    const FuelLoadRange finish = finishing_fuel_load_range(p);
+    const double h = s.h_lhv_j_per_kg, used_kg = m.fuel_used_j / h;
+    std::string limit = "car mass in " + race::interval(fmt(r.mass_kg.min), fmt(r.mass_kg.max),
+                                                        " kg (no fuel use finishes the race)");
+    if (!finish.empty())
+      limit = "fuel used in " +
+              race::interval(fmt_mj(std::max(0.0, s.fuel_load_kg - (finish.max_kg - used_kg)) * h),
+                             fmt_mj((s.fuel_load_kg - (finish.min_kg - used_kg)) * h));
     throw InputError("measured.fuel_used_j",
                      "car mass " + fmt(p.initial_mass_kg()) + " kg at lap " +
-                         std::to_string(m.lap) +
-                         " from the consumed fuel is outside the map's mass range",
-                     race::interval(fmt(r.mass_kg.min), fmt(r.mass_kg.max), " kg"));
+                         std::to_string(m.lap) + " from the consumed fuel is outside the map's " +
+                         "mass range " +
+                         race::interval(fmt(r.mass_kg.min), fmt(r.mass_kg.max), " kg"),
+                     limit);
+  }
   validate_race_problem(p, "mpc.");
   return p;
 }

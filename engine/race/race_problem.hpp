@@ -59,7 +59,10 @@ struct RaceProblem {
 // Throws InputError listing every problem, each naming the field (prefixed by `prefix`, e.g.
 // "plan." or "mpc.") and the limit: no laps, a missing map, a fuel load, car mass or initial
 // state that is not finite, not physical or outside the first lap's map range, forced
-// allocations outside their map's range.
-void validate_race_problem(const RaceProblem& problem, const std::string& prefix = {});
+// allocations outside their map's range. A fuel load that puts the car outside the first lap's
+// mass range names the exact least (or largest) fuel load that finishes; `check_fuel_load`
+// false skips that check (the fuel sweep varies the fuel load and reports such points).
+void validate_race_problem(const RaceProblem& problem, const std::string& prefix = {},
+                           bool check_fuel_load = true);
 
 }  // namespace pitwall::engine

@@ -5,6 +5,7 @@
 
 #include "engine/model/error.hpp"
 #include "engine/race/race_bounds.hpp"
+#include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_problem.hpp"
 
 namespace pitwall::engine {
@@ -45,7 +46,7 @@ std::string range_text(const InputRange& r, double scale, const char* unit) {
 
 }  // namespace
 
-void validate_race_problem(const RaceProblem& p, const std::string& prefix) {
+void validate_race_problem(const RaceProblem& p, const std::string& prefix, bool check_fuel_load) {
   std::vector<FieldProblem> out;
   auto add = [&](const std::string& field, std::string message, std::string limit = {}) {
     out.push_back({prefix + field, std::move(message), std::move(limit)});
@@ -123,17 +124,34 @@ void validate_race_problem(const RaceProblem& p, const std::string& prefix) {
   }
   if (!out.empty()) throw InputError(out);
 
-  // The first lap's inputs are fixed by the problem: they must lie in its map's data.
+  // The first lap's inputs are fixed by the problem: they must lie in its map's data. A fuel
+  // load outside the map's mass range is named with the exact range of fuel loads that finish
+  // (finishing_fuel_load_range), not just the first map's range.
   const MapRanges& r0 = p.laps.front().model->ranges();
   const double m0 = p.initial_mass_kg();
-  if (!r0.mass_kg.contains(m0)) {
+  if (check_fuel_load && !r0.mass_kg.contains(m0)) {
     const double used_kg = p.initial_fuel_used_j / p.h_lhv_j_per_kg;
-    add("fuel_load_kg",
-        "car mass " + fmt_kg(p.car_mass_kg) + " + fuel " + fmt_kg(p.fuel_load_kg - used_kg) +
-            " = " + fmt_kg(m0) + " at lap " + std::to_string(p.first_lap) +
-            " is outside the map's mass range " + range_text(r0.mass_kg, 1.0, "kg"),
-        "fuel load in [" + fmt(r0.mass_kg.min - p.car_mass_kg + used_kg) + ", " +
-            fmt(r0.mass_kg.max - p.car_mass_kg + used_kg) + "] kg");
+    const FuelLoadRange finish = finishing_fuel_load_range(p);
+    const bool light = m0 < r0.mass_kg.min;
+    std::string message = "car mass " + fmt_kg(p.car_mass_kg) + " + fuel " +
+                          fmt_kg(p.fuel_load_kg - used_kg) + " = " + fmt_kg(m0) + " at lap " +
+                          std::to_string(p.first_lap) + " is outside the map's mass range " +
+                          range_text(r0.mass_kg, 1.0, "kg");
+    std::string limit;
+    if (finish.empty()) {
+      message += "; no fuel load finishes the race on these maps";
+      limit = "fuel load in [" + fmt(r0.mass_kg.min - p.car_mass_kg + used_kg) + ", " +
+              fmt(r0.mass_kg.max - p.car_mass_kg + used_kg) + "] kg (no fuel load finishes)";
+    } else if (light) {
+      message += ": the fuel load is too small to finish (" + explain_minimum_fuel_load(p, finish) +
+                 "); the least fuel load that finishes is " + fmt_kg(finish.min_kg) +
+                 above_tank(p, finish.min_kg);
+      limit = ">= " + fmt_kg(finish.min_kg);
+    } else {
+      message += "; the largest fuel load that finishes is " + fmt_kg(finish.max_kg);
+      limit = "<= " + fmt_kg(finish.max_kg);
+    }
+    add("fuel_load_kg", message, limit);
   }
   if (!r0.battery_init_j.contains(e_b0))
     add("initial_battery_j",
