@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "api/map_build.hpp"
+#include "api/map_plots.hpp"
 #include "api/map_use_cases.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
@@ -159,6 +160,22 @@ int run_map_eval(const Args& args, std::ostream& out) {
   return 0;
 }
 
+int run_map_plot(const Args& args, std::ostream& out) {
+  const auto map = selected_map(args);
+  api::MapPlotRequest req;
+  if (const auto m = args.number("mass-kg")) req.options.mass_kg = *m;
+  if (const auto b = args.number("battery-mj")) req.options.battery_delta_j = *b * 1e6;
+  if (const auto n = args.number("samples")) {
+    if (*n != std::floor(*n) || std::abs(*n) > 1e6) {
+      throw engine::InputError("--samples", "must be a whole number", "20..2000");
+    }
+    req.options.samples = static_cast<int>(*n);
+  }
+  req.out_dir = args.get_or("out-dir", "");
+  print_report(api::plot_map(map, req), args.get_or("format", "table"), out);
+  return 0;
+}
+
 std::vector<FlagSpec> input_flags() {
   return {
       {"track", "NAME|FILE", "built-in track or track / racing-line file", "bahrain"},
@@ -200,6 +217,12 @@ std::vector<Command> map_commands() {
   eval_flags.push_back({"mass-kg", "M", "car mass, kg", "middle of the map's range"});
   eval_flags.push_back({"battery-init-mj", "E", "battery energy at the lap's start, MJ", "2"});
   eval_flags.push_back({"derivatives", "", "also report gradient and Hessian of every piece", ""});
+  auto plot_flags = show_flags;
+  plot_flags.push_back({"out-dir", "DIR", "where to write the SVG files", "."});
+  plot_flags.push_back(
+      {"mass-kg", "M", "car mass of Figs. 7-8, kg", "the data's mass nearest the middle"});
+  plot_flags.push_back({"battery-mj", "E", "ΔE_b of Figs. 8-9, MJ (+ charges)", "0"});
+  plot_flags.push_back({"samples", "N", "points per fitted line", "161"});
   return {
       Command{{"map build",
                "solve the lap problem over a grid in worker processes (resumable), then fit",
@@ -224,6 +247,11 @@ std::vector<Command> map_commands() {
                "[--mass-kg M] [--battery-init-mj E] [--derivatives]",
                eval_flags, 0},
               run_map_eval},
+      Command{{"map plot", "SVG cross-sections of a map with its data (the paper's Figs. 7-10)",
+               "pitwall map plot [--map FILE|ID | inputs] [--out-dir DIR] [--mass-kg M] "
+               "[--battery-mj E]",
+               plot_flags, 0},
+              run_map_plot},
   };
 }
 
