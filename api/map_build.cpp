@@ -87,9 +87,10 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
   // A map point's budget: points converge in 20-60 iterations, those near the kink of Fig. 8
   // in 80-170; the far end of the rising branch (fuel the lap can hardly burn,
   // docs/lap-solver.md) needs 300+ or never converges, and is stored as failed rather than
-  // allowed to dominate a build.
+  // allowed to dominate a build. The iteration budget binds, not the clock, so that which
+  // points converge does not depend on how busy the machine is; the clock is a safety net.
   r.options.max_iterations = 250;
-  r.options.max_cpu_time_s = 10.0;
+  r.options.max_cpu_time_s = 60.0;
   r.inputs = {{"format", "pitwall-map-inputs/1"},
               {"setup", lap_setup_to_json(r.setup)},
               {"grid", r.grid.spec},
