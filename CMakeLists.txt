@@ -37,6 +37,7 @@ set(PITWALL_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Share
 add_subdirectory(engine)
 add_subdirectory(storage)
 add_subdirectory(api)
+add_subdirectory(server)
 add_subdirectory(cli)
 
 if(PITWALL_BUILD_TESTS)

@@ -1,8 +1,14 @@
 #include "api/worker_protocol.hpp"
 
 #include <chrono>
+#include <filesystem>
+#include <thread>
 
 #include "api/lap_json.hpp"
+#include "api/lap_use_case.hpp"
+#include "api/map_use_cases.hpp"
+#include "api/race_use_cases.hpp"
+#include "api/service_requests.hpp"
 #include "engine/lap/lap_solver.hpp"
 
 namespace pitwall::api {
@@ -61,6 +67,59 @@ void run_lap_chain(const json& task, std::ostream& out) {
   write_line(out, {{"type", "result"}, {"points", done}});
 }
 
+// This binary, for the post-evaluation workers a plan task starts.
+std::string self_binary() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the pitwall binary: " + ec.message());
+  return p.string();
+}
+
+void run_use_case(const json& task, std::ostream& out) {
+  const auto name = task.at("use_case").get<std::string>();
+  const json& body = task.at("body");
+  const std::string source = "request body";
+  Report report;
+  if (name == "lap") {
+    report = run_lap(lap_request_from_json(body, source));
+  } else if (name == "plan") {
+    auto req = plan_request_from_json(body, source);
+    if (req.post_evaluation.enabled) {
+      req.post_evaluation.worker_command = {self_binary(), "worker"};
+      req.post_evaluation.workers = task.value("workers", std::size_t{1});
+    }
+    report = plan_race(req);
+  } else if (name == "sweep") {
+    report = sweep_fuel(sweep_request_from_json(body, source));
+  } else if (name == "mpc_step") {
+    report = mpc_step(mpc_step_request_from_json(body, source));
+  } else if (name == "map_eval") {
+    json points = body;
+    const auto id = points.value("map_id", std::string());
+    points.erase("map_id");
+    const auto map = resolve_map(id, source + ": map_id");
+    report = evaluate_map_points(map, map_eval_request_from_json(points, source));
+  } else {
+    throw engine::InputError("task: use_case", "unknown use case '" + name + "'",
+                             "lap | plan | sweep | mpc_step | map_eval");
+  }
+  write_line(out, {{"type", "result"}, {"document", report.document}});
+}
+
+// Physically impossible requests (422) as opposed to malformed ones (400): the race use cases
+// report a fuel load or a measurement that cannot finish the race as an InputError whose limit
+// is the least fuel that does.
+bool is_infeasible(const engine::InputError& e) {
+  for (const auto& p : e.problems()) {
+    if (p.message.find("too small to finish") != std::string::npos ||
+        p.message.find("MJ used leaves") != std::string::npos ||
+        p.message.find("cannot finish") != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 json lap_chain_task(const json& setup, const engine::LapOptions& options,
@@ -83,14 +142,25 @@ void handle_worker_task(const std::string& line, std::ostream& out) {
     const auto kind = task.at("kind").get<std::string>();
     if (kind == "lap_chain") {
       run_lap_chain(task, out);
+    } else if (kind == "use_case") {
+      run_use_case(task, out);
+    } else if (kind == "sleep") {
+      const double s = task.at("seconds").get<double>();
+      if (!(s >= 0.0 && s <= 600.0)) {
+        throw engine::InputError("task: seconds", "is out of range", "0 <= seconds <= 600");
+      }
+      std::this_thread::sleep_for(std::chrono::duration<double>(s));
+      write_line(out, {{"type", "result"}});
     } else {
       write_line(out, {{"type", "error"}, {"message", "unknown task kind '" + kind + "'"}});
     }
   } catch (const engine::InputError& e) {
-    write_line(
-        out, {{"type", "error"}, {"message", e.what()}, {"problems", problems_json(e.problems())}});
+    write_line(out, {{"type", "error"},
+                     {"class", is_infeasible(e) ? "infeasible" : "invalid"},
+                     {"message", e.what()},
+                     {"problems", problems_json(e.problems())}});
   } catch (const std::exception& e) {
-    write_line(out, {{"type", "error"}, {"message", e.what()}});
+    write_line(out, {{"type", "error"}, {"class", "internal"}, {"message", e.what()}});
   }
 }
 

@@ -8,7 +8,18 @@
 //     -> {"type": "point", "index", "status", "reason", "lap_time_s" | null, "iterations",
 //         "solve_time_s"} per point, in order, each solve warm-started from the last
 //         converged one, then {"type": "result", "points": n}.
-//   Anything wrong with a task -> {"type": "error", "message", "problems": [...]}.
+//   {"kind": "use_case", "use_case": "lap" | "plan" | "sweep" | "mpc_step" | "map_eval",
+//    "body": {the request body of that use case}, "workers": n (plan post-evaluation)}
+//     -> {"type": "result", "document": {the use case's Report.document}}. The body is read by
+//         the use case's own *_request_from_json with source "request body", so problems name
+//         "request body: <json/path>"; map_eval's body is {"map_id", "points", "derivatives"}.
+//         A plan with "post_evaluate": true re-solves its laps in this worker's own children
+//         (`<this binary> worker`), so the caller's worker stays the only Ipopt user here.
+//   {"kind": "sleep", "seconds": s (0..600)} -> {"type": "result"} after s seconds: a task that
+//     holds a worker without solving, for tests of queues, time limits and cancellation.
+//   Anything wrong with a task -> {"type": "error", "message", "problems": [...],
+//     "class": "invalid" (bad input) | "infeasible" (physically impossible, e.g. a fuel load
+//     that cannot finish the race) | "internal"}.
 // The worker exits when stdin closes.
 #include <istream>
 #include <ostream>

@@ -8,13 +8,18 @@
 #include "cli/command.hpp"
 #include "engine/model/error.hpp"
 
+namespace pitwall::cli {
+std::vector<Command> serve_commands();  // cmd_serve.cpp
+}  // namespace pitwall::cli
+
 namespace {
 
 std::vector<pitwall::cli::Command> all_commands() {
   std::vector<pitwall::cli::Command> all;
-  for (auto* group : {&pitwall::cli::track_commands, &pitwall::cli::lap_commands,
-                      &pitwall::cli::map_commands, &pitwall::cli::worker_commands,
-                      &pitwall::cli::validate_commands, &pitwall::cli::race_commands}) {
+  for (auto* group :
+       {&pitwall::cli::track_commands, &pitwall::cli::lap_commands, &pitwall::cli::map_commands,
+        &pitwall::cli::worker_commands, &pitwall::cli::validate_commands,
+        &pitwall::cli::race_commands, &pitwall::cli::serve_commands}) {
     for (auto& c : (*group)()) all.push_back(std::move(c));
   }
   return all;

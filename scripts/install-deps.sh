@@ -9,13 +9,19 @@ packages=(
   libeigen3-dev libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libssl-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang-format
+  python3-jsonschema python3-yaml wrk curl chromium
 )
 missing=()
+# Node.js with npm runs the dashboard's end-to-end test and installs its plotting library. Take
+# Debian's only when the machine has none (a NodeSource nodejs already carries npm and would
+# conflict with Debian's npm package).
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
+  "$(dirname "$0")/install-dashboard.sh"
   exit 0
 fi
 echo "install-deps: installing ${missing[*]}"
@@ -24,3 +30,5 @@ SUDO=""
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The dashboard's plotting library (served by `pitwall serve`) and its test's npm packages.
+"$(dirname "$0")/install-dashboard.sh"

@@ -19,9 +19,35 @@ function(pitwall_test_dir dir)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api)
+foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api server)
   pitwall_test_dir(${dir})
 endforeach()
 
 # Formatting is part of the quality bar: every C++ file must match .clang-format.
 add_test(NAME clang_format COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-format.sh)
+
+# The REST API against its contract (issue 6): tests/openapi/conformance.py lints openapi.yaml
+# and validates every response of a live `pitwall serve` against it. Plans, sweeps and MPC
+# sessions run on synthetic lap-time maps written by openapi_synthetic_map (a real map build
+# takes hours). Needs Debian's python3-yaml and python3-jsonschema.
+add_executable(openapi_synthetic_map ${CMAKE_CURRENT_SOURCE_DIR}/openapi/synthetic_map.cpp)
+target_link_libraries(openapi_synthetic_map PRIVATE pitwall_api pitwall_engine pitwall_warnings)
+add_test(NAME openapi_lint
+         COMMAND /usr/bin/python3 ${PITWALL_SOURCE_DIR}/tests/openapi/conformance.py --lint-only
+                 --spec ${PITWALL_SOURCE_DIR}/openapi.yaml)
+add_test(NAME openapi_conformance
+         COMMAND /usr/bin/python3 ${PITWALL_SOURCE_DIR}/tests/openapi/conformance.py
+                 --pitwall $<TARGET_FILE:pitwall> --spec ${PITWALL_SOURCE_DIR}/openapi.yaml
+                 --synthetic-map $<TARGET_FILE:openapi_synthetic_map>)
+set_tests_properties(openapi_lint PROPERTIES TIMEOUT 60)
+set_tests_properties(openapi_conformance PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+
+# The dashboard in a real browser (issue 7): starts `pitwall serve` on loopback with synthetic maps
+# and drives Debian's chromium with playwright-core. Needs scripts/install-dashboard.sh (run by
+# scripts/install-deps.sh) and the chromium package; FAILS (never skips) without them.
+# Screenshots: <build>/dashboard-screenshots/.
+add_test(NAME dashboard_e2e
+         COMMAND node ${PITWALL_SOURCE_DIR}/tests/dashboard/e2e.mjs --pitwall $<TARGET_FILE:pitwall>
+                 --synthetic-map $<TARGET_FILE:openapi_synthetic_map>
+                 --out ${CMAKE_BINARY_DIR}/dashboard-screenshots)
+set_tests_properties(dashboard_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,0 +1,30 @@
+#pragma once
+// Request bodies that only the HTTP service has (the CLI takes these as flags): a map request
+// (track, car, rules, grid, variant, step), a map evaluation at points, and the downsampling of
+// a lap's trajectories for a response. Strict like every api/ reader: unknown members, wrong
+// types and out-of-range values are InputErrors naming "<source>: <path>" and the limit.
+#include <cstddef>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "api/map_build.hpp"
+#include "api/map_use_cases.hpp"
+
+namespace pitwall::api {
+
+inline constexpr std::size_t kMapEvalPointsMax = 10000;
+
+// {"track", "car", "regulations", "grid" (a name; the server replaces an inline grid object by
+// the file it stored it in), "variant", "step_m"}; every member optional (MapInputs defaults).
+MapInputs map_inputs_from_json(const nlohmann::json& body, const std::string& source);
+
+// {"points": [{"fuel_mj", "battery_mj", "mass_kg", "battery_init_mj"}, ...], "derivatives"}:
+// 1..kMapEvalPointsMax points, all four inputs required (energies in MJ).
+MapEvalRequest map_eval_request_from_json(const nlohmann::json& body, const std::string& source);
+
+// Every array member of `trajectory` (one value per node) cut to at most `samples` evenly
+// spaced nodes, the first and the last always kept; samples == 0 keeps all.
+nlohmann::json downsample_trajectory(const nlohmann::json& trajectory, std::size_t samples);
+
+}  // namespace pitwall::api

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the dashboard's npm packages (issue 7) exactly as tests/dashboard/package-lock.json
+# pins them (uPlot, and playwright-core for the end-to-end test, which downloads no browser) and
+# copies the plotting library into server/dashboard/vendor/, where `pitwall serve` serves it:
+# the dashboard loads nothing from a CDN. Debian's chromium, which the end-to-end test drives,
+# is a Debian package (scripts/install-deps.sh). Idempotent; needs node and npm.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+tests="$root/tests/dashboard"
+vendor="$root/server/dashboard/vendor"
+
+if ! command -v npm >/dev/null 2>&1; then
+  echo "install-dashboard: npm is missing (Debian package npm)" >&2
+  exit 1
+fi
+# npm ci: exactly the lock file's versions; no browser download (playwright-core has none).
+(cd "$tests" && npm ci --no-audit --no-fund --loglevel=error)
+
+mkdir -p "$vendor"
+for f in uPlot.esm.js uPlot.min.css; do
+  install -m 0644 "$tests/node_modules/uplot/dist/$f" "$vendor/$f"
+done
+install -m 0644 "$tests/node_modules/uplot/LICENSE" "$vendor/uPlot.LICENSE"
+echo "install-dashboard: uPlot $(node -p "require('$tests/node_modules/uplot/package.json').version") in $vendor"

@@ -1,0 +1,39 @@
+#pragma once
+// The service's configuration: `pitwall serve` flags, with environment variables as defaults
+// (cli/cmd_serve.cpp reads both).
+#include <cstddef>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace pitwall::server {
+
+struct RequestLimits {
+  std::size_t max_body_bytes = 8u << 20;     // 413 above
+  std::size_t max_header_count = 64;         // 431 above
+  std::size_t max_header_bytes = 16u << 10;  // all names and values together; 431 above
+};
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: an ephemeral port (tests); Server::port() tells which
+  std::string db_path = "pitwall.db";
+  // Beside the database: stored track/car/rules/grid files and map build databases. Empty:
+  // <db_path>.files
+  std::string files_dir;
+  std::vector<std::string> worker_argv;  // {"/path/pitwall", "worker"}
+  std::size_t workers = 0;               // solver worker processes; 0: one per core
+  std::size_t queue_limit = 16;          // compute tasks that may wait
+  std::size_t http_threads = 0;          // 0: workers + queue_limit + 8 (waiting requests hold one)
+  std::size_t job_threads = 1;           // durable jobs run at once (each holds a compute slot)
+  double lap_time_limit_default_s = 30.0;
+  double lap_time_limit_max_s = 120.0;
+  double sync_time_limit_s = 120.0;  // plans, sweeps, MPC steps, map evaluations
+  int retry_after_s = 5;             // Retry-After when overloaded
+  std::string token;                 // non-empty: writes need "Authorization: Bearer <token>"
+  std::string openapi_path;          // empty: the repository's openapi.yaml
+  RequestLimits limits;
+  std::ostream* log = nullptr;  // JSON log lines; nullptr: none
+};
+
+}  // namespace pitwall::server

@@ -1,0 +1,53 @@
+#include "server/context.hpp"
+
+#include <thread>
+
+#include "server/job_runner.hpp"
+
+namespace pitwall::server {
+
+namespace {
+std::filesystem::path files_dir_of(const ServerConfig& c) {
+  auto dir = c.files_dir.empty() ? std::filesystem::path(c.db_path + ".files")
+                                 : std::filesystem::path(c.files_dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+std::size_t worker_count(const ServerConfig& c) {
+  return c.workers ? c.workers : std::max(1u, std::thread::hardware_concurrency());
+}
+}  // namespace
+
+Context::Context(const ServerConfig& c)
+    : config(c),
+      files_dir(files_dir_of(c)),
+      store(c.db_path),
+      compute(c.worker_argv, worker_count(c), c.queue_limit, metrics),
+      jobs(std::make_unique<JobRunner>(*this, c.job_threads)) {}
+
+Context::~Context() {
+  jobs->stop();
+  compute.shutdown();
+}
+
+void Context::log(const nlohmann::json& line) {
+  if (config.log == nullptr) return;
+  nlohmann::json l = line;
+  const auto now = std::chrono::system_clock::now();
+  l["ts"] = std::chrono::duration<double>(now.time_since_epoch()).count();
+  std::lock_guard lock(log_mutex);
+  *config.log << l.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n'
+              << std::flush;
+}
+
+Metrics::Gauges Context::gauges() {
+  Metrics::Gauges g;
+  g.jobs_by_state = store.job_counts_by_state();
+  g.queue_depth = compute.depth();
+  g.queue_running = compute.running();
+  g.queue_capacity = compute.capacity();
+  g.workers = compute.workers();
+  return g;
+}
+
+}  // namespace pitwall::server

@@ -1,0 +1,35 @@
+#pragma once
+// What every route handler and the job runner share: configuration, the database, the compute
+// queue, metrics and the folder of stored files.
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "server/compute_queue.hpp"
+#include "server/config.hpp"
+#include "server/metrics.hpp"
+#include "storage/service_store.hpp"
+
+namespace pitwall::server {
+
+class JobRunner;
+
+struct Context {
+  ServerConfig config;
+  std::filesystem::path files_dir;
+  storage::ServiceStore store;
+  Metrics metrics;
+  ComputeQueue compute;
+  std::unique_ptr<JobRunner> jobs;
+  std::atomic<bool> accepting{true};  // false while shutting down
+  std::mutex log_mutex;
+
+  explicit Context(const ServerConfig& c);
+  ~Context();
+  void log(const nlohmann::json& line);  // one JSON object per line, when config.log is set
+  Metrics::Gauges gauges();
+};
+
+}  // namespace pitwall::server

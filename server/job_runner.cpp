@@ -1,0 +1,287 @@
+#include "server/job_runner.hpp"
+
+#include <filesystem>
+
+#include "api/map_build.hpp"
+#include "api/map_use_cases.hpp"
+#include "api/service_requests.hpp"
+#include "server/http_util.hpp"
+#include "server/objects.hpp"
+#include "server/problem.hpp"
+#include "server/sync_compute.hpp"
+
+namespace pitwall::server {
+
+using nlohmann::json;
+
+namespace {
+
+// Thrown inside a job when it was stopped (cancel or shutdown) before it finished.
+struct Stopped {};
+
+}  // namespace
+
+JobRunner::JobRunner(Context& ctx, std::size_t threads)
+    : ctx_(ctx), thread_count_(std::max<std::size_t>(threads, 1)) {}
+
+JobRunner::~JobRunner() {
+  stop();
+}
+
+std::string JobRunner::build_db_path(const std::string& map_id) const {
+  const auto dir = ctx_.files_dir / "builds";
+  std::filesystem::create_directories(dir);
+  return (dir / (map_id.substr(0, 16) + ".db")).string();
+}
+
+void JobRunner::start() {
+  for (const auto& j : ctx_.store.unfinished_jobs()) {
+    if (j.state == "running") ctx_.store.set_job_state(j.id, "queued");
+    ctx_.log({{"level", "info"}, {"event", "job_requeued"}, {"job_id", j.id}, {"kind", j.kind}});
+    std::lock_guard lock(mutex_);
+    queue_.push_back(j.id);
+  }
+  for (std::size_t i = 0; i < thread_count_; ++i) threads_.emplace_back([this] { loop(); });
+}
+
+void JobRunner::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  for (auto& t : threads_) {
+    if (t.joinable()) t.join();
+  }
+  threads_.clear();
+}
+
+std::string JobRunner::create(const std::string& kind, const std::string& object_id,
+                              const json& request) {
+  storage::JobRecord j;
+  j.id = random_id();
+  j.kind = kind;
+  j.object_id = object_id;
+  j.request_json = request.dump();
+  ctx_.store.insert_job(j);
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(j.id);
+  }
+  wake_.notify_one();
+  return j.id;
+}
+
+bool JobRunner::cancel(const std::string& id) {
+  const auto job = ctx_.store.find_job(id);
+  if (!job || job_finished(job->state)) return false;
+  {
+    std::lock_guard lock(mutex_);
+    cancelled_.insert(id);
+  }
+  // A queued job ends at once; a running one when its solver has been stopped.
+  if (job->state == "queued") ctx_.store.set_job_state(id, "cancelled");
+  return true;
+}
+
+bool JobRunner::cancel_requested(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  return cancelled_.count(id) > 0;
+}
+
+void JobRunner::loop() {
+  while (true) {
+    std::string id;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      id = queue_.front();
+      queue_.pop_front();
+    }
+    const auto job = ctx_.store.find_job(id);
+    if (!job || job_finished(job->state)) continue;
+    run(*job);
+  }
+}
+
+void JobRunner::run(const storage::JobRecord& job) {
+  auto stop = [&] {
+    std::lock_guard lock(mutex_);
+    return stopping_ || cancelled_.count(job.id) > 0;
+  };
+  if (!ctx_.store.set_job_state(job.id, "running")) return;
+  ctx_.log({{"level", "info"}, {"event", "job_started"}, {"job_id", job.id}, {"kind", job.kind}});
+  json error;
+  json result_url;
+  try {
+    if (job.kind == "map_build") {
+      result_url = run_map_build(job, stop);
+    } else if (job.kind == "post_evaluation") {
+      result_url = run_post_evaluation(job, stop);
+    } else {
+      result_url = run_batch(job, stop);
+    }
+  } catch (const Stopped&) {
+  } catch (const HttpError& e) {
+    error = e.problem().to_json();
+  } catch (const engine::InputError& e) {
+    error = problem_from_input_error(e, 422).to_json();
+  } catch (const std::exception& e) {
+    error = make_problem(500, "internal-error", "The job failed", e.what()).to_json();
+  }
+  std::string final_state;
+  if (cancel_requested(job.id)) {
+    final_state = "cancelled";
+    ctx_.store.set_job_state(job.id, "cancelled");
+  } else if (stop()) {
+    // Shutdown: checkpointed, resumes at the next start.
+    ctx_.store.set_job_state(job.id, "queued");
+  } else if (!error.is_null()) {
+    final_state = "failed";
+    ctx_.store.set_job_state(job.id, "failed", error.dump());
+  } else {
+    ctx_.store.set_job_state(job.id, "succeeded", "null", result_url.get<std::string>());
+  }
+  if (!final_state.empty() && job.kind != "batch") {
+    const std::string kind = job.kind == "map_build" ? "map" : "plan";
+    ctx_.store.update_object(kind, job.object_id, "failed",
+                             json{{"job_id", job.id}, {"error", error}}.dump());
+  }
+  ctx_.log({{"level", "info"},
+            {"event", "job_ended"},
+            {"job_id", job.id},
+            {"state", ctx_.store.find_job(job.id)->state}});
+}
+
+json JobRunner::run_map_build(const storage::JobRecord& job, const std::function<bool()>& stop) {
+  const auto request = json::parse(job.request_json);
+  const auto inputs = api::map_inputs_from_json(request.at("inputs"), "request body");
+  const auto db = build_db_path(job.object_id);
+  json build, fit, shown;
+  ComputeTask task;
+  task.function = [&](const std::function<bool()>& slot_stop) {
+    auto stopped = [&] { return stop() || slot_stop(); };
+    api::MapBuildRequest r;
+    r.inputs = inputs;
+    r.jobs = 1;  // one worker process per compute slot
+    r.db_path = db;
+    r.worker_command = ctx_.config.worker_argv;
+    const auto report = api::build_map_points(
+        r,
+        [&](const api::MapBuildProgress& p) {
+          const auto have = static_cast<std::int64_t>(p.stored + p.done);
+          const auto total = static_cast<std::int64_t>(p.total);
+          ctx_.store.update_job_progress(
+              job.id, have, total,
+              total > 0 ? 100.0 * static_cast<double>(have) / static_cast<double>(total) : 0.0,
+              p.points_per_s > 0 ? std::optional<double>(p.eta_s) : std::nullopt);
+        },
+        stopped);
+    build = report.document;
+    ComputeOutcome out;
+    if (stopped() || !build.value("complete", false)) {
+      out.kind = ComputeOutcome::Kind::kCancelled;
+      return out;
+    }
+    api::MapFitRequest f;
+    f.inputs = inputs;
+    f.db_path = db;
+    fit = api::fit_map(f).document;
+    if (auto m = api::find_map(job.object_id)) shown = api::show_map(*m).document;
+    out.kind = ComputeOutcome::Kind::kResult;
+    return out;
+  };
+  ComputeQueue::TicketPtr ticket;
+  while (!(ticket = ctx_.compute.submit(task))) {
+    if (stop()) throw Stopped{};
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ComputeOutcome out;
+  while (!ctx_.compute.wait_for(ticket, std::chrono::milliseconds(200), out)) {
+    if (stop()) ctx_.compute.cancel(ticket);
+  }
+  if (out.kind == ComputeOutcome::Kind::kFailure) {
+    fail(500, "internal-error", "The map build failed", out.reason);
+  }
+  if (out.kind != ComputeOutcome::Kind::kResult) throw Stopped{};
+  ctx_.store.update_object("map", job.object_id, "ready",
+                           json{{"job_id", job.id},
+                                {"build", build},
+                                {"fit", fit},
+                                {"map", shown},
+                                {"download_url", "/v1/maps/" + job.object_id + "/download"}}
+                               .dump());
+  return "/v1/maps/" + job.object_id;
+}
+
+json JobRunner::run_post_evaluation(const storage::JobRecord& job,
+                                    const std::function<bool()>& stop) {
+  const auto request = json::parse(job.request_json);
+  UseCaseCall call;
+  call.use_case = "plan";
+  call.body = request.at("body");
+  call.time_limit_s = 0;
+  call.workers = std::max<std::size_t>(1, ctx_.compute.workers());
+  call.cancelled = stop;
+  call.wait_for_room = true;
+  ctx_.store.update_job_progress(job.id, 0, 1, 0.0, std::nullopt);
+  const auto doc = run_use_case(ctx_, call);
+  if (stop()) throw Stopped{};
+  require_solved("plan", doc);
+  ctx_.store.update_object("plan", job.object_id, "ready", doc.dump());
+  ctx_.store.update_job_progress(job.id, 1, 1, 100.0, std::nullopt);
+  return "/v1/plans/" + job.object_id;
+}
+
+json JobRunner::run_batch(const storage::JobRecord& job, const std::function<bool()>& stop) {
+  const auto request = json::parse(job.request_json);
+  const auto& items = request.at("items");
+  const auto total = static_cast<std::int64_t>(items.size());
+  std::int64_t done = 0;
+  for (const auto& item : ctx_.store.children("batch_items", job.object_id)) {
+    if (item.state != "queued") ++done;
+  }
+  for (const auto& item : ctx_.store.children("batch_items", job.object_id)) {
+    if (item.state != "queued") continue;
+    if (stop()) throw Stopped{};
+    storage::ChildRecord c = item;
+    const auto kind = item.kind;
+    const auto body = json::parse(item.request_json);
+    const auto hash = inputs_hash_of(kind, body);
+    try {
+      auto existing = ctx_.store.find_object_by_hash(kind, hash);
+      if (!existing || existing->status != "ready") {
+        UseCaseCall call;
+        call.use_case = kind;
+        call.body = body;
+        call.time_limit_s = ctx_.config.sync_time_limit_s;
+        call.cancelled = stop;
+        call.wait_for_room = true;
+        const auto doc = run_use_case(ctx_, call);
+        require_solved(kind, doc);
+        storage::ObjectRecord o;
+        o.id = hash;
+        o.kind = kind;
+        o.inputs_hash = hash;
+        o.request_json = body.dump();
+        o.result_json = doc.dump();
+        ctx_.store.insert_object(o);
+      }
+      c.state = "succeeded";
+      c.object_id = hash;
+    } catch (const HttpError& e) {
+      if (stop()) throw Stopped{};
+      c.state = "failed";
+      c.error_json = e.problem().to_json().dump();
+    }
+    ctx_.store.put_child("batch_items", c);
+    ++done;
+    ctx_.store.update_job_progress(job.id, done, total,
+                                   100.0 * static_cast<double>(done) / static_cast<double>(total),
+                                   std::nullopt);
+  }
+  return "/v1/batches/" + job.object_id;
+}
+
+}  // namespace pitwall::server

@@ -1,0 +1,113 @@
+#include "server/problem.hpp"
+
+#include <cctype>
+
+namespace pitwall::server {
+namespace {
+
+using nlohmann::json;
+
+bool is_plain_path(const std::string& f) {
+  if (f.empty() || !(std::islower(static_cast<unsigned char>(f[0])) || f[0] == '_')) return false;
+  for (const char c : f) {
+    if (!(std::islower(static_cast<unsigned char>(c)) ||
+          std::isdigit(static_cast<unsigned char>(c)) || c == '_' || c == '/' || c == '.' ||
+          c == '[' || c == ']')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+json error_entry(const std::string& field, const std::string& message, const std::string& limit) {
+  return {{"path", json_pointer_of(field)},
+          {"field", field},
+          {"message", message},
+          {"limit", limit.empty() ? json() : json(limit)}};
+}
+
+}  // namespace
+
+json Problem::to_json() const {
+  json doc{{"type", "https://pitwall.dev/problems/" + slug},
+           {"title", title},
+           {"status", status},
+           {"detail", detail}};
+  if (!errors.is_null()) doc["errors"] = errors;
+  return doc;
+}
+
+Problem make_problem(int status, const std::string& slug, const std::string& title,
+                     const std::string& detail) {
+  Problem p;
+  p.status = status;
+  p.slug = slug;
+  p.title = title;
+  p.detail = detail;
+  return p;
+}
+
+void fail(int status, const std::string& slug, const std::string& title,
+          const std::string& detail) {
+  throw HttpError(make_problem(status, slug, title, detail));
+}
+
+std::string json_pointer_of(const std::string& field) {
+  std::string f = field;
+  const std::string body = "request body";
+  if (f.rfind(body, 0) == 0) {
+    f = f.substr(body.size());
+    if (f.rfind(": ", 0) == 0) f = f.substr(2);
+  } else if (!is_plain_path(f)) {
+    return "";
+  }
+  std::string out = "/";
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const char c = f[i];
+    if (c == ':' && i + 1 < f.size() && f[i + 1] == ' ') {
+      ++i;
+      if (out.back() != '/') out += '/';
+    } else if (c == '.' || c == '/' || c == '[') {
+      if (out.back() != '/') out += '/';
+    } else if (c == ']') {
+      // the index was written already
+    } else if (c == '~') {
+      out += "~0";
+    } else {
+      out += c;
+    }
+  }
+  if (out.size() > 1 && out.back() == '/') out.pop_back();
+  return out;
+}
+
+Problem problem_from_input_error(const engine::InputError& e, int status, const std::string& slug) {
+  Problem p = make_problem(
+      status, slug,
+      status == 422 ? "The request is physically impossible" : "The request has invalid fields",
+      e.problems().size() == 1 ? e.problems().front().field + ": " + e.problems().front().message
+                               : std::to_string(e.problems().size()) + " problems, see errors");
+  p.errors = json::array();
+  for (const auto& fp : e.problems())
+    p.errors.push_back(error_entry(fp.field, fp.message, fp.limit));
+  return p;
+}
+
+Problem problem_from_worker_error(const json& error) {
+  const auto cls = error.value("class", std::string("internal"));
+  if (cls == "invalid" || cls == "infeasible") {
+    std::vector<engine::FieldProblem> problems;
+    for (const auto& item : error.value("problems", json::array())) {
+      problems.push_back({item.value("field", std::string()), item.value("message", std::string()),
+                          item.value("limit", std::string())});
+    }
+    if (problems.empty()) problems.push_back({"", error.value("message", std::string()), ""});
+    const bool infeasible = cls == "infeasible";
+    return problem_from_input_error(engine::InputError(problems), infeasible ? 422 : 400,
+                                    infeasible ? "infeasible" : "invalid-field");
+  }
+  return make_problem(500, "internal-error", "The computation failed unexpectedly",
+                      error.value("message", std::string("unknown error")));
+}
+
+}  // namespace pitwall::server

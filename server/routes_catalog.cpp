@@ -1,0 +1,238 @@
+// Tracks, cars and regulation sets: the built-ins of data/ and the ones stored through the API
+// (validated exactly as the files are, kept as files beside the database so that every use
+// case reads them by their id).
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "api/car_io.hpp"
+#include "api/data_dir.hpp"
+#include "api/json_fields.hpp"
+#include "api/track_use_cases.hpp"
+#include "server/http_util.hpp"
+#include "server/objects.hpp"
+#include "server/references.hpp"
+#include "server/routes.hpp"
+
+namespace pitwall::server {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr const char* kIdPattern = "([A-Za-z0-9._-]{1,100})";
+
+std::vector<std::string> builtin_names(const std::string& kind) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(api::data_dir() / kind, ec)) {
+    if (e.path().extension() == ".json") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool is_builtin(const std::string& kind, const std::string& name) {
+  const auto names = builtin_names(kind);
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// A track summary without the server's file paths.
+json track_summary(const std::string& track) {
+  auto doc = api::show_track({track, 5.0}).document;
+  doc.erase("file");
+  return doc;
+}
+
+const json& builtin_track_summary(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, json> cache;
+  std::lock_guard lock(mutex);
+  auto it = cache.find(name);
+  if (it == cache.end()) it = cache.emplace(name, track_summary(name)).first;
+  return it->second;
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  const auto tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+// Stores an object (201) or answers the equal one stored before (200).
+void store_and_answer(Context& ctx, httplib::Response& res, storage::ObjectRecord o) {
+  if (!ctx.store.insert_object(o)) {
+    send_json(res, 200, object_json(*ctx.store.find_object_by_hash(o.kind, o.inputs_hash)));
+    return;
+  }
+  res.set_header("Location", "/v1/" +
+                                 std::string(o.kind == "track" ? "tracks"
+                                             : o.kind == "car" ? "cars"
+                                                               : "regulations") +
+                                 "/" + o.id);
+  send_json(res, 201, object_json(*ctx.store.find_object(o.kind, o.id)));
+}
+
+void register_track_routes(httplib::Server& http, Context& ctx) {
+  add_route(http, ctx, Method::kGet, "/v1/tracks", "/v1/tracks",
+            [&ctx](const httplib::Request&, httplib::Response& res) {
+              json items = json::array();
+              for (const auto& name : builtin_names("tracks")) {
+                const auto& s = builtin_track_summary(name);
+                items.push_back({{"id", name},
+                                 {"name", s.value("name", name)},
+                                 {"builtin", true},
+                                 {"length_m", s.value("length_m", 0.0)},
+                                 {"source", "built-in"}});
+              }
+              for (const auto& o : ctx.store.list_objects("track", 1000, 0)) {
+                const auto r = json::parse(o.result_json);
+                items.push_back({{"id", o.id},
+                                 {"name", json::parse(o.request_json).value("name", "")},
+                                 {"builtin", false},
+                                 {"length_m", r["summary"].value("length_m", 0.0)},
+                                 {"source", r.value("source", "")}});
+              }
+              send_json(res, 200, {{"items", items}});
+            });
+  add_route(http, ctx, Method::kGet, std::string("/v1/tracks/") + kIdPattern, "/v1/tracks/{id}",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              const std::string id = req.matches[1];
+              if (auto o = ctx.store.find_object("track", id)) {
+                send_json(res, 200, object_json(*o));
+              } else if (is_builtin("tracks", id)) {
+                send_json(
+                    res, 200,
+                    {{"id", id},
+                     {"kind", "track"},
+                     {"builtin", true},
+                     {"result", {{"source", "built-in"}, {"summary", builtin_track_summary(id)}}}});
+              } else {
+                not_found("track", id);
+              }
+            });
+  add_route(http, ctx, Method::kPost, "/v1/tracks", "/v1/tracks",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              const auto body = json_body(req);
+              std::vector<engine::FieldProblem> problems;
+              api::JsonFields top(&body, "request body", "", problems);
+              const auto name = top.text("name");
+              const auto csv = top.optional_text("csv");
+              const json* segments = top.member("segments");
+              top.finish();
+              if (csv.has_value() == (segments != nullptr)) {
+                top.problem("csv", "give exactly one of csv (racing-line CSV text) and segments",
+                            "csv | segments");
+              }
+              if (segments != nullptr && !segments->is_object()) {
+                top.problem("segments", "must be a segment description object", "an object");
+              }
+              if (!problems.empty()) throw engine::InputError(problems);
+              const auto hash = inputs_hash_of("track", body);
+              if (auto o = ctx.store.find_object_by_hash("track", hash)) {
+                send_json(res, 200, object_json(*o));
+                return;
+              }
+              const std::string ext = csv ? ".csv" : ".json";
+              const auto file = stored_file(ctx, "track", hash, ext);
+              write_file(file, csv ? *csv : segments->dump(1) + "\n");
+              json summary;
+              try {
+                summary = track_summary(file.string());
+              } catch (const engine::InputError& e) {
+                fs::remove(file);
+                // Problems name the stored file; say the request's member instead.
+                std::vector<engine::FieldProblem> named;
+                for (auto p : e.problems()) {
+                  p.field = std::string("request body: ") + (csv ? "csv" : "segments") + " (" +
+                            p.field.substr(p.field.find_last_of('/') + 1) + ")";
+                  named.push_back(p);
+                }
+                throw engine::InputError(named);
+              }
+              summary["name"] = name;
+              storage::ObjectRecord o;
+              o.id = hash;
+              o.kind = "track";
+              o.inputs_hash = hash;
+              o.request_json = body.dump();
+              o.result_json = json{
+                  {"source", csv ? "racing-line csv" : "segment description"},
+                  {"file_extension", ext},
+                  {"summary",
+                   summary}}.dump();
+              store_and_answer(ctx, res, o);
+            });
+}
+
+// Cars and regulation sets: the body is the file's content.
+void register_document_routes(httplib::Server& http, Context& ctx, const std::string& kind,
+                              const std::string& plural) {
+  add_route(http, ctx, Method::kGet, "/v1/" + plural, "/v1/" + plural,
+            [&ctx, kind, plural](const httplib::Request&, httplib::Response& res) {
+              json items = json::array();
+              for (const auto& name : builtin_names(plural)) {
+                items.push_back({{"id", name}, {"name", name}, {"builtin", true}});
+              }
+              for (const auto& o : ctx.store.list_objects(kind, 1000, 0)) {
+                items.push_back({{"id", o.id},
+                                 {"name", json::parse(o.request_json).value("name", o.id)},
+                                 {"builtin", false}});
+              }
+              send_json(res, 200, {{"items", items}});
+            });
+  add_route(http, ctx, Method::kGet, "/v1/" + plural + "/" + kIdPattern, "/v1/" + plural + "/{id}",
+            [&ctx, kind, plural](const httplib::Request& req, httplib::Response& res) {
+              const std::string id = req.matches[1];
+              if (auto o = ctx.store.find_object(kind, id)) {
+                send_json(res, 200, object_json(*o));
+              } else if (is_builtin(plural, id)) {
+                const auto path = api::data_dir() / plural / (id + ".json");
+                send_json(res, 200,
+                          {{"id", id},
+                           {"kind", kind},
+                           {"builtin", true},
+                           {"result", api::read_json_file(path, id)}});
+              } else {
+                not_found(kind == "car" ? "car" : "regulation set", id);
+              }
+            });
+  add_route(http, ctx, Method::kPost, "/v1/" + plural, "/v1/" + plural,
+            [&ctx, kind](const httplib::Request& req, httplib::Response& res) {
+              const auto body = json_body(req);
+              json canonical;
+              if (kind == "car") {
+                canonical = api::to_json(api::car_from_json(body, "request body"));
+              } else {
+                canonical = api::to_json(api::regulations_from_json(body, "request body"));
+              }
+              const auto hash = inputs_hash_of(kind, body);
+              if (auto o = ctx.store.find_object_by_hash(kind, hash)) {
+                send_json(res, 200, object_json(*o));
+                return;
+              }
+              write_file(stored_file(ctx, kind, hash, ".json"), body.dump(1) + "\n");
+              storage::ObjectRecord o;
+              o.id = hash;
+              o.kind = kind;
+              o.inputs_hash = hash;
+              o.request_json = body.dump();
+              o.result_json = json{{"file_extension", ".json"}, {"document", canonical}}.dump();
+              store_and_answer(ctx, res, o);
+            });
+}
+
+}  // namespace
+
+void register_catalog_routes(httplib::Server& http, Context& ctx) {
+  register_track_routes(http, ctx);
+  register_document_routes(http, ctx, "car", "cars");
+  register_document_routes(http, ctx, "regulations", "regulations");
+}
+
+}  // namespace pitwall::server

@@ -1,0 +1,129 @@
+// MPC sessions: a race definition (a plan request body) and its initial plan; each POSTed lap
+// measurement runs one shrinking-horizon MPC step (api/race_use_cases.hpp's mpc_step) in a
+// worker and answers the lap's targets and the updated plan. Sessions are stateful, so each
+// POST /v1/mpc/sessions makes a new one (its inputs_hash is that of the definition).
+#include "api/race_use_cases.hpp"
+#include "server/http_util.hpp"
+#include "server/objects.hpp"
+#include "server/references.hpp"
+#include "server/routes.hpp"
+#include "server/sync_compute.hpp"
+
+namespace pitwall::server {
+namespace {
+
+using nlohmann::json;
+
+// The MPC step body from the definition and one lap's measurement.
+json step_body(const json& definition, const json& measurement) {
+  json body = definition;
+  body.erase("pit_laps");
+  body.erase("post_evaluate");
+  for (const auto& [k, v] : measurement.items()) body[k == "fuel_mj" ? "fuel_used_mj" : k] = v;
+  // Pit stops of the definition are known events of every step.
+  if (definition.contains("pit_laps") && definition["pit_laps"].is_array()) {
+    auto& events = body["events"];
+    if (!events.is_object()) events = json::object();
+    if (!events.contains("pit_stops")) {
+      events["pit_stops"] = json::array();
+      for (const auto& lap : definition["pit_laps"])
+        events["pit_stops"].push_back({{"in_lap", lap}});
+    }
+  }
+  return body;
+}
+
+}  // namespace
+
+void register_mpc_routes(httplib::Server& http, Context& ctx) {
+  add_route(http, ctx, Method::kPost, "/v1/mpc/sessions", "/v1/mpc/sessions",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              auto definition = json_body(req);
+              if (definition.value("post_evaluate", false)) {
+                fail(400, "invalid-field", "The request has invalid fields",
+                     "post_evaluate is not available for MPC sessions");
+              }
+              auto resolved = definition;
+              resolve_references(ctx, resolved);
+              api::plan_request_from_json(resolved, "request body");
+              UseCaseCall call;
+              call.use_case = "plan";
+              call.body = resolved;
+              call.time_limit_s = ctx.config.sync_time_limit_s;
+              const auto plan = run_use_case(ctx, call);
+              require_solved("plan", plan);
+              storage::ObjectRecord o;
+              o.id = random_id();
+              o.kind = "mpc_session";
+              // Sessions are not shared: the stored hash is the definition's and the session's.
+              o.inputs_hash = inputs_hash_of("mpc_session", definition) + ":" + o.id;
+              o.request_json = definition.dump();
+              o.result_json = json{{"definition", resolved}, {"plan", plan}, {"laps", 0}}.dump();
+              ctx.store.insert_object(o);
+              res.set_header("Location", "/v1/mpc/sessions/" + o.id);
+              auto doc = object_json(*ctx.store.find_object("mpc_session", o.id));
+              doc["inputs_hash"] = inputs_hash_of("mpc_session", definition);
+              doc["result"].erase("definition");
+              send_json(res, 201, doc);
+            });
+  add_route(http, ctx, Method::kGet, "/v1/mpc/sessions/([0-9a-f]{1,64})", "/v1/mpc/sessions/{id}",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              const std::string id = req.matches[1];
+              auto o = ctx.store.find_object("mpc_session", id);
+              if (!o) not_found("MPC session", id);
+              auto doc = object_json(*o);
+              doc["inputs_hash"] = o->inputs_hash.substr(0, o->inputs_hash.find(':'));
+              doc["result"].erase("definition");
+              json laps = json::array();
+              for (const auto& c : ctx.store.children("mpc_laps", id)) {
+                laps.push_back({{"lap", c.n},
+                                {"measurement", json::parse(c.request_json)},
+                                {"result", json::parse(c.result_json)}});
+              }
+              doc["laps"] = laps;
+              send_json(res, 200, doc);
+            });
+  add_route(http, ctx, Method::kGet, "/v1/mpc/sessions/([0-9a-f]{1,64})/laps",
+            "/v1/mpc/sessions/{id}/laps",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              const std::string id = req.matches[1];
+              if (!ctx.store.find_object("mpc_session", id)) not_found("MPC session", id);
+              json laps = json::array();
+              for (const auto& c : ctx.store.children("mpc_laps", id)) {
+                laps.push_back({{"lap", c.n},
+                                {"measurement", json::parse(c.request_json)},
+                                {"result", json::parse(c.result_json)}});
+              }
+              send_json(res, 200, {{"items", laps}});
+            });
+  add_route(http, ctx, Method::kPost, "/v1/mpc/sessions/([0-9a-f]{1,64})/laps",
+            "/v1/mpc/sessions/{id}/laps",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              const std::string id = req.matches[1];
+              const auto measurement = json_body(req);
+              auto o = ctx.store.find_object("mpc_session", id);
+              if (!o) not_found("MPC session", id);
+              auto session = json::parse(o->result_json);
+              const auto body = step_body(session["definition"], measurement);
+              api::mpc_step_request_from_json(body, "request body");
+              UseCaseCall call;
+              call.use_case = "mpc_step";
+              call.body = body;
+              call.time_limit_s = ctx.config.sync_time_limit_s;
+              const auto step = run_use_case(ctx, call);
+              require_solved("mpc_step", step);
+              storage::ChildRecord c;
+              c.parent_id = id;
+              c.n = measurement.value("lap", 0);
+              c.kind = "mpc_lap";
+              c.request_json = measurement.dump();
+              c.result_json = step.dump();
+              ctx.store.put_child("mpc_laps", c);
+              session["plan"] = step.value("plan", json());
+              session["laps"] = ctx.store.children("mpc_laps", id).size();
+              ctx.store.update_object("mpc_session", id, "ready", session.dump());
+              send_json(res, 200, step);
+            });
+}
+
+}  // namespace pitwall::server

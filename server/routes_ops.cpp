@@ -1,0 +1,66 @@
+// Operations endpoints, outside /v1: liveness, readiness, Prometheus metrics, the OpenAPI
+// document.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "api/data_dir.hpp"
+#include "server/http_util.hpp"
+#include "server/routes.hpp"
+
+namespace pitwall::server {
+namespace {
+
+std::string openapi_text(const Context& ctx) {
+  std::vector<std::filesystem::path> candidates;
+  if (!ctx.config.openapi_path.empty()) candidates.push_back(ctx.config.openapi_path);
+  candidates.push_back(api::data_dir().parent_path() / "openapi.yaml");
+  candidates.push_back(std::filesystem::path(PITWALL_SOURCE_DIR) / "openapi.yaml");
+  for (const auto& p : candidates) {
+    std::ifstream in(p);
+    if (in) {
+      std::ostringstream s;
+      s << in.rdbuf();
+      return s.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+void register_ops_routes(httplib::Server& http, Context& ctx) {
+  add_route(http, ctx, Method::kGet, "/healthz", "/healthz",
+            [](const httplib::Request&, httplib::Response& res) {
+              send_json(res, 200, {{"status", "ok"}});
+            });
+  add_route(http, ctx, Method::kGet, "/readyz", "/readyz",
+            [&ctx](const httplib::Request&, httplib::Response& res) {
+              const bool db = ctx.store.schema_version() > 0;
+              const bool workers = ctx.compute.workers() > 0;
+              const bool room = ctx.compute.accepting();
+              const bool ready = db && workers && room && ctx.accepting;
+              send_json(res, ready ? 200 : 503,
+                        {{"status", ready ? "ready" : "not_ready"},
+                         {"database", db},
+                         {"workers", ctx.compute.workers()},
+                         {"queue_depth", ctx.compute.depth()},
+                         {"queue_running", ctx.compute.running()},
+                         {"queue_capacity", ctx.compute.capacity()},
+                         {"accepting", ctx.accepting.load()}});
+            });
+  add_route(http, ctx, Method::kGet, "/metrics", "/metrics",
+            [&ctx](const httplib::Request&, httplib::Response& res) {
+              res.set_content(ctx.metrics.render(ctx.gauges()),
+                              "text/plain; version=0.0.4; charset=utf-8");
+            });
+  add_route(http, ctx, Method::kGet, "/openapi.yaml", "/openapi.yaml",
+            [&ctx](const httplib::Request&, httplib::Response& res) {
+              const auto text = openapi_text(ctx);
+              if (text.empty())
+                fail(404, "not-found", "Not found", "openapi.yaml is not installed");
+              res.set_content(text, "application/yaml");
+            });
+}
+
+}  // namespace pitwall::server

@@ -1,0 +1,115 @@
+// Race plans and fuel-load sweeps: POST computes synchronously in a solver worker (or, for a
+// plan with "post_evaluate": true, starts a post_evaluation job); equal requests answer the
+// stored object without a solve.
+#include "api/race_use_cases.hpp"
+#include "server/http_util.hpp"
+#include "server/job_runner.hpp"
+#include "server/objects.hpp"
+#include "server/references.hpp"
+#include "server/routes.hpp"
+#include "server/sync_compute.hpp"
+
+namespace pitwall::server {
+namespace {
+
+using nlohmann::json;
+
+json job_answer(Context& ctx, const std::string& job_id, const std::string& key,
+                const std::string& id, const std::string& url) {
+  const auto job = ctx.store.find_job(job_id);
+  return {{"job", job ? job_json(*job) : json()}, {key, id}, {"url", url}};
+}
+
+void register_kind(httplib::Server& http, Context& ctx, const std::string& kind,
+                   const std::string& plural) {
+  const std::string base = "/v1/" + plural;
+  add_route(
+      http, ctx, Method::kPost, base, base,
+      [&ctx, kind, base](const httplib::Request& req, httplib::Response& res) {
+        const auto body = json_body(req);
+        auto resolved = body;
+        resolve_references(ctx, resolved);
+        bool post_evaluate = false;
+        if (kind == "plan") {
+          post_evaluate =
+              api::plan_request_from_json(resolved, "request body").post_evaluation.enabled;
+        } else {
+          api::sweep_request_from_json(resolved, "request body");
+        }
+        const auto hash = inputs_hash_of(kind, body);
+        const auto url = base + "/" + hash;
+        if (auto o = ctx.store.find_object_by_hash(kind, hash); o && o->status != "failed") {
+          if (o->status == "pending") {
+            const auto r = json::parse(o->result_json);
+            send_json(res, 202, job_answer(ctx, r.value("job_id", ""), kind + "_id", hash, url));
+          } else {
+            send_json(res, 200, object_json(*o));
+          }
+          return;
+        }
+        if (post_evaluate) {
+          const auto job_id = ctx.jobs->create("post_evaluation", hash, json{{"body", resolved}});
+          storage::ObjectRecord o;
+          o.id = hash;
+          o.kind = kind;
+          o.inputs_hash = hash;
+          o.status = "pending";
+          o.request_json = body.dump();
+          o.result_json = json{{"job_id", job_id}}.dump();
+          if (!ctx.store.insert_object(o)) {
+            ctx.store.update_object(kind, hash, "pending", o.result_json);  // a failed one
+          }
+          res.set_header("Location", url);
+          send_json(res, 202, job_answer(ctx, job_id, kind + "_id", hash, url));
+          return;
+        }
+        UseCaseCall call;
+        call.use_case = kind;
+        call.body = resolved;
+        call.time_limit_s = ctx.config.sync_time_limit_s;
+        const auto doc = run_use_case(ctx, call);
+        require_solved(kind, doc);
+        storage::ObjectRecord o;
+        o.id = hash;
+        o.kind = kind;
+        o.inputs_hash = hash;
+        o.request_json = body.dump();
+        o.result_json = doc.dump();
+        bool created = ctx.store.insert_object(o);
+        if (!created && ctx.store.find_object(kind, hash)->status == "failed") {
+          ctx.store.update_object(kind, hash, "ready", o.result_json);
+          created = true;
+        }
+        if (created) res.set_header("Location", url);
+        send_json(res, created ? 201 : 200, object_json(*ctx.store.find_object(kind, hash)));
+      });
+  add_route(http, ctx, Method::kGet, base + "/([0-9a-f]{1,64})", base + "/{id}",
+            [&ctx, kind](const httplib::Request& req, httplib::Response& res) {
+              const std::string id = req.matches[1];
+              auto o = ctx.store.find_object(kind, id);
+              if (!o) not_found(kind, id);
+              send_json(res, 200, object_json(*o));
+            });
+  add_route(http, ctx, Method::kGet, base, base,
+            [&ctx, kind, base](const httplib::Request& req, httplib::Response& res) {
+              const auto limit = query_int(req, "limit", 50, 1, 1000);
+              const auto offset = query_int(req, "offset", 0, 0, 1'000'000'000);
+              json items = json::array();
+              for (const auto& o : ctx.store.list_objects(kind, limit, offset)) {
+                auto v = object_json(o);
+                v.erase("result");
+                v["url"] = base + "/" + o.id;
+                items.push_back(v);
+              }
+              send_json(res, 200, {{"items", items}, {"limit", limit}, {"offset", offset}});
+            });
+}
+
+}  // namespace
+
+void register_race_routes(httplib::Server& http, Context& ctx) {
+  register_kind(http, ctx, "plan", "plans");
+  register_kind(http, ctx, "sweep", "sweeps");
+}
+
+}  // namespace pitwall::server

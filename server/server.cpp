@@ -1,0 +1,167 @@
+#include "server/server.hpp"
+
+#include <httplib.h>
+
+#include <cctype>
+#include <filesystem>
+
+#include "server/context.hpp"
+#include "server/http_util.hpp"
+#include "server/job_runner.hpp"
+#include "server/request_limits.hpp"
+#include "server/routes.hpp"
+
+// The dashboard (issue 7) is another helper's server/static_files.*: mounted when present.
+#if __has_include("server/static_files.hpp")
+#include "server/static_files.hpp"
+#define PITWALL_HAS_DASHBOARD 1
+#endif
+
+namespace pitwall::server {
+namespace {
+
+using nlohmann::json;
+
+// A client's X-Request-Id is kept only when it is short and plain, never reflected otherwise.
+bool plain_request_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (const char c : id) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string status_slug(int status) {
+  switch (status) {
+    case 400:
+      return "malformed-request";
+    case 404:
+      return "not-found";
+    case 405:
+      return "method-not-allowed";
+    case 413:
+      return "payload-too-large";
+    case 414:
+      return "uri-too-long";
+    case 416:
+      return "range-not-satisfiable";
+    default:
+      return status >= 500 ? "internal-error" : "client-error";
+  }
+}
+
+}  // namespace
+
+Server::Server(const ServerConfig& config)
+    : ctx_(std::make_unique<Context>(config)), http_(std::make_unique<httplib::Server>()) {}
+
+Server::~Server() {
+  stop();
+}
+
+int Server::start() {
+  Context& ctx = *ctx_;
+  auto& http = *http_;
+  const auto& cfg = ctx.config;
+  // A synchronous request holds its HTTP thread while it waits for a worker, so there must be
+  // threads for every waiting and running task and some to spare for fast requests.
+  const std::size_t threads =
+      cfg.http_threads ? cfg.http_threads : ctx.compute.workers() + cfg.queue_limit + 8;
+  http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  http.set_read_timeout(10, 0);
+  http.set_write_timeout(30, 0);
+  http.set_keep_alive_timeout(5);
+  http.set_keep_alive_max_count(1000);
+  http.set_payload_max_length(cfg.limits.max_body_bytes);
+
+  http.set_pre_routing_handler([&ctx](const httplib::Request& req, httplib::Response& res) {
+    auto& st = request_state();
+    st.started = std::chrono::steady_clock::now();
+    st.route = "unmatched";
+    const auto given = req.get_header_value("X-Request-Id");
+    st.request_id = plain_request_id(given) ? given : random_id();
+    res.set_header("X-Request-Id", st.request_id);
+    std::optional<Problem> problem = check_request(req, ctx.config);
+    if (!problem && !ctx.accepting) {
+      problem = make_problem(503, "shutting-down", "The server is shutting down",
+                             "retry against another instance or later");
+      problem->retry_after_s = ctx.config.retry_after_s;
+    }
+    if (!problem) return httplib::Server::HandlerResponse::Unhandled;
+    st.route = "rejected";
+    ctx.metrics.count_rejected(problem->slug);
+    send_problem(res, *problem);
+    // The body (if any) is never read, so the connection must not carry another request:
+    // httplib answers "Connection: close" and closes only when the request asked for it.
+    const_cast<httplib::Request&>(req).set_header("Connection", "close");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  http.set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        const auto slug = status_slug(res.status);
+        send_problem(
+            res, make_problem(res.status, slug, slug, res.status == 404 ? "no such endpoint" : ""));
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  http.set_logger([&ctx](const httplib::Request& req, const httplib::Response& res) {
+    auto& st = request_state();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - st.started).count();
+    ctx.metrics.record_request(st.route, res.status, seconds);
+    // Only our own values: the route pattern, never the raw path or header values.
+    ctx.log({{"level", "info"},
+             {"event", "request"},
+             {"request_id", st.request_id},
+             {"method", req.method},
+             {"route", st.route},
+             {"status", res.status},
+             {"duration_s", seconds}});
+  });
+
+  register_ops_routes(http, ctx);
+  register_catalog_routes(http, ctx);
+  register_lap_routes(http, ctx);
+  register_map_routes(http, ctx);
+  register_race_routes(http, ctx);
+  register_mpc_routes(http, ctx);
+  register_batch_routes(http, ctx);
+  register_job_routes(http, ctx);
+#ifdef PITWALL_HAS_DASHBOARD
+  mount_dashboard(http, std::filesystem::path(PITWALL_SOURCE_DIR) / "server" / "dashboard");
+#endif
+
+  ctx.jobs->start();
+  if (cfg.port == 0) {
+    port_ = http.bind_to_any_port(cfg.host.c_str());
+  } else {
+    port_ = http.bind_to_port(cfg.host.c_str(), cfg.port) ? cfg.port : -1;
+  }
+  if (port_ < 0) {
+    throw std::runtime_error("cannot listen on " + cfg.host + ":" + std::to_string(cfg.port));
+  }
+  ctx.log({{"level", "info"},
+           {"event", "listening"},
+           {"host", cfg.host},
+           {"port", port_},
+           {"database", cfg.db_path},
+           {"workers", ctx.compute.workers()},
+           {"queue_limit", cfg.queue_limit}});
+  return port_;
+}
+
+void Server::run() {
+  http_->listen_after_bind();
+}
+
+void Server::stop() {
+  if (!ctx_ || !ctx_->accepting.exchange(false)) return;
+  ctx_->log({{"level", "info"}, {"event", "shutting_down"}});
+  http_->stop();
+  ctx_->jobs->stop();
+  ctx_->compute.shutdown();
+}
+
+}  // namespace pitwall::server

@@ -1,0 +1,20 @@
+#pragma once
+// The dashboard's static files (issue 7): GET / answers server/dashboard/index.html and
+// GET /dashboard/<file> the other files of that folder (ES modules, CSS, SVG and the plotting
+// library that scripts/install-dashboard.sh vendors into vendor/), with their Content-Type and
+// Cache-Control. Paths that leave the folder, hidden files and unknown file types are 404.
+#include <filesystem>
+
+namespace httplib {
+class Server;
+}
+
+namespace pitwall::server {
+
+// $PITWALL_DASHBOARD_DIR if set, else server/dashboard beside the installed data/ folder, else
+// the source tree's server/dashboard.
+std::filesystem::path default_dashboard_dir();
+
+void mount_dashboard(httplib::Server& http, const std::filesystem::path& dir);
+
+}  // namespace pitwall::server

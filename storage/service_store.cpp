@@ -1,0 +1,323 @@
+#include "storage/service_store.hpp"
+
+#include <stdexcept>
+
+namespace pitwall::storage {
+namespace {
+
+// Schema versions of the service database. Append, never edit a released one.
+const std::vector<Migration> kMigrations = {
+    {1, R"sql(
+CREATE TABLE objects (
+  id TEXT NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('track', 'car', 'regulations', 'lap', 'map', 'plan',
+                                     'sweep', 'mpc_session', 'batch')),
+  inputs_hash TEXT NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('ready', 'pending', 'failed')),
+  request_json TEXT NOT NULL,
+  result_json TEXT NOT NULL,
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  PRIMARY KEY (kind, id),
+  UNIQUE (kind, inputs_hash)
+);
+CREATE TABLE jobs (
+  id TEXT PRIMARY KEY,
+  kind TEXT NOT NULL CHECK (kind IN ('map_build', 'post_evaluation', 'batch')),
+  state TEXT NOT NULL CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  progress_pct REAL NOT NULL DEFAULT 0,
+  done INTEGER NOT NULL DEFAULT 0,
+  total INTEGER NOT NULL DEFAULT 0,
+  eta_s REAL,
+  error_json TEXT NOT NULL DEFAULT 'null',
+  request_json TEXT NOT NULL,
+  object_id TEXT NOT NULL,
+  result_url TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX jobs_by_state ON jobs (state, created_at);
+CREATE TABLE mpc_laps (
+  parent_id TEXT NOT NULL,
+  n INTEGER NOT NULL,
+  kind TEXT NOT NULL,
+  state TEXT NOT NULL,
+  request_json TEXT NOT NULL,
+  result_json TEXT NOT NULL,
+  object_id TEXT NOT NULL,
+  error_json TEXT NOT NULL,
+  PRIMARY KEY (parent_id, n)
+);
+CREATE TABLE batch_items (
+  parent_id TEXT NOT NULL,
+  n INTEGER NOT NULL,
+  kind TEXT NOT NULL,
+  state TEXT NOT NULL,
+  request_json TEXT NOT NULL,
+  result_json TEXT NOT NULL,
+  object_id TEXT NOT NULL,
+  error_json TEXT NOT NULL,
+  PRIMARY KEY (parent_id, n)
+);
+)sql"},
+};
+
+constexpr const char* kObjectColumns =
+    "id, kind, inputs_hash, status, request_json, result_json, created_at, updated_at";
+constexpr const char* kJobColumns =
+    "id, kind, state, progress_pct, done, total, eta_s, error_json, request_json, object_id, "
+    "result_url, created_at, updated_at";
+
+ObjectRecord read_object(const Statement& s) {
+  ObjectRecord o;
+  o.id = s.column_text(0);
+  o.kind = s.column_text(1);
+  o.inputs_hash = s.column_text(2);
+  o.status = s.column_text(3);
+  o.request_json = s.column_text(4);
+  o.result_json = s.column_text(5);
+  o.created_at = s.column_text(6);
+  o.updated_at = s.column_text(7);
+  return o;
+}
+
+JobRecord read_job(const Statement& s) {
+  JobRecord j;
+  j.id = s.column_text(0);
+  j.kind = s.column_text(1);
+  j.state = s.column_text(2);
+  j.progress_pct = s.column_double(3);
+  j.done = s.column_int(4);
+  j.total = s.column_int(5);
+  j.eta_s = s.column_optional_double(6);
+  j.error_json = s.column_text(7);
+  j.request_json = s.column_text(8);
+  j.object_id = s.column_text(9);
+  j.result_url = s.column_text(10);
+  j.created_at = s.column_text(11);
+  j.updated_at = s.column_text(12);
+  return j;
+}
+
+// Child tables are named by the caller; only these two exist (never a user string in SQL).
+const std::string& child_table(const std::string& table) {
+  static const std::string mpc = "mpc_laps", batch = "batch_items";
+  if (table == mpc) return mpc;
+  if (table == batch) return batch;
+  throw std::invalid_argument("ServiceStore: no child table '" + table + "'");
+}
+
+}  // namespace
+
+ServiceStore::ServiceStore(const std::string& path) : db_(path, kMigrations) {}
+
+bool ServiceStore::insert_object(const ObjectRecord& o) {
+  std::lock_guard lock(mutex_);
+  Database::Transaction tx(db_);
+  auto exists =
+      db_.prepare("SELECT 1 FROM objects WHERE kind = ? AND (id = ? OR inputs_hash = ?) LIMIT 1");
+  exists.bind(1, o.kind).bind(2, o.id).bind(3, o.inputs_hash);
+  if (exists.step()) return false;
+  db_.prepare(
+         "INSERT INTO objects (id, kind, inputs_hash, status, request_json, result_json) "
+         "VALUES (?, ?, ?, ?, ?, ?)")
+      .bind(1, o.id)
+      .bind(2, o.kind)
+      .bind(3, o.inputs_hash)
+      .bind(4, o.status)
+      .bind(5, o.request_json)
+      .bind(6, o.result_json)
+      .run();
+  tx.commit();
+  return true;
+}
+
+std::optional<ObjectRecord> ServiceStore::find_object(const std::string& kind,
+                                                      const std::string& id) {
+  std::lock_guard lock(mutex_);
+  auto s = db_.prepare(std::string("SELECT ") + kObjectColumns +
+                       " FROM objects WHERE kind = ? AND id = ?");
+  s.bind(1, kind).bind(2, id);
+  if (!s.step()) return std::nullopt;
+  return read_object(s);
+}
+
+std::optional<ObjectRecord> ServiceStore::find_object_by_hash(const std::string& kind,
+                                                              const std::string& inputs_hash) {
+  std::lock_guard lock(mutex_);
+  auto s = db_.prepare(std::string("SELECT ") + kObjectColumns +
+                       " FROM objects WHERE kind = ? AND inputs_hash = ?");
+  s.bind(1, kind).bind(2, inputs_hash);
+  if (!s.step()) return std::nullopt;
+  return read_object(s);
+}
+
+std::vector<ObjectRecord> ServiceStore::list_objects(const std::string& kind, std::int64_t limit,
+                                                     std::int64_t offset) {
+  std::lock_guard lock(mutex_);
+  auto s = db_.prepare(std::string("SELECT ") + kObjectColumns +
+                       " FROM objects WHERE kind = ? ORDER BY created_at, id LIMIT ? OFFSET ?");
+  s.bind(1, kind).bind(2, limit).bind(3, offset);
+  std::vector<ObjectRecord> out;
+  while (s.step()) out.push_back(read_object(s));
+  return out;
+}
+
+void ServiceStore::update_object(const std::string& kind, const std::string& id,
+                                 const std::string& status, const std::string& result_json) {
+  std::lock_guard lock(mutex_);
+  db_.prepare(
+         "UPDATE objects SET status = ?, result_json = ?, "
+         "updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE kind = ? AND id = ?")
+      .bind(1, status)
+      .bind(2, result_json)
+      .bind(3, kind)
+      .bind(4, id)
+      .run();
+}
+
+void ServiceStore::insert_job(const JobRecord& j) {
+  std::lock_guard lock(mutex_);
+  db_.prepare(
+         "INSERT INTO jobs (id, kind, state, progress_pct, done, total, eta_s, error_json, "
+         "request_json, object_id, result_url) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+      .bind(1, j.id)
+      .bind(2, j.kind)
+      .bind(3, j.state)
+      .bind(4, j.progress_pct)
+      .bind(5, j.done)
+      .bind(6, j.total)
+      .bind(7, j.eta_s)
+      .bind(8, j.error_json)
+      .bind(9, j.request_json)
+      .bind(10, j.object_id)
+      .bind(11, j.result_url)
+      .run();
+}
+
+std::optional<JobRecord> ServiceStore::find_job(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  auto s = db_.prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_job(s);
+}
+
+std::vector<JobRecord> ServiceStore::list_jobs(const JobFilter& f) {
+  std::lock_guard lock(mutex_);
+  auto s = db_.prepare(std::string("SELECT ") + kJobColumns +
+                       " FROM jobs WHERE (? = '' OR state = ?) AND (? = '' OR kind = ?) "
+                       "ORDER BY created_at DESC, id LIMIT ?");
+  s.bind(1, f.state).bind(2, f.state).bind(3, f.kind).bind(4, f.kind).bind(5, f.limit);
+  std::vector<JobRecord> out;
+  while (s.step()) out.push_back(read_job(s));
+  return out;
+}
+
+std::vector<JobRecord> ServiceStore::unfinished_jobs() {
+  std::lock_guard lock(mutex_);
+  auto s = db_.prepare(std::string("SELECT ") + kJobColumns +
+                       " FROM jobs WHERE state IN ('queued', 'running') ORDER BY created_at, id");
+  std::vector<JobRecord> out;
+  while (s.step()) out.push_back(read_job(s));
+  return out;
+}
+
+void ServiceStore::update_job_progress(const std::string& id, std::int64_t done, std::int64_t total,
+                                       double progress_pct, std::optional<double> eta_s) {
+  std::lock_guard lock(mutex_);
+  db_.prepare(
+         "UPDATE jobs SET done = ?, total = ?, progress_pct = ?, eta_s = ?, "
+         "updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?")
+      .bind(1, done)
+      .bind(2, total)
+      .bind(3, progress_pct)
+      .bind(4, eta_s)
+      .bind(5, id)
+      .run();
+}
+
+bool ServiceStore::set_job_state(const std::string& id, const std::string& state,
+                                 const std::string& error_json, const std::string& result_url) {
+  std::lock_guard lock(mutex_);
+  Database::Transaction tx(db_);
+  auto s = db_.prepare("SELECT state FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return false;
+  const auto current = s.column_text(0);
+  if (current == "succeeded" || current == "failed" || current == "cancelled") return false;
+  db_.prepare(
+         "UPDATE jobs SET state = ?, error_json = ?, result_url = ?, "
+         "progress_pct = CASE WHEN ? = 'succeeded' THEN 100 ELSE progress_pct END, "
+         "eta_s = CASE WHEN ? IN ('queued', 'running') THEN eta_s ELSE NULL END, "
+         "updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?")
+      .bind(1, state)
+      .bind(2, error_json)
+      .bind(3, result_url)
+      .bind(4, state)
+      .bind(5, state)
+      .bind(6, id)
+      .run();
+  tx.commit();
+  return true;
+}
+
+std::map<std::string, std::int64_t> ServiceStore::job_counts_by_state() {
+  std::lock_guard lock(mutex_);
+  std::map<std::string, std::int64_t> out;
+  for (const char* st : {"queued", "running", "succeeded", "failed", "cancelled"}) out[st] = 0;
+  auto s = db_.prepare("SELECT state, count(*) FROM jobs GROUP BY state");
+  while (s.step()) out[s.column_text(0)] = s.column_int(1);
+  return out;
+}
+
+void ServiceStore::put_child(const std::string& table, const ChildRecord& c) {
+  std::lock_guard lock(mutex_);
+  db_.prepare("INSERT OR REPLACE INTO " + child_table(table) +
+              " (parent_id, n, kind, state, request_json, result_json, object_id, error_json) "
+              "VALUES (?, ?, ?, ?, ?, ?, ?, ?)")
+      .bind(1, c.parent_id)
+      .bind(2, c.n)
+      .bind(3, c.kind)
+      .bind(4, c.state)
+      .bind(5, c.request_json)
+      .bind(6, c.result_json)
+      .bind(7, c.object_id)
+      .bind(8, c.error_json)
+      .run();
+}
+
+std::vector<ChildRecord> ServiceStore::children(const std::string& table,
+                                                const std::string& parent_id) {
+  std::lock_guard lock(mutex_);
+  auto s = db_.prepare(
+      "SELECT parent_id, n, kind, state, request_json, result_json, object_id, error_json FROM " +
+      child_table(table) + " WHERE parent_id = ? ORDER BY n");
+  s.bind(1, parent_id);
+  std::vector<ChildRecord> out;
+  while (s.step()) {
+    ChildRecord c;
+    c.parent_id = s.column_text(0);
+    c.n = s.column_int(1);
+    c.kind = s.column_text(2);
+    c.state = s.column_text(3);
+    c.request_json = s.column_text(4);
+    c.result_json = s.column_text(5);
+    c.object_id = s.column_text(6);
+    c.error_json = s.column_text(7);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::string ServiceStore::integrity_check() {
+  std::lock_guard lock(mutex_);
+  return db_.integrity_check();
+}
+
+int ServiceStore::schema_version() {
+  std::lock_guard lock(mutex_);
+  return db_.schema_version();
+}
+
+}  // namespace pitwall::storage

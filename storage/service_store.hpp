@@ -1,0 +1,105 @@
+#pragma once
+// The HTTP service's database (issue 6): one SQLite file (WAL, synchronous=FULL, see
+// storage/database.hpp) holding every stored object (tracks, cars, regulation sets, laps, maps,
+// plans, sweeps, MPC sessions, batches), the laps of MPC sessions, the items of batches and the
+// durable jobs. Every object carries the hash of the inputs it was computed from; (kind,
+// inputs_hash) is unique, so an equal request finds the stored object instead of a new one.
+// Each write is one transaction committed before the call returns: an acknowledged write
+// survives a SIGKILL. One connection, guarded by a mutex (HTTP threads and job threads share it).
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "storage/database.hpp"
+
+namespace pitwall::storage {
+
+struct ObjectRecord {
+  std::string id;
+  std::string kind;  // track | car | regulations | lap | map | plan | sweep | mpc_session | batch
+  std::string inputs_hash;
+  std::string status = "ready";  // ready | pending (a map being built, a plan being evaluated)
+  std::string request_json = "{}";
+  std::string result_json = "null";
+  std::string created_at;  // RFC 3339, set by the database
+  std::string updated_at;
+};
+
+struct JobRecord {
+  std::string id;
+  std::string kind;              // map_build | post_evaluation | batch
+  std::string state = "queued";  // queued | running | succeeded | failed | cancelled
+  double progress_pct = 0.0;
+  std::int64_t done = 0;
+  std::int64_t total = 0;
+  std::optional<double> eta_s;
+  std::string error_json = "null";  // a problem document when failed
+  std::string request_json = "{}";  // what the job runner needs to (re)start it
+  std::string object_id;            // the object the job computes
+  std::string result_url;           // set when succeeded
+  std::string created_at;
+  std::string updated_at;
+};
+
+struct JobFilter {
+  std::string state;  // empty: any
+  std::string kind;
+  std::int64_t limit = 100;
+};
+
+struct ChildRecord {  // an MPC session's lap or a batch's item
+  std::string parent_id;
+  std::int64_t n = 0;  // lap number or item index
+  std::string kind;    // batch items: plan | sweep; MPC laps: "mpc_lap"
+  std::string state = "done";
+  std::string request_json = "{}";
+  std::string result_json = "null";
+  std::string object_id;
+  std::string error_json = "null";
+};
+
+class ServiceStore {
+ public:
+  explicit ServiceStore(const std::string& path);
+
+  // Objects. insert_object returns false (and stores nothing) when an object of the same kind
+  // with the same inputs_hash or id exists.
+  bool insert_object(const ObjectRecord& object);
+  std::optional<ObjectRecord> find_object(const std::string& kind, const std::string& id);
+  std::optional<ObjectRecord> find_object_by_hash(const std::string& kind,
+                                                  const std::string& inputs_hash);
+  std::vector<ObjectRecord> list_objects(const std::string& kind, std::int64_t limit,
+                                         std::int64_t offset);
+  void update_object(const std::string& kind, const std::string& id, const std::string& status,
+                     const std::string& result_json);
+
+  // Jobs.
+  void insert_job(const JobRecord& job);
+  std::optional<JobRecord> find_job(const std::string& id);
+  std::vector<JobRecord> list_jobs(const JobFilter& filter);
+  // Jobs not finished (queued or running), oldest first: re-queued at startup.
+  std::vector<JobRecord> unfinished_jobs();
+  void update_job_progress(const std::string& id, std::int64_t done, std::int64_t total,
+                           double progress_pct, std::optional<double> eta_s);
+  // Sets the state; a finished job (succeeded, failed, cancelled) is never changed again, so a
+  // cancel that races with the end keeps whichever came first. Returns whether it changed.
+  bool set_job_state(const std::string& id, const std::string& state,
+                     const std::string& error_json = "null", const std::string& result_url = "");
+  std::map<std::string, std::int64_t> job_counts_by_state();
+
+  // MPC session laps and batch items.
+  void put_child(const std::string& table, const ChildRecord& child);  // insert or replace
+  std::vector<ChildRecord> children(const std::string& table, const std::string& parent_id);
+
+  std::string integrity_check();
+  int schema_version();
+
+ private:
+  std::mutex mutex_;
+  Database db_;
+};
+
+}  // namespace pitwall::storage

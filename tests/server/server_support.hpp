@@ -1,0 +1,145 @@
+#pragma once
+// The service tests' fixture: the real server (server/server.hpp) on a thread on 127.0.0.1 with
+// an ephemeral port, a temporary database and real `pitwall worker` processes (PITWALL_CLI_PATH),
+// plus a raw-socket client for requests httplib::Client would not send (chunked, lying
+// Content-Length). The synthetic Bahrain map of the race API tests is put in the cache, so race
+// plans find it by their inputs.
+// Eigen first: httplib.h pulls in <resolv.h>, whose _res macro breaks Eigen's headers.
+#include "tests/race_api/race_api_support.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "server/context.hpp"
+#include "server/objects.hpp"
+#include "server/server.hpp"
+
+namespace pitwall::server_test {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct TestServer {
+  fs::path dir;
+  std::unique_ptr<server::Server> server;
+  std::thread thread;
+  int port = -1;
+
+  explicit TestServer(const std::string& name, std::size_t workers = 2, std::size_t queue = 2,
+                      const std::string& token = "") {
+    // Sets PITWALL_CACHE_DIR to a fresh cache; the map goes where resolve_race looks.
+    const auto& files = race_api_test::map_files();
+    const auto maps = files.dir / "cache" / "maps";
+    fs::create_directories(maps);
+    race_api_test::write_map(maps, "bahrain-nominal-by-inputs",
+                             race_api_test::provenance("bahrain", "f1-2021", "nominal"));
+    dir = files.dir / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    server::ServerConfig c;
+    c.port = 0;
+    c.db_path = (dir / "service.db").string();
+    c.worker_argv = {PITWALL_CLI_PATH, "worker"};
+    c.workers = workers;
+    c.queue_limit = queue;
+    c.token = token;
+    c.openapi_path = (dir / "openapi.yaml").string();
+    server = std::make_unique<server::Server>(c);
+    port = server->start();
+    thread = std::thread([this] { server->run(); });
+  }
+  ~TestServer() {
+    server->stop();
+    thread.join();
+  }
+  server::Context& ctx() { return server->context(); }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(120, 0);
+    return c;
+  }
+};
+
+// Sends `request` as is and returns the server's first response (or what came in 10 s).
+inline std::string raw_http(int port, const std::string& request) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return "";
+  }
+  std::size_t sent = 0;
+  while (sent < request.size()) {
+    const auto n = ::send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  std::string out;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < until) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 200) <= 0) continue;
+    char buf[4096];
+    const auto n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+    // Done once the headers and Content-Length bytes of body are in.
+    const auto end = out.find("\r\n\r\n");
+    const auto cl = out.find("Content-Length: ");
+    if (end != std::string::npos && cl != std::string::npos && cl < end &&
+        out.size() >= end + 4 + std::stoul(out.substr(cl + 16))) {
+      break;
+    }
+  }
+  ::close(fd);
+  return out;
+}
+
+inline int status_of(const std::string& raw) {
+  return raw.size() > 12 ? std::stoi(raw.substr(9, 3)) : -1;
+}
+
+inline json body_json(const httplib::Result& r) {
+  return r ? json::parse(r->body, nullptr, false) : json();
+}
+
+// Polls GET /v1/jobs/{id} until `done` says so or `seconds` pass; returns the last job.
+template <class Done>
+json wait_job(httplib::Client& c, const std::string& id, Done done, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  json job;
+  while (std::chrono::steady_clock::now() < until) {
+    job = body_json(c.Get(("/v1/jobs/" + id).c_str()));
+    if (done(job)) return job;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return job;
+}
+
+// A grid of 24 nominal + 2 battery-limit points, all on the falling branch (enough for the
+// fit's minimum of 20 nominal points), for map builds at a coarse step.
+inline json tiny_grid() {
+  return json::parse(R"({
+    "name": "tiny",
+    "nominal": {"fuel_mj": [70, 72, 74, 76, 78, 80], "battery_delta_mj": [-1, 0],
+                "mass_kg": [760, 800]},
+    "battery": {"fuel_mj": [76], "battery_delta_mj": [0], "mass_kg": [800],
+                "battery_init_mj": [1, 2]}})");
+}
+
+}  // namespace pitwall::server_test

@@ -1,0 +1,396 @@
+// The HTTP service end to end: a real server on a loopback port with real solver worker
+// processes. Ops endpoints, every error class (malformed, unknown id, media type, too large,
+// chunked and length-less bodies, fields out of range named by JSON pointer, physically
+// impossible), a lap solved in a worker, a plan cached by its inputs, a full queue, job cancel.
+#include <gtest/gtest.h>
+
+// First: it includes Eigen before httplib.h (see there).
+#include "tests/server/server_support.hpp"
+
+#include "server/problem.hpp"
+#include "server/request_limits.hpp"
+
+namespace pitwall::server_test {
+namespace {
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { server_ = new TestServer("service"); }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  static TestServer& srv() { return *server_; }
+  static httplib::Result post(const std::string& path, const json& body) {
+    static thread_local httplib::Client c = srv().client();
+    return c.Post(path.c_str(), body.dump(), "application/json");
+  }
+  static void expect_problem(const httplib::Result& r, int status, const std::string& slug) {
+    ASSERT_TRUE(r) << "no response";
+    EXPECT_EQ(r->status, status) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
+    const auto doc = json::parse(r->body);
+    EXPECT_EQ(doc["type"], "https://pitwall.dev/problems/" + slug) << r->body;
+    EXPECT_EQ(doc["status"], status);
+    EXPECT_TRUE(doc["title"].is_string());
+  }
+  static double solver_seconds() {
+    auto c = srv().client();
+    const auto text = c.Get("/metrics")->body;
+    const auto at = text.find("\npitwall_solver_seconds_total ");
+    return std::stod(text.substr(at + 30));
+  }
+  static TestServer* server_;
+};
+TestServer* ServiceTest::server_ = nullptr;
+
+TEST_F(ServiceTest, HealthReadinessAndMetrics) {
+  auto c = srv().client();
+  // One connection: the server records a request's metrics after writing its response, on
+  // the connection's thread, so the next request on it sees them.
+  c.set_keep_alive(true);
+  auto r = c.Get("/healthz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  r = c.Get("/readyz");
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(body_json(r)["status"], "ready");
+  EXPECT_EQ(body_json(r)["workers"], 2);
+  r = c.Get("/metrics");
+  EXPECT_EQ(r->status, 200);
+  EXPECT_NE(r->body.find("pitwall_http_requests_total{route=\"/readyz\",status=\"200\"} 1"),
+            std::string::npos)
+      << r->body;
+  EXPECT_NE(r->body.find("pitwall_http_request_duration_seconds_bucket{route=\"/healthz\""),
+            std::string::npos);
+  EXPECT_NE(r->body.find("pitwall_jobs{state=\"running\"}"), std::string::npos);
+  EXPECT_NE(r->body.find("pitwall_queue_depth 0"), std::string::npos);
+  EXPECT_FALSE(r->get_header_value("X-Request-Id").empty());
+  // A client's plain request id is kept; anything else is replaced, never echoed.
+  r = c.Get("/healthz", {{"X-Request-Id", "abc-123"}});
+  EXPECT_EQ(r->get_header_value("X-Request-Id"), "abc-123");
+  r = c.Get("/healthz", {{"X-Request-Id", "<script>"}});
+  EXPECT_EQ(r->get_header_value("X-Request-Id").find('<'), std::string::npos);
+}
+
+TEST_F(ServiceTest, OpenApiIsServedFromTheRepository) {
+  std::ofstream(srv().dir / "openapi.yaml") << "openapi: 3.1.0\n";
+  auto c = srv().client();
+  const auto r = c.Get("/openapi.yaml");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->body, "openapi: 3.1.0\n");
+}
+
+TEST_F(ServiceTest, MalformedJsonIs400WithAProblemDocument) {
+  expect_problem(srv().client().Post("/v1/laps", "{\"track\": ", "application/json"), 400,
+                 "malformed-json");
+  expect_problem(srv().client().Post("/v1/laps", "[1, 2]", "application/json"), 400,
+                 "malformed-json");
+}
+
+TEST_F(ServiceTest, UnknownIdsAndEndpointsAre404) {
+  auto c = srv().client();
+  expect_problem(c.Get("/v1/plans/0123456789abcdef"), 404, "not-found");
+  expect_problem(c.Get("/v1/jobs/0123456789abcdef"), 404, "not-found");
+  expect_problem(c.Get("/v1/tracks/no-such-track"), 404, "not-found");
+  expect_problem(c.Get("/v1/nothing-here"), 404, "not-found");
+}
+
+TEST_F(ServiceTest, WrongMediaTypeIs415) {
+  expect_problem(srv().client().Post("/v1/laps", "{\"track\": \"bahrain\"}", "text/plain"), 415,
+                 "unsupported-media-type");
+}
+
+TEST_F(ServiceTest, OversizedChunkedAndLengthlessBodiesAreRefusedUnread) {
+  // A Content-Length above the limit is answered before a byte of the body is sent.
+  auto raw = raw_http(srv().port,
+                      "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                      "Content-Length: 9000000\r\n\r\n");
+  EXPECT_EQ(status_of(raw), 413) << raw;
+  EXPECT_NE(raw.find("application/problem+json"), std::string::npos);
+  EXPECT_NE(raw.find("payload-too-large"), std::string::npos);
+  EXPECT_NE(raw.find("Connection: close"), std::string::npos);
+  raw = raw_http(srv().port,
+                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                 "Transfer-Encoding: chunked\r\n\r\n5\r\n{\"a\":\r\n0\r\n\r\n");
+  EXPECT_EQ(status_of(raw), 411) << raw;
+  EXPECT_NE(raw.find("length-required"), std::string::npos);
+  raw = raw_http(srv().port,
+                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n");
+  EXPECT_EQ(status_of(raw), 411) << raw;
+  raw = raw_http(srv().port,
+                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                 "Content-Length: 2\r\nContent-Length: 2\r\n\r\n{}");
+  EXPECT_EQ(status_of(raw), 400) << raw;
+  // Too many headers.
+  std::string many = "GET /healthz HTTP/1.1\r\nHost: x\r\n";
+  for (int i = 0; i < 80; ++i) many += "X-H" + std::to_string(i) + ": 1\r\n";
+  raw = raw_http(srv().port, many + "\r\n");
+  EXPECT_EQ(status_of(raw), 431) << raw;
+  // The server is still fine.
+  EXPECT_EQ(srv().client().Get("/healthz")->status, 200);
+}
+
+TEST_F(ServiceTest, FieldsOutOfRangeNameTheirJsonPathAndLimit) {
+  auto r = post("/v1/laps", {{"track", "bahrain"}, {"step_m", 0.1}});
+  expect_problem(r, 400, "invalid-field");
+  auto doc = body_json(r);
+  ASSERT_EQ(doc["errors"].size(), 1u) << doc;
+  EXPECT_EQ(doc["errors"][0]["path"], "/step_m");
+  EXPECT_NE(doc["errors"][0]["limit"].get<std::string>().find("0.5"), std::string::npos) << doc;
+
+  r = post("/v1/laps", {{"track", "bahrain"}, {"compare", {{"fuel_mj", -1}}}, {"colour", 1}});
+  doc = body_json(r);
+  ASSERT_EQ(doc["errors"].size(), 2u) << doc;
+  std::set<std::string> paths;
+  for (const auto& e : doc["errors"]) paths.insert(e["path"]);
+  EXPECT_TRUE(paths.count("/compare/fuel_mj")) << doc;
+  EXPECT_TRUE(paths.count("/colour")) << doc;
+
+  r = post("/v1/laps", {{"track", "bahrain"}, {"time_limit_s", 500}});
+  doc = body_json(r);
+  EXPECT_EQ(doc["errors"][0]["path"], "/time_limit_s") << doc;
+  EXPECT_EQ(doc["errors"][0]["limit"], "0 < time_limit_s <= 120");
+
+  // No file of the server's machine can be named.
+  r = post("/v1/laps", {{"track", "/etc/passwd"}});
+  expect_problem(r, 400, "invalid-field");
+  EXPECT_EQ(body_json(r)["errors"][0]["path"], "/track");
+
+  r = post("/v1/plans", {{"laps", 20}, {"fuel_kg", -1}});
+  doc = body_json(r);
+  EXPECT_EQ(doc["errors"][0]["path"], "/fuel_kg") << doc;
+}
+
+TEST_F(ServiceTest, ALapIsSolvedInAWorkerAndStored) {
+  const json body = {{"track", "bahrain"}, {"step_m", 25}, {"samples", 40}};
+  auto r = post("/v1/laps", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const auto lap = body_json(r);
+  const auto& result = lap["result"];
+  EXPECT_EQ(lap["kind"], "lap");
+  EXPECT_TRUE(result["converged"].get<bool>());
+  // Bahrain in the 2014-21 car: about 93 s at the nominal allocation (docs/benchmarks.md).
+  const double t = result["lap_time_s"];
+  EXPECT_GT(t, 85.0);
+  EXPECT_LT(t, 100.0);
+  EXPECT_EQ(result["trajectory"]["v_mps"].size(), 40u);
+  EXPECT_TRUE(result["sensitivities"].is_object());
+  // Less fuel is slower (the lap is fuel-limited: dt/dE_f < 0).
+  EXPECT_LT(result["sensitivities"]["dt_dfuel_s_per_mj"].get<double>(), 0.0);
+
+  auto lean = post("/v1/laps", {{"track", "bahrain"}, {"step_m", 25}, {"fuel_mj", 70}});
+  ASSERT_EQ(lean->status, 201) << lean->body;
+  EXPECT_GT(body_json(lean)["result"]["lap_time_s"].get<double>(), t);
+
+  // The same request again: the stored lap, same id, no solve.
+  const double before = solver_seconds();
+  auto again = post("/v1/laps", body);
+  EXPECT_EQ(again->status, 200);
+  EXPECT_EQ(body_json(again)["id"], lap["id"]);
+  EXPECT_EQ(solver_seconds(), before);
+  auto got =
+      srv().client().Get(("/v1/laps/" + lap["id"].get<std::string>() + "?samples=0").c_str());
+  EXPECT_EQ(body_json(got)["result"]["trajectory"]["v_mps"].size(),
+            result["track"]["samples"].get<std::size_t>());
+}
+
+TEST_F(ServiceTest, AnEqualPlanReturnsTheSameIdWithoutRecomputing) {
+  const json body = {{"track", "bahrain"}, {"laps", 20}, {"fuel_kg", 40.0}};
+  auto r = post("/v1/plans", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const auto plan = body_json(r);
+  const auto& d = plan["result"];
+  EXPECT_TRUE(d["ok"].get<bool>()) << d;
+  // The optimal plan is never slower than the heuristic (eq. 69) on the same maps.
+  EXPECT_GE(d["gain_s"].get<double>(), -1e-6);
+  EXPECT_EQ(d["optimal"]["laps"].size(), 20u);
+  EXPECT_EQ(plan["inputs_hash"], plan["id"]);
+
+  const double before = solver_seconds();
+  auto again = post("/v1/plans", body);
+  ASSERT_EQ(again->status, 200) << again->body;
+  EXPECT_EQ(body_json(again)["id"], plan["id"]);
+  EXPECT_EQ(body_json(again)["result"], d);
+  EXPECT_EQ(solver_seconds(), before);
+
+  auto list = body_json(srv().client().Get("/v1/plans"));
+  EXPECT_EQ(list["items"].size(), 1u);
+}
+
+TEST_F(ServiceTest, AFuelLoadThatCannotFinishIs422WithTheMinimum) {
+  auto r = post("/v1/plans", {{"track", "bahrain"}, {"laps", 20}, {"fuel_kg", 20.0}});
+  expect_problem(r, 422, "infeasible");
+  const auto doc = body_json(r);
+  EXPECT_EQ(doc["errors"][0]["path"], "/fuel_kg") << doc;
+  EXPECT_EQ(doc["errors"][0]["limit"].get<std::string>().rfind(">= ", 0), 0u) << doc;
+}
+
+TEST_F(ServiceTest, AFullQueueIs503WithRetryAfter) {
+  auto& q = srv().ctx().compute;
+  // Two tasks hold the two workers, two more fill the queue.
+  std::vector<server::ComputeQueue::TicketPtr> held;
+  server::ComputeTask sleep;
+  sleep.line = R"({"kind": "sleep", "seconds": 60})";
+  for (int i = 0; i < 4; ++i) {
+    held.push_back(q.submit(sleep));
+    ASSERT_NE(held.back(), nullptr);
+    // The first two must have reached the workers before the next two can wait.
+    for (int k = 0; k < 100 && i < 2 && q.running() < static_cast<std::size_t>(i + 1); ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  EXPECT_EQ(q.depth(), 2u);
+  auto r = post("/v1/laps", {{"track", "bahrain"}, {"step_m", 30}});
+  expect_problem(r, 503, "overloaded");
+  EXPECT_EQ(r->get_header_value("Retry-After"), "5");
+  EXPECT_EQ(srv().client().Get("/readyz")->status, 503);
+  for (auto& t : held) q.cancel(t);
+  for (auto& t : held) q.wait(t);
+  EXPECT_EQ(srv().client().Get("/readyz")->status, 200);
+}
+
+TEST_F(ServiceTest, AJobCanBeCancelledAndItsEventsEnd) {
+  auto r = post("/v1/maps", {{"track", "bahrain"}, {"grid", tiny_grid()}, {"step_m", 40}});
+  ASSERT_EQ(r->status, 202) << r->body;
+  const auto answer = body_json(r);
+  const std::string job_id = answer["job"]["id"];
+  EXPECT_EQ(answer["job"]["kind"], "map_build");
+  auto c = srv().client();
+  const auto cancel = c.Post(("/v1/jobs/" + job_id + "/cancel").c_str(), "", "application/json");
+  ASSERT_TRUE(cancel);
+  EXPECT_EQ(cancel->status, 202) << cancel->body;
+  const auto job = wait_job(
+      c, job_id, [](const json& j) { return j["state"] == "cancelled"; }, 30);
+  EXPECT_EQ(job["state"], "cancelled") << job;
+  const auto map = body_json(c.Get(("/v1/maps/" + answer["map_id"].get<std::string>()).c_str()));
+  EXPECT_EQ(map["status"], "failed");
+  // A finished job cannot be cancelled again; its event stream is one "done" event.
+  expect_problem(c.Post(("/v1/jobs/" + job_id + "/cancel").c_str(), "", "application/json"), 409,
+                 "conflict");
+  const auto events = c.Get(("/v1/jobs/" + job_id + "/events").c_str());
+  ASSERT_TRUE(events);
+  EXPECT_EQ(events->get_header_value("Content-Type"), "text/event-stream");
+  EXPECT_EQ(events->body.rfind("event: done\ndata: ", 0), 0u) << events->body;
+  const auto listed = body_json(c.Get("/v1/jobs?state=cancelled&kind=map_build"));
+  EXPECT_EQ(listed["items"].size(), 1u);
+  expect_problem(c.Get("/v1/jobs?state=sleeping"), 400, "invalid-field");
+}
+
+TEST_F(ServiceTest, ASweepFindsTheBestFuelLoad) {
+  auto r = post("/v1/sweeps", {{"track", "bahrain"},
+                               {"laps", 20},
+                               {"from_kg", 38.0},
+                               {"to_kg", 44.0},
+                               {"points", 4},
+                               {"refine", false}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const auto d = body_json(r)["result"];
+  ASSERT_EQ(d["points"].size(), 4u) << d;
+  // The best fuel load's race time is the least of the curve.
+  for (const auto& p : d["points"]) {
+    if (p["race_time_s"].is_number()) {
+      EXPECT_GE(p["race_time_s"].get<double>(), d["optimal_race_time_s"].get<double>() - 1e-6);
+    }
+  }
+  const auto got =
+      srv().client().Get(("/v1/sweeps/" + body_json(r)["id"].get<std::string>()).c_str());
+  EXPECT_EQ(got->status, 200);
+}
+
+TEST_F(ServiceTest, AnMpcSessionAnswersEachLapWithTargetsAndAnUpdatedPlan) {
+  auto r = post("/v1/mpc/sessions", {{"track", "bahrain"}, {"laps", 20}, {"fuel_kg", 40.0}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const std::string id = body_json(r)["id"];
+  EXPECT_TRUE(body_json(r)["result"]["plan"]["ok"].get<bool>());
+  // After lap 1 on plan: 1/20 of the fuel used, the battery where it started.
+  const double fuel_mj = 40.0 * 43.44 / 20.0;
+  r = post("/v1/mpc/sessions/" + id + "/laps",
+           {{"lap", 2}, {"fuel_mj", fuel_mj}, {"battery_mj", 4.0}});
+  ASSERT_EQ(r->status, 200) << r->body;
+  const auto step = body_json(r);
+  EXPECT_GT(step["targets"]["fuel_mj"].get<double>(), 0.0) << step;
+  EXPECT_EQ(step["plan"]["laps"].size(), 19u) << step;
+  const auto session = body_json(srv().client().Get(("/v1/mpc/sessions/" + id).c_str()));
+  EXPECT_EQ(session["laps"].size(), 1u);
+  // Two sessions of one definition are two sessions.
+  auto other = post("/v1/mpc/sessions", {{"track", "bahrain"}, {"laps", 20}, {"fuel_kg", 40.0}});
+  EXPECT_NE(body_json(other)["id"], id);
+}
+
+TEST_F(ServiceTest, ABatchComputesEveryItemAndNamesBadOnes) {
+  auto bad = post("/v1/batches",
+                  {{"items", {{{"kind", "plan"}, {"request", {{"laps", 20}, {"fuel_kg", -2}}}}}}});
+  expect_problem(bad, 400, "invalid-field");
+  EXPECT_EQ(body_json(bad)["errors"][0]["path"], "/items/0/request/fuel_kg") << bad->body;
+
+  const json items = {{{"kind", "plan"}, {"request", {{"laps", 20}, {"fuel_kg", 41.0}}}},
+                      {{"kind", "plan"}, {"request", {{"laps", 20}, {"fuel_kg", 20.0}}}}};
+  auto r = post("/v1/batches", {{"items", items}});
+  ASSERT_EQ(r->status, 202) << r->body;
+  const auto answer = body_json(r);
+  auto c = srv().client();
+  const auto job = wait_job(
+      c, answer["job"]["id"], [](const json& j) { return server::job_finished(j["state"]); }, 60);
+  EXPECT_EQ(job["state"], "succeeded") << job;
+  const auto batch = body_json(c.Get(answer["url"].get<std::string>().c_str()));
+  ASSERT_EQ(batch["items"].size(), 2u) << batch;
+  EXPECT_EQ(batch["items"][0]["state"], "succeeded");
+  // 20 kg cannot finish 20 laps: that item failed with the reason, the batch did not.
+  EXPECT_EQ(batch["items"][1]["state"], "failed");
+  EXPECT_EQ(batch["items"][1]["error"]["status"], 422);
+  const auto item = body_json(c.Get((answer["url"].get<std::string>() + "/items/0").c_str()));
+  EXPECT_TRUE(item["object"]["result"]["ok"].get<bool>()) << item;
+}
+
+TEST_F(ServiceTest, PostEvaluationRunsAsAJobAndCompletesThePlan) {
+  // Three laps, each re-solved by the lap solver in a worker's own worker.
+  auto r = post("/v1/plans",
+                {{"track", "bahrain"}, {"laps", 3}, {"fuel_kg", 6.0}, {"post_evaluate", true}});
+  ASSERT_EQ(r->status, 202) << r->body;
+  const auto answer = body_json(r);
+  auto c = srv().client();
+  const auto job = wait_job(
+      c, answer["job"]["id"], [](const json& j) { return server::job_finished(j["state"]); }, 90);
+  ASSERT_EQ(job["state"], "succeeded") << job;
+  EXPECT_EQ(job["result_url"], answer["url"]);
+  const auto plan = body_json(c.Get(answer["url"].get<std::string>().c_str()));
+  EXPECT_EQ(plan["status"], "ready");
+  const auto& pe = plan["result"]["post_evaluation"];
+  ASSERT_TRUE(pe.is_object()) << plan;
+  // The solver's race time of the optimal plan: three laps of about 93 s each.
+  const double t = pe["optimal"]["race_time_s"];
+  EXPECT_GT(t, 3 * 85.0);
+  EXPECT_LT(t, 3 * 100.0);
+}
+
+TEST(ServiceUnits, FieldNamesBecomeJsonPointers) {
+  EXPECT_EQ(server::json_pointer_of("request body: compare/fuel_mj"), "/compare/fuel_mj");
+  EXPECT_EQ(server::json_pointer_of("request body: items/2/request: events: pit_stops[0].in_lap"),
+            "/items/2/request/events/pit_stops/0/in_lap");
+  EXPECT_EQ(server::json_pointer_of("step_m"), "/step_m");
+  EXPECT_EQ(server::json_pointer_of("cars/f1-2021.json: cd0"), "");
+}
+
+TEST(ServiceUnits, WritesNeedTheTokenWhenOneIsSet) {
+  server::ServerConfig c;
+  c.token = "s3cret";
+  httplib::Request req;
+  req.method = "POST";
+  req.headers.emplace("Content-Length", "2");
+  req.headers.emplace("Content-Type", "application/json");
+  auto p = server::check_request(req, c);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->status, 401);
+  req.headers.emplace("Authorization", "Bearer s3cret");
+  EXPECT_FALSE(server::check_request(req, c));
+  httplib::Request get;
+  get.method = "GET";
+  EXPECT_FALSE(server::check_request(get, c));  // reads stay open
+}
+
+}  // namespace
+}  // namespace pitwall::server_test
