@@ -84,12 +84,12 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
                              "a track with pit_entry_m and pit_exit_m");
   }
   r.grid = resolve_grid(in.grid, "grid");
-  // A map point's budget: points converge in 20-60 iterations, those near the kink of Fig. 8
-  // in 80-170; the far end of the rising branch (fuel the lap can hardly burn,
+  // A map point's budget: points converge in 20-60 iterations, those just past the kink of
+  // Fig. 8 in 80-120 (per phase); the far end of the rising branch (fuel the lap can hardly burn,
   // docs/lap-solver.md) needs 300+ or never converges, and is stored as failed rather than
   // allowed to dominate a build. The iteration budget binds, not the clock, so that which
   // points converge does not depend on how busy the machine is; the clock is a safety net.
-  r.options.max_iterations = 250;
+  r.options.max_iterations = 120;
   r.options.max_cpu_time_s = 60.0;
   r.inputs = {{"format", "pitwall-map-inputs/1"},
               {"setup", lap_setup_to_json(r.setup)},
