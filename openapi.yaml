@@ -20,9 +20,12 @@ info:
       an equal request answers the stored object (200) instead of computing again, so responses
       are deterministic for equal inputs.
     - Every error is `application/problem+json` (RFC 9457). No user input produces a 500.
-    - Bodies need `Content-Type: application/json` and a `Content-Length` (chunked or
-      length-less bodies are refused with 411, bodies above 8 MiB with 413 before they are
-      read).
+    - Bodies need `Content-Type: application/json` and a `Content-Length`. Chunked bodies
+      (`Transfer-Encoding`) are refused with 411 and bodies above 8 MiB with 413, before they
+      are read. A request with neither header has no body (RFC 9112 §6.3): `curl -X POST
+      .../cancel` works; an operation that needs a body answers 400 `malformed-json`.
+    - Results never show the server's file paths: maps are named by `map_id`, stored tracks,
+      cars and regulation sets by their id.
     - With a bearer token configured (`pitwall serve --token`, `PITWALL_TOKEN`), every write
       (POST) needs `Authorization: Bearer <token>`; reads stay open.
     - Computations run in solver worker processes behind a bounded queue; when it is full the
@@ -1066,7 +1069,7 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     LengthRequired:
-      description: A body without Content-Length, or with Transfer-Encoding (chunked).
+      description: A body with Transfer-Encoding (chunked); it is not read.
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -1215,15 +1218,24 @@ components:
         request: {type: object}
         result: {}
         url: {type: string}
-    BuiltinObject:
+    CatalogObject:
       type: object
-      description: A built-in track, car or regulation set (data/), not stored in the database.
-      required: [id, kind, builtin, result]
+      description: |
+        The one envelope of tracks, cars and regulation sets, built-in (data/: the id is the
+        name, inputs_hash that of the file's content, the times the file's, request null) or
+        stored through the API (builtin false, the id a hash).
+      required: [id, kind, builtin, inputs_hash, status, created_at, updated_at, request, result]
       properties:
-        id: {type: string}
+        id: {type: string, pattern: "^[A-Za-z0-9._-]{1,100}$"}
         kind: {enum: [track, car, regulations]}
-        builtin: {const: true}
-        result: {}
+        builtin: {type: boolean}
+        inputs_hash: {$ref: "#/components/schemas/Hash"}
+        status: {const: ready}
+        created_at: {$ref: "#/components/schemas/Timestamp"}
+        updated_at: {$ref: "#/components/schemas/Timestamp"}
+        request: {type: [object, "null"]}
+        result: {type: object}
+        url: {type: string}
     ObjectSummary:
       type: object
       description: "A list entry: the envelope without its result."
@@ -1486,14 +1498,17 @@ components:
       required: [source, summary]
       properties:
         source: {enum: [built-in, racing-line csv, segment description]}
-        file_extension: {enum: [.csv, .json]}
         summary: {$ref: "#/components/schemas/TrackSummary"}
+      additionalProperties: false
     TrackObject:
       example:
         {
          "builtin": true,
+         "created_at": "2026-12-13T15:10:41Z",
          "id": "bahrain",
+         "inputs_hash": "60e71d4ba7c6ee930c0f3c29a98ff287b3a4c737a17849813b289e5b223d4ac7",
          "kind": "track",
+         "request": null,
          "result": {
           "source": "built-in",
           "summary": {
@@ -1517,11 +1532,11 @@ components:
            ],
            "derived_from": {
             "line_file": "../shared/tracks/racelines/Sakhir.csv",
-            "line_length_m": 5355.43
+            "line_length_m": 5355.429
            },
            "heading_change_deg": -364.043,
            "kind": "builtin",
-           "length_m": 5355.43,
+           "length_m": 5355.429,
            "min_radius_m": 26.43,
            "name": "bahrain",
            "pit_entry_m": 5010.0,
@@ -1533,22 +1548,21 @@ components:
             "straights": 5,
             "total": 80
            },
-           "step_m": 5.0004
+           "step_m": 5.000400560224089
           }
-         }
+         },
+         "status": "ready",
+         "updated_at": "2026-12-13T15:10:41Z"
         }
-      oneOf:
-        - allOf:
-            - {$ref: "#/components/schemas/StoredObject"}
-            - properties:
-                kind: {const: track}
-                request: {$ref: "#/components/schemas/TrackCreate"}
-                result: {$ref: "#/components/schemas/TrackResult"}
-        - allOf:
-            - {$ref: "#/components/schemas/BuiltinObject"}
-            - properties:
-                kind: {const: track}
-                result: {$ref: "#/components/schemas/TrackResult"}
+      allOf:
+        - {$ref: "#/components/schemas/CatalogObject"}
+        - properties:
+            kind: {const: track}
+            request:
+              oneOf:
+                - {type: "null"}
+                - {$ref: "#/components/schemas/TrackCreate"}
+            result: {$ref: "#/components/schemas/TrackResult"}
 
     Car:
       examples:
@@ -1744,73 +1758,82 @@ components:
       example:
         {
          "builtin": true,
+         "created_at": "2026-12-13T16:10:24Z",
          "id": "f1-2021",
+         "inputs_hash": "9e72d4a3527da61b755b74f7ecef3c0de9ae1d0e4374fee42cf528264fcd50f8",
          "kind": "car",
+         "request": null,
          "result": {
-          "battery": {
-           "alpha_per_w": 2.5e-07
-          },
-          "brake_balance": {
-           "k_bb_fric": 1.0,
-           "k_bb_tot": 0.75
-          },
-          "c_roll": 0.015,
-          "c_s": 0.95,
-          "cd0_kg_per_m": 1.104,
-          "cd1_kg": 40.0,
-          "description": "Project default 2014-2021 hybrid F1 car: f1-2021-public calibrated for the lap NLP (engine efficiency x 0.8, drag x 1.2) so that the nominal Bahrain lap is fuel-limited as in the paper. Reasoning and figures: docs/model.md, Calibration; docs/validation.md.",
-          "engine": {
-           "eta_e_wg_closed": 0.3912,
-           "eta_e_wg_open": 0.40776,
-           "p_e0_w": 40000.0
-          },
-          "envelope": {
-           "braking": {
-            "d1_n_s2_per_m2": 2.32,
-            "d2_n_s_per_m": 0.0,
-            "d3_n": 14126.0
+          "document": {
+           "battery": {
+            "alpha_per_w": 2.5e-07
            },
-           "lateral": {
-            "c1_n_s2_per_m2": 2.68,
-            "c2_n_s_per_m": 50.4,
-            "c3_n": 14126.0
+           "brake_balance": {
+            "k_bb_fric": 1.0,
+            "k_bb_tot": 0.75
            },
-           "traction": {
-            "d1_n_s2_per_m2": 1.8,
-            "d2_n_s_per_m": 0.0,
-            "d3_n": 9300.0
-           }
+           "c_roll": 0.015,
+           "c_s": 0.95,
+           "cd0_kg_per_m": 1.104,
+           "cd1_kg": 40.0,
+           "description": "Project default 2014-2021 hybrid F1 car: f1-2021-public calibrated for the lap NLP (engine efficiency x 0.8, drag x 1.2) so that the nominal Bahrain lap is fuel-limited as in the paper. Reasoning and figures: docs/model.md, Calibration; docs/validation.md.",
+           "engine": {
+            "eta_e_wg_closed": 0.3912,
+            "eta_e_wg_open": 0.40776,
+            "p_e0_w": 40000.0
+           },
+           "envelope": {
+            "braking": {
+             "d1_n_s2_per_m2": 2.32,
+             "d2_n_s_per_m": 0.0,
+             "d3_n": 14126.0
+            },
+            "lateral": {
+             "c1_n_s2_per_m2": 2.68,
+             "c2_n_s_per_m": 50.4,
+             "c3_n": 14126.0
+            },
+            "traction": {
+             "d1_n_s2_per_m2": 1.8,
+             "d2_n_s_per_m": 0.0,
+             "d3_n": 9300.0
+            }
+           },
+           "fuel_tank_capacity_kg": 110.0,
+           "gravity_mps2": 9.81,
+           "h_lhv_j_per_kg": 43440000.0,
+           "mass_car_kg": 752.0,
+           "mass_nominal_kg": 800.0,
+           "mgu_h": {
+            "alpha_per_w": 8.0e-07,
+            "eta_h_wg_closed": -0.0497,
+            "eta_h_wg_open": 0.0
+           },
+           "mgu_k": {
+            "alpha_per_w": 4.2e-07,
+            "power_max_w": 120000.0
+           },
+           "name": "f1-2021",
+           "p_aux_w": 1500.0
           },
-          "fuel_tank_capacity_kg": 110.0,
-          "gravity_mps2": 9.81,
-          "h_lhv_j_per_kg": 43440000.0,
-          "mass_car_kg": 752.0,
-          "mass_nominal_kg": 800.0,
-          "mgu_h": {
-           "alpha_per_w": 8.0e-07,
-           "eta_h_wg_closed": -0.0497,
-           "eta_h_wg_open": 0.0
-          },
-          "mgu_k": {
-           "alpha_per_w": 4.2e-07,
-           "power_max_w": 120000.0
-          },
-          "name": "f1-2021",
-          "p_aux_w": 1500.0
-         }
+          "source": "built-in"
+         },
+         "status": "ready",
+         "updated_at": "2026-12-13T16:10:24Z"
         }
-      oneOf:
-        - allOf:
-            - {$ref: "#/components/schemas/StoredObject"}
-            - properties:
-                kind: {const: car}
-                request: {$ref: "#/components/schemas/Car"}
-                result: {$ref: "#/components/schemas/CatalogDocumentResult"}
-        - allOf:
-            - {$ref: "#/components/schemas/BuiltinObject"}
-            - properties:
-                kind: {const: car}
-                result: {$ref: "#/components/schemas/CatalogDocumentResult"}
+      allOf:
+        - {$ref: "#/components/schemas/CatalogObject"}
+        - properties:
+            kind: {const: car}
+            request:
+              oneOf:
+                - {type: "null"}
+                - {$ref: "#/components/schemas/Car"}
+            result:
+              allOf:
+                - {$ref: "#/components/schemas/CatalogDocumentResult"}
+                - properties:
+                    document: {$ref: "#/components/schemas/Car"}
 
     Regulations:
       examples:
@@ -1906,31 +1929,30 @@ components:
         pit_lane_speed_limit_kph: {type: number, exclusiveMinimum: 0, maximum: 400}
       additionalProperties: false
     RegulationsObject:
-      oneOf:
-        - allOf:
-            - {$ref: "#/components/schemas/StoredObject"}
-            - properties:
-                kind: {const: regulations}
-                request: {$ref: "#/components/schemas/Regulations"}
-                result: {$ref: "#/components/schemas/CatalogDocumentResult"}
-        - allOf:
-            - {$ref: "#/components/schemas/BuiltinObject"}
-            - properties:
-                kind: {const: regulations}
-                result: {$ref: "#/components/schemas/CatalogDocumentResult"}
+      allOf:
+        - {$ref: "#/components/schemas/CatalogObject"}
+        - properties:
+            kind: {const: regulations}
+            request:
+              oneOf:
+                - {type: "null"}
+                - {$ref: "#/components/schemas/Regulations"}
+            result:
+              allOf:
+                - {$ref: "#/components/schemas/CatalogDocumentResult"}
+                - properties:
+                    document: {$ref: "#/components/schemas/Regulations"}
     CatalogDocumentResult:
+      type: object
       description: |
-        A stored car or regulation set: {file_extension, document} with the canonical
-        document; a built-in: the file's content.
-      oneOf:
-        - type: object
-          required: [document]
-          properties:
-            file_extension: {const: .json}
-            document: {type: object}
-        - type: object
-          required: [name]
-          not: {required: [document]}
+        A car or regulation set, built-in or stored: where it came from and the document as
+        its file holds it (a built-in's file, a stored one's request body; POST it back to
+        store a variant).
+      required: [source, document]
+      properties:
+        source: {enum: [built-in, request]}
+        document: {type: object}
+      additionalProperties: false
 
     # ---- Laps ----------------------------------------------------------------------------
     NameOrId:
@@ -1996,8 +2018,10 @@ components:
           type: [number, "null"]
           exclusiveMinimum: 0
           maximum: 120
-          default: 30
-          description: The solver's wall-clock limit per solve (the server's maximum, 120 s by default).
+          description: |
+            The NLP solver's wall-clock limit per solve (default 30 s; the server's maximum,
+            120 s by default). The QSS method is instant and takes none: with "method": "qss"
+            no default is added and a given limit is a 400 naming /time_limit_s.
         compare:
           description: A second lap to compare with (Fig. 5); omitted parameters are the main lap's.
           oneOf:
@@ -2391,8 +2415,7 @@ components:
         car: {$ref: "#/components/schemas/NameOrId", default: f1-2021}
         regulations: {$ref: "#/components/schemas/NameOrId", default: f1-2014-2021}
         grid:
-          default: default
-          description: A built-in grid name (default, paper), a stored grid's id, or a grid inline.
+          description: "A built-in grid name (default, paper, pit), a stored grid's id, or a grid inline. Omitted: default for nominal maps, pit for in-lap and out-lap maps."
           oneOf:
             - {$ref: "#/components/schemas/NameOrId"}
             - {$ref: "#/components/schemas/Grid"}
@@ -2411,7 +2434,6 @@ components:
       required: [map_id, metrics, ranges, points, provenance]
       properties:
         map_id: {$ref: "#/components/schemas/Hash"}
-        file: {type: string}
         metrics:
           type: object
           required: [rmse_nominal_s, rmse_full_s]
@@ -2486,7 +2508,6 @@ components:
          "result": {
           "download_url": "/v1/maps/9e262a6ad3ea020f206c63eb8fa7672a3687ee23662f0070567875690c9aad37/download",
           "map": {
-           "file": "/var/lib/pitwall/cache/maps/9e262a6ad3ea020f.json",
            "map_id": "9e262a6ad3ea020f206c63eb8fa7672a3687ee23662f0070567875690c9aad37",
            "metrics": {
             "battery_conservative_fraction": 1.0,
@@ -2656,7 +2677,7 @@ components:
         track: {$ref: "#/components/schemas/NameOrId", default: bahrain}
         car: {$ref: "#/components/schemas/NameOrId", default: f1-2021}
         regulations: {$ref: "#/components/schemas/NameOrId", default: f1-2014-2021}
-        grid: {$ref: "#/components/schemas/NameOrId", default: default, description: For looking maps up by their inputs.}
+        grid: {$ref: "#/components/schemas/NameOrId", description: "For looking maps up by their inputs. Omitted: default for normal laps, pit for in-laps and out-laps."}
         step_m: {type: number, minimum: 0.5, maximum: 50, default: 5, description: For looking maps up by their inputs.}
         laps: {type: integer, minimum: 1, maximum: 200, description: "N; default the track's race distance (57 at Bahrain)."}
         fuel_kg:
@@ -2783,7 +2804,6 @@ components:
             required: [map_id, variant, found_by]
             properties:
               map_id: {$ref: "#/components/schemas/Hash"}
-              file: {type: string}
               variant: {type: string}
               found_by: {enum: [file, id, inputs, loaded]}
         ok: {type: boolean}
@@ -2950,7 +2970,6 @@ components:
           "laps": 57,
           "maps": {
            "normal": {
-            "file": "/var/lib/pitwall/cache/maps/9e262a6ad3ea020f.json",
             "found_by": "inputs",
             "map_id": "9e262a6ad3ea020f206c63eb8fa7672a3687ee23662f0070567875690c9aad37",
             "variant": "nominal"
@@ -3113,7 +3132,6 @@ components:
           "laps": 57,
           "maps": {
            "normal": {
-            "file": "/var/lib/pitwall/cache/maps/9e262a6ad3ea020f.json",
             "found_by": "inputs",
             "map_id": "9e262a6ad3ea020f206c63eb8fa7672a3687ee23662f0070567875690c9aad37",
             "variant": "nominal"
@@ -3210,7 +3228,6 @@ components:
          "laps": 57,
          "maps": {
           "normal": {
-           "file": "/var/lib/pitwall/cache/maps/9e262a6ad3ea020f.json",
            "found_by": "inputs",
            "map_id": "9e262a6ad3ea020f206c63eb8fa7672a3687ee23662f0070567875690c9aad37",
            "variant": "nominal"
@@ -3422,7 +3439,6 @@ components:
            "laps": 57,
            "maps": {
             "normal": {
-             "file": "/var/lib/pitwall/cache/maps/9e262a6ad3ea020f.json",
              "found_by": "inputs",
              "map_id": "9e262a6ad3ea020f206c63eb8fa7672a3687ee23662f0070567875690c9aad37",
              "variant": "nominal"

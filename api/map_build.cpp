@@ -68,6 +68,14 @@ Shard parse_shard(const std::string& text, const std::string& field) {
   return s;
 }
 
+std::string default_grid_of(const std::string& variant) {
+  return variant == "in-lap" || variant == "out-lap" ? "pit" : "default";
+}
+
+std::string grid_of(const MapInputs& inputs) {
+  return inputs.grid.empty() ? default_grid_of(inputs.variant) : inputs.grid;
+}
+
 ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
   ResolvedMapInputs r;
   if (!(in.step_m >= 0.5 && in.step_m <= 50.0)) {
@@ -83,7 +91,7 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
     throw engine::InputError("variant", "track '" + in.track + "' has no pit lane",
                              "a track with pit_entry_m and pit_exit_m");
   }
-  r.grid = resolve_grid(in.grid, "grid");
+  r.grid = resolve_grid(grid_of(in), "grid");
   // A map point's budget: points converge in 20-60 iterations, those just past the kink of
   // Fig. 8 in 80-120 (per phase); the far end of the rising branch (fuel the lap can hardly burn,
   // docs/lap-solver.md) needs 300+ or never converges, and is stored as failed rather than

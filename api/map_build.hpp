@@ -29,10 +29,17 @@ struct MapInputs {
   std::string track = "bahrain";
   std::string car = "f1-2021";
   std::string regulations = "f1-2014-2021";
-  std::string grid = "default";
+  std::string grid;                 // empty: the variant's default grid (default_grid_of)
   std::string variant = "nominal";  // nominal | in-lap | out-lap
   double step_m = 5.0;
 };
+
+// The grid a map of `variant` is built on unless one is named: "default" for normal laps, "pit"
+// (data/grids/pit.json) for in-laps and out-laps, which are one or two laps of a race and so
+// need the range, not the density, of the normal laps' grid.
+std::string default_grid_of(const std::string& variant);
+// inputs.grid, or the variant's default grid when it is empty.
+std::string grid_of(const MapInputs& inputs);
 
 // Everything a map depends on, resolved: the lap setup, the grid, the solver options and the
 // content hash that is the map's id.

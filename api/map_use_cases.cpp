@@ -133,7 +133,7 @@ StoredMap map_for_inputs(const MapInputs& inputs) {
   if (auto m = find_map(resolved.id)) return *m;
   throw engine::InputError("map",
                            "no map is stored for track " + inputs.track + ", car " + inputs.car +
-                               ", rules " + inputs.regulations + ", grid " + inputs.grid +
+                               ", rules " + inputs.regulations + ", grid " + grid_of(inputs) +
                                ", variant " + inputs.variant + " (id " + resolved.id.substr(0, 16) +
                                "): build it with `pitwall map build`",
                            "");

@@ -150,7 +150,7 @@ std::string build_hint(const RaceBase& base, LapKind kind) {
   std::string cmd = "pitwall map build --track " + base.track;
   if (base.car != "f1-2021") cmd += " --car " + base.car;
   if (base.regulations != "f1-2014-2021") cmd += " --regulations " + base.regulations;
-  if (base.grid != "default") cmd += " --grid " + base.grid;
+  if (!base.grid.empty()) cmd += " --grid " + base.grid;
   if (kind != LapKind::kNormal) cmd += std::string(" --variant ") + map_variant_of(kind);
   return cmd;
 }
@@ -192,7 +192,7 @@ StoredMap find_race_map(const RaceBase& base, LapKind kind, const std::string& w
   throw InputError(field,
                    std::string("no ") + kind_label(kind) + " map is stored for track " +
                        base.track + ", car " + base.car + ", rules " + base.regulations +
-                       ", grid " + base.grid + " (map id " + resolved.id.substr(0, 16) + ")" +
+                       ", grid " + grid_of(in) + " (map id " + resolved.id.substr(0, 16) + ")" +
                        needed + ": build it with `" + build_hint(base, kind) +
                        "`, or name a map file or id",
                    "a map for every lap kind used");

@@ -74,8 +74,8 @@ struct RaceBase {
   std::string track = "bahrain";  // built-in name or track / racing-line file
   std::string car = "f1-2021";
   std::string regulations = "f1-2014-2021";
-  std::string grid = "default";           // for looking maps up by their inputs
-  double step_m = 5.0;                    // likewise
+  std::string grid;     // for looking maps up by their inputs; empty: each variant's default grid
+  double step_m = 5.0;  // likewise
   std::optional<int> laps;                // N; default: the track's race laps (57 Bahrain)
   std::optional<double> fuel_kg;          // m_f; default: the race allowance (or the tank)
   std::optional<double> battery_init_mj;  // E_b at the start; default: full window (8)

@@ -61,11 +61,15 @@ void WorkerPool::start(Worker& w) {
     throw std::runtime_error(std::string("WorkerPool: fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     // Child: stdin from the pool, stdout to the pool, stderr shared (worker logs).
+    if (options_.own_process_group) ::setpgid(0, 0);
     ::dup2(in[0], STDIN_FILENO);
     ::dup2(out[1], STDOUT_FILENO);
     ::execv(argv[0], argv.data());
     _exit(127);
   }
+  // Also from the parent, so that a kill right after fork already finds the group (the call
+  // fails harmlessly once the child has exec'd, by then it has made the group itself).
+  if (options_.own_process_group) ::setpgid(pid, pid);
   ::close(in[0]);
   ::close(out[1]);
   w = Worker{};
@@ -74,17 +78,32 @@ void WorkerPool::start(Worker& w) {
   w.from_child = out[0];
 }
 
+void WorkerPool::kill_worker(const Worker& w) const {
+  if (w.pid <= 0) return;
+  // The group's id is the worker's pid; it stays reserved while the worker is alive or an
+  // unreaped zombie, so this is only ever called before waitpid reaps it.
+  if (options_.own_process_group) ::kill(-w.pid, SIGKILL);
+  ::kill(w.pid, SIGKILL);
+}
+
 void WorkerPool::stop(Worker& w, bool kill_now) {
   if (w.to_child >= 0) ::close(w.to_child);  // EOF: a worker exits when its stdin closes
   if (w.pid > 0) {
-    if (kill_now) ::kill(w.pid, SIGKILL);
-    int status = 0;
-    // Give an idle worker a moment to exit on EOF, then make sure.
-    for (int i = 0; i < 50 && ::waitpid(w.pid, &status, WNOHANG) == 0; ++i) ::usleep(10'000);
-    if (::waitpid(w.pid, &status, WNOHANG) == 0) {
-      ::kill(w.pid, SIGKILL);
-      ::waitpid(w.pid, &status, 0);
+    if (kill_now) kill_worker(w);
+    // Give an idle worker a moment to exit on EOF (without reaping it: WNOWAIT), then make
+    // sure, of it and of anything it left in its group.
+    siginfo_t info{};
+    for (int i = 0; i < 50; ++i) {
+      info.si_pid = 0;
+      if (::waitid(P_PID, static_cast<id_t>(w.pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0 ||
+          info.si_pid != 0) {
+        break;
+      }
+      ::usleep(10'000);
     }
+    kill_worker(w);
+    int status = 0;
+    ::waitpid(w.pid, &status, 0);
   }
   if (w.from_child >= 0) ::close(w.from_child);
   w = Worker{};
@@ -131,6 +150,7 @@ void WorkerPool::run(const std::vector<std::string>& tasks,
       w.started = std::chrono::steady_clock::now();
       if (!send(w, tasks[static_cast<std::size_t>(w.task)])) {
         int status = 0;
+        kill_worker(w);  // with whatever it started
         ::waitpid(w.pid, &status, 0);
         w.pid = -1;  // already reaped
         fail(w, describe_exit(status) + " before reading its task");
@@ -157,6 +177,9 @@ void WorkerPool::run(const std::vector<std::string>& tasks,
         const ssize_t n = ::read(w.from_child, chunk, sizeof chunk);
         if (n <= 0) {
           int status = 0;
+          // Its stdout closed: it has ended or is ending. Whatever it started goes with it
+          // (a SIGKILL to a zombie does not change its exit status).
+          kill_worker(w);
           ::waitpid(w.pid, &status, 0);
           const auto reason = describe_exit(status);
           w.pid = -1;

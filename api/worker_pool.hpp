@@ -20,6 +20,12 @@ struct WorkerPoolOptions {
   // Wall-clock limit per task; a worker that overruns it is killed and the task reported as
   // failed. Ipopt only has a CPU-time limit, so this is the wall-time guard.
   std::chrono::milliseconds task_timeout{std::chrono::minutes(10)};
+  // Each worker leads a process group of its own, and every kill is sent to the whole group,
+  // so workers that a worker started (post-evaluation, map builds in a worker) die with it.
+  // The server's pools set this; a pool inside a worker leaves it off (its children stay in
+  // the worker's group, which the outer pool kills), and so does the CLI (Ctrl-C reaches
+  // the workers through the terminal's foreground group).
+  bool own_process_group = false;
 };
 
 // One line a worker wrote for a task. `final` is true for the line that ends the task (its
@@ -65,6 +71,7 @@ class WorkerPool {
   };
   void start(Worker& w);
   void stop(Worker& w, bool kill_now);
+  void kill_worker(const Worker& w) const;  // SIGKILL, to the group when it is the worker's
   bool send(Worker& w, const std::string& line);
 
   WorkerPoolOptions options_;

@@ -181,7 +181,8 @@ std::vector<FlagSpec> input_flags() {
       {"track", "NAME|FILE", "built-in track or track / racing-line file", "bahrain"},
       {"car", "NAME|FILE", "built-in car or car JSON file", "f1-2021"},
       {"regulations", "NAME|FILE", "built-in regulation set or JSON file", "f1-2014-2021"},
-      {"grid", "NAME|FILE", "built-in grid (data/grids: default, paper) or grid file", "default"},
+      {"grid", "NAME|FILE", "built-in grid (data/grids: default, paper, pit) or grid file",
+       "default; pit for in-/out-lap maps"},
       {"variant", "nominal|in-lap|out-lap", "lap variant", "nominal"},
       {"step-m", "DS", "discretisation step along the line, m", "5"},
   };

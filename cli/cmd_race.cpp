@@ -167,7 +167,8 @@ std::vector<FlagSpec> race_flags() {
       {"in-lap-map", "FILE|ID", "map of in-laps (pit stops)", "the stored in-lap map"},
       {"out-lap-map", "FILE|ID", "map of out-laps (pit stops)", "the stored out-lap map"},
       {"safety-car-map", "FILE|ID", "map of safety-car laps", "none"},
-      {"grid", "NAME|FILE", "map grid, for finding stored maps by their inputs", "default"},
+      {"grid", "NAME|FILE", "map grid, for finding stored maps by their inputs",
+       "default; pit for in-/out-lap maps"},
       {"step-m", "DS", "map discretisation step, for finding stored maps", "5"},
   };
 }

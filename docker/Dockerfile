@@ -8,18 +8,25 @@
 #   docker compose -f docker/compose.yaml up -d                               # see compose.yaml
 FROM debian:bookworm AS build
 WORKDIR /src
-COPY scripts/install-deps.sh scripts/install-deps.sh
+# install-deps.sh also runs install-dashboard.sh, which installs the npm packages its lock file
+# pins (tests/dashboard/package-lock.json) and vendors the plotting library into
+# server/dashboard/vendor/: both are copied first, so this layer is rebuilt only when they change.
+COPY scripts/ scripts/
+COPY tests/dashboard/package.json tests/dashboard/package-lock.json tests/dashboard/
 RUN ./scripts/install-deps.sh
+# The root .dockerignore keeps the host's build/, node_modules/ and databases out.
 COPY . .
-# A build/ folder copied from the host (there is no .dockerignore) holds CMake caches of other
-# paths: start from a clean one.
+# A build/ folder from the host would hold CMake caches of other paths: start from a clean one.
 RUN rm -rf build \
  && cmake --preset release -DPITWALL_BUILD_TESTS=OFF -DPITWALL_BUILD_BENCH=OFF \
  && cmake --build --preset release \
  && install -D build/release/cli/pitwall /out/usr/local/bin/pitwall \
  && mkdir -p /out/usr/local/share/pitwall \
  && cp -r data /out/usr/local/share/pitwall/data \
- && install -m 0644 openapi.yaml /out/usr/local/share/pitwall/openapi.yaml
+ && install -m 0644 openapi.yaml /out/usr/local/share/pitwall/openapi.yaml \
+ && test -f server/dashboard/vendor/uPlot.esm.js \
+ && mkdir -p /out/usr/local/share/pitwall/server \
+ && cp -r server/dashboard /out/usr/local/share/pitwall/server/dashboard
 
 FROM debian:bookworm
 # Runtime libraries only: Ipopt with MUMPS (sequential) and single-threaded OpenBLAS, SQLite,
@@ -32,7 +39,9 @@ RUN apt-get update -qq \
  && useradd --system --create-home --home-dir /var/lib/pitwall pitwall
 COPY --from=build /out/ /
 # PITWALL_DATA_DIR: the built-in cars, rules, tracks, grids and maps; the server finds
-# openapi.yaml beside it (/usr/local/share/pitwall/openapi.yaml) for GET /openapi.yaml.
+# openapi.yaml beside it (/usr/local/share/pitwall/openapi.yaml) for GET /openapi.yaml and the
+# dashboard's static files in /usr/local/share/pitwall/server/dashboard (with vendor/) for GET /
+# (server/static_files.hpp's default_dashboard_dir(); PITWALL_DASHBOARD_DIR overrides it).
 # PITWALL_CACHE_DIR: computed artifacts (map builds and fitted maps), on the volume.
 ENV PITWALL_DATA_DIR=/usr/local/share/pitwall/data \
     PITWALL_CACHE_DIR=/var/lib/pitwall/cache \

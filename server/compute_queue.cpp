@@ -149,6 +149,9 @@ void ComputeQueue::executor_loop() {
           options.workers = 1;
           // Deadlines are the tickets' own (stop above); this is only the last resort.
           options.task_timeout = std::chrono::hours(24);
+          // A worker may start workers of its own (post-evaluation): a cancel, a time limit
+          // or shutdown must end them too, so each worker leads a process group.
+          options.own_process_group = true;
           pool = std::make_unique<api::WorkerPool>(options);
         }
         bool ended = false;

@@ -2,7 +2,9 @@
 
 #include <thread>
 
+#include "api/data_dir.hpp"
 #include "server/job_runner.hpp"
+#include "server/objects.hpp"
 
 namespace pitwall::server {
 
@@ -23,7 +25,16 @@ Context::Context(const ServerConfig& c)
       files_dir(files_dir_of(c)),
       store(c.db_path),
       compute(c.worker_argv, worker_count(c), c.queue_limit, metrics),
-      jobs(std::make_unique<JobRunner>(*this, c.job_threads)) {}
+      jobs(std::make_unique<JobRunner>(*this, c.job_threads)) {
+  // Paths under these never reach a client (objects.hpp's public_document).
+  add_private_root(files_dir);
+  try {
+    add_private_root(api::cache_dir());
+    add_private_root(api::data_dir());
+  } catch (const std::exception&) {
+    // No cache or data folder: nothing of theirs can be in a document either.
+  }
+}
 
 Context::~Context() {
   jobs->stop();

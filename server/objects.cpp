@@ -1,5 +1,9 @@
 #include "server/objects.hpp"
 
+#include <algorithm>
+#include <mutex>
+#include <vector>
+
 #include "api/content_hash.hpp"
 
 namespace pitwall::server {
@@ -10,7 +14,53 @@ namespace {
 json parse_or_null(const std::string& text) {
   return json::parse(text, nullptr, false).is_discarded() ? json() : json::parse(text);
 }
+
+std::mutex g_roots_mutex;
+std::vector<std::string> g_roots;  // folder prefixes, each ending in '/'
+
+std::vector<std::string> roots() {
+  std::lock_guard lock(g_roots_mutex);
+  return g_roots;
+}
+
+void hide_paths(json& node, const std::vector<std::string>& prefixes) {
+  if (node.is_object()) {
+    if (node.contains("map_id")) {
+      node.erase("file");
+      node.erase("database");
+    }
+    for (auto& [key, value] : node.items()) hide_paths(value, prefixes);
+  } else if (node.is_array()) {
+    for (auto& value : node) hide_paths(value, prefixes);
+  } else if (node.is_string()) {
+    const auto& text = node.get_ref<const std::string&>();
+    for (const auto& p : prefixes) {
+      if (text.rfind(p, 0) == 0) {
+        node = std::filesystem::path(text).stem().string();
+        return;
+      }
+    }
+  }
+}
+
 }  // namespace
+
+void add_private_root(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto absolute = std::filesystem::absolute(dir, ec);
+  std::lock_guard lock(g_roots_mutex);
+  for (auto p : {dir.lexically_normal().string(), absolute.lexically_normal().string()}) {
+    while (p.size() > 1 && p.back() == '/') p.pop_back();
+    if (p.empty() || p == "." || p == "/") continue;
+    p += '/';
+    if (std::find(g_roots.begin(), g_roots.end(), p) == g_roots.end()) g_roots.push_back(p);
+  }
+}
+
+json public_document(json doc) {
+  hide_paths(doc, roots());
+  return doc;
+}
 
 json object_json(const storage::ObjectRecord& o) {
   return {{"id", o.id},
@@ -20,7 +70,7 @@ json object_json(const storage::ObjectRecord& o) {
           {"created_at", o.created_at},
           {"updated_at", o.updated_at},
           {"request", parse_or_null(o.request_json)},
-          {"result", parse_or_null(o.result_json)}};
+          {"result", public_document(parse_or_null(o.result_json))}};
 }
 
 json job_json(const storage::JobRecord& j) {

@@ -52,10 +52,7 @@ std::optional<Problem> check_request(const httplib::Request& req, const ServerCo
     }
     length = static_cast<std::size_t>(std::stoull(text));
   }
-  if (write && lengths == 0) {
-    return make_problem(411, "length-required", "Length required",
-                        "request bodies must have a Content-Length");
-  }
+  // No Content-Length (and no Transfer-Encoding): no body (RFC 9112 §6.3), like Length: 0.
   if (length > limits.max_body_bytes) {
     auto p = make_problem(
         413, "payload-too-large", "Payload too large",

@@ -1,6 +1,9 @@
 // Tracks, cars and regulation sets: the built-ins of data/ and the ones stored through the API
 // (validated exactly as the files are, kept as files beside the database so that every use
 // case reads them by their id).
+#include <sys/stat.h>
+
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -53,6 +56,53 @@ const json& builtin_track_summary(const std::string& name) {
   return it->second;
 }
 
+// One envelope for built-in and stored tracks, cars and regulation sets: the stored object's
+// (objects.hpp) plus "builtin", with one shape of result per kind:
+//   track: {"source": "built-in" | "racing-line csv" | "segment description", "summary"}
+//   car, regulations: {"source": "built-in" | "request", "document": the file's content}
+json catalog_json(const storage::ObjectRecord& o) {
+  auto doc = object_json(o);
+  doc["builtin"] = false;
+  auto& r = doc["result"];
+  if (r.is_object()) {
+    r.erase("file_extension");  // how the server keeps the file, not the client's business
+    if (o.kind != "track") {
+      // The document as a file holds it (the request: validated, stored as sent), as a
+      // built-in's is its file; POSTed back it is accepted.
+      r["source"] = "request";
+      r["document"] = doc["request"];
+    }
+  }
+  return doc;
+}
+
+std::string file_time(const fs::path& path) {
+  struct stat st {};
+  std::time_t t = 0;
+  if (::stat(path.c_str(), &st) == 0) t = st.st_mtime;
+  std::tm tm{};
+  ::gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+// A built-in (a file of data/): its id is its name, its inputs_hash that of the file's
+// content, its times the file's; it was not requested, so "request" is null.
+json builtin_json(const std::string& kind, const std::string& id, const fs::path& file,
+                  json result) {
+  const auto stamp = file_time(file);
+  return {{"id", id},
+          {"kind", kind},
+          {"builtin", true},
+          {"inputs_hash", inputs_hash_of(kind, api::read_json_file(file, id))},
+          {"status", "ready"},
+          {"created_at", stamp},
+          {"updated_at", stamp},
+          {"request", nullptr},
+          {"result", std::move(result)}};
+}
+
 void write_file(const fs::path& path, const std::string& text) {
   const auto tmp = path.string() + ".tmp";
   {
@@ -67,7 +117,7 @@ void write_file(const fs::path& path, const std::string& text) {
 // Stores an object (201) or answers the equal one stored before (200).
 void store_and_answer(Context& ctx, httplib::Response& res, storage::ObjectRecord o) {
   if (!ctx.store.insert_object(o)) {
-    send_json(res, 200, object_json(*ctx.store.find_object_by_hash(o.kind, o.inputs_hash)));
+    send_json(res, 200, catalog_json(*ctx.store.find_object_by_hash(o.kind, o.inputs_hash)));
     return;
   }
   res.set_header("Location", "/v1/" +
@@ -75,7 +125,7 @@ void store_and_answer(Context& ctx, httplib::Response& res, storage::ObjectRecor
                                              : o.kind == "car" ? "cars"
                                                                : "regulations") +
                                  "/" + o.id);
-  send_json(res, 201, object_json(*ctx.store.find_object(o.kind, o.id)));
+  send_json(res, 201, catalog_json(*ctx.store.find_object(o.kind, o.id)));
 }
 
 void register_track_routes(httplib::Server& http, Context& ctx) {
@@ -104,14 +154,12 @@ void register_track_routes(httplib::Server& http, Context& ctx) {
             [&ctx](const httplib::Request& req, httplib::Response& res) {
               const std::string id = req.matches[1];
               if (auto o = ctx.store.find_object("track", id)) {
-                send_json(res, 200, object_json(*o));
+                send_json(res, 200, catalog_json(*o));
               } else if (is_builtin("tracks", id)) {
                 send_json(
                     res, 200,
-                    {{"id", id},
-                     {"kind", "track"},
-                     {"builtin", true},
-                     {"result", {{"source", "built-in"}, {"summary", builtin_track_summary(id)}}}});
+                    builtin_json("track", id, api::data_dir() / "tracks" / (id + ".json"),
+                                 {{"source", "built-in"}, {"summary", builtin_track_summary(id)}}));
               } else {
                 not_found("track", id);
               }
@@ -135,7 +183,7 @@ void register_track_routes(httplib::Server& http, Context& ctx) {
               if (!problems.empty()) throw engine::InputError(problems);
               const auto hash = inputs_hash_of("track", body);
               if (auto o = ctx.store.find_object_by_hash("track", hash)) {
-                send_json(res, 200, object_json(*o));
+                send_json(res, 200, catalog_json(*o));
                 return;
               }
               const std::string ext = csv ? ".csv" : ".json";
@@ -190,14 +238,13 @@ void register_document_routes(httplib::Server& http, Context& ctx, const std::st
             [&ctx, kind, plural](const httplib::Request& req, httplib::Response& res) {
               const std::string id = req.matches[1];
               if (auto o = ctx.store.find_object(kind, id)) {
-                send_json(res, 200, object_json(*o));
+                send_json(res, 200, catalog_json(*o));
               } else if (is_builtin(plural, id)) {
                 const auto path = api::data_dir() / plural / (id + ".json");
                 send_json(res, 200,
-                          {{"id", id},
-                           {"kind", kind},
-                           {"builtin", true},
-                           {"result", api::read_json_file(path, id)}});
+                          builtin_json(kind, id, path,
+                                       {{"source", "built-in"},
+                                        {"document", api::read_json_file(path, id)}}));
               } else {
                 not_found(kind == "car" ? "car" : "regulation set", id);
               }
@@ -213,7 +260,7 @@ void register_document_routes(httplib::Server& http, Context& ctx, const std::st
               }
               const auto hash = inputs_hash_of(kind, body);
               if (auto o = ctx.store.find_object_by_hash(kind, hash)) {
-                send_json(res, 200, object_json(*o));
+                send_json(res, 200, catalog_json(*o));
                 return;
               }
               write_file(stored_file(ctx, kind, hash, ".json"), body.dump(1) + "\n");
@@ -222,7 +269,9 @@ void register_document_routes(httplib::Server& http, Context& ctx, const std::st
               o.kind = kind;
               o.inputs_hash = hash;
               o.request_json = body.dump();
-              o.result_json = json{{"file_extension", ".json"}, {"document", canonical}}.dump();
+              o.result_json =
+                  json{{"source", "request"}, {"file_extension", ".json"}, {"document", canonical}}
+                      .dump();
               store_and_answer(ctx, res, o);
             });
 }

@@ -56,17 +56,24 @@ void register_lap_routes(httplib::Server& http, Context& ctx) {
                 samples = s.get<std::int64_t>();
                 body.erase("samples");
               }
+              // The time limit is the NLP solver's: the QSS lap (a forward-backward
+              // integration) is instant and takes none, so the default applies to the NLP
+              // only, and a limit given with "method": "qss" is refused as the CLI refuses it.
+              const bool qss = body.contains("method") && body["method"] == "qss";
               const double max_s = ctx.config.lap_time_limit_max_s;
-              if (!body.contains("time_limit_s") || body["time_limit_s"].is_null()) {
+              if (!qss && (!body.contains("time_limit_s") || body["time_limit_s"].is_null())) {
                 body["time_limit_s"] = ctx.config.lap_time_limit_default_s;
               }
-              const auto& tl = body["time_limit_s"];
-              if (!tl.is_number() || !(tl.get<double>() > 0.0 && tl.get<double>() <= max_s)) {
-                char limit[64];
-                std::snprintf(limit, sizeof limit, "0 < time_limit_s <= %g", max_s);
-                bad_field("/time_limit_s", "is out of range", limit);
+              double time_limit_s = ctx.config.lap_time_limit_default_s;
+              if (body.contains("time_limit_s") && !qss) {
+                const auto& tl = body["time_limit_s"];
+                if (!tl.is_number() || !(tl.get<double>() > 0.0 && tl.get<double>() <= max_s)) {
+                  char limit[64];
+                  std::snprintf(limit, sizeof limit, "0 < time_limit_s <= %g", max_s);
+                  bad_field("/time_limit_s", "is out of range", limit);
+                }
+                time_limit_s = tl.get<double>();
               }
-              const double time_limit_s = tl.get<double>();
               auto resolved = body;
               resolve_references(ctx, resolved);
               // Validated here, so that bad input never takes a worker.

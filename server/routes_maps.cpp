@@ -21,8 +21,8 @@ namespace {
 using nlohmann::json;
 
 json inputs_json(const api::MapInputs& in) {
-  return {{"track", in.track}, {"car", in.car},         {"regulations", in.regulations},
-          {"grid", in.grid},   {"variant", in.variant}, {"step_m", in.step_m}};
+  return {{"track", in.track},        {"car", in.car},         {"regulations", in.regulations},
+          {"grid", api::grid_of(in)}, {"variant", in.variant}, {"step_m", in.step_m}};
 }
 
 json pending_answer(Context& ctx, const std::string& job_id, const std::string& id) {

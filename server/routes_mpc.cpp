@@ -3,6 +3,7 @@
 // worker and answers the lap's targets and the updated plan. Sessions are stateful, so each
 // POST /v1/mpc/sessions makes a new one (its inputs_hash is that of the definition).
 #include "api/race_use_cases.hpp"
+#include "api/service_requests.hpp"
 #include "server/http_util.hpp"
 #include "server/objects.hpp"
 #include "server/references.hpp"
@@ -14,23 +15,24 @@ namespace {
 
 using nlohmann::json;
 
-// The MPC step body from the definition and one lap's measurement.
-json step_body(const json& definition, const json& measurement) {
-  json body = definition;
-  body.erase("pit_laps");
-  body.erase("post_evaluate");
-  for (const auto& [k, v] : measurement.items()) body[k == "fuel_mj" ? "fuel_used_mj" : k] = v;
-  // Pit stops of the definition are known events of every step.
-  if (definition.contains("pit_laps") && definition["pit_laps"].is_array()) {
-    auto& events = body["events"];
-    if (!events.is_object()) events = json::object();
-    if (!events.contains("pit_stops")) {
-      events["pit_stops"] = json::array();
-      for (const auto& lap : definition["pit_laps"])
-        events["pit_stops"].push_back({{"in_lap", lap}});
+// A problem the worker found after validation (e.g. more fuel used than loaded) names the
+// measurement's fields as the client sent them.
+json run_step(Context& ctx, const UseCaseCall& call) {
+  try {
+    return run_use_case(ctx, call);
+  } catch (const HttpError& e) {
+    Problem p = e.problem();
+    p.detail = api::mpc_measurement_names(p.detail);
+    if (p.errors.is_array()) {
+      for (auto& entry : p.errors) {
+        for (const char* key : {"path", "field", "message", "limit"}) {
+          if (entry.contains(key) && entry[key].is_string())
+            entry[key] = api::mpc_measurement_names(entry[key].get<std::string>());
+        }
+      }
     }
+    throw HttpError(p);
   }
-  return body;
 }
 
 }  // namespace
@@ -39,7 +41,7 @@ void register_mpc_routes(httplib::Server& http, Context& ctx) {
   add_route(http, ctx, Method::kPost, "/v1/mpc/sessions", "/v1/mpc/sessions",
             [&ctx](const httplib::Request& req, httplib::Response& res) {
               auto definition = json_body(req);
-              if (definition.value("post_evaluate", false)) {
+              if (definition.contains("post_evaluate") && definition["post_evaluate"] == true) {
                 fail(400, "invalid-field", "The request has invalid fields",
                      "post_evaluate is not available for MPC sessions");
               }
@@ -78,7 +80,7 @@ void register_mpc_routes(httplib::Server& http, Context& ctx) {
               for (const auto& c : ctx.store.children("mpc_laps", id)) {
                 laps.push_back({{"lap", c.n},
                                 {"measurement", json::parse(c.request_json)},
-                                {"result", json::parse(c.result_json)}});
+                                {"result", public_document(json::parse(c.result_json))}});
               }
               doc["laps"] = laps;
               send_json(res, 200, doc);
@@ -92,38 +94,39 @@ void register_mpc_routes(httplib::Server& http, Context& ctx) {
               for (const auto& c : ctx.store.children("mpc_laps", id)) {
                 laps.push_back({{"lap", c.n},
                                 {"measurement", json::parse(c.request_json)},
-                                {"result", json::parse(c.result_json)}});
+                                {"result", public_document(json::parse(c.result_json))}});
               }
               send_json(res, 200, {{"items", laps}});
             });
-  add_route(http, ctx, Method::kPost, "/v1/mpc/sessions/([0-9a-f]{1,64})/laps",
-            "/v1/mpc/sessions/{id}/laps",
-            [&ctx](const httplib::Request& req, httplib::Response& res) {
-              const std::string id = req.matches[1];
-              const auto measurement = json_body(req);
-              auto o = ctx.store.find_object("mpc_session", id);
-              if (!o) not_found("MPC session", id);
-              auto session = json::parse(o->result_json);
-              const auto body = step_body(session["definition"], measurement);
-              api::mpc_step_request_from_json(body, "request body");
-              UseCaseCall call;
-              call.use_case = "mpc_step";
-              call.body = body;
-              call.time_limit_s = ctx.config.sync_time_limit_s;
-              const auto step = run_use_case(ctx, call);
-              require_solved("mpc_step", step);
-              storage::ChildRecord c;
-              c.parent_id = id;
-              c.n = measurement.value("lap", 0);
-              c.kind = "mpc_lap";
-              c.request_json = measurement.dump();
-              c.result_json = step.dump();
-              ctx.store.put_child("mpc_laps", c);
-              session["plan"] = step.value("plan", json());
-              session["laps"] = ctx.store.children("mpc_laps", id).size();
-              ctx.store.update_object("mpc_session", id, "ready", session.dump());
-              send_json(res, 200, step);
-            });
+  add_route(
+      http, ctx, Method::kPost, "/v1/mpc/sessions/([0-9a-f]{1,64})/laps",
+      "/v1/mpc/sessions/{id}/laps", [&ctx](const httplib::Request& req, httplib::Response& res) {
+        const std::string id = req.matches[1];
+        const auto measurement = json_body(req);
+        auto o = ctx.store.find_object("mpc_session", id);
+        if (!o) not_found("MPC session", id);
+        auto session = json::parse(o->result_json);
+        // Validated here (unknown members refused, errors naming the measurement's own
+        // fields), so that bad input never takes a worker.
+        const auto body = api::mpc_step_body(session["definition"], measurement, "request body");
+        UseCaseCall call;
+        call.use_case = "mpc_step";
+        call.body = body;
+        call.time_limit_s = ctx.config.sync_time_limit_s;
+        const auto step = run_step(ctx, call);
+        require_solved("mpc_step", step);
+        storage::ChildRecord c;
+        c.parent_id = id;
+        c.n = measurement.value("lap", 0);
+        c.kind = "mpc_lap";
+        c.request_json = measurement.dump();
+        c.result_json = step.dump();
+        ctx.store.put_child("mpc_laps", c);
+        session["plan"] = step.value("plan", json());
+        session["laps"] = ctx.store.children("mpc_laps", id).size();
+        ctx.store.update_object("mpc_session", id, "ready", session.dump());
+        send_json(res, 200, public_document(step));
+      });
 }
 
 }  // namespace pitwall::server

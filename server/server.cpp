@@ -75,6 +75,9 @@ int Server::start() {
   http.set_keep_alive_timeout(5);
   http.set_keep_alive_max_count(1000);
   http.set_payload_max_length(cfg.limits.max_body_bytes);
+  // A response is written in pieces (headers, body): with Nagle's algorithm the last piece
+  // waits for the ACK of the first, which a keep-alive client delays (~40 ms on Linux).
+  http.set_tcp_nodelay(true);
 
   http.set_pre_routing_handler([&ctx](const httplib::Request& req, httplib::Response& res) {
     auto& st = request_state();
@@ -89,7 +92,16 @@ int Server::start() {
                              "retry against another instance or later");
       problem->retry_after_s = ctx.config.retry_after_s;
     }
-    if (!problem) return httplib::Server::HandlerResponse::Unhandled;
+    if (!problem) {
+      // RFC 9112 §6.3: a request with neither Transfer-Encoding nor Content-Length has no
+      // body (e.g. `curl -X POST .../cancel`). httplib 0.11.4 would read such a POST's body
+      // until the connection closes, so it is told the length: zero. (Transfer-Encoding was
+      // refused above.)
+      if (!req.has_header("Content-Length")) {
+        const_cast<httplib::Request&>(req).set_header("Content-Length", "0");
+      }
+      return httplib::Server::HandlerResponse::Unhandled;
+    }
     st.route = "rejected";
     ctx.metrics.count_rejected(problem->slug);
     send_problem(res, *problem);
@@ -130,7 +142,8 @@ int Server::start() {
   register_batch_routes(http, ctx);
   register_job_routes(http, ctx);
 #ifdef PITWALL_HAS_DASHBOARD
-  mount_dashboard(http, std::filesystem::path(PITWALL_SOURCE_DIR) / "server" / "dashboard");
+  // $PITWALL_DASHBOARD_DIR, the installed copy (the docker image's) or the source tree's.
+  mount_dashboard(http, default_dashboard_dir());
 #endif
 
   ctx.jobs->start();

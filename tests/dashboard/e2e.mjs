@@ -198,7 +198,7 @@ try {
   // (1) Maps: the synthetic ones exist (answered at once), a tiny grid is built live.
   for (const variant of ['nominal', 'in-lap', 'out-lap']) {
     await page.selectOption('#map-variant', variant);
-    await page.selectOption('#map-grid', 'default');
+    await page.selectOption('#map-grid', '');
     await page.fill('#map-step', '5');
     await page.click('#map-submit');
     await page.waitForFunction(() => ['exists', 'queued', 'running'].includes(document.querySelector('#map-job')?.dataset.state));

@@ -663,7 +663,7 @@ def exercise(c, spec_bytes, timing):
     car = None
     if r is not None and r.status == 200:
         doc = r.json()
-        car = dict(doc.get("result", doc))
+        car = dict((doc.get("result") or {}).get("document") or {})
     if isinstance(car, dict) and "mass_car_kg" in car:
         car["name"] = "conformance-car"
         car["description"] = "f1-2021 with 5 kg of ballast"
@@ -682,7 +682,7 @@ def exercise(c, spec_bytes, timing):
     c.call("GET", "/v1/regulations/no-such-rules", expect={404})
     if r is not None and r.status == 200:
         doc = r.json()
-        rules = dict(doc.get("result", doc))
+        rules = dict((doc.get("result") or {}).get("document") or {})
         rules["name"] = "conformance-rules"
         rules["minimum_mass_kg"] = 750.0
         c.call("POST", "/v1/regulations", rules, expect={201, 200})
@@ -701,9 +701,10 @@ def exercise(c, spec_bytes, timing):
         b"POST /v1/laps HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
         b"Transfer-Encoding: chunked\r\nConnection: close\r\n\r\n"
         b"14\r\n{\"track\": \"bahrain\"}\r\n0\r\n\r\n"))
-    c.call("POST", "/v1/laps", template="/v1/laps", expect={411}, raw=(
+    # Neither Content-Length nor Transfer-Encoding: no body (RFC 9112 §6.3), which is no JSON.
+    c.call("POST", "/v1/laps", template="/v1/laps", expect={400}, raw=(
         b"POST /v1/laps HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
-        b"Connection: close\r\n\r\n"))
+        b"Authorization: Bearer " + TOKEN.encode() + b"\r\nConnection: close\r\n\r\n"))
     for body, pointer in (({"track": "bahrain", "step_m": 0.1}, "/step_m"),
                           ({"track": "bahrain", "fuel_mj": -5}, "/fuel_mj"),
                           ({"track": "bahrain", "time_limit_s": 1000}, "/time_limit_s"),
@@ -767,7 +768,12 @@ def exercise(c, spec_bytes, timing):
         build_job = (r.json().get("job") or {}).get("id")
     if build_job:
         c.call("GET", f"/v1/jobs/{build_job}", expect={200})
-        r = c.call("POST", f"/v1/jobs/{build_job}/cancel", expect={200, 202})
+        # As `curl -X POST` sends it: no body, no Content-Length.
+        r = c.call("POST", f"/v1/jobs/{build_job}/cancel", template="/v1/jobs/{id}/cancel",
+                   expect={200, 202}, raw=(
+                       f"POST /v1/jobs/{build_job}/cancel HTTP/1.1\r\nHost: localhost\r\n"
+                       f"Authorization: Bearer {TOKEN}\r\nConnection: close\r\n\r\n"
+                   ).encode())
         job = wait_job(c, build_job, 10)
         if job is not None and job.get("state") not in ("cancelled", "succeeded", "failed"):
             c.fail(f"map build job {build_job}: state {job.get('state')} 10 s after cancel")

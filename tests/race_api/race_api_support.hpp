@@ -99,10 +99,20 @@ inline const MapFiles& map_files() {
     f.other_car =
         write_map(f.dir, "bahrain-public-car", provenance("bahrain", "f1-2021-public", "nominal"));
     f.no_provenance = write_map(f.dir, "anonymous", nlohmann::json::object());
-    // An empty cache: no map is found by its inputs unless a test puts one there.
+    // An empty cache and a data folder without the shipped maps (data/maps): no map is found by
+    // its inputs unless a test puts one there.
     const auto cache = f.dir / "cache";
     std::filesystem::create_directories(cache);
     ::setenv("PITWALL_CACHE_DIR", cache.c_str(), 1);
+    const auto data = f.dir / "data";
+    std::filesystem::create_directories(data);
+    for (const auto& e :
+         std::filesystem::directory_iterator(std::filesystem::path(PITWALL_SOURCE_DIR) / "data")) {
+      const auto link = data / e.path().filename();
+      if (e.is_directory() && e.path().filename() != "maps" && !std::filesystem::is_symlink(link))
+        std::filesystem::create_directory_symlink(e.path(), link);
+    }
+    ::setenv("PITWALL_DATA_DIR", data.c_str(), 1);
     return f;
   }();
   return files;

@@ -102,7 +102,7 @@ TEST_F(ServiceTest, WrongMediaTypeIs415) {
                  "unsupported-media-type");
 }
 
-TEST_F(ServiceTest, OversizedChunkedAndLengthlessBodiesAreRefusedUnread) {
+TEST_F(ServiceTest, OversizedAndChunkedBodiesAreRefusedUnread) {
   // A Content-Length above the limit is answered before a byte of the body is sent.
   auto raw = raw_http(srv().port,
                       "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
@@ -116,9 +116,10 @@ TEST_F(ServiceTest, OversizedChunkedAndLengthlessBodiesAreRefusedUnread) {
                  "Transfer-Encoding: chunked\r\n\r\n5\r\n{\"a\":\r\n0\r\n\r\n");
   EXPECT_EQ(status_of(raw), 411) << raw;
   EXPECT_NE(raw.find("length-required"), std::string::npos);
+  // Neither Content-Length nor Transfer-Encoding: no body (RFC 9112 §6.3), not JSON here.
   raw = raw_http(srv().port,
                  "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n");
-  EXPECT_EQ(status_of(raw), 411) << raw;
+  EXPECT_EQ(status_of(raw), 400) << raw;
   raw = raw_http(srv().port,
                  "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                  "Content-Length: 2\r\nContent-Length: 2\r\n\r\n{}");

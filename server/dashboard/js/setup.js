@@ -103,8 +103,8 @@ async function requestMap(ev) {
       }));
       return;
     }
-  } else {
-    body.grid = grid;
+  } else if (grid !== '') {
+    body.grid = grid;  // empty: the server picks the variant's default grid
   }
   const step = $('#map-step').value.trim();
   if (step !== '') body.step_m = Number.isFinite(Number(step)) ? Number(step) : step;

@@ -1,0 +1,311 @@
+// The shipped default map (issue 4: "a test loads it and checks that its recorded metrics
+// reproduce on its stored points"): data/maps holds a map for the built-in Bahrain track, the
+// default car and regulations and the default grid, found by its inputs exactly as
+// `pitwall map show --track bahrain` finds it; its metrics and point counts reproduce on the
+// .points.csv beside it, and its provenance hashes are those of the built-in inputs. A missing
+// or stale shipped map FAILS these tests (it is built by the command in docs/maps.md).
+//
+// The checks themselves are tested on a map fitted by api::fit_map from synthetic points
+// stored in a build database, so that they are known to pass on a genuine artifact and to
+// fail on a tampered one.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "api/content_hash.hpp"
+#include "api/data_dir.hpp"
+#include "api/map_build.hpp"
+#include "api/map_use_cases.hpp"
+#include "engine/map/map_fit.hpp"
+#include "engine/map/synthetic.hpp"
+#include "storage/map_build_store.hpp"
+
+namespace pitwall {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr double kTolS = 1e-6;
+
+// An empty cache for the process, so that a map is only ever found in data/maps; removed at exit.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("pitwall-shipped-map-" + std::to_string(::getpid()));
+    fs::create_directories(path / "cache");
+    ::setenv("PITWALL_CACHE_DIR", (path / "cache").c_str(), 1);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+const fs::path& temp_dir() {
+  static const TempDir dir;
+  return dir.path;
+}
+
+// The inputs of the shipped default map: `pitwall map build --track bahrain` with every other
+// flag at its default.
+api::MapInputs shipped_inputs() {
+  api::MapInputs in;
+  in.track = "bahrain";
+  return in;
+}
+
+// The shipped map, looked up by its inputs the way `map show --track bahrain` does. Fails the
+// calling test (ASSERT) when there is none.
+void find_shipped_map(api::StoredMap& out) {
+  temp_dir();
+  try {
+    out = api::map_for_inputs(shipped_inputs());
+  } catch (const engine::InputError& e) {
+    FAIL() << "no shipped default map for Bahrain in " << (api::data_dir() / "maps")
+           << " (or it is stale: its inputs no longer hash to the current id): " << e.what();
+  }
+  ASSERT_EQ(fs::canonical(out.path.parent_path()), fs::canonical(api::data_dir() / "maps"))
+      << out.path;
+}
+
+std::string near(const char* what, double recorded, double recomputed) {
+  if (std::abs(recorded - recomputed) <= kTolS) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s: recorded %.9g, recomputed %.9g", what, recorded, recomputed);
+  return buf;
+}
+
+// Every recorded metric and count that does not reproduce on the stored points (empty: all do).
+std::vector<std::string> metric_mismatches(const api::StoredMap& m) {
+  const auto& map = m.document.map;
+  const auto points = api::read_map_points(m);
+  const auto is_val = engine::map_validation_split(points, map.fit_options.validation_fraction,
+                                                   map.fit_options.seed);
+  const auto r = engine::map_metrics(map, points, is_val);
+  const auto& s = map.metrics;
+  std::vector<std::string> out;
+  for (const auto& e :
+       {near("rmse_nominal_s", s.rmse_nominal_s, r.rmse_nominal_s),
+        near("rmse_full_s", s.rmse_full_s, r.rmse_full_s),
+        near("rmse_battery_s", s.rmse_battery_s, r.rmse_battery_s),
+        near("max_abs_nominal_s", s.max_abs_nominal_s, r.max_abs_nominal_s),
+        near("max_abs_full_s", s.max_abs_full_s, r.max_abs_full_s),
+        near("train_rmse_nominal_s", s.train_rmse_nominal_s, r.train_rmse_nominal_s),
+        near("mean_lap_time_s", s.mean_lap_time_s, r.mean_lap_time_s),
+        near("battery_conservative_fraction", s.battery_conservative_fraction,
+             r.battery_conservative_fraction)}) {
+    if (!e.empty()) out.push_back(e);
+  }
+  std::size_t nominal = 0, battery = 0, excluded = 0, nominal_val = 0, battery_val = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    if (!p.ok) {
+      ++excluded;
+      continue;
+    }
+    (p.nominal ? nominal : battery) += 1;
+    if (is_val[i]) (p.nominal ? nominal_val : battery_val) += 1;
+  }
+  auto count = [&](const char* what, std::size_t recorded, std::size_t recomputed) {
+    if (recorded != recomputed) {
+      out.push_back(std::string(what) + ": recorded " + std::to_string(recorded) +
+                    ", in the points file " + std::to_string(recomputed));
+    }
+  };
+  const auto& c = map.counts;
+  count("points.nominal_total", c.nominal_total, nominal);
+  count("points.battery_total", c.battery_total, battery);
+  count("points.excluded", c.excluded, excluded);
+  count("points.nominal_validation", c.nominal_validation, nominal_val);
+  count("points.battery_validation", c.battery_validation, battery_val);
+  const auto& prov = m.document.provenance;
+  if (!prov.contains("data_points") || !prov["data_points"].contains("total")) {
+    out.push_back("provenance.data_points.total is missing");
+  } else {
+    count("provenance.data_points.total", prov["data_points"]["total"].get<std::size_t>(),
+          points.size());
+    count("provenance.data_points.failed", prov["data_points"].value("failed", std::size_t{0}),
+          excluded);
+  }
+  return out;
+}
+
+// Every provenance entry that is not that of `inputs` resolved now (empty: all match).
+std::vector<std::string> provenance_mismatches(const api::StoredMap& m,
+                                               const api::MapInputs& inputs) {
+  const auto in = api::resolve_map_inputs(inputs);
+  const auto& setup = in.inputs.at("setup");
+  const json& prov = m.document.provenance;
+  std::vector<std::string> out;
+  auto expect = [&](const std::string& key, const std::string& name, const std::string& hash) {
+    if (!prov.contains(key) || !prov[key].is_object()) {
+      out.push_back("provenance." + key + " is missing");
+      return;
+    }
+    if (prov[key].value("name", "") != name)
+      out.push_back("provenance." + key + ".name is " + prov[key].value("name", "") + ", not " +
+                    name);
+    if (prov[key].value("hash", "") != hash)
+      out.push_back("provenance." + key + ".hash is " + prov[key].value("hash", "") +
+                    ", the built-in's is " + hash);
+  };
+  expect("track", inputs.track, api::content_hash(setup.at("track")));
+  expect("car", inputs.car, api::content_hash(setup.at("car")));
+  expect("regulations", inputs.regulations, api::content_hash(setup.at("regulations")));
+  expect("grid", in.grid.name, api::content_hash(in.grid.spec));
+  if (prov.value("map_id", "") != in.id) out.push_back("provenance.map_id is not the inputs' id");
+  if (m.id != in.id) out.push_back("the map's id is not the inputs' id");
+  if (prov.value("variant", "") != inputs.variant) out.push_back("provenance.variant differs");
+  if (prov.value("solver_options_hash", "") != api::content_hash(in.inputs.at("options")))
+    out.push_back("provenance.solver_options_hash differs from the current lap options");
+  if (!prov.contains("solver") || prov["solver"] != in.inputs.at("solver"))
+    out.push_back("provenance.solver differs from the current lap solver revision");
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& e : v) s += "\n  " + e;
+  return s;
+}
+
+TEST(ShippedMap, BahrainDefaultIsInDataMapsAndShownByMapShow) {
+  api::StoredMap m;
+  ASSERT_NO_FATAL_FAILURE(find_shipped_map(m));
+  // The CLI finds the same file.
+  const std::string cmd =
+      std::string(PITWALL_CLI_PATH) + " map show --track bahrain --format json 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string text;
+  std::array<char, 4096> buf{};
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;)
+    text.append(buf.data(), n);
+  ASSERT_EQ(::pclose(p), 0) << text;
+  const auto doc = json::parse(text);
+  EXPECT_EQ(doc.at("map_id"), m.id);
+  EXPECT_EQ(fs::canonical(doc.at("file").get<std::string>()), fs::canonical(m.path));
+}
+
+TEST(ShippedMap, RecordedMetricsReproduceOnItsStoredPoints) {
+  api::StoredMap m;
+  ASSERT_NO_FATAL_FAILURE(find_shipped_map(m));
+  const auto bad = metric_mismatches(m);
+  EXPECT_TRUE(bad.empty()) << m.path << joined(bad);
+  // Fitted on the whole default grid (2002 nominal points), with battery-limit data.
+  EXPECT_GT(m.document.map.counts.nominal_total, 1000u);
+  EXPECT_GT(m.document.map.counts.battery_total, 0u);
+}
+
+TEST(ShippedMap, ProvenanceIsTheBuiltInTrackCarAndRegulations) {
+  api::StoredMap m;
+  ASSERT_NO_FATAL_FAILURE(find_shipped_map(m));
+  const auto bad = provenance_mismatches(m, shipped_inputs());
+  EXPECT_TRUE(bad.empty()) << m.path << joined(bad);
+}
+
+// The checks above on a genuine artifact of api::fit_map (synthetic lap times on a small grid
+// for the built-in Bahrain inputs, stored in a build database as `map build` stores them), and
+// on tampered copies of it.
+class ShippedMapChecks : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const auto dir = temp_dir() / "synthetic";
+    fs::create_directories(dir);
+    std::ofstream(dir / "grid.json") << R"({"name": "check",
+      "nominal": {"fuel_mj": [60, 66, 72, 76, 80, 82, 84, 86, 88, 90, 92, 94, 97, 100],
+                  "battery_delta_mj": [-2, 0, 2], "mass_kg": [752, 807, 862]},
+      "battery": {"fuel_mj": [83.83], "battery_delta_mj": [-2, 0, 2], "mass_kg": [807],
+                  "battery_init_mj": [0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4]}})";
+    inputs_ = shipped_inputs();
+    inputs_.grid = (dir / "grid.json").string();
+    const auto in = api::resolve_map_inputs(inputs_);
+    engine::SyntheticSurface surface;
+    surface.nominal_fuel_j = 83.83e6;
+    const double window = in.setup.rules.battery_window_j;
+    {
+      storage::MapBuildStore store((dir / "build.db").string(), in.id, in.inputs.dump());
+      for (const auto& g : in.grid.points) {
+        storage::MapPointRecord r;
+        r.index = g.index;
+        r.dataset = g.battery_bounds ? "battery" : "nominal";
+        r.fuel_j = g.fuel_j;
+        r.battery_delta_j = g.battery_delta_j;
+        r.mass_kg = g.mass_kg;
+        r.battery_init_j = g.battery_init_j;
+        const double end = g.battery_init_j + g.battery_delta_j;
+        if (g.battery_bounds && (end < 0.0 || end > window)) {
+          r.status = "inadmissible";
+        } else if (g.index == 5) {
+          r.status = "numerical_failure";  // excluded from the fit and counted
+        } else {
+          r.status = "optimal";
+          r.lap_time_s =
+              surface.lap_time_s({g.fuel_j, g.battery_delta_j, g.mass_kg, g.battery_init_j});
+        }
+        store.put(r);
+      }
+    }
+    api::MapFitRequest fit;
+    fit.inputs = inputs_;
+    fit.db_path = (dir / "build.db").string();
+    fit.out_dir = (dir / "maps").string();
+    fit.name = "bahrain-check";
+    api::fit_map(fit);
+    path_ = dir / "maps" / "bahrain-check.json";
+  }
+
+  static api::MapInputs inputs_;
+  static fs::path path_;
+};
+api::MapInputs ShippedMapChecks::inputs_;
+fs::path ShippedMapChecks::path_;
+
+TEST_F(ShippedMapChecks, PassOnAFreshFit) {
+  const auto m = api::resolve_map(path_.string(), "map");
+  EXPECT_EQ(joined(metric_mismatches(m)), "");
+  EXPECT_EQ(joined(provenance_mismatches(m, inputs_)), "");
+  EXPECT_EQ(m.document.map.counts.excluded, 1u);
+}
+
+TEST_F(ShippedMapChecks, FailOnAChangedPointOrForeignInputs) {
+  // One stored lap time 0.1 s off: if it is a validation point, the RMSE moves; if a training
+  // point, the training RMSE does. Either way the metrics no longer reproduce.
+  const auto copy = path_.parent_path() / "tampered.json";
+  fs::copy_file(path_, copy, fs::copy_options::overwrite_existing);
+  {
+    std::ifstream in(path_.parent_path() / "bahrain-check.points.csv");
+    std::ofstream out(path_.parent_path() / "tampered.points.csv");
+    std::string line;
+    for (int n = 0; std::getline(in, line); ++n) {
+      if (n == 40) {
+        const auto comma = line.rfind(',', line.rfind(',') - 1);
+        const auto last = line.rfind(',');
+        const double t = std::stod(line.substr(comma + 1, last - comma - 1)) + 0.1;
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.17g", t);
+        line = line.substr(0, comma + 1) + buf + line.substr(last);
+      }
+      out << line << "\n";
+    }
+  }
+  const auto t = api::resolve_map(copy.string(), "map");
+  EXPECT_FALSE(metric_mismatches(t).empty());
+  // Another car: every hash that depends on it differs.
+  auto other = inputs_;
+  other.car = "f1-2021-public";
+  const auto bad = provenance_mismatches(api::resolve_map(path_.string(), "map"), other);
+  EXPECT_FALSE(bad.empty());
+  EXPECT_NE(joined(bad).find("provenance.car.hash"), std::string::npos) << joined(bad);
+}
+
+}  // namespace
+}  // namespace pitwall
