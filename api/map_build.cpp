@@ -145,7 +145,7 @@ Report build_map_points(const MapBuildRequest& request,
   // This shard's chains, and within them the points not stored yet.
   const auto stored = store.stored_indices();
   MapBuildProgress prog;
-  std::vector<std::vector<GridPoint>> pending;  // per chain, fuel ascending
+  std::vector<std::vector<GridPoint>> pending;  // per chain, in line order
   std::size_t inadmissible = 0;
   for (const auto& chain : in.grid.chains) {
     if (chain.index % request.shard.n != request.shard.k - 1) continue;

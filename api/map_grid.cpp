@@ -128,19 +128,30 @@ MapGrid grid_from_json(const json& doc, const std::string& source) {
     throw engine::InputError(source, "the grid has " + std::to_string(total) + " points",
                              "<= " + std::to_string(kMaxPoints));
   }
+  // Point indices (what a build database stores) follow one fixed order; the chains a worker
+  // solves in sequence, each point warm-started from the last, are lines through them: along
+  // Delta E_f for the nominal set, and along E_b,init for the battery-limit set, where one
+  // nominal solve of the line answers every point whose bounds stay inactive
+  // (engine/lap/battery_bounds.hpp) and the solver is needed only towards the window's edges.
   grid.points.reserve(total);
   for (const auto& s : sets) {
-    for (double delta : s.delta) {
-      for (double mass : s.mass) {
-        for (double init : s.init) {
-          GridChain chain;
-          chain.index = grid.chains.size();
-          for (double fuel : s.fuel) {
-            chain.points.push_back(grid.points.size());
+    const std::size_t first_chain = grid.chains.size();
+    auto chain_of = [&](std::size_t d, std::size_t m, std::size_t i, std::size_t f) {
+      const std::size_t line = s.bounds ? (d * s.mass.size() + m) * s.fuel.size() + f
+                                        : (d * s.mass.size() + m) * s.init.size() + i;
+      return first_chain + line;
+    };
+    grid.chains.resize(first_chain +
+                       s.delta.size() * s.mass.size() * (s.bounds ? s.fuel.size() : s.init.size()));
+    for (std::size_t c = first_chain; c < grid.chains.size(); ++c) grid.chains[c].index = c;
+    for (std::size_t d = 0; d < s.delta.size(); ++d) {
+      for (std::size_t m = 0; m < s.mass.size(); ++m) {
+        for (std::size_t i = 0; i < s.init.size(); ++i) {
+          for (std::size_t f = 0; f < s.fuel.size(); ++f) {
+            grid.chains[chain_of(d, m, i, f)].points.push_back(grid.points.size());
             grid.points.push_back(GridPoint{static_cast<std::int64_t>(grid.points.size()), s.bounds,
-                                            fuel, delta, mass, init});
+                                            s.fuel[f], s.delta[d], s.mass[m], s.init[i]});
           }
-          grid.chains.push_back(std::move(chain));
         }
       }
     }

@@ -31,8 +31,10 @@ struct GridPoint {
 };
 
 struct GridChain {
-  std::size_t index = 0;            // chain number, for sharding
-  std::vector<std::size_t> points;  // indices into MapGrid::points, ΔE_f ascending
+  std::size_t index = 0;  // chain number, for sharding
+  // Indices into MapGrid::points: a line along ΔE_f (nominal set) or along E_b,init (battery-
+  // limit set), ascending.
+  std::vector<std::size_t> points;
 };
 
 struct MapGrid {

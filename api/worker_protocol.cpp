@@ -1,6 +1,7 @@
 #include "api/worker_protocol.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <thread>
 
@@ -9,6 +10,7 @@
 #include "api/map_use_cases.hpp"
 #include "api/race_use_cases.hpp"
 #include "api/service_requests.hpp"
+#include "engine/lap/battery_bounds.hpp"
 #include "engine/lap/lap_solver.hpp"
 
 namespace pitwall::api {
@@ -36,11 +38,32 @@ double number_at(const json& point, const char* key) {
   return it->get<double>();
 }
 
+// A battery-limit point's nominal counterpart (same Delta E_f, Delta E_b, m, no path bounds):
+// one solve answers every E_b,init of the line for which the bounds stay inactive
+// (engine/lap/battery_bounds.hpp).
+struct NominalCounterpart {
+  bool solved = false;
+  double fuel_j = 0.0, battery_delta_j = 0.0, mass_kg = 0.0;
+  engine::LapSolution solution;
+  engine::BatteryInitRange inactive;
+  bool reported = false;  // its iterations and time are counted with the first point it answers
+  double seconds = 0.0;
+};
+
+std::string mj(double j) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f MJ", j / 1e6);
+  return text;
+}
+
 void run_lap_chain(const json& task, std::ostream& out) {
   auto problem = lap_setup_from_json(task.at("setup"), "task: setup");
   const auto options = lap_options_from_json(task.at("options"), "task: options");
   const auto& points = task.at("points");
-  engine::WarmStart warm;
+  const double window_j = problem.rules.battery_window_j;
+  // Warm starts per layout: the bounded and the nominal NLPs have different variables.
+  engine::WarmStart warm, warm_nominal;
+  NominalCounterpart nominal;
   std::size_t done = 0;
   for (const auto& point : points) {
     problem.fuel_j = number_at(point, "fuel_j");
@@ -49,9 +72,49 @@ void run_lap_chain(const json& task, std::ostream& out) {
     problem.battery_init_j = number_at(point, "battery_init_j");
     problem.variant.battery_path_bounds = point.at("battery_bounds").get<bool>();
     const auto started = std::chrono::steady_clock::now();
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    };
+    if (problem.variant.battery_path_bounds &&
+        !(nominal.solved && nominal.fuel_j == problem.fuel_j &&
+          nominal.battery_delta_j == problem.battery_delta_j &&
+          nominal.mass_kg == problem.mass_kg)) {
+      auto free = problem;
+      free.variant.battery_path_bounds = false;
+      nominal = NominalCounterpart{};
+      nominal.solved = true;
+      nominal.fuel_j = problem.fuel_j;
+      nominal.battery_delta_j = problem.battery_delta_j;
+      nominal.mass_kg = problem.mass_kg;
+      nominal.solution =
+          engine::solve_lap(free, options, warm_nominal.empty() ? nullptr : &warm_nominal);
+      nominal.seconds = elapsed();
+      if (nominal.solution.converged()) {
+        warm_nominal = nominal.solution.warm_start;
+        nominal.inactive = engine::inactive_battery_bounds_range(nominal.solution, window_j);
+      }
+    }
+    if (problem.variant.battery_path_bounds && nominal.solution.converged() &&
+        nominal.inactive.contains(problem.battery_init_j)) {
+      const auto& sol = nominal.solution;
+      const bool first = !nominal.reported;
+      nominal.reported = true;
+      write_line(out, {{"type", "point"},
+                       {"index", point.at("index")},
+                       {"status", engine::to_string(sol.status)},
+                       {"reason",
+                        "battery bounds (40)-(41) inactive: the nominal lap keeps E_b "
+                        "within [0, " +
+                            mj(window_j) + "] from any E_b,init in [" + mj(nominal.inactive.lo_j) +
+                            ", " + mj(nominal.inactive.hi_j) + "], so it is this point's solution"},
+                       {"lap_time_s", sol.lap_time_s},
+                       {"iterations", first ? sol.diagnostics.iterations : 0},
+                       {"solve_time_s", first ? nominal.seconds : elapsed()}});
+      ++done;
+      continue;
+    }
     const auto solution = engine::solve_lap(problem, options, warm.empty() ? nullptr : &warm);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double seconds = elapsed();
     // Warm-start the next point from the last converged one only: a failed solve's iterate
     // is a worse start than an older good one.
     if (solution.converged()) warm = solution.warm_start;

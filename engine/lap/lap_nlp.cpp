@@ -49,6 +49,8 @@ std::size_t NlpLayout::key() const {
                        battery_states ? 1 : 0,
                        row_brake_balance,
                        row_battery_state,
+                       row_harvest_power,
+                       row_rear_brake,
                        rows_per_interval,
                        row_fuel,
                        row_deploy,
@@ -60,25 +62,46 @@ std::size_t NlpLayout::key() const {
   return h;
 }
 
-NlpLayout make_layout(int nodes, bool battery_states, bool brake_balance, bool fuel_row,
-                      bool deploy_row, bool harvest_row, bool battery_row) {
+NlpLayout make_layout(int nodes, const LayoutRows& rows) {
   NlpLayout l;
   l.nodes = nodes;
-  l.battery_states = battery_states;
-  l.vars_per_node = battery_states ? 7 : 6;
-  int next = 6;
-  l.row_rear_brake = brake_balance ? next++ : -1;
-  l.row_brake_balance = brake_balance ? next++ : -1;
-  l.row_battery_state = battery_states ? next++ : -1;
+  l.battery_states = rows.battery_states;
+  l.vars_per_node = rows.battery_states ? 7 : 6;
+  l.mgu_k_rows_merged = rows.merged_mgu_k_rows;
+  int next = 5;
+  l.row_harvest_power = rows.merged_mgu_k_rows ? -1 : next++;
+  l.row_rear_brake = rows.rear_brake ? next++ : -1;
+  l.row_brake_balance = rows.brake_balance ? next++ : -1;
+  l.row_battery_state = rows.battery_states ? next++ : -1;
   l.rows_per_interval = next;
   int row = nodes * l.rows_per_interval;
-  if (fuel_row) l.row_fuel = row++;
-  if (deploy_row) l.row_deploy = row++;
-  if (harvest_row) l.row_harvest = row++;
-  if (battery_row && !battery_states) l.row_battery = row++;
+  if (rows.fuel) l.row_fuel = row++;
+  if (rows.deploy) l.row_deploy = row++;
+  if (rows.harvest) l.row_harvest = row++;
+  if (rows.battery && !rows.battery_states) l.row_battery = row++;
   l.n = nodes * l.vars_per_node;
   l.m = row;
   return l;
+}
+
+std::vector<double> remap_row_values(const std::vector<double>& values, const NlpLayout& from,
+                                     const NlpLayout& to) {
+  std::vector<double> out(static_cast<std::size_t>(to.m), 0.0);
+  if (from.nodes != to.nodes || values.size() != static_cast<std::size_t>(from.m)) return out;
+  constexpr int NlpLayout::*kIntervalRows[] = {
+      &NlpLayout::row_power,      &NlpLayout::row_interval_grip, &NlpLayout::row_node_grip,
+      &NlpLayout::row_fuel_power, &NlpLayout::row_deploy_power,  &NlpLayout::row_harvest_power,
+      &NlpLayout::row_rear_brake, &NlpLayout::row_brake_balance, &NlpLayout::row_battery_state};
+  for (const auto row : kIntervalRows) {
+    if (from.*row < 0 || to.*row < 0) continue;
+    for (int i = 0; i < to.nodes; ++i)
+      out[to.interval_row(i, to.*row)] = values[from.interval_row(i, from.*row)];
+  }
+  constexpr int NlpLayout::*kLapRows[] = {&NlpLayout::row_fuel, &NlpLayout::row_deploy,
+                                          &NlpLayout::row_harvest, &NlpLayout::row_battery};
+  for (const auto row : kLapRows)
+    if (from.*row >= 0 && to.*row >= 0) out[to.*row] = values[from.*row];
+  return out;
 }
 
 LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
@@ -110,8 +133,12 @@ void LapNlp::configure_pieces() {
   configure(std::get<PieceData<KineticForcePiece>>(p), true, false, l.row_power, -1);
   configure(std::get<PieceData<ControlForcePiece>>(p), true, false, l.row_power, -1);
   configure(std::get<PieceData<FuelPowerPiece>>(p), true, false, l.row_fuel_power, -1);
-  configure(std::get<PieceData<MguKPowerPiece<1>>>(p), true, false, l.row_deploy_power, -1);
-  configure(std::get<PieceData<MguKPowerPiece<2>>>(p), true, false, l.row_harvest_power, -1);
+  configure(std::get<PieceData<MguKPowerPiece<1>>>(p), !l.mgu_k_rows_merged, false,
+            l.row_deploy_power, -1);
+  configure(std::get<PieceData<MguKPowerPiece<2>>>(p), !l.mgu_k_rows_merged, false,
+            l.row_harvest_power, -1);
+  configure(std::get<PieceData<MguKPowerPiece<3>>>(p), l.mgu_k_rows_merged, false,
+            l.row_deploy_power, -1);
   configure(std::get<PieceData<IntervalGripPiece>>(p), true, false, l.row_interval_grip, -1);
   configure(std::get<PieceData<NodeGripPiece>>(p), true, false, l.row_node_grip, -1);
   configure(std::get<PieceData<RearBrakePiece>>(p), l.row_rear_brake >= 0, false, l.row_rear_brake,

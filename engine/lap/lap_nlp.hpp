@@ -22,10 +22,12 @@ struct NlpLayout {
   int nodes = 0;
   int vars_per_node = 6;  // 7 with battery states E_b (variant battery_path_bounds)
   bool battery_states = false;
-  // Row offsets within an interval's block; -1 when absent.
+  // Row offsets within an interval's block; -1 when absent. With equal MGU-K deploy and harvest
+  // limits one row f_k+ - f_k- <= P_max / v_mean (row_deploy_power) bounds both.
   int row_power = 0, row_interval_grip = 1, row_node_grip = 2, row_fuel_power = 3,
       row_deploy_power = 4, row_harvest_power = 5, row_rear_brake = -1, row_brake_balance = -1,
       row_battery_state = -1;
+  bool mgu_k_rows_merged = false;
   int rows_per_interval = 6;
   // Lap rows after the interval blocks; -1 when absent.
   int row_fuel = -1, row_deploy = -1, row_harvest = -1, row_battery = -1;
@@ -44,9 +46,23 @@ struct NlpLayout {
   std::size_t key() const;
 };
 
+// Which rows a layout has.
+struct LayoutRows {
+  bool battery_states = false;     // E_b node states (37) instead of the lap row (39)
+  bool rear_brake = false;         // (23) rear under the balance (51)-(52)
+  bool brake_balance = false;      // (55), only once brake regimes are fixed (phase 2)
+  bool merged_mgu_k_rows = false;  // one MGU-K power row (equal deploy and harvest limits)
+  bool fuel = false, deploy = false, harvest = false, battery = false;  // lap rows
+};
+
 // Builds the layout for `nodes` intervals and the given rows.
-NlpLayout make_layout(int nodes, bool battery_states, bool brake_balance, bool fuel_row,
-                      bool deploy_row, bool harvest_row, bool battery_row);
+NlpLayout make_layout(int nodes, const LayoutRows& rows);
+
+// Multipliers of `from`'s rows carried to `to`'s (same nodes and variables): rows that both
+// have keep their values, rows only `to` has start at 0. For warm starts between the brake
+// phases, whose layouts differ by the (55) rows.
+std::vector<double> remap_row_values(const std::vector<double>& values, const NlpLayout& from,
+                                     const NlpLayout& to);
 
 // Everything the NLP needs, prepared by lap_solver.cpp.
 struct NlpSetup {
@@ -144,9 +160,9 @@ class LapNlp : public Ipopt::TNLP {
       std::tuple<PieceData<TimePiece>, PieceData<PenaltyPiece>, PieceData<KineticForcePiece>,
                  PieceData<ControlForcePiece>, PieceData<IntervalGripPiece>,
                  PieceData<NodeGripPiece>, PieceData<FuelPowerPiece>, PieceData<MguKPowerPiece<1>>,
-                 PieceData<MguKPowerPiece<2>>, PieceData<RearBrakePiece>,
-                 PieceData<BrakeBalancePiece>, PieceData<FuelPiece>, PieceData<DeployPiece>,
-                 PieceData<HarvestPiece>, PieceData<BatteryPiece>>;
+                 PieceData<MguKPowerPiece<2>>, PieceData<MguKPowerPiece<3>>,
+                 PieceData<RearBrakePiece>, PieceData<BrakeBalancePiece>, PieceData<FuelPiece>,
+                 PieceData<DeployPiece>, PieceData<HarvestPiece>, PieceData<BatteryPiece>>;
 
   void configure_pieces();
   void build_structure();

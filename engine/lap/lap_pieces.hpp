@@ -131,16 +131,29 @@ struct FuelPowerPiece {
     return x[2] + x[3] - (c.fuel_power_max_w / c.sc.f_n) / s.mean;
   }
 };
-template <int Which>  // 1 deploy: f_k+ - P_max / v_mean <= 0; 2 harvest: -f_k- - P_max / v_mean
+// MGU-K power limits. 1 deploy: f_k+ - P_max / v_mean <= 0; 2 harvest: -f_k- - P_max / v_mean
+// <= 0; 3 both in one row when the two limits are equal: f_k+ - f_k- - P_max / v_mean <= 0
+// (the same set wherever one of them is 0, which the split penalty makes so; one inequality
+// and its slack fewer per interval in Ipopt's KKT system).
+template <int Which>
 struct MguKPowerPiece {
-  static constexpr int K = 3;
-  static constexpr std::array<int, K> locals{kY0, kY1, Which == 1 ? kFkp : kFkm};
+  static constexpr int K = Which == 3 ? 4 : 3;
+  static constexpr std::array<int, K> locals = [] {
+    if constexpr (Which == 3)
+      return std::array<int, 4>{kY0, kY1, kFkp, kFkm};
+    else
+      return std::array<int, 3>{kY0, kY1, Which == 1 ? kFkp : kFkm};
+  }();
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
                 const M&) {
     const auto s = speeds(x[0], x[1], c);
-    const double p_max = Which == 1 ? c.deploy_max_w : c.harvest_max_w;
-    const T f = Which == 2 ? -x[2] : x[2];
+    const double p_max = Which == 2 ? c.harvest_max_w : c.deploy_max_w;
+    T f;
+    if constexpr (Which == 3)
+      f = x[2] - x[3];
+    else
+      f = Which == 2 ? -x[2] : x[2];
     return f - (p_max / c.sc.f_n) / s.mean;
   }
 };

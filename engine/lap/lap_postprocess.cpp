@@ -78,7 +78,7 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
   else if (offset == l.row_fuel_power)
     what = "fuel power limit (27)";
   else if (offset == l.row_deploy_power)
-    what = "MGU-K deploy power limit";
+    what = l.mgu_k_rows_merged ? "MGU-K power limit" : "MGU-K deploy power limit";
   else if (offset == l.row_harvest_power)
     what = "MGU-K harvest power limit";
   else if (offset == l.row_rear_brake)

@@ -86,16 +86,31 @@ std::vector<signed char> regime_of_profile(const Car& car, const ProblemData& d,
   return regime;
 }
 
+LayoutRows layout_rows(const LapProblem& p, const PowerLimits& limits,
+                       const std::vector<signed char>& regime) {
+  const Regulations& r = p.rules;
+  const bool per_lap = p.model.per_lap_mgu_k_limits;
+  LayoutRows rows;
+  rows.battery_states = p.variant.battery_path_bounds;
+  rows.rear_brake = p.model.brake_balance;
+  // (55) is a row only once the regimes are fixed; in phase 1 it would be an inequality that
+  // never binds, i.e. a slack and a row more per interval in every KKT factorisation.
+  rows.brake_balance = p.model.brake_balance && !regime.empty();
+  rows.merged_mgu_k_rows = std::abs(limits.deploy_max_w - limits.harvest_max_w) <= 1e-6;
+  rows.fuel = p.model.fuel_energy;
+  rows.deploy = per_lap && std::isfinite(r.es_to_k_max_per_lap_j);
+  rows.harvest = per_lap && std::isfinite(r.k_to_es_max_per_lap_j);
+  rows.battery = p.model.battery_energy;
+  return rows;
+}
+
 NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& limits,
                      const ProblemData& d, const LapOptions& options,
                      const std::vector<signed char>& regime) {
   const Regulations& r = p.rules;
   const int n = static_cast<int>(d.geometry.size());
-  const bool per_lap = p.model.per_lap_mgu_k_limits;
   NlpSetup s;
-  s.layout = make_layout(n, p.variant.battery_path_bounds, p.model.brake_balance,
-                         p.model.fuel_energy, per_lap && std::isfinite(r.es_to_k_max_per_lap_j),
-                         per_lap && std::isfinite(r.k_to_es_max_per_lap_j), p.model.battery_energy);
+  s.layout = make_layout(n, layout_rows(p, limits, regime));
   const NlpLayout& l = s.layout;
   s.car = car;
   s.ctx.bb = d.bb;
@@ -154,7 +169,7 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
     row(l.row_interval_grip, -kInf, 1.0);  // (43)-(47) on the interval
     row(l.row_node_grip, -kInf, 1.0);      // (43)-(47) at its start node
     row(l.row_fuel_power, -kInf, 0.0);     // (27)
-    row(l.row_deploy_power, -kInf, 0.0);   // MGU-K deploy power limit
+    row(l.row_deploy_power, -kInf, 0.0);   // MGU-K deploy (and harvest, if merged) power limit
     row(l.row_harvest_power, -kInf, 0.0);  // MGU-K harvest power limit
     row(l.row_rear_brake, 0.0, kInf);      // (23) rear, from (51)-(52)
     // (55) on braking intervals; elsewhere a bound that never binds keeps the row's shape.

@@ -42,6 +42,10 @@ enum BrakeRegime : signed char {
 std::vector<signed char> regime_of_profile(const Car& effective_car, const ProblemData& data,
                                            const std::vector<double>& v_mps, double mass_kg);
 
+// The rows of the NLP for a problem and brake regimes (empty: phase 1, no (55) rows).
+LayoutRows layout_rows(const LapProblem& problem, const PowerLimits& limits,
+                       const std::vector<signed char>& regime);
+
 // `regime`: one entry per interval, or empty for all kRegimeFree.
 NlpSetup build_setup(const LapProblem& problem, const Car& effective_car, const PowerLimits& limits,
                      const ProblemData& data, const LapOptions& options,

@@ -119,6 +119,9 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, bool warm
   o.SetIntegerValue("mumps_permuting_scaling", 0);
   o.SetIntegerValue("mumps_scaling", 0);
   o.SetIntegerValue("mumps_mem_percent", 5);
+  // Iterative refinement only when the residual asks for it (Ipopt's default always does one
+  // step): a back-solve less per iteration, about 10 % of a solve here (docs/lap-solver.md).
+  o.SetIntegerValue("min_refinement_steps", 0);
   o.SetStringValue("print_timing_statistics", options.print_timing_statistics ? "yes" : "no");
   o.SetStringValue("nlp_scaling_method", "none");
   o.SetNumericValue("obj_scaling_factor", 100.0);
@@ -278,13 +281,17 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   auto converged = [](const Phase& ph) {
     return ph.status == Ipopt::Solve_Succeeded || ph.status == Ipopt::Solved_To_Acceptable_Level;
   };
-  auto warm_from = [](const Phase& ph) {
+  // A phase's solution as the warm start of the next phase, whose layout may differ by the
+  // (55) rows (present only with fixed regimes): their multipliers start at 0.
+  auto warm_from = [&](const Phase& ph, const std::vector<signed char>& next_regime) {
+    const lap::NlpLayout to = lap::make_layout(static_cast<int>(problem.track.size()),
+                                               lap::layout_rows(problem, limits, next_regime));
     WarmStart w;
     w.x = ph.nlp->x();
     w.z_l = ph.nlp->z_l();
     w.z_u = ph.nlp->z_u();
-    w.lambda = ph.nlp->lambda();
-    w.layout_key = ph.nlp->layout().key();
+    w.lambda = lap::remap_row_values(ph.nlp->lambda(), ph.nlp->layout(), to);
+    w.layout_key = to.key();
     return w;
   };
   auto time_left = [&] {
@@ -296,7 +303,7 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   // the coupling from here, and keep that solution when it passes the brake check.
   if (!regime.empty() && converged(phase) &&
       !lap::brake_balance_binds(car, data, regime, *phase.nlp)) {
-    const WarmStart from = warm_from(phase);
+    const WarmStart from = warm_from(phase, {});
     Phase free = run_phase(problem, car, limits, data, options, {}, &from, time_left(), sol);
     iterations += free.iterations;
     ipopt_s += free.ipopt_s;
@@ -310,8 +317,8 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   if (problem.model.brake_balance && regime.empty() && phase1_converged) {
     const lap::BrakeCheck check = lap::check_brake_balance(problem, car, data, *phase.nlp);
     if (check.residual_w > options.relaxation.brake_balance_tolerance_w) {
-      const WarmStart from1 = warm_from(phase);
       regime = check.regime;
+      const WarmStart from1 = warm_from(phase, regime);
       phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol);
       iterations += phase.iterations;
       ipopt_s += phase.ipopt_s;

@@ -21,12 +21,29 @@ using engine::LapProblem;
 using engine::lap::LapNlp;
 using engine::lap::NlpSetup;
 
-// A small problem: a 300 m oval sampled at 10 m with every row type present.
+// A small problem: a 300 m oval sampled at 10 m with every row type present. With battery
+// states the MGU-K limit is measured at the DC side (the 2026 rules' way), so the deploy and
+// harvest shaft limits differ and the NLP keeps two MGU-K power rows; without, they are equal
+// and it merges them into one.
 LapProblem small_problem(bool battery_states) {
   LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(60.0, 25.0, 10.0));
   p.fuel_j = 2.5e6;
   p.variant.battery_path_bounds = battery_states;
+  if (battery_states) p.rules.mgu_k_limit_point = engine::PowerMeasurePoint::kDc;
   return p;
+}
+
+NlpSetup make_setup(const LapProblem& p);
+
+TEST(LapLayout, MergesTheMguKPowerRowsOnlyForEqualLimits) {
+  for (bool states : {false, true}) {
+    const LapProblem p = small_problem(states);
+    const auto limits = engine::lap::power_limits(p.car, p.rules);
+    const auto l = make_setup(p).layout;
+    EXPECT_EQ(l.mgu_k_rows_merged, !states);
+    EXPECT_EQ(l.row_harvest_power < 0, !states);
+    EXPECT_EQ(limits.deploy_max_w == limits.harvest_max_w, !states);
+  }
 }
 
 // Half the intervals braking (so the (55) row is live), half not.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/lap/battery_bounds.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "tests/lap/lap_fixtures.hpp"
 
@@ -199,6 +200,12 @@ TEST(Variants, BatteryPathBoundsBindOnlyNearTheTopOfTheWindow) {
   free.battery_delta_j = 1e6;
   const LapSolution f = engine::solve_lap(free);
   EXPECT_NEAR(f.lap_time_s, b.lap_time_s, 1e-3);
+  // engine/lap/battery_bounds.hpp: the nominal lap is the bounded one wherever its E_b stays in
+  // the window (map builds skip those solves): 1 and 2 MJ are inside that range, 3 MJ is not.
+  const auto range = engine::inactive_battery_bounds_range(f, free.rules.battery_window_j);
+  EXPECT_TRUE(range.contains(1e6) && range.contains(2e6)) << range.lo_j << " " << range.hi_j;
+  EXPECT_FALSE(range.contains(3e6)) << range.hi_j;
+  EXPECT_NEAR(f.lap_time_s, a.lap_time_s, 1e-3);
 }
 
 TEST(Variants, PitLapsKeepThePitLaneSpeedLimit) {

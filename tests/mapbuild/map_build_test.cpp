@@ -2,9 +2,11 @@
 // the built-in Bahrain track: every grid point is stored with its status, a build resumes
 // without solving a stored point again (also after SIGKILL), shards merge into the whole.
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 
 #include <cstdlib>
 #include <filesystem>
@@ -149,6 +151,30 @@ TEST_F(MapBuildTest, ShardsMergeIntoTheWholeBuild) {
   expect_solved(stored("m.db"));
 }
 
+// A battery-limit line is answered by one nominal solve where the bounds stay inactive
+// (engine/lap/battery_bounds.hpp, Fig. 6: +1 MJ from 1 MJ never reaches a bound), and solved
+// with the bounds where one binds (from 3 MJ the path reaches the 4 MJ top and is slower).
+TEST_F(MapBuildTest, BatteryLinesSolveOnlyWhereABoundBinds) {
+  std::ofstream(dir_ / "battery.json") << R"({"name": "battery-line",
+      "nominal": {"fuel_mj": [80], "battery_delta_mj": [0], "mass_kg": [800]},
+      "battery": {"fuel_mj": [80], "battery_delta_mj": [1], "mass_kg": [800],
+                  "battery_init_mj": [1, 3]}})";
+  auto r = request("line.db");
+  r.inputs.grid = (dir_ / "battery.json").string();
+  build_map_points(r, [](const MapBuildProgress&) {});
+  const auto in = resolve_map_inputs(r.inputs);
+  ASSERT_EQ(in.grid.chains.size(), 2u);  // the nominal point, and one line along E_b,init
+  EXPECT_EQ(in.grid.chains[1].points.size(), 2u);
+  storage::MapBuildStore store(r.db_path, in.id, in.inputs.dump());
+  const auto points = store.points();
+  ASSERT_EQ(points.size(), 3u);
+  expect_solved(points);
+  EXPECT_NE(points[1].reason.find("inactive"), std::string::npos) << points[1].reason;
+  EXPECT_GT(points[1].iterations, 0);  // the nominal solve is counted with its first point
+  EXPECT_EQ(points[2].reason.find("inactive"), std::string::npos) << points[2].reason;
+  EXPECT_GT(*points[2].lap_time_s, *points[1].lap_time_s + 0.01);
+}
+
 TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {
   try {
     grid_from_json(nlohmann::json::parse(R"({"name": "x", "nominal": {"fuel_mj": [-1],
@@ -166,18 +192,35 @@ TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {
 TEST(MapGrid, PaperGridHasThePapersSizeAndStableChains) {
   const auto grid = resolve_grid("paper", "grid");
   EXPECT_EQ(grid.points.size(), 17880u);
-  std::size_t in_chains = 0;
+  // Chains are lines: along Delta E_f for the nominal set, along E_b,init for the battery-limit
+  // set (api/map_grid.cpp), every point in exactly one.
+  std::size_t in_chains = 0, battery_lines = 0;
+  std::vector<int> seen(grid.points.size(), 0);
   for (const auto& c : grid.chains) {
     in_chains += c.points.size();
+    ASSERT_FALSE(c.points.empty());
+    const bool battery = grid.points[c.points.front()].battery_bounds;
+    battery_lines += battery ? 1 : 0;
+    EXPECT_EQ(c.points.size(), 40u) << "chain " << c.index;  // 40 fuel or 40 E_b,init values
+    for (const auto i : c.points) ++seen[i];
     for (std::size_t i = 1; i < c.points.size(); ++i) {
       const auto& a = grid.points[c.points[i - 1]];
       const auto& b = grid.points[c.points[i]];
-      EXPECT_LT(a.fuel_j, b.fuel_j);
+      EXPECT_EQ(a.battery_bounds, b.battery_bounds);
       EXPECT_EQ(a.mass_kg, b.mass_kg);
       EXPECT_EQ(a.battery_delta_j, b.battery_delta_j);
+      if (battery) {
+        EXPECT_EQ(a.fuel_j, b.fuel_j);
+        EXPECT_LT(a.battery_init_j, b.battery_init_j);
+      } else {
+        EXPECT_EQ(a.battery_init_j, b.battery_init_j);
+        EXPECT_LT(a.fuel_j, b.fuel_j);
+      }
     }
   }
   EXPECT_EQ(in_chains, grid.points.size());
+  EXPECT_EQ(battery_lines, 5u * 3u * 13u);
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size()));
   for (std::size_t i = 0; i < grid.points.size(); ++i) {
     EXPECT_EQ(grid.points[i].index, static_cast<std::int64_t>(i));
   }
