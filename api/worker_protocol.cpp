@@ -61,6 +61,7 @@ void run_lap_chain(const json& task, std::ostream& out) {
   const auto options = lap_options_from_json(task.at("options"), "task: options");
   const auto& points = task.at("points");
   const double window_j = problem.rules.battery_window_j;
+  const bool use_nominal = task.value("nominal_answers_inactive_bounds", false);
   // Warm starts per layout: the bounded and the nominal NLPs have different variables.
   engine::WarmStart warm, warm_nominal;
   NominalCounterpart nominal;
@@ -75,7 +76,7 @@ void run_lap_chain(const json& task, std::ostream& out) {
     auto elapsed = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     };
-    if (problem.variant.battery_path_bounds &&
+    if (use_nominal && problem.variant.battery_path_bounds &&
         !(nominal.solved && nominal.fuel_j == problem.fuel_j &&
           nominal.battery_delta_j == problem.battery_delta_j &&
           nominal.mass_kg == problem.mass_kg)) {
@@ -94,7 +95,7 @@ void run_lap_chain(const json& task, std::ostream& out) {
         nominal.inactive = engine::inactive_battery_bounds_range(nominal.solution, window_j);
       }
     }
-    if (problem.variant.battery_path_bounds && nominal.solution.converged() &&
+    if (use_nominal && problem.variant.battery_path_bounds && nominal.solution.converged() &&
         nominal.inactive.contains(problem.battery_init_j)) {
       const auto& sol = nominal.solution;
       const bool first = !nominal.reported;
@@ -186,7 +187,7 @@ bool is_infeasible(const engine::InputError& e) {
 }  // namespace
 
 json lap_chain_task(const json& setup, const engine::LapOptions& options,
-                    const std::vector<GridPoint>& points) {
+                    const std::vector<GridPoint>& points, bool nominal_answers_inactive_bounds) {
   json list = json::array();
   for (const auto& p : points) {
     list.push_back({{"index", p.index},
@@ -196,7 +197,11 @@ json lap_chain_task(const json& setup, const engine::LapOptions& options,
                     {"battery_init_j", p.battery_init_j},
                     {"battery_bounds", p.battery_bounds}});
   }
-  return {{"kind", "lap_chain"}, {"setup", setup}, {"options", to_json(options)}, {"points", list}};
+  return {{"kind", "lap_chain"},
+          {"setup", setup},
+          {"options", to_json(options)},
+          {"points", list},
+          {"nominal_answers_inactive_bounds", nominal_answers_inactive_bounds}};
 }
 
 void handle_worker_task(const std::string& line, std::ostream& out) {

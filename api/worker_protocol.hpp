@@ -39,7 +39,14 @@ int run_worker(std::istream& in, std::ostream& out);
 // chain in-process when a single solve is all that is needed).
 void handle_worker_task(const std::string& line, std::ostream& out);
 
+// A chain of lap solves for one worker, each warm-started from the last converged one. With
+// `nominal_answers_inactive_bounds` (map builds' battery-limit lines, which share ΔE_f, ΔE_b and
+// m), a battery-bounded point is first looked up in the line's nominal lap: where the path
+// bounds stay inactive that lap is the point's solution and no bounded solve runs
+// (engine/lap/battery_bounds.hpp). Post-evaluation chains (one lap each) leave it off: there
+// it would add a solve wherever a bound binds.
 nlohmann::json lap_chain_task(const nlohmann::json& setup, const engine::LapOptions& options,
-                              const std::vector<GridPoint>& points);
+                              const std::vector<GridPoint>& points,
+                              bool nominal_answers_inactive_bounds = false);
 
 }  // namespace pitwall::api
