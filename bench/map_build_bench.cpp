@@ -8,8 +8,11 @@
 //
 //   OPENBLAS_NUM_THREADS=1 build/<dir>/bench/map_build_bench [--points N] [--from-mj F]
 //       [--battery-mj B] [--mass-kg M] [--cores J] [--cold-only | --warm-only]
-//       [--worker PATH_TO_PITWALL [--jobs J]]
+//       [--worker PATH_TO_PITWALL [--jobs J]] [--battery-lines]
 //
+// --battery-lines solves the nominal lap of every battery-limit line of both grids (201 solves)
+// to count exactly which points need a bounded solve; without it the extrapolation counts every
+// admissible battery point as one (an upper bound).
 // --worker also runs the same line through api::build_map_points with J worker processes
 // (J copies of the line, one chain each), the whole `map build` path including process start,
 // JSON and SQLite, and prints its points per second.
@@ -34,6 +37,8 @@
 #include "api/map_build.hpp"
 #include "api/map_grid.hpp"
 #include "api/worker_protocol.hpp"
+#include "engine/lap/battery_bounds.hpp"
+#include "engine/lap/lap_solver.hpp"
 
 namespace {
 
@@ -154,17 +159,77 @@ void row(const char* name, const RunResult& r, const Summary& s) {
               r.failures());
 }
 
-// Wall time of a grid on `cores` workers: every chain's first point cold, the others warm.
-void extrapolate(const char* grid_name, const char* basis, double cold_s, double warm_s,
-                 int cores) {
+// What a grid costs in solves. Nominal lines: every point, the first cold. Battery-limit lines
+// (api/map_grid.cpp): inadmissible points (E_b,init + ΔE_b outside the window) are never solved;
+// one nominal solve per line answers the points whose bounds stay inactive
+// (engine/lap/battery_bounds.hpp), and the rest are bounded solves, the first of a line cold.
+// Without `lines` solved (see --battery-lines) every admissible battery point counts as a
+// bounded solve: an upper bound.
+struct GridCost {
+  std::size_t points = 0, battery = 0, inadmissible = 0, inactive = 0;
+  std::size_t cold = 0, warm = 0;
+  bool exact = false;
+};
+
+GridCost grid_cost(const char* grid_name, bool solve_lines) {
   const auto grid = pitwall::api::resolve_grid(grid_name, "grid");
-  const std::size_t cold = grid.chains.size();
-  const std::size_t warm = grid.points.size() - cold;
-  std::size_t battery = 0;
-  for (const auto& p : grid.points) battery += p.battery_bounds ? 1 : 0;
-  const double busy_s = static_cast<double>(cold) * cold_s + static_cast<double>(warm) * warm_s;
-  std::printf("| %s | %s | %zu | %zu | %zu | %zu | %.0f | %.1f |\n", grid_name, basis,
-              grid.points.size(), battery, cold, warm, busy_s / 60.0, busy_s / cores / 60.0);
+  pitwall::api::MapInputs mi;
+  mi.grid = grid_name;
+  const auto in = pitwall::api::resolve_map_inputs(mi);
+  auto problem = in.setup;
+  const double window_j = problem.rules.battery_window_j;
+  GridCost c;
+  c.points = grid.points.size();
+  c.exact = solve_lines;
+  pitwall::engine::WarmStart warm;
+  for (const auto& chain : grid.chains) {
+    const auto& first = grid.points[chain.points.front()];
+    if (!first.battery_bounds) {
+      c.cold += 1;
+      c.warm += chain.points.size() - 1;
+      continue;
+    }
+    c.battery += chain.points.size();
+    pitwall::engine::BatteryInitRange inactive;  // empty
+    if (solve_lines) {
+      problem.fuel_j = first.fuel_j;
+      problem.battery_delta_j = first.battery_delta_j;
+      problem.mass_kg = first.mass_kg;
+      problem.variant.battery_path_bounds = false;
+      const auto sol =
+          pitwall::engine::solve_lap(problem, in.options, warm.empty() ? nullptr : &warm);
+      if (sol.converged()) {
+        warm = sol.warm_start;
+        inactive = pitwall::engine::inactive_battery_bounds_range(sol, window_j);
+      }
+      c.cold += 1;  // the line's nominal solve (counted cold, though warm-started here)
+    }
+    std::size_t bounded = 0;
+    for (const auto i : chain.points) {
+      const auto& p = grid.points[i];
+      const double end_j = p.battery_init_j + p.battery_delta_j;
+      if (p.battery_init_j > window_j || end_j < 0.0 || end_j > window_j) {
+        ++c.inadmissible;
+      } else if (inactive.contains(p.battery_init_j)) {
+        ++c.inactive;
+      } else {
+        ++bounded;
+      }
+    }
+    if (bounded > 0) {
+      c.cold += 1;
+      c.warm += bounded - 1;
+    }
+  }
+  return c;
+}
+
+void extrapolate(const char* grid_name, const GridCost& c, const char* basis, double cold_s,
+                 double warm_s, int cores) {
+  const double busy_s = static_cast<double>(c.cold) * cold_s + static_cast<double>(c.warm) * warm_s;
+  std::printf("| %s | %s | %zu | %zu | %zu | %zu%s | %zu | %zu | %.0f | %.1f |\n", grid_name, basis,
+              c.points, c.battery, c.inadmissible, c.inactive, c.exact ? "" : " (not counted)",
+              c.cold, c.warm, busy_s / 60.0, busy_s / cores / 60.0);
 }
 
 }  // namespace
@@ -177,6 +242,7 @@ int run(int argc, char** argv) {
   bool cold_on = true, warm_on = true;
   std::string worker;
   std::size_t jobs = 2;
+  bool battery_lines = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -202,6 +268,8 @@ int run(int argc, char** argv) {
       cold_on = false;
     else if (a == "--worker")
       worker = next();
+    else if (a == "--battery-lines")
+      battery_lines = true;
     else if (a == "--jobs")
       jobs = static_cast<std::size_t>(std::atoi(next().c_str()));
     else {
@@ -267,16 +335,23 @@ int run(int argc, char** argv) {
     const double warm_cpu = warm.points.size() > 1 ? (warm.cpu_s - cold_cpu) /
                                                          static_cast<double>(warm.points.size() - 1)
                                                    : cold_cpu;
-    std::printf(
-        "\nExtrapolation on %d cores (perfect scaling; battery-limit points assumed as costly as "
-        "nominal ones). Per point: wall (at this load) cold %.3f s, warm %.3f s; CPU cold %.3f s, "
-        "warm %.3f s\n\n"
-        "| grid | basis | points | of which battery | cold (chain starts) | warm | core-minutes "
-        "| wall minutes |\n|---|---|---:|---:|---:|---:|---:|---:|\n",
-        cores, cs.mean_s, ws.mean_s, cold_cpu, warm_cpu);
+    std::vector<std::pair<const char*, GridCost>> grids;
     for (const char* grid : {"default", "paper"}) {
-      extrapolate(grid, "wall per point", cs.mean_s, ws.mean_s, cores);
-      extrapolate(grid, "CPU per point", cold_cpu, warm_cpu, cores);
+      if (battery_lines)
+        std::printf("solving the nominal lap of every battery line of '%s'\n", grid);
+      grids.emplace_back(grid, grid_cost(grid, battery_lines));
+    }
+    std::printf(
+        "\nExtrapolation on %d cores (perfect scaling; a bounded solve assumed as costly as a "
+        "nominal one). Per point: wall (at this load) cold %.3f s, warm %.3f s; CPU cold %.3f s, "
+        "warm %.3f s\n\n"
+        "| grid | basis | points | of which battery | inadmissible | answered by a line's nominal "
+        "lap | cold solves | warm solves | core-minutes | wall minutes |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        cores, cs.mean_s, ws.mean_s, cold_cpu, warm_cpu);
+    for (const auto& [grid, cost] : grids) {
+      extrapolate(grid, cost, "wall per point", cs.mean_s, ws.mean_s, cores);
+      extrapolate(grid, cost, "CPU per point", cold_cpu, warm_cpu, cores);
     }
   }
 
