@@ -15,6 +15,12 @@ function(pitwall_engine_library name)
   target_link_libraries(${name} PUBLIC pitwall_model ${ARGN} PRIVATE pitwall_warnings)
 endfunction()
 
+# The one Ipopt adapter for every SmoothNlp (engine/model/smooth_nlp.hpp): the rest of
+# engine/model stays header-only and Ipopt-free; the lap and race libraries link this.
+add_library(pitwall_ipopt_adapter STATIC ${CMAKE_CURRENT_SOURCE_DIR}/model/ipopt_adapter.cpp)
+target_link_libraries(pitwall_ipopt_adapter PUBLIC pitwall_model PkgConfig::IPOPT
+                      PRIVATE pitwall_warnings)
+
 add_subdirectory(track)
 add_subdirectory(qss)
 add_subdirectory(lap)

@@ -9,21 +9,6 @@
 namespace pitwall::engine::lap {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// Adds the time spent in a callback to a counter when it goes out of scope.
-class EvalTimer {
- public:
-  explicit EvalTimer(double& total) : total_(total), start_(Clock::now()) {}
-  ~EvalTimer() { total_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
-  EvalTimer(const EvalTimer&) = delete;
-  EvalTimer& operator=(const EvalTimer&) = delete;
-
- private:
-  double& total_;
-  Clock::time_point start_;
-};
-
 std::uint64_t entry_key(int row, int col) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(row)) << 32) |
          static_cast<std::uint32_t>(col);
@@ -108,12 +93,6 @@ LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
   setup_.ctx.car = &setup_.car;
   configure_pieces();
   build_structure();
-  x_.assign(setup_.layout.n, 0.0);
-  z_l_.assign(setup_.layout.n, 0.0);
-  z_u_.assign(setup_.layout.n, 0.0);
-  lambda_.assign(setup_.layout.m, 0.0);
-  g_.assign(setup_.layout.m, 0.0);
-  start_ = Clock::now();
 }
 
 void LapNlp::configure_pieces() {
@@ -296,43 +275,38 @@ void LapNlp::compute_derivatives(const double* x) {
   derivatives_valid_ = true;
 }
 
-bool LapNlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                          Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) {
-  n = setup_.layout.n;
-  m = setup_.layout.m;
-  nnz_jac_g = static_cast<Ipopt::Index>(jac_rows_.size());
-  nnz_h_lag = static_cast<Ipopt::Index>(hess_rows_.size());
-  index_style = C_STYLE;
-  return true;
+NlpSizes LapNlp::sizes() const {
+  return {setup_.layout.n, setup_.layout.m, static_cast<int>(jac_rows_.size()),
+          static_cast<int>(hess_rows_.size())};
 }
 
-bool LapNlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
-                             Ipopt::Number* g_l, Ipopt::Number* g_u) {
+void LapNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
+  const int n = setup_.layout.n, m = setup_.layout.m;
   std::copy(setup_.x_l.begin(), setup_.x_l.begin() + n, x_l);
   std::copy(setup_.x_u.begin(), setup_.x_u.begin() + n, x_u);
   std::copy(setup_.g_l.begin(), setup_.g_l.begin() + m, g_l);
   std::copy(setup_.g_u.begin(), setup_.g_u.begin() + m, g_u);
+}
+
+void LapNlp::starting_point(double* x) const {
+  std::copy(setup_.x0.begin(), setup_.x0.begin() + setup_.layout.n, x);
+}
+
+bool LapNlp::starting_bound_multipliers(double* z_l, double* z_u) const {
+  if (!setup_.warm_start) return false;
+  const int n = setup_.layout.n;
+  std::copy(setup_.z_l0.begin(), setup_.z_l0.begin() + n, z_l);
+  std::copy(setup_.z_u0.begin(), setup_.z_u0.begin() + n, z_u);
   return true;
 }
 
-bool LapNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                                Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m,
-                                bool init_lambda, Ipopt::Number* lambda) {
-  if (init_x) std::copy(setup_.x0.begin(), setup_.x0.begin() + n, x);
-  if (init_z) {
-    if (!setup_.warm_start) return false;
-    std::copy(setup_.z_l0.begin(), setup_.z_l0.begin() + n, z_L);
-    std::copy(setup_.z_u0.begin(), setup_.z_u0.begin() + n, z_U);
-  }
-  if (init_lambda) {
-    if (!setup_.warm_start) return false;
-    std::copy(setup_.lambda0.begin(), setup_.lambda0.begin() + m, lambda);
-  }
+bool LapNlp::starting_row_multipliers(double* lambda) const {
+  if (!setup_.warm_start) return false;
+  std::copy(setup_.lambda0.begin(), setup_.lambda0.begin() + setup_.layout.m, lambda);
   return true;
 }
 
-bool LapNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj_value) {
-  EvalTimer timer(eval_seconds_);
+bool LapNlp::objective(const double* x, bool new_x, double& obj_value) {
   if (new_x) values_valid_ = derivatives_valid_ = false;
   if (!values_valid_) compute_values(x);
   double f = 0.0;
@@ -344,12 +318,10 @@ bool LapNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Num
   return true;
 }
 
-bool LapNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
-                         Ipopt::Number* grad_f) {
-  EvalTimer timer(eval_seconds_);
+bool LapNlp::objective_gradient(const double* x, bool new_x, double* grad_f) {
   if (new_x) values_valid_ = derivatives_valid_ = false;
   if (!derivatives_valid_) compute_derivatives(x);
-  std::fill(grad_f, grad_f + n, 0.0);
+  std::fill(grad_f, grad_f + setup_.layout.n, 0.0);
   for_each_piece([&](const auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
     if (!d.active || !d.objective) return;
@@ -360,12 +332,10 @@ bool LapNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
   return true;
 }
 
-bool LapNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
-                    Ipopt::Number* g) {
-  EvalTimer timer(eval_seconds_);
+bool LapNlp::constraints(const double* x, bool new_x, double* g) {
   if (new_x) values_valid_ = derivatives_valid_ = false;
   if (!values_valid_) compute_values(x);
-  std::fill(g, g + m, 0.0);
+  std::fill(g, g + setup_.layout.m, 0.0);
   const NlpLayout& l = setup_.layout;
   for_each_piece([&](const auto& d) {
     if (!d.active || d.objective) return;
@@ -381,18 +351,15 @@ bool LapNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Ind
   return true;
 }
 
-bool LapNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
-                        Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol,
-                        Ipopt::Number* values) {
-  EvalTimer timer(eval_seconds_);
-  if (values == nullptr) {
-    std::copy(jac_rows_.begin(), jac_rows_.end(), iRow);
-    std::copy(jac_cols_.begin(), jac_cols_.end(), jCol);
-    return true;
-  }
+void LapNlp::jacobian_structure(int* rows, int* cols) {
+  std::copy(jac_rows_.begin(), jac_rows_.end(), rows);
+  std::copy(jac_cols_.begin(), jac_cols_.end(), cols);
+}
+
+bool LapNlp::jacobian_values(const double* x, bool new_x, double* values) {
   if (new_x) values_valid_ = derivatives_valid_ = false;
   if (!derivatives_valid_) compute_derivatives(x);
-  std::fill(values, values + nele_jac, 0.0);
+  std::fill(values, values + jac_rows_.size(), 0.0);
   const int nodes = setup_.layout.nodes;
   for_each_piece([&](const auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
@@ -417,18 +384,16 @@ bool LapNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt:
   return true;
 }
 
-bool LapNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
-                    Ipopt::Index, const Ipopt::Number* lambda, bool, Ipopt::Index nele_hess,
-                    Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) {
-  EvalTimer timer(eval_seconds_);
-  if (values == nullptr) {
-    std::copy(hess_rows_.begin(), hess_rows_.end(), iRow);
-    std::copy(hess_cols_.begin(), hess_cols_.end(), jCol);
-    return true;
-  }
+void LapNlp::hessian_structure(int* rows, int* cols) {
+  std::copy(hess_rows_.begin(), hess_rows_.end(), rows);
+  std::copy(hess_cols_.begin(), hess_cols_.end(), cols);
+}
+
+bool LapNlp::hessian_values(const double* x, bool new_x, double obj_factor, const double* lambda,
+                            double* values) {
   if (new_x) values_valid_ = derivatives_valid_ = false;
   if (!derivatives_valid_) compute_derivatives(x);
-  std::fill(values, values + nele_hess, 0.0);
+  std::fill(values, values + hess_rows_.size(), 0.0);
   const int nodes = setup_.layout.nodes;
   for_each_piece([&](const auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
@@ -444,33 +409,6 @@ bool LapNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Num
       }
     }
   });
-  return true;
-}
-
-void LapNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
-                               const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
-                               const Ipopt::Number* g, const Ipopt::Number* lambda,
-                               Ipopt::Number obj_value, const Ipopt::IpoptData*,
-                               Ipopt::IpoptCalculatedQuantities*) {
-  status_ = status;
-  x_.assign(x, x + n);
-  z_l_.assign(z_L, z_L + n);
-  z_u_.assign(z_U, z_U + n);
-  lambda_.assign(lambda, lambda + m);
-  g_.assign(g, g + m);
-  objective_ = obj_value;
-}
-
-bool LapNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
-                                   Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                                   Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                                   const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
-  iterations_ = iter;
-  const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-  if (elapsed > setup_.wall_time_limit_s) {
-    stopped_by_time_ = true;
-    return false;
-  }
   return true;
 }
 

@@ -1,16 +1,14 @@
 #pragma once
-// The lap NLP as an Ipopt::TNLP: variable and row layout, sparsity built once, exact
-// derivatives from the templated pieces (lap_pieces.hpp), all buffers allocated in the
-// constructor so that no callback allocates. Internal to engine/lap; tests use it directly to
-// check every derivative block.
-#include <IpTNLP.hpp>
-
-#include <chrono>
+// The lap NLP as a SmoothNlp (solved through engine::IpoptAdapter): variable and row layout,
+// sparsity built once, exact derivatives from the templated pieces (lap_pieces.hpp), all buffers
+// allocated in the constructor so that no callback allocates. Internal to engine/lap; tests use it
+// directly to check every derivative block.
 #include <cstddef>
 #include <tuple>
 #include <vector>
 
 #include "engine/lap/lap_pieces.hpp"
+#include "engine/model/smooth_nlp.hpp"
 
 namespace pitwall::engine::lap {
 
@@ -75,47 +73,29 @@ struct NlpSetup {
   std::vector<double> x0;
   bool warm_start = false;
   std::vector<double> z_l0, z_u0, lambda0;
-  double wall_time_limit_s = 30.0;
 };
 
 template <typename P>
 concept LinearPiece = P::kLinear;
 
-class LapNlp : public Ipopt::TNLP {
+class LapNlp : public SmoothNlp {
  public:
   explicit LapNlp(NlpSetup setup);
 
-  // Ipopt::TNLP.
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override;
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
-                       Ipopt::Number* g_l, Ipopt::Number* g_u) override;
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda,
-                          Ipopt::Number* lambda) override;
-  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
-              Ipopt::Number& obj_value) override;
-  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
-                   Ipopt::Number* grad_f) override;
-  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
-              Ipopt::Number* g) override;
-  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
-                  Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol,
-                  Ipopt::Number* values) override;
-  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
-              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess,
-              Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override;
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
-                         const Ipopt::Number* g, const Ipopt::Number* lambda,
-                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
-                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
-  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
-                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
-                             Ipopt::Number d_norm, Ipopt::Number regularization_size,
-                             Ipopt::Number alpha_du, Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
-                             const Ipopt::IpoptData* ip_data,
-                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  // SmoothNlp (engine/model/smooth_nlp.hpp); Ipopt sees it through engine::IpoptAdapter.
+  NlpSizes sizes() const override;
+  void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const override;
+  void starting_point(double* x) const override;
+  bool starting_bound_multipliers(double* z_l, double* z_u) const override;
+  bool starting_row_multipliers(double* lambda) const override;
+  bool objective(const double* x, bool new_x, double& f) override;
+  bool objective_gradient(const double* x, bool new_x, double* grad_f) override;
+  bool constraints(const double* x, bool new_x, double* g) override;
+  void jacobian_structure(int* rows, int* cols) override;
+  bool jacobian_values(const double* x, bool new_x, double* values) override;
+  void hessian_structure(int* rows, int* cols) override;
+  bool hessian_values(const double* x, bool new_x, double obj_factor, const double* lambda,
+                      double* values) override;
 
   const NlpLayout& layout() const { return setup_.layout; }
   const NlpSetup& setup() const { return setup_; }
@@ -128,18 +108,6 @@ class LapNlp : public Ipopt::TNLP {
   // The objective's parts at x: the lap time and the penalty.
   double lap_time(const double* x) const;
   double penalty(const double* x) const;
-
-  // Results (after finalize_solution).
-  Ipopt::SolverReturn status() const { return status_; }
-  const std::vector<double>& x() const { return x_; }
-  const std::vector<double>& z_l() const { return z_l_; }
-  const std::vector<double>& z_u() const { return z_u_; }
-  const std::vector<double>& lambda() const { return lambda_; }
-  const std::vector<double>& g() const { return g_; }
-  double objective() const { return objective_; }
-  int iterations() const { return iterations_; }
-  double evaluation_seconds() const { return eval_seconds_; }
-  bool stopped_by_time_limit() const { return stopped_by_time_; }
 
  private:
   template <typename P>
@@ -187,14 +155,6 @@ class LapNlp : public Ipopt::TNLP {
   std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
   std::vector<int> battery_jac_dest_;  // E_b state terms: 2 per interval (E_i, E_{i+1})
   bool values_valid_ = false, derivatives_valid_ = false;
-
-  Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
-  std::vector<double> x_, z_l_, z_u_, lambda_, g_;
-  double objective_ = 0.0;
-  int iterations_ = 0;
-  double eval_seconds_ = 0.0;
-  bool stopped_by_time_ = false;
-  std::chrono::steady_clock::time_point start_;
 };
 
 }  // namespace pitwall::engine::lap

@@ -22,9 +22,9 @@ std::string mj(double j) {
 
 // The most violated row of Ipopt's final point, described for a person.
 std::string describe_violation(const LapProblem& p, const ProblemData& d, const LapNlp& nlp,
-                               const LapSolution& sol) {
+                               const NlpResult& result, const LapSolution& sol) {
   const NlpLayout& l = nlp.layout();
-  const auto& g = nlp.g();
+  const auto& g = result.g;
   const auto& lo = nlp.setup().g_l;
   const auto& hi = nlp.setup().g_u;
   int worst = -1;
@@ -96,9 +96,9 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
 struct IntervalState {
   double v0, v1, pf, w, kp, km, brakes;
 };
-IntervalState interval_state(const LapNlp& nlp, const Scales& sc, int i) {
+IntervalState interval_state(const LapNlp& nlp, const NlpResult& result, const Scales& sc, int i) {
   const NlpLayout& l = nlp.layout();
-  const auto& x = nlp.x();
+  const auto& x = result.x;
   const int j = (i + 1) % l.nodes;
   auto at = [&](int node, int slot) { return x[l.var(node, slot)]; };
   IntervalState s{};
@@ -116,12 +116,12 @@ IntervalState interval_state(const LapNlp& nlp, const Scales& sc, int i) {
 }  // namespace
 
 BrakeCheck check_brake_balance(const LapProblem& p, const Car& car, const ProblemData& d,
-                               const LapNlp& nlp) {
+                               const LapNlp& nlp, const NlpResult& result) {
   BrakeCheck out;
   const int n = nlp.layout().nodes;
   std::vector<double> v(n);
   for (int i = 0; i < n; ++i) {
-    const IntervalState s = interval_state(nlp, d.sc, i);
+    const IntervalState s = interval_state(nlp, result, d.sc, i);
     v[i] = s.v0;
     const double u = pu_rear_power_w(car, s.pf, s.w, s.kp, s.km);
     const double front = front_brake_power_w(d.bb, u, s.brakes);
@@ -133,11 +133,12 @@ BrakeCheck check_brake_balance(const LapProblem& p, const Car& car, const Proble
 }
 
 bool brake_balance_binds(const Car& car, const ProblemData& d,
-                         const std::vector<signed char>& regime, const LapNlp& nlp) {
+                         const std::vector<signed char>& regime, const LapNlp& nlp,
+                         const NlpResult& result) {
   constexpr double kActiveW = 1.0;
   for (int i = 0; i < nlp.layout().nodes; ++i) {
     if (regime[i] != kRegimeBraking) continue;
-    const IntervalState s = interval_state(nlp, d.sc, i);
+    const IntervalState s = interval_state(nlp, result, d.sc, i);
     if (s.brakes < kActiveW) continue;
     const double u = pu_rear_power_w(car, s.pf, s.w, s.kp, s.km);
     const double margin = front_brake_power_w(d.bb, u, s.brakes) -
@@ -148,10 +149,10 @@ bool brake_balance_binds(const Car& car, const ProblemData& d,
 }
 
 void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, const LapNlp& nlp,
-                 LapSolution& sol) {
+                 const NlpResult& result, LapSolution& sol) {
   const NlpLayout& l = nlp.layout();
   const Scales& sc = d.sc;
-  const auto& x = nlp.x();
+  const auto& x = result.x;
   const int n = l.nodes;
   const BrakeBalance& bb = d.bb;
 
@@ -167,7 +168,7 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
   double comp = 0.0, split = 0.0, interval_grip_max = 0.0;
   for (int i = 0; i < n; ++i) {
     const IntervalGeometry& g = d.geometry[i];
-    const IntervalState st = interval_state(nlp, sc, i);
+    const IntervalState st = interval_state(nlp, result, sc, i);
     const double v0 = st.v0, v1 = st.v1, pf = st.pf, w = st.w, kp = st.kp, km = st.km;
     const double brakes = st.brakes;
     const double dt = interval_time_s(v0, v1, g.ds_m);
@@ -212,7 +213,7 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
     // reported on the half-ellipse of that force's sign; the interval's own check at its mean
     // speed enters the maximum.
     const IntervalGeometry& gp = d.geometry[(i + n - 1) % n];
-    const double vm = interval_state(nlp, sc, (i + n - 1) % n).v0;
+    const double vm = interval_state(nlp, result, sc, (i + n - 1) % n).v0;
     const double f_p = propulsive_force_n(car, g, v0, v1, p.mass_kg);
     const double f_node = 0.5 * (propulsive_force_n(car, gp, vm, v0, p.mass_kg) + f_p);
     const double node_usage = grip_usage(car, f_node, v0, g.curvature0_per_m, p.mass_kg);
@@ -250,7 +251,7 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
   for (int i = 0; i < n; ++i)
     dg.max_grip_usage = std::max({dg.max_grip_usage, tr.grip_traction[i], tr.grip_braking[i]});
   {
-    const auto& g = nlp.g();
+    const auto& g = result.g;
     const auto& lo = nlp.setup().g_l;
     const auto& hi = nlp.setup().g_u;
     double worst = 0.0;
@@ -258,7 +259,7 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
     dg.max_constraint_violation = worst;
   }
 
-  const auto& lambda = nlp.lambda();
+  const auto& lambda = result.lambda;
   if (sol.converged()) {
     LapSensitivities& s = sol.sensitivities;
     s.valid = true;
@@ -272,8 +273,8 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
   }
 
   sol.warm_start.x = x;
-  sol.warm_start.z_l = nlp.z_l();
-  sol.warm_start.z_u = nlp.z_u();
+  sol.warm_start.z_l = result.z_l;
+  sol.warm_start.z_u = result.z_u;
   sol.warm_start.lambda = lambda;
   sol.warm_start.nodes = static_cast<std::size_t>(n);
   sol.warm_start.layout_key = l.key();
@@ -286,19 +287,19 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
       sol.reason = "converged to Ipopt's acceptable tolerance only: lap time " + fmt(t, 7) + " s";
       break;
     case LapStatus::kInfeasible:
-      sol.reason = "infeasible: " + describe_violation(p, d, nlp, sol);
+      sol.reason = "infeasible: " + describe_violation(p, d, nlp, result, sol);
       break;
     case LapStatus::kIterationLimit:
       sol.reason = "iteration limit reached after " + std::to_string(dg.iterations) +
-                   " iterations; at the last point: " + describe_violation(p, d, nlp, sol);
+                   " iterations; at the last point: " + describe_violation(p, d, nlp, result, sol);
       break;
     case LapStatus::kTimeLimit:
       sol.reason = "time limit reached after " + std::to_string(dg.iterations) +
-                   " iterations; at the last point: " + describe_violation(p, d, nlp, sol);
+                   " iterations; at the last point: " + describe_violation(p, d, nlp, result, sol);
       break;
     default:
       sol.reason = "numerical failure (Ipopt return code " + std::to_string(dg.ipopt_return_code) +
-                   "); at the last point: " + describe_violation(p, d, nlp, sol);
+                   "); at the last point: " + describe_violation(p, d, nlp, result, sol);
       break;
   }
 }

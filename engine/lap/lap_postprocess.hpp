@@ -1,7 +1,7 @@
 #pragma once
-// From Ipopt's final point to a LapSolution: physical trajectories, energy totals, residuals of
-// the constraints, sensitivities, the warm start, and a reason for every status (internal to
-// engine/lap).
+// From the solver's final point (NlpResult) to a LapSolution: physical trajectories, energy totals,
+// residuals of the constraints, sensitivities, the warm start, and a reason for every status
+// (internal to engine/lap).
 #include "engine/lap/lap_nlp.hpp"
 #include "engine/lap/lap_problem.hpp"
 #include "engine/lap/lap_setup.hpp"
@@ -17,15 +17,16 @@ struct BrakeCheck {
   std::vector<signed char> regime;
 };
 BrakeCheck check_brake_balance(const LapProblem& problem, const Car& effective_car,
-                               const ProblemData& data, const LapNlp& nlp);
+                               const ProblemData& data, const LapNlp& nlp, const NlpResult& result);
 
 // Whether (55) is active on any braking interval of a regime-fixed solution (within 1 W).
 bool brake_balance_binds(const Car& effective_car, const ProblemData& data,
-                         const std::vector<signed char>& regime, const LapNlp& nlp);
+                         const std::vector<signed char>& regime, const LapNlp& nlp,
+                         const NlpResult& result);
 
 // Fills everything but the Ipopt diagnostics already set by the caller; keeps sol.status and
 // writes sol.reason (for kInfeasible: the violated limit with its numbers).
 void postprocess(const LapProblem& problem, const Car& effective_car, const ProblemData& data,
-                 const LapNlp& nlp, LapSolution& sol);
+                 const LapNlp& nlp, const NlpResult& result, LapSolution& sol);
 
 }  // namespace pitwall::engine::lap

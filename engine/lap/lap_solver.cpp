@@ -11,6 +11,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <ctime>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -18,6 +19,7 @@
 #include "engine/lap/lap_nlp.hpp"
 #include "engine/lap/lap_postprocess.hpp"
 #include "engine/lap/lap_setup.hpp"
+#include "engine/model/ipopt_adapter.hpp"
 #include "engine/model/ipopt_capture.hpp"
 #include "engine/model/physics.hpp"
 
@@ -149,7 +151,8 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, bool warm
 
 // One Ipopt run on the NLP with the given brake regimes, from the guess or a warm start.
 struct Phase {
-  Ipopt::SmartPtr<lap::LapNlp> nlp;
+  std::unique_ptr<lap::LapNlp> nlp;
+  NlpResult result;  // of the solve (finalized = false when Ipopt reported no point)
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   double ipopt_s = 0.0;
   int iterations = 0;
@@ -182,9 +185,10 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
           "warm start ignored: it belongs to another track sampling, variant or switch set");
     }
   }
-  setup.wall_time_limit_s = time_limit_s;
 
-  out.nlp = new lap::LapNlp(std::move(setup));
+  out.nlp = std::make_unique<lap::LapNlp>(std::move(setup));
+  Ipopt::SmartPtr<IpoptAdapter> adapter =
+      new IpoptAdapter(*out.nlp, {.wall_time_limit_s = time_limit_s});
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   Ipopt::SmartPtr<IpoptCaptureJournal> capture;
   configure_ipopt(*app->Options(), options, out.warm, time_limit_s);
@@ -213,9 +217,10 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
   if (Ipopt::IsValid(capture))
     app->Jnlst()->AddJournal(Ipopt::SmartPtr<Ipopt::Journal>(Ipopt::GetRawPtr(capture)));
   const auto t_ipopt = Clock::now();
-  out.status = app->OptimizeTNLP(Ipopt::GetRawPtr(out.nlp));
+  out.status = app->OptimizeTNLP(Ipopt::GetRawPtr(adapter));
   out.ipopt_s = std::chrono::duration<double>(Clock::now() - t_ipopt).count();
-  out.iterations = out.nlp->iterations();
+  out.result = std::move(adapter->result());
+  out.iterations = out.result.iterations;
   if (auto stats = app->Statistics(); Ipopt::IsValid(stats))
     out.iterations = stats->IterationCount();
   if (Ipopt::IsValid(capture)) out.checker_text = capture->text;
@@ -275,7 +280,7 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   Phase phase =
       run_phase(problem, car, limits, data, options, regime, warm, options.max_cpu_time_s, sol);
   int iterations = phase.iterations;
-  double ipopt_s = phase.ipopt_s, eval_s = phase.nlp->evaluation_seconds();
+  double ipopt_s = phase.ipopt_s, eval_s = phase.result.evaluation_seconds;
   const bool phase1_converged =
       phase.status == Ipopt::Solve_Succeeded || phase.status == Ipopt::Solved_To_Acceptable_Level;
   auto converged = [](const Phase& ph) {
@@ -287,10 +292,10 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     const lap::NlpLayout to = lap::make_layout(static_cast<int>(problem.track.size()),
                                                lap::layout_rows(problem, limits, next_regime));
     WarmStart w;
-    w.x = ph.nlp->x();
-    w.z_l = ph.nlp->z_l();
-    w.z_u = ph.nlp->z_u();
-    w.lambda = lap::remap_row_values(ph.nlp->lambda(), ph.nlp->layout(), to);
+    w.x = ph.result.x;
+    w.z_l = ph.result.z_l;
+    w.z_u = ph.result.z_u;
+    w.lambda = lap::remap_row_values(ph.result.lambda, ph.nlp->layout(), to);
     w.layout_key = to.key();
     return w;
   };
@@ -302,34 +307,36 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   // If (55) binds nowhere, fuel is not burned against the brakes any more: solve again without
   // the coupling from here, and keep that solution when it passes the brake check.
   if (!regime.empty() && converged(phase) &&
-      !lap::brake_balance_binds(car, data, regime, *phase.nlp)) {
+      !lap::brake_balance_binds(car, data, regime, *phase.nlp, phase.result)) {
     const WarmStart from = warm_from(phase, {});
     Phase free = run_phase(problem, car, limits, data, options, {}, &from, time_left(), sol);
     iterations += free.iterations;
     ipopt_s += free.ipopt_s;
-    eval_s += free.nlp->evaluation_seconds();
-    if (converged(free) && lap::check_brake_balance(problem, car, data, *free.nlp).residual_w <=
-                               options.relaxation.brake_balance_tolerance_w) {
+    eval_s += free.result.evaluation_seconds;
+    if (converged(free) &&
+        lap::check_brake_balance(problem, car, data, *free.nlp, free.result).residual_w <=
+            options.relaxation.brake_balance_tolerance_w) {
       phase = std::move(free);
       regime.clear();
     }
   }
   if (problem.model.brake_balance && regime.empty() && phase1_converged) {
-    const lap::BrakeCheck check = lap::check_brake_balance(problem, car, data, *phase.nlp);
+    const lap::BrakeCheck check =
+        lap::check_brake_balance(problem, car, data, *phase.nlp, phase.result);
     if (check.residual_w > options.relaxation.brake_balance_tolerance_w) {
       regime = check.regime;
       const WarmStart from1 = warm_from(phase, regime);
       phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol);
       iterations += phase.iterations;
       ipopt_s += phase.ipopt_s;
-      eval_s += phase.nlp->evaluation_seconds();
+      eval_s += phase.result.evaluation_seconds;
       sol.diagnostics.brake_phases = 2;
     }
   }
   if (phase.init_failed) return sol;
 
   const lap::NlpLayout& layout = phase.nlp->layout();
-  sol.status = map_status(phase.status, phase.nlp->stopped_by_time_limit());
+  sol.status = map_status(phase.status, phase.result.stopped_by_time_limit);
   sol.diagnostics.ipopt_return_code = static_cast<int>(phase.status);
   sol.diagnostics.iterations = iterations;
   sol.diagnostics.ipopt_time_s = ipopt_s;
@@ -341,12 +348,12 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     sol.diagnostics.derivative_check_output = phase.checker_text;
     sol.diagnostics.derivative_check_errors = count_derivative_errors(phase.checker_text);
   }
-  if (phase.nlp->x().empty() || phase.nlp->status() == Ipopt::UNASSIGNED) {
+  if (!phase.result.finalized || phase.result.x.empty()) {
     if (sol.status == LapStatus::kOptimal) sol.status = LapStatus::kNumericalFailure;
     sol.reason = "Ipopt stopped before producing a point (return code " +
                  std::to_string(static_cast<int>(phase.status)) + ")";
   } else {
-    lap::postprocess(problem, car, data, *phase.nlp, sol);
+    lap::postprocess(problem, car, data, *phase.nlp, phase.result, sol);
     sol.warm_start.brake_regime = regime;
   }
   sol.diagnostics.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();

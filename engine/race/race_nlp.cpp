@@ -1,7 +1,5 @@
 #include "engine/race/race_nlp.hpp"
 
-#include <IpIpoptCalculatedQuantities.hpp>
-
 #include <algorithm>
 #include <cmath>
 
@@ -245,50 +243,43 @@ void RaceNlp::update(const double* x, bool new_x) {
   if (new_x || !have_pieces_ || !std::equal(cached_x_.begin(), cached_x_.end(), x)) pieces_at(x);
 }
 
-bool RaceNlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                           Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) {
-  n = s_.n;
-  m = s_.m;
-  nnz_jac_g = s_.nnz_jac;
-  nnz_h_lag = s_.nnz_hess;
-  index_style = C_STYLE;
-  return true;
+NlpSizes RaceNlp::sizes() const {
+  return {s_.n, s_.m, s_.nnz_jac, s_.nnz_hess};
 }
 
-bool RaceNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index,
-                              Ipopt::Number* g_l, Ipopt::Number* g_u) {
+void RaceNlp::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
   std::copy(s_.x_l.begin(), s_.x_l.end(), x_l);
   std::copy(s_.x_u.begin(), s_.x_u.end(), x_u);
   std::copy(s_.g_l.begin(), s_.g_l.end(), g_l);
   std::copy(s_.g_u.begin(), s_.g_u.end(), g_u);
+}
+
+void RaceNlp::starting_point(double* x) const {
+  std::copy(s_.x0.begin(), s_.x0.end(), x);
+}
+
+bool RaceNlp::starting_bound_multipliers(double* z_l, double* z_u) const {
+  if (s_.z_l0.empty()) return false;
+  std::copy(s_.z_l0.begin(), s_.z_l0.end(), z_l);
+  std::copy(s_.z_u0.begin(), s_.z_u0.end(), z_u);
   return true;
 }
 
-bool RaceNlp::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z,
-                                 Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index,
-                                 bool init_lambda, Ipopt::Number* lambda) {
-  if (init_x) std::copy(s_.x0.begin(), s_.x0.end(), x);
-  if (init_z) {
-    if (s_.z_l0.empty()) return false;
-    std::copy(s_.z_l0.begin(), s_.z_l0.end(), z_L);
-    std::copy(s_.z_u0.begin(), s_.z_u0.end(), z_U);
-  }
-  if (init_lambda) {
-    if (s_.lambda0.empty()) return false;
-    std::copy(s_.lambda0.begin(), s_.lambda0.end(), lambda);
-  }
+bool RaceNlp::starting_row_multipliers(double* lambda) const {
+  if (s_.lambda0.empty()) return false;
+  std::copy(s_.lambda0.begin(), s_.lambda0.end(), lambda);
   return true;
 }
 
-bool RaceNlp::eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj) {
+bool RaceNlp::objective(const double* x, bool, double& obj) {
   obj = 0.0;
   for (int i = 0; i < s_.laps; ++i)
     obj += x[s_.lap_var(i, kNominal)] + x[s_.lap_var(i, kCorrection)];
   return true;
 }
 
-bool RaceNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Number* grad) {
-  std::fill(grad, grad + n, 0.0);
+bool RaceNlp::objective_gradient(const double*, bool, double* grad) {
+  std::fill(grad, grad + s_.n, 0.0);
   for (int i = 0; i < s_.laps; ++i) {
     grad[s_.lap_var(i, kNominal)] = 1.0;
     grad[s_.lap_var(i, kCorrection)] = 1.0;
@@ -296,8 +287,7 @@ bool RaceNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Num
   return true;
 }
 
-bool RaceNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
-                     Ipopt::Number* g) {
+bool RaceNlp::constraints(const double* x, bool new_x, double* g) {
   update(x, new_x);
   for (int i = 0; i < s_.laps; ++i) {
     const int r = s_.row_offset[i];
@@ -316,38 +306,37 @@ bool RaceNlp::eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::In
   return true;
 }
 
-bool RaceNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
-                         Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
-                         Ipopt::Number* values) {
+void RaceNlp::jacobian_structure(int* iRow, int* jCol) {
   int k = 0;
-  if (values == nullptr) {
-    for (int i = 0; i < s_.laps; ++i) {
-      const int r = s_.row_offset[i];
-      const int rows[3] = {r, r + 1, r + 2};
-      const int cols[3][3] = {
-          {next_state(s_, i, kFuelUsed, kEndFuelUsed), s_.lap_var(i, kFuelUsed),
-           s_.lap_var(i, kFuel)},
-          {next_state(s_, i, kBattery, kEndBattery), s_.lap_var(i, kBattery),
-           s_.lap_var(i, kBatteryDelta)},
-          {next_state(s_, i, kMass, kEndMass), s_.lap_var(i, kMass), s_.lap_var(i, kFuel)}};
-      for (int d = 0; d < 3; ++d)
-        for (int c = 0; c < 3; ++c) {
-          iRow[k] = rows[d];
-          jCol[k++] = cols[d][c];
-        }
-      const int pieces = s_.nominal_rows[i] + s_.correction_rows[i];
-      for (int j = 0; j < pieces; ++j) {
-        const int rr = r + 3 + j;
+  for (int i = 0; i < s_.laps; ++i) {
+    const int r = s_.row_offset[i];
+    const int rows[3] = {r, r + 1, r + 2};
+    const int cols[3][3] = {
+        {next_state(s_, i, kFuelUsed, kEndFuelUsed), s_.lap_var(i, kFuelUsed),
+         s_.lap_var(i, kFuel)},
+        {next_state(s_, i, kBattery, kEndBattery), s_.lap_var(i, kBattery),
+         s_.lap_var(i, kBatteryDelta)},
+        {next_state(s_, i, kMass, kEndMass), s_.lap_var(i, kMass), s_.lap_var(i, kFuel)}};
+    for (int d = 0; d < 3; ++d)
+      for (int c = 0; c < 3; ++c) {
+        iRow[k] = rows[d];
+        jCol[k++] = cols[d][c];
+      }
+    const int pieces = s_.nominal_rows[i] + s_.correction_rows[i];
+    for (int j = 0; j < pieces; ++j) {
+      const int rr = r + 3 + j;
+      iRow[k] = rr;
+      jCol[k++] = s_.lap_var(i, j < s_.nominal_rows[i] ? kNominal : kCorrection);
+      for (int in = 0; in < 4; ++in) {
         iRow[k] = rr;
-        jCol[k++] = s_.lap_var(i, j < s_.nominal_rows[i] ? kNominal : kCorrection);
-        for (int in = 0; in < 4; ++in) {
-          iRow[k] = rr;
-          jCol[k++] = s_.input_var(i, in);
-        }
+        jCol[k++] = s_.input_var(i, in);
       }
     }
-    return true;
   }
+}
+
+bool RaceNlp::jacobian_values(const double* x, bool new_x, double* values) {
+  int k = 0;
   update(x, new_x);
   for (int i = 0; i < s_.laps; ++i) {
     const double dyn[9] = {1.0, -1.0, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0, s_.mass_per_mj};
@@ -364,21 +353,21 @@ bool RaceNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt
   return true;
 }
 
-bool RaceNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number, Ipopt::Index,
-                     const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* iRow,
-                     Ipopt::Index* jCol, Ipopt::Number* values) {
-  // The objective is linear; each epigraph row g = T - piece contributes -λ ∇²piece.
+// The objective is linear; each epigraph row g = T - piece contributes -λ ∇²piece.
+void RaceNlp::hessian_structure(int* iRow, int* jCol) {
   int k = 0;
-  if (values == nullptr) {
-    for (int i = 0; i < s_.laps; ++i)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b <= a; ++b) {
-          const int va = s_.input_var(i, a), vb = s_.input_var(i, b);
-          iRow[k] = std::max(va, vb);
-          jCol[k++] = std::min(va, vb);
-        }
-    return true;
-  }
+  for (int i = 0; i < s_.laps; ++i)
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b <= a; ++b) {
+        const int va = s_.input_var(i, a), vb = s_.input_var(i, b);
+        iRow[k] = std::max(va, vb);
+        jCol[k++] = std::min(va, vb);
+      }
+}
+
+bool RaceNlp::hessian_values(const double* x, bool new_x, double, const double* lambda,
+                             double* values) {
+  int k = 0;
   update(x, new_x);
   for (int i = 0; i < s_.laps; ++i) {
     const LapPieces& pc = pieces_[i];
@@ -391,24 +380,6 @@ bool RaceNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Nu
       for (int b = 0; b <= a; ++b) values[k++] = h(a, b) * kInputScale[a] * kInputScale[b];
   }
   return true;
-}
-
-void RaceNlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
-                                const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
-                                const Ipopt::Number*, const Ipopt::Number* lambda,
-                                Ipopt::Number obj_value, const Ipopt::IpoptData*,
-                                Ipopt::IpoptCalculatedQuantities* ip_cq) {
-  x_.assign(x, x + n);
-  z_l_.assign(z_L, z_L + n);
-  z_u_.assign(z_U, z_U + n);
-  lambda_.assign(lambda, lambda + m);
-  obj_ = obj_value;
-  if (ip_cq != nullptr) {
-    dual_inf_ = ip_cq->unscaled_curr_dual_infeasibility(Ipopt::NORM_MAX);
-    constr_viol_ = ip_cq->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX);
-    compl_ = ip_cq->unscaled_curr_complementarity(0.0, Ipopt::NORM_MAX);
-  }
-  finalized_ = true;
 }
 
 }  // namespace pitwall::engine::race

@@ -1,6 +1,6 @@
 #pragma once
-// Problem 1 as an Ipopt TNLP. Internal units: energies in MJ, masses in kg, times in s, so that
-// every variable and derivative is O(1e-3..1e2).
+// Problem 1 as a SmoothNlp (solved through engine::IpoptAdapter). Internal units: energies in MJ,
+// masses in kg, times in s, so that every variable and derivative is O(1e-3..1e2).
 //
 // Variables, per lap i (block of 7 at 7i):  ΔE_f, ΔE_b, T_nom, ΔT_b, E_f[i], E_b[i], m[i]
 //            after the last lap (at 7N):      E_f[N+1], E_b[N+1], m[N+1]
@@ -14,10 +14,9 @@
 // Bounds: the initial states (5), (8), (13) are fixed; (4), (6), (9)-(11), ΔT_b >= 0 (64) and
 // the map ranges are variable bounds. The Hessian of the Lagrangian couples only each lap's four
 // map inputs: 10 lower-triangle entries per lap.
-#include <IpTNLP.hpp>
-
 #include <vector>
 
+#include "engine/model/smooth_nlp.hpp"
 #include "engine/race/race_problem.hpp"
 #include "engine/race/race_solution.hpp"
 
@@ -58,45 +57,26 @@ NlpSetup build_nlp_setup(const RaceProblem& problem);
 // epigraph multipliers.
 bool apply_warm_start(NlpSetup& setup, const RaceWarmStart& warm);
 
-class RaceNlp : public Ipopt::TNLP {
+class RaceNlp : public SmoothNlp {
  public:
   explicit RaceNlp(NlpSetup setup);
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override;
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
-                       Ipopt::Number* g_l, Ipopt::Number* g_u) override;
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda,
-                          Ipopt::Number* lambda) override;
-  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
-              Ipopt::Number& obj_value) override;
-  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
-                   Ipopt::Number* grad_f) override;
-  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
-              Ipopt::Number* g) override;
-  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
-                  Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol,
-                  Ipopt::Number* values) override;
-  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
-              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess,
-              Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override;
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
-                         const Ipopt::Number* g, const Ipopt::Number* lambda,
-                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
-                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  // SmoothNlp (engine/model/smooth_nlp.hpp); Ipopt sees it through engine::IpoptAdapter.
+  NlpSizes sizes() const override;
+  void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const override;
+  void starting_point(double* x) const override;
+  bool starting_bound_multipliers(double* z_l, double* z_u) const override;
+  bool starting_row_multipliers(double* lambda) const override;
+  bool objective(const double* x, bool new_x, double& f) override;
+  bool objective_gradient(const double* x, bool new_x, double* grad_f) override;
+  bool constraints(const double* x, bool new_x, double* g) override;
+  void jacobian_structure(int* rows, int* cols) override;
+  bool jacobian_values(const double* x, bool new_x, double* values) override;
+  void hessian_structure(int* rows, int* cols) override;
+  bool hessian_values(const double* x, bool new_x, double obj_factor, const double* lambda,
+                      double* values) override;
 
   const NlpSetup& setup() const { return s_; }
-  bool finalized() const { return finalized_; }
-  const std::vector<double>& x() const { return x_; }
-  const std::vector<double>& z_l() const { return z_l_; }
-  const std::vector<double>& z_u() const { return z_u_; }
-  const std::vector<double>& lambda() const { return lambda_; }
-  double objective() const { return obj_; }
-  double dual_infeasibility() const { return dual_inf_; }
-  double constraint_violation() const { return constr_viol_; }
-  double complementarity() const { return compl_; }
 
   // The pieces of every lap at x (cached per point).
   const std::vector<LapPieces>& pieces_at(const double* x);
@@ -108,10 +88,6 @@ class RaceNlp : public Ipopt::TNLP {
   std::vector<LapPieces> pieces_;
   std::vector<double> cached_x_;  // the point pieces_ belong to
   bool have_pieces_ = false;
-  bool finalized_ = false;
-  std::vector<double> x_, z_l_, z_u_, lambda_;
-  double obj_ = 0.0;
-  double dual_inf_ = 0.0, constr_viol_ = 0.0, compl_ = 0.0;
 };
 
 }  // namespace pitwall::engine::race

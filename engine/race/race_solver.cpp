@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "engine/model/error.hpp"
+#include "engine/model/ipopt_adapter.hpp"
 #include "engine/model/ipopt_capture.hpp"
 #include "engine/model/ipopt_guard.hpp"
 #include "engine/race/race_bounds.hpp"
@@ -111,34 +112,35 @@ void set_options(Ipopt::OptionsList& o, const RaceOptions& opt, bool warm) {
   }
 }
 
-RaceWarmStart warm_from(const race::RaceNlp& nlp) {
+RaceWarmStart warm_from(const race::RaceNlp& nlp, const NlpResult& r) {
   const race::NlpSetup& s = nlp.setup();
   RaceWarmStart w;
   w.laps.resize(s.laps);
   for (int i = 0; i < s.laps; ++i) {
     for (int v = 0; v < RaceWarmStart::kLapVariables; ++v) {
       const int k = s.lap_var(i, v);
-      w.laps[i].x[v] = nlp.x()[k];
-      w.laps[i].z_l[v] = nlp.z_l()[k];
-      w.laps[i].z_u[v] = nlp.z_u()[k];
+      w.laps[i].x[v] = r.x[k];
+      w.laps[i].z_l[v] = r.z_l[k];
+      w.laps[i].z_u[v] = r.z_u[k];
     }
     const int rows = 3 + s.nominal_rows[i] + s.correction_rows[i];
-    w.laps[i].lambda.assign(nlp.lambda().begin() + s.row_offset[i],
-                            nlp.lambda().begin() + s.row_offset[i] + rows);
+    w.laps[i].lambda.assign(r.lambda.begin() + s.row_offset[i],
+                            r.lambda.begin() + s.row_offset[i] + rows);
   }
   for (int v = 0; v < RaceWarmStart::kEndVariables; ++v) {
     const int k = s.end_var(v);
-    w.x_end[v] = nlp.x()[k];
-    w.z_l_end[v] = nlp.z_l()[k];
-    w.z_u_end[v] = nlp.z_u()[k];
+    w.x_end[v] = r.x[k];
+    w.z_l_end[v] = r.z_l[k];
+    w.z_u_end[v] = r.z_u[k];
   }
   return w;
 }
 
 // The plan at the NLP's point: states as the NLP holds them (inside their bounds exactly).
-RacePlan plan_from(const RaceProblem& p, race::RaceNlp& nlp, double& epigraph_gap_s) {
+RacePlan plan_from(const RaceProblem& p, const race::RaceNlp& nlp, const NlpResult& r,
+                   double& epigraph_gap_s) {
   const race::NlpSetup& s = nlp.setup();
-  const std::vector<double>& x = nlp.x();
+  const std::vector<double>& x = r.x;
   std::vector<race::PlanState> states(p.lap_count() + 1);
   std::vector<Allocation> alloc(p.lap_count());
   for (int i = 0; i < p.lap_count(); ++i) {
@@ -199,7 +201,8 @@ RaceSolution solve_race(const RaceProblem& problem, const RaceOptions& options,
   sol.diagnostics.constraints = setup.m;
   sol.diagnostics.warm_started = warm_ok;
 
-  Ipopt::SmartPtr<race::RaceNlp> nlp = new race::RaceNlp(std::move(setup));
+  race::RaceNlp nlp(std::move(setup));
+  Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(nlp, {.kkt_residuals = true});
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   set_options(*app->Options(), options, warm_ok);
   if (!options.ipopt_options.empty()) {
@@ -221,7 +224,7 @@ RaceSolution solve_race(const RaceProblem& problem, const RaceOptions& options,
   }
 
   const auto t_ipopt = Clock::now();
-  const Ipopt::ApplicationReturnStatus rs = app->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
+  const Ipopt::ApplicationReturnStatus rs = app->OptimizeTNLP(Ipopt::GetRawPtr(adapter));
   sol.diagnostics.ipopt_time_s = std::chrono::duration<double>(Clock::now() - t_ipopt).count();
   sol.diagnostics.ipopt_return_code = static_cast<int>(rs);
   if (auto stats = app->Statistics(); Ipopt::IsValid(stats))
@@ -241,13 +244,14 @@ RaceSolution solve_race(const RaceProblem& problem, const RaceOptions& options,
     sol.reason = std::string("Ipopt stopped: ") + race_status_name(sol.status) + " (return code " +
                  std::to_string(static_cast<int>(rs)) + ")";
   }
-  if (nlp->finalized() && !nlp->x().empty()) {
-    sol.plan = plan_from(problem, *nlp, sol.diagnostics.epigraph_gap_s);
-    sol.warm = warm_from(*nlp);
-    sol.diagnostics.objective_s = nlp->objective();
-    sol.diagnostics.dual_infeasibility = nlp->dual_infeasibility();
-    sol.diagnostics.constraint_violation = nlp->constraint_violation();
-    sol.diagnostics.complementarity = nlp->complementarity();
+  const NlpResult& result = adapter->result();
+  if (result.finalized && !result.x.empty()) {
+    sol.plan = plan_from(problem, nlp, result, sol.diagnostics.epigraph_gap_s);
+    sol.warm = warm_from(nlp, result);
+    sol.diagnostics.objective_s = result.objective;
+    sol.diagnostics.dual_infeasibility = result.dual_infeasibility;
+    sol.diagnostics.constraint_violation = result.constraint_violation;
+    sol.diagnostics.complementarity = result.complementarity;
   } else if (sol.ok()) {
     sol.status = RaceStatus::kNumericalFailure;
     sol.reason = "Ipopt returned no point";
@@ -270,11 +274,11 @@ RaceKkt race_kkt_residuals(const RaceProblem& problem, const RaceSolution& solut
   const std::vector<double> z_l = s.z_l0, z_u = s.z_u0, lambda = s.lambda0;
   race::RaceNlp nlp(s);
   std::vector<double> grad(s.n), g(s.m), jac(s.nnz_jac);
-  std::vector<Ipopt::Index> rows(s.nnz_jac), cols(s.nnz_jac);
-  nlp.eval_grad_f(s.n, x.data(), true, grad.data());
-  nlp.eval_g(s.n, x.data(), true, s.m, g.data());
-  nlp.eval_jac_g(s.n, x.data(), false, s.m, s.nnz_jac, rows.data(), cols.data(), nullptr);
-  nlp.eval_jac_g(s.n, x.data(), false, s.m, s.nnz_jac, nullptr, nullptr, jac.data());
+  std::vector<int> rows(s.nnz_jac), cols(s.nnz_jac);
+  nlp.objective_gradient(x.data(), true, grad.data());
+  nlp.constraints(x.data(), true, g.data());
+  nlp.jacobian_structure(rows.data(), cols.data());
+  nlp.jacobian_values(x.data(), false, jac.data());
   std::vector<double> r = grad;
   for (int k = 0; k < s.nnz_jac; ++k) r[cols[k]] += jac[k] * lambda[rows[k]];
   for (int k = 0; k < s.n; ++k) {

@@ -67,11 +67,9 @@ struct Sizes {
   int n = 0, m = 0, nnz_jac = 0, nnz_h = 0;
 };
 
-Sizes sizes(LapNlp& nlp) {
-  Sizes s;
-  Ipopt::TNLP::IndexStyleEnum style;
-  nlp.get_nlp_info(s.n, s.m, s.nnz_jac, s.nnz_h, style);
-  return s;
+Sizes sizes(const LapNlp& nlp) {
+  const engine::NlpSizes z = nlp.sizes();
+  return {z.n, z.m, z.jacobian_nonzeros, z.hessian_nonzeros};
 }
 
 // A random point around the guess: squared speeds within +-20 %, controls random in a box, so
@@ -95,8 +93,8 @@ std::vector<double> random_point(const NlpSetup& setup, std::mt19937& rng) {
 std::vector<double> dense_jacobian(LapNlp& nlp, const Sizes& s, const std::vector<double>& x) {
   std::vector<int> rows(s.nnz_jac), cols(s.nnz_jac);
   std::vector<double> vals(s.nnz_jac);
-  nlp.eval_jac_g(s.n, x.data(), true, s.m, s.nnz_jac, rows.data(), cols.data(), nullptr);
-  nlp.eval_jac_g(s.n, x.data(), true, s.m, s.nnz_jac, nullptr, nullptr, vals.data());
+  nlp.jacobian_structure(rows.data(), cols.data());
+  nlp.jacobian_values(x.data(), true, vals.data());
   std::vector<double> dense(static_cast<std::size_t>(s.m) * s.n, 0.0);
   for (int k = 0; k < s.nnz_jac; ++k) dense[rows[k] * s.n + cols[k]] += vals[k];
   return dense;
@@ -106,7 +104,7 @@ std::vector<double> dense_jacobian(LapNlp& nlp, const Sizes& s, const std::vecto
 std::vector<double> lagrangian_gradient(LapNlp& nlp, const Sizes& s, const std::vector<double>& x,
                                         double sigma, const std::vector<double>& lambda) {
   std::vector<double> grad(s.n);
-  nlp.eval_grad_f(s.n, x.data(), true, grad.data());
+  nlp.objective_gradient(x.data(), true, grad.data());
   for (double& g : grad) g *= sigma;
   const auto jac = dense_jacobian(nlp, s, x);
   for (int r = 0; r < s.m; ++r)
@@ -118,10 +116,8 @@ std::vector<double> dense_hessian(LapNlp& nlp, const Sizes& s, const std::vector
                                   double sigma, const std::vector<double>& lambda) {
   std::vector<int> rows(s.nnz_h), cols(s.nnz_h);
   std::vector<double> vals(s.nnz_h);
-  nlp.eval_h(s.n, x.data(), true, sigma, s.m, lambda.data(), true, s.nnz_h, rows.data(),
-             cols.data(), nullptr);
-  nlp.eval_h(s.n, x.data(), true, sigma, s.m, lambda.data(), true, s.nnz_h, nullptr, nullptr,
-             vals.data());
+  nlp.hessian_structure(rows.data(), cols.data());
+  nlp.hessian_values(x.data(), true, sigma, lambda.data(), vals.data());
   std::vector<double> dense(static_cast<std::size_t>(s.n) * s.n, 0.0);
   for (int k = 0; k < s.nnz_h; ++k) {
     EXPECT_GE(rows[k], cols[k]) << "Hessian entries must be in the lower triangle";
@@ -151,9 +147,9 @@ TEST_P(DerivativesTest, JacobianMatchesFiniteDifferences) {
       const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
       const double xk = x[k];
       x[k] = xk + h;
-      nlp.eval_g(s.n, x.data(), true, s.m, gp.data());
+      nlp.constraints(x.data(), true, gp.data());
       x[k] = xk - h;
-      nlp.eval_g(s.n, x.data(), true, s.m, gm.data());
+      nlp.constraints(x.data(), true, gm.data());
       x[k] = xk;
       for (int r = 0; r < s.m; ++r) {
         const double fd = (gp[r] - gm[r]) / (2.0 * h);
@@ -175,15 +171,15 @@ TEST_P(DerivativesTest, ObjectiveGradientMatchesFiniteDifferences) {
   std::mt19937 rng(11);
   std::vector<double> x = random_point(setup, rng);
   std::vector<double> grad(s.n);
-  nlp.eval_grad_f(s.n, x.data(), true, grad.data());
+  nlp.objective_gradient(x.data(), true, grad.data());
   for (int k = 0; k < s.n; ++k) {
     const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
     const double xk = x[k];
     double fp = 0.0, fm = 0.0;
     x[k] = xk + h;
-    nlp.eval_f(s.n, x.data(), true, fp);
+    nlp.objective(x.data(), true, fp);
     x[k] = xk - h;
-    nlp.eval_f(s.n, x.data(), true, fm);
+    nlp.objective(x.data(), true, fm);
     x[k] = xk;
     const double fd = (fp - fm) / (2.0 * h);
     EXPECT_LT(std::abs(fd - grad[k]) / scale_of(fd, grad[k]), 1e-7) << "column " << k;
@@ -251,8 +247,8 @@ TEST_P(DerivativesTest, MassDerivativeMatchesFiniteDifferences) {
     LapNlp n2(other);
     double f = 0.0;
     std::vector<double> g(s.m);
-    n2.eval_f(s.n, x.data(), true, f);
-    n2.eval_g(s.n, x.data(), true, s.m, g.data());
+    n2.objective(x.data(), true, f);
+    n2.constraints(x.data(), true, g.data());
     double total = 0.5 * f;
     for (int r = 0; r < s.m; ++r) total += lambda[r] * g[r];
     return total;
