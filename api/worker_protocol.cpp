@@ -87,8 +87,8 @@ void run_lap_chain(const json& task, std::ostream& out) {
       nominal.fuel_j = problem.fuel_j;
       nominal.battery_delta_j = problem.battery_delta_j;
       nominal.mass_kg = problem.mass_kg;
-      nominal.solution =
-          engine::solve_lap(free, options, warm_nominal.empty() ? nullptr : &warm_nominal);
+      nominal.solution = engine::solve_lap(free, line_nominal_options(options),
+                                           warm_nominal.empty() ? nullptr : &warm_nominal);
       nominal.seconds = elapsed();
       if (nominal.solution.converged()) {
         warm_nominal = nominal.solution.warm_start;
@@ -185,6 +185,13 @@ bool is_infeasible(const engine::InputError& e) {
 }
 
 }  // namespace
+
+engine::LapOptions line_nominal_options(const engine::LapOptions& point_options) {
+  engine::LapOptions o = point_options;
+  o.max_iterations *= 3;
+  o.max_cpu_time_s *= 3.0;
+  return o;
+}
 
 json lap_chain_task(const json& setup, const engine::LapOptions& options,
                     const std::vector<GridPoint>& points, bool nominal_answers_inactive_bounds) {

@@ -45,6 +45,11 @@ void handle_worker_task(const std::string& line, std::ostream& out);
 // bounds stay inactive that lap is the point's solution and no bounded solve runs
 // (engine/lap/battery_bounds.hpp). Post-evaluation chains (one lap each) leave it off: there
 // it would add a solve wherever a bound binds.
+// The budget of a battery line's nominal solve: three times a point's, since it answers up to
+// every point of the line (a failed one leaves them all to bounded solves, which on the rising
+// branch fail the same way at twice the cost).
+engine::LapOptions line_nominal_options(const engine::LapOptions& point_options);
+
 nlohmann::json lap_chain_task(const nlohmann::json& setup, const engine::LapOptions& options,
                               const std::vector<GridPoint>& points,
                               bool nominal_answers_inactive_bounds = false);

@@ -196,8 +196,8 @@ GridCost grid_cost(const char* grid_name, bool solve_lines) {
       problem.battery_delta_j = first.battery_delta_j;
       problem.mass_kg = first.mass_kg;
       problem.variant.battery_path_bounds = false;
-      const auto sol =
-          pitwall::engine::solve_lap(problem, in.options, warm.empty() ? nullptr : &warm);
+      const auto sol = pitwall::engine::solve_lap(
+          problem, pitwall::api::line_nominal_options(in.options), warm.empty() ? nullptr : &warm);
       if (sol.converged()) {
         warm = sol.warm_start;
         inactive = pitwall::engine::inactive_battery_bounds_range(sol, window_j);
