@@ -1,9 +1,10 @@
 // End-to-end test of the dashboard (issue 7): a real `pitwall serve` on loopback with a fresh
 // database, lap-time maps written by openapi_synthetic_map into its cache (a real map build takes
-// hours; a tiny one is built through the page to watch its job), and Debian's Chromium driven
-// headless by playwright-core (no browser download). Checks what a strategy engineer would:
-// plan totals on the page equal the API's, a validation error sits next to its field, three
-// MPC laps update the plan, the static files' headers, and takes a screenshot of every view.
+// hours; a tiny one is built through the page to watch its job; the shipped maps of the same ids
+// are hidden from it), and Debian's Chromium driven headless by playwright-core (no browser
+// download). Checks what a strategy engineer would: plan totals on the page equal the API's, a
+// validation error sits next to its field, three MPC laps update the plan, the static files'
+// headers, and takes a screenshot of every view.
 //
 //   node tests/dashboard/e2e.mjs --pitwall build/x/cli/pitwall \
 //        --synthetic-map build/x/tests/openapi_synthetic_map [--out build/x/dashboard-screenshots] [--keep]
@@ -71,12 +72,22 @@ const outDir = path.resolve(args.out || path.join(process.cwd(), 'dashboard-scre
 fs.mkdirSync(outDir, { recursive: true });
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'pitwall-dashboard-'));
 const cache = path.join(tmp, 'cache');
-const env = { ...process.env, PITWALL_CACHE_DIR: cache, OPENBLAS_NUM_THREADS: '1' };
+// The synthetic maps have the inputs, hence the ids, of the maps shipped in data/maps, which the
+// server searches first: it gets a data folder of symlinks to data/ but maps/ (removed with tmp;
+// rmSync removes the links, not what they point to).
+const data = path.join(tmp, 'data');
+fs.mkdirSync(data);
+for (const name of fs.readdirSync(path.join(repo, 'data'))) {
+  if (name !== 'maps') fs.symlinkSync(path.join(repo, 'data', name), path.join(data, name));
+}
+const env = { ...process.env, PITWALL_CACHE_DIR: cache, PITWALL_DATA_DIR: data, OPENBLAS_NUM_THREADS: '1' };
 
 // ---- Maps: the synthetic Bahrain maps (nominal, in-lap, out-lap) in the server's cache.
 const synth = spawnSync(args['synthetic-map'], [path.join(cache, 'maps')], { env, encoding: 'utf8' });
 if (synth.status !== 0) fatal(`openapi_synthetic_map failed: ${synth.stderr}`);
-const mapIds = Object.fromEntries(synth.stdout.trim().split('\n').map((l) => l.split(' ').slice(0, 2)));
+const synthLines = synth.stdout.trim().split('\n').map((l) => l.split(' '));
+const mapIds = Object.fromEntries(synthLines.map((w) => w.slice(0, 2)));
+const mapFiles = Object.fromEntries(synthLines.map((w) => [w[0], w.slice(2).join(' ')]));
 if (!mapIds.nominal) fatal(`openapi_synthetic_map printed no nominal map: ${synth.stdout}`);
 
 // ---- The server, on a free loopback port, with one solver worker.
@@ -169,6 +180,20 @@ const num = (text) => Number(String(text).match(/-?\d+(\.\d+)?(e-?\d+)?/)[0]);
     const r = await rawGet(p);
     check(`${p} is refused`, r.status === 404 && !r.body.includes('root:') && !r.body.includes('namespace'), `${r.status}`);
   }
+}
+
+// ---- The server serves the test's maps, not the shipped ones of the same ids.
+for (const variant of ['nominal', 'in-lap', 'out-lap']) {
+  const posted = await apiPost('/v1/maps', { track: 'bahrain', car: 'f1-2021', regulations: 'f1-2014-2021', variant }); // its default grid
+  if (posted.status === 202) {
+    await fetch(`${base}/v1/jobs/${posted.body.job?.id}/cancel`, { method: 'POST' }); // never leave an hours-long build running
+  }
+  const got = posted.status === 200 ? await fetch(`${base}/v1/maps/${posted.body.id}/download`) : null;
+  const served = got?.ok ? await got.json() : null;
+  const own = JSON.parse(fs.readFileSync(mapFiles[variant], 'utf8'));
+  check(`the ${variant} map served is the synthetic one, not the shipped data/maps one`,
+    posted.body.id === mapIds[variant] && JSON.stringify(served) === JSON.stringify(own),
+    `POST ${posted.status} ${posted.body.id}; made by ${served?.provenance?.software} ${served?.provenance?.solver}`);
 }
 
 // ---- The browser.

@@ -23,7 +23,10 @@ Two steps, both failing the test on any problem:
 
 Plans, sweeps and MPC sessions need lap-time maps; building a real one takes hours, so the test
 writes synthetic maps (the openapi_synthetic_map tool, as tests/race_api does) into the
-server's cache directory, where the race use cases find them by their inputs.
+server's cache directory, where the race use cases find them by their inputs. They have the
+inputs, hence the ids, of the maps shipped in data/maps, which the server searches first: the
+servers run with PITWALL_DATA_DIR set to a copy of data/ without maps/ (symlinks, in the
+temporary folder), and the nominal map the server downloads must be the synthetic one.
 
 Usage:
   conformance.py --pitwall build/x/cli/pitwall --spec openapi.yaml \
@@ -348,6 +351,7 @@ class Checker:
         self.exercised = set()
         self.calls = 0
         self.server_pid = None
+        self.synthetic = {}  # variant -> (map id, file) of openapi_synthetic_map
         self.processes = set()
         self.templates = []
         for template, method, _, _ in operations(spec):
@@ -748,6 +752,18 @@ def exercise(c, spec_bytes, timing):
     if map_id:
         c.call("GET", f"/v1/maps/{map_id}", expect={200})
         r = c.call("GET", f"/v1/maps/{map_id}/download", expect={200})
+        # The synthetic map has the id of the shipped data/maps/bahrain-default.json: the
+        # server must serve the test's map, else the plans below run on the shipped one.
+        own = c.synthetic.get("nominal")
+        if own and own[0] != map_id:
+            c.fail(f"POST /v1/maps {map_req} answered map {map_id}, not the synthetic {own[0]}")
+        elif own and r is not None and r.status == 200:
+            with open(own[1], encoding="utf-8") as f:
+                if r.json() != json.load(f):
+                    prov = r.json().get("provenance") or {}
+                    c.fail(f"GET /v1/maps/{map_id}/download is not the synthetic map the test "
+                           f"wrote but one made by {prov.get('software')} {prov.get('solver')}: "
+                           "the shipped data/maps are visible to the server")
         c.call("POST", f"/v1/maps/{map_id}/eval",
                {"points": [{"fuel_mj": 83.8, "battery_mj": 0.0, "mass_kg": 807.0,
                             "battery_init_mj": 2.0},
@@ -948,6 +964,19 @@ def overload(args, spec, env, tmp):
     return c
 
 
+def data_dir_without_maps(dest):
+    """The repository's data/ without maps/: `dest` gets a symlink to every other entry. The
+    synthetic maps have the inputs, hence the ids, of the shipped data/maps ones, and the server
+    searches data/maps first: with the shipped maps visible it would serve those instead."""
+    source = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data")
+    source = os.path.realpath(source)
+    os.makedirs(dest)
+    for name in os.listdir(source):
+        if name != "maps":
+            os.symlink(os.path.join(source, name), os.path.join(dest, name))
+    return dest
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--pitwall", help="the pitwall binary")
@@ -977,15 +1006,23 @@ def main():
     tmp = tempfile.mkdtemp(prefix="pitwall-openapi-")
     cache = os.path.join(tmp, "cache")
     os.makedirs(os.path.join(cache, "maps"))
-    env = dict(os.environ, PITWALL_CACHE_DIR=cache, OPENBLAS_NUM_THREADS="1")
+    # Both servers (and their workers) see only the test's maps: a fresh cache, and a data
+    # folder without the shipped maps. rmtree removes the symlinks, not what they point to.
+    env = dict(os.environ, PITWALL_CACHE_DIR=cache, OPENBLAS_NUM_THREADS="1",
+               PITWALL_DATA_DIR=data_dir_without_maps(os.path.join(tmp, "data")))
+    synthetic = {}  # variant -> (map id, file)
     if args.synthetic_map:
         out = subprocess.run([args.synthetic_map, os.path.join(cache, "maps")], env=env,
                              capture_output=True, text=True, timeout=60)
         if out.returncode != 0:
             log(f"FAIL openapi_synthetic_map: {out.stderr.strip()}")
+            shutil.rmtree(tmp, ignore_errors=True)
             return 1
         if args.verbose:
             log(out.stdout.strip())
+        for line in out.stdout.splitlines():
+            variant, map_id, path = line.split(" ", 2)
+            synthetic[variant] = (map_id, path)
     port = free_port()
     server_log = open(os.path.join(tmp, "server.log"), "wb")
     cmd = [args.pitwall, "serve", "--host", "127.0.0.1", "--port", str(port), "--db",
@@ -996,6 +1033,7 @@ def main():
     client = Client("127.0.0.1", port, token=TOKEN)
     checker = Checker(spec, client, args.verbose)
     checker.server_pid = proc.pid
+    checker.synthetic = synthetic
     timing = {}
     try:
         if not wait_ready(client, proc, 20):

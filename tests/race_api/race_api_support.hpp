@@ -23,6 +23,7 @@
 #include "api/race_setup.hpp"
 #include "engine/map/map_fit.hpp"
 #include "engine/map/synthetic.hpp"
+#include "tests/support/isolated_data_dir.hpp"
 
 namespace pitwall::race_api_test {
 
@@ -104,15 +105,8 @@ inline const MapFiles& map_files() {
     const auto cache = f.dir / "cache";
     std::filesystem::create_directories(cache);
     ::setenv("PITWALL_CACHE_DIR", cache.c_str(), 1);
-    const auto data = f.dir / "data";
-    std::filesystem::create_directories(data);
-    for (const auto& e :
-         std::filesystem::directory_iterator(std::filesystem::path(PITWALL_SOURCE_DIR) / "data")) {
-      const auto link = data / e.path().filename();
-      if (e.is_directory() && e.path().filename() != "maps" && !std::filesystem::is_symlink(link))
-        std::filesystem::create_directory_symlink(e.path(), link);
-    }
-    ::setenv("PITWALL_DATA_DIR", data.c_str(), 1);
+    // Set before any server or CLI process is started: they inherit it.
+    testing::use_data_dir_without_maps(f.dir / "data");
     return f;
   }();
   return files;

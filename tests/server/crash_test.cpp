@@ -1,7 +1,8 @@
 // Durability: `pitwall serve` (the real binary, a child process) is SIGKILLed in the middle of
 // a map build job; restarted on the same database it finds the job, resumes it from the
 // points already stored without solving any of them again, finishes, and both database files
-// pass PRAGMA integrity_check. SIGTERM then shuts it down cleanly.
+// pass PRAGMA integrity_check. SIGTERM then shuts it down cleanly. The child servers inherit
+// the test's environment, without the shipped maps (checked).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -52,8 +53,10 @@ ServeProcess start_serve(const fs::path& dir) {
 }
 
 TEST(ServiceCrash, SigkilledMapBuildResumesWithoutRecomputingStoredPoints) {
-  const auto& files = race_api_test::map_files();  // a fresh PITWALL_CACHE_DIR
-  const auto dir = files.dir / "crash";
+  // A fresh PITWALL_CACHE_DIR holding the synthetic map, and a PITWALL_DATA_DIR without the
+  // shipped maps: set in this process before the fork, so the servers inherit them.
+  const auto own_map = put_synthetic_map_in_cache();
+  const auto dir = race_api_test::map_files().dir / "crash";
   fs::remove_all(dir);
   fs::create_directories(dir);
 
@@ -61,6 +64,8 @@ TEST(ServiceCrash, SigkilledMapBuildResumesWithoutRecomputingStoredPoints) {
   ASSERT_GT(first.port, 0) << "pitwall serve did not start";
   httplib::Client c("127.0.0.1", first.port);
   c.set_read_timeout(60, 0);
+  // The child server sees the test's map, not the shipped one of the same id.
+  EXPECT_EQ(shipped_map_shadows_own(c, own_map), "");
   const json body = {{"track", "bahrain"}, {"grid", tiny_grid()}, {"step_m", 25}};
   auto r = c.Post("/v1/maps", body.dump(), "application/json");
   ASSERT_TRUE(r);

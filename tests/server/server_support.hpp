@@ -3,7 +3,8 @@
 // an ephemeral port, a temporary database and real `pitwall worker` processes (PITWALL_CLI_PATH),
 // plus a raw-socket client for requests httplib::Client would not send (chunked, lying
 // Content-Length). The synthetic Bahrain map of the race API tests is put in the cache, so race
-// plans find it by their inputs.
+// plans find it by their inputs; the shipped maps (data/maps) are hidden from the test process
+// and every process it starts (tests/support/isolated_data_dir.hpp, via race_api_support.hpp).
 // Eigen first: httplib.h pulls in <resolv.h>, whose _res macro breaks Eigen's headers.
 #include "tests/race_api/race_api_support.hpp"
 
@@ -15,6 +16,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
@@ -31,21 +33,66 @@ namespace pitwall::server_test {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+// The inputs of the shipped data/maps/bahrain-default.json (the defaults of POST /v1/maps).
+inline json shipped_map_inputs() {
+  return {{"track", "bahrain"},
+          {"car", "f1-2021"},
+          {"regulations", "f1-2014-2021"},
+          {"grid", "default"},
+          {"variant", "nominal"}};
+}
+
+// Writes the synthetic nominal Bahrain map where resolve_race looks it up by its inputs (the
+// cache of race_api_test::map_files(), which also sets PITWALL_CACHE_DIR and a PITWALL_DATA_DIR
+// without the shipped maps, inherited by every server and worker process started after it).
+// Its inputs, hence its id, are those of the shipped bahrain-default map. Returns its file.
+inline fs::path put_synthetic_map_in_cache() {
+  const auto maps = race_api_test::map_files().dir / "cache" / "maps";
+  fs::create_directories(maps);
+  return race_api_test::write_map(maps, "bahrain-nominal-by-inputs",
+                                  race_api_test::provenance("bahrain", "f1-2021", "nominal"));
+}
+
+// Empty when the server behind `c` answers the shipped map's inputs with `own` (the map the test
+// wrote), else what went wrong: with the shipped data/maps visible to the server, it finds that
+// map first and serves it instead. Cancels the build job a 202 would have started.
+inline std::string shipped_map_shadows_own(httplib::Client& c, const fs::path& own) {
+  const auto r = c.Post("/v1/maps", shipped_map_inputs().dump(), "application/json");
+  if (!r) return "POST /v1/maps: no answer";
+  const auto answer = json::parse(r->body, nullptr, false);
+  if (!answer.is_object()) return "POST /v1/maps: not a JSON object: " + r->body;
+  if (r->status == 202) {
+    const auto job = answer.value("job", json::object());
+    const std::string job_id = job.is_object() ? job.value("id", "") : "";
+    c.Post(("/v1/jobs/" + job_id + "/cancel").c_str(), "", "application/json");
+    return "POST /v1/maps: 202, the test's map was not found (build job cancelled)";
+  }
+  if (r->status != 200) return "POST /v1/maps: " + std::to_string(r->status) + " " + r->body;
+  const std::string id = answer.value("id", "");
+  const auto d = c.Get(("/v1/maps/" + id + "/download").c_str());
+  if (!d || d->status != 200) return "GET /v1/maps/" + id + "/download failed";
+  std::ifstream in(own);
+  const auto served = json::parse(d->body, nullptr, false);
+  if (served != json::parse(in, nullptr, false)) {
+    const auto prov = served.value("provenance", json::object());
+    return "map " + id + " served is not the test's " + own.string() + " but one made by " +
+           prov.value("software", "?") + " " + prov.value("solver", "?");
+  }
+  return "";
+}
+
 struct TestServer {
   fs::path dir;
+  fs::path own_map;  // the synthetic nominal map, found by the shipped map's inputs
   std::unique_ptr<server::Server> server;
   std::thread thread;
   int port = -1;
 
   explicit TestServer(const std::string& name, std::size_t workers = 2, std::size_t queue = 2,
                       const std::string& token = "") {
-    // Sets PITWALL_CACHE_DIR to a fresh cache; the map goes where resolve_race looks.
-    const auto& files = race_api_test::map_files();
-    const auto maps = files.dir / "cache" / "maps";
-    fs::create_directories(maps);
-    race_api_test::write_map(maps, "bahrain-nominal-by-inputs",
-                             race_api_test::provenance("bahrain", "f1-2021", "nominal"));
-    dir = files.dir / name;
+    // Before the server and its workers start: they inherit the isolated environment.
+    own_map = put_synthetic_map_in_cache();
+    dir = race_api_test::map_files().dir / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     server::ServerConfig c;

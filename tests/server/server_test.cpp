@@ -1,8 +1,11 @@
 // The HTTP service end to end: a real server on a loopback port with real solver worker
 // processes. Ops endpoints, every error class (malformed, unknown id, media type, too large,
 // chunked and length-less bodies, fields out of range named by JSON pointer, physically
-// impossible), a lap solved in a worker, a plan cached by its inputs, a full queue, job cancel.
+// impossible), a lap solved in a worker, a plan cached by its inputs, a full queue, job cancel,
+// and that the shipped maps are hidden from the tests.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 // First: it includes Eigen before httplib.h (see there).
 #include "tests/server/server_support.hpp"
@@ -220,6 +223,18 @@ TEST_F(ServiceTest, AnEqualPlanReturnsTheSameIdWithoutRecomputing) {
 
   auto list = body_json(srv().client().Get("/v1/plans"));
   EXPECT_EQ(list["items"].size(), 1u);
+}
+
+// The fixture's synthetic map has the id of the shipped bahrain-default map; the server must
+// serve the synthetic one (tests/support/isolated_data_dir.hpp hides data/maps), else every
+// plan of these tests would run on whatever map is shipped.
+TEST_F(ServiceTest, TheShippedMapsAreHiddenFromTheTests) {
+  const auto ids = testing::shipped_map_ids();
+  const std::string own = race_api_test::provenance("bahrain", "f1-2021", "nominal")["map_id"];
+  EXPECT_NE(std::find(ids.begin(), ids.end(), own), ids.end())
+      << "no shipped map has the synthetic map's id " << own << ": this check proves nothing";
+  auto c = srv().client();
+  EXPECT_EQ(shipped_map_shadows_own(c, srv().own_map), "");
 }
 
 TEST_F(ServiceTest, AFuelLoadThatCannotFinishIs422WithTheMinimum) {
