@@ -595,6 +595,8 @@ paths:
               schema: {$ref: "#/components/schemas/PlanObject"}
         "200":
           description: An equal plan was computed before.
+          headers:
+            X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/PlanObject"}
@@ -640,6 +642,8 @@ paths:
       responses:
         "200":
           description: The plan (status `pending` while a post-evaluation runs).
+          headers:
+            X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/PlanObject"}
@@ -668,6 +672,8 @@ paths:
               schema: {$ref: "#/components/schemas/SweepObject"}
         "200":
           description: An equal sweep was computed before.
+          headers:
+            X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/SweepObject"}
@@ -706,6 +712,8 @@ paths:
       responses:
         "200":
           description: The sweep.
+          headers:
+            X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/SweepObject"}
@@ -996,6 +1004,11 @@ components:
     Location:
       description: The URL of the stored object or job.
       schema: {type: string}
+    CacheStatus:
+      description: >-
+        `hit` when the answer came from the server's in-memory cache of finished plans and sweeps
+        (the same bytes the stored object serialises to), `miss` when it was read from the store.
+      schema: {type: string, enum: [hit, miss]}
     RetryAfter:
       description: Seconds to wait before retrying.
       required: true

@@ -24,7 +24,7 @@ struct ServerConfig {
   std::vector<std::string> worker_argv;  // {"/path/pitwall", "worker"}
   std::size_t workers = 0;               // solver worker processes; 0: one per core
   std::size_t queue_limit = 16;          // compute tasks that may wait
-  std::size_t http_threads = 0;          // 0: workers + queue_limit + 8 (waiting requests hold one)
+  std::size_t http_threads = 0;          // 0: workers + queue_limit + 64 (server.cpp says why)
   std::size_t job_threads = 1;           // durable jobs run at once (each holds a compute slot)
   double lap_time_limit_default_s = 30.0;
   double lap_time_limit_max_s = 120.0;
@@ -33,6 +33,9 @@ struct ServerConfig {
   std::string token;                 // non-empty: writes need "Authorization: Bearer <token>"
   std::string openapi_path;          // empty: the repository's openapi.yaml
   RequestLimits limits;
+  // Serialised answers of stored plans and sweeps kept in memory (server/response_cache.hpp);
+  // 0: none.
+  std::size_t response_cache_bytes = 32u << 20;
   std::ostream* log = nullptr;  // JSON log lines; nullptr: none
 };
 

@@ -24,8 +24,11 @@ Context::Context(const ServerConfig& c)
     : config(c),
       files_dir(files_dir_of(c)),
       store(c.db_path),
+      responses(c.response_cache_bytes),
       compute(c.worker_argv, worker_count(c), c.queue_limit, metrics),
       jobs(std::make_unique<JobRunner>(*this, c.job_threads)) {
+  store.set_object_listener(
+      [this](const std::string& kind, const std::string& id) { responses.invalidate(kind, id); });
   // Paths under these never reach a client (objects.hpp's public_document).
   add_private_root(files_dir);
   try {
@@ -58,6 +61,12 @@ Metrics::Gauges Context::gauges() {
   g.queue_running = compute.running();
   g.queue_capacity = compute.capacity();
   g.workers = compute.workers();
+  const auto cache = responses.stats();
+  g.response_cache_hits = cache.hits;
+  g.response_cache_misses = cache.misses;
+  g.response_cache_evictions = cache.evictions;
+  g.response_cache_entries = cache.entries;
+  g.response_cache_bytes = cache.bytes;
   return g;
 }
 

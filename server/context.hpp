@@ -1,6 +1,6 @@
 #pragma once
 // What every route handler and the job runner share: configuration, the database, the compute
-// queue, metrics and the folder of stored files.
+// queue, metrics, the cache of answers and the folder of stored files.
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -10,6 +10,7 @@
 #include "server/compute_queue.hpp"
 #include "server/config.hpp"
 #include "server/metrics.hpp"
+#include "server/response_cache.hpp"
 #include "storage/service_store.hpp"
 
 namespace pitwall::server {
@@ -20,6 +21,7 @@ struct Context {
   ServerConfig config;
   std::filesystem::path files_dir;
   storage::ServiceStore store;
+  ResponseCache responses;  // answers of stored objects; the store drops those it changes
   Metrics metrics;
   ComputeQueue compute;
   std::unique_ptr<JobRunner> jobs;

@@ -14,10 +14,18 @@ RequestState& request_state() {
   return state;
 }
 
-void send_json(httplib::Response& res, int status, const json& body) {
-  res.status = status;
+std::string json_text(const json& body) {
   // Invalid UTF-8 in stored strings must not throw on the way out: replace it.
-  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+  return body.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+void send_json_text(httplib::Response& res, int status, const std::string& text) {
+  res.status = status;
+  res.set_content(text, "application/json");
+}
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  send_json_text(res, status, json_text(body));
 }
 
 void send_problem(httplib::Response& res, const Problem& p) {

@@ -32,6 +32,9 @@ void add_route(httplib::Server& http, Context& ctx, Method method, const std::st
                const std::string& route, Handler handler);
 
 void send_json(httplib::Response& res, int status, const nlohmann::json& body);
+// The bytes send_json sends for `body`, and sending such bytes as they are (a cached answer).
+std::string json_text(const nlohmann::json& body);
+void send_json_text(httplib::Response& res, int status, const std::string& text);
 void send_problem(httplib::Response& res, const Problem& problem);
 
 // The body as a JSON object: 400 malformed-json (with the parser's position) otherwise.

@@ -88,6 +88,22 @@ std::string Metrics::render(const Gauges& g) {
   out << "# HELP pitwall_workers Solver worker processes.\n# TYPE pitwall_workers gauge\n"
          "pitwall_workers "
       << g.workers << "\n";
+  out << "# HELP pitwall_response_cache_hits_total Stored plans and sweeps answered from memory.\n"
+         "# TYPE pitwall_response_cache_hits_total counter\npitwall_response_cache_hits_total "
+      << g.response_cache_hits << "\n";
+  out << "# HELP pitwall_response_cache_misses_total Lookups of stored answers not in memory.\n"
+         "# TYPE pitwall_response_cache_misses_total counter\npitwall_response_cache_misses_total "
+      << g.response_cache_misses << "\n";
+  out << "# HELP pitwall_response_cache_evictions_total Answers dropped to stay in the bound.\n"
+         "# TYPE pitwall_response_cache_evictions_total counter\n"
+         "pitwall_response_cache_evictions_total "
+      << g.response_cache_evictions << "\n";
+  out << "# HELP pitwall_response_cache_entries Answers kept in memory.\n"
+         "# TYPE pitwall_response_cache_entries gauge\npitwall_response_cache_entries "
+      << g.response_cache_entries << "\n";
+  out << "# HELP pitwall_response_cache_bytes Bytes of the answers kept in memory.\n"
+         "# TYPE pitwall_response_cache_bytes gauge\npitwall_response_cache_bytes "
+      << g.response_cache_bytes << "\n";
   return out.str();
 }
 

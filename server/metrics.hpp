@@ -24,6 +24,11 @@ class Metrics {
     std::size_t queue_running = 0;
     std::size_t queue_capacity = 0;
     std::size_t workers = 0;
+    std::uint64_t response_cache_hits = 0;  // server/response_cache.hpp
+    std::uint64_t response_cache_misses = 0;
+    std::uint64_t response_cache_evictions = 0;
+    std::size_t response_cache_entries = 0;
+    std::size_t response_cache_bytes = 0;
   };
   std::string render(const Gauges& gauges);
 

@@ -1,6 +1,7 @@
 #include "server/objects.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <mutex>
 #include <vector>
 
@@ -11,12 +12,15 @@ namespace pitwall::server {
 using nlohmann::json;
 
 namespace {
+// Parsed once (a plan's result is ~50 kB: parsing it twice was a third of a cached answer).
 json parse_or_null(const std::string& text) {
-  return json::parse(text, nullptr, false).is_discarded() ? json() : json::parse(text);
+  auto doc = json::parse(text, nullptr, false);
+  return doc.is_discarded() ? json() : doc;
 }
 
 std::mutex g_roots_mutex;
 std::vector<std::string> g_roots;  // folder prefixes, each ending in '/'
+std::atomic<std::uint64_t> g_roots_version{0};
 
 std::vector<std::string> roots() {
   std::lock_guard lock(g_roots_mutex);
@@ -53,8 +57,15 @@ void add_private_root(const std::filesystem::path& dir) {
     while (p.size() > 1 && p.back() == '/') p.pop_back();
     if (p.empty() || p == "." || p == "/") continue;
     p += '/';
-    if (std::find(g_roots.begin(), g_roots.end(), p) == g_roots.end()) g_roots.push_back(p);
+    if (std::find(g_roots.begin(), g_roots.end(), p) == g_roots.end()) {
+      g_roots.push_back(p);
+      ++g_roots_version;
+    }
   }
+}
+
+std::uint64_t private_roots_version() {
+  return g_roots_version.load();
 }
 
 json public_document(json doc) {

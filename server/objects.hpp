@@ -5,6 +5,7 @@
 //            updated_at}
 // and the identity of a request: the SHA-256 of its kind, its canonical body and the software
 // version, so equal requests find the stored object.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -25,6 +26,8 @@ nlohmann::json object_json(const storage::ObjectRecord& o);
 nlohmann::json public_document(nlohmann::json doc);
 // Registers a folder whose paths public_document hides (every server registers its own).
 void add_private_root(const std::filesystem::path& dir);
+// Changes whenever a root is added (server/response_cache.hpp drops the bodies made before).
+std::uint64_t private_roots_version();
 nlohmann::json job_json(const storage::JobRecord& j);
 std::string inputs_hash_of(const std::string& kind, const nlohmann::json& request);
 bool job_finished(const std::string& state);

@@ -28,11 +28,19 @@ bool looks_like_path(const std::string& s) {
          (s.size() > 4 && (s.ends_with(".json") || s.ends_with(".csv")));
 }
 
+// Stored objects' ids are lowercase hex (content hashes, random ids); built-in names never are
+// ("bahrain", "f1-2021"), so those need no database lookup (it was a tenth of a cached plan).
+bool could_be_id(const std::string& s) {
+  return !s.empty() && s.size() <= 64 &&
+         s.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
 // A stored object's file when `name` is its id, else the name unchanged (a built-in).
 void resolve_one(Context& ctx, json& value, const std::string& kind, const std::string& pointer) {
   if (!value.is_string()) return;  // inline documents and wrong types: the use case says
   const auto name = value.get<std::string>();
   if (looks_like_path(name)) bad_name(pointer, "file paths are not accepted over HTTP");
+  if (!could_be_id(name)) return;
   if (auto o = ctx.store.find_object(kind, name)) {
     const auto result = json::parse(o->result_json, nullptr, false);
     const auto ext = result.is_object() ? result.value("file_extension", ".json") : ".json";

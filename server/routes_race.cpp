@@ -14,6 +14,24 @@ namespace {
 
 using nlohmann::json;
 
+// The envelope of a stored object as the uncached path makes it; kept in memory when the object
+// is finished and keyed by its inputs (its id is its inputs hash), so POST and GET find it.
+std::string object_text(Context& ctx, const storage::ObjectRecord& o, std::uint64_t ticket) {
+  auto text = json_text(object_json(o));
+  if (o.status == "ready" && o.id == o.inputs_hash) ctx.responses.put(o.kind, o.id, text, ticket);
+  return text;
+}
+
+// Answers from memory when the object's answer is kept there; true if it was.
+bool send_cached(Context& ctx, httplib::Response& res, const std::string& kind,
+                 const std::string& id) {
+  const auto body = ctx.responses.find(kind, id);
+  if (!body) return false;
+  res.set_header("X-Pitwall-Cache", "hit");
+  send_json_text(res, 200, *body);
+  return true;
+}
+
 json job_answer(Context& ctx, const std::string& job_id, const std::string& key,
                 const std::string& id, const std::string& url) {
   const auto job = ctx.store.find_job(job_id);
@@ -38,12 +56,15 @@ void register_kind(httplib::Server& http, Context& ctx, const std::string& kind,
         }
         const auto hash = inputs_hash_of(kind, body);
         const auto url = base + "/" + hash;
+        if (send_cached(ctx, res, kind, hash)) return;
+        res.set_header("X-Pitwall-Cache", "miss");
+        const auto ticket = ctx.responses.ticket();
         if (auto o = ctx.store.find_object_by_hash(kind, hash); o && o->status != "failed") {
           if (o->status == "pending") {
             const auto r = json::parse(o->result_json);
             send_json(res, 202, job_answer(ctx, r.value("job_id", ""), kind + "_id", hash, url));
           } else {
-            send_json(res, 200, object_json(*o));
+            send_json_text(res, 200, object_text(ctx, *o, ticket));
           }
           return;
         }
@@ -81,14 +102,19 @@ void register_kind(httplib::Server& http, Context& ctx, const std::string& kind,
           created = true;
         }
         if (created) res.set_header("Location", url);
-        send_json(res, created ? 201 : 200, object_json(*ctx.store.find_object(kind, hash)));
+        const auto filled = ctx.responses.ticket();
+        send_json_text(res, created ? 201 : 200,
+                       object_text(ctx, *ctx.store.find_object(kind, hash), filled));
       });
   add_route(http, ctx, Method::kGet, base + "/([0-9a-f]{1,64})", base + "/{id}",
             [&ctx, kind](const httplib::Request& req, httplib::Response& res) {
               const std::string id = req.matches[1];
+              if (send_cached(ctx, res, kind, id)) return;
+              res.set_header("X-Pitwall-Cache", "miss");
+              const auto ticket = ctx.responses.ticket();
               auto o = ctx.store.find_object(kind, id);
               if (!o) not_found(kind, id);
-              send_json(res, 200, object_json(*o));
+              send_json_text(res, 200, object_text(ctx, *o, ticket));
             });
   add_route(http, ctx, Method::kGet, base, base,
             [&ctx, kind, base](const httplib::Request& req, httplib::Response& res) {

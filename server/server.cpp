@@ -1,9 +1,11 @@
 #include "server/server.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <cctype>
 #include <filesystem>
+#include <memory>
 
 #include "server/context.hpp"
 #include "server/http_util.hpp"
@@ -21,6 +23,9 @@ namespace pitwall::server {
 namespace {
 
 using nlohmann::json;
+
+// Threads beyond the compute tasks' for keep-alive clients (see Server::start).
+constexpr std::size_t kKeepAliveClientThreads = 64;
 
 // A client's X-Request-Id is kept only when it is short and plain, never reflected otherwise.
 bool plain_request_id(const std::string& id) {
@@ -66,9 +71,14 @@ int Server::start() {
   auto& http = *http_;
   const auto& cfg = ctx.config;
   // A synchronous request holds its HTTP thread while it waits for a worker, so there must be
-  // threads for every waiting and running task and some to spare for fast requests.
+  // threads for every waiting and running task, and httplib keeps a keep-alive connection on
+  // its thread for up to keep_alive_max_count requests: a client beyond the thread count waits
+  // for another connection to end (seconds: with 26 threads, 6 of 32 keep-alive clients saw
+  // p99 1.3 s once cached plans took 0.1 ms). The spare threads are for those clients; idle,
+  // a thread costs its stack's few touched pages.
   const std::size_t threads =
-      cfg.http_threads ? cfg.http_threads : ctx.compute.workers() + cfg.queue_limit + 8;
+      cfg.http_threads ? cfg.http_threads
+                       : ctx.compute.workers() + cfg.queue_limit + kKeepAliveClientThreads;
   http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   http.set_read_timeout(10, 0);
   http.set_write_timeout(30, 0);
@@ -146,6 +156,15 @@ int Server::start() {
   mount_dashboard(http, default_dashboard_dir());
 #endif
 
+  // Debian's compiled httplib 0.11.4 listens with a backlog of 5: in a burst of new
+  // connections the rest are dropped and their clients retry after 0.2-1 s (p99 350 ms for 32
+  // clients opening a connection per request). Its listening socket is noted as it is made
+  // (keeping httplib's default options) and told to listen again with the system's maximum.
+  auto listen_fd = std::make_shared<int>(-1);
+  http.set_socket_options([listen_fd](socket_t sock) {
+    httplib::default_socket_options(sock);
+    *listen_fd = sock;
+  });
   ctx.jobs->start();
   if (cfg.port == 0) {
     port_ = http.bind_to_any_port(cfg.host.c_str());
@@ -155,6 +174,12 @@ int Server::start() {
   if (port_ < 0) {
     throw std::runtime_error("cannot listen on " + cfg.host + ":" + std::to_string(cfg.port));
   }
+  if (*listen_fd < 0 || ::listen(*listen_fd, SOMAXCONN) != 0) {
+    ctx.log({{"level", "warning"},
+             {"event", "listen_backlog"},
+             {"message", "the listen backlog stays httplib's 5"}});
+  }
+  http.set_socket_options(httplib::default_socket_options);
   ctx.log({{"level", "info"},
            {"event", "listening"},
            {"host", cfg.host},

@@ -165,15 +165,18 @@ std::vector<ObjectRecord> ServiceStore::list_objects(const std::string& kind, st
 
 void ServiceStore::update_object(const std::string& kind, const std::string& id,
                                  const std::string& status, const std::string& result_json) {
-  std::lock_guard lock(mutex_);
-  db_.prepare(
-         "UPDATE objects SET status = ?, result_json = ?, "
-         "updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE kind = ? AND id = ?")
-      .bind(1, status)
-      .bind(2, result_json)
-      .bind(3, kind)
-      .bind(4, id)
-      .run();
+  {
+    std::lock_guard lock(mutex_);
+    db_.prepare(
+           "UPDATE objects SET status = ?, result_json = ?, "
+           "updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE kind = ? AND id = ?")
+        .bind(1, status)
+        .bind(2, result_json)
+        .bind(3, kind)
+        .bind(4, id)
+        .run();
+  }
+  if (object_listener_) object_listener_(kind, id);
 }
 
 void ServiceStore::insert_job(const JobRecord& j) {

@@ -7,6 +7,7 @@
 // Each write is one transaction committed before the call returns: an acknowledged write
 // survives a SIGKILL. One connection, guarded by a mutex (HTTP threads and job threads share it).
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -75,6 +76,11 @@ class ServiceStore {
                                          std::int64_t offset);
   void update_object(const std::string& kind, const std::string& id, const std::string& status,
                      const std::string& result_json);
+  // Called after every change of a stored object (update_object), once it is committed, so
+  // that copies kept elsewhere (server/response_cache.hpp) are dropped. Set it before the
+  // store is shared between threads.
+  using ObjectListener = std::function<void(const std::string& kind, const std::string& id)>;
+  void set_object_listener(ObjectListener listener) { object_listener_ = std::move(listener); }
 
   // Jobs.
   void insert_job(const JobRecord& job);
@@ -100,6 +106,7 @@ class ServiceStore {
  private:
   std::mutex mutex_;
   Database db_;
+  ObjectListener object_listener_;
 };
 
 }  // namespace pitwall::storage

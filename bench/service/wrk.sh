@@ -3,7 +3,8 @@
 # docs/benchmarks.md "Service"). Measures requests/s and latency percentiles of
 #   GET  /healthz                      (the HTTP stack alone)
 #   GET  /v1/tracks                    (a catalog read)
-#   POST /v1/plans, the same body      (the cached path: hash the request, find the stored plan)
+#   POST /v1/plans, the same body      (the cached path: hash the request, answer the stored
+#                                       plan's bytes kept in memory, server/response_cache.hpp)
 #                   at 1, 8 and 32 connections (goal: >= 200 req/s, p99 <= 50 ms at 32)
 #   POST /v1/laps, a new fuel_mj each  (real lap solves in the solver workers, few connections)
 # and the server's resident memory before and after the 60 s plan run at 32 connections. The
@@ -38,7 +39,7 @@ while [ $# -gt 0 ]; do
     --workers) workers="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --token) token="$2"; shift 2 ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "wrk.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -131,6 +132,8 @@ run "POST /v1/plans cached c=32 Connection: close" 32 "$duration" /v1/plans "$tm
 run "POST /v1/laps solve c=$lap_connections" "$lap_connections" "$lap_duration" /v1/laps \
   "$tmp/lap.json" vary 150s
 
+# The cached runs must have been answered from memory: hits ~ all plan requests, misses ~ 0.
+echo "# server response cache: $(curl -fsS "$url/metrics" | sed -n 's/^pitwall_response_cache_\([a-z_]*\) \(.*\)$/\1=\2/p' | tr '\n' ' ')"
 echo "# server memory before the ${plan_duration} s plan run at 32 connections: $mem_before"
 echo "# server memory after it: $mem_after"
 echo

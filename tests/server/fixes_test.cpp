@@ -1,8 +1,8 @@
 // Fixes found by the API conformance test, each checked here so that it cannot come back:
 // a QSS lap without a time limit, an MPC measurement that cannot redefine the race, solver
 // processes of a cancelled job (and of a stopped server) that must not outlive it, TCP_NODELAY
-// on the server's connections, no server file paths in results, a POST without a body, one
-// envelope for built-in and stored catalog objects, the dashboard folder.
+// on the server's connections and a long listen backlog, no server file paths in results, a POST
+// without a body, one envelope for built-in and stored catalog objects, the dashboard folder.
 #include <gtest/gtest.h>
 #include <netinet/tcp.h>
 #include <signal.h>
@@ -308,6 +308,33 @@ TEST_F(FixesTest, ServerConnectionsHaveTcpNodelay) {
   ::close(fd);
   EXPECT_GE(accepted, 1);
   EXPECT_EQ(nodelay, accepted);
+}
+
+// 4b. A burst of new connections is not dropped at the door: the server's listening socket has
+// a backlog far above httplib's 5 (Linux reports a listening socket's backlog limit as
+// tcpi_sacked of TCP_INFO).
+TEST_F(FixesTest, TheServerListensWithALongBacklog) {
+  int listening_sockets = 0;
+  std::uint32_t backlog = 0;
+  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
+    const int s = std::atoi(e.path().filename().c_str());
+    sockaddr_in local{};
+    socklen_t len = sizeof local;
+    int listening = 0;
+    socklen_t ll = sizeof listening;
+    if (::getsockname(s, reinterpret_cast<sockaddr*>(&local), &len) != 0 ||
+        local.sin_family != AF_INET || ntohs(local.sin_port) != srv().port ||
+        ::getsockopt(s, SOL_SOCKET, SO_ACCEPTCONN, &listening, &ll) != 0 || !listening) {
+      continue;
+    }
+    ++listening_sockets;
+    tcp_info info{};
+    socklen_t il = sizeof info;
+    ASSERT_EQ(::getsockopt(s, IPPROTO_TCP, TCP_INFO, &info, &il), 0);
+    backlog = info.tcpi_sacked;
+  }
+  ASSERT_EQ(listening_sockets, 1);
+  EXPECT_GE(backlog, 128u);
 }
 
 // 5. Results over HTTP carry map ids and object ids, never the server's file paths.
