@@ -73,37 +73,28 @@ std::string Metrics::render(const Gauges& g) {
   for (const auto& [state, n] : g.jobs_by_state) {
     out << "pitwall_jobs{state=\"" << label(state) << "\"} " << n << "\n";
   }
-  out << "# HELP pitwall_solver_seconds_total Wall time spent in solver worker tasks.\n"
-         "# TYPE pitwall_solver_seconds_total counter\npitwall_solver_seconds_total "
-      << solver_seconds_ << "\n";
-  out << "# HELP pitwall_queue_depth Compute tasks waiting for a worker.\n"
-         "# TYPE pitwall_queue_depth gauge\npitwall_queue_depth "
-      << g.queue_depth << "\n";
-  out << "# HELP pitwall_queue_running Compute tasks running in workers.\n"
-         "# TYPE pitwall_queue_running gauge\npitwall_queue_running "
-      << g.queue_running << "\n";
-  out << "# HELP pitwall_queue_capacity Compute tasks that may wait before requests are refused.\n"
-         "# TYPE pitwall_queue_capacity gauge\npitwall_queue_capacity "
-      << g.queue_capacity << "\n";
-  out << "# HELP pitwall_workers Solver worker processes.\n# TYPE pitwall_workers gauge\n"
-         "pitwall_workers "
-      << g.workers << "\n";
-  out << "# HELP pitwall_response_cache_hits_total Stored plans and sweeps answered from memory.\n"
-         "# TYPE pitwall_response_cache_hits_total counter\npitwall_response_cache_hits_total "
-      << g.response_cache_hits << "\n";
-  out << "# HELP pitwall_response_cache_misses_total Lookups of stored answers not in memory.\n"
-         "# TYPE pitwall_response_cache_misses_total counter\npitwall_response_cache_misses_total "
-      << g.response_cache_misses << "\n";
-  out << "# HELP pitwall_response_cache_evictions_total Answers dropped to stay in the bound.\n"
-         "# TYPE pitwall_response_cache_evictions_total counter\n"
-         "pitwall_response_cache_evictions_total "
-      << g.response_cache_evictions << "\n";
-  out << "# HELP pitwall_response_cache_entries Answers kept in memory.\n"
-         "# TYPE pitwall_response_cache_entries gauge\npitwall_response_cache_entries "
-      << g.response_cache_entries << "\n";
-  out << "# HELP pitwall_response_cache_bytes Bytes of the answers kept in memory.\n"
-         "# TYPE pitwall_response_cache_bytes gauge\npitwall_response_cache_bytes "
-      << g.response_cache_bytes << "\n";
+  // Unlabelled series: one HELP, TYPE and value each.
+  auto series = [&out](const char* name, const char* type, const char* help, auto value) {
+    out << "# HELP " << name << ' ' << help << "\n# TYPE " << name << ' ' << type << '\n'
+        << name << ' ' << value << '\n';
+  };
+  series("pitwall_solver_seconds_total", "counter", "Wall time spent in solver worker tasks.",
+         solver_seconds_);
+  series("pitwall_queue_depth", "gauge", "Compute tasks waiting for a worker.", g.queue_depth);
+  series("pitwall_queue_running", "gauge", "Compute tasks running in workers.", g.queue_running);
+  series("pitwall_queue_capacity", "gauge",
+         "Compute tasks that may wait before requests are refused.", g.queue_capacity);
+  series("pitwall_workers", "gauge", "Solver worker processes.", g.workers);
+  series("pitwall_response_cache_hits_total", "counter",
+         "Stored plans and sweeps answered from memory.", g.response_cache_hits);
+  series("pitwall_response_cache_misses_total", "counter",
+         "Lookups of stored answers not in memory.", g.response_cache_misses);
+  series("pitwall_response_cache_evictions_total", "counter",
+         "Answers dropped to stay in the bound.", g.response_cache_evictions);
+  series("pitwall_response_cache_entries", "gauge", "Answers kept in memory.",
+         g.response_cache_entries);
+  series("pitwall_response_cache_bytes", "gauge", "Bytes of the answers kept in memory.",
+         g.response_cache_bytes);
   return out.str();
 }
 

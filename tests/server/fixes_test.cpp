@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <set>
+#include <vector>
 
 // First: it includes Eigen before httplib.h (see there).
 #include "tests/server/server_support.hpp"
@@ -275,6 +276,27 @@ TEST(FixesPool, KillingAWorkerKillsItsProcessGroup) {
   if (!gone) ::kill(grandchild, SIGKILL);
 }
 
+// This process's IPv4 TCP sockets on the in-process server's port: its listening socket, or the
+// connections it accepted.
+std::vector<int> server_sockets(int port, bool listening_ones) {
+  std::vector<int> out;
+  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
+    const int s = std::atoi(e.path().filename().c_str());
+    sockaddr_in local{};
+    socklen_t len = sizeof local;
+    int listening = 0;
+    socklen_t ll = sizeof listening;
+    if (::getsockname(s, reinterpret_cast<sockaddr*>(&local), &len) != 0 ||
+        local.sin_family != AF_INET || ntohs(local.sin_port) != port ||
+        ::getsockopt(s, SOL_SOCKET, SO_ACCEPTCONN, &listening, &ll) != 0 ||
+        (listening != 0) != listening_ones) {
+      continue;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
 // 4. Responses are not held back by Nagle's algorithm: the server's connections have
 // TCP_NODELAY. (The server runs in this process, so its accepted socket is one of our fds.)
 TEST_F(FixesTest, ServerConnectionsHaveTcpNodelay) {
@@ -289,17 +311,7 @@ TEST_F(FixesTest, ServerConnectionsHaveTcpNodelay) {
   char buf[1024];
   ASSERT_GT(::recv(fd, buf, sizeof buf, 0), 0);  // answered; the connection stays open
   int accepted = 0, nodelay = 0;
-  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
-    const int s = std::atoi(e.path().filename().c_str());
-    sockaddr_in local{};
-    socklen_t len = sizeof local;
-    int listening = 0;
-    socklen_t ll = sizeof listening;
-    if (::getsockname(s, reinterpret_cast<sockaddr*>(&local), &len) != 0 ||
-        local.sin_family != AF_INET || ntohs(local.sin_port) != srv().port ||
-        ::getsockopt(s, SOL_SOCKET, SO_ACCEPTCONN, &listening, &ll) != 0 || listening) {
-      continue;
-    }
+  for (const int s : server_sockets(srv().port, false)) {
     ++accepted;
     int on = 0;
     socklen_t ol = sizeof on;
@@ -316,17 +328,7 @@ TEST_F(FixesTest, ServerConnectionsHaveTcpNodelay) {
 TEST_F(FixesTest, TheServerListensWithALongBacklog) {
   int listening_sockets = 0;
   std::uint32_t backlog = 0;
-  for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
-    const int s = std::atoi(e.path().filename().c_str());
-    sockaddr_in local{};
-    socklen_t len = sizeof local;
-    int listening = 0;
-    socklen_t ll = sizeof listening;
-    if (::getsockname(s, reinterpret_cast<sockaddr*>(&local), &len) != 0 ||
-        local.sin_family != AF_INET || ntohs(local.sin_port) != srv().port ||
-        ::getsockopt(s, SOL_SOCKET, SO_ACCEPTCONN, &listening, &ll) != 0 || !listening) {
-      continue;
-    }
+  for (const int s : server_sockets(srv().port, true)) {
     ++listening_sockets;
     tcp_info info{};
     socklen_t il = sizeof info;

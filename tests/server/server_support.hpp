@@ -106,6 +106,15 @@ struct TestServer {
     server = std::make_unique<server::Server>(c);
     port = server->start();
     thread = std::thread([this] { server->run(); });
+    // Ready when it answers. Stopping a server whose listen loop has not accepted yet can leave
+    // that loop blocked in accept() (seen with a test that makes no request: TearDown then hung
+    // in join about every second run under load).
+    for (int i = 0; i < 1000; ++i) {
+      httplib::Client probe("127.0.0.1", port);
+      probe.set_connection_timeout(1, 0);
+      if (auto r = probe.Get("/healthz"); r && r->status == 200) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
   ~TestServer() {
     server->stop();
