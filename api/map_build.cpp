@@ -159,8 +159,7 @@ Report build_map_points(const MapBuildRequest& request,
       }
       // With path bounds, a lap must start and end inside the window (10)-(11): such points
       // are inadmissible by definition and stored as such without a solve.
-      const double end_j = p.battery_init_j + p.battery_delta_j;
-      if (p.battery_bounds && (p.battery_init_j > window_j || end_j < 0.0 || end_j > window_j)) {
+      if (inadmissible_battery_point(p, window_j)) {
         auto r = record_of(p);
         r.status = "inadmissible";
         r.reason = "E_b,init + ΔE_b outside the battery window [0, " +

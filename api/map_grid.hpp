@@ -30,6 +30,13 @@ struct GridPoint {
   double battery_init_j = 0.0;
 };
 
+// A battery-limit point whose lap cannot start and end inside the battery window (10)-(11):
+// inadmissible by definition, stored as such without a solve.
+inline bool inadmissible_battery_point(const GridPoint& p, double window_j) {
+  const double end_j = p.battery_init_j + p.battery_delta_j;
+  return p.battery_bounds && (p.battery_init_j > window_j || end_j < 0.0 || end_j > window_j);
+}
+
 struct GridChain {
   std::size_t index = 0;  // chain number, for sharding
   // Indices into MapGrid::points: a line along ΔE_f (nominal set) or along E_b,init (battery-

@@ -207,8 +207,7 @@ GridCost grid_cost(const char* grid_name, bool solve_lines) {
     std::size_t bounded = 0;
     for (const auto i : chain.points) {
       const auto& p = grid.points[i];
-      const double end_j = p.battery_init_j + p.battery_delta_j;
-      if (p.battery_init_j > window_j || end_j < 0.0 || end_j > window_j) {
+      if (pitwall::api::inadmissible_battery_point(p, window_j)) {
         ++c.inadmissible;
       } else if (inactive.contains(p.battery_init_j)) {
         ++c.inactive;
