@@ -4,8 +4,10 @@
 #include <sys/socket.h>
 
 #include <cctype>
+#include <chrono>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include "server/context.hpp"
 #include "server/http_util.hpp"
@@ -191,12 +193,28 @@ int Server::start() {
 }
 
 void Server::run() {
+  {
+    const std::lock_guard lock(run_mutex_);
+    if (stop_requested_) return;
+    run_entered_ = true;
+  }
   http_->listen_after_bind();
+  run_returned_ = true;
 }
 
 void Server::stop() {
+  bool entered = false;
+  {
+    const std::lock_guard lock(run_mutex_);
+    stop_requested_ = true;
+    entered = run_entered_;
+  }
   if (!ctx_ || !ctx_->accepting.exchange(false)) return;
   ctx_->log({{"level", "info"}, {"event", "shutting_down"}});
+  // run() is on its way into the listen loop: wait until httplib says it runs (or it has
+  // already returned), so that its stop() closes the socket the loop accepts on.
+  while (entered && !run_returned_ && !http_->is_running())
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   http_->stop();
   ctx_->jobs->stop();
   ctx_->compute.shutdown();

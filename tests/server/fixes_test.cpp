@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -246,7 +247,46 @@ TEST(FixesServe, SigtermLeavesNoSolverProcess) {
   EXPECT_EQ(still_alive(seen, 5), std::vector<pid_t>{}) << "orphaned `pitwall worker` processes";
 }
 
-// 3c. The pool itself: a worker's own children die with it when it is killed.
+// 3c. A stop() that comes before run() has entered httplib's listen loop is not lost: run()
+// returns (it used to block in accept() for good: a SIGTERM right after start, or a test server
+// stopped without a request). Each order is tried; a run() that does not return within 20 s
+// fails the test and ends the process, so that ctest reports it instead of hanging.
+TEST(FixesStop, StopBeforeOrWhileRunEntersReturns) {
+  const auto dir = race_api_test::map_files().dir / "fixes-stop";
+  for (int order = 0; order < 3; ++order) {
+    for (int round = 0; round < 5; ++round) {
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      server::ServerConfig c;
+      c.port = 0;
+      c.db_path = (dir / "service.db").string();
+      c.worker_argv = {PITWALL_CLI_PATH, "worker"};
+      c.workers = 1;
+      server::Server srv(c);
+      ASSERT_GT(srv.start(), 0);
+      std::atomic<bool> returned{false};
+      std::thread runner;
+      if (order == 0) {  // stop first, then run
+        srv.stop();
+        runner = std::thread([&] { srv.run(); returned = true; });
+      } else {  // run on a thread, stop at once (1) or after a moment (2)
+        runner = std::thread([&] { srv.run(); returned = true; });
+        if (order == 2) std::this_thread::sleep_for(std::chrono::milliseconds(round));
+        srv.stop();
+      }
+      for (int i = 0; i < 2000 && !returned; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (!returned) {
+        ADD_FAILURE() << "run() did not return after stop() (order " << order << ", round "
+                      << round << ")";
+        std::_Exit(1);
+      }
+      runner.join();
+    }
+  }
+}
+
+// 3d. The pool itself: a worker's own children die with it when it is killed.
 TEST(FixesPool, KillingAWorkerKillsItsProcessGroup) {
   const auto marker = race_api_test::map_files().dir / "fixes-grandchild.pid";
   fs::remove(marker);

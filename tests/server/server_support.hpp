@@ -106,9 +106,7 @@ struct TestServer {
     server = std::make_unique<server::Server>(c);
     port = server->start();
     thread = std::thread([this] { server->run(); });
-    // Ready when it answers. Stopping a server whose listen loop has not accepted yet can leave
-    // that loop blocked in accept() (seen with a test that makes no request: TearDown then hung
-    // in join about every second run under load).
+    // Ready when it answers (Server::stop() is safe before that too: FixesStop in fixes_test).
     for (int i = 0; i < 1000; ++i) {
       httplib::Client probe("127.0.0.1", port);
       probe.set_connection_timeout(1, 0);
