@@ -200,7 +200,10 @@ Report build_map_points(const MapBuildRequest& request,
     WorkerPool pool(pool_options);
     std::vector<std::string> tasks;
     for (const auto& chain : pending)
-      tasks.push_back(lap_chain_task(setup_json, in.options, chain, true).dump());
+      tasks.push_back(lap_chain_task(setup_json, in.options, chain,
+                                     {.nominal_answers_inactive_bounds = true,
+                                      .stop_after_rising_failure = true})
+                          .dump());
     std::vector<std::size_t> finished(pending.size(), 0);  // points answered per chain
     std::map<std::size_t, std::string> broken;             // chain -> why it ended early
     pool.run(

@@ -197,17 +197,23 @@ Report fit_map(const MapFitRequest& request) {
                              "all grid points");
   }
   engine::MapFitOptions options;
-  const auto fit = engine::fit_lap_time_map(points, options);
+  // §V's ripple check decides between nominal fits (engine/map/map_fit.hpp): up to
+  // kNominalFitAttempts initialisations, so a fit stays well under the 20 s goal.
+  constexpr int kNominalFitAttempts = 4;
+  engine::RippleCheckOptions ro;
+  ro.nominal_fuel_j = in.grid.nominal_fuel_j;
+  const auto fit = in.grid.nominal_fuel_j > 0
+                       ? engine::fit_lap_time_map(points, options, ro, kNominalFitAttempts)
+                       : engine::fit_lap_time_map(points, options);
 
   json ripple = nullptr;
-  if (in.grid.nominal_fuel_j > 0) {
-    engine::RippleCheckOptions ro;
-    ro.nominal_fuel_j = in.grid.nominal_fuel_j;
-    const auto rr = engine::check_ripples(fit.map, points, ro);
+  if (fit.report.ripple) {
+    const auto& rr = *fit.report.ripple;
     ripple = {{"lines_checked", rr.lines_checked},
               {"unexplained_minima", rr.unexplained},
               {"max_unexplained_depth_s", rr.max_unexplained_depth_s},
-              {"ok", rr.ok()}};
+              {"ok", rr.ok()},
+              {"nominal_fits", fit.report.nominal_attempts}};
   }
   const auto& setup = in.inputs.at("setup");
   json provenance{

@@ -9,6 +9,7 @@
 #include "api/lap_use_case.hpp"
 #include "api/map_use_cases.hpp"
 #include "api/race_use_cases.hpp"
+#include "api/rising_branch_stop.hpp"
 #include "api/service_requests.hpp"
 #include "engine/lap/battery_bounds.hpp"
 #include "engine/lap/lap_solver.hpp"
@@ -62,9 +63,11 @@ void run_lap_chain(const json& task, std::ostream& out) {
   const auto& points = task.at("points");
   const double window_j = problem.rules.battery_window_j;
   const bool use_nominal = task.value("nominal_answers_inactive_bounds", false);
+  const bool stop_after_rising_failure = task.value("stop_after_rising_failure", false);
   // Warm starts per layout: the bounded and the nominal NLPs have different variables.
   engine::WarmStart warm, warm_nominal;
   NominalCounterpart nominal;
+  RisingBranchStop rising;  // nominal points only (a chain's nominal points are one line)
   std::size_t done = 0;
   for (const auto& point : points) {
     problem.fuel_j = number_at(point, "fuel_j");
@@ -114,8 +117,21 @@ void run_lap_chain(const json& task, std::ostream& out) {
       ++done;
       continue;
     }
+    const bool nominal_point = !problem.variant.battery_path_bounds;
+    if (stop_after_rising_failure && nominal_point && !rising.skip_reason().empty()) {
+      write_line(out, {{"type", "point"},
+                       {"index", point.at("index")},
+                       {"status", "skipped"},
+                       {"reason", rising.skip_reason()},
+                       {"lap_time_s", json()},
+                       {"iterations", 0},
+                       {"solve_time_s", 0.0}});
+      ++done;
+      continue;
+    }
     const auto solution = engine::solve_lap(problem, options, warm.empty() ? nullptr : &warm);
     const double seconds = elapsed();
+    if (nominal_point) rising.observe(problem.fuel_j, solution);
     // Warm-start the next point from the last converged one only: a failed solve's iterate
     // is a worse start than an older good one.
     if (solution.converged()) warm = solution.warm_start;
@@ -194,7 +210,7 @@ engine::LapOptions line_nominal_options(const engine::LapOptions& point_options)
 }
 
 json lap_chain_task(const json& setup, const engine::LapOptions& options,
-                    const std::vector<GridPoint>& points, bool nominal_answers_inactive_bounds) {
+                    const std::vector<GridPoint>& points, ChainPolicy policy) {
   json list = json::array();
   for (const auto& p : points) {
     list.push_back({{"index", p.index},
@@ -208,7 +224,8 @@ json lap_chain_task(const json& setup, const engine::LapOptions& options,
           {"setup", setup},
           {"options", to_json(options)},
           {"points", list},
-          {"nominal_answers_inactive_bounds", nominal_answers_inactive_bounds}};
+          {"nominal_answers_inactive_bounds", policy.nominal_answers_inactive_bounds},
+          {"stop_after_rising_failure", policy.stop_after_rising_failure}};
 }
 
 void handle_worker_task(const std::string& line, std::ostream& out) {

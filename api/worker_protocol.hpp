@@ -50,8 +50,16 @@ void handle_worker_task(const std::string& line, std::ostream& out);
 // branch fail the same way at twice the cost).
 engine::LapOptions line_nominal_options(const engine::LapOptions& point_options);
 
+// How a chain treats its points beyond plain warm-started solves.
+struct ChainPolicy {
+  // See above: battery-limit lines answered by their nominal lap where the bounds stay inactive.
+  bool nominal_answers_inactive_bounds = false;
+  // Map builds' nominal lines: after a failure on the rising branch of Fig. 8 the rest of the
+  // line is stored as "skipped" (api/rising_branch_stop.hpp).
+  bool stop_after_rising_failure = false;
+};
+
 nlohmann::json lap_chain_task(const nlohmann::json& setup, const engine::LapOptions& options,
-                              const std::vector<GridPoint>& points,
-                              bool nominal_answers_inactive_bounds = false);
+                              const std::vector<GridPoint>& points, ChainPolicy policy = {});
 
 }  // namespace pitwall::api

@@ -6,12 +6,14 @@
 //
 //   OPENBLAS_NUM_THREADS=1 build/<dir>/bench/lap_bench [--shared DIR] [--runs N] [--step-m S]
 //                                                      [--print-level L] [--timing]
+//                                                      [--car NAME|FILE] (default: the public car)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "api/car_io.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "tests/lap/lap_fixtures.hpp"
 
@@ -58,6 +60,7 @@ int main(int argc, char** argv) {
   std::string warm_extra;
   double fuel_delta_j = 1e6;
   double fuel_mj = -1.0, battery_mj = 0.0, mass_kg = -1.0;
+  std::string car_name;  // empty: the public car of tests/lap/lap_fixtures.hpp
   pitwall::engine::LapModelSwitches model;
   bool warm_runs_on = true;
   bool battery_bounds = false;
@@ -74,6 +77,8 @@ int main(int argc, char** argv) {
     };
     if (a == "--shared")
       shared = next();
+    else if (a == "--car")
+      car_name = next();
     else if (a == "--runs")
       runs = std::atoi(next().c_str());
     else if (a == "--step-m")
@@ -129,6 +134,7 @@ int main(int argc, char** argv) {
   }
   LapProblem cold =
       pitwall::lap_fixtures::nominal_problem(pitwall::lap_fixtures::sakhir_track(step, shared));
+  if (!car_name.empty()) cold.car = pitwall::api::resolve_car(car_name, "--car");
   if (fuel_mj >= 0.0) cold.fuel_j = fuel_mj * 1e6;
   if (mass_kg > 0.0) cold.mass_kg = mass_kg;
   cold.battery_delta_j = battery_mj * 1e6;

@@ -43,8 +43,8 @@ class Server {
   // between run() being called and that point was lost and the loop blocked in accept()
   // for good (a SIGTERM right after start, or a test that made no request).
   std::mutex run_mutex_;
-  bool stop_requested_ = false;          // guarded by run_mutex_
-  bool run_entered_ = false;             // guarded by run_mutex_
+  bool stop_requested_ = false;  // guarded by run_mutex_
+  bool run_entered_ = false;     // guarded by run_mutex_
   std::atomic<bool> run_returned_{false};
 };
 

@@ -61,13 +61,14 @@ double median(std::vector<double> v);
 // narrow feasible E_b,init range), the affected points are split at the median E_b,init of the
 // unaffected ones instead.
 void classify_slice(const std::vector<MapPoint>& points, const std::vector<double>& residual_s,
-                    double threshold_s, std::vector<std::size_t> idx, std::vector<Affect>& affect) {
+                    const std::vector<double>& threshold_s, std::vector<std::size_t> idx,
+                    std::vector<Affect>& affect) {
   std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
     return points[a].battery_init_j < points[b].battery_init_j;
   });
   const std::size_t n = idx.size();
   auto e = [&](std::size_t k) { return points[idx[k]].battery_init_j; };
-  auto hit = [&](std::size_t k) { return residual_s[idx[k]] > threshold_s; };
+  auto hit = [&](std::size_t k) { return residual_s[idx[k]] > threshold_s[idx[k]]; };
   // Upper: region [k, n), k at the start of a group of equal E; the largest region wins ties.
   long best_u = 0;
   std::size_t start_u = n;
@@ -202,8 +203,18 @@ Eigen::VectorXd solve_side(const SideProblem& prob, int& iterations) {
 BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
                                   const std::vector<double>& residual_s, double threshold_s,
                                   const BatteryFitOptions& o, std::uint64_t seed) {
-  if (residual_s.size() != points.size())
-    throw InputError("battery points", "one residual per point is required");
+  return fit_battery_correction(points, residual_s, std::vector<double>(points.size(), threshold_s),
+                                o, seed);
+}
+
+BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
+                                  const std::vector<double>& residual_s,
+                                  const std::vector<double>& thresholds_s,
+                                  const BatteryFitOptions& o, std::uint64_t seed) {
+  if (residual_s.size() != points.size() || thresholds_s.size() != points.size())
+    throw InputError("battery points", "one residual and one threshold per point are required");
+  const double threshold_s =
+      thresholds_s.empty() ? 0.0 : *std::max_element(thresholds_s.begin(), thresholds_s.end());
   if (o.underestimate_factor < 1.0 || o.affected_weight <= 0.0 || o.unaffected_weight < 0.0)
     throw InputError("battery fit options",
                      "weights must be positive and underestimate_factor >= 1");
@@ -225,7 +236,7 @@ BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
   for (std::size_t j = 0; j < nslices; ++j) {
     for (std::size_t i : members[j])
       slice_db[j] += points[i].battery_delta_j / static_cast<double>(members[j].size());
-    classify_slice(points, residual_s, threshold_s, members[j], affect);
+    classify_slice(points, residual_s, thresholds_s, members[j], affect);
   }
   fit.report.ignored =
       static_cast<std::size_t>(std::count(affect.begin(), affect.end(), Affect::kIgnored));

@@ -63,7 +63,14 @@ struct BatteryFit {
   BatteryFitReport report;
 };
 
-// `points`: the battery-limit training points; `residual_s[i]` = T_i - T_nom at point i.
+// `points`: the battery-limit training points; `residual_s[i]`: the bounds' effect at point i
+// (T_i - T_nom, or T_i minus its line's plateau: map_fit.cpp); point i is affected when it
+// exceeds `thresholds_s[i]` (report.threshold_s is the largest).
+BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
+                                  const std::vector<double>& residual_s,
+                                  const std::vector<double>& thresholds_s,
+                                  const BatteryFitOptions& options, std::uint64_t seed);
+// The same threshold for every point.
 BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
                                   const std::vector<double>& residual_s, double threshold_s,
                                   const BatteryFitOptions& options, std::uint64_t seed);

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
+#include <tuple>
 
 #include "engine/map/rng.hpp"
 #include "engine/model/error.hpp"
@@ -49,6 +52,44 @@ InputRange range_of(const std::vector<MapPoint>& pts, double MapPoint::*field) {
 
 double rms(double sum_sq, std::size_t n) {
   return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
+}
+
+// What the battery bounds cost at each battery-limit point. A battery line (one ΔE_f, ΔE_b, m,
+// varying E_b,init) has a plateau where no bound binds: at least two of its points within
+// kPlateauS of its fastest one. There the effect is measured against the plateau - exact, both
+// are solves of the same problem, and on a map build's lines the plateau is the line's nominal
+// lap itself (api/worker_protocol.cpp) - instead of against T_nom, whose fitting error at that
+// (ΔE_f, ΔE_b, m) would otherwise count as effect and has to be absorbed by a threshold of
+// several training RMSEs (which then hides real but small effects). Lines without a plateau
+// (scattered or noisy data) keep r = T - T_nom.
+constexpr double kPlateauS = 1e-3;
+
+struct BatteryEffect {
+  std::vector<double> residual_s;  // per point
+  std::vector<bool> on_plateau;    // per point: residual measured against its line's plateau
+};
+
+BatteryEffect battery_effect(const LapTimeMap& map, const std::vector<MapPoint>& points) {
+  using Line = std::tuple<double, double, double>;
+  auto line_of = [](const MapPoint& p) { return Line{p.fuel_j, p.battery_delta_j, p.mass_kg}; };
+  std::map<Line, double> fastest;
+  for (const MapPoint& p : points) {
+    auto [it, added] = fastest.try_emplace(line_of(p), p.lap_time_s);
+    if (!added) it->second = std::min(it->second, p.lap_time_s);
+  }
+  std::map<Line, int> on_plateau;
+  for (const MapPoint& p : points)
+    if (p.lap_time_s <= fastest[line_of(p)] + kPlateauS) ++on_plateau[line_of(p)];
+  BatteryEffect out;
+  for (const MapPoint& p : points) {
+    const Line line = line_of(p);
+    const bool plateau = on_plateau[line] >= 2;
+    out.on_plateau.push_back(plateau);
+    out.residual_s.push_back(
+        p.lap_time_s - (plateau ? fastest[line]
+                                : nominal_lap_time_s(map, p.fuel_j, p.battery_delta_j, p.mass_kg)));
+  }
+  return out;
 }
 
 }  // namespace
@@ -115,7 +156,33 @@ MapMetrics map_metrics(const LapTimeMap& map, const std::vector<MapPoint>& point
   return m;
 }
 
+namespace {
+
+// A ripple report ordered by how bad it is: fewer false minima, then shallower.
+bool fewer_ripples(const RippleReport& a, const RippleReport& b) {
+  if (a.unexplained != b.unexplained) return a.unexplained < b.unexplained;
+  return a.max_unexplained_depth_s < b.max_unexplained_depth_s;
+}
+
+MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
+               const RippleCheckOptions* ripple, int attempts);
+
+}  // namespace
+
 MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options) {
+  return fit_map(points, options, nullptr, 1);
+}
+
+MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
+                        const RippleCheckOptions& ripple, int attempts) {
+  if (attempts < 1) throw InputError("attempts", "must be at least 1", ">= 1");
+  return fit_map(points, options, &ripple, attempts);
+}
+
+namespace {
+
+MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
+               const RippleCheckOptions* ripple, int attempts) {
   validate_options(options);
   validate_points(points);
   MapFit fit;
@@ -151,8 +218,37 @@ MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions
       static_cast<std::size_t>(std::count(battery_val.begin(), battery_val.end(), true));
   c.battery_train = c.battery_total - c.battery_validation;
 
-  // Nominal map (58).
-  NominalFit nom = fit_nominal(nominal, nominal_val, options.nominal, options.seed);
+  // Nominal map (58); with a ripple check, other initialisations until one passes.
+  NominalFit nom;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    const std::uint64_t seed =
+        attempt == 0 ? options.seed
+                     : derive_seed(options.seed, 1000 + static_cast<std::uint64_t>(attempt));
+    NominalFit candidate = fit_nominal(nominal, nominal_val, options.nominal, seed);
+    fit.report.nominal_attempts = attempt + 1;
+    if (ripple == nullptr) {
+      nom = std::move(candidate);
+      break;
+    }
+    LapTimeMap trial = map;
+    trial.n1 = candidate.n1;
+    trial.n2 = candidate.n2;
+    RippleReport report = check_ripples(trial, points, *ripple);
+    const bool better = !fit.report.ripple || fewer_ripples(report, *fit.report.ripple);
+    if (better) {
+      nom = std::move(candidate);
+      fit.report.ripple = std::move(report);
+    }
+    if (fit.report.ripple->ok()) break;
+  }
+  if (ripple != nullptr && !fit.report.ripple->ok()) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "ripple check: %zu false minima (deepest %.2g ms) remain after %d nominal fits",
+                  fit.report.ripple->unexplained, 1e3 * fit.report.ripple->max_unexplained_depth_s,
+                  attempts);
+    nom.report.warnings.push_back(text);
+  }
   map.n1 = std::move(nom.n1);
   map.n2 = std::move(nom.n2);
   for (Branch b : nom.report.assignment.branch) {
@@ -167,7 +263,8 @@ MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions
   map.ranges.mass_kg = range_of(nominal, &MapPoint::mass_kg);
   map.ranges.battery_init_j = range_of(battery, &MapPoint::battery_init_j);
 
-  // Training RMSE of T_nom sets the threshold above which a battery point is affected.
+  // Training RMSE of T_nom: the threshold above which a battery point is affected where its
+  // effect is measured against T_nom (battery_effect).
   double sq = 0.0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < nominal.size(); ++i) {
@@ -178,22 +275,20 @@ MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions
     ++n;
   }
   const double train_rmse = rms(sq, n);
+
+  // Battery correction (59)-(62) on the bounds' effect at each training point.
+  std::vector<MapPoint> battery_train;
+  for (std::size_t i = 0; i < battery.size(); ++i)
+    if (!battery_val[i]) battery_train.push_back(battery[i]);
   const double threshold =
       std::max(options.battery.affected_min_s, options.battery.affected_rmse_factor * train_rmse);
-  map.metrics.affected_threshold_s = threshold;
-
-  // Battery correction (59)-(62) on the training residuals.
-  std::vector<MapPoint> battery_train;
-  std::vector<double> residual;
-  for (std::size_t i = 0; i < battery.size(); ++i) {
-    if (battery_val[i]) continue;
-    const MapPoint& p = battery[i];
-    battery_train.push_back(p);
-    residual.push_back(p.lap_time_s -
-                       nominal_lap_time_s(map, p.fuel_j, p.battery_delta_j, p.mass_kg));
-  }
-  BatteryFit bat =
-      fit_battery_correction(battery_train, residual, threshold, options.battery, options.seed);
+  map.metrics.affected_threshold_s = threshold;  // what map_metrics calls affected (vs T_nom)
+  const BatteryEffect effect = battery_effect(map, battery_train);
+  std::vector<double> thresholds;
+  for (const bool plateau : effect.on_plateau)
+    thresholds.push_back(plateau ? options.battery.affected_min_s : threshold);
+  BatteryFit bat = fit_battery_correction(battery_train, effect.residual_s, thresholds,
+                                          options.battery, options.seed);
   map.lower = std::move(bat.lower);
   map.upper = std::move(bat.upper);
   c.battery_affected_lower = bat.report.lower.affected;
@@ -206,5 +301,7 @@ MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions
                              fit.report.battery.warnings.end());
   return fit;
 }
+
+}  // namespace
 
 }  // namespace pitwall::engine

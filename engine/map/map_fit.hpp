@@ -3,6 +3,7 @@
 // split, the nominal fit (58), the battery correction (59)-(62) on the residuals of the
 // battery-limit points, and the validation metrics.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,13 +12,16 @@
 #include "engine/map/map_fit_options.hpp"
 #include "engine/map/map_point.hpp"
 #include "engine/map/nominal_fit.hpp"
+#include "engine/map/ripple.hpp"
 
 namespace pitwall::engine {
 
 struct MapFitReport {
   NominalFitReport nominal;
   BatteryFitReport battery;
-  std::vector<std::string> warnings;  // both of the above, plus the fit's own
+  std::optional<RippleReport> ripple;  // with a ripple check
+  int nominal_attempts = 1;            // nominal fits made (ripple check: more than one)
+  std::vector<std::string> warnings;   // both of the above, plus the fit's own
 };
 
 struct MapFit {
@@ -29,6 +33,14 @@ struct MapFit {
 // naming "points[i].<field>" for a non-finite or unphysical value of an ok point, and when
 // there are too few nominal points or the options are out of range.
 MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options);
+
+// The same, checked for ripples (§V: on lines through the flat region the map may have no local
+// minimum the data does not have). A nominal fit that fails the check is redone with other
+// network initialisations (the split stays), up to `attempts` in all; the first that passes is
+// kept, else the one with the fewest and shallowest false minima (and a warning). The ripple
+// report of the kept fit is in report.ripple.
+MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
+                        const RippleCheckOptions& ripple, int attempts);
 
 // The split the fit uses: the ok nominal points and the ok battery-limit points are each split
 // validation_fraction / rest by a permutation from the seed, in the order given. Not-ok points

@@ -25,7 +25,9 @@ struct NominalFitOptions {
 };
 
 struct BatteryFitOptions {
-  // A battery-limit point is "affected" by a bound when its residual over T_nom exceeds
+  // A battery-limit point is "affected" by a bound when the bound slows it by more than
+  // affected_min_s against its line's plateau (map_fit.cpp, battery_effect), or, if some line
+  // has no plateau, when its residual over T_nom exceeds
   // max(affected_min_s, affected_rmse_factor * training RMSE of T_nom).
   double affected_min_s = 0.02;
   double affected_rmse_factor = 3.0;

@@ -104,5 +104,40 @@ TEST(BatteryFit, NoBatteryDataDisablesBothCorrections) {
   EXPECT_FALSE(fit.report.warnings.empty());
 }
 
+// Battery lines solved exactly (as a map build's lines are: their plateau is the line's nominal
+// lap) are measured against their plateau, not against T_nom: the plain minimum effect
+// (affected_min_s) decides what is affected instead of 3 training RMSEs of T_nom, so effects
+// of 0.02-0.03 s still count; noisy lines (no plateau) keep the T_nom residual and its wider
+// threshold.
+TEST(BatteryFit, ExactLinesAreMeasuredAgainstTheirPlateau) {
+  std::vector<MapPoint> exact = test::noisy_points();
+  for (MapPoint& p : exact)
+    if (!p.nominal)
+      p.lap_time_s =
+          surface().lap_time_s({p.fuel_j, p.battery_delta_j, p.mass_kg, p.battery_init_j});
+  const MapFitOptions options;
+  const MapFit on_plateaus = fit_lap_time_map(exact, options);
+  const LapTimeMap& noisy = test::noisy_fit().map;
+  ASSERT_GT(noisy.metrics.affected_threshold_s, 1.2 * options.battery.affected_min_s);
+
+  // Every training point the bounds slow by clearly more than the threshold is affected.
+  const std::vector<bool> is_val =
+      map_validation_split(exact, options.validation_fraction, options.seed);
+  std::size_t clear = 0;
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    const MapPoint& p = exact[i];
+    if (p.nominal || is_val[i] || !p.ok) continue;
+    if (true_penalty(p.battery_delta_j, p.battery_init_j) > 1.5 * options.battery.affected_min_s)
+      ++clear;
+  }
+  ASSERT_GT(clear, 10u);
+  EXPECT_GE(on_plateaus.map.counts.battery_affected_lower +
+                on_plateaus.map.counts.battery_affected_upper + on_plateaus.report.battery.ignored,
+            clear);
+  EXPECT_GT(
+      on_plateaus.map.counts.battery_affected_lower + on_plateaus.map.counts.battery_affected_upper,
+      noisy.counts.battery_affected_lower + noisy.counts.battery_affected_upper);
+}
+
 }  // namespace
 }  // namespace pitwall::engine

@@ -23,8 +23,10 @@
 #include "api/content_hash.hpp"
 #include "api/data_dir.hpp"
 #include "api/map_build.hpp"
+#include "api/map_grid.hpp"
 #include "api/map_use_cases.hpp"
 #include "engine/map/map_fit.hpp"
+#include "engine/map/ripple.hpp"
 #include "engine/map/synthetic.hpp"
 #include "storage/map_build_store.hpp"
 
@@ -203,6 +205,44 @@ TEST(ShippedMap, RecordedMetricsReproduceOnItsStoredPoints) {
   // Fitted on the whole default grid (2002 nominal points), with battery-limit data.
   EXPECT_GT(m.document.map.counts.nominal_total, 1000u);
   EXPECT_GT(m.document.map.counts.battery_total, 0u);
+}
+
+// §V's ripple check holds for the shipped map on its own data: on every line of constant
+// (ΔE_b, m) through 95-105 % of the nominal ΔE_f, no local minimum the data does not have.
+TEST(ShippedMap, HasNoRippleItsDataDoesNotHave) {
+  api::StoredMap m;
+  ASSERT_NO_FATAL_FAILURE(find_shipped_map(m));
+  engine::RippleCheckOptions ro;
+  ro.nominal_fuel_j = api::resolve_grid("default", "grid").nominal_fuel_j;
+  const auto r = engine::check_ripples(m.document.map, api::read_map_points(m), ro);
+  EXPECT_GT(r.lines_checked, 50u);
+  EXPECT_TRUE(r.ok()) << r.unexplained << " false minima, deepest " << r.max_unexplained_depth_s
+                      << " s";
+}
+
+// How the fit gets there (engine::fit_lap_time_map with a ripple check): on the shipped map's
+// points, a nominal fit with false minima is replaced by one from another initialisation that
+// has none; a fit without any is kept as it is.
+TEST(ShippedMap, TheRippleCheckedFitHasNoFalseMinimum) {
+  api::StoredMap m;
+  ASSERT_NO_FATAL_FAILURE(find_shipped_map(m));
+  const auto points = api::read_map_points(m);
+  engine::RippleCheckOptions ro;
+  ro.nominal_fuel_j = api::resolve_grid("default", "grid").nominal_fuel_j;
+  const engine::MapFitOptions options;
+  const auto plain = engine::fit_lap_time_map(points, options);
+  const auto plain_ripples = engine::check_ripples(plain.map, points, ro);
+  const auto checked = engine::fit_lap_time_map(points, options, ro, 4);
+  ASSERT_TRUE(checked.report.ripple.has_value());
+  EXPECT_TRUE(checked.report.ripple->ok());
+  if (plain_ripples.ok()) {
+    EXPECT_EQ(checked.report.nominal_attempts, 1);
+    EXPECT_EQ(checked.map.metrics.rmse_nominal_s, plain.map.metrics.rmse_nominal_s);
+  } else {
+    EXPECT_GT(checked.report.nominal_attempts, 1);
+  }
+  // The shipped artifact is that fit.
+  EXPECT_NEAR(checked.map.metrics.rmse_nominal_s, m.document.map.metrics.rmse_nominal_s, kTolS);
 }
 
 TEST(ShippedMap, ProvenanceIsTheBuiltInTrackCarAndRegulations) {

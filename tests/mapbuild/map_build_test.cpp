@@ -15,6 +15,7 @@
 
 #include "api/map_build.hpp"
 #include "api/map_grid.hpp"
+#include "api/rising_branch_stop.hpp"
 #include "storage/map_build_store.hpp"
 
 namespace pitwall::api {
@@ -173,6 +174,40 @@ TEST_F(MapBuildTest, BatteryLinesSolveOnlyWhereABoundBinds) {
   EXPECT_GT(points[1].iterations, 0);  // the nominal solve is counted with its first point
   EXPECT_EQ(points[2].reason.find("inactive"), std::string::npos) << points[2].reason;
   EXPECT_GT(*points[2].lap_time_s, *points[1].lap_time_s + 0.01);
+}
+
+engine::LapSolution outcome(engine::LapStatus status, double dt_dfuel_s_per_mj) {
+  engine::LapSolution s;
+  s.status = status;
+  s.sensitivities.dt_dfuel_s_per_j = dt_dfuel_s_per_mj * 1e-6;
+  return s;
+}
+
+TEST(RisingBranchStop, SkipsTheLineOnlyAfterAFailurePastTheKink) {
+  using engine::LapStatus;
+  RisingBranchStop falling;  // failures on the falling branch or before anything converged
+  falling.observe(90e6, outcome(LapStatus::kIterationLimit, 0.0));
+  EXPECT_TRUE(falling.skip_reason().empty());
+  falling.observe(92e6, outcome(LapStatus::kOptimal, -0.05));
+  falling.observe(94e6, outcome(LapStatus::kIterationLimit, 0.0));
+  EXPECT_TRUE(falling.skip_reason().empty());
+
+  RisingBranchStop infeasible;  // an infeasible allocation says nothing about the next one
+  infeasible.observe(96e6, outcome(LapStatus::kOptimal, 0.4));
+  infeasible.observe(98e6, outcome(LapStatus::kInfeasible, 0.0));
+  EXPECT_TRUE(infeasible.skip_reason().empty());
+
+  RisingBranchStop rising;
+  rising.observe(94e6, outcome(LapStatus::kOptimal, -0.01));
+  rising.observe(96e6, outcome(LapStatus::kOptimal, 0.45));
+  EXPECT_TRUE(rising.skip_reason().empty());
+  rising.observe(98e6, outcome(LapStatus::kIterationLimit, 0.0));
+  const std::string why = rising.skip_reason();
+  EXPECT_NE(why.find("98.000 MJ"), std::string::npos) << why;
+  EXPECT_NE(why.find("+0.450 s/MJ at 96.000 MJ"), std::string::npos) << why;
+  EXPECT_NE(why.find("iteration_limit"), std::string::npos) << why;
+  rising.observe(100e6, outcome(LapStatus::kOptimal, 0.8));  // once stopped, the line stays so
+  EXPECT_EQ(rising.skip_reason(), why);
 }
 
 TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {

@@ -268,17 +268,23 @@ TEST(FixesStop, StopBeforeOrWhileRunEntersReturns) {
       std::thread runner;
       if (order == 0) {  // stop first, then run
         srv.stop();
-        runner = std::thread([&] { srv.run(); returned = true; });
+        runner = std::thread([&] {
+          srv.run();
+          returned = true;
+        });
       } else {  // run on a thread, stop at once (1) or after a moment (2)
-        runner = std::thread([&] { srv.run(); returned = true; });
+        runner = std::thread([&] {
+          srv.run();
+          returned = true;
+        });
         if (order == 2) std::this_thread::sleep_for(std::chrono::milliseconds(round));
         srv.stop();
       }
       for (int i = 0; i < 2000 && !returned; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       if (!returned) {
-        ADD_FAILURE() << "run() did not return after stop() (order " << order << ", round "
-                      << round << ")";
+        ADD_FAILURE() << "run() did not return after stop() (order " << order << ", round " << round
+                      << ")";
         std::_Exit(1);
       }
       runner.join();

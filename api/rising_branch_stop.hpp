@@ -1,0 +1,28 @@
+#pragma once
+// Map builds' nominal lines run along ascending ΔE_f at one ΔE_b and m (api/map_grid.hpp). Once a
+// solve fails past the kink of Fig. 8 - the line's last converged point has dT/dΔE_f > 0 - the
+// points further up the line are stored as "skipped" instead of solved: they lie further out on
+// the rising branch, which converges slowly and at its far end not at all (docs/lap-solver.md,
+// Gaps). In the default map 86 of the 87 points after such a failure failed too, each at the
+// cost of two brake phases' full iteration budget (docs/maps.md, "Building the data").
+#include <optional>
+#include <string>
+
+#include "engine/lap/lap_solution.hpp"
+
+namespace pitwall::api {
+
+class RisingBranchStop {
+ public:
+  // The outcome of the line's next nominal solve at ΔE_f = fuel_j.
+  void observe(double fuel_j, const engine::LapSolution& solution);
+  // Non-empty once the rest of the line is to be skipped: the reason to store with each point.
+  const std::string& skip_reason() const { return reason_; }
+
+ private:
+  std::optional<double> last_dt_dfuel_s_per_j_;  // of the last converged point
+  double last_fuel_j_ = 0.0;
+  std::string reason_;
+};
+
+}  // namespace pitwall::api
