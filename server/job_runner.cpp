@@ -79,9 +79,20 @@ bool JobRunner::cancel(const std::string& id) {
     std::lock_guard lock(mutex_);
     cancelled_.insert(id);
   }
-  // A queued job ends at once; a running one when its solver has been stopped.
-  if (job->state == "queued") ctx_.store.set_job_state(id, "cancelled");
+  // A queued job ends at once (its object first, so that whoever sees the job cancelled sees
+  // the object failed); a running one when its solver has been stopped.
+  if (job->state == "queued") {
+    fail_object(*job, json());
+    ctx_.store.set_job_state(id, "cancelled");
+  }
   return true;
+}
+
+void JobRunner::fail_object(const storage::JobRecord& job, const json& error) {
+  if (job.kind == "batch") return;
+  const std::string kind = job.kind == "map_build" ? "map" : "plan";
+  ctx_.store.update_object(kind, job.object_id, "failed",
+                           json{{"job_id", job.id}, {"error", error}}.dump());
 }
 
 bool JobRunner::cancel_requested(const std::string& id) {
@@ -130,23 +141,19 @@ void JobRunner::run(const storage::JobRecord& job) {
   } catch (const std::exception& e) {
     error = make_problem(500, "internal-error", "The job failed", e.what()).to_json();
   }
-  std::string final_state;
+  // A job that ends without a result marks its object failed before the job's own state
+  // changes: a client that sees the job cancelled or failed sees the object failed too.
   if (cancel_requested(job.id)) {
-    final_state = "cancelled";
+    fail_object(job, error);
     ctx_.store.set_job_state(job.id, "cancelled");
   } else if (stop()) {
     // Shutdown: checkpointed, resumes at the next start.
     ctx_.store.set_job_state(job.id, "queued");
   } else if (!error.is_null()) {
-    final_state = "failed";
+    fail_object(job, error);
     ctx_.store.set_job_state(job.id, "failed", error.dump());
   } else {
     ctx_.store.set_job_state(job.id, "succeeded", "null", result_url.get<std::string>());
-  }
-  if (!final_state.empty() && job.kind != "batch") {
-    const std::string kind = job.kind == "map_build" ? "map" : "plan";
-    ctx_.store.update_object(kind, job.object_id, "failed",
-                             json{{"job_id", job.id}, {"error", error}}.dump());
   }
   ctx_.log({{"level", "info"},
             {"event", "job_ended"},

@@ -46,6 +46,8 @@ class JobRunner {
                                      const std::function<bool()>& stop);
   nlohmann::json run_batch(const storage::JobRecord& job, const std::function<bool()>& stop);
   bool cancel_requested(const std::string& id);
+  // A job that ends without a result: its map or plan object becomes failed (batches have none).
+  void fail_object(const storage::JobRecord& job, const nlohmann::json& error);
 
   Context& ctx_;
   std::size_t thread_count_;
