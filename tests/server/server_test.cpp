@@ -296,6 +296,47 @@ TEST_F(ServiceTest, AJobCanBeCancelledAndItsEventsEnd) {
   expect_problem(c.Get("/v1/jobs?state=sleeping"), 400, "invalid-field");
 }
 
+// A job cancelled while it still waits in the job queue fails its object at once (it used to
+// stay "pending" for good: the runner skips finished jobs). The one job thread is held by a
+// first map build, which itself waits for a compute slot while two sleep tasks hold both.
+TEST_F(ServiceTest, AJobCancelledWhileQueuedFailsItsObjectAtOnce) {
+  auto& q = srv().ctx().compute;
+  std::vector<server::ComputeQueue::TicketPtr> held;
+  server::ComputeTask sleep;
+  sleep.line = R"({"kind": "sleep", "seconds": 60})";
+  for (int i = 0; i < 2; ++i) {
+    held.push_back(q.submit(sleep));
+    ASSERT_NE(held.back(), nullptr);
+    for (int k = 0; k < 100 && q.running() < static_cast<std::size_t>(i + 1); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  auto first = post("/v1/maps", {{"track", "bahrain"}, {"grid", tiny_grid()}, {"step_m", 40}});
+  ASSERT_EQ(first->status, 202) << first->body;
+  auto c = srv().client();
+  const std::string first_job = body_json(first)["job"]["id"];
+  const auto running = wait_job(
+      c, first_job, [](const json& j) { return j["state"] == "running"; }, 30);
+  ASSERT_EQ(running["state"], "running") << running;
+  auto second = post("/v1/maps", {{"track", "bahrain"}, {"grid", tiny_grid()}, {"step_m", 45}});
+  ASSERT_EQ(second->status, 202) << second->body;
+  const auto answer = body_json(second);
+  const std::string job_id = answer["job"]["id"];
+  EXPECT_EQ(body_json(c.Get(("/v1/jobs/" + job_id).c_str()))["state"], "queued");
+  const auto cancel = c.Post(("/v1/jobs/" + job_id + "/cancel").c_str(), "", "application/json");
+  ASSERT_TRUE(cancel);
+  EXPECT_EQ(cancel->status, 202) << cancel->body;
+  // No waiting: the answer to the cancel is the end of it.
+  EXPECT_EQ(body_json(c.Get(("/v1/jobs/" + job_id).c_str()))["state"], "cancelled");
+  const auto map = body_json(c.Get(("/v1/maps/" + answer["map_id"].get<std::string>()).c_str()));
+  EXPECT_EQ(map["status"], "failed") << map;
+  c.Post(("/v1/jobs/" + first_job + "/cancel").c_str(), "", "application/json");
+  for (auto& t : held) q.cancel(t);
+  for (auto& t : held) q.wait(t);
+  const auto ended = wait_job(
+      c, first_job, [](const json& j) { return server::job_finished(j.value("state", "")); }, 60);
+  EXPECT_EQ(ended["state"], "cancelled") << ended;
+}
+
 TEST_F(ServiceTest, ASweepFindsTheBestFuelLoad) {
   auto r = post("/v1/sweeps", {{"track", "bahrain"},
                                {"laps", 20},
