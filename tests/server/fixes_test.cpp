@@ -255,14 +255,7 @@ TEST(FixesStop, StopBeforeOrWhileRunEntersReturns) {
   const auto dir = race_api_test::map_files().dir / "fixes-stop";
   for (int order = 0; order < 3; ++order) {
     for (int round = 0; round < 5; ++round) {
-      fs::remove_all(dir);
-      fs::create_directories(dir);
-      server::ServerConfig c;
-      c.port = 0;
-      c.db_path = (dir / "service.db").string();
-      c.worker_argv = {PITWALL_CLI_PATH, "worker"};
-      c.workers = 1;
-      server::Server srv(c);
+      server::Server srv(test_server_config(dir, 1));
       ASSERT_GT(srv.start(), 0);
       std::atomic<bool> returned{false};
       std::thread runner;

@@ -14,16 +14,19 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "server/compute_queue.hpp"
 #include "server/context.hpp"
 #include "server/objects.hpp"
 #include "server/server.hpp"
@@ -81,6 +84,35 @@ inline std::string shipped_map_shadows_own(httplib::Client& c, const fs::path& o
   return "";
 }
 
+// A fresh directory `name` under the tests' data folder and a server config on an ephemeral
+// port with its database there and `pitwall worker` processes.
+inline server::ServerConfig test_server_config(const fs::path& dir, std::size_t workers) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  server::ServerConfig c;
+  c.port = 0;
+  c.db_path = (dir / "service.db").string();
+  c.worker_argv = {PITWALL_CLI_PATH, "worker"};
+  c.workers = workers;
+  return c;
+}
+
+// Occupies `n` compute slots with 60 s sleep tasks, each running before the next is submitted
+// (tasks beyond the workers then wait in the queue). Cancel and wait for them to free the slots.
+inline std::vector<server::ComputeQueue::TicketPtr> hold_compute_slots(server::ComputeQueue& q,
+                                                                       std::size_t n) {
+  std::vector<server::ComputeQueue::TicketPtr> held;
+  server::ComputeTask sleep;
+  sleep.line = R"({"kind": "sleep", "seconds": 60})";
+  for (std::size_t i = 0; i < n; ++i) {
+    held.push_back(q.submit(sleep));
+    if (!held.back()) break;
+    for (int k = 0; k < 100 && q.running() < std::min(i + 1, q.workers()); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return held;
+}
+
 struct TestServer {
   fs::path dir;
   fs::path own_map;  // the synthetic nominal map, found by the shipped map's inputs
@@ -93,13 +125,7 @@ struct TestServer {
     // Before the server and its workers start: they inherit the isolated environment.
     own_map = put_synthetic_map_in_cache();
     dir = race_api_test::map_files().dir / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    server::ServerConfig c;
-    c.port = 0;
-    c.db_path = (dir / "service.db").string();
-    c.worker_argv = {PITWALL_CLI_PATH, "worker"};
-    c.workers = workers;
+    server::ServerConfig c = test_server_config(dir, workers);
     c.queue_limit = queue;
     c.token = token;
     c.openapi_path = (dir / "openapi.yaml").string();

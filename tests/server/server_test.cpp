@@ -248,17 +248,9 @@ TEST_F(ServiceTest, AFuelLoadThatCannotFinishIs422WithTheMinimum) {
 TEST_F(ServiceTest, AFullQueueIs503WithRetryAfter) {
   auto& q = srv().ctx().compute;
   // Two tasks hold the two workers, two more fill the queue.
-  std::vector<server::ComputeQueue::TicketPtr> held;
-  server::ComputeTask sleep;
-  sleep.line = R"({"kind": "sleep", "seconds": 60})";
-  for (int i = 0; i < 4; ++i) {
-    held.push_back(q.submit(sleep));
-    ASSERT_NE(held.back(), nullptr);
-    // The first two must have reached the workers before the next two can wait.
-    for (int k = 0; k < 100 && i < 2 && q.running() < static_cast<std::size_t>(i + 1); ++k) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
+  auto held = hold_compute_slots(q, 4);
+  ASSERT_EQ(held.size(), 4u);
+  for (const auto& t : held) ASSERT_NE(t, nullptr);
   EXPECT_EQ(q.depth(), 2u);
   auto r = post("/v1/laps", {{"track", "bahrain"}, {"step_m", 30}});
   expect_problem(r, 503, "overloaded");
@@ -301,15 +293,9 @@ TEST_F(ServiceTest, AJobCanBeCancelledAndItsEventsEnd) {
 // first map build, which itself waits for a compute slot while two sleep tasks hold both.
 TEST_F(ServiceTest, AJobCancelledWhileQueuedFailsItsObjectAtOnce) {
   auto& q = srv().ctx().compute;
-  std::vector<server::ComputeQueue::TicketPtr> held;
-  server::ComputeTask sleep;
-  sleep.line = R"({"kind": "sleep", "seconds": 60})";
-  for (int i = 0; i < 2; ++i) {
-    held.push_back(q.submit(sleep));
-    ASSERT_NE(held.back(), nullptr);
-    for (int k = 0; k < 100 && q.running() < static_cast<std::size_t>(i + 1); ++k)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  auto held = hold_compute_slots(q, 2);
+  ASSERT_EQ(held.size(), 2u);
+  ASSERT_EQ(q.running(), 2u);
   auto first = post("/v1/maps", {{"track", "bahrain"}, {"grid", tiny_grid()}, {"step_m", 40}});
   ASSERT_EQ(first->status, 202) << first->body;
   auto c = srv().client();
