@@ -11,13 +11,13 @@ void RisingBranchStop::observe(double fuel_j, const engine::LapSolution& solutio
     last_fuel_j_ = fuel_j;
     return;
   }
-  // An infeasible allocation says nothing about the points beyond it; a failure before the
-  // kink (or with nothing converged yet) may be a bad warm start, not the rising branch.
-  if (solution.status == engine::LapStatus::kInfeasible ||
-      solution.status == engine::LapStatus::kInvalidInput ||
-      solution.status == engine::LapStatus::kBusy || !last_dt_dfuel_s_per_j_ ||
-      *last_dt_dfuel_s_per_j_ <= 0.0)
-    return;
+  // Only the solver's own giving up counts: an infeasible allocation says nothing about the
+  // points beyond it, and a time limit depends on how busy the machine is (map builds let the
+  // iteration budget bind so that which points converge does not). A failure before the kink
+  // (or with nothing converged yet) may be a bad warm start, not the rising branch.
+  const bool gave_up = solution.status == engine::LapStatus::kIterationLimit ||
+                       solution.status == engine::LapStatus::kNumericalFailure;
+  if (!gave_up || !last_dt_dfuel_s_per_j_ || *last_dt_dfuel_s_per_j_ <= 0.0) return;
   char text[320];
   std::snprintf(text, sizeof text,
                 "skipped: the solve at %.3f MJ on this line failed on the rising branch of "

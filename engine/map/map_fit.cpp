@@ -165,23 +165,6 @@ bool fewer_ripples(const RippleReport& a, const RippleReport& b) {
 }
 
 MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
-               const RippleCheckOptions* ripple, int attempts);
-
-}  // namespace
-
-MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options) {
-  return fit_map(points, options, nullptr, 1);
-}
-
-MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
-                        const RippleCheckOptions& ripple, int attempts) {
-  if (attempts < 1) throw InputError("attempts", "must be at least 1", ">= 1");
-  return fit_map(points, options, &ripple, attempts);
-}
-
-namespace {
-
-MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
                const RippleCheckOptions* ripple, int attempts) {
   validate_options(options);
   validate_points(points);
@@ -303,5 +286,15 @@ MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options
 }
 
 }  // namespace
+
+MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options) {
+  return fit_map(points, options, nullptr, 1);
+}
+
+MapFit fit_lap_time_map(const std::vector<MapPoint>& points, const MapFitOptions& options,
+                        const RippleCheckOptions& ripple, int attempts) {
+  if (attempts < 1) throw InputError("attempts", "must be at least 1", ">= 1");
+  return fit_map(points, options, &ripple, attempts);
+}
 
 }  // namespace pitwall::engine

@@ -197,6 +197,11 @@ TEST(RisingBranchStop, SkipsTheLineOnlyAfterAFailurePastTheKink) {
   infeasible.observe(98e6, outcome(LapStatus::kInfeasible, 0.0));
   EXPECT_TRUE(infeasible.skip_reason().empty());
 
+  RisingBranchStop clock;  // a time limit depends on the machine's load, not on the point
+  clock.observe(96e6, outcome(LapStatus::kOptimal, 0.4));
+  clock.observe(98e6, outcome(LapStatus::kTimeLimit, 0.0));
+  EXPECT_TRUE(clock.skip_reason().empty());
+
   RisingBranchStop rising;
   rising.observe(94e6, outcome(LapStatus::kOptimal, -0.01));
   rising.observe(96e6, outcome(LapStatus::kOptimal, 0.45));
