@@ -7,6 +7,9 @@
 //   OPENBLAS_NUM_THREADS=1 build/<dir>/bench/lap_bench [--shared DIR] [--runs N] [--step-m S]
 //                                                      [--print-level L] [--timing]
 //                                                      [--car NAME|FILE] (default: the public car)
+//     warm step: [--fuel-delta-mj D] [--battery-delta-mj D] [--mass-delta-kg D]
+//     [--time-limit-s T] (raise it under valgrind) [--no-reuse-analysis] (Ipopt's own MUMPS
+//     interface, which orders and analyses the KKT matrix at every solve)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -59,6 +62,8 @@ int main(int argc, char** argv) {
   LapOptions options;
   std::string warm_extra;
   double fuel_delta_j = 1e6;
+  double mass_delta_kg = 0.0;
+  double battery_step_j = 0.0;
   double fuel_mj = -1.0, battery_mj = 0.0, mass_kg = -1.0;
   std::string car_name;  // empty: the public car of tests/lap/lap_fixtures.hpp
   pitwall::engine::LapModelSwitches model;
@@ -91,6 +96,14 @@ int main(int argc, char** argv) {
       options.mumps_pivot_order = std::atoi(next().c_str());
     else if (a == "--fuel-delta-mj")
       fuel_delta_j = 1e6 * std::atof(next().c_str());
+    else if (a == "--time-limit-s")
+      options.max_cpu_time_s = std::atof(next().c_str());
+    else if (a == "--no-reuse-analysis")
+      options.reuse_mumps_analysis = false;
+    else if (a == "--mass-delta-kg")
+      mass_delta_kg = std::atof(next().c_str());
+    else if (a == "--battery-delta-mj")
+      battery_step_j = 1e6 * std::atof(next().c_str());
     else if (a == "--fuel-mj")
       fuel_mj = std::atof(next().c_str());
     else if (a == "--battery-mj")
@@ -143,6 +156,8 @@ int main(int argc, char** argv) {
   if (battery_init_mj >= 0.0) cold.battery_init_j = battery_init_mj * 1e6;
   LapProblem warm = cold;
   warm.fuel_j += fuel_delta_j;
+  warm.mass_kg += mass_delta_kg;
+  warm.battery_delta_j += battery_step_j;
 
   Runs cold_runs, warm_runs;
   LapSolution last;

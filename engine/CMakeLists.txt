@@ -17,9 +17,13 @@ endfunction()
 
 # The one Ipopt adapter for every SmoothNlp (engine/model/smooth_nlp.hpp): the rest of
 # engine/model stays header-only and Ipopt-free; the lap and race libraries link this.
-add_library(pitwall_ipopt_adapter STATIC ${CMAKE_CURRENT_SOURCE_DIR}/model/ipopt_adapter.cpp)
+# cached_mumps.cpp is MUMPS behind Ipopt's MA27 hook, its analysis kept across Ipopt runs;
+# Debian's sequential MUMPS (the one Debian's Ipopt links) has no pkg-config file.
+find_library(PITWALL_DMUMPS_SEQ dmumps_seq REQUIRED)
+add_library(pitwall_ipopt_adapter STATIC ${CMAKE_CURRENT_SOURCE_DIR}/model/ipopt_adapter.cpp
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/model/cached_mumps.cpp)
 target_link_libraries(pitwall_ipopt_adapter PUBLIC pitwall_model PkgConfig::IPOPT
-                      PRIVATE pitwall_warnings)
+                      PRIVATE pitwall_warnings ${PITWALL_DMUMPS_SEQ})
 
 add_subdirectory(track)
 add_subdirectory(qss)

@@ -69,6 +69,9 @@ struct LapOptions {
   // Linear-solver ordering for MUMPS (Ipopt mumps_pivot_order): 0 AMD, 2 AMF, 4 PORD, 6 QAMD,
   // 7 automatic.
   int mumps_pivot_order = 7;
+  // Keep MUMPS's ordering and analysis across solves with one sparsity pattern
+  // (engine/model/cached_mumps.hpp); same factorisations, without re-ordering at every solve.
+  bool reuse_mumps_analysis = true;
   // Expert: extra Ipopt options in ipopt.opt syntax ("name value" per line), applied last.
   std::string ipopt_options;
 

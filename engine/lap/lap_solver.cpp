@@ -19,6 +19,7 @@
 #include "engine/lap/lap_nlp.hpp"
 #include "engine/lap/lap_postprocess.hpp"
 #include "engine/lap/lap_setup.hpp"
+#include "engine/model/cached_mumps.hpp"
 #include "engine/model/ipopt_adapter.hpp"
 #include "engine/model/ipopt_capture.hpp"
 #include "engine/model/physics.hpp"
@@ -116,11 +117,15 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, bool warm
   o.SetNumericValue("acceptable_tol", std::max(1e-4, 100.0 * options.tolerance));
   o.SetIntegerValue("max_iter", options.max_iterations);
   o.SetNumericValue("max_cpu_time", time_limit_s);
-  o.SetStringValue("linear_solver", "mumps");
-  o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
-  o.SetIntegerValue("mumps_permuting_scaling", 0);
-  o.SetIntegerValue("mumps_scaling", 0);
-  o.SetIntegerValue("mumps_mem_percent", 5);
+  if (options.reuse_mumps_analysis) {
+    cached_mumps::select(o, {.pivot_order = options.mumps_pivot_order, .mem_percent = 5});
+  } else {
+    o.SetStringValue("linear_solver", "mumps");
+    o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
+    o.SetIntegerValue("mumps_permuting_scaling", 0);
+    o.SetIntegerValue("mumps_scaling", 0);
+    o.SetIntegerValue("mumps_mem_percent", 5);
+  }
   // Iterative refinement only when the residual asks for it (Ipopt's default always does one
   // step): a back-solve less per iteration, about 10 % of a solve here (docs/lap-solver.md).
   o.SetIntegerValue("min_refinement_steps", 0);
