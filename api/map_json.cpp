@@ -73,6 +73,11 @@ json options_json(const engine::MapFitOptions& o) {
         {"min_points_per_weight", n.min_points_per_weight},
         {"branches",
          {{"min_line_points", n.branches.min_line_points}, {"neighbours", n.branches.neighbours}}},
+        {"convexity",
+         {{"weight", n.convexity.weight},
+          {"min_curvature_s_per_j2", n.convexity.min_curvature_s_per_j2},
+          {"battery_points", n.convexity.battery_points},
+          {"max_values", n.convexity.max_values}}},
         {"lm", lm_json(n.lm)}}},
       {"battery",
        {{"affected_min_s", b.affected_min_s},
@@ -85,6 +90,14 @@ json options_json(const engine::MapFitOptions& o) {
         {"zeta_hidden", b.zeta_hidden},
         {"zeta_lm", lm_json(b.zeta_lm)}}}};
 }
+
+}  // namespace
+
+json fit_options_to_json(const engine::MapFitOptions& o) {
+  return options_json(o);
+}
+
+namespace {
 
 json range_json(const engine::InputRange& r) {
   return {{"min", r.min}, {"max", r.max}};
@@ -127,6 +140,7 @@ class Reader {
     return v.get<bool>();
   }
   Reader object(const std::string& key) { return Reader(at(key), field(key)); }
+  bool has(const std::string& key) const { return j_.contains(key); }
 
   void finish() const {
     for (const auto& [key, value] : j_.items())
@@ -239,6 +253,17 @@ engine::MapFitOptions read_options(Reader r) {
     o.nominal.branches.min_line_points = br.integer("min_line_points");
     o.nominal.branches.neighbours = br.integer("neighbours");
     br.finish();
+    // Maps fitted before the convexity penalty existed have no "convexity": they were fitted
+    // without it, and say so when read back.
+    o.nominal.convexity.weight = 0.0;
+    if (n.has("convexity")) {
+      Reader cv = n.object("convexity");
+      o.nominal.convexity.weight = cv.number("weight");
+      o.nominal.convexity.min_curvature_s_per_j2 = cv.number("min_curvature_s_per_j2");
+      o.nominal.convexity.battery_points = cv.integer("battery_points");
+      o.nominal.convexity.max_values = cv.integer("max_values");
+      cv.finish();
+    }
     o.nominal.lm = read_lm(n.object("lm"));
     n.finish();
   }
@@ -309,7 +334,7 @@ json map_to_json(const engine::LapTimeMap& map, const json& provenance) {
         {"battery_affected_lower", c.battery_affected_lower},
         {"battery_affected_upper", c.battery_affected_upper},
         {"excluded", c.excluded}}},
-      {"fit", options_json(map.fit_options)},
+      {"fit", fit_options_to_json(map.fit_options)},
       {"provenance", provenance},
   };
 }

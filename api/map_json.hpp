@@ -32,6 +32,10 @@ struct MapDocument {
 nlohmann::json map_to_json(const engine::LapTimeMap& map,
                            const nlohmann::json& provenance = nlohmann::json::object());
 
+// The map's "fit" block: every option the fit was made with (fit_map hashes it into the
+// provenance, since the map id names the data, not the fit).
+nlohmann::json fit_options_to_json(const engine::MapFitOptions& options);
+
 // `source` names the document in errors (a file path, or e.g. "request body").
 MapDocument map_from_json(const nlohmann::json& doc, const std::string& source);
 

@@ -9,6 +9,7 @@
 #include "api/data_dir.hpp"
 #include "api/json_fields.hpp"
 #include "api/lap_json.hpp"
+#include "engine/map/curvature.hpp"
 #include "engine/map/map_fit.hpp"
 #include "engine/map/ripple.hpp"
 #include "storage/map_build_store.hpp"
@@ -215,6 +216,23 @@ Report fit_map(const MapFitRequest& request) {
               {"ok", rr.ok()},
               {"nominal_fits", fit.report.nominal_attempts}};
   }
+  // How T_nom bends in ΔE_b where races live (the ripple check's window), which the race
+  // plan follows (engine/map/curvature.hpp).
+  json curvature = nullptr;
+  if (in.grid.nominal_fuel_j > 0) {
+    engine::BatteryCurvatureOptions co;
+    co.fuel_lo_j = ro.lo_fraction * in.grid.nominal_fuel_j;
+    co.fuel_hi_j = ro.hi_fraction * in.grid.nominal_fuel_j;
+    const auto c = engine::battery_curvature(fit.map, points, co);
+    curvature = {{"lines", c.lines},
+                 {"samples", c.samples},
+                 {"negative", c.negative},
+                 {"min_s_per_mj2", c.min_s_per_j2 * 1e12},
+                 {"at",
+                  {{"fuel_mj", c.fuel_j / 1e6},
+                   {"battery_delta_mj", c.battery_delta_j / 1e6},
+                   {"mass_kg", c.mass_kg}}}};
+  }
   const auto& setup = in.inputs.at("setup");
   json provenance{
       {"map_id", in.id},
@@ -235,6 +253,9 @@ Report fit_map(const MapFitRequest& request) {
         {"inadmissible", inadmissible},
         {"file", "points.csv beside this file"}}},
       {"ripple_check", ripple},
+      {"battery_curvature", curvature},
+      // The map id names the build inputs (the data); the fit's options change the map as well.
+      {"fit_options_hash", content_hash(fit_options_to_json(fit.map.fit_options))},
       {"fit_warnings", fit.report.warnings}};
 
   const fs::path dir = request.out_dir.empty() ? cache_dir() / "maps" : fs::path(request.out_dir);

@@ -16,7 +16,94 @@ void TrainingSamples::add(const double* values, double t, double w, SampleKind k
   kind.push_back(k);
 }
 
+void CurvatureSamples::add(const double* values, double min_curvature_si, double w) {
+  x.insert(x.end(), values, values + inputs);
+  min_curvature.push_back(min_curvature_si);
+  weight.push_back(w);
+}
+
 namespace {
+
+// Curvature bounds in normalised units, columns = collocation points.
+struct NormalisedCurvature {
+  Eigen::Index input = 0;
+  Eigen::MatrixXd x;   // n x M
+  Eigen::VectorXd c;   // M, d2y_n/dx_n^2 bound
+  Eigen::VectorXd sw;  // sqrt(weight)
+};
+
+NormalisedCurvature normalise(const TanhNetwork& net, const CurvatureSamples& s) {
+  const Eigen::Index n = net.inputs();
+  const auto count = static_cast<Eigen::Index>(s.size());
+  NormalisedCurvature out;
+  out.input = s.input;
+  out.x.resize(n, count);
+  out.c.resize(count);
+  out.sw.resize(count);
+  // d2y/dx_i^2 = (s_y / s_i^2) d2y_n/dx_n,i^2.
+  const double to_n = net.input_scale(s.input) * net.input_scale(s.input) / net.output_scale;
+  for (Eigen::Index j = 0; j < count; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double v = s.x[static_cast<std::size_t>(j * n + i)];
+      out.x(i, j) = (v - net.input_center(i)) / net.input_scale(i);
+    }
+    out.c(j) = s.min_curvature[static_cast<std::size_t>(j)] * to_n;
+    out.sw(j) = std::sqrt(s.weight[static_cast<std::size_t>(j)]);
+  }
+  return out;
+}
+
+// Residuals sqrt(w) min(0, D - c) with D = d2y_n/dx_b^2 = sum_k w2_k W1_kb^2 tanh''(a_k), and,
+// when `jac` is given, their Jacobian (rows of the active bounds only, in `rows`):
+//   dD/dw2_k  = W1_kb^2 tanh''(a_k)
+//   dD/db1_k  = w2_k W1_kb^2 tanh'''(a_k)
+//   dD/dW1_ki = w2_k W1_kb^2 tanh'''(a_k) x_i + [i = b] 2 w2_k W1_kb tanh''(a_k)
+// with tanh'' = -2 t (1 - t^2) and tanh''' = (6 t^2 - 2)(1 - t^2).
+Eigen::VectorXd curvature_terms(const TanhNetwork& net, const NormalisedCurvature& cs,
+                                Eigen::MatrixXd* jac, std::vector<Eigen::Index>* rows) {
+  const Eigen::Index m = cs.x.cols();
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(m);
+  if (m == 0) return r;
+  const Eigen::Index n = net.inputs();
+  const Eigen::Index h = net.hidden();
+  const Eigen::Index b = cs.input;
+  const Eigen::ArrayXXd t = ((net.w1 * cs.x).colwise() + net.b1).array().tanh();
+  const Eigen::ArrayXXd dt = 1.0 - t.square();
+  const Eigen::ArrayXXd d2t = -2.0 * t * dt;
+  const Eigen::ArrayXd wb = net.w1.col(b).array();
+  const Eigen::ArrayXd coef = net.w2.array() * wb.square();  // w2_k W1_kb^2
+  const Eigen::VectorXd d = d2t.matrix().transpose() * coef.matrix();
+  std::vector<Eigen::Index> active;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const double e = d(j) - cs.c(j);
+    if (e < 0.0) {
+      r(j) = cs.sw(j) * e;
+      active.push_back(j);
+    }
+  }
+  if (jac == nullptr) return r;
+  const auto ma = static_cast<Eigen::Index>(active.size());
+  jac->setZero(ma, net.parameter_count());
+  for (Eigen::Index a = 0; a < ma; ++a) {
+    const Eigen::Index j = active[static_cast<std::size_t>(a)];
+    const double sw = cs.sw(j);
+    for (Eigen::Index k = 0; k < h; ++k) {
+      const double tk = t(k, j);
+      const double d3 = (6.0 * tk * tk - 2.0) * dt(k, j);
+      const double g = sw * coef(k) * d3;  // dD/da_k
+      for (Eigen::Index i = 0; i < n; ++i) (*jac)(a, k * (n + 1) + i) = g * cs.x(i, j);
+      (*jac)(a, k * (n + 1) + b) += sw * 2.0 * net.w2(k) * wb(k) * d2t(k, j);
+      (*jac)(a, k * (n + 1) + n) = g;
+      (*jac)(a, h * (n + 1) + k) = sw * wb(k) * wb(k) * d2t(k, j);
+    }
+  }
+  if (rows != nullptr) *rows = std::move(active);
+  return r;
+}
+
+double curvature_loss(const TanhNetwork& net, const NormalisedCurvature& cs) {
+  return cs.x.cols() > 0 ? curvature_terms(net, cs, nullptr, nullptr).squaredNorm() : 0.0;
+}
 
 // Samples in normalised units, columns = samples.
 struct NormalisedSet {
@@ -25,6 +112,7 @@ struct NormalisedSet {
   Eigen::VectorXd sw;  // sqrt(weight)
   std::vector<SampleKind> kind;
   double weight_sum = 0.0;
+  NormalisedCurvature curvature;  // shape bounds (training set only)
 };
 
 NormalisedSet normalise(const TanhNetwork& net, const TrainingSamples& s) {
@@ -69,7 +157,8 @@ void forward(const TanhNetwork& net, const NormalisedSet& set, Eigen::MatrixXd& 
   y = (tanh_out.transpose() * net.w2).array() + net.b2;
 }
 
-double loss(const TanhNetwork& net, const NormalisedSet& set, double weight_decay) {
+// The data's part of the loss (what the reported RMSEs are).
+double data_loss(const TanhNetwork& net, const NormalisedSet& set) {
   if (set.t.size() == 0) return 0.0;
   Eigen::MatrixXd h;
   Eigen::VectorXd y;
@@ -79,8 +168,22 @@ double loss(const TanhNetwork& net, const NormalisedSet& set, double weight_deca
     const double e = residual(y(j), set.t(j), set.sw(j), set.kind[static_cast<std::size_t>(j)]);
     sse += e * e;
   }
+  return sse;
+}
+
+double loss(const TanhNetwork& net, const NormalisedSet& set, double weight_decay) {
+  if (set.t.size() == 0) return 0.0;
+  double sse = data_loss(net, set) + curvature_loss(net, set.curvature);
   if (weight_decay > 0.0) sse += weight_decay * net.parameters().squaredNorm();
   return sse;
+}
+
+// What picks the kept weights: the validation data's loss plus the shape bounds (which hold on
+// collocation points, not data, and so are the same for both splits), or the training loss.
+double score(const TanhNetwork& net, const NormalisedSet& train, const NormalisedSet& validation,
+             double weight_decay) {
+  return validation.t.size() > 0 ? data_loss(net, validation) + curvature_loss(net, train.curvature)
+                                 : loss(net, train, weight_decay);
 }
 
 double to_rmse(const TanhNetwork& net, double sse, double weight_sum) {
@@ -169,8 +272,21 @@ void normal_equations(const TanhNetwork& net, const NormalisedSet& set, Eigen::M
   jac.col(h * (n + 2)) = swa;
   jtj.setZero(p, p);
   jtj.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
-  jtj.triangularView<Eigen::StrictlyUpper>() = jtj.transpose();
   jte.noalias() = jac.transpose() * ea;
+  if (set.curvature.x.cols() > 0) {
+    Eigen::MatrixXd cjac;
+    std::vector<Eigen::Index> active;
+    const Eigen::VectorXd rc = curvature_terms(net, set.curvature, &cjac, &active);
+    sse += rc.squaredNorm();
+    if (!active.empty()) {
+      Eigen::VectorXd ra(cjac.rows());
+      for (std::size_t a = 0; a < active.size(); ++a)
+        ra(static_cast<Eigen::Index>(a)) = rc(active[a]);
+      jtj.selfadjointView<Eigen::Lower>().rankUpdate(cjac.transpose());
+      jte.noalias() += cjac.transpose() * ra;
+    }
+  }
+  jtj.triangularView<Eigen::StrictlyUpper>() = jtj.transpose();
 }
 
 // One LM run, resumable so that restarts can be screened on a few epochs before the best one
@@ -198,8 +314,7 @@ LmRun start_run(const TanhNetwork& shape, const NormalisedSet& train,
   run.p = run.net.parameters();
   run.best = run.p;
   run.mu = o.mu_initial;
-  run.best_score = validation.t.size() > 0 ? loss(run.net, validation, 0.0)
-                                           : loss(run.net, train, o.weight_decay);
+  run.best_score = score(run.net, train, validation, o.weight_decay);
   run.reference = run.best_score;
   return run;
 }
@@ -253,7 +368,7 @@ void advance(LmRun& run, const NormalisedSet& train, const NormalisedSet& valida
       run.stop_reason = "mu_max";
       break;
     }
-    const double v = has_validation ? loss(net, validation, 0.0) : trial_sse;
+    const double v = has_validation ? score(net, train, validation, lambda) : trial_sse;
     if (v < run.best_score) {
       run.best_score = v;
       run.best = run.p;
@@ -284,14 +399,24 @@ void advance(LmRun& run, const NormalisedSet& train, const NormalisedSet& valida
 
 LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
                        const TrainingSamples& validation, const LmOptions& options) {
+  return train_network(net, train, validation, options, CurvatureSamples(net.inputs()));
+}
+
+LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
+                       const TrainingSamples& validation, const LmOptions& options,
+                       const CurvatureSamples& shape) {
   if (train.size() == 0) throw InputError("training samples", "no samples to fit", ">= 1");
   if (train.inputs != net.inputs() || (validation.size() > 0 && validation.inputs != net.inputs()))
     throw InputError("training samples", "input count differs from the network's");
+  if (shape.size() > 0 &&
+      (shape.inputs != net.inputs() || shape.input < 0 || shape.input >= net.inputs()))
+    throw InputError("curvature samples", "input count or input index differs from the network's");
   if (options.restarts < 1 || options.max_epochs < 1 || options.patience < 1 ||
       options.screen_epochs < 1)
     throw InputError("lm options", "restarts, patience, screen_epochs and max_epochs must be >= 1",
                      ">= 1");
-  const NormalisedSet tr = normalise(net, train);
+  NormalisedSet tr = normalise(net, train);
+  if (shape.size() > 0) tr.curvature = normalise(net, shape);
   const NormalisedSet va = normalise(net, validation);
   LmReport report;
   // Screening: every restart runs screen_epochs epochs; the best continues to the end.
@@ -314,14 +439,27 @@ LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
   report.best_epoch = kept.best_epoch;
   report.stop_reason = kept.stop_reason;
   net.set_parameters(kept.best);
-  report.train_rmse = to_rmse(net, loss(net, tr, 0.0), tr.weight_sum);
-  report.validation_rmse = to_rmse(net, loss(net, va, 0.0), va.weight_sum);
+  report.train_rmse = to_rmse(net, data_loss(net, tr), tr.weight_sum);
+  report.validation_rmse = to_rmse(net, data_loss(net, va), va.weight_sum);
   return report;
 }
 
 double samples_rmse(const TanhNetwork& net, const TrainingSamples& samples) {
   const NormalisedSet set = normalise(net, samples);
-  return to_rmse(net, loss(net, set, 0.0), set.weight_sum);
+  return to_rmse(net, data_loss(net, set), set.weight_sum);
+}
+
+Eigen::VectorXd curvature_residuals(const TanhNetwork& net, const CurvatureSamples& shape,
+                                    Eigen::MatrixXd* jacobian) {
+  const NormalisedCurvature cs = normalise(net, shape);
+  if (jacobian == nullptr) return curvature_terms(net, cs, nullptr, nullptr);
+  Eigen::MatrixXd active_rows;
+  std::vector<Eigen::Index> active;
+  const Eigen::VectorXd r = curvature_terms(net, cs, &active_rows, &active);
+  jacobian->setZero(r.size(), net.parameter_count());
+  for (std::size_t a = 0; a < active.size(); ++a)
+    jacobian->row(active[a]) = active_rows.row(static_cast<Eigen::Index>(a));
+  return r;
 }
 
 }  // namespace pitwall::engine

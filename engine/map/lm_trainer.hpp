@@ -11,6 +11,9 @@
 // The one-sided residuals are squared hinges: the loss stays C1 and Gauss-Newton applies on the
 // currently violated set.
 //
+// Shape samples (CurvatureSamples) bound the network's second derivative in one input from
+// below at collocation points, e.g. convexity of N1 and N2 in ΔE_b (nominal_fit.cpp).
+//
 // Determinism: the initial weights come from FitRng (raw mt19937_64 words), restarts use derived
 // seeds, and everything else is plain sequential arithmetic: two runs give identical weights.
 #include <cstddef>
@@ -37,6 +40,24 @@ struct TrainingSamples {
   void add(std::initializer_list<double> values, double t, double w, SampleKind k) {
     add(values.begin(), t, w, k);
   }
+};
+
+// Collocation points (inputs only, no lap times) where the network's second derivative in one
+// input must be at least a given value:
+//   residual  sqrt(w) min(0, d2y_n/dx_n,i^2 - c_n)   (normalised units, c_n = c s_i^2 / s_y)
+// a squared hinge like the bounds above. They count in the training loss and in the score that
+// picks the kept weights (early stopping, restarts), so that the kept network meets them, but
+// not in the reported RMSEs, which are the data's.
+struct CurvatureSamples {
+  Eigen::Index inputs = 0;
+  Eigen::Index input = 0;             // the second derivative is taken in this input
+  std::vector<double> x;              // inputs * size(), sample-major, SI units
+  std::vector<double> min_curvature;  // output units per input unit squared (SI)
+  std::vector<double> weight;
+
+  explicit CurvatureSamples(Eigen::Index n = 0, Eigen::Index i = 0) : inputs(n), input(i) {}
+  std::size_t size() const { return weight.size(); }
+  void add(const double* values, double min_curvature_si, double w);
 };
 
 struct LmOptions {
@@ -75,6 +96,16 @@ struct LmReport {
 // (or max_epochs) and restarts are compared on the training loss.
 LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
                        const TrainingSamples& validation, const LmOptions& options);
+// The same with curvature bounds on the training (`shape` may be empty).
+LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
+                       const TrainingSamples& validation, const LmOptions& options,
+                       const CurvatureSamples& shape);
+
+// The residuals of `shape` for `net` (normalised units, 0 where a bound holds) and, when
+// `jacobian` is given, their derivatives with respect to net.parameters() (the rows of the
+// Gauss-Newton step; exposed for the derivative test).
+Eigen::VectorXd curvature_residuals(const TanhNetwork& net, const CurvatureSamples& shape,
+                                    Eigen::MatrixXd* jacobian = nullptr);
 
 // Weighted RMSE of the residuals above, in output (SI) units.
 double samples_rmse(const TanhNetwork& net, const TrainingSamples& samples);

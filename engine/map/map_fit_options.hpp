@@ -12,6 +12,27 @@ struct BranchOptions {
   int neighbours = 12;      // points off such lines: local slope from this many neighbours
 };
 
+// Convexity of N1 and N2 in ΔE_b. The lap time is convex in the battery charge target (the data's
+// second differences are +0.03..0.06 s/MJ^2), and a race plan (Problem 1) follows the sign of that
+// curvature: a fit that bends the wrong way between the 0.5-1 MJ-spaced data (by -0.2 s/MJ^2 on
+// the dense-battery rebuild, docs/maps.md) makes alternating charge and discharge laps optimal.
+// Each network is therefore trained with squared hinges d2N/dΔE_b^2 >= min_curvature at
+// collocation points across its branch's box (lm_trainer.hpp, CurvatureSamples): max{N1, N2} of
+// functions convex in ΔE_b is convex in ΔE_b.
+//
+// Off by default: on the dense-battery rebuild of the default Bahrain data (docs/maps.md) weight 1
+// makes T_nom convex in ΔE_b (min +0.004 s/MJ^2) and the race plan smooth, but costs accuracy
+// (rmse_nominal 0.0137 s against 0.0107 s unshaped and 0.0118 s for the shipped map), so the
+// shipped map is not refitted with it yet.
+struct ConvexityOptions {
+  double weight = 0.0;  // per collocation point (a data point weighs 1); 0 = no penalty
+  double min_curvature_s_per_j2 = 0.0;
+  int battery_points = 49;  // collocation values of ΔE_b, evenly over the branch's range
+  // Collocation values of ΔE_f and m: the branch's data values, or this many evenly spaced over
+  // the branch's range when the data has more (scattered data).
+  int max_values = 24;
+};
+
 struct NominalFitOptions {
   int hidden = 20;  // neurons per network, as in the paper
   // Weight of the one-sided hinge that keeps each network at or below the data of the other
@@ -21,6 +42,7 @@ struct NominalFitOptions {
   // A branch with fewer training points than this many per weight gets fewer neurons (>= 2).
   double min_points_per_weight = 2.0;
   BranchOptions branches;
+  ConvexityOptions convexity;
   LmOptions lm;
 };
 

@@ -11,6 +11,14 @@ namespace pitwall::engine {
 
 namespace {
 
+std::vector<double> evenly(double lo, double hi, int count) {
+  if (count < 2) return {0.5 * (lo + hi)};
+  std::vector<double> v;
+  for (int k = 0; k < count; ++k)
+    v.push_back(lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(count - 1));
+  return v;
+}
+
 struct BranchSets {
   TrainingSamples train{3};
   TrainingSamples validation{3};
@@ -79,6 +87,43 @@ void add_virtual_hinges(const std::vector<MapPoint>& points, const std::vector<b
   }
 }
 
+// Collocation values of one input over [lo, hi]: the data's distinct values when there are at
+// most max_values of them (a grid's lines), else max_values evenly spaced ones.
+std::vector<double> collocation_values(std::vector<double> data, int max_values) {
+  std::sort(data.begin(), data.end());
+  data.erase(std::unique(data.begin(), data.end()), data.end());
+  if (data.size() <= static_cast<std::size_t>(std::max(max_values, 1))) return data;
+  return evenly(data.front(), data.back(), max_values);
+}
+
+// The convexity bounds of ConvexityOptions for one branch's network: d2N/dΔE_b^2 >= min at
+// (ΔE_f, ΔE_b, m) over the box of the branch's points (all of them: positions, no lap times),
+// dense in ΔE_b.
+CurvatureSamples convexity_samples(const std::vector<MapPoint>& points,
+                                   const std::vector<Branch>& branch, bool falling,
+                                   const ConvexityOptions& o) {
+  CurvatureSamples s(3, 1);
+  if (!(o.weight > 0.0)) return s;
+  std::vector<double> fuel, battery, mass;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!(falling ? on_falling(branch[i]) : on_rising(branch[i]))) continue;
+    fuel.push_back(points[i].fuel_j);
+    battery.push_back(points[i].battery_delta_j);
+    mass.push_back(points[i].mass_kg);
+  }
+  if (battery.empty()) return s;
+  const auto [b_lo, b_hi] = std::minmax_element(battery.begin(), battery.end());
+  if (!(*b_hi > *b_lo)) return s;  // one ΔE_b: no curvature to shape
+  const std::vector<double> bs = evenly(*b_lo, *b_hi, std::max(o.battery_points, 3));
+  for (const double f : collocation_values(fuel, o.max_values))
+    for (const double m : collocation_values(mass, o.max_values))
+      for (const double b : bs) {
+        const double x[3] = {f, b, m};
+        s.add(x, o.min_curvature_s_per_j2, o.weight);
+      }
+  return s;
+}
+
 }  // namespace
 
 NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bool>& is_validation,
@@ -121,7 +166,8 @@ NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bo
     throw InputError("nominal points", "too few points on the falling branch to fit N1",
                      ">= " + std::to_string(options.min_branch_points));
   lm.seed = derive_seed(seed, 1);
-  fit.report.n1 = train_network(fit.n1, falling.train, falling.validation, lm);
+  fit.report.n1 = train_network(fit.n1, falling.train, falling.validation, lm,
+                                convexity_samples(points, branch, true, options.convexity));
   if (rising.own < static_cast<std::size_t>(options.min_branch_points)) {
     // No rising branch in the data (the grid stops before the kink): T_nom = N1.
     fit.n2 = fit.n1;
@@ -135,7 +181,8 @@ NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bo
   TrainingSamples n2_train = rising.train;
   if (options.hinge_weight > 0.0)
     add_virtual_hinges(points, is_validation, branch, fit.n1, options.hinge_weight, n2_train);
-  fit.report.n2 = train_network(fit.n2, n2_train, rising.validation, lm);
+  fit.report.n2 = train_network(fit.n2, n2_train, rising.validation, lm,
+                                convexity_samples(points, branch, false, options.convexity));
   return fit;
 }
 

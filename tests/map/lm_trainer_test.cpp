@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/map/lm_trainer.hpp"
 #include "engine/map/rng.hpp"
@@ -114,6 +115,119 @@ TEST(LmTrainer, UpperBoundSamplesKeepTheNetworkBelow) {
     EXPECT_LE(net.value(Eigen::VectorXd::Constant(1, x)), 1e-3) << x;
   }
   EXPECT_NEAR(net.value(Eigen::VectorXd::Constant(1, -0.5)), -0.5, 1e-3);
+}
+
+// The curvature bounds' residuals are sqrt(w) min(0, d2y/dx_i^2 - c) in normalised units, and
+// their Jacobian (the Gauss-Newton rows) matches central finite differences in every weight.
+TEST(LmTrainer, CurvatureResidualsAndTheirJacobianMatchFiniteDifferences) {
+  TanhNetwork net = make_tanh_network(3, 5);
+  set_scalings(net, Eigen::Vector3d(60e6, -4e6, 750), Eigen::Vector3d(92e6, 2e6, 862), 95, 104);
+  FitRng rng(21);
+  Eigen::VectorXd p(net.parameter_count());
+  for (Eigen::Index k = 0; k < p.size(); ++k) p(k) = rng.uniform(-1.5, 1.5);
+  net.set_parameters(p);
+  CurvatureSamples shape(3, 1);
+  for (int j = 0; j < 40; ++j) {
+    const double x[3] = {rng.uniform(60e6, 92e6), rng.uniform(-4e6, 2e6), rng.uniform(750, 862)};
+    // Half the bounds far above any curvature of this net (active), half far below (inactive).
+    shape.add(x, j % 2 == 0 ? 1e-10 : -1e-10, 0.5 + 0.05 * j);
+  }
+  Eigen::MatrixXd jac;
+  const Eigen::VectorXd r = curvature_residuals(net, shape, &jac);
+  ASSERT_EQ(r.size(), 40);
+  ASSERT_EQ(jac.rows(), 40);
+  ASSERT_EQ(jac.cols(), net.parameter_count());
+  const double s_b = net.input_scale(1);
+  for (int j = 0; j < 40; ++j) {
+    const Eigen::Vector3d x(shape.x[3 * j], shape.x[3 * j + 1], shape.x[3 * j + 2]);
+    const double d2 = net.eval(x).hessian(1, 1);  // SI
+    const double c = shape.min_curvature[static_cast<std::size_t>(j)];
+    const double expected = std::sqrt(shape.weight[static_cast<std::size_t>(j)]) *
+                            std::min(0.0, d2 - c) * s_b * s_b / net.output_scale;
+    EXPECT_NEAR(r(j), expected, 1e-9 * (1.0 + std::abs(expected))) << j;
+    if (j % 2 == 0) {
+      EXPECT_LT(r(j), 0.0) << j;
+    } else {
+      EXPECT_EQ(r(j), 0.0) << j;
+      EXPECT_EQ(jac.row(j).norm(), 0.0) << j;
+    }
+  }
+  const double h = 1e-6;
+  for (Eigen::Index k = 0; k < p.size(); ++k) {
+    Eigen::VectorXd up = p, down = p;
+    up(k) += h;
+    down(k) -= h;
+    net.set_parameters(up);
+    const Eigen::VectorXd r_up = curvature_residuals(net, shape);
+    net.set_parameters(down);
+    const Eigen::VectorXd r_down = curvature_residuals(net, shape);
+    const Eigen::VectorXd fd = (r_up - r_down) / (2.0 * h);
+    EXPECT_LT((fd - jac.col(k)).norm(), 1e-6 * (1.0 + jac.col(k).norm())) << "weight " << k;
+  }
+  net.set_parameters(p);
+}
+
+// Sparse data in y of a function convex in y (f = sin(1.5 x) + 0.1 y^2, 5 values of y, noise):
+// a fit without curvature bounds bends the wrong way between the data's y somewhere; with
+// d2y/dy^2 >= 0 at collocation points it is convex everywhere in the box, at the same accuracy.
+struct ConvexCase {
+  TrainingSamples train{2}, validation{2}, clean{2};
+  CurvatureSamples shape{2, 1};
+};
+
+ConvexCase convex_case() {
+  ConvexCase c;
+  FitRng rng(5);
+  int i = 0;
+  for (int a = 0; a < 25; ++a) {
+    for (int b = 0; b < 5; ++b, ++i) {
+      const double x[2] = {-2.0 + a / 6.0, -1.0 + 0.5 * b};
+      const double f = std::sin(1.5 * x[0]) + 0.1 * x[1] * x[1];
+      const double y = f + 0.02 * (rng.uniform01() + rng.uniform01() + rng.uniform01() - 1.5);
+      (i % 4 == 0 ? c.validation : c.train).add(x, y, 1.0, SampleKind::kEquality);
+      c.clean.add(x, f, 1.0, SampleKind::kEquality);
+    }
+  }
+  for (int a = 0; a < 25; ++a)
+    for (int b = 0; b <= 20; ++b) {
+      const double x[2] = {-2.0 + a / 6.0, -1.0 + 0.1 * b};
+      c.shape.add(x, 0.0, 1.0);
+    }
+  return c;
+}
+
+// The smallest d2y/dy^2 over a grid finer than the collocation points.
+double min_curvature_in_y(const TanhNetwork& net) {
+  double lo = INFINITY;
+  for (int a = 0; a <= 80; ++a)
+    for (int b = 0; b <= 80; ++b)
+      lo = std::min(lo, net.eval(Eigen::Vector2d(-2.0 + a / 20.0, -1.0 + b / 40.0)).hessian(1, 1));
+  return lo;
+}
+
+TEST(LmTrainer, CurvatureBoundsMakeASparselySampledConvexFunctionConvex) {
+  const ConvexCase c = convex_case();
+  LmOptions o;
+  o.seed = 9;
+  auto shaped_net = [] {
+    TanhNetwork net = make_tanh_network(2, 12);
+    set_scalings(net, Eigen::Vector2d(-2, -1), Eigen::Vector2d(2, 1), -1.0, 1.1);
+    return net;
+  };
+  TanhNetwork plain = shaped_net();
+  train_network(plain, c.train, c.validation, o);
+  TanhNetwork convex = shaped_net();
+  const LmReport r = train_network(convex, c.train, c.validation, o, c.shape);
+  const double plain_min = min_curvature_in_y(plain);
+  const double convex_min = min_curvature_in_y(convex);
+  std::printf(
+      "[ curvature] min d2y/dy2: plain %.3f, with bounds %.4f (true 0.2); "
+      "rmse vs truth %.4f / %.4f\n",
+      plain_min, convex_min, samples_rmse(plain, c.clean), samples_rmse(convex, c.clean));
+  EXPECT_LT(plain_min, -0.05);   // the unshaped fit bends the wrong way somewhere
+  EXPECT_GT(convex_min, -0.01);  // the shaped one does not (soft bounds: a little slack)
+  EXPECT_LT(samples_rmse(convex, c.clean), 0.02);  // and still fits the function
+  EXPECT_LT(r.validation_rmse, 0.03);
 }
 
 }  // namespace

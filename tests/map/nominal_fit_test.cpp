@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "engine/map/branches.hpp"
+#include "engine/map/curvature.hpp"
 #include "engine/map/map_fit.hpp"
 #include "engine/map/rng.hpp"
 #include "engine/model/error.hpp"
@@ -123,6 +125,32 @@ TEST(NominalFit, WithoutTheHingeTheMaxPicksTheWrongBranch) {
   std::vector<MapPoint> nominal = nominal_only(test::noisy_points());
   const MapFit fit = fit_lap_time_map(nominal, o);
   EXPECT_GT(fit.map.metrics.rmse_nominal_s, 5.0 * test::noisy_fit().map.metrics.rmse_nominal_s);
+}
+
+// The lap time is convex in ΔE_b (the surface's 0.02 b^2: +0.04 s/MJ^2) and the race plan follows
+// the sign of T_nom's curvature in it. On data 0.67 MJ apart in ΔE_b, with noise, the fit
+// without the convexity bounds bends the wrong way between the data; with them (the default)
+// d2T_nom/dΔE_b^2 >= 0 up to a little slack of the soft bounds, at the same accuracy.
+TEST(NominalFit, ConvexityBoundsKeepTNomConvexInTheBatteryCharge) {
+  BatteryCurvatureOptions co;
+  co.fuel_lo_j = 0.85 * surface().nominal_fuel_j;
+  co.fuel_hi_j = 1.05 * surface().nominal_fuel_j;
+  const MapFit& plain = test::noisy_fit();  // the default: no convexity bounds
+  ASSERT_EQ(MapFitOptions{}.nominal.convexity.weight, 0.0);
+  MapFitOptions on;
+  on.nominal.convexity.weight = 1.0;
+  const MapFit shaped = fit_lap_time_map(test::noisy_points(), on);
+  const auto c_shaped = battery_curvature(shaped.map, test::noisy_points(), co);
+  const auto c_plain = battery_curvature(plain.map, test::noisy_points(), co);
+  std::printf(
+      "[ curvature] min d2T/dΔE_b^2: plain %.4f s/MJ^2 (%zu of %zu < 0), shaped %.4f "
+      "(%zu < 0); rmse_nominal %.4f / %.4f s\n",
+      1e12 * c_plain.min_s_per_j2, c_plain.negative, c_plain.samples, 1e12 * c_shaped.min_s_per_j2,
+      c_shaped.negative, plain.map.metrics.rmse_nominal_s, shaped.map.metrics.rmse_nominal_s);
+  EXPECT_GT(c_shaped.lines, 20u);
+  EXPECT_LT(c_plain.min_s_per_j2, -0.02e-12);
+  EXPECT_GT(c_shaped.min_s_per_j2, -0.005e-12);
+  EXPECT_LT(shaped.map.metrics.rmse_nominal_s, 1.1 * plain.map.metrics.rmse_nominal_s);
 }
 
 TEST(NominalFit, FitIsDeterministic) {
