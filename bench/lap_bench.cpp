@@ -8,8 +8,10 @@
 //                                                      [--print-level L] [--timing]
 //                                                      [--car NAME|FILE] (default: the public car)
 //     warm step: [--fuel-delta-mj D] [--battery-delta-mj D] [--mass-delta-kg D]
-//     [--time-limit-s T] (raise it under valgrind) [--no-reuse-analysis] (Ipopt's own MUMPS
+//     [--max-time-s S] (raise it under valgrind) [--no-reuse-analysis] (Ipopt's own MUMPS
 //     interface, which orders and analyses the KKT matrix at every solve)
+//                                                      [--chain F1,F2,...] (a warm-started line)
+//                                                      [--plain-rising]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
   bool battery_bounds = false;
   bool convergence = false;
   double battery_init_mj = -1.0;
+  std::string chain;  // "94,96,98": fuel levels in MJ, each warm-started from the one before
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -96,8 +99,6 @@ int main(int argc, char** argv) {
       options.mumps_pivot_order = std::atoi(next().c_str());
     else if (a == "--fuel-delta-mj")
       fuel_delta_j = 1e6 * std::atof(next().c_str());
-    else if (a == "--time-limit-s")
-      options.max_cpu_time_s = std::atof(next().c_str());
     else if (a == "--no-reuse-analysis")
       options.reuse_mumps_analysis = false;
     else if (a == "--mass-delta-kg")
@@ -118,6 +119,12 @@ int main(int argc, char** argv) {
       options.relaxation.brake_balance_tolerance_w = std::atof(next().c_str());
     else if (a == "--split-weight")
       options.relaxation.mgu_k_split_weight_s = std::atof(next().c_str());
+    else if (a == "--plain-rising") {
+      // The rising-branch conditioning off (LapRelaxation, docs/lap-solver.md "Rising branch").
+      options.relaxation.fixed_regime_convex_hessian = false;
+      options.relaxation.fixed_regime_mu_init = 0.0;
+    } else if (a == "--max-time-s")
+      options.max_cpu_time_s = std::atof(next().c_str());
     else if (a == "--max-iter")
       options.max_iterations = std::atoi(next().c_str());
     else if (a == "--no-fuel")
@@ -140,6 +147,8 @@ int main(int argc, char** argv) {
       options.ipopt_options += next() + "\n";
     else if (a == "--warm-ipopt")
       warm_extra += next() + "\n";
+    else if (a == "--chain")
+      chain = next();
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -154,6 +163,36 @@ int main(int argc, char** argv) {
   cold.model = model;
   cold.variant.battery_path_bounds = battery_bounds;
   if (battery_init_mj >= 0.0) cold.battery_init_j = battery_init_mj * 1e6;
+  if (!chain.empty()) {
+    // A map line: the first level cold, each next one warm-started from the previous solution.
+    std::printf(
+        "| fuel MJ | start | status | iterations | phases | wall s | lap time s | dT/dE_f s/MJ "
+        "|\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    LapSolution prev;
+    bool have_prev = false;
+    std::size_t at = 0;
+    while (at < chain.size()) {
+      const std::size_t comma = chain.find(',', at);
+      const std::string item = chain.substr(at, comma == std::string::npos ? comma : comma - at);
+      at = comma == std::string::npos ? chain.size() : comma + 1;
+      LapProblem p = cold;
+      p.fuel_j = std::atof(item.c_str()) * 1e6;
+      LapOptions o = options;
+      if (have_prev) o.ipopt_options += warm_extra;
+      const LapSolution s =
+          pitwall::engine::solve_lap(p, o, have_prev ? &prev.warm_start : nullptr);
+      std::printf("| %s | %s | %s | %d | %d | %.2f | %.4f | %.3f |\n", item.c_str(),
+                  have_prev ? "warm" : "cold", pitwall::engine::to_string(s.status),
+                  s.diagnostics.iterations, s.diagnostics.brake_phases, s.diagnostics.wall_time_s,
+                  s.lap_time_s, s.sensitivities.dt_dfuel_s_per_j * 1e6);
+      std::fflush(stdout);
+      have_prev = s.status == pitwall::engine::LapStatus::kOptimal ||
+                  s.status == pitwall::engine::LapStatus::kAcceptable;
+      if (have_prev) prev = s;
+    }
+    return 0;
+  }
   LapProblem warm = cold;
   warm.fuel_j += fuel_delta_j;
   warm.mass_kg += mass_delta_kg;

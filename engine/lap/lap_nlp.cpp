@@ -6,6 +6,8 @@
 #include <type_traits>
 #include <utility>
 
+#include <Eigen/Dense>
+
 namespace pitwall::engine::lap {
 namespace {
 
@@ -24,6 +26,21 @@ std::array<T, P::K> gather(const std::vector<int>& vars, int interval, const dou
   std::array<T, P::K> a{};
   for (int k = 0; k < P::K; ++k) a[k] = T(x[vars[interval * P::K + k]]);
   return a;
+}
+
+// Adds the positive semidefinite part of w * H (H packed, K x K) at dest: the eigenvalues of
+// w * H clipped at 0 (the nearest PSD matrix in the Frobenius norm).
+template <int K>
+void add_psd_part(const double* h, double w, const int* dest, double* values) {
+  Eigen::Matrix<double, K, K> a;
+  for (int r = 0; r < K; ++r)
+    for (int q = 0; q <= r; ++q) a(r, q) = a(q, r) = w * h[packed_index(r, q)];
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, K, K>> es(a);
+  const Eigen::Matrix<double, K, 1> ev = es.eigenvalues().cwiseMax(0.0);
+  const Eigen::Matrix<double, K, K> b =
+      es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+  for (int r = 0; r < K; ++r)
+    for (int q = 0; q <= r; ++q) values[dest[packed_index(r, q)]] += b(r, q);
 }
 
 }  // namespace
@@ -91,6 +108,7 @@ std::vector<double> remap_row_values(const std::vector<double>& values, const Nl
 
 LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
   setup_.ctx.car = &setup_.car;
+  convexify_ = setup_.convex_energy_hessian;
   configure_pieces();
   build_structure();
 }
@@ -405,11 +423,23 @@ bool LapNlp::hessian_values(const double* x, bool new_x, double obj_factor, cons
         if (w == 0.0) continue;
         const double* h = d.hess.data() + i * KK;
         const int* dest = d.hess_dest.data() + i * KK;
+        if constexpr (EnergyRowPiece<P>) {
+          if (convexify_) {
+            add_psd_part<P::K>(h, w, dest, values);
+            continue;
+          }
+        }
         for (int k = 0; k < KK; ++k) values[dest[k]] += w * h[k];
       }
     }
   });
   return true;
+}
+
+void LapNlp::on_iteration(int, double mu, double, double) {
+  // The last barrier problem(s) are solved with the exact Hessian: the convexified one converges
+  // only linearly near the solution (docs/lap-solver.md, "Rising branch").
+  if (convexify_ && mu <= setup_.exact_hessian_mu) convexify_ = false;
 }
 
 double LapNlp::mass_derivative(const double* x, const double* lambda, double obj_factor) const {

@@ -73,10 +73,18 @@ struct NlpSetup {
   std::vector<double> x0;
   bool warm_start = false;
   std::vector<double> z_l0, z_u0, lambda0;
+  // Convexified Hessian (docs/lap-solver.md, "Rising branch"): the energy rows' interval blocks
+  // (store -> K, K -> store (31), battery (37)/(39)) enter the Lagrangian's Hessian by their
+  // positive semidefinite part until Ipopt's barrier parameter falls to exact_hessian_mu; from
+  // then on, exactly. Derivatives of the functions (gradients, Jacobian) are always exact.
+  bool convex_energy_hessian = false;
+  double exact_hessian_mu = 0.0;
 };
 
 template <typename P>
 concept LinearPiece = P::kLinear;
+template <typename P>
+concept EnergyRowPiece = P::kEnergyRow;
 
 class LapNlp : public SmoothNlp {
  public:
@@ -96,6 +104,9 @@ class LapNlp : public SmoothNlp {
   void hessian_structure(int* rows, int* cols) override;
   bool hessian_values(const double* x, bool new_x, double obj_factor, const double* lambda,
                       double* values) override;
+  void on_iteration(int iteration, double mu, double inf_pr, double inf_du) override;
+  // Whether hessian_values currently convexifies the energy rows' blocks.
+  bool convexifying() const { return convexify_; }
 
   const NlpLayout& layout() const { return setup_.layout; }
   const NlpSetup& setup() const { return setup_; }
@@ -155,6 +166,7 @@ class LapNlp : public SmoothNlp {
   std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
   std::vector<int> battery_jac_dest_;  // E_b state terms: 2 per interval (E_i, E_{i+1})
   bool values_valid_ = false, derivatives_valid_ = false;
+  bool convexify_ = false;  // setup_.convex_energy_hessian until mu <= exact_hessian_mu
 };
 
 }  // namespace pitwall::engine::lap

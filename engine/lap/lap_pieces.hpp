@@ -223,6 +223,7 @@ struct FuelPiece {
 
 // Store -> MGU-K DC energy of the deploy part (31), P_k,dc dt, MJ.
 struct DeployPiece {
+  static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kY0, kY1, kFkp};
   template <typename T, typename M>
@@ -236,6 +237,7 @@ struct DeployPiece {
 
 // MGU-K -> store DC energy of the harvest part (31), MJ (positive).
 struct HarvestPiece {
+  static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kY0, kY1, kFkm};
   template <typename T, typename M>
@@ -249,6 +251,7 @@ struct HarvestPiece {
 
 // (37): battery internal energy P_i dt, MJ (the store loses it).
 struct BatteryPiece {
+  static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
   static constexpr int K = 6;
   static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw, kFkp, kFkm};
   template <typename T, typename M>

@@ -52,10 +52,21 @@ struct LapProblem {
 // (55) as a linear row on the braking intervals and no friction braking elsewhere: exact, no
 // relaxation. The MGU-K split P_k = P_k+ + P_k- is kept complementary by the exact penalty
 // mgu_k_split_weight_s * sum_i P_k+ (-P_k-) (forces in 10 kN).
+//
+// Runs with fixed brake regimes (phase 2, and warm starts that inherit regimes; right of the kink
+// of Fig. 8) are conditioned for the rising branch (docs/lap-solver.md, "Rising branch"): with
+// fixed_regime_convex_hessian, the lap energy rows (31), (37)/(39), whose multipliers grow large
+// there and whose loss terms are indefinite in (speed, control), enter Ipopt's Hessian by their
+// positive semidefinite part until the barrier parameter reaches `tolerance`, exactly after that
+// (same problem, same KKT conditions: only Ipopt's Newton model changes); and with
+// fixed_regime_mu_init > 0 those runs restart the barrier at that value (bound pushes alike),
+// phase 2 from phase 1's point without its multipliers. 0: the warm-start settings.
 struct LapRelaxation {
   double brake_balance_tolerance_w = 10.0;
   double mgu_k_split_weight_s = 1e-2;
   double control_regularization_s = 0.0;  // s per (10 kN)^2 per interval
+  bool fixed_regime_convex_hessian = true;
+  double fixed_regime_mu_init = 1e-2;
 };
 
 struct LapOptions {

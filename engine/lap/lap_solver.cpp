@@ -104,13 +104,19 @@ LapStatus map_status(Ipopt::ApplicationReturnStatus s, bool time_stop) {
   }
 }
 
+// How a run starts: from the guess, from a warm start's point and multipliers, or from a point
+// only (phase 2 from phase 1's point, docs/lap-solver.md "Rising branch").
+enum class Start { kCold, kWarm, kPrimal };
+
 // Ipopt settings, tuned on the Bahrain lap (docs/lap-solver.md, "Solver settings"). The lap
 // time's multipliers are ~1e-3..1e-1 s per unit, so the objective is scaled up to make them
 // O(1); a cold start sits on many bounds, so it is pushed 1 % inside; a monotone barrier avoids
 // the adaptive rule's extra factorisations and detours. MUMPS's own scalings cost more than they
 // help on this system, which is scaled by construction (lap_pieces.hpp).
-void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, bool warm,
-                     double time_limit_s) {
+// restart_mu > 0: the barrier starts there (and a warm start is pushed as far inside its bounds),
+// for runs with fixed brake regimes (LapRelaxation::fixed_regime_mu_init).
+void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start start,
+                     double restart_mu, double time_limit_s) {
   o.SetStringValue("sb", "yes");
   o.SetIntegerValue("print_level", options.print_level);
   o.SetNumericValue("tol", options.tolerance);
@@ -133,17 +139,19 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, bool warm
   o.SetStringValue("nlp_scaling_method", "none");
   o.SetNumericValue("obj_scaling_factor", 100.0);
   o.SetStringValue("mu_strategy", "monotone");
-  if (warm) {
-    o.SetNumericValue("mu_init", 1e-3);
+  if (start == Start::kWarm) {
+    const double push = restart_mu > 0.0 ? restart_mu : 1e-3;
+    o.SetNumericValue("mu_init", push);
     o.SetStringValue("warm_start_init_point", "yes");
-    o.SetNumericValue("warm_start_bound_push", 1e-3);
-    o.SetNumericValue("warm_start_bound_frac", 1e-3);
-    o.SetNumericValue("warm_start_slack_bound_push", 1e-3);
-    o.SetNumericValue("warm_start_slack_bound_frac", 1e-3);
-    o.SetNumericValue("warm_start_mult_bound_push", 1e-3);
+    o.SetNumericValue("warm_start_bound_push", push);
+    o.SetNumericValue("warm_start_bound_frac", push);
+    o.SetNumericValue("warm_start_slack_bound_push", push);
+    o.SetNumericValue("warm_start_slack_bound_frac", push);
+    o.SetNumericValue("warm_start_mult_bound_push", push);
   } else {
+    // A cold start, or a point without its multipliers (Ipopt estimates them).
     o.SetStringValue("warm_start_init_point", "no");
-    o.SetNumericValue("mu_init", 1e-2);
+    o.SetNumericValue("mu_init", start == Start::kPrimal && restart_mu > 0.0 ? restart_mu : 1e-2);
     o.SetNumericValue("bound_push", 1e-2);
     o.SetNumericValue("bound_frac", 1e-2);
   }
@@ -169,10 +177,15 @@ struct Phase {
 Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimits& limits,
                 const lap::ProblemData& data, const LapOptions& options,
                 const std::vector<signed char>& regime, const WarmStart* warm, double time_limit_s,
-                LapSolution& sol) {
+                LapSolution& sol, bool primal_only = false) {
   Phase out;
   NlpSetup setup = lap::build_setup(problem, car, limits, data, options, regime);
   const NlpLayout& layout = setup.layout;
+  // Fixed brake regimes: the rising branch's conditioning (LapRelaxation, docs/lap-solver.md).
+  const bool fixed_regimes = !regime.empty();
+  setup.convex_energy_hessian = fixed_regimes && options.relaxation.fixed_regime_convex_hessian;
+  setup.exact_hessian_mu = options.tolerance;
+  const double restart_mu = fixed_regimes ? options.relaxation.fixed_regime_mu_init : 0.0;
   if (warm != nullptr && !warm->empty()) {
     if (warm->layout_key == layout.key() && warm->x.size() == static_cast<std::size_t>(layout.n) &&
         warm->lambda.size() == static_cast<std::size_t>(layout.m)) {
@@ -184,7 +197,7 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
       setup.z_l0 = warm->z_l;
       setup.z_u0 = warm->z_u;
       setup.lambda0 = warm->lambda;
-      setup.warm_start = true;
+      setup.warm_start = !primal_only;
     } else {
       sol.warnings.push_back(
           "warm start ignored: it belongs to another track sampling, variant or switch set");
@@ -196,7 +209,8 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
       new IpoptAdapter(*out.nlp, {.wall_time_limit_s = time_limit_s});
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   Ipopt::SmartPtr<IpoptCaptureJournal> capture;
-  configure_ipopt(*app->Options(), options, out.warm, time_limit_s);
+  const Start start = !out.warm ? Start::kCold : (primal_only ? Start::kPrimal : Start::kWarm);
+  configure_ipopt(*app->Options(), options, start, restart_mu, time_limit_s);
   if (options.derivative_check) {
     capture = new IpoptCaptureJournal("pitwall-lap-capture");
     capture->SetAllPrintLevels(Ipopt::J_WARNING);
@@ -331,7 +345,10 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     if (check.residual_w > options.relaxation.brake_balance_tolerance_w) {
       regime = check.regime;
       const WarmStart from1 = warm_from(phase, regime);
-      phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol);
+      // Phase 1's multipliers belong to a problem without (55) and with a far smaller fuel price
+      // dT/dE_f; with a barrier restart, phase 2 takes only its point (docs/lap-solver.md).
+      phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol,
+                        options.relaxation.fixed_regime_mu_init > 0.0);
       iterations += phase.iterations;
       ipopt_s += phase.ipopt_s;
       eval_s += phase.result.evaluation_seconds;

@@ -122,11 +122,13 @@ void IpoptAdapter::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
 }
 
 bool IpoptAdapter::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
-                                         Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                                         Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                                         Ipopt::Number inf_pr, Ipopt::Number inf_du,
+                                         Ipopt::Number mu, Ipopt::Number, Ipopt::Number,
+                                         Ipopt::Number, Ipopt::Number, Ipopt::Index,
                                          const Ipopt::IpoptData*,
                                          Ipopt::IpoptCalculatedQuantities*) {
   result_.iterations = iter;
+  nlp_.on_iteration(iter, mu, inf_pr, inf_du);
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   if (elapsed > options_.wall_time_limit_s) {
     result_.stopped_by_time_limit = true;

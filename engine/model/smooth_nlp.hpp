@@ -53,6 +53,11 @@ class SmoothNlp {
   virtual bool hessian_values(const double* x, bool new_x, double obj_factor, const double* lambda,
                               double* values) = 0;
 
+  // Called after each solver iteration with its barrier parameter mu (an interior-point
+  // solver's) and the scaled primal and dual infeasibilities of the iterate.
+  virtual void on_iteration(int /*iteration*/, double /*mu*/, double /*inf_pr*/,
+                            double /*inf_du*/) {}
+
   // Called once when the solver reports its point.
   virtual void finalize(const NlpResult&) {}
 };

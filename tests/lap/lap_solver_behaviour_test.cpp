@@ -155,6 +155,10 @@ TEST(InvalidInput, NamesTheFields) {
   EXPECT_TRUE(has_field(s, "variant.pit")) << s.reason;
   EXPECT_TRUE(has_field(s, "options.max_cpu_time_s")) << s.reason;
   EXPECT_THROW(engine::validate_lap_problem(p), engine::InputError);
+  engine::LapOptions bad_mu;
+  bad_mu.relaxation.fixed_regime_mu_init = 2.0;  // 0 (off) or [1e-9, 1]
+  ASSERT_EQ(bad_mu.problems().size(), 1u);
+  EXPECT_EQ(bad_mu.problems().front().field, "relaxation.fixed_regime_mu_init");
   EXPECT_FALSE(o.IsValid());
   EXPECT_THROW(o.validate(), engine::InputError);
 }
@@ -261,6 +265,35 @@ TEST(RisingBranch, BurnsSurplusFuelAgainstTheBrakesWithinTheBalance) {
   for (std::size_t i = 0; i + 1 < t.s_m.size(); ++i)
     if (t.p_brake_front_w[i] > 1e4) burned_braking += t.p_f_w[i] * (t.t_s[i + 1] - t.t_s[i]);
   EXPECT_GT(burned_braking, 1e6);
+}
+
+// The far rising branch (docs/lap-solver.md, "Rising branch"): at 87 MJ the public car's lap
+// costs dT/dE_f ~ 1.48 s/MJ, beyond 1 / P_f,max = 0.83 s/MJ, where the lap must slow down to
+// burn the fuel. Without the fixed-regime conditioning (LapRelaxation) phase 2 needs ~320
+// iterations and ends at 95.3620 s (`lap_bench --step-m 10 --fuel-mj 87 --cold-only
+// --max-iter 600 --plain-rising`); with it, it fits the map builder's 120 iterations per phase
+// and finds a lap at least as fast.
+TEST(RisingBranch, FarEndConvergesWithinTheMapBudget) {
+  constexpr double kPlainLapS = 95.3620;  // the plain solve's answer (see above)
+  engine::LapOptions o;
+  o.max_iterations = 120;  // api/map_build.cpp, per phase
+  const LapSolution s = engine::solve_lap(bahrain(87e6), o);
+  ASSERT_TRUE(s.converged()) << s.reason;
+  EXPECT_EQ(s.diagnostics.brake_phases, 2);
+  const double p_f_max = 100.0 / 3600.0 * lap_fixtures::kLhvJPerKg;  // (27)
+  EXPECT_GT(s.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);        // the far branch
+  EXPECT_NEAR(s.energy.fuel_j, 87e6, 1e3);
+  EXPECT_NEAR(s.energy.battery_delta_j, 0.0, 1e3);
+  EXPECT_LE(s.diagnostics.complementarity_max_w, 1.0);
+  EXPECT_LE(s.lap_time_s, kPlainLapS + 1e-4);
+  // Warm-started from it without the conditioning, the exact-Hessian solver stays there: a KKT
+  // point of the same problem.
+  engine::LapOptions plain = o;
+  plain.relaxation.fixed_regime_convex_hessian = false;
+  plain.relaxation.fixed_regime_mu_init = 0.0;
+  const LapSolution again = engine::solve_lap(bahrain(87e6), plain, &s.warm_start);
+  ASSERT_TRUE(again.converged()) << again.reason;
+  EXPECT_NEAR(again.lap_time_s, s.lap_time_s, 1e-3);  // the branch is flat: ~0.2 ms apart
 }
 
 }  // namespace
