@@ -11,7 +11,8 @@
 //     [--max-time-s S] (raise it under valgrind) [--no-reuse-analysis] (Ipopt's own MUMPS
 //     interface, which orders and analyses the KKT matrix at every solve)
 //                                                      [--chain F1,F2,...] (a warm-started line)
-//                                                      [--plain-rising]
+//                                                      [--plain-rising] [--no-convex-hessian]
+//                                                      [--fixed-regime-mu MU]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -123,6 +124,10 @@ int main(int argc, char** argv) {
       // The rising-branch conditioning off (LapRelaxation, docs/lap-solver.md "Rising branch").
       options.relaxation.fixed_regime_convex_hessian = false;
       options.relaxation.fixed_regime_mu_init = 0.0;
+    } else if (a == "--no-convex-hessian") {
+      options.relaxation.fixed_regime_convex_hessian = false;
+    } else if (a == "--fixed-regime-mu") {
+      options.relaxation.fixed_regime_mu_init = std::atof(next().c_str());
     } else if (a == "--max-time-s")
       options.max_cpu_time_s = std::atof(next().c_str());
     else if (a == "--max-iter")

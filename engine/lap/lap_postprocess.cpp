@@ -126,7 +126,9 @@ BrakeCheck check_brake_balance(const LapProblem& p, const Car& car, const Proble
     const double u = pu_rear_power_w(car, s.pf, s.w, s.kp, s.km);
     const double front = front_brake_power_w(d.bb, u, s.brakes);
     const double rear = rear_brake_power_w(d.bb, u, s.brakes);
-    out.residual_w = std::max(out.residual_w, std::min(s.brakes, d.bb.k_fric * rear - front));
+    const double r = std::min(s.brakes, d.bb.k_fric * rear - front);
+    out.residual_w = std::max(out.residual_w, r);
+    if (r > 0.0) out.residual_j += r * 2.0 * d.geometry[i].ds_m / (s.v0 + s.v1);
   }
   out.regime = regime_of_profile(car, d, v, p.mass_kg);
   return out;

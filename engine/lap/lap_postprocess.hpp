@@ -14,6 +14,9 @@ namespace pitwall::engine::lap {
 // regime each interval must have by the sign of r = P_p + c_s P_e0 (lap_setup.hpp).
 struct BrakeCheck {
   double residual_w = 0.0;
+  // The lap's energy of those residuals, sum_i min(B, (55) violation)^+ dt_i: how much of the
+  // PU's work against the brakes phase 2 must move elsewhere.
+  double residual_j = 0.0;
   std::vector<signed char> regime;
 };
 BrakeCheck check_brake_balance(const LapProblem& problem, const Car& effective_car,

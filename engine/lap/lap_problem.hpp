@@ -59,8 +59,9 @@ struct LapProblem {
 // there and whose loss terms are indefinite in (speed, control), enter Ipopt's Hessian by their
 // positive semidefinite part until the barrier parameter reaches `tolerance`, exactly after that
 // (same problem, same KKT conditions: only Ipopt's Newton model changes); and with
-// fixed_regime_mu_init > 0 those runs restart the barrier at that value (bound pushes alike),
-// phase 2 from phase 1's point without its multipliers. 0: the warm-start settings.
+// fixed_regime_mu_init > 0 those runs restart the barrier at that value (bound pushes alike)
+// when they start far up the branch (lap_solver.cpp), phase 2 from phase 1's point without its
+// multipliers. 0: the warm-start settings.
 struct LapRelaxation {
   double brake_balance_tolerance_w = 10.0;
   double mgu_k_split_weight_s = 1e-2;

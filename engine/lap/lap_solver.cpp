@@ -177,7 +177,7 @@ struct Phase {
 Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimits& limits,
                 const lap::ProblemData& data, const LapOptions& options,
                 const std::vector<signed char>& regime, const WarmStart* warm, double time_limit_s,
-                LapSolution& sol, bool primal_only = false) {
+                LapSolution& sol, bool primal_only = false, bool restart = false) {
   Phase out;
   NlpSetup setup = lap::build_setup(problem, car, limits, data, options, regime);
   const NlpLayout& layout = setup.layout;
@@ -185,7 +185,8 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
   const bool fixed_regimes = !regime.empty();
   setup.convex_energy_hessian = fixed_regimes && options.relaxation.fixed_regime_convex_hessian;
   setup.exact_hessian_mu = options.tolerance;
-  const double restart_mu = fixed_regimes ? options.relaxation.fixed_regime_mu_init : 0.0;
+  const double restart_mu =
+      fixed_regimes && restart ? options.relaxation.fixed_regime_mu_init : 0.0;
   if (warm != nullptr && !warm->empty()) {
     if (warm->layout_key == layout.key() && warm->x.size() == static_cast<std::size_t>(layout.n) &&
         warm->lambda.size() == static_cast<std::size_t>(layout.m)) {
@@ -296,8 +297,20 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   if (warm != nullptr && problem.model.brake_balance &&
       warm->brake_regime.size() == problem.track.size())
     regime = warm->brake_regime;
-  Phase phase =
-      run_phase(problem, car, limits, data, options, regime, warm, options.max_cpu_time_s, sol);
+  // A warm start with regimes restarts the barrier when its lap is far up the rising branch: its
+  // fuel price dT/dE_f (the multiplier of (36)) beyond kRestartFuelPriceSPerMj (measured: from
+  // 98 to 100 MJ, default car, the plain warm start fails in 120 iterations, the restart takes
+  // 82; across the kink, public car 83.8 -> 84.8 MJ, the restart costs 118 against 67).
+  constexpr double kRestartFuelPriceSPerMj = 0.5;
+  bool restart_warm = false;
+  if (!regime.empty() && warm != nullptr) {
+    const lap::NlpLayout l = lap::make_layout(static_cast<int>(problem.track.size()),
+                                              lap::layout_rows(problem, limits, regime));
+    restart_warm = l.row_fuel >= 0 && warm->lambda.size() == static_cast<std::size_t>(l.m) &&
+                   -warm->lambda[l.row_fuel] > kRestartFuelPriceSPerMj;
+  }
+  Phase phase = run_phase(problem, car, limits, data, options, regime, warm, options.max_cpu_time_s,
+                          sol, false, restart_warm);
   int iterations = phase.iterations;
   double ipopt_s = phase.ipopt_s, eval_s = phase.result.evaluation_seconds;
   const bool phase1_converged =
@@ -345,10 +358,16 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     if (check.residual_w > options.relaxation.brake_balance_tolerance_w) {
       regime = check.regime;
       const WarmStart from1 = warm_from(phase, regime);
-      // Phase 1's multipliers belong to a problem without (55) and with a far smaller fuel price
-      // dT/dE_f; with a barrier restart, phase 2 takes only its point (docs/lap-solver.md).
+      // Far from phase 2's feasible set (more than kRestartResidualJ of PU work against the
+      // brakes beyond (55) to move elsewhere: default car 98 MJ 1.1 MJ, 100 MJ 1.8 MJ; public
+      // car at the nominal 83.8 MJ 0.6 MJ), phase 2 restarts the barrier from phase 1's point
+      // without its multipliers, which belong to a problem without (55) and a far lower fuel
+      // price dT/dE_f (docs/lap-solver.md, "Rising branch"). Nearer, the warm start is better.
+      constexpr double kRestartResidualJ = 1e6;
+      const bool restart =
+          options.relaxation.fixed_regime_mu_init > 0.0 && check.residual_j > kRestartResidualJ;
       phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol,
-                        options.relaxation.fixed_regime_mu_init > 0.0);
+                        restart, restart);
       iterations += phase.iterations;
       ipopt_s += phase.ipopt_s;
       eval_s += phase.result.evaluation_seconds;

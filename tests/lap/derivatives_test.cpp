@@ -3,6 +3,8 @@
 // derivative checker on a small track.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -263,6 +265,52 @@ INSTANTIATE_TEST_SUITE_P(BatterySumOrStates, DerivativesTest, ::testing::Bool())
 
 // Ipopt's own checker (derivative_test = second-order) at the starting point of a small lap
 // (12 nodes: the checker's cost grows with the number of variables times rows).
+// The convexified Hessian of the runs with fixed regimes (docs/lap-solver.md, "Rising branch"):
+// each lap energy row's contribution lambda * Hessian is replaced by its PSD part, i.e. it is
+// PSD, the exact contribution has negative curvature it removes (H_conv - H_exact is PSD and not
+// 0), and once the barrier parameter reaches exact_hessian_mu the Hessian is exact again.
+TEST(ConvexifiedHessian, EnergyRowsEnterByTheirPositiveSemidefinitePart) {
+  const LapProblem p = small_problem(false);
+  NlpSetup exact_setup = make_setup(p);
+  NlpSetup convex_setup = exact_setup;
+  convex_setup.convex_energy_hessian = true;
+  convex_setup.exact_hessian_mu = 1e-6;
+  LapNlp exact(exact_setup), convex(convex_setup);
+  const Sizes s = sizes(exact);
+  std::mt19937 rng(7);
+  const std::vector<double> x = random_point(exact_setup, rng);
+  const auto& l = exact.layout();
+  auto min_eigenvalue = [&](const std::vector<double>& dense) {
+    const Eigen::Map<const Eigen::MatrixXd> a(dense.data(), s.n, s.n);
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues().minCoeff();
+  };
+  for (int row : {l.row_fuel, l.row_deploy, l.row_harvest, l.row_battery}) {
+    if (row < 0) continue;
+    for (double sign : {1.0, -1.0}) {
+      std::vector<double> lambda(s.m, 0.0);
+      lambda[row] = sign;
+      const auto h_exact = dense_hessian(exact, s, x, 0.0, lambda);
+      const auto h_convex = dense_hessian(convex, s, x, 0.0, lambda);
+      std::vector<double> diff(h_convex.size());
+      for (std::size_t k = 0; k < diff.size(); ++k) diff[k] = h_convex[k] - h_exact[k];
+      EXPECT_GE(min_eigenvalue(h_convex), -1e-10) << "row " << row << " sign " << sign;
+      EXPECT_GE(min_eigenvalue(diff), -1e-10) << "row " << row << " sign " << sign;
+      if (row == l.row_fuel) {  // linear: no curvature to remove
+        EXPECT_NEAR(min_eigenvalue(h_exact), 0.0, 1e-12);
+      } else {
+        EXPECT_LT(min_eigenvalue(h_exact), -1e-8) << "row " << row << " sign " << sign;
+      }
+    }
+  }
+  // At the last barrier problem the exact Hessian is back.
+  std::vector<double> lambda(s.m, 0.5);
+  convex.on_iteration(10, 1e-7, 0.0, 0.0);
+  EXPECT_FALSE(convex.convexifying());
+  const auto a = dense_hessian(exact, s, x, 1.0, lambda);
+  const auto b = dense_hessian(convex, s, x, 1.0, lambda);
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "entry " << k;
+}
+
 TEST(IpoptDerivativeChecker, FindsNoErrorsOnASmallTrack) {
   for (bool states : {false, true}) {
     LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(20.0, 12.0, 10.0));
