@@ -21,7 +21,11 @@ namespace {
 using nlohmann::json;
 
 // Bump when the lap formulation changes what a point's lap time is: old maps then no longer
-// match a request and are rebuilt instead of reused.
+// match a request and are rebuilt instead of reused. Not bumped for how Ipopt is driven to the
+// same NLP's solution (the linear solver's cached analysis; the fixed-regime Hessian and barrier
+// restart of 2026-12-14, which let more far-rising-branch points converge and may pick a
+// neighbouring local minimum there, docs/lap-solver.md): like the rising-branch stop, how points
+// are obtained, not what they are.
 constexpr const char* kLapSolverRevision = "lap-nlp-1";
 
 engine::PitVariant pit_variant(const std::string& name) {
