@@ -60,7 +60,9 @@ json lm_json(const engine::LmOptions& o) {
           {"seed", o.seed}};
 }
 
-json options_json(const engine::MapFitOptions& o) {
+}  // namespace
+
+json fit_options_to_json(const engine::MapFitOptions& o) {
   const auto& n = o.nominal;
   const auto& b = o.battery;
   return {
@@ -89,12 +91,6 @@ json options_json(const engine::MapFitOptions& o) {
         {"max_slices", b.max_slices},
         {"zeta_hidden", b.zeta_hidden},
         {"zeta_lm", lm_json(b.zeta_lm)}}}};
-}
-
-}  // namespace
-
-json fit_options_to_json(const engine::MapFitOptions& o) {
-  return options_json(o);
 }
 
 namespace {
