@@ -21,6 +21,7 @@
 
 #include "api/car_io.hpp"
 #include "engine/lap/lap_solver.hpp"
+#include "engine/model/cached_mumps.hpp"
 #include "tests/lap/lap_fixtures.hpp"
 
 namespace {
@@ -102,6 +103,8 @@ int main(int argc, char** argv) {
       fuel_delta_j = 1e6 * std::atof(next().c_str());
     else if (a == "--no-reuse-analysis")
       options.reuse_mumps_analysis = false;
+    else if (a == "--no-slack-elimination")
+      options.eliminate_slack_rows = false;
     else if (a == "--mass-delta-kg")
       mass_delta_kg = std::atof(next().c_str());
     else if (a == "--battery-delta-mj")
@@ -237,6 +240,12 @@ int main(int argc, char** argv) {
               last.diagnostics.complementarity_max_w, last.diagnostics.mgu_k_split_max_w,
               last.diagnostics.penalty_s, last.diagnostics.max_grip_usage);
   std::printf("reason: %s\n", last.reason.c_str());
+  const auto linear = pitwall::engine::cached_mumps::counters();
+  std::printf(
+      "linear solver (all runs): %ld analyses, %ld reused, %ld factorisations (%ld with the "
+      "slack rows eliminated), %ld solves\n",
+      linear.analyses, linear.reused_analyses, linear.factorizations, linear.reduced_factorizations,
+      linear.solves);
   if (convergence) {
     // Discretisation: the same lap at half the step.
     LapProblem fine = cold;

@@ -21,7 +21,8 @@ endfunction()
 # Debian's sequential MUMPS (the one Debian's Ipopt links) has no pkg-config file.
 find_library(PITWALL_DMUMPS_SEQ dmumps_seq REQUIRED)
 add_library(pitwall_ipopt_adapter STATIC ${CMAKE_CURRENT_SOURCE_DIR}/model/ipopt_adapter.cpp
-                                         ${CMAKE_CURRENT_SOURCE_DIR}/model/cached_mumps.cpp)
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/model/cached_mumps.cpp
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/model/slack_elimination.cpp)
 target_link_libraries(pitwall_ipopt_adapter PUBLIC pitwall_model PkgConfig::IPOPT
                       PRIVATE pitwall_warnings ${PITWALL_DMUMPS_SEQ})
 

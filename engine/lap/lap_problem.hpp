@@ -84,6 +84,9 @@ struct LapOptions {
   // Keep MUMPS's ordering and analysis across solves with one sparsity pattern
   // (engine/model/cached_mumps.hpp); same factorisations, without re-ordering at every solve.
   bool reuse_mumps_analysis = true;
+  // With the above: eliminate the KKT system's slack rows before MUMPS factorises it
+  // (engine/model/slack_elimination.hpp): the same system, half the factorisation's work.
+  bool eliminate_slack_rows = true;
   // Expert: extra Ipopt options in ipopt.opt syntax ("name value" per line), applied last.
   std::string ipopt_options;
 

@@ -124,7 +124,9 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start sta
   o.SetIntegerValue("max_iter", options.max_iterations);
   o.SetNumericValue("max_cpu_time", time_limit_s);
   if (options.reuse_mumps_analysis) {
-    cached_mumps::select(o, {.pivot_order = options.mumps_pivot_order, .mem_percent = 5});
+    cached_mumps::select(o, {.pivot_order = options.mumps_pivot_order,
+                             .mem_percent = 5,
+                             .eliminate_slacks = options.eliminate_slack_rows});
   } else {
     o.SetStringValue("linear_solver", "mumps");
     o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);

@@ -1,5 +1,7 @@
 #include "engine/model/cached_mumps.hpp"
 
+#include "engine/model/slack_elimination.hpp"
+
 #include <HSLLoader.h>
 #include <dmumps_c.h>
 #include <IpOptionsList.hpp>
@@ -17,25 +19,47 @@ namespace {
 constexpr MUMPS_INT kUseCommWorld = -987654;  // sequential MUMPS's "no MPI communicator"
 constexpr ipfint kMagic = 0x50774d55;         // marks our handle in Ipopt's MA27 work arrays
 
-// One analysed pattern and its MUMPS instance (which keeps the factors between "factorise" and
-// "solve"). MUMPS keeps pointers to the pattern and values, so they live here.
-struct Pattern {
-  std::uint64_t hash = 0;
-  int pivot_order = 7;
+// One MUMPS instance with the pattern it was analysed for (MUMPS keeps pointers to the pattern
+// and the values, so they live here) and the factors between "factorise" and "solve".
+struct Mumps {
   std::vector<MUMPS_INT> irn, jcn;
   std::vector<double> values;
   DMUMPS_STRUC_C id{};
-  ipfint handle = 0;
   bool alive = false;
 
-  Pattern() = default;
-  Pattern(const Pattern&) = delete;
-  Pattern& operator=(const Pattern&) = delete;
-  ~Pattern() {
+  Mumps() = default;
+  Mumps(const Mumps&) = delete;
+  Mumps& operator=(const Mumps&) = delete;
+  ~Mumps() {
     if (!alive) return;
     id.job = -2;
     dmumps_c(&id);
   }
+  // Ordered and analysed (JOB = 1) with the controls of Ipopt 3.11's MumpsSolverInterface and
+  // the lap solver's options (docs/lap-solver.md). Returns MUMPS's INFOG(1) (0 on success).
+  int analyse(int n, const Settings& s);
+  // Numerical factorisation of `values` (JOB = 2); returns INFOG(1).
+  int factorise(double pivot_tolerance);
+  // Solves in place with the last factors (JOB = 3); returns INFOG(1).
+  int solve(double* rhs);
+  int negative_pivots() const { return id.infog[11]; }
+};
+
+// One analysed KKT pattern: the slack rows eliminated (engine/model/slack_elimination.hpp) and
+// the reduced system analysed; the full system analysed too, on first need, for the
+// factorisations whose slack pivots are too small to eliminate.
+struct Pattern {
+  std::uint64_t hash = 0;
+  int pivot_order = 7;
+  std::vector<MUMPS_INT> irn, jcn;  // the full pattern, as Ipopt passed it (the cache key)
+  int n = 0;
+  bool eliminate_slacks = true;              // as asked (Settings), part of the cache key
+  std::unique_ptr<SlackElimination> slacks;  // null: not asked, or no slack rows found
+  Mumps reduced;                             // the reduced system (or the full one if no slacks)
+  std::unique_ptr<Mumps> full;               // fallback, analysed on first need
+  std::vector<double> reduced_rhs;
+  bool last_full = false;  // the last factorisation was the fallback's
+  ipfint handle = 0;
 };
 
 struct Cache {
@@ -62,9 +86,10 @@ std::uint64_t pattern_hash(ipfint n, ipfint nz, const ipfint* irn, const ipfint*
   return h;
 }
 
-bool same_pattern(const Pattern& p, std::uint64_t hash, int pivot_order, ipfint n, ipfint nz,
+bool same_pattern(const Pattern& p, std::uint64_t hash, const Settings& s, ipfint n, ipfint nz,
                   const ipfint* irn, const ipfint* jcn) {
-  return p.hash == hash && p.pivot_order == pivot_order && p.id.n == n &&
+  return p.hash == hash && p.pivot_order == s.pivot_order &&
+         p.eliminate_slacks == s.eliminate_slacks && p.n == n &&
          p.irn.size() == static_cast<std::size_t>(nz) && std::equal(irn, irn + nz, p.irn.begin()) &&
          std::equal(jcn, jcn + nz, p.jcn.begin());
 }
@@ -75,32 +100,66 @@ Pattern* find_handle(ipfint handle) {
   return nullptr;
 }
 
-// A new MUMPS instance for the pattern, ordered and analysed (JOB = 1). The controls are those
-// of Ipopt 3.11's MumpsSolverInterface with the lap solver's options (docs/lap-solver.md).
-// Returns MUMPS's INFOG(1) (0 on success).
-int analyse(Pattern& p, ipfint n, const Settings& s) {
-  p.id.sym = 2;  // general symmetric (indefinite)
-  p.id.par = 1;
-  p.id.job = -1;
-  p.id.comm_fortran = kUseCommWorld;
-  dmumps_c(&p.id);
-  p.alive = true;
-  p.id.icntl[0] = p.id.icntl[1] = p.id.icntl[2] = p.id.icntl[3] = 0;  // silent
-  p.id.icntl[5] = 0;  // ICNTL(6): no permutation to a zero-free diagonal (no values yet)
-  p.id.icntl[6] = s.pivot_order;
-  p.id.icntl[7] = 0;   // ICNTL(8): no scaling (the NLP is scaled by construction)
-  p.id.icntl[9] = 0;   // ICNTL(10): no iterative refinement (Ipopt refines itself)
-  p.id.icntl[12] = 1;  // ICNTL(13): root factorised sequentially, so INFOG(12) is the inertia
-  p.id.icntl[13] = s.mem_percent;
-  p.id.n = n;
-  p.id.nnz = static_cast<MUMPS_INT8>(p.irn.size());
-  p.id.irn = p.irn.data();
-  p.id.jcn = p.jcn.data();
-  p.values.assign(p.irn.size(), 0.0);
-  p.id.a = p.values.data();
-  p.id.job = 1;
-  dmumps_c(&p.id);
-  return p.id.infog[0];
+int Mumps::analyse(int n, const Settings& s) {
+  id.sym = 2;  // general symmetric (indefinite)
+  id.par = 1;
+  id.job = -1;
+  id.comm_fortran = kUseCommWorld;
+  dmumps_c(&id);
+  alive = true;
+  id.icntl[0] = id.icntl[1] = id.icntl[2] = id.icntl[3] = 0;  // silent
+  id.icntl[5] = 0;  // ICNTL(6): no permutation to a zero-free diagonal (no values yet)
+  id.icntl[6] = s.pivot_order;
+  id.icntl[7] = 0;   // ICNTL(8): no scaling (the NLP is scaled by construction)
+  id.icntl[9] = 0;   // ICNTL(10): no iterative refinement (Ipopt refines itself)
+  id.icntl[12] = 1;  // ICNTL(13): root factorised sequentially, so INFOG(12) is the inertia
+  id.icntl[13] = s.mem_percent;
+  id.n = n;
+  id.nnz = static_cast<MUMPS_INT8>(irn.size());
+  id.irn = irn.data();
+  id.jcn = jcn.data();
+  values.assign(irn.size(), 0.0);
+  id.a = values.data();
+  id.job = 1;
+  dmumps_c(&id);
+  return id.infog[0];
+}
+
+int Mumps::factorise(double pivot_tolerance) {
+  id.cntl[0] = pivot_tolerance;  // Ipopt's current pivot tolerance (raised on bad solves)
+  id.job = 2;
+  dmumps_c(&id);
+  for (int attempt = 0; attempt < 20 && (id.infog[0] == -8 || id.infog[0] == -9); ++attempt) {
+    id.icntl[13] *= 2;  // more working memory, as Ipopt's MUMPS interface does
+    dmumps_c(&id);
+  }
+  return id.infog[0];
+}
+
+int Mumps::solve(double* rhs) {
+  id.rhs = rhs;
+  id.nrhs = 1;
+  id.lrhs = id.n;
+  id.job = 3;
+  dmumps_c(&id);
+  return id.infog[0];
+}
+
+// The pattern analysed: slack rows found and eliminated unless switched off or absent.
+int analyse(Pattern& p, const Settings& s) {
+  if (s.eliminate_slacks) {
+    p.slacks = std::make_unique<SlackElimination>(p.n, p.irn.data(), p.jcn.data(), p.irn.size());
+    if (p.slacks->eliminated() == 0) p.slacks.reset();
+  }
+  if (!p.slacks) {
+    p.reduced.irn = p.irn;
+    p.reduced.jcn = p.jcn;
+    return p.reduced.analyse(p.n, s);
+  }
+  p.reduced.irn = p.slacks->reduced_irn();
+  p.reduced.jcn = p.slacks->reduced_jcn();
+  p.reduced_rhs.assign(static_cast<std::size_t>(p.slacks->reduced_n()), 0.0);
+  return p.reduced.analyse(p.slacks->reduced_n(), s);
 }
 
 // MA27's INFO(1) codes Ipopt's Ma27TSolverInterface acts on: 0 success, -5 singular; any other
@@ -125,9 +184,8 @@ extern "C" void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* i
   *ops = 0.0;
   *nsteps = 1;
   const std::uint64_t hash = pattern_hash(*n, *nz, irn, icn);
-  const int order = c.settings.pivot_order;
   auto it = std::find_if(c.patterns.begin(), c.patterns.end(), [&](const auto& p) {
-    return same_pattern(*p, hash, order, *n, *nz, irn, icn);
+    return same_pattern(*p, hash, c.settings, *n, *nz, irn, icn);
   });
   if (it != c.patterns.end()) {
     c.patterns.splice(c.patterns.begin(), c.patterns, it);  // most recently used
@@ -135,13 +193,15 @@ extern "C" void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* i
   } else {
     auto p = std::make_unique<Pattern>();
     p->hash = hash;
-    p->pivot_order = order;
+    p->pivot_order = c.settings.pivot_order;
+    p->eliminate_slacks = c.settings.eliminate_slacks;
+    p->n = *n;
     p->irn.assign(irn, irn + *nz);
     p->jcn.assign(icn, icn + *nz);
     p->handle = c.next_handle++;
-    if (analyse(*p, *n, c.settings) < 0) {
+    if (const int error = analyse(*p, c.settings); error < 0) {
       info[0] = kFatal;
-      info[1] = p->id.infog[0];
+      info[1] = error;
       return;
     }
     ++c.counters.analyses;
@@ -155,8 +215,35 @@ extern "C" void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* i
   info[5] = 2;  // NIRNEC: IW holds our handle
 }
 
+// The reduced system's factorisation, or the full one's when the values admit neither slack
+// pivot (analysed then, once per pattern; not seen on the lap NLP). Returns INFOG(1).
+int factorise(Pattern& p, const double* a, double pivot_tolerance) {
+  p.last_full = false;
+  if (!p.slacks) {
+    std::copy(a, a + p.irn.size(), p.reduced.values.begin());
+    return p.reduced.factorise(pivot_tolerance);
+  }
+  if (p.slacks->reduce(a, p.reduced.values)) {
+    ++cache().counters.reduced_factorizations;
+    return p.reduced.factorise(pivot_tolerance);
+  }
+  p.last_full = true;
+  if (!p.full) {
+    p.full = std::make_unique<Mumps>();
+    p.full->irn = p.irn;
+    p.full->jcn = p.jcn;
+    if (const int error = p.full->analyse(p.n, cache().settings); error < 0) {
+      p.full.reset();
+      return error;
+    }
+  }
+  std::copy(a, a + p.irn.size(), p.full->values.begin());
+  return p.full->factorise(pivot_tolerance);
+}
+
 // Numerical factorisation of the values in A[0..NZ); INFO(15) is the number of negative
-// eigenvalues (MUMPS's INFOG(12)). IW receives the handle for the solves.
+// eigenvalues (MUMPS's INFOG(12); the eliminated slack pivots are all positive). IW receives
+// the handle for the solves.
 extern "C" void ma27bd(ipfint* /*n*/, ipfint* nz, const ipfint* /*irn*/, const ipfint* /*icn*/,
                        double* a, ipfint* /*la*/, ipfint* iw, ipfint* liw, ipfint* ikeep,
                        ipfint* /*nsteps*/, ipfint* maxfrt, ipfint* /*iw1*/, ipfint* /*icntl*/,
@@ -168,18 +255,10 @@ extern "C" void ma27bd(ipfint* /*n*/, ipfint* nz, const ipfint* /*irn*/, const i
     info[0] = kFatal;  // the analysis was dropped from the cache: cannot happen in one solve
     return;
   }
-  std::copy(a, a + *nz, p->values.begin());
-  p->id.cntl[0] = cntl[0];  // Ipopt's current pivot tolerance (raised on bad solves)
-  p->id.job = 2;
-  dmumps_c(&p->id);
-  for (int attempt = 0; attempt < 20 && (p->id.infog[0] == -8 || p->id.infog[0] == -9); ++attempt) {
-    p->id.icntl[13] *= 2;  // more working memory, as Ipopt's MUMPS interface does
-    dmumps_c(&p->id);
-  }
+  const int error = factorise(*p, a, cntl[0]);
   ++cache().counters.factorizations;
   iw[0] = p->handle;
   iw[1] = kMagic;
-  const int error = p->id.infog[0];
   if (error == -10) {  // numerically singular
     info[0] = kSingular;
     return;
@@ -189,7 +268,7 @@ extern "C" void ma27bd(ipfint* /*n*/, ipfint* nz, const ipfint* /*irn*/, const i
     info[1] = error;
     return;
   }
-  info[14] = p->id.infog[11];
+  info[14] = p->last_full ? p->full->negative_pivots() : p->reduced.negative_pivots();
 }
 
 // Solve with the factors of the last factorisation, RHS overwritten by the solution.
@@ -197,19 +276,24 @@ extern "C" void ma27cd(ipfint* n, double* /*a*/, ipfint* /*la*/, ipfint* iw, ipf
                        double* /*w*/, ipfint* /*maxfrt*/, double* rhs, ipfint* /*iw1*/,
                        ipfint* /*nsteps*/, ipfint* /*icntl*/, double* /*cntl*/) {
   Pattern* p = (*liw >= 2 && iw[1] == kMagic) ? find_handle(iw[0]) : nullptr;
-  if (p == nullptr || p->id.n != *n) {
+  if (p == nullptr || p->n != *n) {
     // MA27CD has no error return: a NaN solution makes Ipopt reject the step and stop with an
     // error status rather than continue on a wrong one.
     std::fill(rhs, rhs + *n, std::numeric_limits<double>::quiet_NaN());
     return;
   }
-  p->id.rhs = rhs;
-  p->id.nrhs = 1;
-  p->id.lrhs = *n;
-  p->id.job = 3;
-  dmumps_c(&p->id);
+  int error = 0;
+  if (!p->slacks) {
+    error = p->reduced.solve(rhs);
+  } else if (p->last_full) {
+    error = p->full->solve(rhs);
+  } else {
+    p->slacks->reduce_rhs(rhs, p->reduced_rhs.data());
+    error = p->reduced.solve(p->reduced_rhs.data());
+    if (error >= 0) p->slacks->recover(p->reduced_rhs.data(), rhs);
+  }
   ++cache().counters.solves;
-  if (p->id.infog[0] < 0) std::fill(rhs, rhs + *n, std::numeric_limits<double>::quiet_NaN());
+  if (error < 0) std::fill(rhs, rhs + *n, std::numeric_limits<double>::quiet_NaN());
 }
 
 }  // namespace

@@ -9,8 +9,11 @@
 // LSL_setMA27). This file supplies those four routines (ma27id/ad/bd/cd) implemented with MUMPS:
 // "analyse" looks the pattern up in a small cache and analyses only a new one, "factorise" and
 // "solve" are MUMPS's numerical phases with the settings Ipopt's MUMPS interface uses (no
-// scaling, ICNTL(13) = 1 so that INFOG(12) is the inertia Ipopt checks). Nothing is solved
-// differently: same library, same ordering, same pivoting; only the repeated analysis goes.
+// scaling, ICNTL(13) = 1 so that INFOG(12) is the inertia Ipopt checks). With
+// `eliminate_slacks` off nothing is solved differently: same library, ordering and pivoting; only
+// the repeated analysis goes. With it on (the default) the slack rows of Ipopt's augmented
+// system are eliminated exactly before MUMPS factorises the rest (slack_elimination.hpp): half
+// the factorisation's work, the same inertia.
 //
 // One solve per process (engine/model/ipopt_guard.hpp) is also what this relies on: the cache
 // is process-wide and unlocked.
@@ -27,12 +30,16 @@ struct Settings {
   int mem_percent = 5;  // ICNTL(14), doubled on MUMPS's "not enough memory" errors
   // Patterns kept (least recently used dropped): a lap solve has one per brake phase.
   std::size_t cached_patterns = 4;
+  // Eliminate the augmented system's slack rows before MUMPS (engine/model/slack_elimination.hpp):
+  // the same system, solved exactly, with the same inertia.
+  bool eliminate_slacks = true;
 };
 
 struct Counters {
   long analyses = 0;         // patterns ordered and analysed
   long reused_analyses = 0;  // Ipopt runs that found their pattern analysed
   long factorizations = 0;
+  long reduced_factorizations = 0;  // of those, with the slack rows eliminated
   long solves = 0;
 };
 

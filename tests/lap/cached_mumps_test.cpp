@@ -20,9 +20,11 @@ LapProblem bahrain(double step_m, double fuel_j) {
   return p;
 }
 
-LapOptions with_reuse(bool reuse) {
+// Ipopt's own MUMPS interface, or ours with the analysis kept (and the slack rows as asked).
+LapOptions with_reuse(bool reuse, bool eliminate_slacks = false) {
   LapOptions o;
   o.reuse_mumps_analysis = reuse;
+  o.eliminate_slack_rows = eliminate_slacks;
   return o;
 }
 
@@ -56,6 +58,29 @@ TEST(CachedMumps, SolvesLikeIpoptsOwnMumpsInterface) {
   const LapSolution cached_rising = engine::solve_lap(rising, with_reuse(true));
   EXPECT_EQ(cached_rising.diagnostics.brake_phases, 2);
   expect_same_solve(own_rising, cached_rising);
+}
+
+// The slack rows eliminated (engine/model/slack_elimination.hpp): the same system solved by
+// other pivots, so the same Ipopt path up to rounding, on both branches of Fig. 8; and no
+// factorisation of these laps needs the full system.
+TEST(CachedMumps, EliminatingTheSlackRowsSolvesTheSameLaps) {
+  for (const double fuel_j : {65e6, 84e6}) {
+    const LapProblem p = bahrain(10.0, fuel_j);
+    const LapSolution full = engine::solve_lap(p, with_reuse(true, false));
+    const auto before = engine::cached_mumps::counters();
+    const LapSolution reduced = engine::solve_lap(p, with_reuse(true, true));
+    const auto after = engine::cached_mumps::counters();
+    ASSERT_TRUE(full.converged()) << full.reason;
+    ASSERT_TRUE(reduced.converged()) << reduced.reason;
+    EXPECT_EQ(reduced.diagnostics.brake_phases, full.diagnostics.brake_phases);
+    EXPECT_NEAR(reduced.diagnostics.iterations, full.diagnostics.iterations, 2) << fuel_j;
+    EXPECT_NEAR(reduced.lap_time_s, full.lap_time_s, 1e-6) << fuel_j;
+    for (std::size_t i = 0; i < full.trajectory.v_mps.size(); ++i)
+      EXPECT_NEAR(reduced.trajectory.v_mps[i], full.trajectory.v_mps[i], 1e-4) << "node " << i;
+    EXPECT_GT(after.factorizations, before.factorizations);
+    EXPECT_EQ(after.reduced_factorizations - before.reduced_factorizations,
+              after.factorizations - before.factorizations);
+  }
 }
 
 TEST(CachedMumps, AnalysesEachSparsityPatternOncePerProcess) {
