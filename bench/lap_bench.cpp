@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
       fuel_delta_j = 1e6 * std::atof(next().c_str());
     else if (a == "--no-reuse-analysis")
       options.reuse_mumps_analysis = false;
+    else if (a == "--mumps")
+      options.frontal_factorisation = false;
     else if (a == "--no-slack-elimination")
       options.eliminate_slack_rows = false;
     else if (a == "--mass-delta-kg")
@@ -243,9 +245,9 @@ int main(int argc, char** argv) {
   const auto linear = pitwall::engine::cached_mumps::counters();
   std::printf(
       "linear solver (all runs): %ld analyses, %ld reused, %ld factorisations (%ld with the "
-      "slack rows eliminated), %ld solves\n",
+      "slack rows eliminated, %ld by the frontal LDLT), %ld solves\n",
       linear.analyses, linear.reused_analyses, linear.factorizations, linear.reduced_factorizations,
-      linear.solves);
+      linear.frontal_factorizations, linear.solves);
   if (convergence) {
     // Discretisation: the same lap at half the step.
     LapProblem fine = cold;

@@ -20,11 +20,14 @@ endfunction()
 # cached_mumps.cpp is MUMPS behind Ipopt's MA27 hook, its analysis kept across Ipopt runs;
 # Debian's sequential MUMPS (the one Debian's Ipopt links) has no pkg-config file.
 find_library(PITWALL_DMUMPS_SEQ dmumps_seq REQUIRED)
+# LAPACK's Bunch-Kaufman (dsytrf) for the last dense block of frontal_ldlt.cpp.
+find_library(PITWALL_LAPACK lapack REQUIRED)
 add_library(pitwall_ipopt_adapter STATIC ${CMAKE_CURRENT_SOURCE_DIR}/model/ipopt_adapter.cpp
                                          ${CMAKE_CURRENT_SOURCE_DIR}/model/cached_mumps.cpp
-                                         ${CMAKE_CURRENT_SOURCE_DIR}/model/slack_elimination.cpp)
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/model/slack_elimination.cpp
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/model/frontal_ldlt.cpp)
 target_link_libraries(pitwall_ipopt_adapter PUBLIC pitwall_model PkgConfig::IPOPT
-                      PRIVATE pitwall_warnings ${PITWALL_DMUMPS_SEQ})
+                      PRIVATE pitwall_warnings ${PITWALL_DMUMPS_SEQ} ${PITWALL_LAPACK})
 
 add_subdirectory(track)
 add_subdirectory(qss)

@@ -87,6 +87,9 @@ struct LapOptions {
   // With the above: eliminate the KKT system's slack rows before MUMPS factorises it
   // (engine/model/slack_elimination.hpp): the same system, half the factorisation's work.
   bool eliminate_slack_rows = true;
+  // With the above: factorise with the frontal LDLᵀ (engine/model/frontal_ldlt.hpp) instead of
+  // MUMPS; the KKT system is banded, and MUMPS's cost here is its per-front overhead.
+  bool frontal_factorisation = true;
   // Expert: extra Ipopt options in ipopt.opt syntax ("name value" per line), applied last.
   std::string ipopt_options;
 

@@ -126,7 +126,8 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start sta
   if (options.reuse_mumps_analysis) {
     cached_mumps::select(o, {.pivot_order = options.mumps_pivot_order,
                              .mem_percent = 5,
-                             .eliminate_slacks = options.eliminate_slack_rows});
+                             .eliminate_slacks = options.eliminate_slack_rows,
+                             .frontal = options.frontal_factorisation});
   } else {
     o.SetStringValue("linear_solver", "mumps");
     o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);

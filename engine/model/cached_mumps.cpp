@@ -1,5 +1,6 @@
 #include "engine/model/cached_mumps.hpp"
 
+#include "engine/model/frontal_ldlt.hpp"
 #include "engine/model/slack_elimination.hpp"
 
 #include <HSLLoader.h>
@@ -56,6 +57,7 @@ struct Pattern {
   bool eliminate_slacks = true;              // as asked (Settings), part of the cache key
   std::unique_ptr<SlackElimination> slacks;  // null: not asked, or no slack rows found
   Mumps reduced;                             // the reduced system (or the full one if no slacks)
+  std::unique_ptr<FrontalLdlt> frontal;      // instead of `reduced`'s MUMPS, if asked
   std::unique_ptr<Mumps> full;               // fallback, analysed on first need
   std::vector<double> reduced_rhs;
   bool last_full = false;  // the last factorisation was the fallback's
@@ -89,9 +91,9 @@ std::uint64_t pattern_hash(ipfint n, ipfint nz, const ipfint* irn, const ipfint*
 bool same_pattern(const Pattern& p, std::uint64_t hash, const Settings& s, ipfint n, ipfint nz,
                   const ipfint* irn, const ipfint* jcn) {
   return p.hash == hash && p.pivot_order == s.pivot_order &&
-         p.eliminate_slacks == s.eliminate_slacks && p.n == n &&
-         p.irn.size() == static_cast<std::size_t>(nz) && std::equal(irn, irn + nz, p.irn.begin()) &&
-         std::equal(jcn, jcn + nz, p.jcn.begin());
+         p.eliminate_slacks == s.eliminate_slacks && (p.frontal != nullptr) == s.frontal &&
+         p.n == n && p.irn.size() == static_cast<std::size_t>(nz) &&
+         std::equal(irn, irn + nz, p.irn.begin()) && std::equal(jcn, jcn + nz, p.jcn.begin());
 }
 
 Pattern* find_handle(ipfint handle) {
@@ -151,15 +153,17 @@ int analyse(Pattern& p, const Settings& s) {
     p.slacks = std::make_unique<SlackElimination>(p.n, p.irn.data(), p.jcn.data(), p.irn.size());
     if (p.slacks->eliminated() == 0) p.slacks.reset();
   }
-  if (!p.slacks) {
-    p.reduced.irn = p.irn;
-    p.reduced.jcn = p.jcn;
-    return p.reduced.analyse(p.n, s);
+  const int n = p.slacks ? p.slacks->reduced_n() : p.n;
+  p.reduced.irn = p.slacks ? p.slacks->reduced_irn() : p.irn;
+  p.reduced.jcn = p.slacks ? p.slacks->reduced_jcn() : p.jcn;
+  if (p.slacks) p.reduced_rhs.assign(static_cast<std::size_t>(n), 0.0);
+  if (s.frontal) {
+    p.frontal = std::make_unique<FrontalLdlt>(n, p.reduced.irn.data(), p.reduced.jcn.data(),
+                                              p.reduced.irn.size());
+    p.reduced.values.assign(p.reduced.irn.size(), 0.0);
+    return 0;
   }
-  p.reduced.irn = p.slacks->reduced_irn();
-  p.reduced.jcn = p.slacks->reduced_jcn();
-  p.reduced_rhs.assign(static_cast<std::size_t>(p.slacks->reduced_n()), 0.0);
-  return p.reduced.analyse(p.slacks->reduced_n(), s);
+  return p.reduced.analyse(n, s);
 }
 
 // MA27's INFO(1) codes Ipopt's Ma27TSolverInterface acts on: 0 success, -5 singular; any other
@@ -219,14 +223,22 @@ extern "C" void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* i
 // pivot (analysed then, once per pattern; not seen on the lap NLP). Returns INFOG(1).
 int factorise(Pattern& p, const double* a, double pivot_tolerance) {
   p.last_full = false;
+  bool reduced = true;
   if (!p.slacks) {
     std::copy(a, a + p.irn.size(), p.reduced.values.begin());
-    return p.reduced.factorise(pivot_tolerance);
-  }
-  if (p.slacks->reduce(a, p.reduced.values)) {
+  } else if (p.slacks->reduce(a, p.reduced.values)) {
     ++cache().counters.reduced_factorizations;
-    return p.reduced.factorise(pivot_tolerance);
+  } else {
+    reduced = false;
   }
+  if (reduced && p.frontal) {
+    ++cache().counters.frontal_factorizations;
+    return p.frontal->factorise(p.reduced.values.data(), pivot_tolerance) ==
+                   FrontalLdlt::Status::kOk
+               ? 0
+               : -10;  // MUMPS's "numerically singular", which ma27bd maps to MA27's
+  }
+  if (reduced) return p.reduced.factorise(pivot_tolerance);
   p.last_full = true;
   if (!p.full) {
     p.full = std::make_unique<Mumps>();
@@ -268,7 +280,9 @@ extern "C" void ma27bd(ipfint* /*n*/, ipfint* nz, const ipfint* /*irn*/, const i
     info[1] = error;
     return;
   }
-  info[14] = p->last_full ? p->full->negative_pivots() : p->reduced.negative_pivots();
+  info[14] = p->last_full ? p->full->negative_pivots()
+             : p->frontal ? p->frontal->negative_eigenvalues()
+                          : p->reduced.negative_pivots();
 }
 
 // Solve with the factors of the last factorisation, RHS overwritten by the solution.
@@ -283,13 +297,18 @@ extern "C" void ma27cd(ipfint* n, double* /*a*/, ipfint* /*la*/, ipfint* iw, ipf
     return;
   }
   int error = 0;
-  if (!p->slacks) {
-    error = p->reduced.solve(rhs);
-  } else if (p->last_full) {
+  auto solve_reduced = [&](double* b) {
+    if (!p->frontal) return p->reduced.solve(b);
+    p->frontal->solve(b);
+    return 0;
+  };
+  if (p->last_full) {
     error = p->full->solve(rhs);
+  } else if (!p->slacks) {
+    error = solve_reduced(rhs);
   } else {
     p->slacks->reduce_rhs(rhs, p->reduced_rhs.data());
-    error = p->reduced.solve(p->reduced_rhs.data());
+    error = solve_reduced(p->reduced_rhs.data());
     if (error >= 0) p->slacks->recover(p->reduced_rhs.data(), rhs);
   }
   ++cache().counters.solves;

@@ -33,6 +33,9 @@ struct Settings {
   // Eliminate the augmented system's slack rows before MUMPS (engine/model/slack_elimination.hpp):
   // the same system, solved exactly, with the same inertia.
   bool eliminate_slacks = true;
+  // Factorise with the frontal LDLᵀ (engine/model/frontal_ldlt.hpp) instead of MUMPS: the same
+  // threshold pivoting on one front sliding along the band; MUMPS stays the fallback.
+  bool frontal = true;
 };
 
 struct Counters {
@@ -40,6 +43,7 @@ struct Counters {
   long reused_analyses = 0;  // Ipopt runs that found their pattern analysed
   long factorizations = 0;
   long reduced_factorizations = 0;  // of those, with the slack rows eliminated
+  long frontal_factorizations = 0;  // of those, by the frontal LDLᵀ
   long solves = 0;
 };
 

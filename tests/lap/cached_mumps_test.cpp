@@ -20,12 +20,24 @@ LapProblem bahrain(double step_m, double fuel_j) {
   return p;
 }
 
-// Ipopt's own MUMPS interface, or ours with the analysis kept (and the slack rows as asked).
-LapOptions with_reuse(bool reuse, bool eliminate_slacks = false) {
+// Ipopt's own MUMPS interface, or ours with the analysis kept (and the slack rows and the
+// frontal factorisation as asked).
+LapOptions with_reuse(bool reuse, bool eliminate_slacks = false, bool frontal = false) {
   LapOptions o;
   o.reuse_mumps_analysis = reuse;
   o.eliminate_slack_rows = eliminate_slacks;
+  o.frontal_factorisation = frontal;
   return o;
+}
+
+void expect_same_laps(const LapSolution& reference, const LapSolution& other) {
+  ASSERT_TRUE(reference.converged()) << reference.reason;
+  ASSERT_TRUE(other.converged()) << other.reason;
+  EXPECT_EQ(other.diagnostics.brake_phases, reference.diagnostics.brake_phases);
+  EXPECT_NEAR(other.diagnostics.iterations, reference.diagnostics.iterations, 2);
+  EXPECT_NEAR(other.lap_time_s, reference.lap_time_s, 1e-6);
+  for (std::size_t i = 0; i < reference.trajectory.v_mps.size(); ++i)
+    EXPECT_NEAR(other.trajectory.v_mps[i], reference.trajectory.v_mps[i], 1e-4) << "node " << i;
 }
 
 void expect_same_solve(const LapSolution& a, const LapSolution& b) {
@@ -70,15 +82,34 @@ TEST(CachedMumps, EliminatingTheSlackRowsSolvesTheSameLaps) {
     const auto before = engine::cached_mumps::counters();
     const LapSolution reduced = engine::solve_lap(p, with_reuse(true, true));
     const auto after = engine::cached_mumps::counters();
-    ASSERT_TRUE(full.converged()) << full.reason;
-    ASSERT_TRUE(reduced.converged()) << reduced.reason;
-    EXPECT_EQ(reduced.diagnostics.brake_phases, full.diagnostics.brake_phases);
-    EXPECT_NEAR(reduced.diagnostics.iterations, full.diagnostics.iterations, 2) << fuel_j;
-    EXPECT_NEAR(reduced.lap_time_s, full.lap_time_s, 1e-6) << fuel_j;
-    for (std::size_t i = 0; i < full.trajectory.v_mps.size(); ++i)
-      EXPECT_NEAR(reduced.trajectory.v_mps[i], full.trajectory.v_mps[i], 1e-4) << "node " << i;
+    SCOPED_TRACE(testing::Message() << "fuel " << fuel_j << " J");
+    expect_same_laps(full, reduced);
     EXPECT_GT(after.factorizations, before.factorizations);
     EXPECT_EQ(after.reduced_factorizations - before.reduced_factorizations,
+              after.factorizations - before.factorizations);
+  }
+}
+
+// The frontal LDLᵀ (engine/model/frontal_ldlt.hpp) instead of MUMPS on the reduced system: other
+// pivots, the same inertia, so the same path up to rounding; every factorisation is its own
+// (none falls back to MUMPS), cold and warm-started, on both branches of Fig. 8.
+TEST(CachedMumps, TheFrontalFactorisationSolvesTheSameLaps) {
+  for (const double fuel_j : {65e6, 84e6}) {
+    SCOPED_TRACE(testing::Message() << "fuel " << fuel_j << " J");
+    const LapProblem p = bahrain(10.0, fuel_j);
+    const LapSolution mumps = engine::solve_lap(p, with_reuse(true, true, false));
+    const auto before = engine::cached_mumps::counters();
+    const LapSolution frontal = engine::solve_lap(p, with_reuse(true, true, true));
+    LapProblem next = p;
+    next.fuel_j += 1e6;
+    const LapSolution frontal_warm =
+        engine::solve_lap(next, with_reuse(true, true, true), &frontal.warm_start);
+    const auto after = engine::cached_mumps::counters();
+    expect_same_laps(mumps, frontal);
+    expect_same_laps(engine::solve_lap(next, with_reuse(true, true, false), &mumps.warm_start),
+                     frontal_warm);
+    EXPECT_GT(after.factorizations, before.factorizations);
+    EXPECT_EQ(after.frontal_factorizations - before.frontal_factorizations,
               after.factorizations - before.factorizations);
   }
 }
