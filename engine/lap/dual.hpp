@@ -126,10 +126,14 @@ template <int K>
 Dual2<K> operator*(const Dual2<K>& a, const Dual2<K>& b) {
   Dual2<K> r(a.v * b.v);
   for (int i = 0; i < K; ++i) r.g[i] = a.v * b.g[i] + b.v * a.g[i];
+  // Two passes, so that the first is one straight loop over the packed triangle (vectorised)
+  // and the second a contiguous run per row; the sum is formed in the same order as
+  // a.v b_h + b.v a_h + a_i b_j + a_j b_i, so the result is bitwise that of one pass.
+  for (int k = 0; k < Dual2<K>::kPacked; ++k) r.h[k] = a.v * b.h[k] + b.v * a.h[k];
   for (int i = 0; i < K; ++i) {
     for (int j = 0; j <= i; ++j) {
       const int k = packed_index(i, j);
-      r.h[k] = a.v * b.h[k] + b.v * a.h[k] + a.g[i] * b.g[j] + a.g[j] * b.g[i];
+      r.h[k] = r.h[k] + a.g[i] * b.g[j] + a.g[j] * b.g[i];
     }
   }
   return r;

@@ -28,6 +28,24 @@ std::array<T, P::K> gather(const std::vector<int>& vars, int interval, const dou
   return a;
 }
 
+// E(y0, y1, u) = G(v_mean(y0, y1), u), the chain rule to second order through the mean speed:
+// G is differentiated in (v_mean, u) (input 0 and 1..), v_mean in (y0, y1); E's locals are
+// (y0, y1, u). Exact, and about half the work of differentiating E in all K inputs at once.
+template <int K>
+void lift_through_mean(const Dual2<2>& m, const Dual2<K - 1>& gm, double* grad, double* hess) {
+  const double g0 = gm.g[0], h00 = gm.h[0];
+  for (int a = 0; a < 2; ++a) grad[a] = g0 * m.g[a];
+  for (int j = 1; j < K - 1; ++j) grad[j + 1] = gm.g[j];
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b <= a; ++b)
+      hess[packed_index(a, b)] = h00 * m.g[a] * m.g[b] + g0 * m.h[packed_index(a, b)];
+  for (int j = 1; j < K - 1; ++j) {
+    const double hj0 = gm.h[packed_index(j, 0)];
+    for (int b = 0; b < 2; ++b) hess[packed_index(j + 1, b)] = hj0 * m.g[b];
+    for (int l = 1; l <= j; ++l) hess[packed_index(j + 1, l + 1)] = gm.h[packed_index(j, l)];
+  }
+}
+
 // Adds the positive semidefinite part of w * H (H packed, K x K) at dest: the eigenvalues of
 // w * H clipped at 0 (the nearest PSD matrix in the Frobenius norm).
 template <int K>
@@ -111,6 +129,7 @@ LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
   convexify_ = setup_.convex_energy_hessian;
   configure_pieces();
   build_structure();
+  mean_speed_.assign(static_cast<std::size_t>(setup_.layout.nodes), Dual2<2>());
 }
 
 void LapNlp::configure_pieces() {
@@ -171,6 +190,16 @@ void LapNlp::configure_pieces() {
     } else {
       d.grad.assign(static_cast<std::size_t>(nodes) * K, 0.0);
       d.hess.assign(static_cast<std::size_t>(nodes) * KK, 0.0);
+      if constexpr (QuadraticPiece<P>) {
+        // Gradient at 0 and the constant Hessian, from the same function; every node's block
+        // is that Hessian, set here once.
+        std::array<Dual2<K>, K> zero;
+        for (int k = 0; k < K; ++k) zero[k] = Dual2<K>::input(0.0, k);
+        const Dual2<K> r = P::eval(zero, c, setup_.geometry[0], setup_.mass_kg);
+        for (int k = 0; k < K; ++k) d.coef[k] = r.g[k];
+        d.quad_hess = r.h;
+        for (int i = 0; i < nodes; ++i) std::copy(r.h.begin(), r.h.end(), d.hess.begin() + i * KK);
+      }
     }
   });
 }
@@ -268,7 +297,13 @@ void LapNlp::compute_values(const double* x) {
 }
 
 void LapNlp::compute_derivatives(const double* x) {
-  const int nodes = setup_.layout.nodes;
+  const NlpLayout& l = setup_.layout;
+  const int nodes = l.nodes;
+  for (int i = 0; i < nodes; ++i) {
+    mean_speed_[i] = speeds(Dual2<2>::input(x[l.local_var(i, kY0)], 0),
+                            Dual2<2>::input(x[l.local_var(i, kY1)], 1), setup_.ctx)
+                         .mean;
+  }
   for_each_piece([&](auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
     if (!d.active) return;
@@ -279,6 +314,26 @@ void LapNlp::compute_derivatives(const double* x) {
         double v = d.offset;
         for (int k = 0; k < K; ++k) v += d.coef[k] * x[d.vars[i * K + k]];
         d.val[i] = v;
+      } else if constexpr (QuadraticPiece<P>) {
+        // Gradient coef + H x of the exact quadratic (coef and H from configure_pieces).
+        const auto a = gather<P, double>(d.vars, i, x);
+        d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
+        double* grad = d.grad.data() + i * K;
+        for (int r = 0; r < K; ++r) {
+          double s = d.coef[r];
+          for (int q = 0; q < K; ++q)
+            s += d.quad_hess[packed_index(std::max(r, q), std::min(r, q))] * a[q];
+          grad[r] = s;
+        }
+      } else if constexpr (ThroughMeanPiece<P>) {
+        static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
+        constexpr int N = K - 1;  // v_mean and the controls
+        const Dual2<2>& m = mean_speed_[i];
+        std::array<Dual2<N>, N - 1> u;
+        for (int k = 0; k < N - 1; ++k) u[k] = Dual2<N>::input(x[d.vars[i * K + k + 2]], k + 1);
+        const Dual2<N> r = P::of_mean(Dual2<N>::input(m.v, 0), u, setup_.ctx, setup_.geometry[i]);
+        d.val[i] = r.v;
+        lift_through_mean<K>(m, r, d.grad.data() + i * K, d.hess.data() + i * KK);
       } else {
         std::array<Dual2<K>, K> a;
         for (int k = 0; k < K; ++k) a[k] = Dual2<K>::input(x[d.vars[i * K + k]], k);

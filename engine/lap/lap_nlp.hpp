@@ -85,6 +85,10 @@ template <typename P>
 concept LinearPiece = P::kLinear;
 template <typename P>
 concept EnergyRowPiece = P::kEnergyRow;
+template <typename P>
+concept ThroughMeanPiece = P::kThroughMean;
+template <typename P>
+concept QuadraticPiece = P::kQuadratic;
 
 class LapNlp : public SmoothNlp {
  public:
@@ -132,8 +136,9 @@ class LapNlp : public SmoothNlp {
     std::vector<int> jac_dest;   // nodes * K positions in the Jacobian values
     std::vector<int> hess_dest;  // nodes * K(K+1)/2 positions in the Hessian values
     std::vector<double> val, grad, hess;
-    std::array<double, P::K> coef{};  // linear pieces: constant gradient
+    std::array<double, P::K> coef{};  // linear and quadratic pieces: gradient at 0
     double offset = 0.0;              // linear pieces: value at 0
+    std::array<double, P::K*(P::K + 1) / 2> quad_hess{};  // quadratic pieces: the Hessian
   };
   using Pieces =
       std::tuple<PieceData<TimePiece>, PieceData<PenaltyPiece>, PieceData<KineticForcePiece>,
@@ -164,7 +169,9 @@ class LapNlp : public SmoothNlp {
   NlpSetup setup_;
   Pieces pieces_;
   std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
-  std::vector<int> battery_jac_dest_;  // E_b state terms: 2 per interval (E_i, E_{i+1})
+  std::vector<int> battery_jac_dest_;
+  std::vector<Dual2<2>> mean_speed_;  // v_mean of each interval in (y0, y1), kThroughMean pieces //
+                                      // E_b state terms: 2 per interval (E_i, E_{i+1})
   bool values_valid_ = false, derivatives_valid_ = false;
   bool convexify_ = false;  // setup_.convex_energy_hessian until mu <= exact_hessian_mu
 };

@@ -120,15 +120,31 @@ struct NodeGripPiece {
   }
 };
 
+// Pieces marked kThroughMean depend on the node speeds only through v_mean: eval is
+// of_mean(v_mean, the other locals) with v_mean from speeds(), so that the NLP can differentiate
+// of_mean in (v_mean, controls), one input fewer and no square roots, and apply the chain rule
+// through v_mean(y0, y1) once per interval (lap_nlp.cpp). The locals start with kY0, kY1.
+template <typename P, typename T>
+std::array<T, P::K - 2> controls_of(const std::array<T, P::K>& x) {
+  std::array<T, P::K - 2> u;
+  for (int k = 0; k < P::K - 2; ++k) u[k] = x[k + 2];
+  return u;
+}
+
 // Fuel power (27): f_a + f_w - P_f,max / v_mean <= 0.
 struct FuelPowerPiece {
+  static constexpr bool kThroughMean = true;
   static constexpr int K = 4;
   static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw};
   template <typename T, typename M>
-  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M&) {
-    const auto s = speeds(x[0], x[1], c);
-    return x[2] + x[3] - (c.fuel_power_max_w / c.sc.f_n) / s.mean;
+    return of_mean(speeds(x[0], x[1], c).mean, controls_of<FuelPowerPiece>(x), c, g);
+  }
+  template <typename T>
+  static T of_mean(const T& mean, const std::array<T, K - 2>& u, const PieceContext& c,
+                   const IntervalGeometry&) {
+    return u[0] + u[1] - (c.fuel_power_max_w / c.sc.f_n) / mean;
   }
 };
 // MGU-K power limits. 1 deploy: f_k+ - P_max / v_mean <= 0; 2 harvest: -f_k- - P_max / v_mean
@@ -137,6 +153,7 @@ struct FuelPowerPiece {
 // and its slack fewer per interval in Ipopt's KKT system).
 template <int Which>
 struct MguKPowerPiece {
+  static constexpr bool kThroughMean = true;
   static constexpr int K = Which == 3 ? 4 : 3;
   static constexpr std::array<int, K> locals = [] {
     if constexpr (Which == 3)
@@ -145,16 +162,20 @@ struct MguKPowerPiece {
       return std::array<int, 3>{kY0, kY1, Which == 1 ? kFkp : kFkm};
   }();
   template <typename T, typename M>
-  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M&) {
-    const auto s = speeds(x[0], x[1], c);
+    return of_mean(speeds(x[0], x[1], c).mean, controls_of<MguKPowerPiece>(x), c, g);
+  }
+  template <typename T>
+  static T of_mean(const T& mean, const std::array<T, K - 2>& u, const PieceContext& c,
+                   const IntervalGeometry&) {
     const double p_max = Which == 2 ? c.harvest_max_w : c.deploy_max_w;
     T f;
     if constexpr (Which == 3)
-      f = x[2] - x[3];
+      f = u[0] - u[1];
     else
-      f = Which == 2 ? -x[2] : x[2];
-    return f - (p_max / c.sc.f_n) / s.mean;
+      f = Which == 2 ? -u[0] : u[0];
+    return f - (p_max / c.sc.f_n) / mean;
   }
 };
 
@@ -198,6 +219,9 @@ struct BrakeBalancePiece {
 // Tikhonov term on the controls, which makes the optimum unique where the lap time alone does
 // not fix it (e.g. where surplus fuel is burned against the brakes): docs/lap-solver.md.
 struct PenaltyPiece {
+  // A quadratic in the controls alone: the NLP takes its (constant) Hessian once and forms the
+  // gradient from it (lap_nlp.cpp, QuadraticPiece).
+  static constexpr bool kQuadratic = true;
   static constexpr int K = 5;
   static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
   template <typename T, typename M>
@@ -224,44 +248,59 @@ struct FuelPiece {
 // Store -> MGU-K DC energy of the deploy part (31), P_k,dc dt, MJ.
 struct DeployPiece {
   static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
+  static constexpr bool kThroughMean = true;
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kY0, kY1, kFkp};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M&) {
-    const auto s = speeds(x[0], x[1], c);
-    const T p = (c.sc.f_n * x[2]) * s.mean;
-    return physics::with_quadratic_loss(c.car->alpha_k_per_w, p) / s.mean * (g.ds_m / c.sc.e_j);
+    return of_mean(speeds(x[0], x[1], c).mean, controls_of<DeployPiece>(x), c, g);
+  }
+  template <typename T>
+  static T of_mean(const T& mean, const std::array<T, K - 2>& u, const PieceContext& c,
+                   const IntervalGeometry& g) {
+    const T p = (c.sc.f_n * u[0]) * mean;
+    return physics::with_quadratic_loss(c.car->alpha_k_per_w, p) / mean * (g.ds_m / c.sc.e_j);
   }
 };
 
 // MGU-K -> store DC energy of the harvest part (31), MJ (positive).
 struct HarvestPiece {
   static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
+  static constexpr bool kThroughMean = true;
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kY0, kY1, kFkm};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M&) {
-    const auto s = speeds(x[0], x[1], c);
-    const T p = (c.sc.f_n * x[2]) * s.mean;
-    return physics::with_quadratic_loss(c.car->alpha_k_per_w, p) / s.mean * (-g.ds_m / c.sc.e_j);
+    return of_mean(speeds(x[0], x[1], c).mean, controls_of<HarvestPiece>(x), c, g);
+  }
+  template <typename T>
+  static T of_mean(const T& mean, const std::array<T, K - 2>& u, const PieceContext& c,
+                   const IntervalGeometry& g) {
+    const T p = (c.sc.f_n * u[0]) * mean;
+    return physics::with_quadratic_loss(c.car->alpha_k_per_w, p) / mean * (-g.ds_m / c.sc.e_j);
   }
 };
 
 // (37): battery internal energy P_i dt, MJ (the store loses it).
 struct BatteryPiece {
   static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
+  static constexpr bool kThroughMean = true;
   static constexpr int K = 6;
   static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw, kFkp, kFkm};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M&) {
-    const auto s = speeds(x[0], x[1], c);
-    const T f = c.sc.f_n * s.mean;  // force unit -> power
-    return battery_internal_power_from_controls_w(*c.car, (x[2] + x[3]) * f, x[3] * f, x[4] * f,
-                                                  x[5] * f) /
-           s.mean * (g.ds_m / c.sc.e_j);
+    return of_mean(speeds(x[0], x[1], c).mean, controls_of<BatteryPiece>(x), c, g);
+  }
+  template <typename T>
+  static T of_mean(const T& mean, const std::array<T, K - 2>& u, const PieceContext& c,
+                   const IntervalGeometry& g) {
+    const T f = c.sc.f_n * mean;  // force unit -> power
+    return battery_internal_power_from_controls_w(*c.car, (u[0] + u[1]) * f, u[1] * f, u[2] * f,
+                                                  u[3] * f) /
+           mean * (g.ds_m / c.sc.e_j);
   }
 };
 
