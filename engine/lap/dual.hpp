@@ -7,6 +7,12 @@
 #include <array>
 #include <cmath>
 
+// The operations are small and called in long chains on stack temporaries; GCC keeps the larger
+// ones (K >= 3) out of line by its size heuristics, which costs a call and a copy of the result
+// per operation (~30 % of the evaluations' instructions). Forcing them inline lets the
+// temporaries live in registers and the loops be fused.
+#define PITWALL_DUAL_INLINE [[gnu::always_inline]] inline
+
 namespace pitwall::engine::lap {
 
 // Packed index of the Hessian entry (i, j), i >= j.
@@ -26,33 +32,33 @@ struct Dual2 {
   Dual2(double value) : v(value) {}  // NOLINT: constants convert implicitly
 
   // The i-th input, with value `value`.
-  static Dual2 input(double value, int i) {
+  PITWALL_DUAL_INLINE static Dual2 input(double value, int i) {
     Dual2 d(value);
     d.g[i] = 1.0;
     return d;
   }
 
-  Dual2& operator+=(const Dual2& b) {
+  PITWALL_DUAL_INLINE Dual2& operator+=(const Dual2& b) {
     v += b.v;
     for (int i = 0; i < K; ++i) g[i] += b.g[i];
     for (int k = 0; k < kPacked; ++k) h[k] += b.h[k];
     return *this;
   }
-  Dual2& operator-=(const Dual2& b) {
+  PITWALL_DUAL_INLINE Dual2& operator-=(const Dual2& b) {
     v -= b.v;
     for (int i = 0; i < K; ++i) g[i] -= b.g[i];
     for (int k = 0; k < kPacked; ++k) h[k] -= b.h[k];
     return *this;
   }
-  Dual2& operator+=(double b) {
+  PITWALL_DUAL_INLINE Dual2& operator+=(double b) {
     v += b;
     return *this;
   }
-  Dual2& operator-=(double b) {
+  PITWALL_DUAL_INLINE Dual2& operator-=(double b) {
     v -= b;
     return *this;
   }
-  Dual2& operator*=(double b) {
+  PITWALL_DUAL_INLINE Dual2& operator*=(double b) {
     v *= b;
     for (int i = 0; i < K; ++i) g[i] *= b;
     for (int k = 0; k < kPacked; ++k) h[k] *= b;
@@ -71,7 +77,7 @@ double value_of(const Dual2<K>& x) {
 
 // f(a) from f, f'(a) and f''(a): the chain rule to second order.
 template <int K>
-Dual2<K> chain(const Dual2<K>& a, double f, double df, double d2f) {
+PITWALL_DUAL_INLINE Dual2<K> chain(const Dual2<K>& a, double f, double df, double d2f) {
   Dual2<K> r(f);
   for (int i = 0; i < K; ++i) r.g[i] = df * a.g[i];
   for (int i = 0; i < K; ++i) {
@@ -84,46 +90,46 @@ Dual2<K> chain(const Dual2<K>& a, double f, double df, double d2f) {
 }
 
 template <int K>
-Dual2<K> operator-(const Dual2<K>& a) {
+PITWALL_DUAL_INLINE Dual2<K> operator-(const Dual2<K>& a) {
   Dual2<K> r = a;
   r *= -1.0;
   return r;
 }
 template <int K>
-Dual2<K> operator+(Dual2<K> a, const Dual2<K>& b) {
+PITWALL_DUAL_INLINE Dual2<K> operator+(Dual2<K> a, const Dual2<K>& b) {
   return a += b;
 }
 template <int K>
-Dual2<K> operator-(Dual2<K> a, const Dual2<K>& b) {
+PITWALL_DUAL_INLINE Dual2<K> operator-(Dual2<K> a, const Dual2<K>& b) {
   return a -= b;
 }
 template <int K>
-Dual2<K> operator+(Dual2<K> a, double b) {
+PITWALL_DUAL_INLINE Dual2<K> operator+(Dual2<K> a, double b) {
   return a += b;
 }
 template <int K>
-Dual2<K> operator+(double a, Dual2<K> b) {
+PITWALL_DUAL_INLINE Dual2<K> operator+(double a, Dual2<K> b) {
   return b += a;
 }
 template <int K>
-Dual2<K> operator-(Dual2<K> a, double b) {
+PITWALL_DUAL_INLINE Dual2<K> operator-(Dual2<K> a, double b) {
   return a -= b;
 }
 template <int K>
-Dual2<K> operator-(double a, const Dual2<K>& b) {
+PITWALL_DUAL_INLINE Dual2<K> operator-(double a, const Dual2<K>& b) {
   Dual2<K> r = -b;
   return r += a;
 }
 template <int K>
-Dual2<K> operator*(Dual2<K> a, double b) {
+PITWALL_DUAL_INLINE Dual2<K> operator*(Dual2<K> a, double b) {
   return a *= b;
 }
 template <int K>
-Dual2<K> operator*(double a, Dual2<K> b) {
+PITWALL_DUAL_INLINE Dual2<K> operator*(double a, Dual2<K> b) {
   return b *= a;
 }
 template <int K>
-Dual2<K> operator*(const Dual2<K>& a, const Dual2<K>& b) {
+PITWALL_DUAL_INLINE Dual2<K> operator*(const Dual2<K>& a, const Dual2<K>& b) {
   Dual2<K> r(a.v * b.v);
   for (int i = 0; i < K; ++i) r.g[i] = a.v * b.g[i] + b.v * a.g[i];
   // Two passes, so that the first is one straight loop over the packed triangle (vectorised)
@@ -139,26 +145,26 @@ Dual2<K> operator*(const Dual2<K>& a, const Dual2<K>& b) {
   return r;
 }
 template <int K>
-Dual2<K> reciprocal(const Dual2<K>& a) {
+PITWALL_DUAL_INLINE Dual2<K> reciprocal(const Dual2<K>& a) {
   const double inv = 1.0 / a.v;
   return chain(a, inv, -inv * inv, 2.0 * inv * inv * inv);
 }
 template <int K>
-Dual2<K> operator/(const Dual2<K>& a, const Dual2<K>& b) {
+PITWALL_DUAL_INLINE Dual2<K> operator/(const Dual2<K>& a, const Dual2<K>& b) {
   return a * reciprocal(b);
 }
 template <int K>
-Dual2<K> operator/(const Dual2<K>& a, double b) {
+PITWALL_DUAL_INLINE Dual2<K> operator/(const Dual2<K>& a, double b) {
   return a * (1.0 / b);
 }
 template <int K>
-Dual2<K> operator/(double a, const Dual2<K>& b) {
+PITWALL_DUAL_INLINE Dual2<K> operator/(double a, const Dual2<K>& b) {
   return a * reciprocal(b);
 }
 
 using std::sqrt;
 template <int K>
-Dual2<K> sqrt(const Dual2<K>& a) {
+PITWALL_DUAL_INLINE Dual2<K> sqrt(const Dual2<K>& a) {
   const double r = std::sqrt(a.v);
   return chain(a, r, 0.5 / r, -0.25 / (r * a.v));
 }
@@ -167,7 +173,7 @@ inline double square(double a) {
   return a * a;
 }
 template <int K>
-Dual2<K> square(const Dual2<K>& a) {
+PITWALL_DUAL_INLINE Dual2<K> square(const Dual2<K>& a) {
   return chain(a, a.v * a.v, 2.0 * a.v, 2.0);
 }
 

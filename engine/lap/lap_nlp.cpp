@@ -46,6 +46,18 @@ void lift_through_mean(const Dual2<2>& m, const Dual2<K - 1>& gm, double* grad, 
   }
 }
 
+// d, a function of M inputs, as a function of N >= M inputs: its input a is input at[a].
+template <int N, int M>
+Dual2<N> embed(const Dual2<M>& d, const std::array<int, M>& at) {
+  Dual2<N> r(d.v);
+  for (int a = 0; a < M; ++a) {
+    r.g[at[a]] = d.g[a];
+    for (int b = 0; b <= a; ++b)
+      r.h[packed_index(std::max(at[a], at[b]), std::min(at[a], at[b]))] = d.h[packed_index(a, b)];
+  }
+  return r;
+}
+
 // Adds the positive semidefinite part of w * H (H packed, K x K) at dest: the eigenvalues of
 // w * H clipped at 0 (the nearest PSD matrix in the Frobenius norm).
 template <int K>
@@ -129,7 +141,8 @@ LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
   convexify_ = setup_.convex_energy_hessian;
   configure_pieces();
   build_structure();
-  mean_speed_.assign(static_cast<std::size_t>(setup_.layout.nodes), Dual2<2>());
+  speeds_.assign(static_cast<std::size_t>(setup_.layout.nodes), Speeds<Dual2<2>>{});
+  force_.assign(static_cast<std::size_t>(setup_.layout.nodes), Dual2<2>());
 }
 
 void LapNlp::configure_pieces() {
@@ -296,13 +309,23 @@ void LapNlp::compute_values(const double* x) {
   values_valid_ = true;
 }
 
+template <typename D, int K>
+void LapNlp::store(D& d, int i, const Dual2<K>& r) {
+  static_assert(K == D::PieceType::K);
+  d.val[i] = r.v;
+  std::copy(r.g.begin(), r.g.end(), d.grad.begin() + i * K);
+  std::copy(r.h.begin(), r.h.end(), d.hess.begin() + i * r.kPacked);
+}
+
 void LapNlp::compute_derivatives(const double* x) {
   const NlpLayout& l = setup_.layout;
   const int nodes = l.nodes;
+  const PieceContext& c = setup_.ctx;
   for (int i = 0; i < nodes; ++i) {
-    mean_speed_[i] = speeds(Dual2<2>::input(x[l.local_var(i, kY0)], 0),
-                            Dual2<2>::input(x[l.local_var(i, kY1)], 1), setup_.ctx)
-                         .mean;
+    const auto s = speeds(Dual2<2>::input(x[l.local_var(i, kY0)], 0),
+                          Dual2<2>::input(x[l.local_var(i, kY1)], 1), c);
+    speeds_[i] = s;
+    force_[i] = propulsive_force_n(*c.car, setup_.geometry[i], s.v0, s.v1, setup_.mass_kg);
   }
   for_each_piece([&](auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
@@ -325,10 +348,27 @@ void LapNlp::compute_derivatives(const double* x) {
             s += d.quad_hess[packed_index(std::max(r, q), std::min(r, q))] * a[q];
           grad[r] = s;
         }
+      } else if constexpr (OfSpeedsPiece<P>) {
+        static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
+        store(d, i, P::of_speeds(speeds_[i], setup_.geometry[i]));
+      } else if constexpr (OfForcePiece<P>) {
+        static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
+        store(d, i, P::of_force(force_[i], speeds_[i], c, setup_.geometry[i], setup_.mass_kg));
+      } else if constexpr (OfForcesPiece<P>) {
+        // Locals (y_m, y0, y1): this interval's force and v0 are shared (in (y0, y1)); the
+        // previous interval's force law at (v_m, v0) is evaluated here in (y_m, y0).
+        static_assert(P::locals[0] == kYm && P::locals[1] == kY0 && P::locals[2] == kY1);
+        const Dual2<2> vm = sqrt(c.sc.v2 * Dual2<2>::input(x[d.vars[i * K]], 0));
+        const Dual2<2> v0 = sqrt(c.sc.v2 * Dual2<2>::input(x[d.vars[i * K + 1]], 1));
+        const Dual2<2> f_prev =
+            propulsive_force_n(*c.car, setup_.geometry[i].previous(), vm, v0, setup_.mass_kg);
+        store(d, i,
+              P::of_forces(embed<3>(f_prev, {0, 1}), embed<3>(force_[i], {1, 2}),
+                           embed<3>(speeds_[i].v0, {1, 2}), c, setup_.geometry[i], setup_.mass_kg));
       } else if constexpr (ThroughMeanPiece<P>) {
         static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
         constexpr int N = K - 1;  // v_mean and the controls
-        const Dual2<2>& m = mean_speed_[i];
+        const Dual2<2>& m = speeds_[i].mean;
         std::array<Dual2<N>, N - 1> u;
         for (int k = 0; k < N - 1; ++k) u[k] = Dual2<N>::input(x[d.vars[i * K + k + 2]], k + 1);
         const Dual2<N> r = P::of_mean(Dual2<N>::input(m.v, 0), u, setup_.ctx, setup_.geometry[i]);
@@ -337,10 +377,7 @@ void LapNlp::compute_derivatives(const double* x) {
       } else {
         std::array<Dual2<K>, K> a;
         for (int k = 0; k < K; ++k) a[k] = Dual2<K>::input(x[d.vars[i * K + k]], k);
-        const Dual2<K> r = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
-        d.val[i] = r.v;
-        std::copy(r.g.begin(), r.g.end(), d.grad.begin() + i * K);
-        std::copy(r.h.begin(), r.h.end(), d.hess.begin() + i * KK);
+        store(d, i, P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg));
       }
     }
   });

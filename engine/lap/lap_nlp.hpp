@@ -89,6 +89,12 @@ template <typename P>
 concept ThroughMeanPiece = P::kThroughMean;
 template <typename P>
 concept QuadraticPiece = P::kQuadratic;
+template <typename P>
+concept OfSpeedsPiece = P::kOfSpeeds;
+template <typename P>
+concept OfForcePiece = P::kOfForce;
+template <typename P>
+concept OfForcesPiece = P::kOfForces;
 
 class LapNlp : public SmoothNlp {
  public:
@@ -157,6 +163,9 @@ class LapNlp : public SmoothNlp {
   }
   void compute_values(const double* x);
   void compute_derivatives(const double* x);
+  // Stores piece d's value, gradient and Hessian block at interval i.
+  template <typename D, int K>
+  static void store(D& d, int i, const Dual2<K>& r);
   template <typename F>
   void for_each_piece(F&& f) {
     std::apply([&](auto&... d) { (f(d), ...); }, pieces_);
@@ -170,8 +179,11 @@ class LapNlp : public SmoothNlp {
   Pieces pieces_;
   std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
   std::vector<int> battery_jac_dest_;
-  std::vector<Dual2<2>> mean_speed_;  // v_mean of each interval in (y0, y1), kThroughMean pieces //
-                                      // E_b state terms: 2 per interval (E_i, E_{i+1})
+  // Shared by the pieces in compute_derivatives (lap_pieces.hpp): each interval's speeds and
+  // propulsive force F_p as functions of its (y0, y1).
+  std::vector<Speeds<Dual2<2>>> speeds_;
+  std::vector<Dual2<2>> force_;  //
+                                 // E_b state terms: 2 per interval (E_i, E_{i+1})
   bool values_valid_ = false, derivatives_valid_ = false;
   bool convexify_ = false;  // setup_.convex_energy_hessian until mu <= exact_hessian_mu
 };

@@ -49,14 +49,23 @@ Speeds<T> speeds(const T& y0, const T& y1, const PieceContext& c) {
   return s;
 }
 
+// The pieces of the node speeds alone are written as functions of the interval's speeds
+// (of_speeds) and, where they use it, of its propulsive force F_p (of_force, of_forces): eval
+// composes them, and the NLP evaluates the speeds and F_p of each interval once and shares them
+// between the pieces (lap_nlp.cpp), the same expressions in the same order.
+
 // Objective: interval time dt (14), seconds.
 struct TimePiece {
+  static constexpr bool kOfSpeeds = true;
   static constexpr int K = 2;
   static constexpr std::array<int, K> locals{kY0, kY1};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M&) {
-    const auto s = speeds(x[0], x[1], c);
+    return of_speeds(speeds(x[0], x[1], c), g);
+  }
+  template <typename T>
+  static T of_speeds(const Speeds<T>& s, const IntervalGeometry& g) {
     return interval_time_s(s.v0, s.v1, g.ds_m);
   }
 };
@@ -65,15 +74,20 @@ struct TimePiece {
 // speeds (this one: -F_p and the engine drag -c_s P_e0 / v_mean of (28)) and a linear part of
 // the controls (ControlForcePiece), in units of sc.f_n.
 struct KineticForcePiece {
+  static constexpr bool kOfForce = true;
   static constexpr int K = 2;
   static constexpr std::array<int, K> locals{kY0, kY1};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M& m) {
     const auto s = speeds(x[0], x[1], c);
+    return of_force(propulsive_force_n(*c.car, g, s.v0, s.v1, m), s, c, g, m);
+  }
+  template <typename T, typename M>
+  static T of_force(const T& f_p, const Speeds<T>& s, const PieceContext& c,
+                    const IntervalGeometry&, const M&) {
     const Car& car = *c.car;
-    return (propulsive_force_n(car, g, s.v0, s.v1, m) + car.c_s * car.p_e0_w / s.mean) *
-           (-1.0 / c.sc.f_n);
+    return (f_p + car.c_s * car.p_e0_w / s.mean) * (-1.0 / c.sc.f_n);
   }
 };
 
@@ -95,27 +109,39 @@ struct ControlForcePiece {
 // (43)-(47), second-order accurate and checked where the speed is (docs/lap-solver.md,
 // "Grip"): on each interval, its force at its mean speed against the envelope there; ...
 struct IntervalGripPiece {
+  static constexpr bool kOfForce = true;
   static constexpr int K = 2;
   static constexpr std::array<int, K> locals{kY0, kY1};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M& m) {
     const auto s = speeds(x[0], x[1], c);
-    const T f_p = propulsive_force_n(*c.car, g, s.v0, s.v1, m);
+    return of_force(propulsive_force_n(*c.car, g, s.v0, s.v1, m), s, c, g, m);
+  }
+  template <typename T, typename M>
+  static T of_force(const T& f_p, const Speeds<T>& s, const PieceContext& c,
+                    const IntervalGeometry& g, const M& m) {
     return grip_usage(*c.car, f_p, s.mean, g.mean_curvature_per_m(), m);
   }
 };
 // ... and at each node, the mean of the two adjacent intervals' forces at the node's speed and
 // curvature (the force a continuous profile has there, to second order).
 struct NodeGripPiece {
+  static constexpr bool kOfForces = true;
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kYm, kY0, kY1};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
                 const M& m) {
     const T vm = sqrt(c.sc.v2 * x[0]), v0 = sqrt(c.sc.v2 * x[1]), v1 = sqrt(c.sc.v2 * x[2]);
-    const T f_node = 0.5 * (propulsive_force_n(*c.car, g.previous(), vm, v0, m) +
-                            propulsive_force_n(*c.car, g, v0, v1, m));
+    return of_forces(propulsive_force_n(*c.car, g.previous(), vm, v0, m),
+                     propulsive_force_n(*c.car, g, v0, v1, m), v0, c, g, m);
+  }
+  // f_prev: the previous interval's force law at (v_m, v0); f_here: this interval's F_p.
+  template <typename T, typename M>
+  static T of_forces(const T& f_prev, const T& f_here, const T& v0, const PieceContext& c,
+                     const IntervalGeometry& g, const M& m) {
+    const T f_node = 0.5 * (f_prev + f_here);
     return grip_usage(*c.car, f_node, v0, g.curvature0_per_m, m);
   }
 };
