@@ -369,6 +369,15 @@ void LapNlp::compute_derivatives(const double* x) {
         static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
         constexpr int N = K - 1;  // v_mean and the controls
         const Dual2<2>& m = speeds_[i].mean;
+        if constexpr (requires { P::of_mean_derivatives; }) {
+          // Written-out derivatives (lap_pieces.hpp); the value from the model function itself.
+          std::array<double, N - 1> ud;
+          for (int k = 0; k < N - 1; ++k) ud[k] = x[d.vars[i * K + k + 2]];
+          d.val[i] = P::of_mean(m.v, ud, c, setup_.geometry[i]);
+          lift_through_mean<K>(m, P::of_mean_derivatives(m.v, ud, c, setup_.geometry[i]),
+                               d.grad.data() + i * K, d.hess.data() + i * KK);
+          continue;
+        }
         std::array<Dual2<N>, N - 1> u;
         for (int k = 0; k < N - 1; ++k) u[k] = Dual2<N>::input(x[d.vars[i * K + k + 2]], k + 1);
         const Dual2<N> r = P::of_mean(Dual2<N>::input(m.v, 0), u, setup_.ctx, setup_.geometry[i]);

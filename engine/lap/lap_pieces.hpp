@@ -328,6 +328,58 @@ struct BatteryPiece {
                                                   u[3] * f) /
            mean * (g.ds_m / c.sc.e_j);
   }
+  // of_mean's gradient and Hessian in (v_mean, u), written out: by Dual2 this piece cost ~40 %
+  // of all derivative evaluations, and most of that work multiplies structural zeros. The same
+  // equations as of_mean (tests/lap/derivatives_test.cpp checks both against differences of
+  // eval): with f = f_n v_mean the terminal power (30)-(32) is
+  //   P_b = sum_j (alpha_j (f l_j)^2 + f l_j) + P_aux,  l = (f_k+, f_k-, h),
+  // h = P_h / f linear in (f_a, f_w) by (29) (its coefficients taken from the model function),
+  // then P_i = alpha_b P_b^2 + P_b (33) and the piece is P_i / v_mean * ds / e_j (37).
+  static Dual2<5> of_mean_derivatives(double mean, const std::array<double, K - 2>& u,
+                                      const PieceContext& c, const IntervalGeometry& g) {
+    const Car& car = *c.car;
+    const double fn = c.sc.f_n, f = fn * mean;
+    // P_h = f (h_a f_a + h_w f_w): P_f = (f_a + f_w) f, w = f_w f.
+    const double h_pf = physics::mgu_h_power_from_flows_w(car, 1.0, 0.0);
+    const double h_w = physics::mgu_h_power_from_flows_w(car, 0.0, 1.0);
+    struct Term {
+      double alpha;
+      std::array<double, 4> coef;  // l = coef . u
+    };
+    const Term terms[3] = {{car.alpha_k_per_w, {0.0, 0.0, 1.0, 0.0}},
+                           {car.alpha_k_per_w, {0.0, 0.0, 0.0, 1.0}},
+                           {car.alpha_h_per_w, {h_pf, h_pf + h_w, 0.0, 0.0}}};
+    Dual2<5> pb(car.p_aux_w);  // inputs: 0 = v_mean, 1 + k = u[k]
+    for (const Term& t : terms) {
+      double l = 0.0;
+      for (int k = 0; k < 4; ++k) l += t.coef[k] * u[k];
+      const double a = t.alpha;
+      pb.v += a * (f * l) * (f * l) + f * l;
+      pb.g[0] += fn * (2.0 * a * f * l * l + l);
+      pb.h[0] += fn * fn * 2.0 * a * l * l;
+      const double du = 2.0 * a * f * f * l + f, dmu = fn * (4.0 * a * f * l + 1.0);
+      for (int k = 0; k < 4; ++k) {
+        if (t.coef[k] == 0.0) continue;
+        pb.g[k + 1] += du * t.coef[k];
+        pb.h[packed_index(k + 1, 0)] += dmu * t.coef[k];
+        for (int q = 0; q <= k; ++q)
+          pb.h[packed_index(k + 1, q + 1)] += 2.0 * a * f * f * t.coef[k] * t.coef[q];
+      }
+    }
+    const double ab = car.alpha_b_per_w;
+    const Dual2<5> pi = chain(pb, ab * pb.v * pb.v + pb.v, 2.0 * ab * pb.v + 1.0, 2.0 * ab);
+    // E = s P_i / v_mean: d/dz (P_i / m) = P_i,z / m - P_i e_0 / m^2, and
+    // d2 = P_i,zw / m - (P_i,z e_0w + P_i,w e_0z) / m^2 + 2 P_i e_0z e_0w / m^3.
+    const double sc = g.ds_m / c.sc.e_j, im = 1.0 / mean;
+    Dual2<5> e(pi.v * im * sc);
+    for (int z = 0; z < 5; ++z) e.g[z] = sc * pi.g[z] * im;
+    e.g[0] -= sc * pi.v * im * im;
+    for (int z = 0; z < 5; ++z)
+      for (int w = 0; w <= z; ++w) e.h[packed_index(z, w)] = sc * pi.h[packed_index(z, w)] * im;
+    for (int z = 0; z < 5; ++z) e.h[packed_index(z, 0)] -= sc * pi.g[z] * im * im;
+    e.h[0] += sc * (2.0 * pi.v * im * im * im - pi.g[0] * im * im);
+    return e;
+  }
 };
 
 }  // namespace pitwall::engine::lap
