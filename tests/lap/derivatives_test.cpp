@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "engine/lap/lap_nlp.hpp"
@@ -26,10 +27,12 @@ using engine::lap::NlpSetup;
 // A small problem: a 300 m oval sampled at 10 m with every row type present. With battery
 // states the MGU-K limit is measured at the DC side (the 2026 rules' way), so the deploy and
 // harvest shaft limits differ and the NLP keeps two MGU-K power rows; without, they are equal
-// and it merges them into one.
-LapProblem small_problem(bool battery_states) {
+// and it merges them into one. Without the MGU-H, (29) is 0 (the battery piece's written-out
+// derivatives take its coefficients from the model function, lap_pieces.hpp).
+LapProblem small_problem(bool battery_states, bool mgu_h = true) {
   LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(60.0, 25.0, 10.0));
   p.fuel_j = 2.5e6;
+  p.car.has_mgu_h = mgu_h;
   p.variant.battery_path_bounds = battery_states;
   if (battery_states) p.rules.mgu_k_limit_point = engine::PowerMeasurePoint::kDc;
   return p;
@@ -133,10 +136,16 @@ double scale_of(double a, double b) {
   return std::max({1.0, std::abs(a), std::abs(b)});
 }
 
-class DerivativesTest : public ::testing::TestWithParam<bool> {};
+// Parameters: battery states (true) or the lap battery row; with the MGU-H (true) or without.
+class DerivativesTest : public ::testing::TestWithParam<std::tuple<bool, bool>> {
+ protected:
+  static LapProblem problem() {
+    return small_problem(std::get<0>(GetParam()), std::get<1>(GetParam()));
+  }
+};
 
 TEST_P(DerivativesTest, JacobianMatchesFiniteDifferences) {
-  const NlpSetup setup = make_setup(small_problem(GetParam()));
+  const NlpSetup setup = make_setup(problem());
   LapNlp nlp(setup);
   const Sizes s = sizes(nlp);
   std::mt19937 rng(7);
@@ -167,7 +176,7 @@ TEST_P(DerivativesTest, JacobianMatchesFiniteDifferences) {
 }
 
 TEST_P(DerivativesTest, ObjectiveGradientMatchesFiniteDifferences) {
-  const NlpSetup setup = make_setup(small_problem(GetParam()));
+  const NlpSetup setup = make_setup(problem());
   LapNlp nlp(setup);
   const Sizes s = sizes(nlp);
   std::mt19937 rng(11);
@@ -191,7 +200,7 @@ TEST_P(DerivativesTest, ObjectiveGradientMatchesFiniteDifferences) {
 // Each block of the Lagrangian's Hessian on its own: the objective (sigma = 1) and each kind of
 // row (multipliers random on that kind only), against differences of the exact gradient.
 TEST_P(DerivativesTest, HessianBlocksMatchFiniteDifferences) {
-  const NlpSetup setup = make_setup(small_problem(GetParam()));
+  const NlpSetup setup = make_setup(problem());
   LapNlp nlp(setup);
   const Sizes s = sizes(nlp);
   const auto& l = setup.layout;
@@ -234,7 +243,7 @@ TEST_P(DerivativesTest, HessianBlocksMatchFiniteDifferences) {
 
 // dT/dm comes from d/dm of the Lagrangian at fixed x and multipliers.
 TEST_P(DerivativesTest, MassDerivativeMatchesFiniteDifferences) {
-  LapProblem p = small_problem(GetParam());
+  LapProblem p = problem();
   const NlpSetup setup = make_setup(p);
   LapNlp nlp(setup);
   const Sizes s = sizes(nlp);
@@ -261,7 +270,8 @@ TEST_P(DerivativesTest, MassDerivativeMatchesFiniteDifferences) {
   EXPECT_NEAR(exact, fd, 1e-6 * scale_of(exact, fd));
 }
 
-INSTANTIATE_TEST_SUITE_P(BatterySumOrStates, DerivativesTest, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(BatterySumOrStates, DerivativesTest,
+                         ::testing::Combine(::testing::Bool(), ::testing::Bool()));
 
 // Ipopt's own checker (derivative_test = second-order) at the starting point of a small lap
 // (12 nodes: the checker's cost grows with the number of variables times rows).
