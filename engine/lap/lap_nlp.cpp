@@ -143,6 +143,8 @@ LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
   build_structure();
   speeds_.assign(static_cast<std::size_t>(setup_.layout.nodes), Speeds<Dual2<2>>{});
   force_.assign(static_cast<std::size_t>(setup_.layout.nodes), Dual2<2>());
+  speeds_value_.assign(static_cast<std::size_t>(setup_.layout.nodes), Speeds<double>{});
+  force_value_.assign(static_cast<std::size_t>(setup_.layout.nodes), 0.0);
 }
 
 void LapNlp::configure_pieces() {
@@ -290,16 +292,39 @@ void LapNlp::build_structure() {
 }
 
 void LapNlp::compute_values(const double* x) {
-  const int nodes = setup_.layout.nodes;
+  const NlpLayout& l = setup_.layout;
+  const int nodes = l.nodes;
+  const PieceContext& c = setup_.ctx;
+  // The speeds and F_p of each interval once, shared as in compute_derivatives: the same
+  // expressions as each piece's eval, so the same values.
+  for (int i = 0; i < nodes; ++i) {
+    const auto s = speeds(x[l.local_var(i, kY0)], x[l.local_var(i, kY1)], c);
+    speeds_value_[i] = s;
+    force_value_[i] = propulsive_force_n(*c.car, setup_.geometry[i], s.v0, s.v1, setup_.mass_kg);
+  }
   for_each_piece([&](auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
     if (!d.active) return;
     constexpr int K = P::K;
     for (int i = 0; i < nodes; ++i) {
+      const IntervalGeometry& g = setup_.geometry[i];
       if constexpr (LinearPiece<P>) {
         double v = d.offset;
         for (int k = 0; k < K; ++k) v += d.coef[k] * x[d.vars[i * K + k]];
         d.val[i] = v;
+      } else if constexpr (OfSpeedsPiece<P>) {
+        d.val[i] = P::of_speeds(speeds_value_[i], g);
+      } else if constexpr (OfForcePiece<P>) {
+        d.val[i] = P::of_force(force_value_[i], speeds_value_[i], c, g, setup_.mass_kg);
+      } else if constexpr (OfForcesPiece<P>) {
+        const double v0 = speeds_value_[i].v0;
+        const double vm = sqrt(c.sc.v2 * x[d.vars[i * K]]);
+        const double f_prev = propulsive_force_n(*c.car, g.previous(), vm, v0, setup_.mass_kg);
+        d.val[i] = P::of_forces(f_prev, force_value_[i], v0, c, g, setup_.mass_kg);
+      } else if constexpr (ThroughMeanPiece<P>) {
+        std::array<double, K - 2> u;
+        for (int k = 0; k < K - 2; ++k) u[k] = x[d.vars[i * K + k + 2]];
+        d.val[i] = P::of_mean(speeds_value_[i].mean, u, c, g);
       } else {
         const auto a = gather<P, double>(d.vars, i, x);
         d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);

@@ -182,8 +182,10 @@ class LapNlp : public SmoothNlp {
   // Shared by the pieces in compute_derivatives (lap_pieces.hpp): each interval's speeds and
   // propulsive force F_p as functions of its (y0, y1).
   std::vector<Speeds<Dual2<2>>> speeds_;
-  std::vector<Dual2<2>> force_;  //
-                                 // E_b state terms: 2 per interval (E_i, E_{i+1})
+  std::vector<Dual2<2>> force_;
+  std::vector<Speeds<double>> speeds_value_;  // the same, values only (compute_values)
+  std::vector<double> force_value_;           //
+                                              // E_b state terms: 2 per interval (E_i, E_{i+1})
   bool values_valid_ = false, derivatives_valid_ = false;
   bool convexify_ = false;  // setup_.convex_energy_hessian until mu <= exact_hessian_mu
 };
