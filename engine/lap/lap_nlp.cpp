@@ -291,7 +291,10 @@ void LapNlp::build_structure() {
   }
 }
 
-void LapNlp::compute_values(const double* x) {
+// flatten: inline the model functions (engine/model/physics.hpp, lap_model.hpp) into the
+// evaluation loops, which GCC's size heuristics otherwise keep out of line for Dual2 arguments;
+// measured 13 % fewer instructions in compute_derivatives, 6 % in compute_values.
+[[gnu::flatten]] void LapNlp::compute_values(const double* x) {
   const NlpLayout& l = setup_.layout;
   const int nodes = l.nodes;
   const PieceContext& c = setup_.ctx;
@@ -342,7 +345,8 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
   std::copy(r.h.begin(), r.h.end(), d.hess.begin() + i * r.kPacked);
 }
 
-void LapNlp::compute_derivatives(const double* x) {
+// flatten: see compute_values.
+[[gnu::flatten]] void LapNlp::compute_derivatives(const double* x) {
   const NlpLayout& l = setup_.layout;
   const int nodes = l.nodes;
   const PieceContext& c = setup_.ctx;
