@@ -405,13 +405,13 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
           d.val[i] = P::of_mean(m.v, ud, c, setup_.geometry[i]);
           lift_through_mean<K>(m, P::of_mean_derivatives(m.v, ud, c, setup_.geometry[i]),
                                d.grad.data() + i * K, d.hess.data() + i * KK);
-          continue;
+        } else {
+          std::array<Dual2<N>, N - 1> u;
+          for (int k = 0; k < N - 1; ++k) u[k] = Dual2<N>::input(x[d.vars[i * K + k + 2]], k + 1);
+          const Dual2<N> r = P::of_mean(Dual2<N>::input(m.v, 0), u, c, setup_.geometry[i]);
+          d.val[i] = r.v;
+          lift_through_mean<K>(m, r, d.grad.data() + i * K, d.hess.data() + i * KK);
         }
-        std::array<Dual2<N>, N - 1> u;
-        for (int k = 0; k < N - 1; ++k) u[k] = Dual2<N>::input(x[d.vars[i * K + k + 2]], k + 1);
-        const Dual2<N> r = P::of_mean(Dual2<N>::input(m.v, 0), u, setup_.ctx, setup_.geometry[i]);
-        d.val[i] = r.v;
-        lift_through_mean<K>(m, r, d.grad.data() + i * K, d.hess.data() + i * KK);
       } else {
         std::array<Dual2<K>, K> a;
         for (int k = 0; k < K; ++k) a[k] = Dual2<K>::input(x[d.vars[i * K + k]], k);
