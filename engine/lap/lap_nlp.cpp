@@ -147,6 +147,15 @@ LapNlp::LapNlp(NlpSetup setup) : setup_(std::move(setup)) {
   force_value_.assign(static_cast<std::size_t>(setup_.layout.nodes), 0.0);
 }
 
+// A piece's value, gradient and Hessian at the origin of its locals: the constant coefficients
+// of a linear piece, the gradient at 0 and the Hessian of a quadratic one.
+template <typename P>
+Dual2<P::K> LapNlp::at_zero(const PieceContext& c) const {
+  std::array<Dual2<P::K>, P::K> zero;
+  for (int k = 0; k < P::K; ++k) zero[k] = Dual2<P::K>::input(0.0, k);
+  return P::eval(zero, c, setup_.geometry[0], setup_.mass_kg);
+}
+
 void LapNlp::configure_pieces() {
   const NlpLayout& l = setup_.layout;
   const int nodes = l.nodes;
@@ -197,9 +206,7 @@ void LapNlp::configure_pieces() {
     d.val.assign(nodes, 0.0);
     if constexpr (LinearPiece<P>) {
       // Constant gradient and offset, from the same function the row is defined by.
-      std::array<Dual2<K>, K> zero;
-      for (int k = 0; k < K; ++k) zero[k] = Dual2<K>::input(0.0, k);
-      const Dual2<K> r = P::eval(zero, c, setup_.geometry[0], setup_.mass_kg);
+      const Dual2<K> r = at_zero<P>(c);
       for (int k = 0; k < K; ++k) d.coef[k] = r.g[k];
       d.offset = r.v;
     } else {
@@ -208,9 +215,7 @@ void LapNlp::configure_pieces() {
       if constexpr (QuadraticPiece<P>) {
         // Gradient at 0 and the constant Hessian, from the same function; every node's block
         // is that Hessian, set here once.
-        std::array<Dual2<K>, K> zero;
-        for (int k = 0; k < K; ++k) zero[k] = Dual2<K>::input(0.0, k);
-        const Dual2<K> r = P::eval(zero, c, setup_.geometry[0], setup_.mass_kg);
+        const Dual2<K> r = at_zero<P>(c);
         for (int k = 0; k < K; ++k) d.coef[k] = r.g[k];
         d.quad_hess = r.h;
         for (int i = 0; i < nodes; ++i) std::copy(r.h.begin(), r.h.end(), d.hess.begin() + i * KK);

@@ -166,6 +166,8 @@ class LapNlp : public SmoothNlp {
   // Stores piece d's value, gradient and Hessian block at interval i.
   template <typename D, int K>
   static void store(D& d, int i, const Dual2<K>& r);
+  template <typename P>
+  Dual2<P::K> at_zero(const PieceContext& c) const;
   template <typename F>
   void for_each_piece(F&& f) {
     std::apply([&](auto&... d) { (f(d), ...); }, pieces_);

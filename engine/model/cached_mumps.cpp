@@ -254,8 +254,8 @@ int factorise(Pattern& p, const double* a, double pivot_tolerance) {
 }
 
 // Numerical factorisation of the values in A[0..NZ); INFO(15) is the number of negative
-// eigenvalues (MUMPS's INFOG(12); the eliminated slack pivots are all positive). IW receives
-// the handle for the solves.
+// eigenvalues (the frontal LDLᵀ's count or MUMPS's INFOG(12) on the reduced system, which the
+// slack elimination leaves equal to the full system's). IW receives the handle for the solves.
 extern "C" void ma27bd(ipfint* /*n*/, ipfint* nz, const ipfint* /*irn*/, const ipfint* /*icn*/,
                        double* a, ipfint* /*la*/, ipfint* iw, ipfint* liw, ipfint* ikeep,
                        ipfint* /*nsteps*/, ipfint* maxfrt, ipfint* /*iw1*/, ipfint* /*icntl*/,

@@ -12,8 +12,12 @@
 // scaling, ICNTL(13) = 1 so that INFOG(12) is the inertia Ipopt checks). With
 // `eliminate_slacks` off nothing is solved differently: same library, ordering and pivoting; only
 // the repeated analysis goes. With it on (the default) the slack rows of Ipopt's augmented
-// system are eliminated exactly before MUMPS factorises the rest (slack_elimination.hpp): half
-// the factorisation's work, the same inertia.
+// system are eliminated exactly before the rest is factorised (slack_elimination.hpp): half
+// the factorisation's work, the same inertia. With `frontal` on (the default) the reduced
+// system is factorised by frontal_ldlt.hpp instead of MUMPS (its band suits one sliding front;
+// MUMPS's cost on it is per-front overhead); MUMPS remains the option and the fallback for values
+// the slack elimination refuses. The name stays: the file is still the MA27 hook, and MUMPS's
+// analysis is still what it caches when MUMPS is used.
 //
 // One solve per process (engine/model/ipopt_guard.hpp) is also what this relies on: the cache
 // is process-wide and unlocked.
