@@ -47,8 +47,9 @@ struct Mumps {
 };
 
 // One analysed KKT pattern: the slack rows eliminated (engine/model/slack_elimination.hpp) and
-// the reduced system analysed; the full system analysed too, on first need, for the
-// factorisations whose slack pivots are too small to eliminate.
+// the reduced system analysed, for the frontal LDLᵀ or MUMPS (`reduced.values` holds the
+// reduced values either way); the full system analysed too, on first need, for values the slack
+// elimination refuses (no valid pivot).
 struct Pattern {
   std::uint64_t hash = 0;
   int pivot_order = 7;
