@@ -79,14 +79,19 @@ const char* variant_name(const engine::LapVariant& v) {
 }
 
 json to_json(const engine::LapOptions& o) {
-  return json{{"tolerance", o.tolerance},
-              {"max_iterations", o.max_iterations},
-              {"max_cpu_time_s", o.max_cpu_time_s},
-              {"brake_balance_tolerance_w", o.relaxation.brake_balance_tolerance_w},
-              {"mgu_k_split_weight_s", o.relaxation.mgu_k_split_weight_s},
-              {"control_regularization_s", o.relaxation.control_regularization_s},
-              {"ipopt_options", o.ipopt_options},
-              {"mumps_pivot_order", o.mumps_pivot_order}};
+  json j{{"tolerance", o.tolerance},
+         {"max_iterations", o.max_iterations},
+         {"max_cpu_time_s", o.max_cpu_time_s},
+         {"brake_balance_tolerance_w", o.relaxation.brake_balance_tolerance_w},
+         {"mgu_k_split_weight_s", o.relaxation.mgu_k_split_weight_s},
+         {"control_regularization_s", o.relaxation.control_regularization_s},
+         {"ipopt_options", o.ipopt_options},
+         {"mumps_pivot_order", o.mumps_pivot_order}};
+  // Written only when on, and absent means off: these options are part of a map's inputs, and
+  // maps built before the search existed (with it off) keep their ids.
+  if (o.relaxation.regime_search_weight_s > 0.0)
+    j["regime_search_weight_s"] = o.relaxation.regime_search_weight_s;
+  return j;
 }
 
 engine::LapOptions lap_options_from_json(const json& doc, const std::string& source) {
@@ -101,6 +106,8 @@ engine::LapOptions lap_options_from_json(const json& doc, const std::string& sou
   o.relaxation.mgu_k_split_weight_s = f.number("mgu_k_split_weight_s", Range::non_negative());
   o.relaxation.control_regularization_s =
       f.number("control_regularization_s", Range::non_negative());
+  o.relaxation.regime_search_weight_s =
+      f.optional_number("regime_search_weight_s", Range::closed(0.0, 1.0)).value_or(0.0);
   o.ipopt_options = f.optional_text("ipopt_options").value_or("");
   o.mumps_pivot_order = static_cast<int>(f.number("mumps_pivot_order", Range::closed(0, 7)));
   f.finish();

@@ -103,6 +103,11 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
   // points converge does not depend on how busy the machine is; the clock is a safety net.
   r.options.max_iterations = 120;
   r.options.max_cpu_time_s = 60.0;
+  // Map points keep the plain rising-branch path for now: the regime search finds faster far-
+  // branch minima (default grid: 38 more points converge, 6 up to 0.39 s faster, none slower),
+  // but the fit's N2 then fits 96-100 MJ with an rms of 0.08-0.19 s instead of 0.01-0.05 s
+  // (docs/lap-solver.md, Gaps). Off is also what maps were built with before the search existed.
+  r.options.relaxation.regime_search_weight_s = 0.0;
   r.inputs = {{"format", "pitwall-map-inputs/1"},
               {"setup", lap_setup_to_json(r.setup)},
               {"grid", r.grid.spec},

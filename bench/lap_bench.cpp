@@ -13,9 +13,13 @@
 //                                                      [--chain F1,F2,...] (a warm-started line)
 //                                                      [--plain-rising] [--no-convex-hessian]
 //                                                      [--fixed-regime-mu MU]
+//                                                      [--regime-search W] (0: off)
+//     with --chain: [--trajectory-csv PREFIX] (each point's lap to PREFIX<fuel>.csv);
+//     [--polish-reg W] solves each point with the controls' squares weighted by W and then
+//     without ([--polish-stages W1,W2,...] in between; [--polish-restart-mu MU], default 1e-2;
+//     [--polish-ipopt "name value"]): the experiment of docs/lap-solver.md, "Rising branch"
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -59,6 +63,19 @@ void row(const char* name, const Runs& r) {
 
 }  // namespace
 
+// s, v and the PU and brake powers per node, for looking at a chain's laps.
+void write_trajectory(const LapSolution& x, const std::string& path) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return;
+  const auto& t = x.trajectory;
+  std::fprintf(f, "s_m,t_s,v_mps,p_f_w,p_e_w,p_k_w,p_h_w,p_brake_front_w,p_brake_rear_w,r_wg\n");
+  for (std::size_t i = 0; i < t.s_m.size(); ++i)
+    std::fprintf(f, "%g,%g,%g,%g,%g,%g,%g,%g,%g,%g\n", t.s_m[i], t.t_s[i], t.v_mps[i], t.p_f_w[i],
+                 t.p_e_w[i], t.p_k_w[i], t.p_h_w[i], t.p_brake_front_w[i], t.p_brake_rear_w[i],
+                 t.r_wg[i]);
+  std::fclose(f);
+}
+
 int main(int argc, char** argv) {
   std::string shared = PITWALL_SHARED_DIR;
   int runs = 5;
@@ -75,6 +92,11 @@ int main(int argc, char** argv) {
   bool battery_bounds = false;
   bool convergence = false;
   double battery_init_mj = -1.0;
+  double polish_restart_mu = 1e-2;
+  std::string polish_ipopt;
+  std::vector<double> polish_stages;
+  std::string trajectory_prefix;  // --chain: each point's trajectory to PREFIX<fuel>.csv
+  double polish_reg_s = 0.0;      // experiment: chain on a regularised path, each point polished
   std::string chain;  // "94,96,98": fuel levels in MJ, each warm-started from the one before
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -159,6 +181,23 @@ int main(int argc, char** argv) {
       warm_extra += next() + "\n";
     else if (a == "--chain")
       chain = next();
+    else if (a == "--regime-search")
+      options.relaxation.regime_search_weight_s = std::atof(next().c_str());
+    else if (a == "--polish-reg")
+      polish_reg_s = std::atof(next().c_str());
+    else if (a == "--polish-stages") {
+      const std::string list = next();
+      for (std::size_t at = 0; at < list.size();) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        polish_stages.push_back(std::atof(list.substr(at, comma - at).c_str()));
+        at = comma + 1;
+      }
+    } else if (a == "--trajectory-csv")
+      trajectory_prefix = next();
+    else if (a == "--polish-ipopt")
+      polish_ipopt += next() + "\n";
+    else if (a == "--polish-restart-mu")
+      polish_restart_mu = std::atof(next().c_str());
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -190,8 +229,34 @@ int main(int argc, char** argv) {
       p.fuel_j = std::atof(item.c_str()) * 1e6;
       LapOptions o = options;
       if (have_prev) o.ipopt_options += warm_extra;
-      const LapSolution s =
-          pitwall::engine::solve_lap(p, o, have_prev ? &prev.warm_start : nullptr);
+      if (polish_reg_s > 0.0) o.relaxation.control_regularization_s = polish_reg_s;
+      LapSolution s = pitwall::engine::solve_lap(p, o, have_prev ? &prev.warm_start : nullptr);
+      if (polish_reg_s > 0.0 && s.converged()) {
+        LapOptions exact = options;
+        exact.relaxation.fixed_regime_mu_init = polish_restart_mu;
+        exact.ipopt_options += polish_ipopt;
+        LapSolution pol = s;
+        int stage_iterations = 0;
+        for (const double w : polish_stages) {  // a continuation in the weight, then 0
+          LapOptions stage = exact;
+          stage.relaxation.control_regularization_s = w;
+          pol = pitwall::engine::solve_lap(p, stage, &pol.warm_start);
+          stage_iterations += pol.diagnostics.iterations;
+          std::printf("|     stage %g | %s | %d | %.4f |\n", w,
+                      pitwall::engine::to_string(pol.status), pol.diagnostics.iterations,
+                      pol.lap_time_s);
+        }
+        pol = pitwall::engine::solve_lap(p, exact, &pol.warm_start);
+        pol.diagnostics.iterations += stage_iterations;
+        if (!trajectory_prefix.empty())
+          write_trajectory(pol, trajectory_prefix + item + "-polished.csv");
+        std::printf("|   polish of %s | %.4f (reg) | %s | %d | %d | %.2f | %.4f | %.3f |\n",
+                    item.c_str(), s.lap_time_s, pitwall::engine::to_string(pol.status),
+                    pol.diagnostics.iterations, pol.diagnostics.brake_phases,
+                    pol.diagnostics.wall_time_s, pol.lap_time_s,
+                    pol.sensitivities.dt_dfuel_s_per_j * 1e6);
+      }
+      if (!trajectory_prefix.empty()) write_trajectory(s, trajectory_prefix + item + ".csv");
       std::printf("| %s | %s | %s | %d | %d | %.2f | %.4f | %.3f |\n", item.c_str(),
                   have_prev ? "warm" : "cold", pitwall::engine::to_string(s.status),
                   s.diagnostics.iterations, s.diagnostics.brake_phases, s.diagnostics.wall_time_s,

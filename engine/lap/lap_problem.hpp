@@ -62,12 +62,20 @@ struct LapProblem {
 // fixed_regime_mu_init > 0 those runs restart the barrier at that value (bound pushes alike)
 // when they start far up the branch (lap_solver.cpp), phase 2 from phase 1's point without its
 // multipliers. 0: the warm-start settings.
+//
+// regime_search_weight_s > 0: far up the rising branch - where the solved lap prices fuel above
+// 1 / P_f,max, i.e. burns it by a costlier means than more time at full power - the solve also
+// tries the brake regimes classified from a lap solved free of (55) with the controls' squares
+// weighted by this (s per (10 kN)^2 per interval), and keeps the faster of the two exact
+// solutions. Which family of local minima phase 2 lands in is fixed by its regimes, and there
+// they differ by seconds (docs/lap-solver.md, "Rising branch: the regimes decide"). 0: off.
 struct LapRelaxation {
   double brake_balance_tolerance_w = 10.0;
   double mgu_k_split_weight_s = 1e-2;
   double control_regularization_s = 0.0;  // s per (10 kN)^2 per interval
   bool fixed_regime_convex_hessian = true;
   double fixed_regime_mu_init = 1e-2;
+  double regime_search_weight_s = 1e-3;
 };
 
 struct LapOptions {

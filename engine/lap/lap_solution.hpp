@@ -68,8 +68,10 @@ struct LapSensitivities {
 };
 
 struct LapDiagnostics {
-  int iterations = 0;              // all phases
-  int brake_phases = 1;            // 2 when the brake regimes had to be fixed (rising branch)
+  int iterations = 0;    // all phases
+  int brake_phases = 1;  // 2 when the brake regimes had to be fixed (rising branch)
+  // 2 when a second set of brake regimes was tried (LapRelaxation::regime_search_weight_s).
+  int regime_candidates = 1;
   double wall_time_s = 0.0;        // whole solve: setup, initial guess, Ipopt, post-processing
   double ipopt_time_s = 0.0;       // inside IpoptApplication::OptimizeTNLP
   double cpu_time_s = 0.0;         // process CPU time of the whole solve

@@ -334,6 +334,13 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     w.layout_key = to.key();
     return w;
   };
+  // dT/dE_f in s/J: the multiplier of (36), in s/MJ in the scaled NLP.
+  auto fuel_price_s_per_j = [](const Phase& ph) {
+    const int row = ph.nlp->layout().row_fuel;
+    return row >= 0 && static_cast<std::size_t>(row) < ph.result.lambda.size()
+               ? -ph.result.lambda[static_cast<std::size_t>(row)] * 1e-6
+               : 0.0;
+  };
   auto time_left = [&] {
     return std::max(
         1e-3, options.max_cpu_time_s - std::chrono::duration<double>(Clock::now() - t0).count());
@@ -378,6 +385,58 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     }
   }
   if (phase.init_failed) return sol;
+  // Far up the rising branch: the regimes of a weighted free lap as a second candidate
+  // (LapRelaxation::regime_search_weight_s). Right of the kink the NLP has families of minima
+  // seconds apart, and which one phase 2 finds is fixed by the regimes it is given: those of
+  // phase 1's lap, or inherited along a line from a point near the kink. The slow families
+  // burn the surplus fuel by costlier means than more time at full power (crawling through a
+  // hairpin at the 1 m/s bound, default car 102 MJ: 115.55 s), so their fuel price dT/dE_f
+  // exceeds 1 / P_f,max; a lap free of (55) with the controls' squares weighted is smooth, and
+  // its regimes lead phase 2 to the fast family (102 MJ: 103.21 s, docs/lap-solver.md).
+  const double search_weight_s = options.relaxation.regime_search_weight_s;
+  if (!regime.empty() && search_weight_s > 0.0 && !phase.result.x.empty() &&
+      (!converged(phase) || fuel_price_s_per_j(phase) > 1.0 / limits.fuel_power_max_w)) {
+    LapOptions weighted = options;
+    weighted.relaxation.control_regularization_s = search_weight_s;
+    // From the current lap if it converged, else from the guess.
+    const WarmStart from = warm_from(phase, {});
+    Phase smooth = run_phase(problem, car, limits, data, weighted, {},
+                             converged(phase) ? &from : nullptr, time_left(), sol);
+    iterations += smooth.iterations;
+    ipopt_s += smooth.ipopt_s;
+    eval_s += smooth.result.evaluation_seconds;
+    if (converged(smooth)) {
+      const lap::BrakeCheck check =
+          lap::check_brake_balance(problem, car, data, *smooth.nlp, smooth.result);
+      const WarmStart from2 = warm_from(smooth, check.regime);
+      const bool restart = options.relaxation.fixed_regime_mu_init > 0.0;
+      Phase other = run_phase(problem, car, limits, data, options, check.regime, &from2,
+                              time_left(), sol, restart, restart);
+      iterations += other.iterations;
+      ipopt_s += other.ipopt_s;
+      eval_s += other.result.evaluation_seconds;
+      sol.diagnostics.regime_candidates = 2;
+      if (converged(other) &&
+          (!converged(phase) || other.result.objective < phase.result.objective)) {
+        char note[320];
+        if (converged(phase))
+          std::snprintf(
+              note, sizeof note,
+              "far up the rising branch of Fig. 8: the brake regimes of a smooth lap "
+              "gave a lap %.3f s faster than the plain ones; local minima lie seconds apart "
+              "here, so the lap time is the better of two (docs/lap-solver.md)",
+              phase.result.objective - other.result.objective);
+        else
+          std::snprintf(note, sizeof note,
+                        "far up the rising branch of Fig. 8: phase 2 failed with the plain brake "
+                        "regimes and converged with those of a smooth lap (docs/lap-solver.md)");
+        sol.warnings.push_back(note);
+        phase = std::move(other);
+        regime = check.regime;
+        sol.diagnostics.brake_phases = 2;
+      }
+    }
+  }
 
   const lap::NlpLayout& layout = phase.nlp->layout();
   sol.status = map_status(phase.status, phase.result.stopped_by_time_limit);

@@ -291,9 +291,46 @@ TEST(RisingBranch, FarEndConvergesWithinTheMapBudget) {
   engine::LapOptions plain = o;
   plain.relaxation.fixed_regime_convex_hessian = false;
   plain.relaxation.fixed_regime_mu_init = 0.0;
+  plain.relaxation.regime_search_weight_s = 0.0;
   const LapSolution again = engine::solve_lap(bahrain(87e6), plain, &s.warm_start);
   ASSERT_TRUE(again.converged()) << again.reason;
   EXPECT_NEAR(again.lap_time_s, s.lap_time_s, 1e-3);  // the branch is flat: ~0.2 ms apart
+}
+
+// Further up, the NLP has families of local minima seconds apart, and the brake regimes phase 2
+// is given decide which one it finds (docs/lap-solver.md, "Rising branch: the regimes decide").
+// Where the solved lap prices fuel above 1 / P_f,max, the solve also tries the regimes of a lap
+// solved free of (55) with the controls' squares weighted, and keeps the faster exact solution.
+// Public car, 10 m, 88 MJ (`lap_bench --step-m 10 --fuel-mj 88 --cold-only --max-iter 500
+// --regime-search 0|1e-3`): 97.8940 s plain, 96.7834 s with the second candidate.
+TEST(RisingBranch, TriesTheRegimesOfASmoothLapWhereFuelCostsMoreThanFullPowerTime) {
+  engine::LapOptions plain_options;
+  plain_options.relaxation.regime_search_weight_s = 0.0;
+  const LapSolution plain = engine::solve_lap(bahrain(88e6), plain_options);
+  const LapSolution s = engine::solve_lap(bahrain(88e6));
+  ASSERT_TRUE(plain.converged()) << plain.reason;
+  ASSERT_TRUE(s.converged()) << s.reason;
+  const double p_f_max = 100.0 / 3600.0 * lap_fixtures::kLhvJPerKg;  // (27)
+  EXPECT_GT(plain.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
+  EXPECT_EQ(plain.diagnostics.regime_candidates, 1);
+  EXPECT_EQ(s.diagnostics.regime_candidates, 2);
+  EXPECT_LT(s.lap_time_s, plain.lap_time_s - 0.5);
+  // The same problem, solved exactly: energy rows closed, (54) and (55) hold.
+  EXPECT_NEAR(s.energy.fuel_j, 88e6, 1e3);
+  EXPECT_NEAR(s.energy.battery_delta_j, 0.0, 1e3);
+  EXPECT_LE(s.diagnostics.complementarity_max_w, 1.0);
+  const auto& t = s.trajectory;
+  const double k_fric = bahrain().car.k_bb_fric;
+  for (std::size_t i = 0; i < t.s_m.size(); ++i)
+    if (t.p_brake_front_w[i] + t.p_brake_rear_w[i] > 1e3) {
+      EXPECT_GE(t.p_brake_front_w[i], k_fric * t.p_brake_rear_w[i] - 10.0) << "node " << i;
+    }
+  // Below the price of full-power time the plain solve is the answer.
+  const LapSolution near_kink = engine::solve_lap(bahrain(85e6));
+  ASSERT_TRUE(near_kink.converged()) << near_kink.reason;
+  EXPECT_GT(near_kink.sensitivities.dt_dfuel_s_per_j, 0.0);
+  EXPECT_LT(near_kink.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
+  EXPECT_EQ(near_kink.diagnostics.regime_candidates, 1);
 }
 
 }  // namespace

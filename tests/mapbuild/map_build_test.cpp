@@ -13,6 +13,7 @@
 #include <fstream>
 #include <thread>
 
+#include "api/lap_json.hpp"
 #include "api/map_build.hpp"
 #include "api/map_grid.hpp"
 #include "api/rising_branch_stop.hpp"
@@ -181,6 +182,21 @@ engine::LapSolution outcome(engine::LapStatus status, double dt_dfuel_s_per_mj) 
   s.status = status;
   s.sensitivities.dt_dfuel_s_per_j = dt_dfuel_s_per_mj * 1e-6;
   return s;
+}
+
+// Map points are solved without the rising branch's regime search (api/map_build.cpp), and the
+// lap options' JSON leaves it out when off, so the inputs and ids of maps built before it existed
+// are unchanged; when on, it travels to the workers.
+TEST_F(MapBuildTest, InputsKeepTheRegimeSearchOffAndOutOfTheirJson) {
+  const auto in = resolve_map_inputs(request("r.db").inputs);
+  EXPECT_EQ(in.options.relaxation.regime_search_weight_s, 0.0);
+  EXPECT_FALSE(in.inputs.at("options").contains("regime_search_weight_s"));
+  EXPECT_EQ(lap_options_from_json(in.inputs.at("options"), "t").relaxation.regime_search_weight_s,
+            0.0);
+  engine::LapOptions on;  // the default of single lap solves
+  ASSERT_GT(on.relaxation.regime_search_weight_s, 0.0);
+  EXPECT_EQ(lap_options_from_json(to_json(on), "t").relaxation.regime_search_weight_s,
+            on.relaxation.regime_search_weight_s);
 }
 
 TEST(RisingBranchStop, SkipsTheLineOnlyAfterAFailurePastTheKink) {
