@@ -20,6 +20,7 @@
 //     [--polish-ipopt "name value"]): the experiment of docs/lap-solver.md, "Rising branch"
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -61,8 +62,6 @@ void row(const char* name, const Runs& r) {
               100.0 * median(r.eval) / wall, median(r.lap));
 }
 
-}  // namespace
-
 // s, v and the PU and brake powers per node, for looking at a chain's laps.
 void write_trajectory(const LapSolution& x, const std::string& path) {
   FILE* f = std::fopen(path.c_str(), "w");
@@ -75,6 +74,8 @@ void write_trajectory(const LapSolution& x, const std::string& path) {
                  t.r_wg[i]);
   std::fclose(f);
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string shared = PITWALL_SHARED_DIR;
