@@ -165,6 +165,15 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start sta
   }
 }
 
+// The lap's fuel price dT/dE_f in s/MJ: minus the multiplier of (36), whose row is in MJ; 0
+// without that row.
+double fuel_price_s_per_mj(const std::vector<double>& lambda, const lap::NlpLayout& layout) {
+  const int row = layout.row_fuel;
+  return row >= 0 && static_cast<std::size_t>(row) < lambda.size()
+             ? -lambda[static_cast<std::size_t>(row)]
+             : 0.0;
+}
+
 // One Ipopt run on the NLP with the given brake regimes, from the guess or a warm start.
 struct Phase {
   std::unique_ptr<lap::LapNlp> nlp;
@@ -309,13 +318,18 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   if (!regime.empty() && warm != nullptr) {
     const lap::NlpLayout l = lap::make_layout(static_cast<int>(problem.track.size()),
                                               lap::layout_rows(problem, limits, regime));
-    restart_warm = l.row_fuel >= 0 && warm->lambda.size() == static_cast<std::size_t>(l.m) &&
-                   -warm->lambda[l.row_fuel] > kRestartFuelPriceSPerMj;
+    restart_warm = warm->lambda.size() == static_cast<std::size_t>(l.m) &&
+                   fuel_price_s_per_mj(warm->lambda, l) > kRestartFuelPriceSPerMj;
   }
   Phase phase = run_phase(problem, car, limits, data, options, regime, warm, options.max_cpu_time_s,
                           sol, false, restart_warm);
   int iterations = phase.iterations;
   double ipopt_s = phase.ipopt_s, eval_s = phase.result.evaluation_seconds;
+  auto add_work = [&](const Phase& ph) {  // a further run's work, into the solve's diagnostics
+    iterations += ph.iterations;
+    ipopt_s += ph.ipopt_s;
+    eval_s += ph.result.evaluation_seconds;
+  };
   const bool phase1_converged =
       phase.status == Ipopt::Solve_Succeeded || phase.status == Ipopt::Solved_To_Acceptable_Level;
   auto converged = [](const Phase& ph) {
@@ -334,13 +348,6 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     w.layout_key = to.key();
     return w;
   };
-  // dT/dE_f in s/J: the multiplier of (36), in s/MJ in the scaled NLP.
-  auto fuel_price_s_per_j = [](const Phase& ph) {
-    const int row = ph.nlp->layout().row_fuel;
-    return row >= 0 && static_cast<std::size_t>(row) < ph.result.lambda.size()
-               ? -ph.result.lambda[static_cast<std::size_t>(row)] * 1e-6
-               : 0.0;
-  };
   auto time_left = [&] {
     return std::max(
         1e-3, options.max_cpu_time_s - std::chrono::duration<double>(Clock::now() - t0).count());
@@ -352,9 +359,7 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
       !lap::brake_balance_binds(car, data, regime, *phase.nlp, phase.result)) {
     const WarmStart from = warm_from(phase, {});
     Phase free = run_phase(problem, car, limits, data, options, {}, &from, time_left(), sol);
-    iterations += free.iterations;
-    ipopt_s += free.ipopt_s;
-    eval_s += free.result.evaluation_seconds;
+    add_work(free);
     if (converged(free) &&
         lap::check_brake_balance(problem, car, data, *free.nlp, free.result).residual_w <=
             options.relaxation.brake_balance_tolerance_w) {
@@ -378,9 +383,7 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
           options.relaxation.fixed_regime_mu_init > 0.0 && check.residual_j > kRestartResidualJ;
       phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol,
                         restart, restart);
-      iterations += phase.iterations;
-      ipopt_s += phase.ipopt_s;
-      eval_s += phase.result.evaluation_seconds;
+      add_work(phase);
       sol.diagnostics.brake_phases = 2;
     }
   }
@@ -395,16 +398,15 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   // its regimes lead phase 2 to the fast family (102 MJ: 103.21 s, docs/lap-solver.md).
   const double search_weight_s = options.relaxation.regime_search_weight_s;
   if (!regime.empty() && search_weight_s > 0.0 && !phase.result.x.empty() &&
-      (!converged(phase) || fuel_price_s_per_j(phase) > 1.0 / limits.fuel_power_max_w)) {
+      (!converged(phase) || fuel_price_s_per_mj(phase.result.lambda, phase.nlp->layout()) * 1e-6 >
+                                1.0 / limits.fuel_power_max_w)) {
     LapOptions weighted = options;
     weighted.relaxation.control_regularization_s = search_weight_s;
     // From the current lap if it converged, else from the guess.
     const WarmStart from = warm_from(phase, {});
     Phase smooth = run_phase(problem, car, limits, data, weighted, {},
                              converged(phase) ? &from : nullptr, time_left(), sol);
-    iterations += smooth.iterations;
-    ipopt_s += smooth.ipopt_s;
-    eval_s += smooth.result.evaluation_seconds;
+    add_work(smooth);
     if (converged(smooth)) {
       const lap::BrakeCheck check =
           lap::check_brake_balance(problem, car, data, *smooth.nlp, smooth.result);
@@ -412,9 +414,7 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
       const bool restart = options.relaxation.fixed_regime_mu_init > 0.0;
       Phase other = run_phase(problem, car, limits, data, options, check.regime, &from2,
                               time_left(), sol, restart, restart);
-      iterations += other.iterations;
-      ipopt_s += other.ipopt_s;
-      eval_s += other.result.evaluation_seconds;
+      add_work(other);
       sol.diagnostics.regime_candidates = 2;
       if (converged(other) &&
           (!converged(phase) || other.result.objective < phase.result.objective)) {

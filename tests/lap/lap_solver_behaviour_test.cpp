@@ -320,7 +320,7 @@ TEST(RisingBranch, TriesTheRegimesOfASmoothLapWhereFuelCostsMoreThanFullPowerTim
   EXPECT_NEAR(s.energy.battery_delta_j, 0.0, 1e3);
   EXPECT_LE(s.diagnostics.complementarity_max_w, 1.0);
   const auto& t = s.trajectory;
-  const double k_fric = bahrain().car.k_bb_fric;
+  const double k_fric = lap_fixtures::f1_2021_car().k_bb_fric;  // the car of bahrain()
   for (std::size_t i = 0; i < t.s_m.size(); ++i)
     if (t.p_brake_front_w[i] + t.p_brake_rear_w[i] > 1e3) {
       EXPECT_GE(t.p_brake_front_w[i], k_fric * t.p_brake_rear_w[i] - 10.0) << "node " << i;
