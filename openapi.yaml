@@ -2460,6 +2460,12 @@ components:
             train_rmse_nominal_s: {type: number, minimum: 0}
             mean_lap_time_s: {type: number}
             battery_conservative_fraction: {type: number, minimum: 0, maximum: 1}
+            far_rising_min_margin_s:
+              type: number
+              description: >-
+                Least T_nom - (kink lap time + far_rising_cap_s) over the far rising points,
+                which the fit holds at or above that floor instead of fitting them; 0 when there
+                are none (docs/maps.md).
         ranges:
           type: object
           required: [fuel_mj, battery_delta_mj, mass_kg, battery_init_mj]
@@ -2474,6 +2480,12 @@ components:
             nominal: {type: integer, minimum: 0}
             battery: {type: integer, minimum: 0}
             excluded: {type: integer, minimum: 0}
+            far_rising:
+              type: integer
+              minimum: 0
+              description: >-
+                Nominal points more than far_rising_cap_s above their line's kink on the rising
+                branch: held at or above that floor, not fitted.
         provenance:
           type: object
           description: What the map was computed from (hashes of track, car, rules, grid; solver).

@@ -65,32 +65,34 @@ json lm_json(const engine::LmOptions& o) {
 json fit_options_to_json(const engine::MapFitOptions& o) {
   const auto& n = o.nominal;
   const auto& b = o.battery;
-  return {
-      {"seed", o.seed},
-      {"validation_fraction", o.validation_fraction},
-      {"nominal",
-       {{"hidden", n.hidden},
-        {"hinge_weight", n.hinge_weight},
-        {"min_branch_points", n.min_branch_points},
-        {"min_points_per_weight", n.min_points_per_weight},
-        {"branches",
-         {{"min_line_points", n.branches.min_line_points}, {"neighbours", n.branches.neighbours}}},
-        {"convexity",
-         {{"weight", n.convexity.weight},
-          {"min_curvature_s_per_j2", n.convexity.min_curvature_s_per_j2},
-          {"battery_points", n.convexity.battery_points},
-          {"max_values", n.convexity.max_values}}},
-        {"lm", lm_json(n.lm)}}},
-      {"battery",
-       {{"affected_min_s", b.affected_min_s},
-        {"affected_rmse_factor", b.affected_rmse_factor},
-        {"affected_weight", b.affected_weight},
-        {"underestimate_factor", b.underestimate_factor},
-        {"unaffected_weight", b.unaffected_weight},
-        {"min_affected_points", b.min_affected_points},
-        {"max_slices", b.max_slices},
-        {"zeta_hidden", b.zeta_hidden},
-        {"zeta_lm", lm_json(b.zeta_lm)}}}};
+  return {{"seed", o.seed},
+          {"validation_fraction", o.validation_fraction},
+          {"nominal",
+           {{"hidden", n.hidden},
+            {"hinge_weight", n.hinge_weight},
+            {"min_branch_points", n.min_branch_points},
+            {"min_points_per_weight", n.min_points_per_weight},
+            {"branches",
+             {{"min_line_points", n.branches.min_line_points},
+              {"neighbours", n.branches.neighbours},
+              {"far_rising_cap_s", n.branches.far_rising_cap_s}}},
+            {"convexity",
+             {{"weight", n.convexity.weight},
+              {"min_curvature_s_per_j2", n.convexity.min_curvature_s_per_j2},
+              {"battery_points", n.convexity.battery_points},
+              {"max_values", n.convexity.max_values}}},
+            {"lm", lm_json(n.lm)}}},
+          {"battery",
+           {{"affected_min_s", b.affected_min_s},
+            {"affected_rmse_factor", b.affected_rmse_factor},
+            {"affected_rmse_local", b.affected_rmse_local},
+            {"affected_weight", b.affected_weight},
+            {"underestimate_factor", b.underestimate_factor},
+            {"unaffected_weight", b.unaffected_weight},
+            {"min_affected_points", b.min_affected_points},
+            {"max_slices", b.max_slices},
+            {"zeta_hidden", b.zeta_hidden},
+            {"zeta_lm", lm_json(b.zeta_lm)}}}};
 }
 
 namespace {
@@ -248,6 +250,9 @@ engine::MapFitOptions read_options(Reader r) {
     Reader br = n.object("branches");
     o.nominal.branches.min_line_points = br.integer("min_line_points");
     o.nominal.branches.neighbours = br.integer("neighbours");
+    // Maps fitted before the far-rising cap fitted every rising point: no "far_rising_cap_s".
+    o.nominal.branches.far_rising_cap_s =
+        br.has("far_rising_cap_s") ? br.number("far_rising_cap_s") : 0.0;
     br.finish();
     // Maps fitted before the convexity penalty existed have no "convexity": they were fitted
     // without it, and say so when read back.
@@ -267,6 +272,9 @@ engine::MapFitOptions read_options(Reader r) {
     Reader b = r.object("battery");
     o.battery.affected_min_s = b.number("affected_min_s");
     o.battery.affected_rmse_factor = b.number("affected_rmse_factor");
+    // Maps fitted before 2026-12-21 took the RMSE over the whole map.
+    o.battery.affected_rmse_local =
+        b.has("affected_rmse_local") && b.boolean("affected_rmse_local");
     o.battery.affected_weight = b.number("affected_weight");
     o.battery.underestimate_factor = b.number("underestimate_factor");
     o.battery.unaffected_weight = b.number("unaffected_weight");
@@ -316,7 +324,8 @@ json map_to_json(const engine::LapTimeMap& map, const json& provenance) {
         {"train_rmse_nominal_s", m.train_rmse_nominal_s},
         {"mean_lap_time_s", m.mean_lap_time_s},
         {"battery_conservative_fraction", m.battery_conservative_fraction},
-        {"affected_threshold_s", m.affected_threshold_s}}},
+        {"affected_threshold_s", m.affected_threshold_s},
+        {"far_rising_min_margin_s", m.far_rising_min_margin_s}}},
       {"points",
        {{"nominal_total", c.nominal_total},
         {"nominal_train", c.nominal_train},
@@ -324,6 +333,7 @@ json map_to_json(const engine::LapTimeMap& map, const json& provenance) {
         {"nominal_falling", c.nominal_falling},
         {"nominal_rising", c.nominal_rising},
         {"nominal_lines", c.nominal_lines},
+        {"nominal_far_rising", c.nominal_far_rising},
         {"battery_total", c.battery_total},
         {"battery_train", c.battery_train},
         {"battery_validation", c.battery_validation},
@@ -384,6 +394,8 @@ MapDocument map_from_json(const json& doc, const std::string& source) {
     m.mean_lap_time_s = r.number("mean_lap_time_s");
     m.battery_conservative_fraction = r.number("battery_conservative_fraction");
     m.affected_threshold_s = r.number("affected_threshold_s");
+    m.far_rising_min_margin_s =
+        r.has("far_rising_min_margin_s") ? r.number("far_rising_min_margin_s") : 0.0;
     r.finish();
   }
   {
@@ -395,6 +407,7 @@ MapDocument map_from_json(const json& doc, const std::string& source) {
     c.nominal_falling = r.count("nominal_falling");
     c.nominal_rising = r.count("nominal_rising");
     c.nominal_lines = r.count("nominal_lines");
+    c.nominal_far_rising = r.has("nominal_far_rising") ? r.count("nominal_far_rising") : 0;
     c.battery_total = r.count("battery_total");
     c.battery_train = r.count("battery_train");
     c.battery_validation = r.count("battery_validation");

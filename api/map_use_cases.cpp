@@ -68,7 +68,8 @@ json metrics_json(const engine::MapMetrics& m) {
           {"max_abs_full_s", m.max_abs_full_s},
           {"train_rmse_nominal_s", m.train_rmse_nominal_s},
           {"mean_lap_time_s", m.mean_lap_time_s},
-          {"battery_conservative_fraction", m.battery_conservative_fraction}};
+          {"battery_conservative_fraction", m.battery_conservative_fraction},
+          {"far_rising_min_margin_s", m.far_rising_min_margin_s}};
 }
 
 json range_json(const engine::InputRange& r, double scale) {
@@ -307,7 +308,8 @@ Report show_map(const StoredMap& m) {
                 {"points",
                  {{"nominal", map.counts.nominal_total},
                   {"battery", map.counts.battery_total},
-                  {"excluded", map.counts.excluded}}},
+                  {"excluded", map.counts.excluded},
+                  {"far_rising", map.counts.nominal_far_rising}}},
                 {"provenance", prov}};
   Table t{"map " + m.id.substr(0, 16), {"quantity", "value"}, {}};
   auto row = [&](const std::string& k, const json& v) { t.rows.push_back({k, v}); };
@@ -321,6 +323,8 @@ Report show_map(const StoredMap& m) {
   row("points_nominal", map.counts.nominal_total);
   row("points_battery", map.counts.battery_total);
   row("points_excluded", map.counts.excluded);
+  // Held above their line's kink + cap, not fitted (docs/maps.md, "How far up the rising branch").
+  row("points_far_rising", map.counts.nominal_far_rising);
   row("fuel_mj",
       fmt(map.ranges.fuel_j.min / 1e6, "%.2f") + " .. " + fmt(map.ranges.fuel_j.max / 1e6, "%.2f"));
   row("battery_delta_mj", fmt(map.ranges.battery_delta_j.min / 1e6, "%.2f") + " .. " +

@@ -88,6 +88,7 @@ BranchAssignment assign_branches(const std::vector<MapPoint>& points,
                                  const BranchOptions& options) {
   BranchAssignment out;
   out.branch.assign(points.size(), Branch::kBoth);
+  out.far_floor_s.assign(points.size(), NAN);
   std::vector<bool> assigned(points.size(), false);
   const auto lines =
       constant_lines(points, static_cast<std::size_t>(std::max(options.min_line_points, 2)));
@@ -96,10 +97,15 @@ BranchAssignment assign_branches(const std::vector<MapPoint>& points,
     for (std::size_t i : line)
       if (points[i].lap_time_s < points[best].lap_time_s) best = i;
     const double kink_j = points[best].fuel_j;
+    const double floor_s = points[best].lap_time_s + options.far_rising_cap_s;
     for (std::size_t i : line) {
       const double f = points[i].fuel_j;
       out.branch[i] = f <= kink_j ? Branch::kFalling : Branch::kRising;
       assigned[i] = true;
+      if (f > kink_j && options.far_rising_cap_s > 0.0 && points[i].lap_time_s > floor_s) {
+        out.far_floor_s[i] = floor_s;
+        ++out.far;
+      }
     }
     ++out.lines;
     out.on_lines += line.size();

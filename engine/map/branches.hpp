@@ -6,6 +6,8 @@
 // On a grid: for each line of constant (ΔE_b, m) with at least min_line_points distinct ΔE_f,
 // the kink is the ΔE_f of the line's minimal lap time; points below it go to N1, points above
 // it to N2, the point at the kink to both.
+// A line's point right of its kink more than BranchOptions::far_rising_cap_s slower than the
+// kink is *far*: its floor (kink lap time + cap) is what the fit holds the map at or above.
 // Off a grid (a point whose (ΔE_b, m) line is too short): the sign of the local slope
 // dT/dΔE_f of a least-squares plane through the point's `neighbours` nearest neighbours
 // (distances in inputs scaled to their data range): < 0 -> N1, > 0 -> N2, 0 -> both.
@@ -29,15 +31,23 @@ inline bool on_rising(Branch b) {
 
 struct BranchAssignment {
   std::vector<Branch> branch;  // one per point
-  std::size_t lines = 0;       // lines of constant (ΔE_b, m) used
-  std::size_t on_lines = 0;    // points assigned by their line's kink
-  std::size_t by_slope = 0;    // points assigned by the local-slope rule
+  // One per point: the floor of a far rising point (its line's kink lap time + cap), NaN for
+  // every other point.
+  std::vector<double> far_floor_s;
+  std::size_t far = 0;       // far rising points
+  std::size_t lines = 0;     // lines of constant (ΔE_b, m) used
+  std::size_t on_lines = 0;  // points assigned by their line's kink
+  std::size_t by_slope = 0;  // points assigned by the local-slope rule
 };
 
 // Groups points into lines of constant (ΔE_b, m) (equal to 1e-6 of the data range), each line
 // sorted by ΔE_f. Lines with fewer than min_points points are left out.
 std::vector<std::vector<std::size_t>> constant_lines(const std::vector<MapPoint>& points,
                                                      std::size_t min_points);
+
+inline bool is_far(const BranchAssignment& a, std::size_t i) {
+  return a.far_floor_s[i] == a.far_floor_s[i];  // not NaN
+}
 
 BranchAssignment assign_branches(const std::vector<MapPoint>& points, const BranchOptions& options);
 

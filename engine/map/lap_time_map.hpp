@@ -63,16 +63,21 @@ struct MapMetrics {
   // underestimate by more than affected_threshold_s (the correction is meant to be conservative).
   double battery_conservative_fraction = 1.0;
   double affected_threshold_s = 0.0;  // residual above which a battery point counts as affected
+  // Far rising points (BranchOptions::far_rising_cap_s) are not in the RMSEs above: the fit only
+  // holds T_nom at or above their floor. The least T_nom - floor over them (train and
+  // validation; 0 when there are none): >= 0 when the map keeps every one at least as slow.
+  double far_rising_min_margin_s = 0.0;
 };
 
 struct MapPointCounts {
   std::size_t nominal_total = 0;  // ok nominal points
   std::size_t nominal_train = 0;
   std::size_t nominal_validation = 0;
-  std::size_t nominal_falling = 0;  // assigned to N1 (points at the kink count for both)
-  std::size_t nominal_rising = 0;   // assigned to N2
-  std::size_t nominal_lines = 0;    // lines of constant (ΔE_b, m) used for the assignment
-  std::size_t battery_total = 0;    // ok battery-limit points
+  std::size_t nominal_falling = 0;     // assigned to N1 (points at the kink count for both)
+  std::size_t nominal_rising = 0;      // assigned to N2
+  std::size_t nominal_lines = 0;       // lines of constant (ΔE_b, m) used for the assignment
+  std::size_t nominal_far_rising = 0;  // rising points held above a floor, not fitted
+  std::size_t battery_total = 0;       // ok battery-limit points
   std::size_t battery_train = 0;
   std::size_t battery_validation = 0;
   std::size_t battery_affected_lower = 0;  // training points affected by each bound

@@ -38,6 +38,10 @@ void validate_options(const MapFitOptions& o) {
   for (const LmOptions* lm : lms)
     if (lm->restarts < 1 || lm->patience < 1 || lm->max_epochs < 1)
       throw InputError("lm", "restarts, patience and max_epochs must be >= 1", ">= 1");
+  const double cap = o.nominal.branches.far_rising_cap_s;
+  if (!(cap >= 0.0 && std::isfinite(cap)))
+    throw InputError("nominal.branches.far_rising_cap_s", "must be finite and >= 0 (0 = no cap)",
+                     ">= 0");
 }
 
 InputRange range_of(const std::vector<MapPoint>& pts, double MapPoint::*field) {
@@ -52,6 +56,23 @@ InputRange range_of(const std::vector<MapPoint>& pts, double MapPoint::*field) {
 
 double rms(double sum_sq, std::size_t n) {
   return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
+}
+
+// The floor of each far rising point (BranchOptions::far_rising_cap_s), NaN elsewhere: the
+// assignment the nominal fit makes, on the ok nominal points, mapped back to `points`.
+std::vector<double> far_floors(const std::vector<MapPoint>& points, const BranchOptions& o) {
+  std::vector<MapPoint> nominal;
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (points[i].ok && points[i].nominal) {
+      nominal.push_back(points[i]);
+      at.push_back(i);
+    }
+  std::vector<double> floors(points.size(), NAN);
+  if (nominal.empty()) return floors;
+  const BranchAssignment a = assign_branches(nominal, o);
+  for (std::size_t k = 0; k < at.size(); ++k) floors[at[k]] = a.far_floor_s[k];
+  return floors;
 }
 
 // What the battery bounds cost at each battery-limit point. A battery line (one ΔE_f, ΔE_b, m,
@@ -114,11 +135,20 @@ MapMetrics map_metrics(const LapTimeMap& map, const std::vector<MapPoint>& point
   double sq_nom = 0.0, sq_bat = 0.0, sq_train = 0.0, sum_t = 0.0;
   std::size_t n_nom = 0, n_bat = 0, n_train = 0, n_affected = 0, n_conservative = 0;
   m.max_abs_nominal_s = m.max_abs_battery_s = 0.0;
+  m.far_rising_min_margin_s = 0.0;
   const double thr = map.metrics.affected_threshold_s;
+  const std::vector<double> floors = far_floors(points, map.fit_options.nominal.branches);
+  bool any_far = false;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const MapPoint& p = points[i];
     if (!p.ok) continue;
     const double t_nom = nominal_lap_time_s(map, p.fuel_j, p.battery_delta_j, p.mass_kg);
+    if (floors[i] == floors[i]) {  // far rising point: not fitted, only held above its floor
+      const double margin = t_nom - floors[i];
+      m.far_rising_min_margin_s = any_far ? std::min(m.far_rising_min_margin_s, margin) : margin;
+      any_far = true;
+      continue;
+    }
     if (!is_validation[i]) {
       if (p.nominal) {
         sq_train += (t_nom - p.lap_time_s) * (t_nom - p.lap_time_s);
@@ -239,6 +269,7 @@ MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options
     c.nominal_rising += on_rising(b) ? 1 : 0;
   }
   c.nominal_lines = nom.report.assignment.lines;
+  c.nominal_far_rising = nom.report.assignment.far;
   fit.report.nominal = std::move(nom.report);
 
   map.ranges.fuel_j = range_of(nominal, &MapPoint::fuel_j);
@@ -246,13 +277,31 @@ MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options
   map.ranges.mass_kg = range_of(nominal, &MapPoint::mass_kg);
   map.ranges.battery_init_j = range_of(battery, &MapPoint::battery_init_j);
 
-  // Training RMSE of T_nom: the threshold above which a battery point is affected where its
-  // effect is measured against T_nom (battery_effect).
+  // Training RMSE of T_nom where the battery-limit points are: the threshold above which a
+  // battery point is affected where its effect is measured against T_nom (battery_effect).
+  // Near them, not over the whole map: the rising branch's far end fits worse by a factor of
+  // 3-6 (docs/maps.md) and would raise the threshold above the bounds' effect. "Near" is the
+  // battery points' ΔE_f range widened to the next nominal ΔE_f on each side; far rising points
+  // are not fitted and do not count.
+  double f_lo = INFINITY, f_hi = -INFINITY;
+  for (const MapPoint& p : battery) {
+    f_lo = std::min(f_lo, p.fuel_j);
+    f_hi = std::max(f_hi, p.fuel_j);
+  }
+  double below = -INFINITY, above = INFINITY;  // the next nominal ΔE_f outside [f_lo, f_hi]
+  for (const MapPoint& p : nominal) {
+    if (p.fuel_j < f_lo) below = std::max(below, p.fuel_j);
+    if (p.fuel_j > f_hi) above = std::min(above, p.fuel_j);
+  }
+  const std::vector<double> floors = far_floors(nominal, options.nominal.branches);
   double sq = 0.0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < nominal.size(); ++i) {
-    if (nominal_val[i]) continue;
     const MapPoint& p = nominal[i];
+    if (nominal_val[i] || floors[i] == floors[i]) continue;
+    if (options.battery.affected_rmse_local && !battery.empty() &&
+        (p.fuel_j < below || p.fuel_j > above))
+      continue;
     const double e = nominal_lap_time_s(map, p.fuel_j, p.battery_delta_j, p.mass_kg) - p.lap_time_s;
     sq += e * e;
     ++n;

@@ -10,6 +10,17 @@ namespace pitwall::engine {
 struct BranchOptions {
   int min_line_points = 3;  // a line of constant (ΔE_b, m) needs this many distinct ΔE_f
   int neighbours = 12;      // points off such lines: local slope from this many neighbours
+  // How far up the rising branch N2 is fitted. A line's point right of its kink whose lap time
+  // exceeds the kink's by more than this is *far*: N2 is only held at or above the kink's lap
+  // time + far_rising_cap_s there (a lower-bound hinge), and N1 below that value, instead of
+  // fitting the point. Far up the branch the lap solver's minima come in families seconds apart
+  // (docs/lap-solver.md, "Rising branch: the regimes decide"): a line's 96-100 MJ points mix
+  // them, +10..+52 s next to +3..+7 s, and a network of 15-20 neurons that chases such a cliff
+  // bends the kink region with it (default grid: rmse_nominal 0.60 s fitting them all, 0.024 s
+  // with a cap of 3 s; docs/maps.md). Races do not live there: a lap 3 s slower than it need be
+  // is what a plan avoids, and the floor keeps such laps at least that expensive in the map.
+  // 0 = no cap: every rising point is fitted (maps fitted before the cap existed).
+  double far_rising_cap_s = 3.0;
 };
 
 // Convexity of N1 and N2 in ΔE_b. The lap time is convex in the battery charge target (the data's
@@ -53,6 +64,11 @@ struct BatteryFitOptions {
   // max(affected_min_s, affected_rmse_factor * training RMSE of T_nom).
   double affected_min_s = 0.02;
   double affected_rmse_factor = 3.0;
+  // The training RMSE of T_nom in that rule is taken near the battery points (nominal points at
+  // their ΔE_f, widened to the next nominal ΔE_f each side), not over the whole map, whose
+  // rising branch fits 3-6 times worse (map_fit.cpp). false: over all nominal training points
+  // (maps fitted before 2026-12-21).
+  bool affected_rmse_local = true;
   // Weighted squared-hinge loss for (κ_x, ζ_x) (see battery_fit.hpp): affected points count
   // affected_weight when the correction overestimates them and affected_weight *
   // underestimate_factor when it underestimates them; unaffected points count unaffected_weight

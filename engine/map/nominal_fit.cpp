@@ -42,14 +42,28 @@ Eigen::Index capped_hidden(const NominalFitOptions& o, std::size_t train_points,
   return h;
 }
 
-// Least squares on the branch's points, an upper-bound hinge on the others'.
+// Least squares on the branch's points, an upper-bound hinge on the others'. A far rising
+// point (BranchOptions::far_rising_cap_s) is not fitted: it stands for its floor, which N2 is
+// held at or above (lower-bound hinge) and N1 at or below, in training whatever the split says:
+// a bound held out of training would not be held at all.
 BranchSets branch_samples(const std::vector<MapPoint>& points, const std::vector<bool>& is_val,
-                          const std::vector<Branch>& branch, bool falling, double hinge_weight) {
+                          const BranchAssignment& assignment, bool falling, double hinge_weight) {
   BranchSets s;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const MapPoint& p = points[i];
     const double x[3] = {p.fuel_j, p.battery_delta_j, p.mass_kg};
-    const bool own = falling ? on_falling(branch[i]) : on_rising(branch[i]);
+    const Branch b = assignment.branch[i];
+    const bool own = falling ? on_falling(b) : on_rising(b);
+    if (is_far(assignment, i)) {
+      TrainingSamples& dst = s.train;
+      const double floor_s = assignment.far_floor_s[i];
+      if (own) {
+        dst.add(x, floor_s, 1.0, SampleKind::kLowerBound);  // like a data point
+      } else if (hinge_weight > 0.0) {
+        dst.add(x, floor_s, hinge_weight, SampleKind::kUpperBound);
+      }
+      continue;
+    }
     TrainingSamples& dst = is_val[i] ? s.validation : s.train;
     if (own) {
       dst.add(x, p.lap_time_s, 1.0, SampleKind::kEquality);
@@ -149,8 +163,10 @@ NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bo
       const Eigen::Vector3d x(p.fuel_j, p.battery_delta_j, p.mass_kg);
       lo = lo.cwiseMin(x);
       hi = hi.cwiseMax(x);
-      t_lo = std::min(t_lo, p.lap_time_s);
-      t_hi = std::max(t_hi, p.lap_time_s);
+      const double t =
+          is_far(fit.report.assignment, i) ? fit.report.assignment.far_floor_s[i] : p.lap_time_s;
+      t_lo = std::min(t_lo, t);
+      t_hi = std::max(t_hi, t);
     }
     TanhNetwork net = make_tanh_network(3, hidden);
     if (std::isfinite(t_lo)) set_scalings(net, lo, hi, t_lo, t_hi);
@@ -158,9 +174,9 @@ NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bo
   };
   LmOptions lm = options.lm;
   const BranchSets falling =
-      branch_samples(points, is_validation, branch, true, options.hinge_weight);
+      branch_samples(points, is_validation, fit.report.assignment, true, options.hinge_weight);
   const BranchSets rising =
-      branch_samples(points, is_validation, branch, false, options.hinge_weight);
+      branch_samples(points, is_validation, fit.report.assignment, false, options.hinge_weight);
   fit.n1 = scaled(true, capped_hidden(options, falling.own_train, fit.report.warnings, "N1"));
   if (falling.own < static_cast<std::size_t>(std::max(options.min_branch_points, 1)))
     throw InputError("nominal points", "too few points on the falling branch to fit N1",

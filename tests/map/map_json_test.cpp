@@ -47,6 +47,28 @@ TEST(MapJson, RoundTripEvaluatesIdentically) {
   EXPECT_EQ(api::map_to_json(back.map, back.provenance).dump(), text);  // a fixed point
 }
 
+// Maps fitted before 2026-12-21 have no far-rising cap, no local battery threshold and none of
+// their counts: they read back as what they were fitted with (no cap, whole-map RMSE), so a
+// refit of their points reproduces them.
+TEST(MapJson, MapsFittedBeforeTheFarRisingCapReadAsFittedWithout) {
+  json doc = fitted_doc();
+  ASSERT_EQ(doc["fit"]["nominal"]["branches"]["far_rising_cap_s"], 3.0);
+  ASSERT_EQ(doc["fit"]["battery"]["affected_rmse_local"], true);
+  doc["fit"]["nominal"]["branches"].erase("far_rising_cap_s");
+  doc["fit"]["battery"].erase("affected_rmse_local");
+  doc["metrics"].erase("far_rising_min_margin_s");
+  doc["points"].erase("nominal_far_rising");
+  const api::MapDocument old = api::map_from_json(doc, "map.json");
+  EXPECT_EQ(old.map.fit_options.nominal.branches.far_rising_cap_s, 0.0);
+  EXPECT_FALSE(old.map.fit_options.battery.affected_rmse_local);
+  EXPECT_EQ(old.map.metrics.far_rising_min_margin_s, 0.0);
+  EXPECT_EQ(old.map.counts.nominal_far_rising, 0u);
+  doc["fit"]["nominal"]["branches"]["far_rising_cap_s"] = -1.0;
+  EXPECT_THROW(engine::fit_lap_time_map(engine::test::noisy_points(),
+                                        api::map_from_json(doc, "map.json").map.fit_options),
+               InputError);
+}
+
 TEST(MapJson, MissingFieldIsNamed) {
   json doc = fitted_doc();
   doc["nominal"]["n2"].erase("b2");

@@ -1,6 +1,7 @@
 // Nominal map (58): branch assignment and the two-network fit on the synthetic surface.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -55,6 +56,27 @@ TEST(Branches, KinkPointGoesToTheFallingBranch) {
   EXPECT_EQ(a.branch[3], Branch::kRising);
 }
 
+TEST(Branches, FarRisingPointsGetTheirKinkPlusTheCapAsFloor) {
+  // A line: slow on the falling branch too (105 s at 70 MJ), kink 98 s at 73 MJ, then +1, +5 and
+  // +22 s. With the 3 s cap the last two are far, floored at 101 s; the falling 105 s is not.
+  std::vector<MapPoint> line;
+  const double t[6] = {105.0, 100.0, 99.0, 98.0, 99.0, 103.0};
+  for (int i = 0; i < 6; ++i) line.push_back({70e6 + 1e6 * i, 0.0, 750.0, 0.0, t[i], true, true});
+  line.push_back({80e6, 0.0, 750.0, 0.0, 120.0, true, true});
+  BranchOptions o;
+  ASSERT_EQ(o.far_rising_cap_s, 3.0);
+  const BranchAssignment a = assign_branches(line, o);
+  EXPECT_EQ(a.far, 2u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_FALSE(is_far(a, i)) << i;
+  EXPECT_EQ(a.far_floor_s[5], 101.0);
+  EXPECT_EQ(a.far_floor_s[6], 101.0);
+  EXPECT_EQ(a.branch[6], Branch::kRising);
+  o.far_rising_cap_s = 0.0;  // no cap: every rising point is fitted
+  const BranchAssignment none = assign_branches(line, o);
+  EXPECT_EQ(none.far, 0u);
+  for (std::size_t i = 0; i < line.size(); ++i) EXPECT_FALSE(is_far(none, i)) << i;
+}
+
 TEST(Branches, ScatteredPointsUseTheLocalSlope) {
   FitRng rng(11);
   std::vector<MapPoint> pts;
@@ -90,19 +112,35 @@ TEST(NominalFit, RecoversSurfaceNearTheNoiseLevel) {
   EXPECT_LT(m.rmse_nominal_s, 2.5 * noise);
   EXPECT_LT(m.train_rmse_nominal_s, 2.0 * noise);
   // Against the noise-free truth on random interior points: the fit averages the noise out.
+  // Where the truth is more than the far-rising cap above its kink (this surface rises to 7.5 s)
+  // the map is only held above kink + cap, so there it is checked against that floor.
   FitRng rng(3);
-  double sq = 0;
-  const int n = 4000;
-  for (int i = 0; i < n; ++i) {
+  double sq = 0, least_margin = INFINITY;
+  int n = 0, floored = 0;
+  const double cap = fit.map.fit_options.nominal.branches.far_rising_cap_s;
+  for (int i = 0; i < 4000; ++i) {
     const double f = rng.uniform(0.81, 1.09) * surface().nominal_fuel_j;
     const double b = rng.uniform(-1.9e6, 1.9e6);
     const double mass = rng.uniform(705, 795);
-    const double e = nominal_lap_time_s(fit.map, f, b, mass) - surface().nominal_s(f, b, mass);
+    const double t_map = nominal_lap_time_s(fit.map, f, b, mass);
+    const double t_kink = surface().nominal_s(surface().kink_fuel_j(b, mass), b, mass);
+    if (surface().nominal_s(f, b, mass) > t_kink + cap) {
+      least_margin = std::min(least_margin, t_map - (t_kink + cap));
+      ++floored;
+      continue;
+    }
+    const double e = t_map - surface().nominal_s(f, b, mass);
     sq += e * e;
+    ++n;
   }
+  ASSERT_GT(n, 3000);
   EXPECT_LT(std::sqrt(sq / n), 2.0 * noise);
-  std::printf("[ metrics  ] rmse_nominal_s %.4f train %.4f vs truth %.4f\n", m.rmse_nominal_s,
-              m.train_rmse_nominal_s, std::sqrt(sq / n));
+  ASSERT_GT(floored, 0);
+  EXPECT_GT(least_margin, -0.1);  // between the grid's far points the floor is not sampled
+  std::printf(
+      "[ metrics  ] rmse_nominal_s %.4f train %.4f vs truth %.4f (%d points), least "
+      "margin over kink + cap %.4f s (%d points)\n",
+      m.rmse_nominal_s, m.train_rmse_nominal_s, std::sqrt(sq / n), n, least_margin, floored);
 }
 
 TEST(NominalFit, LargeGridRecoversTheNoiseLevel) {
@@ -115,6 +153,77 @@ TEST(NominalFit, LargeGridRecoversTheNoiseLevel) {
   EXPECT_LT(fit.map.metrics.rmse_nominal_s, 1.5 * g.noise_s);
   std::printf("[ metrics  ] rmse_nominal_s %.4f on %zu points\n", fit.map.metrics.rmse_nominal_s,
               fit.map.counts.nominal_total);
+}
+
+// Far up the rising branch the lap solver's minima come in families seconds apart
+// (docs/lap-solver.md): some lines' far points sit 10-50 s above their neighbours. Here the
+// synthetic data's two highest-fuel values on every other mass are made 25 s slower. Fitted as
+// data (no cap) they bend N2 and the kink region with it; with the default cap of 3 s every
+// point more than 3 s above its line's kink (those, and the surface's own steepest points, which
+// rise to 7.5 s) only holds T_nom at or above kink + 3 s, and the points below the cap, which is
+// where races live, fit as well as on clean data.
+TEST(NominalFit, FarRisingOutliersAreHeldAboveTheirFloorNotFitted) {
+  std::vector<MapPoint> pts = nominal_only(test::noisy_points());
+  double top = 0.0, second = 0.0;  // the two highest ΔE_f of the grid
+  for (const MapPoint& p : pts) top = std::max(top, p.fuel_j);
+  for (const MapPoint& p : pts)
+    if (p.fuel_j < top) second = std::max(second, p.fuel_j);
+  const BranchAssignment clean = assign_branches(pts, BranchOptions{});
+  std::vector<bool> slowed(pts.size(), false);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const bool odd_line = std::lround(pts[i].mass_kg) % 50 != 0;  // masses 700, 725, ... 800
+    if (odd_line && pts[i].fuel_j >= second && on_rising(clean.branch[i])) {
+      pts[i].lap_time_s += 25.0;
+      slowed[i] = true;
+    }
+  }
+  const auto n_slowed = std::count(slowed.begin(), slowed.end(), true);
+  ASSERT_GE(n_slowed, 10);
+  // The fit's accuracy where it is meant to hold: the points the clean data do not floor.
+  auto rms_below_the_cap = [&](const LapTimeMap& map) {
+    double sq = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (is_far(clean, i) || slowed[i]) continue;
+      const double e =
+          nominal_lap_time_s(map, pts[i].fuel_j, pts[i].battery_delta_j, pts[i].mass_kg) -
+          pts[i].lap_time_s;
+      sq += e * e;
+      ++n;
+    }
+    return std::sqrt(sq / static_cast<double>(n));
+  };
+  const MapFit capped = fit_lap_time_map(pts, MapFitOptions{});
+  MapFitOptions uncapped_options;
+  uncapped_options.nominal.branches.far_rising_cap_s = 0.0;
+  const MapFit uncapped = fit_lap_time_map(pts, uncapped_options);
+  EXPECT_EQ(uncapped.map.counts.nominal_far_rising, 0u);
+  const BranchAssignment a = assign_branches(pts, capped.map.fit_options.nominal.branches);
+  EXPECT_EQ(capped.map.counts.nominal_far_rising, a.far);
+  const double noise = test::test_grid().noise_s;
+  const double rms_capped = rms_below_the_cap(capped.map);
+  const double rms_uncapped = rms_below_the_cap(uncapped.map);
+  const double rms_clean = rms_below_the_cap(test::noisy_fit().map);  // unslowed data, capped
+  EXPECT_LT(rms_capped, 1.5 * rms_clean);
+  EXPECT_GT(rms_uncapped, 3.0 * rms_capped);
+  // Every far point (train and validation): T_nom at or above its floor up to the soft hinge's
+  // slack, so the map never makes such a lap look cheap; and the recorded margin is that least.
+  double least = INFINITY;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (slowed[i]) {
+      EXPECT_TRUE(is_far(a, i)) << i;
+    }
+    if (!is_far(a, i)) continue;
+    least = std::min(least, nominal_lap_time_s(capped.map, pts[i].fuel_j, pts[i].battery_delta_j,
+                                               pts[i].mass_kg) -
+                                a.far_floor_s[i]);
+  }
+  EXPECT_GT(least, -5.0 * noise);
+  EXPECT_NEAR(capped.map.metrics.far_rising_min_margin_s, least, 1e-9);
+  std::printf(
+      "[ metrics  ] %ld slowed, %zu far: rms below the cap %.4f capped, %.4f uncapped, "
+      "%.4f clean; least margin %.4f s\n",
+      static_cast<long>(n_slowed), a.far, rms_capped, rms_uncapped, rms_clean, least);
 }
 
 TEST(NominalFit, WithoutTheHingeTheMaxPicksTheWrongBranch) {
@@ -135,9 +244,15 @@ TEST(NominalFit, ConvexityBoundsKeepTNomConvexInTheBatteryCharge) {
   BatteryCurvatureOptions co;
   co.fuel_lo_j = 0.85 * surface().nominal_fuel_j;
   co.fuel_hi_j = 1.05 * surface().nominal_fuel_j;
-  const MapFit& plain = test::noisy_fit();  // the default: no convexity bounds
-  ASSERT_EQ(MapFitOptions{}.nominal.convexity.weight, 0.0);
-  MapFitOptions on;
+  ASSERT_EQ(MapFitOptions{}.nominal.convexity.weight, 0.0);  // the default: no convexity bounds
+  // Both without the far-rising cap: this surface rises up to 7.5 s past its kinks, so the
+  // default 3 s cap floors 102 of its (consistent) points, and the convexity bounds over the
+  // rising box then cost accuracy (rmse 0.021 vs 0.011 s): the two are not made to work
+  // together yet (docs/maps.md, Known gaps); maps use the cap, not the bounds.
+  MapFitOptions off;
+  off.nominal.branches.far_rising_cap_s = 0.0;
+  const MapFit plain = fit_lap_time_map(test::noisy_points(), off);
+  MapFitOptions on = off;
   on.nominal.convexity.weight = 1.0;
   const MapFit shaped = fit_lap_time_map(test::noisy_points(), on);
   const auto c_shaped = battery_curvature(shaped.map, test::noisy_points(), co);

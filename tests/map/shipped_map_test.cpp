@@ -103,7 +103,8 @@ std::vector<std::string> metric_mismatches(const api::StoredMap& m) {
         near("train_rmse_nominal_s", s.train_rmse_nominal_s, r.train_rmse_nominal_s),
         near("mean_lap_time_s", s.mean_lap_time_s, r.mean_lap_time_s),
         near("battery_conservative_fraction", s.battery_conservative_fraction,
-             r.battery_conservative_fraction)}) {
+             r.battery_conservative_fraction),
+        near("far_rising_min_margin_s", s.far_rising_min_margin_s, r.far_rising_min_margin_s)}) {
     if (!e.empty()) out.push_back(e);
   }
   std::size_t nominal = 0, battery = 0, excluded = 0, nominal_val = 0, battery_val = 0;
@@ -318,7 +319,8 @@ TEST_F(ShippedMapChecks, PassOnAFreshFit) {
 
 TEST_F(ShippedMapChecks, FailOnAChangedPointOrForeignInputs) {
   // One stored lap time 0.1 s off: if it is a validation point, the RMSE moves; if a training
-  // point, the training RMSE does. Either way the metrics no longer reproduce.
+  // point, the training RMSE does. Either way the metrics no longer reproduce. (Row 16: 66 MJ on
+  // the second line, a fitted point; a far rising point is a bound, not in the metrics.)
   const auto copy = path_.parent_path() / "tampered.json";
   fs::copy_file(path_, copy, fs::copy_options::overwrite_existing);
   {
@@ -326,7 +328,7 @@ TEST_F(ShippedMapChecks, FailOnAChangedPointOrForeignInputs) {
     std::ofstream out(path_.parent_path() / "tampered.points.csv");
     std::string line;
     for (int n = 0; std::getline(in, line); ++n) {
-      if (n == 40) {
+      if (n == 16) {
         const auto comma = line.rfind(',', line.rfind(',') - 1);
         const auto last = line.rfind(',');
         const double t = std::stod(line.substr(comma + 1, last - comma - 1)) + 0.1;
