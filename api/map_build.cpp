@@ -97,17 +97,14 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
   }
   r.grid = resolve_grid(grid_of(in), "grid");
   // A map point's budget: points converge in 20-60 iterations, those just past the kink of
-  // Fig. 8 in 80-120 (per phase); the far end of the rising branch (fuel the lap can hardly burn,
-  // docs/lap-solver.md) needs 300+ or never converges, and is stored as failed rather than
-  // allowed to dominate a build. The iteration budget binds, not the clock, so that which
-  // points converge does not depend on how busy the machine is; the clock is a safety net.
-  r.options.max_iterations = 120;
+  // Fig. 8 in 80-120 (per phase); far up the rising branch a lap solve also makes the regime
+  // search (LapRelaxation::regime_search_weight_s, docs/lap-solver.md "Rising branch: the
+  // regimes decide"): a free run and a second phase 2, ~120-250 iterations each. At 250 per run
+  // 1 984 of the default grid's 2 002 nominal points converge (1 849 at 120 without the search).
+  // The iteration budget binds, not the clock, so that which points converge does not depend on
+  // how busy the machine is; the clock is a safety net.
+  r.options.max_iterations = 250;
   r.options.max_cpu_time_s = 60.0;
-  // Map points keep the plain rising-branch path for now: the regime search finds faster far-
-  // branch minima (default grid: 38 more points converge, 6 up to 0.39 s faster, none slower),
-  // but the fit's N2 then fits 96-100 MJ with an rms of 0.08-0.19 s instead of 0.01-0.05 s
-  // (docs/lap-solver.md, Gaps). Off is also what maps were built with before the search existed.
-  r.options.relaxation.regime_search_weight_s = 0.0;
   r.inputs = {{"format", "pitwall-map-inputs/1"},
               {"setup", lap_setup_to_json(r.setup)},
               {"grid", r.grid.spec},

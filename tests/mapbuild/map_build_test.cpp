@@ -187,16 +187,20 @@ engine::LapSolution outcome(engine::LapStatus status, double dt_dfuel_s_per_mj) 
 // Map points are solved without the rising branch's regime search (api/map_build.cpp), and the
 // lap options' JSON leaves it out when off, so the inputs and ids of maps built before it existed
 // are unchanged; when on, it travels to the workers.
-TEST_F(MapBuildTest, InputsKeepTheRegimeSearchOffAndOutOfTheirJson) {
+// Map points are solved like single laps, with the rising-branch regime search, and their
+// inputs say so (it is part of the map's id); inputs written before the search existed (no
+// "regime_search_weight_s") read back as solved without it.
+TEST_F(MapBuildTest, InputsMakeTheRegimeSearchAndRecordIt) {
   const auto in = resolve_map_inputs(request("r.db").inputs);
-  EXPECT_EQ(in.options.relaxation.regime_search_weight_s, 0.0);
-  EXPECT_FALSE(in.inputs.at("options").contains("regime_search_weight_s"));
-  EXPECT_EQ(lap_options_from_json(in.inputs.at("options"), "t").relaxation.regime_search_weight_s,
-            0.0);
-  engine::LapOptions on;  // the default of single lap solves
-  ASSERT_GT(on.relaxation.regime_search_weight_s, 0.0);
-  EXPECT_EQ(lap_options_from_json(to_json(on), "t").relaxation.regime_search_weight_s,
-            on.relaxation.regime_search_weight_s);
+  const engine::LapOptions single;  // the defaults of single lap solves
+  ASSERT_GT(single.relaxation.regime_search_weight_s, 0.0);
+  EXPECT_EQ(in.options.relaxation.regime_search_weight_s, single.relaxation.regime_search_weight_s);
+  EXPECT_EQ(in.options.max_iterations, 250);
+  EXPECT_EQ(in.inputs.at("options").at("regime_search_weight_s").get<double>(),
+            single.relaxation.regime_search_weight_s);
+  auto before = in.inputs.at("options");
+  before.erase("regime_search_weight_s");
+  EXPECT_EQ(lap_options_from_json(before, "t").relaxation.regime_search_weight_s, 0.0);
 }
 
 TEST(RisingBranchStop, SkipsTheLineOnlyAfterAFailurePastTheKink) {
