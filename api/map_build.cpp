@@ -13,6 +13,7 @@
 #include "api/track_io.hpp"
 #include "api/worker_pool.hpp"
 #include "api/worker_protocol.hpp"
+#include "engine/map/map_fit_options.hpp"
 #include "storage/map_build_store.hpp"
 
 namespace pitwall::api {
@@ -198,6 +199,10 @@ Report build_map_points(const MapBuildRequest& request,
   };
   report_progress();
 
+  // Points more than this above their line's kink are not fitted (the fit's default cap), so a
+  // line stops after its first such point (api/rising_branch_stop.hpp).
+  const double far_rising_cap_s = engine::BranchOptions{}.far_rising_cap_s;
+
   // Rounds: a chain whose worker died or failed is resumed after the point it was on, which is
   // stored as failed with the reason, so one point that crashes the solver cannot stall a build.
   while (!pending.empty() && !cancelled()) {
@@ -208,7 +213,8 @@ Report build_map_points(const MapBuildRequest& request,
     for (const auto& chain : pending)
       tasks.push_back(lap_chain_task(setup_json, in.options, chain,
                                      {.nominal_answers_inactive_bounds = true,
-                                      .stop_after_rising_failure = true})
+                                      .stop_after_rising_failure = true,
+                                      .stop_beyond_far_rising_s = far_rising_cap_s})
                           .dump());
     std::vector<std::size_t> finished(pending.size(), 0);  // points answered per chain
     std::map<std::size_t, std::string> broken;             // chain -> why it ended early

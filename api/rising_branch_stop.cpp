@@ -9,6 +9,21 @@ void RisingBranchStop::observe(double fuel_j, const engine::LapSolution& solutio
   if (solution.converged()) {
     last_dt_dfuel_s_per_j_ = solution.sensitivities.dt_dfuel_s_per_j;
     last_fuel_j_ = fuel_j;
+    if (!best_lap_s_ || solution.lap_time_s < *best_lap_s_) {
+      best_lap_s_ = solution.lap_time_s;
+      best_fuel_j_ = fuel_j;
+    } else if (far_cap_s_ > 0.0 && fuel_j > best_fuel_j_ &&
+               solution.lap_time_s > *best_lap_s_ + far_cap_s_) {
+      char text[360];
+      std::snprintf(text, sizeof text,
+                    "skipped: the lap at %.3f MJ on this line is %.3f s slower than its fastest "
+                    "(%.3f MJ), more than the map fit's far-rising cap of %.3g s; points with "
+                    "more fuel lie further up the rising branch of Fig. 8, where the fit only "
+                    "holds the map above the kink + cap (docs/maps.md)",
+                    fuel_j / 1e6, solution.lap_time_s - *best_lap_s_, best_fuel_j_ / 1e6,
+                    far_cap_s_);
+      reason_ = text;
+    }
     return;
   }
   // Only the solver's own giving up counts: an infeasible allocation says nothing about the

@@ -5,6 +5,11 @@
 // the rising branch, which converges slowly and at its far end not at all (docs/lap-solver.md,
 // Gaps). In the default map 86 of the 87 points after such a failure failed too, each at the
 // cost of two brake phases' full iteration budget (docs/maps.md, "Building the data").
+// With a far-rising cap (the map fit's BranchOptions::far_rising_cap_s), the line also stops
+// once a converged point right of the line's fastest so far is more than the cap slower than
+// it: the fit does not fit such points, it only holds the map above their line's kink + cap, and
+// the points beyond are further up still and the costliest of the line to solve (the regime
+// search, docs/lap-solver.md).
 #include <optional>
 #include <string>
 
@@ -14,12 +19,17 @@ namespace pitwall::api {
 
 class RisingBranchStop {
  public:
+  // far_cap_s <= 0: stop after failures only.
+  explicit RisingBranchStop(double far_cap_s = 0.0) : far_cap_s_(far_cap_s) {}
   // The outcome of the line's next nominal solve at ΔE_f = fuel_j.
   void observe(double fuel_j, const engine::LapSolution& solution);
   // Non-empty once the rest of the line is to be skipped: the reason to store with each point.
   const std::string& skip_reason() const { return reason_; }
 
  private:
+  double far_cap_s_ = 0.0;
+  std::optional<double> best_lap_s_;  // the line's fastest converged lap so far, and its ΔE_f
+  double best_fuel_j_ = 0.0;
   std::optional<double> last_dt_dfuel_s_per_j_;  // of the last converged point
   double last_fuel_j_ = 0.0;
   std::string reason_;

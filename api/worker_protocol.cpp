@@ -67,7 +67,8 @@ void run_lap_chain(const json& task, std::ostream& out) {
   // Warm starts per layout: the bounded and the nominal NLPs have different variables.
   engine::WarmStart warm, warm_nominal;
   NominalCounterpart nominal;
-  RisingBranchStop rising;  // nominal points only (a chain's nominal points are one line)
+  // Nominal points only (a chain's nominal points are one line).
+  RisingBranchStop rising(task.value("stop_beyond_far_rising_s", 0.0));
   std::size_t done = 0;
   for (const auto& point : points) {
     problem.fuel_j = number_at(point, "fuel_j");
@@ -225,7 +226,8 @@ json lap_chain_task(const json& setup, const engine::LapOptions& options,
           {"options", to_json(options)},
           {"points", list},
           {"nominal_answers_inactive_bounds", policy.nominal_answers_inactive_bounds},
-          {"stop_after_rising_failure", policy.stop_after_rising_failure}};
+          {"stop_after_rising_failure", policy.stop_after_rising_failure},
+          {"stop_beyond_far_rising_s", policy.stop_beyond_far_rising_s}};
 }
 
 void handle_worker_task(const std::string& line, std::ostream& out) {

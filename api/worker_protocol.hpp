@@ -57,6 +57,9 @@ struct ChainPolicy {
   // Map builds' nominal lines: after a failure on the rising branch of Fig. 8 the rest of the
   // line is stored as "skipped" (api/rising_branch_stop.hpp).
   bool stop_after_rising_failure = false;
+  // With the above: also after a converged point more than this above the line's fastest
+  // (the map fit's far-rising cap; 0 = off).
+  double stop_beyond_far_rising_s = 0.0;
 };
 
 nlohmann::json lap_chain_task(const nlohmann::json& setup, const engine::LapOptions& options,

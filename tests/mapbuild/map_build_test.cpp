@@ -184,9 +184,6 @@ engine::LapSolution outcome(engine::LapStatus status, double dt_dfuel_s_per_mj) 
   return s;
 }
 
-// Map points are solved without the rising branch's regime search (api/map_build.cpp), and the
-// lap options' JSON leaves it out when off, so the inputs and ids of maps built before it existed
-// are unchanged; when on, it travels to the workers.
 // Map points are solved like single laps, with the rising-branch regime search, and their
 // inputs say so (it is part of the map's id); inputs written before the search existed (no
 // "regime_search_weight_s") read back as solved without it.
@@ -233,6 +230,31 @@ TEST(RisingBranchStop, SkipsTheLineOnlyAfterAFailurePastTheKink) {
   EXPECT_NE(why.find("iteration_limit"), std::string::npos) << why;
   rising.observe(100e6, outcome(LapStatus::kOptimal, 0.8));  // once stopped, the line stays so
   EXPECT_EQ(rising.skip_reason(), why);
+}
+
+// With the fit's far-rising cap the line also stops after its first converged point more than
+// the cap above its fastest: the fit only floors such points, and those beyond cost the most.
+TEST(RisingBranchStop, SkipsTheLineAfterAPointBeyondTheFarRisingCap) {
+  using engine::LapStatus;
+  auto lap = [](double t_s) {
+    engine::LapSolution s = outcome(LapStatus::kOptimal, 1.0);
+    s.lap_time_s = t_s;
+    return s;
+  };
+  RisingBranchStop far(3.0);
+  far.observe(58e6, lap(103.7));  // the falling branch: slower, but with less fuel
+  far.observe(90e6, lap(97.0));
+  far.observe(94e6, lap(99.9));  // 2.9 s up: fitted
+  EXPECT_TRUE(far.skip_reason().empty());
+  far.observe(96e6, lap(100.2));  // 3.2 s up: floored by the fit, and the rest is skipped
+  const std::string why = far.skip_reason();
+  EXPECT_NE(why.find("96.000 MJ"), std::string::npos) << why;
+  EXPECT_NE(why.find("3.200 s slower than its fastest (90.000 MJ)"), std::string::npos) << why;
+
+  RisingBranchStop off;  // no cap: only failures stop a line
+  off.observe(90e6, lap(97.0));
+  off.observe(96e6, lap(140.0));
+  EXPECT_TRUE(off.skip_reason().empty());
 }
 
 TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {
