@@ -1321,8 +1321,8 @@ components:
         kind: map_build
         state: running
         progress_pct: 42.5
-        done: 894
-        total: 2104
+        done: 935
+        total: 2200
         eta_s: 5310.2
         result_url: null
         error: null
