@@ -11,6 +11,7 @@
 // Off a grid (a point whose (ΔE_b, m) line is too short): the sign of the local slope
 // dT/dΔE_f of a least-squares plane through the point's `neighbours` nearest neighbours
 // (distances in inputs scaled to their data range): < 0 -> N1, > 0 -> N2, 0 -> both.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -46,7 +47,7 @@ std::vector<std::vector<std::size_t>> constant_lines(const std::vector<MapPoint>
                                                      std::size_t min_points);
 
 inline bool is_far(const BranchAssignment& a, std::size_t i) {
-  return a.far_floor_s[i] == a.far_floor_s[i];  // not NaN
+  return !std::isnan(a.far_floor_s[i]);
 }
 
 BranchAssignment assign_branches(const std::vector<MapPoint>& points, const BranchOptions& options);

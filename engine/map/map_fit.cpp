@@ -143,7 +143,7 @@ MapMetrics map_metrics(const LapTimeMap& map, const std::vector<MapPoint>& point
     const MapPoint& p = points[i];
     if (!p.ok) continue;
     const double t_nom = nominal_lap_time_s(map, p.fuel_j, p.battery_delta_j, p.mass_kg);
-    if (floors[i] == floors[i]) {  // far rising point: not fitted, only held above its floor
+    if (!std::isnan(floors[i])) {  // far rising point: not fitted, only held above its floor
       const double margin = t_nom - floors[i];
       m.far_rising_min_margin_s = any_far ? std::min(m.far_rising_min_margin_s, margin) : margin;
       any_far = true;
@@ -293,12 +293,13 @@ MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options
     if (p.fuel_j < f_lo) below = std::max(below, p.fuel_j);
     if (p.fuel_j > f_hi) above = std::min(above, p.fuel_j);
   }
-  const std::vector<double> floors = far_floors(nominal, options.nominal.branches);
+  const std::vector<double>& floors =
+      fit.report.nominal.assignment.far_floor_s;  // per nominal point
   double sq = 0.0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < nominal.size(); ++i) {
     const MapPoint& p = nominal[i];
-    if (nominal_val[i] || floors[i] == floors[i]) continue;
+    if (nominal_val[i] || !std::isnan(floors[i])) continue;
     if (options.battery.affected_rmse_local && !battery.empty() &&
         (p.fuel_j < below || p.fuel_j > above))
       continue;
