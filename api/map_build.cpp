@@ -13,7 +13,6 @@
 #include "api/track_io.hpp"
 #include "api/worker_pool.hpp"
 #include "api/worker_protocol.hpp"
-#include "engine/map/map_fit_options.hpp"
 #include "storage/map_build_store.hpp"
 
 namespace pitwall::api {
@@ -117,6 +116,10 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
   return r;
 }
 
+engine::MapFitOptions build_fit_options() {
+  return {};  // the engine's defaults (engine/map/map_fit_options.hpp, docs/maps.md)
+}
+
 std::string default_build_db(const std::string& id, const Shard& shard) {
   auto dir = cache_dir() / "builds";
   std::filesystem::create_directories(dir);
@@ -199,9 +202,9 @@ Report build_map_points(const MapBuildRequest& request,
   };
   report_progress();
 
-  // Points more than this above their line's kink are not fitted (the fit's default cap), so a
-  // line stops after its first such point (api/rising_branch_stop.hpp).
-  const double far_rising_cap_s = engine::BranchOptions{}.far_rising_cap_s;
+  // Points more than this above their line's kink are not fitted, so a line stops after its
+  // first such point (api/rising_branch_stop.hpp).
+  const double far_rising_cap_s = build_fit_options().nominal.branches.far_rising_cap_s;
 
   // Rounds: a chain whose worker died or failed is resumed after the point it was on, which is
   // stored as failed with the reason, so one point that crashes the solver cannot stall a build.

@@ -15,6 +15,7 @@
 #include "api/map_grid.hpp"
 #include "api/report.hpp"
 #include "engine/lap/lap_problem.hpp"
+#include "engine/map/map_fit_options.hpp"
 
 namespace pitwall::api {
 
@@ -51,6 +52,10 @@ struct ResolvedMapInputs {
   std::string id;         // content_hash(inputs)
 };
 ResolvedMapInputs resolve_map_inputs(const MapInputs& inputs);
+
+// The options `pitwall map fit` fits a build's points with. The build reads its far-rising stop
+// from them (api/rising_branch_stop.hpp): it skips what this fit would only floor.
+engine::MapFitOptions build_fit_options();
 
 struct MapBuildRequest {
   MapInputs inputs;

@@ -198,7 +198,7 @@ Report fit_map(const MapFitRequest& request) {
                                  " points stored; run `pitwall map build` again to finish it",
                              "all grid points");
   }
-  engine::MapFitOptions options;
+  const engine::MapFitOptions options = build_fit_options();
   // §V's ripple check decides between nominal fits (engine/map/map_fit.hpp): up to
   // kNominalFitAttempts initialisations, so a fit stays well under the 20 s goal.
   constexpr int kNominalFitAttempts = 4;
