@@ -2463,9 +2463,9 @@ components:
             far_rising_min_margin_s:
               type: number
               description: >-
-                Least T_nom - (kink lap time + far_rising_cap_s) over the far rising points,
-                which the fit holds at or above that floor instead of fitting them; 0 when there
-                are none (docs/maps.md).
+                Least T_nom - floor over the far rising points, which the fit holds at or above
+                their floor (kink lap time + far_rising_cap_s, or a map build's lower bound if
+                lower) instead of fitting them; 0 when there are none (docs/maps.md).
         ranges:
           type: object
           required: [fuel_mj, battery_delta_mj, mass_kg, battery_init_mj]
@@ -2485,7 +2485,8 @@ components:
               minimum: 0
               description: >-
                 Nominal points more than far_rising_cap_s above their line's kink on the rising
-                branch: held at or above that floor, not fitted.
+                branch, and lower bounds a map build stored instead of solving (status
+                far_rising_bound): held at or above their floor, not fitted.
         provenance:
           type: object
           description: What the map was computed from (hashes of track, car, rules, grid; solver).

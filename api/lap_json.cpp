@@ -91,6 +91,8 @@ json to_json(const engine::LapOptions& o) {
   // maps built before the search existed (with it off) keep their ids.
   if (o.relaxation.regime_search_weight_s > 0.0)
     j["regime_search_weight_s"] = o.relaxation.regime_search_weight_s;
+  if (o.relaxation.regime_search_min_gap_s > 0.0)
+    j["regime_search_min_gap_s"] = o.relaxation.regime_search_min_gap_s;
   return j;
 }
 
@@ -108,6 +110,8 @@ engine::LapOptions lap_options_from_json(const json& doc, const std::string& sou
       f.number("control_regularization_s", Range::non_negative());
   o.relaxation.regime_search_weight_s =
       f.optional_number("regime_search_weight_s", Range::closed(0.0, 1.0)).value_or(0.0);
+  o.relaxation.regime_search_min_gap_s =
+      f.optional_number("regime_search_min_gap_s", Range::closed(0.0, 100.0)).value_or(0.0);
   o.ipopt_options = f.optional_text("ipopt_options").value_or("");
   o.mumps_pivot_order = static_cast<int>(f.number("mumps_pivot_order", Range::closed(0, 7)));
   f.finish();

@@ -10,6 +10,7 @@
 #include "api/content_hash.hpp"
 #include "api/data_dir.hpp"
 #include "api/lap_json.hpp"
+#include "api/rising_branch_stop.hpp"
 #include "api/track_io.hpp"
 #include "api/worker_pool.hpp"
 #include "api/worker_protocol.hpp"
@@ -47,8 +48,10 @@ storage::MapPointRecord record_of(const GridPoint& p) {
   return r;
 }
 
-bool is_success(const std::string& status) {
-  return status == "optimal" || status == "acceptable";
+// A stored answer, not a failure: a converged solve, or a lower bound beyond the far-rising cap
+// (api/rising_branch_stop.hpp).
+bool is_answer(const std::string& status) {
+  return status == "optimal" || status == "acceptable" || status == kFarRisingBoundStatus;
 }
 
 }  // namespace
@@ -184,7 +187,7 @@ Report build_map_points(const MapBuildRequest& request,
     if (!unsolved.empty()) pending.push_back(std::move(unsolved));
   }
   for (const auto& r : store.points()) {
-    if (!is_success(r.status) && r.status != "inadmissible") ++prog.failed;
+    if (!is_answer(r.status) && r.status != "inadmissible") ++prog.failed;
   }
 
   std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
@@ -241,7 +244,7 @@ Report build_map_points(const MapBuildRequest& request,
             store.put(r);
             ++finished[line.task];
             ++prog.done;
-            if (!is_success(r.status)) ++prog.failed;
+            if (!is_answer(r.status)) ++prog.failed;
             report_progress();
           } else if (type == "error") {
             broken[line.task] = msg.value("message", std::string("worker error"));

@@ -91,7 +91,7 @@ std::vector<double> linspace(double lo, double hi, int n) {
 std::vector<const MapPoint*> ok_points(const std::vector<MapPoint>& points, bool nominal) {
   std::vector<const MapPoint*> out;
   for (const auto& p : points) {
-    if (p.ok && p.nominal == nominal) out.push_back(&p);
+    if (p.is_lap() && p.nominal == nominal) out.push_back(&p);
   }
   return out;
 }

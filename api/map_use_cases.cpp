@@ -9,6 +9,7 @@
 #include "api/data_dir.hpp"
 #include "api/json_fields.hpp"
 #include "api/lap_json.hpp"
+#include "api/rising_branch_stop.hpp"
 #include "engine/map/curvature.hpp"
 #include "engine/map/map_fit.hpp"
 #include "engine/map/ripple.hpp"
@@ -54,7 +55,9 @@ engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
   p.mass_kg = r.mass_kg;
   p.battery_init_j = r.battery_init_j;
   p.nominal = r.dataset == "nominal";
-  p.ok = (r.status == "optimal" || r.status == "acceptable") && r.lap_time_s.has_value();
+  p.lower_bound = r.status == kFarRisingBoundStatus && r.lap_time_s.has_value();
+  p.ok = ((r.status == "optimal" || r.status == "acceptable") && r.lap_time_s.has_value()) ||
+         p.lower_bound;
   p.lap_time_s = p.ok ? *r.lap_time_s : 0.0;
   return p;
 }
@@ -163,7 +166,8 @@ std::vector<engine::MapPoint> read_map_points(const StoredMap& map) {
       p.mass_kg = std::stod(cells[3]);
       p.battery_init_j = std::stod(cells[4]);
       p.lap_time_s = std::stod(cells[5]);
-      p.ok = cells[6] == "1";
+      p.ok = cells[6] == "1" || cells[6] == "bound";
+      p.lower_bound = cells[6] == "bound";
     } catch (const std::exception&) {
       throw engine::InputError(path.string() + ":" + std::to_string(number),
                                "malformed row (7 columns expected)");
@@ -182,7 +186,7 @@ Report fit_map(const MapFitRequest& request) {
   }
   storage::MapBuildStore store(db_path, in.id, in.inputs.dump());
   std::vector<engine::MapPoint> points;
-  std::size_t failed = 0, inadmissible = 0;
+  std::size_t failed = 0, inadmissible = 0, bounds = 0;
   for (const auto& r : store.points()) {
     if (r.status == "inadmissible") {
       ++inadmissible;
@@ -190,6 +194,7 @@ Report fit_map(const MapFitRequest& request) {
     }
     points.push_back(to_map_point(r));
     if (!points.back().ok) ++failed;
+    if (points.back().lower_bound) ++bounds;
   }
   if (store.count() < in.grid.points.size()) {
     throw engine::InputError("db",
@@ -251,6 +256,7 @@ Report fit_map(const MapFitRequest& request) {
       {"data_points",
        {{"total", points.size()},
         {"failed", failed},
+        {"lower_bounds", bounds},
         {"inadmissible", inadmissible},
         {"file", "points.csv beside this file"}}},
       {"ripple_check", ripple},
@@ -265,12 +271,13 @@ Report fit_map(const MapFitRequest& request) {
   const auto map_path = dir / (stem + ".json");
   {
     std::ofstream csv(points_path(map_path));
+    // ok: 1 a solved lap, 0 a failed solve, "bound" a lower bound only (MapPoint::lower_bound).
     csv << "dataset,fuel_j,battery_delta_j,mass_kg,battery_init_j,lap_time_s,ok\n";
     char buf[256];
     for (const auto& p : points) {
-      std::snprintf(buf, sizeof buf, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
+      std::snprintf(buf, sizeof buf, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n",
                     p.nominal ? "nominal" : "battery", p.fuel_j, p.battery_delta_j, p.mass_kg,
-                    p.battery_init_j, p.lap_time_s, p.ok ? 1 : 0);
+                    p.battery_init_j, p.lap_time_s, p.lower_bound ? "bound" : (p.ok ? "1" : "0"));
       csv << buf;
     }
     if (!csv) throw engine::InputError("out", "cannot write " + points_path(map_path).string());

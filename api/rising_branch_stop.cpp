@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "engine/lap/rising_tangent.hpp"
+
 namespace pitwall::api {
 
 void RisingBranchStop::observe(double fuel_j, const engine::LapSolution& solution) {
@@ -9,6 +11,8 @@ void RisingBranchStop::observe(double fuel_j, const engine::LapSolution& solutio
   if (solution.converged()) {
     last_dt_dfuel_s_per_j_ = solution.sensitivities.dt_dfuel_s_per_j;
     last_fuel_j_ = fuel_j;
+    last_objective_s_ = solution.warm_start.origin.valid ? solution.warm_start.origin.objective_s
+                                                         : solution.lap_time_s;
     if (!best_lap_s_ || solution.lap_time_s < *best_lap_s_) {
       best_lap_s_ = solution.lap_time_s;
       best_fuel_j_ = fuel_j;
@@ -41,6 +45,31 @@ void RisingBranchStop::observe(double fuel_j, const engine::LapSolution& solutio
                 fuel_j / 1e6, engine::to_string(solution.status), *last_dt_dfuel_s_per_j_ * 1e6,
                 last_fuel_j_ / 1e6);
   reason_ = text;
+}
+
+std::optional<double> RisingBranchStop::far_bound_s(double fuel_j) {
+  if (!reason_.empty() || far_cap_s_ <= 0.0 || !best_lap_s_ || !last_dt_dfuel_s_per_j_)
+    return std::nullopt;
+  const auto bound = engine::rising_tangent_s(last_objective_s_, *last_dt_dfuel_s_per_j_,
+                                              last_fuel_j_, fuel_j, fuel_power_max_w_);
+  if (!bound || !(*bound > *best_lap_s_ + far_cap_s_)) return std::nullopt;
+  char text[420];
+  std::snprintf(text, sizeof text,
+                "not solved: its lap time is at least %.3f s, the tangent of the lap at %.3f MJ "
+                "(%.3f s, dT/dΔE_f = %+.3f s/MJ, engine/lap/rising_tangent.hpp), more than the "
+                "map fit's far-rising cap of %.3g s above the line's fastest (%.3f s at "
+                "%.3f MJ); the fit holds the map above it (docs/maps.md)",
+                *bound, last_fuel_j_ / 1e6, last_objective_s_, *last_dt_dfuel_s_per_j_ * 1e6,
+                far_cap_s_, *best_lap_s_, best_fuel_j_ / 1e6);
+  bound_reason_ = text;
+  std::snprintf(text, sizeof text,
+                "skipped: the point at %.3f MJ on this line lies more than the map fit's "
+                "far-rising cap of %.3g s above its fastest (%.3f MJ) by a lower bound; points "
+                "with more fuel lie further up the rising branch of Fig. 8, where the fit only "
+                "holds the map above the kink + cap (docs/maps.md)",
+                fuel_j / 1e6, far_cap_s_, best_fuel_j_ / 1e6);
+  reason_ = text;
+  return bound;
 }
 
 }  // namespace pitwall::api

@@ -10,6 +10,11 @@
 // it: the fit does not fit such points, it only holds the map above their line's kink + cap, and
 // the points beyond are further up still and the costliest of the line to solve (the regime
 // search, docs/lap-solver.md).
+// Such a point need not even be solved when the tangent bound of the line's last converged lap
+// (engine/lap/rising_tangent.hpp) already lies more than the cap above the fastest: it is stored
+// as kFarRisingBoundStatus with the bound as its lap time, which the fit holds the map above
+// (MapPoint::lower_bound), and the line stops there. In the paper grid's shards such first far
+// points cost a fifth of the solve time (docs/maps.md, "Building the data").
 #include <optional>
 #include <string>
 
@@ -17,21 +22,36 @@
 
 namespace pitwall::api {
 
+// The stored status of a nominal point not solved because its lap time's lower bound lies beyond
+// the far-rising cap; its lap_time_s is that bound.
+inline constexpr const char* kFarRisingBoundStatus = "far_rising_bound";
+
 class RisingBranchStop {
  public:
-  // far_cap_s <= 0: stop after failures only.
-  explicit RisingBranchStop(double far_cap_s = 0.0) : far_cap_s_(far_cap_s) {}
+  // far_cap_s <= 0: stop after failures only. fuel_power_max_w: P_f,max (27) of the line's car
+  // and rules, which caps the tangent's slope; <= 0: no bounds.
+  explicit RisingBranchStop(double far_cap_s = 0.0, double fuel_power_max_w = 0.0)
+      : far_cap_s_(far_cap_s), fuel_power_max_w_(fuel_power_max_w) {}
   // The outcome of the line's next nominal solve at ΔE_f = fuel_j.
   void observe(double fuel_j, const engine::LapSolution& solution);
+  // Before the line's next nominal solve at ΔE_f = fuel_j: the lower bound on its lap time if
+  // that lies more than the cap above the line's fastest. Then the point is stored with the
+  // bound instead of solved, and the rest of the line is skipped (skip_reason() is set).
+  std::optional<double> far_bound_s(double fuel_j);
+  // With far_bound_s: why the point was not solved.
+  const std::string& bound_reason() const { return bound_reason_; }
   // Non-empty once the rest of the line is to be skipped: the reason to store with each point.
   const std::string& skip_reason() const { return reason_; }
 
  private:
   double far_cap_s_ = 0.0;
+  double fuel_power_max_w_ = 0.0;
   std::optional<double> best_lap_s_;  // the line's fastest converged lap so far, and its ΔE_f
   double best_fuel_j_ = 0.0;
   std::optional<double> last_dt_dfuel_s_per_j_;  // of the last converged point
   double last_fuel_j_ = 0.0;
+  double last_objective_s_ = 0.0;
+  std::string bound_reason_;
   std::string reason_;
 };
 

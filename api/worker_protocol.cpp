@@ -13,6 +13,7 @@
 #include "api/service_requests.hpp"
 #include "engine/lap/battery_bounds.hpp"
 #include "engine/lap/lap_solver.hpp"
+#include "engine/model/regulations.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -68,7 +69,8 @@ void run_lap_chain(const json& task, std::ostream& out) {
   engine::WarmStart warm, warm_nominal;
   NominalCounterpart nominal;
   // Nominal points only (a chain's nominal points are one line).
-  RisingBranchStop rising(task.value("stop_beyond_far_rising_s", 0.0));
+  RisingBranchStop rising(task.value("stop_beyond_far_rising_s", 0.0),
+                          engine::fuel_power_max_w(problem.rules, problem.car.h_lhv_j_per_kg));
   std::size_t done = 0;
   for (const auto& point : points) {
     problem.fuel_j = number_at(point, "fuel_j");
@@ -129,6 +131,19 @@ void run_lap_chain(const json& task, std::ostream& out) {
                        {"solve_time_s", 0.0}});
       ++done;
       continue;
+    }
+    if (stop_after_rising_failure && nominal_point) {
+      if (const auto bound = rising.far_bound_s(problem.fuel_j)) {
+        write_line(out, {{"type", "point"},
+                         {"index", point.at("index")},
+                         {"status", kFarRisingBoundStatus},
+                         {"reason", rising.bound_reason()},
+                         {"lap_time_s", *bound},
+                         {"iterations", 0},
+                         {"solve_time_s", elapsed()}});
+        ++done;
+        continue;
+      }
     }
     const auto solution = engine::solve_lap(problem, options, warm.empty() ? nullptr : &warm);
     const double seconds = elapsed();

@@ -14,6 +14,7 @@
 //                                                      [--plain-rising] [--no-convex-hessian]
 //                                                      [--fixed-regime-mu MU]
 //                                                      [--regime-search W] (0: off)
+//                                                      [--search-gap S] (0: always search)
 //     with --chain: [--trajectory-csv PREFIX] (each point's lap to PREFIX<fuel>.csv);
 //     [--polish-reg W] solves each point with the controls' squares weighted by W and then
 //     without ([--polish-stages W1,W2,...] in between; [--polish-restart-mu MU], default 1e-2;
@@ -184,6 +185,8 @@ int main(int argc, char** argv) {
       chain = next();
     else if (a == "--regime-search")
       options.relaxation.regime_search_weight_s = std::atof(next().c_str());
+    else if (a == "--search-gap")
+      options.relaxation.regime_search_min_gap_s = std::atof(next().c_str());
     else if (a == "--polish-reg")
       polish_reg_s = std::atof(next().c_str());
     else if (a == "--polish-stages") {
@@ -217,8 +220,8 @@ int main(int argc, char** argv) {
     // A map line: the first level cold, each next one warm-started from the previous solution.
     std::printf(
         "| fuel MJ | start | status | iterations | phases | wall s | lap time s | dT/dE_f s/MJ "
-        "|\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+        "| candidates | above tangent s |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
     LapSolution prev;
     bool have_prev = false;
     std::size_t at = 0;
@@ -258,10 +261,11 @@ int main(int argc, char** argv) {
                     pol.sensitivities.dt_dfuel_s_per_j * 1e6);
       }
       if (!trajectory_prefix.empty()) write_trajectory(s, trajectory_prefix + item + ".csv");
-      std::printf("| %s | %s | %s | %d | %d | %.2f | %.4f | %.3f |\n", item.c_str(),
+      std::printf("| %s | %s | %s | %d | %d | %.2f | %.4f | %.3f | %d | %.3f |\n", item.c_str(),
                   have_prev ? "warm" : "cold", pitwall::engine::to_string(s.status),
                   s.diagnostics.iterations, s.diagnostics.brake_phases, s.diagnostics.wall_time_s,
-                  s.lap_time_s, s.sensitivities.dt_dfuel_s_per_j * 1e6);
+                  s.lap_time_s, s.sensitivities.dt_dfuel_s_per_j * 1e6,
+                  s.diagnostics.regime_candidates, s.diagnostics.rising_tangent_gap_s);
       std::fflush(stdout);
       have_prev = s.status == pitwall::engine::LapStatus::kOptimal ||
                   s.status == pitwall::engine::LapStatus::kAcceptable;

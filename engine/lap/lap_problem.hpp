@@ -69,6 +69,11 @@ struct LapProblem {
 // weighted by this (s per (10 kN)^2 per interval), and keeps the faster of the two exact
 // solutions. Which family of local minima phase 2 lands in is fixed by its regimes, and there
 // they differ by seconds (docs/lap-solver.md, "Rising branch: the regimes decide"). 0: off.
+// regime_search_min_gap_s: with a warm start from a lap lower down the same line, the search
+// runs only if the first candidate lies more than this above that lap's tangent, a lower bound
+// on the lap time (engine/lap/rising_tangent.hpp): within it the search can gain at most the
+// gap. Of 59 searches along 30 map lines, none within 0.25 s of the tangent gained more than
+// 2 ms; 14 were (docs/lap-solver.md, "Rising branch: the regimes decide"). 0: always search.
 struct LapRelaxation {
   double brake_balance_tolerance_w = 10.0;
   double mgu_k_split_weight_s = 1e-2;
@@ -76,6 +81,7 @@ struct LapRelaxation {
   bool fixed_regime_convex_hessian = true;
   double fixed_regime_mu_init = 1e-2;
   double regime_search_weight_s = 1e-3;
+  double regime_search_min_gap_s = 0.25;
 };
 
 struct LapOptions {

@@ -2,6 +2,7 @@
 // What a lap solve returns: a named status with a reason a person can act on, the lap time,
 // per-node trajectories, energy totals, sensitivities, solver diagnostics and the warm start
 // for the next solve.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,10 @@ struct LapDiagnostics {
   int brake_phases = 1;  // 2 when the brake regimes had to be fixed (rising branch)
   // 2 when a second set of brake regimes was tried (LapRelaxation::regime_search_weight_s).
   int regime_candidates = 1;
+  // With a warm start from a lap lower down the same line: how far this solve's first candidate
+  // lies above that lap's tangent (engine/lap/rising_tangent.hpp), which decides whether the
+  // regime search runs (LapRelaxation::regime_search_min_gap_s). NaN: no tangent.
+  double rising_tangent_gap_s = std::numeric_limits<double>::quiet_NaN();
   double wall_time_s = 0.0;        // whole solve: setup, initial guess, Ipopt, post-processing
   double ipopt_time_s = 0.0;       // inside IpoptApplication::OptimizeTNLP
   double cpu_time_s = 0.0;         // process CPU time of the whole solve
@@ -101,6 +106,16 @@ struct WarmStart {
   // Per-interval brake regime of the final phase (empty: no regime fixed; 1 braking,
   // 2 not braking), reused by a warm-started solve.
   std::vector<signed char> brake_regime;
+  // The converged lap these values come from: where it lies, its objective (the lap time plus
+  // the relaxation penalties) and its fuel price, for the tangent bound of the rising branch
+  // (engine/lap/rising_tangent.hpp). valid = false for a solve that did not converge.
+  struct Origin {
+    bool valid = false;
+    double fuel_j = 0.0, battery_delta_j = 0.0, mass_kg = 0.0, battery_init_j = 0.0;
+    bool battery_path_bounds = false;
+    double objective_s = 0.0;
+    double dt_dfuel_s_per_j = 0.0;
+  } origin;
   bool empty() const { return x.empty(); }
 };
 

@@ -19,6 +19,7 @@
 #include "engine/lap/lap_nlp.hpp"
 #include "engine/lap/lap_postprocess.hpp"
 #include "engine/lap/lap_setup.hpp"
+#include "engine/lap/rising_tangent.hpp"
 #include "engine/model/cached_mumps.hpp"
 #include "engine/model/ipopt_adapter.hpp"
 #include "engine/model/ipopt_capture.hpp"
@@ -396,8 +397,17 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   // hairpin at the 1 m/s bound, default car 102 MJ: 115.55 s), so their fuel price dT/dE_f
   // exceeds 1 / P_f,max; a lap free of (55) with the controls' squares weighted is smooth, and
   // its regimes lead phase 2 to the fast family (102 MJ: 103.21 s, docs/lap-solver.md).
+  // With a warm start from lower down the line, a lap near that lap's tangent - a lower bound
+  // (engine/lap/rising_tangent.hpp) - is left as it is: the search could gain at most the gap.
   const double search_weight_s = options.relaxation.regime_search_weight_s;
-  if (!regime.empty() && search_weight_s > 0.0 && !phase.result.x.empty() &&
+  if (warm != nullptr && converged(phase) && !regime.empty()) {
+    if (const auto tangent = rising_tangent_s(*warm, problem, limits.fuel_power_max_w))
+      sol.diagnostics.rising_tangent_gap_s = phase.result.objective - *tangent;
+  }
+  const bool near_tangent =
+      !std::isnan(sol.diagnostics.rising_tangent_gap_s) &&
+      sol.diagnostics.rising_tangent_gap_s <= options.relaxation.regime_search_min_gap_s;
+  if (!regime.empty() && search_weight_s > 0.0 && !phase.result.x.empty() && !near_tangent &&
       (!converged(phase) || fuel_price_s_per_mj(phase.result.lambda, phase.nlp->layout()) * 1e-6 >
                                 1.0 / limits.fuel_power_max_w)) {
     LapOptions weighted = options;
@@ -458,6 +468,15 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   } else {
     lap::postprocess(problem, car, data, *phase.nlp, phase.result, sol);
     sol.warm_start.brake_regime = regime;
+    if (sol.converged())
+      sol.warm_start.origin = {.valid = true,
+                               .fuel_j = problem.fuel_j,
+                               .battery_delta_j = problem.battery_delta_j,
+                               .mass_kg = problem.mass_kg,
+                               .battery_init_j = problem.battery_init_j,
+                               .battery_path_bounds = problem.variant.battery_path_bounds,
+                               .objective_s = phase.result.objective,
+                               .dt_dfuel_s_per_j = sol.sensitivities.dt_dfuel_s_per_j};
   }
   sol.diagnostics.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   sol.diagnostics.cpu_time_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;

@@ -175,6 +175,8 @@ std::vector<FieldProblem> LapOptions::problems() const {
     c.add("relaxation.fixed_regime_mu_init", "is out of range", "0 (off) or [1e-9, 1]");
   c.in_range("relaxation.regime_search_weight_s", relaxation.regime_search_weight_s, 0.0, 1.0,
              "[0, 1] s per (10 kN)^2 (0: off)");
+  c.in_range("relaxation.regime_search_min_gap_s", relaxation.regime_search_min_gap_s, 0.0, 100.0,
+             "[0, 100] s (0: always search)");
   if (print_level < 0 || print_level > 12) c.add("print_level", "is out of range", "[0, 12]");
   if (!(mumps_pivot_order >= 0 && mumps_pivot_order <= 7))
     c.add("mumps_pivot_order", "is out of range", "[0, 7]");

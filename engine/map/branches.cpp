@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <utility>
 
 namespace pitwall::engine {
@@ -65,7 +66,8 @@ double local_fuel_slope(const std::vector<MapPoint>& points, std::size_t i, int 
   std::vector<std::pair<double, std::size_t>> dist;
   dist.reserve(points.size());
   for (std::size_t j = 0; j < points.size(); ++j)
-    if (j != i) dist.emplace_back((features(points[j]).cwiseQuotient(scale) - xi).squaredNorm(), j);
+    if (j != i && !points[j].lower_bound)
+      dist.emplace_back((features(points[j]).cwiseQuotient(scale) - xi).squaredNorm(), j);
   const std::size_t kk = std::min<std::size_t>(static_cast<std::size_t>(k), dist.size());
   std::partial_sort(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(kk), dist.end());
   Eigen::MatrixXd a(static_cast<Eigen::Index>(kk) + 1, 4);
@@ -93,16 +95,23 @@ BranchAssignment assign_branches(const std::vector<MapPoint>& points,
   const auto lines =
       constant_lines(points, static_cast<std::size_t>(std::max(options.min_line_points, 2)));
   for (const auto& line : lines) {
-    std::size_t best = line.front();
+    std::optional<std::size_t> best;  // the kink: the line's fastest solved lap
     for (std::size_t i : line)
-      if (points[i].lap_time_s < points[best].lap_time_s) best = i;
-    const double kink_j = points[best].fuel_j;
-    const double floor_s = points[best].lap_time_s + options.far_rising_cap_s;
+      if (!points[i].lower_bound && (!best || points[i].lap_time_s < points[*best].lap_time_s))
+        best = i;
+    if (!best) continue;  // bounds only: assigned below like points off a line
+    const double kink_j = points[*best].fuel_j;
+    const double floor_s = points[*best].lap_time_s + options.far_rising_cap_s;
     for (std::size_t i : line) {
       const double f = points[i].fuel_j;
       out.branch[i] = f <= kink_j ? Branch::kFalling : Branch::kRising;
       assigned[i] = true;
-      if (f > kink_j && options.far_rising_cap_s > 0.0 && points[i].lap_time_s > floor_s) {
+      if (points[i].lower_bound) {
+        out.far_floor_s[i] = options.far_rising_cap_s > 0.0
+                                 ? std::min(floor_s, points[i].lap_time_s)
+                                 : points[i].lap_time_s;
+        ++out.far;
+      } else if (f > kink_j && options.far_rising_cap_s > 0.0 && points[i].lap_time_s > floor_s) {
         out.far_floor_s[i] = floor_s;
         ++out.far;
       }
@@ -116,6 +125,12 @@ BranchAssignment assign_branches(const std::vector<MapPoint>& points,
     if (!(scale(d) > 0.0)) scale(d) = 1.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (assigned[i]) continue;
+    if (points[i].lower_bound) {  // a bound up a line without a solved lap: held above it
+      out.branch[i] = Branch::kRising;
+      out.far_floor_s[i] = points[i].lap_time_s;
+      ++out.far;
+      continue;
+    }
     const double slope = local_fuel_slope(points, i, options.neighbours, scale);
     out.branch[i] = slope < 0.0 ? Branch::kFalling : slope > 0.0 ? Branch::kRising : Branch::kBoth;
     ++out.by_slope;

@@ -8,6 +8,8 @@
 // it to N2, the point at the kink to both.
 // A line's point right of its kink more than BranchOptions::far_rising_cap_s slower than the
 // kink is *far*: its floor (kink lap time + cap) is what the fit holds the map at or above.
+// A lower-bound point (MapPoint::lower_bound, not solved) is always far: its floor is its bound,
+// or the kink + cap if that is lower; it never sets a line's kink.
 // Off a grid (a point whose (ΔE_b, m) line is too short): the sign of the local slope
 // dT/dΔE_f of a least-squares plane through the point's `neighbours` nearest neighbours
 // (distances in inputs scaled to their data range): < 0 -> N1, > 0 -> N2, 0 -> both.

@@ -13,7 +13,7 @@ BatteryCurvatureReport battery_curvature(const LapTimeMap& map, const std::vecto
   double b_lo = std::numeric_limits<double>::infinity();
   double b_hi = -b_lo;
   for (const MapPoint& p : points) {
-    if (!p.ok || !p.nominal) continue;
+    if (!p.is_lap() || !p.nominal) continue;
     b_lo = std::min(b_lo, p.battery_delta_j);
     b_hi = std::max(b_hi, p.battery_delta_j);
     if (p.fuel_j >= options.fuel_lo_j && p.fuel_j <= options.fuel_hi_j)

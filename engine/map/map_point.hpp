@@ -15,6 +15,12 @@ struct MapPoint {
   double lap_time_s = 0.0;       // T_lap from Problem 2
   bool nominal = true;           // true: solved without battery path bounds
   bool ok = true;                // false: infeasible or failed solve; excluded from the fit
+  // true: not solved; lap_time_s is a lower bound on its lap time (a map build's tangent bound
+  // of the rising branch beyond the far-rising cap, engine/lap/rising_tangent.hpp). The fit
+  // holds the map above it as it does a far rising point (engine/map/branches.hpp); nothing
+  // reads it as a lap time.
+  bool lower_bound = false;
+  bool is_lap() const { return ok && !lower_bound; }  // a solved lap the fit may fit
 };
 
 // The map's four inputs in the order used by gradients and Hessians.

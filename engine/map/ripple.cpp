@@ -16,7 +16,7 @@ RippleReport check_ripples(const NominalFunction& t_nom, const std::vector<MapPo
     throw InputError("ripple window", "needs lo_fraction < hi_fraction and >= 3 samples");
   std::vector<MapPoint> nominal;
   for (const MapPoint& p : points)
-    if (p.ok && p.nominal) nominal.push_back(p);
+    if (p.is_lap() && p.nominal) nominal.push_back(p);
   RippleReport report;
   for (const auto& line : constant_lines(nominal, std::max<std::size_t>(o.min_line_points, 3))) {
     const double db = nominal[line.front()].battery_delta_j;

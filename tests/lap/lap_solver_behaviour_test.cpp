@@ -9,6 +9,7 @@
 
 #include "engine/lap/battery_bounds.hpp"
 #include "engine/lap/lap_solver.hpp"
+#include "engine/lap/rising_tangent.hpp"
 #include "tests/lap/lap_fixtures.hpp"
 
 namespace pitwall {
@@ -295,6 +296,82 @@ TEST(RisingBranch, FarEndConvergesWithinTheMapBudget) {
   const LapSolution again = engine::solve_lap(bahrain(87e6), plain, &s.warm_start);
   ASSERT_TRUE(again.converged()) << again.reason;
   EXPECT_NEAR(again.lap_time_s, s.lap_time_s, 1e-3);  // the branch is flat: ~0.2 ms apart
+}
+
+// The tangent bound of the rising branch (engine/lap/rising_tangent.hpp): T_0 + slope (ΔE_f -
+// ΔE_f,0) with the slope capped at 1 / P_f,max, only up the line, only on the same line.
+TEST(RisingTangent, IsTheTangentWithItsSlopeCappedAtFullPowerTime) {
+  const double p_f_max = 1.2e6;  // 1 / P_f,max = 0.8333 s/MJ
+  EXPECT_NEAR(*engine::rising_tangent_s(97.0, 0.5e-6, 90e6, 92e6, p_f_max), 98.0, 1e-12);
+  EXPECT_NEAR(*engine::rising_tangent_s(97.0, 4.0e-6, 90e6, 92e6, p_f_max), 97.0 + 2.0 / 1.2,
+              1e-12);
+  EXPECT_NEAR(*engine::rising_tangent_s(97.0, -0.1e-6, 90e6, 92e6, p_f_max), 96.8, 1e-12);
+  EXPECT_FALSE(engine::rising_tangent_s(97.0, 0.5e-6, 90e6, 88e6, p_f_max));  // down the line
+  EXPECT_FALSE(engine::rising_tangent_s(97.0, 0.5e-6, 90e6, 92e6, 0.0));
+
+  engine::WarmStart w;
+  w.origin = {.valid = true,
+              .fuel_j = 90e6,
+              .battery_delta_j = -1e6,
+              .mass_kg = 790.0,
+              .battery_init_j = 2e6,
+              .battery_path_bounds = false,
+              .objective_s = 97.0,
+              .dt_dfuel_s_per_j = 0.5e-6};
+  LapProblem p = bahrain(92e6);
+  p.battery_delta_j = -1e6;
+  p.mass_kg = 790.0;
+  p.battery_init_j = 3e6;  // not used without the path bounds
+  EXPECT_NEAR(*engine::rising_tangent_s(w, p, p_f_max), 98.0, 1e-12);
+  LapProblem other_mass = p;
+  other_mass.mass_kg = 791.0;
+  EXPECT_FALSE(engine::rising_tangent_s(w, other_mass, p_f_max));
+  LapProblem other_charge = p;
+  other_charge.battery_delta_j = 0.0;
+  EXPECT_FALSE(engine::rising_tangent_s(w, other_charge, p_f_max));
+  LapProblem bounded = p;
+  bounded.variant.battery_path_bounds = true;
+  EXPECT_FALSE(engine::rising_tangent_s(w, bounded, p_f_max));
+  engine::WarmStart unsolved = w;
+  unsolved.origin.valid = false;
+  EXPECT_FALSE(engine::rising_tangent_s(unsolved, p, p_f_max));
+}
+
+// Up a line, the lap lies above the tangent of the lap below it (convexity, which the skip
+// relies on), and where it lies within LapRelaxation::regime_search_min_gap_s of it the
+// regime search is not made: it could gain at most the gap. Public car, 10 m, 86 -> 86.5 MJ
+// (`lap_bench --step-m 10 --max-iter 250 --chain 86,86.5 [--search-gap 0]`): 94.7347 s both
+// ways, 0.037 s above the tangent, 60 iterations instead of 204.
+TEST(RisingBranch, SkipsTheRegimeSearchNearTheTangentOfTheLapBelow) {
+  const LapSolution below = engine::solve_lap(bahrain(86e6));
+  ASSERT_TRUE(below.converged()) << below.reason;
+  ASSERT_TRUE(below.warm_start.origin.valid);
+  EXPECT_EQ(below.warm_start.origin.fuel_j, 86e6);
+  const double p_f_max = 100.0 / 3600.0 * lap_fixtures::kLhvJPerKg;  // (27)
+  const double tangent = *engine::rising_tangent_s(below.warm_start, bahrain(86.5e6), p_f_max);
+
+  const LapSolution near = engine::solve_lap(bahrain(86.5e6), {}, &below.warm_start);
+  engine::LapOptions always;
+  always.relaxation.regime_search_min_gap_s = 0.0;
+  const LapSolution searched = engine::solve_lap(bahrain(86.5e6), always, &below.warm_start);
+  ASSERT_TRUE(near.converged()) << near.reason;
+  ASSERT_TRUE(searched.converged()) << searched.reason;
+  // The search's trigger holds here: the lap prices fuel above full-power time.
+  EXPECT_GT(searched.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
+  EXPECT_EQ(searched.diagnostics.regime_candidates, 2);
+  EXPECT_EQ(near.diagnostics.regime_candidates, 1);
+  const double gap = near.diagnostics.rising_tangent_gap_s;
+  ASSERT_TRUE(std::isfinite(gap));
+  EXPECT_NEAR(gap, near.warm_start.origin.objective_s - tangent, 1e-9);
+  EXPECT_GE(gap, -1e-3);  // above the tangent
+  EXPECT_LE(gap, engine::LapRelaxation{}.regime_search_min_gap_s);
+  // What the search found is no better than the lap kept, by more than the gap.
+  EXPECT_GE(searched.lap_time_s, near.lap_time_s - gap);
+  EXPECT_GE(searched.lap_time_s, tangent - 1e-3);
+  EXPECT_LT(near.diagnostics.iterations, searched.diagnostics.iterations);
+  // Without a warm start from the same line there is no tangent: the search decides alone.
+  const LapSolution cold = engine::solve_lap(bahrain(86.5e6));
+  EXPECT_TRUE(std::isnan(cold.diagnostics.rising_tangent_gap_s));
 }
 
 // Further up, the NLP has families of local minima seconds apart, and the brake regimes phase 2

@@ -77,6 +77,37 @@ TEST(Branches, FarRisingPointsGetTheirKinkPlusTheCapAsFloor) {
   for (std::size_t i = 0; i < line.size(); ++i) EXPECT_FALSE(is_far(none, i)) << i;
 }
 
+// A lower bound (a map build's unsolved point beyond the far-rising cap, MapPoint::lower_bound)
+// is a floor, never data: it cannot be a line's kink, even when it is the lowest number on the
+// line, and it is held at its bound or at the kink + cap, whichever is lower.
+TEST(Branches, LowerBoundPointsAreFloorsNeverTheKink) {
+  std::vector<MapPoint> line;
+  const double t[6] = {105.0, 100.0, 99.0, 98.0, 99.0, 100.5};
+  for (int i = 0; i < 6; ++i) line.push_back({70e6 + 1e6 * i, 0.0, 750.0, 0.0, t[i], true, true});
+  MapPoint low{77e6, 0.0, 750.0, 0.0, 90.0, true, true};  // a bound below the kink's lap
+  low.lower_bound = true;
+  MapPoint high{78e6, 0.0, 750.0, 0.0, 104.0, true, true};
+  high.lower_bound = true;
+  line.push_back(low);
+  line.push_back(high);
+  BranchOptions o;
+  const BranchAssignment a = assign_branches(line, o);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_FALSE(is_far(a, i)) << i;  // kink still 73 MJ
+  EXPECT_EQ(a.branch[3], Branch::kFalling);
+  EXPECT_EQ(a.far, 2u);
+  EXPECT_EQ(a.far_floor_s[6], 90.0);
+  EXPECT_EQ(a.far_floor_s[7], 98.0 + o.far_rising_cap_s);
+  EXPECT_EQ(a.branch[7], Branch::kRising);
+  o.far_rising_cap_s = 0.0;  // no cap: bounds are still floors, at their bound
+  const BranchAssignment none = assign_branches(line, o);
+  EXPECT_EQ(none.far, 2u);
+  EXPECT_EQ(none.far_floor_s[7], 104.0);
+  // Off any line (too short to have a kink) a bound is a rising floor at its bound.
+  const BranchAssignment alone = assign_branches({high}, BranchOptions{});
+  EXPECT_EQ(alone.branch[0], Branch::kRising);
+  EXPECT_EQ(alone.far_floor_s[0], 104.0);
+}
+
 TEST(Branches, ScatteredPointsUseTheLocalSlope) {
   FitRng rng(11);
   std::vector<MapPoint> pts;

@@ -198,6 +198,13 @@ TEST_F(MapBuildTest, InputsMakeTheRegimeSearchAndRecordIt) {
   auto before = in.inputs.at("options");
   before.erase("regime_search_weight_s");
   EXPECT_EQ(lap_options_from_json(before, "t").relaxation.regime_search_weight_s, 0.0);
+  // Likewise the search's skip near the tangent of the lap below (regime_search_min_gap_s):
+  // recorded, and absent in inputs written before it existed, which always searched.
+  ASSERT_GT(single.relaxation.regime_search_min_gap_s, 0.0);
+  EXPECT_EQ(in.inputs.at("options").at("regime_search_min_gap_s").get<double>(),
+            single.relaxation.regime_search_min_gap_s);
+  before.erase("regime_search_min_gap_s");
+  EXPECT_EQ(lap_options_from_json(before, "t").relaxation.regime_search_min_gap_s, 0.0);
 }
 
 TEST(RisingBranchStop, SkipsTheLineOnlyAfterAFailurePastTheKink) {
@@ -255,6 +262,44 @@ TEST(RisingBranchStop, SkipsTheLineAfterAPointBeyondTheFarRisingCap) {
   off.observe(90e6, lap(97.0));
   off.observe(96e6, lap(140.0));
   EXPECT_TRUE(off.skip_reason().empty());
+}
+
+// A point need not be solved when the tangent of the line's last lap (engine/lap/
+// rising_tangent.hpp) already lies beyond the cap: it is stored with that bound, and the rest of
+// the line is skipped.
+TEST(RisingBranchStop, BoundsAPointWhoseTangentLiesBeyondTheCap) {
+  using engine::LapStatus;
+  auto lap = [](double t_s, double dt_dfuel_s_per_mj) {
+    engine::LapSolution s = outcome(LapStatus::kOptimal, dt_dfuel_s_per_mj);
+    s.lap_time_s = t_s;
+    return s;
+  };
+  const double p_f_max = 1.2e6;  // slopes capped at 0.8333 s/MJ
+  RisingBranchStop stop(3.0, p_f_max);
+  EXPECT_FALSE(stop.far_bound_s(88e6));  // nothing solved yet
+  stop.observe(90e6, lap(97.0, 0.0));
+  stop.observe(94e6, lap(99.0, 0.6));
+  EXPECT_FALSE(stop.far_bound_s(95e6));  // 99.6 s: within the cap, solve it
+  EXPECT_TRUE(stop.skip_reason().empty());
+  const auto bound = stop.far_bound_s(96e6);  // 99.0 + 0.6 x 2 = 100.2 s > 97 + 3 s
+  ASSERT_TRUE(bound);
+  EXPECT_NEAR(*bound, 100.2, 1e-9);
+  const std::string why = stop.bound_reason();
+  EXPECT_NE(why.find("at least 100.200 s"), std::string::npos) << why;
+  EXPECT_NE(why.find("94.000 MJ"), std::string::npos) << why;
+  EXPECT_FALSE(stop.skip_reason().empty());  // the rest of the line is skipped
+  EXPECT_FALSE(stop.far_bound_s(98e6));      // and not bounded again
+
+  RisingBranchStop steep(3.0, p_f_max);  // a price above 1 / P_f,max counts as 1 / P_f,max
+  steep.observe(90e6, lap(97.0, 0.0));
+  steep.observe(94e6, lap(99.0, 5.0));
+  EXPECT_FALSE(steep.far_bound_s(95e6));  // 99.83 s, not 104 s
+  EXPECT_NEAR(*steep.far_bound_s(96e6), 99.0 + 2.0 / 1.2, 1e-9);
+
+  RisingBranchStop off(0.0, p_f_max);  // no cap: no bounds
+  off.observe(90e6, lap(97.0, 0.0));
+  off.observe(94e6, lap(99.0, 5.0));
+  EXPECT_FALSE(off.far_bound_s(100e6));
 }
 
 TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {
