@@ -404,6 +404,7 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     if (const auto tangent = rising_tangent_s(*warm, problem, limits.fuel_power_max_w))
       sol.diagnostics.rising_tangent_gap_s = phase.result.objective - *tangent;
   }
+  bool search_won = false;  // then its note says what the lap is
   const bool near_tangent =
       !std::isnan(sol.diagnostics.rising_tangent_gap_s) &&
       sol.diagnostics.rising_tangent_gap_s <= options.relaxation.regime_search_min_gap_s;
@@ -441,6 +442,7 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
                         "far up the rising branch of Fig. 8: phase 2 failed with the plain brake "
                         "regimes and converged with those of a smooth lap (docs/lap-solver.md)");
         sol.warnings.push_back(note);
+        search_won = true;
         phase = std::move(other);
         regime = check.regime;
         sol.diagnostics.brake_phases = 2;
@@ -468,6 +470,32 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   } else {
     lap::postprocess(problem, car, data, *phase.nlp, phase.result, sol);
     sol.warm_start.brake_regime = regime;
+    // Far up the rising branch a converged lap is one of several local minima seconds apart
+    // (docs/lap-solver.md, "Rising branch: the regimes decide"): say which, and what was tried.
+    const double full_power_price = 1.0 / limits.fuel_power_max_w;  // s/J
+    if (sol.converged() && !regime.empty() && !search_won &&
+        sol.sensitivities.dt_dfuel_s_per_j > full_power_price) {
+      char note[400];
+      const int head = std::snprintf(
+          note, sizeof note,
+          "far up the rising branch of Fig. 8 (dT/dΔE_f = %.2f s/MJ, above 1 / P_f,max = "
+          "%.2f s/MJ): the NLP's local minima lie seconds apart here, and this lap is one of "
+          "them, an upper bound on the fastest; ",
+          sol.sensitivities.dt_dfuel_s_per_j * 1e6, full_power_price * 1e6);
+      const std::size_t at = std::min(static_cast<std::size_t>(std::max(head, 0)), sizeof note - 1);
+      if (near_tangent)
+        std::snprintf(note + at, sizeof note - at,
+                      "it lies %.3f s above the tangent bound of the lap it was warm-started "
+                      "from, so the regime search was not made (docs/lap-solver.md)",
+                      sol.diagnostics.rising_tangent_gap_s);
+      else if (sol.diagnostics.regime_candidates == 2)
+        std::snprintf(note + at, sizeof note - at,
+                      "the brake regimes of a smooth lap gave no faster one (docs/lap-solver.md)");
+      else
+        std::snprintf(note + at, sizeof note - at,
+                      "the regime search is off (relaxation.regime_search_weight_s = 0)");
+      sol.warnings.push_back(note);
+    }
     if (sol.converged())
       sol.warm_start.origin = {.valid = true,
                                .fuel_j = problem.fuel_j,

@@ -369,6 +369,12 @@ TEST(RisingBranch, SkipsTheRegimeSearchNearTheTangentOfTheLapBelow) {
   EXPECT_GE(searched.lap_time_s, near.lap_time_s - gap);
   EXPECT_GE(searched.lap_time_s, tangent - 1e-3);
   EXPECT_LT(near.diagnostics.iterations, searched.diagnostics.iterations);
+  // Either way the lap says it is one local minimum of several, and why no search was made.
+  ASSERT_EQ(near.warnings.size(), 1u);
+  EXPECT_NE(near.warnings[0].find("upper bound on the fastest"), std::string::npos);
+  EXPECT_NE(near.warnings[0].find("tangent bound"), std::string::npos) << near.warnings[0];
+  ASSERT_FALSE(searched.warnings.empty());
+  EXPECT_NE(searched.warnings.back().find("local minima"), std::string::npos);
   // Without a warm start from the same line there is no tangent: the search decides alone.
   const LapSolution cold = engine::solve_lap(bahrain(86.5e6));
   EXPECT_TRUE(std::isnan(cold.diagnostics.rising_tangent_gap_s));
@@ -391,6 +397,12 @@ TEST(RisingBranch, TriesTheRegimesOfASmoothLapWhereFuelCostsMoreThanFullPowerTim
   EXPECT_GT(plain.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
   EXPECT_EQ(plain.diagnostics.regime_candidates, 1);
   EXPECT_EQ(s.diagnostics.regime_candidates, 2);
+  // Both say the lap is one of several local minima; the plain one that it searched nothing.
+  ASSERT_FALSE(plain.warnings.empty());
+  EXPECT_NE(plain.warnings.back().find("regime search is off"), std::string::npos)
+      << plain.warnings.back();
+  ASSERT_FALSE(s.warnings.empty());
+  EXPECT_NE(s.warnings.back().find("local minima lie seconds apart"), std::string::npos);
   EXPECT_LT(s.lap_time_s, plain.lap_time_s - 0.5);
   // The same problem, solved exactly: energy rows closed, (54) and (55) hold.
   EXPECT_NEAR(s.energy.fuel_j, 88e6, 1e3);
@@ -408,6 +420,8 @@ TEST(RisingBranch, TriesTheRegimesOfASmoothLapWhereFuelCostsMoreThanFullPowerTim
   EXPECT_GT(near_kink.sensitivities.dt_dfuel_s_per_j, 0.0);
   EXPECT_LT(near_kink.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
   EXPECT_EQ(near_kink.diagnostics.regime_candidates, 1);
+  for (const auto& w : near_kink.warnings)
+    EXPECT_EQ(w.find("local minima"), std::string::npos) << w;
 }
 
 }  // namespace
