@@ -48,13 +48,11 @@ storage::MapPointRecord record_of(const GridPoint& p) {
   return r;
 }
 
-// A stored answer, not a failure: a converged solve, or a lower bound beyond the far-rising cap
-// (api/rising_branch_stop.hpp).
-bool is_answer(const std::string& status) {
+}  // namespace
+
+bool is_answered(const std::string& status) {
   return status == "optimal" || status == "acceptable" || status == kFarRisingBoundStatus;
 }
-
-}  // namespace
 
 Shard parse_shard(const std::string& text, const std::string& field) {
   const auto slash = text.find('/');
@@ -187,7 +185,7 @@ Report build_map_points(const MapBuildRequest& request,
     if (!unsolved.empty()) pending.push_back(std::move(unsolved));
   }
   for (const auto& r : store.points()) {
-    if (!is_answer(r.status) && r.status != "inadmissible") ++prog.failed;
+    if (!is_answered(r.status) && r.status != "inadmissible") ++prog.failed;
   }
 
   std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
@@ -244,7 +242,7 @@ Report build_map_points(const MapBuildRequest& request,
             store.put(r);
             ++finished[line.task];
             ++prog.done;
-            if (!is_answer(r.status)) ++prog.failed;
+            if (!is_answered(r.status)) ++prog.failed;
             report_progress();
           } else if (type == "error") {
             broken[line.task] = msg.value("message", std::string("worker error"));

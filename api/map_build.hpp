@@ -57,6 +57,11 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& inputs);
 // from them (api/rising_branch_stop.hpp): it skips what this fit would only floor.
 engine::MapFitOptions build_fit_options();
 
+// Whether a stored point's status answers it: a converged solve, or a lower bound beyond the
+// far-rising cap (api/rising_branch_stop.hpp). Everything else is a failure or was not solved;
+// the build counts those as failed, and the fit leaves them out.
+bool is_answered(const std::string& status);
+
 struct MapBuildRequest {
   MapInputs inputs;
   std::size_t jobs = 0;  // worker processes; 0: one per core

@@ -55,9 +55,8 @@ engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
   p.mass_kg = r.mass_kg;
   p.battery_init_j = r.battery_init_j;
   p.nominal = r.dataset == "nominal";
-  p.lower_bound = r.status == kFarRisingBoundStatus && r.lap_time_s.has_value();
-  p.ok = ((r.status == "optimal" || r.status == "acceptable") && r.lap_time_s.has_value()) ||
-         p.lower_bound;
+  p.ok = is_answered(r.status) && r.lap_time_s.has_value();
+  p.lower_bound = p.ok && r.status == kFarRisingBoundStatus;
   p.lap_time_s = p.ok ? *r.lap_time_s : 0.0;
   return p;
 }

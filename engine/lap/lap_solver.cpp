@@ -475,25 +475,26 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     const double full_power_price = 1.0 / limits.fuel_power_max_w;  // s/J
     if (sol.converged() && !regime.empty() && !search_won &&
         sol.sensitivities.dt_dfuel_s_per_j > full_power_price) {
-      char note[400];
-      const int head = std::snprintf(
-          note, sizeof note,
-          "far up the rising branch of Fig. 8 (dT/dΔE_f = %.2f s/MJ, above 1 / P_f,max = "
-          "%.2f s/MJ): the NLP's local minima lie seconds apart here, and this lap is one of "
-          "them, an upper bound on the fastest; ",
-          sol.sensitivities.dt_dfuel_s_per_j * 1e6, full_power_price * 1e6);
-      const std::size_t at = std::min(static_cast<std::size_t>(std::max(head, 0)), sizeof note - 1);
+      char what[200];
       if (near_tangent)
-        std::snprintf(note + at, sizeof note - at,
+        std::snprintf(what, sizeof what,
                       "it lies %.3f s above the tangent bound of the lap it was warm-started "
-                      "from, so the regime search was not made (docs/lap-solver.md)",
+                      "from, so the regime search was not made",
                       sol.diagnostics.rising_tangent_gap_s);
-      else if (sol.diagnostics.regime_candidates == 2)
-        std::snprintf(note + at, sizeof note - at,
-                      "the brake regimes of a smooth lap gave no faster one (docs/lap-solver.md)");
       else
-        std::snprintf(note + at, sizeof note - at,
-                      "the regime search is off (relaxation.regime_search_weight_s = 0)");
+        std::snprintf(what, sizeof what, "%s",
+                      search_weight_s <= 0.0
+                          ? "the regime search is off (relaxation.regime_search_weight_s = 0)"
+                      : sol.diagnostics.regime_candidates == 2
+                          ? "the brake regimes of a smooth lap gave no faster one"
+                          : "the regime search's smooth lap did not converge, so only the plain "
+                            "regimes were tried");
+      char note[480];
+      std::snprintf(note, sizeof note,
+                    "far up the rising branch of Fig. 8 (dT/dΔE_f = %.2f s/MJ, above 1 / P_f,max "
+                    "= %.2f s/MJ): the NLP's local minima lie seconds apart here, and this lap is "
+                    "one of them, an upper bound on the fastest; %s (docs/lap-solver.md)",
+                    sol.sensitivities.dt_dfuel_s_per_j * 1e6, full_power_price * 1e6, what);
       sol.warnings.push_back(note);
     }
     if (sol.converged())
