@@ -86,6 +86,10 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
   engine::Car car;
   car.name = top.text("name");
   top.optional_text("description");
+  if (const json* p = top.member("provenance"); p != nullptr && !p->is_object()) {
+    top.problem("provenance", "must be a JSON object, not " + std::string(p->type_name()),
+                "an object (where the car's values came from), or no provenance key");
+  }
   car.mass_car_kg = top.number("mass_car_kg", Range::positive(5000.0));
   car.mass_nominal_kg = top.number("mass_nominal_kg", Range::positive(10000.0));
   car.fuel_tank_capacity_kg = top.number("fuel_tank_capacity_kg", Range::non_negative(500.0));
@@ -220,6 +224,18 @@ json to_json(const engine::Car& car) {
                                       {"alpha_per_w", car.alpha_h_per_w}}
                                : json(nullptr);
   return out;
+}
+
+json to_json(const engine::Car& car, const json& provenance) {
+  json out = to_json(car);
+  if (!provenance.is_null()) out["provenance"] = provenance;
+  return out;
+}
+
+json car_provenance(const json& car_document) {
+  if (!car_document.is_object()) return nullptr;
+  const auto it = car_document.find("provenance");
+  return it != car_document.end() && it->is_object() ? *it : json(nullptr);
 }
 
 // ---- Regulations.

@@ -25,6 +25,12 @@ engine::Car car_from_json(const nlohmann::json& doc, const std::string& source);
 engine::Regulations regulations_from_json(const nlohmann::json& doc, const std::string& source);
 // The file formats again (to_json then from_json gives back the same values).
 nlohmann::json to_json(const engine::Car& car);
+// A car file may carry a `provenance` object (where its values came from: `pitwall car fit`
+// writes the telemetry, line, conditions and fit it was identified by). engine::Car has no place
+// for it, so the loader only checks it is an object, and these keep it: the car document with
+// `provenance` (null: none), and the provenance of a car document (null when it has none).
+nlohmann::json to_json(const engine::Car& car, const nlohmann::json& provenance);
+nlohmann::json car_provenance(const nlohmann::json& car_document);
 nlohmann::json to_json(const engine::Regulations& rules);
 
 // A built-in name ("f1-2021") or a path to a JSON file (anything with a '/' or ending in

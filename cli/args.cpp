@@ -61,6 +61,7 @@ Args Args::parse(const CommandSpec& spec, const std::vector<std::string>& argv) 
     } else {
       throw engine::InputError("--" + name, "needs a value", flag->placeholder);
     }
+    args.all_values_[name].push_back(args.values_[name]);
   }
   if (const auto f = args.get("format"); f && *f != "table" && *f != "json" && *f != "csv") {
     throw engine::InputError("--format", "unknown format '" + *f + "'", "table, json or csv");
@@ -72,6 +73,11 @@ std::optional<std::string> Args::get(const std::string& flag) const {
   const auto it = values_.find(flag);
   if (it == values_.end()) return std::nullopt;
   return it->second;
+}
+
+std::vector<std::string> Args::all(const std::string& flag) const {
+  const auto it = all_values_.find(flag);
+  return it == all_values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 std::string Args::get_or(const std::string& flag, const std::string& fallback) const {

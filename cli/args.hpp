@@ -32,7 +32,9 @@ class Args {
 
   bool help() const { return help_; }
   bool has(const std::string& flag) const { return values_.count(flag) != 0; }
-  std::optional<std::string> get(const std::string& flag) const;
+  std::optional<std::string> get(const std::string& flag) const;  // the last if repeated
+  // Every value of a flag given more than once (e.g. --telemetry A --telemetry B), in order.
+  std::vector<std::string> all(const std::string& flag) const;
   std::string get_or(const std::string& flag, const std::string& fallback) const;
   // Numeric flags: the value must parse completely and be finite, else InputError.
   std::optional<double> number(const std::string& flag) const;
@@ -42,6 +44,7 @@ class Args {
  private:
   bool help_ = false;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
   std::vector<std::string> positionals_;
 };
 
