@@ -189,12 +189,17 @@ json lap_summary_to_json(const engine::LapSolution& s) {
              {"warm_started", d.warm_started},
              {"max_constraint_violation", d.max_constraint_violation},
              {"complementarity_max_w", d.complementarity_max_w},
-             {"fuel_residual_j", d.fuel_residual_j},
+             // NaN for the free-fuel lap: no allocation (36) to meet.
+             {"fuel_residual_j",
+              std::isfinite(d.fuel_residual_j) ? json(d.fuel_residual_j) : json(nullptr)},
              {"battery_residual_j", d.battery_residual_j},
              {"max_grip_usage", d.max_grip_usage}}}};
   out["lap_time_s"] = s.converged() ? json(s.lap_time_s) : json(nullptr);
   if (s.sensitivities.valid) {
-    out["sensitivities"] = {{"dt_dfuel_s_per_mj", s.sensitivities.dt_dfuel_s_per_j * 1e6},
+    // Without (36) (the free-fuel lap) there is no allocation to differentiate by: null.
+    out["sensitivities"] = {{"dt_dfuel_s_per_mj", s.sensitivities.fuel_priced
+                                                      ? json(s.sensitivities.dt_dfuel_s_per_j * 1e6)
+                                                      : json(nullptr)},
                             {"dt_dbattery_s_per_mj", s.sensitivities.dt_dbattery_s_per_j * 1e6},
                             {"dt_dmass_s_per_kg", s.sensitivities.dt_dmass_s_per_kg}};
   } else {

@@ -71,7 +71,7 @@ Inputs load_inputs(const LapRequest& req) {
     auto nlp_only = [&](bool given, const std::string& field) {
       if (given) problems.push_back({field, "applies to the nlp method only", "--method nlp"});
     };
-    nlp_only(req.fuel_mj.has_value(), req.fields.fuel_mj);
+    nlp_only(req.fuel_mj.has_value() || req.fuel_free, req.fields.fuel_mj);
     nlp_only(req.battery_mj.has_value(), req.fields.battery_mj);
     nlp_only(req.battery_init_mj.has_value(), req.fields.battery_init_mj);
     nlp_only(req.variant != "nominal", req.fields.variant);
@@ -313,7 +313,7 @@ json summary_json(const engine::LapSolution& s, const engine::Car& car,
 }
 
 json parameters_json(const engine::LapProblem& p, const json& sources) {
-  return {{"fuel_mj", p.fuel_j * kMjPerJ},
+  return {{"fuel_mj", p.model.fuel_energy ? json(p.fuel_j * kMjPerJ) : json(kFreeFuel)},
           {"battery_mj", p.battery_delta_j * kMjPerJ},
           {"mass_kg", p.mass_kg},
           {"battery_init_mj", p.battery_init_j * kMjPerJ},
@@ -336,7 +336,7 @@ std::vector<json> summary_column(const engine::LapSolution& s, const json& summa
           d.iterations,
           d.wall_time_s,
           d.evaluation_time_s,
-          p.fuel_j * kMjPerJ,
+          p.model.fuel_energy ? json(p.fuel_j * kMjPerJ) : json(kFreeFuelLabel),
           p.battery_delta_j * kMjPerJ,
           p.mass_kg,
           p.battery_init_j * kMjPerJ,
@@ -351,7 +351,7 @@ std::vector<json> summary_column(const engine::LapSolution& s, const json& summa
           sens_value("dt_dmass_s_per_kg"),
           summary["top_speed_kph"],
           summary["lift_and_coast_m"],
-          d.fuel_residual_j,
+          summary["diagnostics"]["fuel_residual_j"],
           d.battery_residual_j,
           d.max_constraint_violation,
           d.complementarity_max_w,
@@ -449,7 +449,14 @@ Report run_nlp(const LapRequest& req) {
       notes.push_back(who + std::string(engine::to_string(s.status)) + ": " + s.reason);
     for (const auto& w : s.warnings) notes.push_back(who + "warning: " + w);
   };
+  auto add_free_fuel_note = [&](const engine::LapSolution& s, const engine::LapProblem& q,
+                                const std::string& who) {
+    if (q.model.fuel_energy || !s.converged()) return;
+    notes.push_back(who + "free fuel: the lap burns " + fmt(s.energy.fuel_j * kMjPerJ, "%.3f") +
+                    " MJ (" + fmt(s.energy.fuel_j / q.car.h_lhv_j_per_kg, "%.3f") + " kg)");
+  };
   add_solution_notes(main, other ? "lap: " : "");
+  add_free_fuel_note(main, p, other ? "lap: " : "");
 
   Table table{"summary: " + p.track.name + ", " + p.car.name + ", " + p.rules.name + " (nlp, " +
                   variant_name(p.variant) + ")",
@@ -472,6 +479,7 @@ Report run_nlp(const LapRequest& req) {
     for (std::size_t r = 0; r < col.size(); ++r) table.rows[r].push_back(col[r]);
     table.rows.push_back({"delta_lap_time_s", nullptr, c["delta_lap_time_s"]});
     add_solution_notes(*other, "compare: ");
+    add_free_fuel_note(*other, *lap.compare, "compare: ");
   }
   report.tables.push_back(std::move(table));
   report.tables.push_back(std::move(corner_table));
@@ -551,7 +559,7 @@ ResolvedLap resolve_lap(const LapRequest& req) {
   ResolvedLap out;
   out.nominal = nominal_lap(in.car, in.rules, laps.value_or(0));
   const NominalLap& nom = out.nominal;
-  const bool fuel_needed = !req.fuel_mj;
+  const bool fuel_needed = !req.fuel_mj && !req.fuel_free;
   if (fuel_needed && !laps) {
     throw InputError(req.fields.laps,
                      "track '" + track.name +
@@ -575,13 +583,19 @@ ResolvedLap resolve_lap(const LapRequest& req) {
       return v ? *v * scale : fallback;
     };
     p.fuel_j = pick(given.fuel_mj, base ? base->fuel_j : nom.fuel_j, 1e6, "fuel_mj");
+    // The free-fuel lap drops (36); a lap given no fuel takes its base's mode (a compare lap
+    // the main lap's, free or fixed), a lap given a number has (36).
+    p.model.fuel_energy =
+        given.fuel_mj || (!given.fuel_free && (base == nullptr || base->model.fuel_energy));
+    if (given.fuel_free) sources["fuel_mj"] = "requested";
+    if (!p.model.fuel_energy) p.fuel_j = 0.0;
     p.battery_delta_j = pick(given.battery_mj, base ? base->battery_delta_j : nom.battery_delta_j,
                              1e6, "battery_mj");
     p.mass_kg = pick(given.mass_kg, base ? base->mass_kg : nom.mass_kg, 1.0, "mass_kg");
     p.battery_init_j = pick(given.battery_init_mj, base ? base->battery_init_j : nom.battery_init_j,
                             1e6, "battery_init_mj");
     const Range fuel{0.0, kFuelMaxMj, true, false};
-    if (!(std::isfinite(p.fuel_j) && fuel.contains(p.fuel_j * kMjPerJ)))
+    if (p.model.fuel_energy && !(std::isfinite(p.fuel_j) && fuel.contains(p.fuel_j * kMjPerJ)))
       problems.push_back({f_fuel, "is " + fmt(p.fuel_j * kMjPerJ) + " MJ", fuel.text("fuel_mj")});
     const Range batt{-window_mj, window_mj, false, false};
     if (!(std::isfinite(p.battery_delta_j) && batt.contains(p.battery_delta_j * kMjPerJ)))
@@ -604,8 +618,9 @@ ResolvedLap resolve_lap(const LapRequest& req) {
   p.rules = in.rules;
   p.variant = variant;
   const json sources = set_parameters(
-      p, LapParameters{req.fuel_mj, req.battery_mj, req.mass_kg, req.battery_init_mj}, nullptr,
-      "nominal", req.fields.fuel_mj, req.fields.battery_mj, req.fields.mass_kg,
+      p,
+      LapParameters{req.fuel_mj, req.battery_mj, req.mass_kg, req.battery_init_mj, req.fuel_free},
+      nullptr, "nominal", req.fields.fuel_mj, req.fields.battery_mj, req.fields.mass_kg,
       req.fields.battery_init_mj);
   out.parameters = parameters_json(p, sources);
   if (req.compare) {
@@ -620,10 +635,21 @@ ResolvedLap resolve_lap(const LapRequest& req) {
   if (!problems.empty()) throw InputError(std::move(problems));
 
   if (req.time_limit_s) out.options.max_cpu_time_s = *req.time_limit_s;
-  if (!req.fuel_mj) {
+  if (fuel_needed) {
     out.notes.push_back("fuel allocation " + fmt(p.fuel_j * kMjPerJ, "%.3f") + " MJ = " +
                         race_fuel_text(nom) + " x " + fmt(in.car.h_lhv_j_per_kg * kMjPerJ) +
                         " MJ/kg / " + std::to_string(nom.race_laps) + " laps");
+  }
+  if (!p.model.fuel_energy || (out.compare && !out.compare->model.fuel_energy)) {
+    // The free-fuel lap (docs/lap-solver.md, "The free-fuel lap").
+    const double p_f_max_w = engine::fuel_power_max_w(in.rules, in.car.h_lhv_j_per_kg);
+    out.notes.push_back(
+        std::string(p.model.fuel_energy ? "compare lap: " : "") +
+        "fuel free: the fuel allocation (36) E_f(S) = Delta E_f is dropped and only the fuel-flow "
+        "limit (27) P_f <= " +
+        fmt(p_f_max_w * kKwPerW, "%.1f") +
+        " kW binds; energy.fuel_mj is the fuel the lap burns, and dT/dDelta E_f does not apply "
+        "(null: there is no allocation to change)");
   }
   if (!req.mass_kg) {
     out.notes.push_back("mass " + fmt(p.mass_kg) + " kg = car " + fmt(in.car.mass_car_kg) +
@@ -716,7 +742,26 @@ LapRequest lap_request_from_json(const json& body, const std::string& source) {
     return f.optional_number(key, range);
   };
   req.mass_kg = nullable(top, "mass_kg", Range::positive(5000.0));
-  req.fuel_mj = nullable(top, "fuel_mj", {0.0, kFuelMaxMj, true, false});
+  // A fuel allocation in MJ, or "free" for the free-fuel lap (only the flow limit (27) binds).
+  const Range fuel_range{0.0, kFuelMaxMj, true, false};
+  auto fuel = [&](JsonFields& f, std::optional<double>& mj, bool& free) {
+    const json* m = f.member("fuel_mj");
+    if (m != nullptr && m->is_string()) {
+      if (m->get<std::string>() == kFreeFuel)
+        free = true;
+      else
+        f.problem("fuel_mj", "is \"" + m->get<std::string>() + "\"",
+                  fuel_range.text("fuel_mj") + ", or \"free\"");
+      return;
+    }
+    if (m != nullptr && !m->is_null() && !m->is_number()) {
+      f.problem("fuel_mj", "must be a number or \"free\", not " + std::string(m->type_name()),
+                fuel_range.text("fuel_mj") + ", or \"free\"");
+      return;
+    }
+    mj = nullable(f, "fuel_mj", fuel_range);
+  };
+  fuel(top, req.fuel_mj, req.fuel_free);
   req.battery_mj = nullable(top, "battery_mj", Range::closed(-100.0, 100.0));
   req.battery_init_mj = nullable(top, "battery_init_mj", Range::closed(0.0, 100.0));
   if (auto v = top.optional_text("variant")) req.variant = *v;
@@ -732,7 +777,7 @@ LapRequest lap_request_from_json(const json& body, const std::string& source) {
     JsonFields cf = top.object("compare");
     if (cf.valid()) {
       LapParameters cp;
-      cp.fuel_mj = nullable(cf, "fuel_mj", {0.0, kFuelMaxMj, true, false});
+      fuel(cf, cp.fuel_mj, cp.fuel_free);
       cp.battery_mj = nullable(cf, "battery_mj", Range::closed(-100.0, 100.0));
       cp.mass_kg = nullable(cf, "mass_kg", Range::positive(5000.0));
       cf.finish();

@@ -8,16 +8,18 @@
 //
 // Report document, nlp (keys carry units; SI in trajectories, MJ / kW in summaries):
 //   method, track {name, length_m, step_m, samples}, car, regulations, variant,
-//   parameters {fuel_mj, battery_mj, mass_kg, battery_init_mj, sources {each: "nominal" or
-//     "requested"}}, nominal {race_laps, race_fuel_kg, fuel_mj, battery_mj, mass_kg,
-//     battery_init_mj},
+//   parameters {fuel_mj (a number, or "free" for the free-fuel lap), battery_mj, mass_kg,
+//     battery_init_mj, sources {each: "nominal" or "requested"}}, nominal {race_laps, race_fuel_kg,
+//     fuel_mj, battery_mj, mass_kg, battery_init_mj},
 //   converged, status, reason, warnings, lap_time_s (null unless converged),
 //   top_speed_kph, average_speed_kph, lift_and_coast_m (lift_and_coast_m below),
 //   energy {fuel_mj, fuel_kg, es_to_k_mj, k_to_es_mj, mgu_h_mj, aux_mj, battery_delta_mj},
-//   sensitivities {dt_dfuel_s_per_mj, dt_dbattery_s_per_mj, dt_dmass_s_per_kg} | null,
+//   sensitivities {dt_dfuel_s_per_mj (null for the free-fuel lap), dt_dbattery_s_per_mj,
+//     dt_dmass_s_per_kg} | null,
 //   diagnostics {iterations, wall_time_s, ipopt_time_s, evaluation_time_s, variables,
 //     constraints, warm_started, max_constraint_violation, complementarity_max_w,
-//     mgu_k_split_max_w, penalty_s, fuel_residual_j, battery_residual_j, max_grip_usage},
+//     mgu_k_split_max_w, penalty_s, fuel_residual_j (null for the free-fuel lap),
+//     battery_residual_j, max_grip_usage},
 //   corners [{number, s_m, v_mps, v_kph}]   (apexes: local speed minima),
 //   trajectory {s_m, t_s, v_mps, p_f_w, p_e_w, p_k_w, p_h_w, p_b_w, e_f_j, e_b_j,
 //     p_brake_front_w, p_brake_rear_w, r_wg, brake_balance_slack_w, grip_traction,
@@ -96,6 +98,7 @@ struct LapParameters {
   std::optional<double> battery_mj;       // Delta E_b, > 0 charges the store
   std::optional<double> mass_kg;          // car, driver and fuel
   std::optional<double> battery_init_mj;  // E_b,init (matters with battery path bounds)
+  bool fuel_free = false;                 // no Delta E_f: the free-fuel lap (fuel_mj unset)
 };
 
 struct LapRequest {
@@ -105,7 +108,10 @@ struct LapRequest {
   std::string method = "nlp";  // nlp | qss
   double step_m = 5.0;         // sample spacing along the racing line
   // The lap's parameters (nlp: all four; qss: mass only); omitted: nominal (nominal_lap).
-  std::optional<double> fuel_mj;          // Delta E_f
+  std::optional<double> fuel_mj;  // Delta E_f
+  // The free-fuel lap ("fuel_mj": "free", --fuel-mj free; fuel_mj unset): (36) dropped, only
+  // the fuel-flow limit (27) bounds the fuel, and the lap burns what makes it fastest.
+  bool fuel_free = false;
   std::optional<double> battery_mj;       // Delta E_b, > 0 charges the store
   std::optional<double> mass_kg;          // car, driver and fuel
   std::optional<double> battery_init_mj;  // E_b,init (matters with battery path bounds)
@@ -127,6 +133,10 @@ struct LapRequest {
 inline constexpr double kStepMinM = 0.5;
 inline constexpr double kStepMaxM = 50.0;
 inline constexpr double kFuelMaxMj = 500.0;  // per lap; a full-flow F1 lap burns about 100
+// The value of fuel_mj (and --fuel-mj) that asks for the free-fuel lap, and what the table
+// shows for its allocation.
+inline constexpr const char* kFreeFuel = "free";
+inline constexpr const char* kFreeFuelLabel = "free (flow limit only)";
 inline constexpr int kLapsMax = 200;
 inline constexpr double kTimeLimitMaxS = 3600.0;
 
@@ -152,9 +162,9 @@ std::string lap_failure(const Report& report);
 
 // A request body: {"track": "bahrain", "car": "f1-2021" | {car document},
 // "regulations": name | {regulations document}, "method": "nlp" | "qss", "step_m": 5,
-// "fuel_mj": 80 | null, "battery_mj": 0 | null, "mass_kg": 807 | null,
+// "fuel_mj": 80 | "free" | null, "battery_mj": 0 | null, "mass_kg": 807 | null,
 // "battery_init_mj": 2 | null, "variant": "nominal", "laps": 57 | null,
-// "time_limit_s": 30 | null, "compare": {"fuel_mj", "battery_mj", "mass_kg"} | null,
+// "time_limit_s": 30 | null, "compare": {"fuel_mj" (also "free"), "battery_mj", "mass_kg"} | null,
 // "trajectory_table": false}; only "track" is required. Unknown fields, wrong types and
 // out-of-range values are InputErrors naming "<source>: <field>".
 LapRequest lap_request_from_json(const nlohmann::json& body, const std::string& source);

@@ -1,7 +1,10 @@
 // pitwall lap: one flying lap. Parses the flags into an api::LapRequest; everything else is in
 // api/lap_use_case.cpp, which the server calls too.
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include "api/lap_use_case.hpp"
 #include "cli/command.hpp"
@@ -10,6 +13,24 @@
 
 namespace pitwall::cli {
 namespace {
+
+// --fuel-mj and --compare-fuel-mj: an allocation in MJ, or "free" for the free-fuel lap.
+void parse_fuel(const Args& args, const std::string& flag, std::optional<double>& mj, bool& free) {
+  const auto value = args.get(flag);
+  if (!value) return;
+  if (*value == api::kFreeFuel) {
+    free = true;
+    return;
+  }
+  char* end = nullptr;
+  const double x = std::strtod(value->c_str(), &end);
+  if (value->empty() || end != value->c_str() + value->size() || !std::isfinite(x)) {
+    throw engine::InputError("--" + flag, "is '" + *value + "', neither a number nor free",
+                             "0 < F <= " + std::to_string(static_cast<int>(api::kFuelMaxMj)) +
+                                 " MJ, or free (the fuel-flow limit only)");
+  }
+  mj = x;
+}
 
 int run_lap_command(const Args& args, std::ostream& out) {
   api::LapRequest req;
@@ -37,7 +58,7 @@ int run_lap_command(const Args& args, std::ostream& out) {
   req.regulations = args.get_or("regulations", req.regulations);
   req.step_m = args.number_or("step-m", req.step_m);
   req.mass_kg = args.number("mass-kg");
-  req.fuel_mj = args.number("fuel-mj");
+  parse_fuel(args, "fuel-mj", req.fuel_mj, req.fuel_free);
   req.battery_mj = args.number("battery-mj");
   req.battery_init_mj = args.number("battery-init-mj");
   req.variant = args.get_or("variant", req.variant);
@@ -52,7 +73,7 @@ int run_lap_command(const Args& args, std::ostream& out) {
   if (args.has("compare-fuel-mj") || args.has("compare-battery-mj") ||
       args.has("compare-mass-kg")) {
     api::LapParameters c;
-    c.fuel_mj = args.number("compare-fuel-mj");
+    parse_fuel(args, "compare-fuel-mj", c.fuel_mj, c.fuel_free);
     c.battery_mj = args.number("compare-battery-mj");
     c.mass_kg = args.number("compare-mass-kg");
     req.compare = c;
@@ -79,7 +100,7 @@ std::vector<Command> lap_commands() {
   CommandSpec spec{
       "lap",
       "minimum-time lap (nlp: Problem 2 at an energy allocation; qss: full power)",
-      "pitwall lap --track NAME|FILE [--fuel-mj F] [--battery-mj B] [--mass-kg M] "
+      "pitwall lap --track NAME|FILE [--fuel-mj F|free] [--battery-mj B] [--mass-kg M] "
       "[--battery-init-mj E] [--variant nominal|bounds|in-lap|out-lap] [--method nlp|qss] "
       "[--compare-fuel-mj F] [--compare-battery-mj B] [--compare-mass-kg M] [--plot FILE.svg] "
       "[--step-m DS] [--laps N] [--trajectory] [--format table|json|csv]",
@@ -87,7 +108,9 @@ std::vector<Command> lap_commands() {
           {"track", "NAME|FILE", "built-in track (e.g. bahrain) or track / racing-line file", ""},
           {"method", "nlp|qss",
            "nlp: minimum-lap-time NLP (Problem 2); qss: full power, unlimited energy", "nlp"},
-          {"fuel-mj", "F", "fuel energy allocation Delta E_f of the lap, MJ",
+          {"fuel-mj", "F|free",
+           "fuel energy allocation Delta E_f of the lap, MJ; free: no allocation (36), only the "
+           "fuel-flow limit (27), the lap burns what makes it fastest",
            "race fuel x H_lhv / race laps"},
           {"battery-mj", "B", "battery allocation Delta E_b, MJ (> 0 charges the store)", "0"},
           {"mass-kg", "M", "total mass incl. fuel, kg", "car mass + half the race fuel"},
@@ -99,7 +122,8 @@ std::vector<Command> lap_commands() {
            "nominal"},
           {"laps", "N", "race laps for the nominal fuel allocation",
            "57 bahrain, 44 spa (api/lap_use_case.hpp)"},
-          {"compare-fuel-mj", "F", "solve a second lap at this Delta E_f and compare", "the lap's"},
+          {"compare-fuel-mj", "F|free",
+           "solve a second lap at this Delta E_f (or free) and compare", "the lap's"},
           {"compare-battery-mj", "B", "second lap's Delta E_b", "the lap's"},
           {"compare-mass-kg", "M", "second lap's mass", "the lap's"},
           {"plot", "FILE.svg",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -53,8 +54,10 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
     const double got = sol.energy.battery_delta_j;
     std::string s = "battery energy (39): the closest lap Ipopt found changes the store by " +
                     mj(got) + " against the allocation Delta E_b = " + mj(p.battery_delta_j);
+    const std::string fuel = p.model.fuel_energy ? "the fuel allocation Delta E_f = " + mj(p.fuel_j)
+                                                 : "the fuel the flow limit (27) allows";
     s += got < p.battery_delta_j
-             ? " - the fuel allocation Delta E_f = " + mj(p.fuel_j) +
+             ? " - " + fuel +
                    " and what the MGU-K and MGU-H recover cannot both drive the periodic lap and "
                    "leave that much in the store (too little fuel or too much charge)"
              : " - the lap cannot spend that much battery energy (store -> MGU-K limit " +
@@ -148,6 +151,21 @@ bool brake_balance_binds(const Car& car, const ProblemData& d,
     if (margin < kActiveW) return true;
   }
   return false;
+}
+
+std::vector<signed char> without_idle_braking(const ProblemData& d,
+                                              const std::vector<signed char>& regime,
+                                              const LapNlp& nlp, const NlpResult& result,
+                                              double idle_w) {
+  std::vector<signed char> out = regime;
+  bool changed = false;
+  for (int i = 0; i < nlp.layout().nodes && i < static_cast<int>(regime.size()); ++i) {
+    if (regime[i] != kRegimeBraking) continue;
+    if (interval_state(nlp, result, d.sc, i).brakes > idle_w) continue;
+    out[i] = kRegimeNotBraking;
+    changed = true;
+  }
+  return changed ? out : std::vector<signed char>{};
 }
 
 void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, const LapNlp& nlp,
@@ -247,7 +265,9 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
   dg.complementarity_max_w = comp;
   dg.mgu_k_split_max_w = split;
   dg.penalty_s = nlp.penalty(x.data());
-  dg.fuel_residual_j = p.model.fuel_energy ? en.fuel_j - p.fuel_j : 0.0;
+  // Without (36) there is no allocation to meet: NaN, so that no reader takes 0 for a met one.
+  dg.fuel_residual_j =
+      p.model.fuel_energy ? en.fuel_j - p.fuel_j : std::numeric_limits<double>::quiet_NaN();
   dg.battery_residual_j = p.model.battery_energy ? en.battery_delta_j - p.battery_delta_j : 0.0;
   dg.max_grip_usage = interval_grip_max;
   for (int i = 0; i < n; ++i)
@@ -265,7 +285,8 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
   if (sol.converged()) {
     LapSensitivities& s = sol.sensitivities;
     s.valid = true;
-    if (l.row_fuel >= 0) s.dt_dfuel_s_per_j = -lambda[l.row_fuel] / sc.e_j;
+    s.fuel_priced = l.row_fuel >= 0;
+    if (s.fuel_priced) s.dt_dfuel_s_per_j = -lambda[l.row_fuel] / sc.e_j;
     if (l.row_battery >= 0) {
       s.dt_dbattery_s_per_j = lambda[l.row_battery] / sc.e_j;
     } else if (l.battery_states && p.model.battery_energy) {

@@ -27,6 +27,16 @@ bool brake_balance_binds(const Car& effective_car, const ProblemData& data,
                          const std::vector<signed char>& regime, const LapNlp& nlp,
                          const NlpResult& result);
 
+// The regimes of a regime-fixed solution with each braking interval on which it applies no
+// more than idle_w of friction braking set to not braking; empty when there is none. Such an
+// interval has r < 0 forced by its (55) row while its lap would rather not decelerate there:
+// the free-fuel lap's phase 1 (fuel burned against the brakes for the MGU-H at no cost) starts
+// each braking zone an interval early, and phase 2 would keep that.
+std::vector<signed char> without_idle_braking(const ProblemData& data,
+                                              const std::vector<signed char>& regime,
+                                              const LapNlp& nlp, const NlpResult& result,
+                                              double idle_w);
+
 // Fills everything but the Ipopt diagnostics already set by the caller; keeps sol.status and
 // writes sol.reason (for kInfeasible: the violated limit with its numbers).
 void postprocess(const LapProblem& problem, const Car& effective_car, const ProblemData& data,

@@ -23,7 +23,10 @@ struct LapVariant {
 };
 
 // Limits that can be switched off, for validation runs (e.g. the NLP against the QSS lap,
-// which has unlimited energy and no brake-balance coupling). Production solves keep all on.
+// which has unlimited energy and no brake-balance coupling). Production solves keep all on,
+// except fuel_energy for the free-fuel lap (docs/lap-solver.md, "The free-fuel lap"): without
+// (36) only the fuel-flow limit (27) bounds the fuel, LapProblem::fuel_j is ignored, and the
+// lap burns what makes it fastest (the kink of Fig. 8).
 struct LapModelSwitches {
   bool fuel_energy = true;           // (36): E_f(S) = Delta E_f
   bool battery_energy = true;        // (39): E_b(S) = E_b,init + Delta E_b
@@ -35,7 +38,8 @@ struct LapProblem {
   Track track;  // sampled at the step of the discretisation (docs/lap-solver.md)
   Car car;
   Regulations rules;
-  double fuel_j = 0.0;           // Delta E_f, chemical fuel energy of the lap (36)
+  // Delta E_f, chemical fuel energy of the lap (36); unused when model.fuel_energy is off.
+  double fuel_j = 0.0;
   double battery_delta_j = 0.0;  // Delta E_b (39), > 0 charges the store
   double mass_kg = 0.0;          // car mass for the lap (constant over it, as in the paper)
   double battery_init_j = 0.0;   // E_b,init (38); matters only with battery_path_bounds

@@ -61,8 +61,13 @@ struct LapEnergy {
 // Derivatives of the optimal lap time, from the multipliers of (36) and (39) and from the
 // Lagrangian's derivative with respect to m (the multiplier m would have as a variable fixed
 // by an equality). Valid when the status is optimal or acceptable.
+// Without (36) (LapModelSwitches::fuel_energy off, the free-fuel lap) the lap burns what the
+// fuel-flow limit (27) lets it, there is no allocation to differentiate by: fuel_priced is
+// false and dt_dfuel_s_per_j is 0 (the lap time is stationary in the fuel it burns); the
+// battery and mass derivatives keep their meaning.
 struct LapSensitivities {
   bool valid = false;
+  bool fuel_priced = true;           // false without (36): dt_dfuel_s_per_j does not apply
   double dt_dfuel_s_per_j = 0.0;     // dT / d Delta E_f
   double dt_dbattery_s_per_j = 0.0;  // dT / d Delta E_b
   double dt_dmass_s_per_kg = 0.0;    // dT / dm
@@ -90,7 +95,7 @@ struct LapDiagnostics {
   double complementarity_max_w = 0.0;     // max_i min(P_brk,f + P_brk,r, eps) of (54)
   double mgu_k_split_max_w = 0.0;         // max_i min(P_k+, -P_k-)
   double penalty_s = 0.0;                 // relaxation penalties in the objective
-  double fuel_residual_j = 0.0;           // sum P_f dt - Delta E_f
+  double fuel_residual_j = 0.0;           // sum P_f dt - Delta E_f; NaN without (36)
   double battery_residual_j = 0.0;        // battery delta - Delta E_b
   double max_grip_usage = 0.0;            // max over nodes and intervals
   int derivative_check_errors = -1;       // -1: not run

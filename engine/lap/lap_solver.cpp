@@ -67,8 +67,10 @@ std::string precheck(const LapProblem& p, const Car& car, const lap::PowerLimits
       return "battery path bounds (40)-(41): E_b,init + Delta E_b = " + mj(end) +
              " lies outside the store window [0, " + mj(r.battery_window_j) + "]";
   }
-  if (p.model.battery_energy && p.battery_delta_j > 0.0 && p.model.per_lap_mgu_k_limits &&
-      std::isfinite(r.k_to_es_max_per_lap_j)) {
+  // Without (36) the fuel of the lap is bounded only by the flow limit (27) times a lap time not
+  // yet known, so the MGU-H's share has no bound to check against.
+  if (p.model.fuel_energy && p.model.battery_energy && p.battery_delta_j > 0.0 &&
+      p.model.per_lap_mgu_k_limits && std::isfinite(r.k_to_es_max_per_lap_j)) {
     // Charge sources: MGU-K DC harvest (per-lap limit) and MGU-H DC harvest, at most
     // |eta_h,closed| of the fuel energy; auxiliaries and losses only take energy away.
     const double h_max = car.has_mgu_h ? -std::min(car.eta_h_wg_closed, car.eta_h_wg_open) : 0.0;
@@ -306,6 +308,22 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   // ---- The NLP: phase 1 without the (55) coupling (or with the warm start's regimes), phase 2
   // with the brake regimes fixed if phase 1 burned fuel against the brakes beyond (55).
   const lap::ProblemData data = lap::build_problem_data(problem, car, limits);
+  // A warm start of another layout (track sampling, variant or switch set, e.g. a lap with the
+  // fuel allocation (36) offered to one without it) is dropped whole: its point, its brake
+  // regimes and the tangent of its lap belong to another problem.
+  if (warm != nullptr && !warm->empty()) {
+    const bool regimes =
+        problem.model.brake_balance && warm->brake_regime.size() == problem.track.size();
+    const lap::NlpLayout l = lap::make_layout(
+        static_cast<int>(problem.track.size()),
+        lap::layout_rows(problem, limits,
+                         regimes ? warm->brake_regime : std::vector<signed char>{}));
+    if (warm->layout_key != l.key()) {
+      sol.warnings.push_back(
+          "warm start ignored: it belongs to another track sampling, variant or switch set");
+      warm = nullptr;
+    }
+  }
   std::vector<signed char> regime;
   if (warm != nullptr && problem.model.brake_balance &&
       warm->brake_regime.size() == problem.track.size())
@@ -389,6 +407,27 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     }
   }
   if (phase.init_failed) return sol;
+  // The free-fuel lap (no (36)): phase 1 burns fuel against the brakes wherever the MGU-H gains
+  // from it, so its regimes start braking zones an interval early, and phase 2, held to r < 0
+  // there, ends slower than the lap at the fuel it burns (public car, Sakhir 5 m: 92.9851 s at
+  // 83.65 MJ against 92.9834 s with that allocation). Braking intervals on which phase 2 applies
+  // no friction braking are set to not braking and phase 2 runs again, warm, while that is
+  // faster (the same lap: 92.9817 s at 83.93 MJ, the fastest of the fixed allocations).
+  if (!problem.model.fuel_energy && !regime.empty() && converged(phase)) {
+    constexpr int kMaxRefinements = 3;
+    for (int round = 0; round < kMaxRefinements; ++round) {
+      std::vector<signed char> refined = lap::without_idle_braking(
+          data, regime, *phase.nlp, phase.result, options.relaxation.brake_balance_tolerance_w);
+      if (refined.empty()) break;
+      const WarmStart from = warm_from(phase, refined);
+      Phase next = run_phase(problem, car, limits, data, options, refined, &from, time_left(), sol);
+      add_work(next);
+      if (next.init_failed || !converged(next) || next.result.objective >= phase.result.objective)
+        break;
+      phase = std::move(next);
+      regime = std::move(refined);
+    }
+  }
   // Far up the rising branch: the regimes of a weighted free lap as a second candidate
   // (LapRelaxation::regime_search_weight_s). Right of the kink the NLP has families of minima
   // seconds apart, and which one phase 2 finds is fixed by the regimes it is given: those of

@@ -38,7 +38,9 @@ inline std::optional<double> rising_tangent_s(double lap_s, double dt_dfuel_s_pe
 inline std::optional<double> rising_tangent_s(const WarmStart& warm, const LapProblem& problem,
                                               double fuel_power_max_w) {
   const WarmStart::Origin& o = warm.origin;
-  if (!o.valid || o.battery_delta_j != problem.battery_delta_j || o.mass_kg != problem.mass_kg ||
+  // Without (36) there is no line in the fuel allocation to bound along.
+  if (!problem.model.fuel_energy || !o.valid || o.battery_delta_j != problem.battery_delta_j ||
+      o.mass_kg != problem.mass_kg ||
       o.battery_path_bounds != problem.variant.battery_path_bounds ||
       (problem.variant.battery_path_bounds && o.battery_init_j != problem.battery_init_j))
     return std::nullopt;
