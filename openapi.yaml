@@ -47,7 +47,9 @@ tags:
   - name: batches
     description: Many plan or sweep requests in one call.
   - name: jobs
-    description: Durable background jobs (map builds, post-evaluations, batches).
+    description: Durable background jobs (map builds, post-evaluations, batches, car fits).
+  - name: cars
+    description: Car identification from measured laps (FastF1 telemetry), docs/car-fit.md.
 
 security:
   - {}
@@ -277,6 +279,71 @@ paths:
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
+  /v1/cars/fits:
+    post:
+      operationId: requestCarFit
+      tags: [cars]
+      summary: Fit a car's envelope and drag to measured laps (a durable car_fit job)
+      description: |
+        Identifies the envelope (48)-(50) and drag (17) of a car from one or more measured
+        laps (docs/car-fit.md). The telemetry travels inline as the CSV text of a FastF1
+        `get_telemetry()` export (at most 4 MiB per lap, 8 laps, within the 8 MiB body limit);
+        car, regulations and track are built-in names (a server's files are not the client's).
+        The request is checked at once (400 naming the JSON pointer, the CSV line or column
+        and the limit); the fit itself runs in a worker process as a `car_fit` job (202), whose
+        progress is its refinement iterations (`done` of `total`; GET on the fit shows the
+        stage and cost while pending). `"nlp": false` refines on the QSS lap only (seconds
+        instead of minutes). A fit that does not converge fails its job (422 solver-failed,
+        the reason in the detail) and its object keeps the report, without a car. An equal
+        request finds the stored fit (200 when ready, 202 while it runs).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/CarFitRequest"}
+            example: {track: bahrain, car: f1-2021, regulations: f1-2014-2021, nlp: false,
+                      laps: [{name: lap56, mass_kg: 760, battery_mj: -2, battery_init_mj: 4,
+                              telemetry_csv: "Time,Distance,Speed\n0.0,0.3,293.6\n..."}]}
+      responses:
+        "200":
+          description: The fit exists (ready).
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/CarFitObject"}
+        "202":
+          description: The fit is running; follow the job.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobAccepted"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "411": {$ref: "#/components/responses/LengthRequired"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "429": {$ref: "#/components/responses/TooManyRequests"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
+  /v1/cars/fits/{id}:
+    parameters:
+      - {$ref: "#/components/parameters/Id"}
+    get:
+      operationId: getCarFit
+      tags: [cars]
+      summary: A car fit's status, progress, or report with the fitted car
+      responses:
+        "200":
+          description: |
+            The fit: pending (result {job_id, progress {stage, iteration, cost}}), ready (the
+            report with the fitted car and its provenance) or failed (result {job_id, error,
+            report}).
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/CarFitObject"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
   /v1/cars/{id}:
     parameters:
       - {$ref: "#/components/parameters/CatalogId"}
@@ -1209,7 +1276,7 @@ components:
       type: string
       pattern: "^[0-9a-f]{16,64}$"
     ObjectKind:
-      enum: [track, car, regulations, lap, map, plan, sweep, mpc_session, batch]
+      enum: [track, car, regulations, lap, map, plan, sweep, mpc_session, batch, car_fit]
     ObjectStatus:
       enum: [ready, pending, failed]
       description: "`pending`: a map being built or a plan being post-evaluated."
@@ -1293,7 +1360,7 @@ components:
         limit: {type: integer, minimum: 1, maximum: 1000}
         offset: {type: integer, minimum: 0}
 
-    JobKind: {enum: [map_build, post_evaluation, batch]}
+    JobKind: {enum: [map_build, post_evaluation, batch, car_fit]}
     JobState: {enum: [queued, running, succeeded, failed, cancelled]}
     Job:
       type: object
@@ -1365,6 +1432,7 @@ components:
         map_id: {$ref: "#/components/schemas/Hash"}
         plan_id: {$ref: "#/components/schemas/Hash"}
         sweep_id: {$ref: "#/components/schemas/Hash"}
+        fit_id: {$ref: "#/components/schemas/Hash"}
 
     # ---- Catalog -------------------------------------------------------------------------
     CatalogEntry:
@@ -2602,6 +2670,81 @@ components:
             kind: {const: map}
             request: {$ref: "#/components/schemas/MapRequest"}
             result: {$ref: "#/components/schemas/MapResult"}
+    CarFitRequest:
+      type: object
+      required: [track, laps]
+      additionalProperties: false
+      properties:
+        track: {type: string, description: A built-in track (GET /v1/tracks).}
+        car: {type: string, default: f1-2021, description: The start car, built-in.}
+        regulations: {type: string, default: f1-2014-2021}
+        laps:
+          type: array
+          minItems: 1
+          maxItems: 8
+          items:
+            type: object
+            required: [telemetry_csv, mass_kg, battery_mj, battery_init_mj]
+            additionalProperties: false
+            properties:
+              name: {type: string, description: The lap's name in the report and provenance.}
+              telemetry_csv:
+                type: string
+                maxLength: 4194304
+                description: A FastF1 get_telemetry() CSV (Time, Distance, Speed columns).
+              mass_kg: {type: number, description: Car, driver and fuel during the lap.}
+              battery_mj: {type: number, description: Delta E_b of the lap (< 0 discharges).}
+              battery_init_mj: {type: number, description: E_b at the lap's start.}
+        fit:
+          type: array
+          minItems: 1
+          items:
+            enum: [c1, c2, c3, d1_traction, d2_traction, d3_traction, d1_braking, d2_braking,
+                   d3_braking, cd0, eta_e, k_bb_tot]
+        name: {type: string, description: "The fitted car's name (default: <car>-fit)."}
+        step_m: {type: number, minimum: 0.5, maximum: 50, default: 5}
+        nlp: {type: boolean, default: true, description: "false: refine on the QSS lap only."}
+        time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600}
+    CarFitResult:
+      type: object
+      description: |
+        The car fit report (api/car_fit_use_case.hpp): the fitted car (data/cars format with
+        its provenance), the parameters (start, step 1, fitted, standard error), alignment,
+        stages, metrics and per lap the comparison of start and fitted car with the measured
+        lap. Pending: {job_id, progress}; failed: {job_id, error, report}.
+      properties:
+        kind: {const: car_fit}
+        converged: {type: boolean}
+        status: {enum: [converged, not_converged, lap_failed, invalid_input]}
+        reason: {type: string}
+        car: {type: [object, "null"]}
+        parameters: {type: array}
+        laps: {type: array}
+        job_id: {type: string}
+        progress: {type: object}
+        error: {}
+        report: {type: object}
+    CarFitObject:
+      example:
+        {
+         "created_at": "2026-12-22T15:02:58.375Z",
+         "id": "889b582990d1f6befd2d51dce4224fa37651c34c092aac1fa52ea57ac8cff8d5",
+         "inputs_hash": "889b582990d1f6befd2d51dce4224fa37651c34c092aac1fa52ea57ac8cff8d5",
+         "kind": "car_fit",
+         "request": {"track": "bahrain", "nlp": false, "laps": [{"name": "lap56",
+                     "telemetry_csv": "...", "mass_kg": 760, "battery_mj": -2,
+                     "battery_init_mj": 4}]},
+         "result": {"job_id": "da8483ddd32f0aff181a785bedce8432",
+                    "progress": {"stage": "qss", "iteration": 10, "cost": 3065.41}},
+         "status": "pending",
+         "updated_at": "2026-12-22T15:02:59.636Z"
+        }
+      allOf:
+        - {$ref: "#/components/schemas/StoredObject"}
+        - properties:
+            kind: {const: car_fit}
+            request: {$ref: "#/components/schemas/CarFitRequest"}
+            result: {$ref: "#/components/schemas/CarFitResult"}
     MapArtifact:
       type: object
       description: The map artifact (api/map_json.hpp), the file `pitwall map fit` writes.

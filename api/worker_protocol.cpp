@@ -1,10 +1,12 @@
 #include "api/worker_protocol.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
 
+#include "api/car_fit_use_case.hpp"
 #include "api/lap_json.hpp"
 #include "api/lap_use_case.hpp"
 #include "api/map_use_cases.hpp"
@@ -189,6 +191,16 @@ void run_use_case(const json& task, std::ostream& out) {
     report = sweep_fuel(sweep_request_from_json(body, source));
   } else if (name == "mpc_step") {
     report = mpc_step(mpc_step_request_from_json(body, source));
+  } else if (name == "car_fit") {
+    // Long work: each refinement step is a progress line, so the job can show where it is.
+    auto req = car_fit_request_from_json(body, source, false);
+    req.on_progress = [&out](const std::string& stage, int iteration, double cost) {
+      write_line(out, {{"type", "progress"},
+                       {"stage", stage},
+                       {"iteration", iteration},
+                       {"cost", std::isfinite(cost) ? json(cost) : json()}});
+    };
+    report = run_car_fit(req);
   } else if (name == "map_eval") {
     json points = body;
     const auto id = points.value("map_id", std::string());
@@ -197,7 +209,7 @@ void run_use_case(const json& task, std::ostream& out) {
     report = evaluate_map_points(map, map_eval_request_from_json(points, source));
   } else {
     throw engine::InputError("task: use_case", "unknown use case '" + name + "'",
-                             "lap | plan | sweep | mpc_step | map_eval");
+                             "lap | plan | sweep | mpc_step | map_eval | car_fit");
   }
   write_line(out, {{"type", "result"}, {"document", report.document}});
 }

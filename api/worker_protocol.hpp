@@ -15,6 +15,9 @@
 //         "request body: <json/path>"; map_eval's body is {"map_id", "points", "derivatives"}.
 //         A plan with "post_evaluate": true re-solves its laps in this worker's own children
 //         (`<this binary> worker`), so the caller's worker stays the only Ipopt user here.
+//   {"kind": "use_case", "use_case": "car_fit", "body": {car fit request body}}
+//     -> {"type": "progress", "stage", "iteration", "cost"} at each stage's start and after each
+//         refinement iteration, then {"type": "result", "document"} (api/car_fit_use_case.hpp).
 //   {"kind": "sleep", "seconds": s (0..600)} -> {"type": "result"} after s seconds: a task that
 //     holds a worker without solving, for tests of queues, time limits and cancellation.
 //   Anything wrong with a task -> {"type": "error", "message", "problems": [...],

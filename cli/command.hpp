@@ -23,5 +23,6 @@ std::vector<Command> map_commands();       // cmd_map.cpp
 std::vector<Command> worker_commands();    // cmd_worker.cpp
 std::vector<Command> validate_commands();  // cmd_validate.cpp
 std::vector<Command> race_commands();      // cmd_race.cpp
+std::vector<Command> car_commands();       // cmd_car.cpp
 
 }  // namespace pitwall::cli

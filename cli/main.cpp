@@ -19,7 +19,7 @@ std::vector<pitwall::cli::Command> all_commands() {
   for (auto* group :
        {&pitwall::cli::track_commands, &pitwall::cli::lap_commands, &pitwall::cli::map_commands,
         &pitwall::cli::worker_commands, &pitwall::cli::validate_commands,
-        &pitwall::cli::race_commands, &pitwall::cli::serve_commands}) {
+        &pitwall::cli::race_commands, &pitwall::cli::car_commands, &pitwall::cli::serve_commands}) {
     for (auto& c : (*group)()) all.push_back(std::move(c));
   }
   return all;

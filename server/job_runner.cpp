@@ -2,9 +2,12 @@
 
 #include <filesystem>
 
+#include "api/car_fit_use_case.hpp"
 #include "api/map_build.hpp"
 #include "api/map_use_cases.hpp"
 #include "api/service_requests.hpp"
+#include "api/worker_pool.hpp"
+#include "engine/ident/car_fit.hpp"
 #include "server/http_util.hpp"
 #include "server/objects.hpp"
 #include "server/problem.hpp"
@@ -90,9 +93,16 @@ bool JobRunner::cancel(const std::string& id) {
 
 void JobRunner::fail_object(const storage::JobRecord& job, const json& error) {
   if (job.kind == "batch") return;
-  const std::string kind = job.kind == "map_build" ? "map" : "plan";
-  ctx_.store.update_object(kind, job.object_id, "failed",
-                           json{{"job_id", job.id}, {"error", error}}.dump());
+  const std::string kind = job.kind == "map_build" ? "map"
+                           : job.kind == "car_fit" ? "car_fit"
+                                                   : "plan";
+  json result{{"job_id", job.id}, {"error", error}};
+  // A car fit that did not converge left its report beside the error: keep it.
+  if (const auto o = ctx_.store.find_object(kind, job.object_id); o && kind == "car_fit") {
+    const auto before = json::parse(o->result_json, nullptr, false);
+    if (before.is_object() && before.contains("report")) result["report"] = before["report"];
+  }
+  ctx_.store.update_object(kind, job.object_id, "failed", result.dump());
 }
 
 bool JobRunner::cancel_requested(const std::string& id) {
@@ -130,6 +140,8 @@ void JobRunner::run(const storage::JobRecord& job) {
       result_url = run_map_build(job, stop);
     } else if (job.kind == "post_evaluation") {
       result_url = run_post_evaluation(job, stop);
+    } else if (job.kind == "car_fit") {
+      result_url = run_car_fit(job, stop);
     } else {
       result_url = run_batch(job, stop);
     }
@@ -289,6 +301,98 @@ json JobRunner::run_batch(const storage::JobRecord& job, const std::function<boo
                                    std::nullopt);
   }
   return "/v1/batches/" + job.object_id;
+}
+
+json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<bool()>& stop) {
+  const auto request = json::parse(job.request_json);
+  const json& body = request.at("body");
+  // Progress: refinement iterations of all stages (QSS, then the lap NLP unless "nlp": false).
+  const std::int64_t per_stage = engine::ident::CarFitOptions{}.max_iterations;
+  const std::int64_t total = per_stage * (body.value("nlp", true) ? 2 : 1);
+  ctx_.store.update_job_progress(job.id, 0, total, 0.0, std::nullopt);
+  json document;
+  json worker_error;
+  ComputeTask task;
+  // The fit runs in a worker process of its own (Ipopt is not thread-safe, and the server
+  // never solves), holding one compute slot; its progress lines update the job as they come.
+  task.function = [&](const std::function<bool()>& slot_stop) {
+    auto stopped = [&] { return stop() || slot_stop(); };
+    api::WorkerPoolOptions options;
+    options.argv = ctx_.config.worker_argv;
+    options.workers = 1;
+    options.task_timeout = std::chrono::hours(24);  // stopped by cancel or shutdown, not a clock
+    options.own_process_group = true;
+    api::WorkerPool pool(options);
+    ComputeOutcome out;
+    out.kind = ComputeOutcome::Kind::kCancelled;
+    const std::string line =
+        json{{"kind", "use_case"}, {"use_case", "car_fit"}, {"body", body}}.dump();
+    pool.run(
+        {line},
+        [&](const api::WorkerLine& l) {
+          const auto m = json::parse(l.json, nullptr, false);
+          if (m.is_discarded()) return;
+          if (!l.final) {
+            if (m.value("type", "") != "progress") return;
+            const auto stage = m.value("stage", std::string());
+            const std::int64_t done =
+                std::min(total, (stage == "nlp" ? per_stage : 0) + m.value("iteration", 0));
+            ctx_.store.update_job_progress(
+                job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
+                std::nullopt);
+            ctx_.store.update_object("car_fit", job.object_id, "pending",
+                                     json{{"job_id", job.id},
+                                          {"progress",
+                                           {{"stage", stage},
+                                            {"iteration", m.value("iteration", 0)},
+                                            {"cost", m.contains("cost") ? m["cost"] : json()}}}}
+                                         .dump());
+            return;
+          }
+          if (m.value("type", "") == "result") {
+            document = m.value("document", json());
+            out.kind = ComputeOutcome::Kind::kResult;
+          } else {
+            worker_error = m;
+            out.kind = ComputeOutcome::Kind::kError;
+          }
+        },
+        [&](const api::WorkerFailure& f) {
+          out.kind = ComputeOutcome::Kind::kFailure;
+          out.reason = f.reason;
+        },
+        stopped);
+    return out;
+  };
+  ComputeQueue::TicketPtr ticket;
+  while (!(ticket = ctx_.compute.submit(task))) {
+    if (stop()) throw Stopped{};
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ComputeOutcome out;
+  while (!ctx_.compute.wait_for(ticket, std::chrono::milliseconds(200), out)) {
+    if (stop()) ctx_.compute.cancel(ticket);
+  }
+  if (out.kind == ComputeOutcome::Kind::kError)
+    throw HttpError(problem_from_worker_error(worker_error));
+  if (out.kind == ComputeOutcome::Kind::kFailure) {
+    fail(422, "solver-failed", "The car fit failed", "the solver worker ended: " + out.reason);
+  }
+  if (out.kind != ComputeOutcome::Kind::kResult) throw Stopped{};
+  api::Report report;
+  report.document = document;
+  if (const auto failure = api::car_fit_failure(report); !failure.empty()) {
+    // Not converged: the job fails with the reason, and the object keeps the report (what the
+    // fit reached, without a car) for whoever wants to see why.
+    auto p = make_problem(422, "solver-failed", "The car fit did not converge", failure);
+    ctx_.store.update_object(
+        "car_fit", job.object_id, "failed",
+        json{{"job_id", job.id}, {"error", p.to_json()}, {"report", document}}.dump());
+    throw HttpError(p);
+  }
+  ctx_.store.update_job_progress(job.id, total, total, 100.0, std::nullopt);
+  ctx_.store.update_object("car_fit", job.object_id, "ready", document.dump());
+  return "/v1/cars/fits/" + job.object_id;
 }
 
 }  // namespace pitwall::server

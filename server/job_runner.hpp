@@ -1,6 +1,6 @@
 #pragma once
-// Durable jobs (map builds, plan post-evaluations, batches): recorded in the database before
-// the request that creates them is answered, run by `threads` job threads, each job's solver
+// Durable jobs (map builds, plan post-evaluations, batches, car fits): recorded in the database
+// before the request that creates them is answered, run by `threads` job threads, each job's solver
 // work going through the compute queue like any request. At startup, jobs left queued or
 // running by a server that died (SIGKILL included) are queued again; a map build then resumes
 // from the points its build database already holds (api/map_build.hpp). On shutdown a running
@@ -45,8 +45,10 @@ class JobRunner {
   nlohmann::json run_post_evaluation(const storage::JobRecord& job,
                                      const std::function<bool()>& stop);
   nlohmann::json run_batch(const storage::JobRecord& job, const std::function<bool()>& stop);
+  nlohmann::json run_car_fit(const storage::JobRecord& job, const std::function<bool()>& stop);
   bool cancel_requested(const std::string& id);
-  // A job that ends without a result: its map or plan object becomes failed (batches have none).
+  // A job that ends without a result: its map, plan or car fit object becomes failed (batches
+  // have none).
   void fail_object(const storage::JobRecord& job, const nlohmann::json& error);
 
   Context& ctx_;

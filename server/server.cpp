@@ -153,6 +153,7 @@ int Server::start() {
   register_mpc_routes(http, ctx);
   register_batch_routes(http, ctx);
   register_job_routes(http, ctx);
+  register_car_fit_routes(http, ctx);
 #ifdef PITWALL_HAS_DASHBOARD
   // $PITWALL_DASHBOARD_DIR, the installed copy (the docker image's) or the source tree's.
   mount_dashboard(http, default_dashboard_dir());

@@ -47,6 +47,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import yaml
 from jsonschema import Draft202012Validator, RefResolver
@@ -793,6 +794,23 @@ def exercise(c, spec_bytes, timing):
         job = wait_job(c, build_job, 10)
         if job is not None and job.get("state") not in ("cancelled", "succeeded", "failed"):
             c.fail(f"map build job {build_job}: state {job.get('state')} 10 s after cancel")
+
+    # ---- Car fits: the shared real lap, refined on the QSS lap only (a few seconds).
+    telemetry = (Path(__file__).resolve().parents[2] / ".." / "shared" / "telemetry" /
+                 "bahrain-2021-race-lap56.csv")
+    fit_req = {"track": "bahrain", "nlp": False, "laps": [{
+        "name": "lap56", "telemetry_csv": telemetry.read_text(), "mass_kg": 760,
+        "battery_mj": -2, "battery_init_mj": 4}]}
+    c.call("POST", "/v1/cars/fits", dict(fit_req, laps=[dict(fit_req["laps"][0], mass_kg=1)]),
+           expect={400})
+    r = c.call("POST", "/v1/cars/fits", fit_req, expect={202, 200})
+    if r is not None and r.status == 202:
+        fit_url = r.json().get("url", "")
+        job = wait_job(c, (r.json().get("job") or {}).get("id"), 120)
+        if job is None or job.get("state") != "succeeded":
+            c.fail(f"car fit job: {job}")
+        c.call("GET", fit_url, template="/v1/cars/fits/{id}", expect={200})
+    c.call("GET", "/v1/cars/fits/0123456789abcdef", expect={404})
 
     # ---- Plans, sweeps, MPC sessions (on the synthetic maps).
     plan_body = {"track": "bahrain", "laps": 57}
