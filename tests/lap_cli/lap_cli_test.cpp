@@ -154,6 +154,50 @@ TEST(LapNominal, RequestBodiesCarryTheNewFields) {
   }
 }
 
+// "fuel_mj": "free" asks for the free-fuel lap, in the main and the compare lap; the resolved
+// parameters say "free" again, and a body made of them asks for the same lap.
+TEST(LapNominal, RequestBodiesTakeFreeFuelAndItRoundTrips) {
+  const json body = {{"track", "bahrain"}, {"fuel_mj", "free"}, {"compare", {{"fuel_mj", 80}}}};
+  const auto req = api::lap_request_from_json(body, "body");
+  EXPECT_TRUE(req.fuel_free);
+  EXPECT_FALSE(req.fuel_mj.has_value());
+  ASSERT_TRUE(req.compare.has_value());
+  EXPECT_FALSE(req.compare->fuel_free);
+  EXPECT_DOUBLE_EQ(*req.compare->fuel_mj, 80.0);
+
+  const api::ResolvedLap lap = api::resolve_lap(req);
+  EXPECT_FALSE(lap.problem.model.fuel_energy);
+  EXPECT_EQ(lap.parameters["fuel_mj"], "free");
+  EXPECT_EQ(lap.parameters["sources"]["fuel_mj"], "requested");
+  ASSERT_TRUE(lap.compare.has_value());
+  EXPECT_TRUE(lap.compare->model.fuel_energy);
+  EXPECT_DOUBLE_EQ(lap.compare_parameters["fuel_mj"].get<double>(), 80.0);
+
+  const json again = {{"track", "bahrain"}, {"fuel_mj", lap.parameters["fuel_mj"]}};
+  const auto req2 = api::lap_request_from_json(again, "body");
+  EXPECT_TRUE(req2.fuel_free);
+  EXPECT_FALSE(api::resolve_lap(req2).problem.model.fuel_energy);
+
+  // A compare lap given no fuel takes the main lap's mode.
+  const json inherit = {{"track", "bahrain"}, {"fuel_mj", "free"}, {"compare", {{"mass_kg", 800}}}};
+  const api::ResolvedLap l3 = api::resolve_lap(api::lap_request_from_json(inherit, "body"));
+  ASSERT_TRUE(l3.compare.has_value());
+  EXPECT_FALSE(l3.compare->model.fuel_energy);
+  EXPECT_EQ(l3.compare_parameters["fuel_mj"], "free");
+
+  for (const json& v : {json("fre"), json(true)}) {
+    try {
+      api::lap_request_from_json({{"track", "bahrain"}, {"fuel_mj", v}}, "body");
+      FAIL() << "no error for " << v.dump();
+    } catch (const engine::InputError& e) {
+      ASSERT_EQ(e.problems().size(), 1u);
+      EXPECT_EQ(e.problems()[0].field, "body: fuel_mj");
+      EXPECT_NE(e.problems()[0].limit.find("0 < fuel_mj <= 500, or \"free\""), std::string::npos)
+          << e.problems()[0].limit;
+    }
+  }
+}
+
 // ---- Bad flags: exit 2, naming the flag and its limit, before any solve.
 
 TEST(LapCli, BadFlagsNameTheFlagAndLimit) {
@@ -163,7 +207,10 @@ TEST(LapCli, BadFlagsNameTheFlagAndLimit) {
   const std::string monza = std::string(PITWALL_SHARED_DIR) + "/tracks/racelines/Monza.csv";
   const std::vector<Bad> cases = {
       {"--fuel-mj -5", "--fuel-mj", "0 < fuel_mj <= 500"},
-      {"--fuel-mj abc", "--fuel-mj", "not a finite number"},
+      {"--fuel-mj abc", "--fuel-mj", "neither a number nor free"},
+      {"--fuel-mj fre", "--fuel-mj", "0 < F <= 500 MJ, or free"},
+      {"--compare-fuel-mj fre", "--compare-fuel-mj", "0 < F <= 500 MJ, or free"},
+      {"--method qss --fuel-mj free", "--fuel-mj", "--method nlp"},
       {"--battery-mj 9", "--battery-mj", "-4 <= battery_mj <= 4"},
       {"--battery-init-mj 5", "--battery-init-mj", "0 <= battery_init_mj <= 4"},
       {"--mass-kg 900", "--mass-kg", "752 <= mass_kg <= 862"},
@@ -328,6 +375,42 @@ TEST(LapCli, TableAndCsvFormats) {
     EXPECT_NE(r.out.find(row), std::string::npos) << row;
   }
   EXPECT_NE(r.out.find("fuel allocation"), std::string::npos);  // the nominal-value note
+}
+
+}  // namespace
+}  // namespace pitwall
+
+namespace pitwall {
+namespace {
+
+// The free-fuel lap from the CLI: the table says the mode and the fuel burned; the JSON says
+// "free", burns fuel, has no fuel price; as a compare lap it is faster than 80 MJ (left of the
+// kink of Fig. 8 more fuel is faster, and the free lap is the fastest of all allocations).
+TEST(LapCli, FreeFuelLapSaysItsModeAndIsTheFastest) {
+  const auto table = pitwall("lap --track bahrain --step-m 10 --fuel-mj free");
+  ASSERT_EQ(table.code, 0) << table.err;
+  EXPECT_NE(table.out.find("free (flow limit only)"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("fuel_used_mj"), std::string::npos) << table.out;
+
+  const auto r =
+      pitwall("lap --track bahrain --step-m 10 --fuel-mj 80 --compare-fuel-mj free --format json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_DOUBLE_EQ(d["parameters"]["fuel_mj"].get<double>(), 80.0);
+  ASSERT_TRUE(d["sensitivities"]["dt_dfuel_s_per_mj"].is_number());
+  const json& c = d["compare"];
+  EXPECT_EQ(c["parameters"]["fuel_mj"], "free");
+  EXPECT_EQ(c["parameters"]["sources"]["fuel_mj"], "requested");
+  EXPECT_TRUE(c["sensitivities"]["dt_dfuel_s_per_mj"].is_null());
+  EXPECT_GT(c["sensitivities"]["dt_dbattery_s_per_mj"].get<double>(), 0.0);
+  EXPECT_GT(c["sensitivities"]["dt_dmass_s_per_kg"].get<double>(), 0.0);
+  EXPECT_TRUE(c["diagnostics"]["fuel_residual_j"].is_null());
+  EXPECT_GT(c["energy"]["fuel_mj"].get<double>(), 80.0);
+  EXPECT_LT(c["delta_lap_time_s"].get<double>(), 0.0);
+  bool noted = false;
+  for (const auto& n : d["notes"])
+    noted |= n.get<std::string>().find("fuel free") != std::string::npos;
+  EXPECT_TRUE(noted) << d["notes"].dump();
 }
 
 }  // namespace
