@@ -449,6 +449,9 @@ paths:
                 summary: A given allocation
                 value: {track: bahrain, fuel_mj: 80, battery_mj: -1, mass_kg: 800,
                         time_limit_s: 60}
+              free-fuel:
+                summary: The free-fuel lap (only the fuel-flow limit binds), coarse grid
+                value: {track: bahrain, fuel_mj: free, step_m: 10, samples: 100}
       responses:
         "201":
           description: Solved and stored.
@@ -2067,10 +2070,14 @@ components:
           description: "nlp: the minimum-lap-time NLP; qss: full power, unlimited energy (fast)."
         step_m: {type: number, minimum: 0.5, maximum: 50, default: 5, description: Sample spacing along the racing line.}
         fuel_mj:
-          type: [number, "null"]
-          exclusiveMinimum: 0
-          maximum: 500
-          description: ΔE_f, the lap's fuel energy (nlp only).
+          description: |
+            ΔE_f, the lap's fuel energy in MJ (nlp only); null: the nominal allocation. "free":
+            the free-fuel lap, with (36) E_f(S) = ΔE_f dropped and only the fuel-flow limit (27)
+            binding; the answer's energy.fuel_mj is what it burns and its
+            sensitivities.dt_dfuel_s_per_mj is null.
+          oneOf:
+            - {type: [number, "null"], exclusiveMinimum: 0, maximum: 500}
+            - {const: free}
         battery_mj:
           type: [number, "null"]
           minimum: -100
@@ -2109,7 +2116,11 @@ components:
             - {type: "null"}
             - type: object
               properties:
-                fuel_mj: {type: [number, "null"], exclusiveMinimum: 0, maximum: 500}
+                fuel_mj:
+                  description: As the main lap's fuel_mj, "free" included.
+                  oneOf:
+                    - {type: [number, "null"], exclusiveMinimum: 0, maximum: 500}
+                    - {const: free}
                 battery_mj: {type: [number, "null"], minimum: -100, maximum: 100}
                 mass_kg: {type: [number, "null"], exclusiveMinimum: 0, maximum: 5000}
               additionalProperties: false
@@ -2145,7 +2156,9 @@ components:
       description: ∂t/∂ΔE_f, ∂t/∂ΔE_b, ∂t/∂m from the solver's multipliers.
       required: [dt_dfuel_s_per_mj, dt_dbattery_s_per_mj, dt_dmass_s_per_kg]
       properties:
-        dt_dfuel_s_per_mj: {type: number}
+        dt_dfuel_s_per_mj:
+          type: [number, "null"]
+          description: 'null for the free-fuel lap (fuel_mj "free"), which has no allocation.'
         dt_dbattery_s_per_mj: {type: number}
         dt_dmass_s_per_kg: {type: number}
     NumberArray:
@@ -2201,7 +2214,11 @@ components:
           type: object
           required: [fuel_mj, battery_mj, mass_kg, battery_init_mj]
           properties:
-            fuel_mj: {type: number}
+            fuel_mj:
+              description: The allocation ΔE_f in MJ, or "free" for the free-fuel lap.
+              oneOf:
+                - {type: number}
+                - {const: free}
             battery_mj: {type: number}
             mass_kg: {type: number}
             battery_init_mj: {type: number}
@@ -2240,6 +2257,9 @@ components:
             variables: {type: integer}
             constraints: {type: integer}
             warm_started: {type: boolean}
+            fuel_residual_j:
+              type: [number, "null"]
+              description: 'Burned minus allocated fuel, J; null for the free-fuel lap.'
         corners:
           type: array
           items: {$ref: "#/components/schemas/LapCorner"}
