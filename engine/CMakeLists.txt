@@ -34,6 +34,7 @@ add_subdirectory(qss)
 add_subdirectory(lap)
 add_subdirectory(map)
 add_subdirectory(race)
+add_subdirectory(ident)
 
 add_library(pitwall_engine INTERFACE)
-target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap pitwall_map pitwall_race)
+target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap pitwall_map pitwall_race pitwall_ident)

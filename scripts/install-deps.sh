@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   coinor-libipopt-dev libmumps-seq-dev libopenblas0-serial
-  libeigen3-dev libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libssl-dev
+  libeigen3-dev libceres-dev libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libssl-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang-format
   python3-jsonschema python3-yaml wrk curl chromium

@@ -1,0 +1,71 @@
+#include "engine/ident/lap_comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/ident/alignment.hpp"
+#include "engine/qss/apexes.hpp"
+
+namespace pitwall::engine::ident {
+
+std::vector<std::size_t> measured_corners(const MeasuredLap& lap, double prominence_mps) {
+  return qss::find_apexes(lap.speed_mps, prominence_mps);
+}
+
+LapComparison compare_lap(const MeasuredLap& lap, const std::vector<double>& s_on_line,
+                          const std::vector<std::size_t>& corners, const ModelTrace& model) {
+  LapComparison c;
+  const std::size_t n = lap.speed_mps.size();
+  c.s_m = s_on_line;
+  c.measured_mps = lap.speed_mps;
+  c.model_mps.resize(n);
+  double sum = 0.0, sum2 = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    c.model_mps[j] = periodic_interpolate(model.s_m, model.v_mps, model.length_m, s_on_line[j]);
+    const double d = c.model_mps[j] - lap.speed_mps[j];
+    sum += d;
+    sum2 += d * d;
+  }
+  c.speed_bias_mps = sum / static_cast<double>(n);
+  c.speed_rms_mps = std::sqrt(sum2 / static_cast<double>(n));
+  c.top_speed_measured_mps = *std::max_element(lap.speed_mps.begin(), lap.speed_mps.end());
+  c.top_speed_model_mps = *std::max_element(model.v_mps.begin(), model.v_mps.end());
+  c.lap_time_measured_s = lap.lap_time_s;
+  c.lap_time_model_s = model.lap_time_s;
+  const std::size_t m = model.s_m.size();
+  for (const std::size_t k : corners) {
+    CornerComparison corner;
+    corner.s_m = s_on_line[k];
+    corner.measured_mps = lap.speed_mps[k];
+    double lowest = INFINITY;
+    for (std::size_t i = 0; i < m; ++i) {
+      double d = std::abs(model.s_m[i] - corner.s_m);
+      d = std::min(d, model.length_m - d);
+      if (d <= kCornerSearchM) lowest = std::min(lowest, model.v_mps[i]);
+    }
+    corner.model_mps = std::isfinite(lowest) ? lowest
+                                             : periodic_interpolate(model.s_m, model.v_mps,
+                                                                    model.length_m, corner.s_m);
+    c.corners.push_back(corner);
+  }
+  return c;
+}
+
+std::size_t residual_count(std::size_t samples, std::size_t corners) {
+  return samples + corners + 1;
+}
+
+std::vector<double> weighted_residuals(const LapComparison& comparison,
+                                       const ResidualWeights& weights) {
+  std::vector<double> r;
+  r.reserve(residual_count(comparison.measured_mps.size(), comparison.corners.size()));
+  for (std::size_t j = 0; j < comparison.measured_mps.size(); ++j)
+    r.push_back(comparison.model_mps[j] - comparison.measured_mps[j]);
+  for (const auto& corner : comparison.corners)
+    r.push_back(weights.corner * (corner.model_mps - corner.measured_mps));
+  r.push_back(weights.top_speed *
+              (comparison.top_speed_model_mps - comparison.top_speed_measured_mps));
+  return r;
+}
+
+}  // namespace pitwall::engine::ident
