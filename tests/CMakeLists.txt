@@ -19,7 +19,7 @@ function(pitwall_test_dir dir)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api server)
+foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api server ident)
   pitwall_test_dir(${dir})
 endforeach()
 
