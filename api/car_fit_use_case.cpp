@@ -253,6 +253,11 @@ CarFitInputs resolve(const CarFitRequest& req, bool fit) {
   if (!problems.empty()) throw InputError(std::move(problems));
 
   auto& p = in.problem;
+  // The refinement's many lap solves run on the line at 10 m (engine/ident/car_fit.hpp,
+  // refine_track); the requested step polishes and reports.
+  constexpr double kRefineStepM = 10.0;
+  if (track.step_m < 0.75 * kRefineStepM)
+    p.refine_track = resolve_track(req.track, kRefineStepM, f.track);
   p.track = std::move(track);
   p.start_car = car;
   p.rules = rules;

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   std::string fit, out_file, points_file;
   double mass = 754.0, battery = -3.5, battery_init = 4.0;
   bool nlp = true;
+  double refine_step = 10.0;
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() { return std::string(i + 1 < argc ? argv[++i] : ""); };
     const std::string a = argv[i];
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   }
   engine::ident::CarFitProblem problem;
   problem.track = api::resolve_track(track, 5.0, "--track");
+  if (refine_step > 0) problem.refine_track = api::resolve_track(track, refine_step, "--track");
   problem.start_car = api::resolve_car(car_name, "--car");
   problem.rules = api::resolve_regulations("f1-2014-2021", "--regulations");
   const api::Telemetry t = api::read_telemetry_file(telemetry, "--telemetry");

@@ -6,20 +6,14 @@
 namespace pitwall::engine::ident {
 namespace {
 
-double wrap(double s, double length_m) {
-  double r = std::fmod(s, length_m);
-  if (r < 0.0) r += length_m;
-  return r >= length_m ? 0.0 : r;
-}
-
 double correlation_at(const MeasuredLap& lap, double scale, double shift, double length_m,
                       const std::vector<double>& ref_s, const std::vector<double>& ref_v) {
   const std::size_t n = lap.speed_mps.size();
   double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
   for (std::size_t j = 0; j < n; ++j) {
     const double x = lap.speed_mps[j];
-    const double y = periodic_interpolate(ref_s, ref_v, length_m,
-                                          wrap(scale * lap.distance_m[j] + shift, length_m));
+    const double y = periodic_interpolate(
+        ref_s, ref_v, length_m, wrap_on_line(scale * lap.distance_m[j] + shift, length_m));
     sx += x;
     sy += y;
     sxx += x * x;
@@ -34,19 +28,24 @@ double correlation_at(const MeasuredLap& lap, double scale, double shift, double
 
 }  // namespace
 
+double wrap_on_line(double s_m, double length_m) {
+  double r = std::fmod(s_m, length_m);
+  if (r < 0.0) r += length_m;
+  return r >= length_m ? 0.0 : r;
+}
+
 double periodic_interpolate(const std::vector<double>& s_m, const std::vector<double>& y,
                             double length_m, double at_m) {
-  const double s = wrap(at_m, length_m);
+  const double s = wrap_on_line(at_m, length_m);
   const auto it = std::upper_bound(s_m.begin(), s_m.end(), s);
   const std::size_t hi = static_cast<std::size_t>(it - s_m.begin());
   const std::size_t i0 = hi == 0 ? s_m.size() - 1 : hi - 1;
   const std::size_t i1 = hi == s_m.size() ? 0 : hi;
   double s0 = s_m[i0], s1 = s_m[i1];
-  double ss = s;
   if (hi == 0) s0 -= length_m;
   if (hi == s_m.size()) s1 += length_m;
   if (s1 - s0 <= 0.0) return y[i0];
-  const double w = (ss - s0) / (s1 - s0);
+  const double w = (s - s0) / (s1 - s0);
   return y[i0] + w * (y[i1] - y[i0]);
 }
 
@@ -54,7 +53,7 @@ std::vector<double> positions_on_line(const MeasuredLap& lap, const AlignmentRes
                                       double length_m) {
   std::vector<double> s(lap.distance_m.size());
   for (std::size_t j = 0; j < s.size(); ++j)
-    s[j] = wrap(alignment.distance_scale * lap.distance_m[j] + alignment.shift_m, length_m);
+    s[j] = wrap_on_line(alignment.distance_scale * lap.distance_m[j] + alignment.shift_m, length_m);
   return s;
 }
 

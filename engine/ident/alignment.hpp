@@ -11,6 +11,9 @@
 
 namespace pitwall::engine::ident {
 
+// s wrapped into [0, length_m).
+double wrap_on_line(double s_m, double length_m);
+
 // s_line = scale * d + shift, wrapped into [0, length_m).
 std::vector<double> positions_on_line(const MeasuredLap& lap, const AlignmentResult& alignment,
                                       double length_m);

@@ -108,6 +108,7 @@ std::vector<FieldProblem> CarFitOptions::problems() const {
   range("envelope_rank", envelope_rank, 1, 20);
   range("max_shift_m", max_shift_m, 0.0, 2000.0);
   range("max_iterations", max_iterations, 1, 500);
+  range("polish_iterations", polish_iterations, 0, 100);
   range("corner_weight", corner_weight, 0.0, 100.0);
   range("top_speed_weight", top_speed_weight, 0.0, 100.0);
   range("corner_prominence_mps", corner_prominence_mps, 0.1, 50.0);
@@ -120,6 +121,11 @@ std::vector<FieldProblem> car_fit_problem_problems(const CarFitProblem& problem)
   std::vector<FieldProblem> p;
   if (problem.track.size() < 10 || !(problem.track.length_m > 0.0))
     p.push_back({"track", "has no samples", ">= 10 samples"});
+  if (problem.refine_track.size() > 0 &&
+      std::abs(problem.refine_track.length_m - problem.track.length_m) >
+          1e-6 * problem.track.length_m)
+    p.push_back(
+        {"refine_track", "is not the same line as track (lengths differ)", "the same line"});
   if (problem.laps.empty()) p.push_back({"laps", "is empty", ">= 1 measured lap"});
   if (problem.parameters.empty()) p.push_back({"parameters", "is empty", ">= 1 parameter"});
   std::set<FitParameter> seen;
@@ -269,14 +275,34 @@ CarFitResult fit_car(const CarFitProblem& problem, const CarFitOptions& options)
       std::vector<FitParameter> envelope_parameters;
       for (const auto parameter : problem.parameters)
         if (is_envelope(parameter)) envelope_parameters.push_back(parameter);
-      std::vector<std::pair<LapModel, std::vector<FitParameter>>> stages;
-      if (!envelope_parameters.empty()) stages.push_back({LapModel::kQss, envelope_parameters});
-      if (options.refine_nlp) stages.push_back({LapModel::kNlp, problem.parameters});
-      for (const auto& [model, parameters] : stages) {
-        settings.model = model;
-        settings.difference_step = model == LapModel::kNlp ? 1e-2 : 2e-2;
+      const bool coarse = problem.refine_track.size() > 0;
+      const Track& refine_track = coarse ? problem.refine_track : problem.track;
+      struct Stage {
+        LapModel model;
+        const std::vector<FitParameter>* parameters;
+        const Track* track;
+        int max_iterations;
+        const char* name;
+      };
+      std::vector<Stage> stages;
+      if (!envelope_parameters.empty())
+        stages.push_back(
+            {LapModel::kQss, &envelope_parameters, &refine_track, options.max_iterations, "qss"});
+      if (options.refine_nlp) {
+        stages.push_back(
+            {LapModel::kNlp, &problem.parameters, &refine_track, options.max_iterations, "nlp"});
+        if (coarse && options.polish_iterations > 0)
+          stages.push_back({LapModel::kNlp, &problem.parameters, &problem.track,
+                            options.polish_iterations, "nlp-fine"});
+      }
+      for (const auto& stage : stages) {
+        const auto& parameters = *stage.parameters;
+        settings.model = stage.model;
+        settings.max_iterations = stage.max_iterations;
+        settings.stage_name = stage.name;
+        settings.difference_step = stage.model == LapModel::kNlp ? 1e-2 : 2e-2;
         const RefineResult r =
-            refine_car(car, parameters, problem.track, problem.rules, prep.aligned, settings);
+            refine_car(car, parameters, *stage.track, problem.rules, prep.aligned, settings);
         out.stages.push_back(r.stage);
         if (r.lap_failed) {
           out.status = CarFitStatus::kLapFailed;
@@ -285,7 +311,13 @@ CarFitResult fit_car(const CarFitProblem& problem, const CarFitOptions& options)
           return out;
         }
         car = r.car;
-        converged = r.stage.converged;
+        for (std::size_t i = 0; i < prep.aligned.size(); ++i) {
+          for (double& sl : prep.aligned[i].s_on_line) sl += r.shift_change_m[i];
+          out.alignment[i].shift_m += r.shift_change_m[i];
+        }
+        // The polish stage stops at its iteration budget by design: the coarse stage's
+        // convergence decides.
+        if (std::string(stage.name) != "nlp-fine") converged = r.stage.converged;
         for (std::size_t i = 0; i < parameters.size(); ++i)
           for (auto& fp : out.parameters)
             if (fp.parameter == parameters[i]) fp.std_error = r.std_error[i];

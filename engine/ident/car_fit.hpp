@@ -78,14 +78,15 @@ void set_parameter_value(Car& car, FitParameter parameter, double value);
 
 struct CarFitOptions {
   // Step 1.
-  double smoothing_half_window_s = 0.5;  // local-quadratic smoother of the speed trace
-  double speed_band_mps = 5.0;           // width of a speed band of the envelope fit
-  int envelope_rank = 3;                 // a band's envelope: its k-th largest force point
-  double max_shift_m = 400.0;            // alignment: |shift| of the measured start
+  double smoothing_half_window_s = 0.75;  // local-quadratic smoother of the speed trace
+  double speed_band_mps = 5.0;            // width of a speed band of the envelope fit
+  int envelope_rank = 3;                  // a band's envelope: its k-th largest force point
+  double max_shift_m = 400.0;             // alignment: |shift| of the measured start
   // Step 2.
   bool refine = true;          // false: step 1 only
   bool refine_nlp = true;      // after the QSS refinement, the lap NLP
   int max_iterations = 30;     // Levenberg-Marquardt iterations per stage
+  int polish_iterations = 4;   // on the fine track, after a refinement on refine_track
   double corner_weight = 3.0;  // weight of a corner minimum relative to one speed sample
   double top_speed_weight = 3.0;
   // Corner minima: local minima of the measured speed that rise by this on both sides.
@@ -102,6 +103,11 @@ struct CarFitOptions {
 
 struct CarFitProblem {
   Track track;  // the line the laps were driven on, sampled at the NLP's step
+  // The same line sampled coarser (e.g. 10 m), for the refinement's many lap solves: half the
+  // samples, half the work per solve, and laps within about 1 km/h of the fine ones. The fine
+  // track then only polishes the result (CarFitOptions::polish_iterations) and gives the
+  // report. Empty (no samples): the refinement runs on `track`.
+  Track refine_track;
   Car start_car;
   Regulations rules;
   std::vector<MeasuredLapWithConditions> laps;  // one or more

@@ -17,11 +17,12 @@ LapComparison compare_lap(const MeasuredLap& lap, const std::vector<double>& s_o
   LapComparison c;
   const std::size_t n = lap.speed_mps.size();
   c.s_m = s_on_line;
+  for (double& s : c.s_m) s = wrap_on_line(s, model.length_m);
   c.measured_mps = lap.speed_mps;
   c.model_mps.resize(n);
   double sum = 0.0, sum2 = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
-    c.model_mps[j] = periodic_interpolate(model.s_m, model.v_mps, model.length_m, s_on_line[j]);
+    c.model_mps[j] = periodic_interpolate(model.s_m, model.v_mps, model.length_m, c.s_m[j]);
     const double d = c.model_mps[j] - lap.speed_mps[j];
     sum += d;
     sum2 += d * d;
@@ -32,20 +33,29 @@ LapComparison compare_lap(const MeasuredLap& lap, const std::vector<double>& s_o
   c.top_speed_model_mps = *std::max_element(model.v_mps.begin(), model.v_mps.end());
   c.lap_time_measured_s = lap.lap_time_s;
   c.lap_time_model_s = model.lap_time_s;
+  // The model's corner speed is its local speed minimum nearest to the measured one (within
+  // kCornerSearchM), not the lowest speed nearby: two corners 90 m apart would otherwise share
+  // the slower one's minimum. Without a local minimum nearby, the model's speed at that place.
   const std::size_t m = model.s_m.size();
+  std::vector<std::size_t> minima;
+  for (std::size_t i = 0; i < m; ++i) {
+    const double prev = model.v_mps[(i + m - 1) % m], next = model.v_mps[(i + 1) % m];
+    if (model.v_mps[i] <= prev && model.v_mps[i] < next) minima.push_back(i);
+  }
   for (const std::size_t k : corners) {
     CornerComparison corner;
-    corner.s_m = s_on_line[k];
+    corner.s_m = c.s_m[k];
     corner.measured_mps = lap.speed_mps[k];
-    double lowest = INFINITY;
-    for (std::size_t i = 0; i < m; ++i) {
+    corner.model_mps = periodic_interpolate(model.s_m, model.v_mps, model.length_m, corner.s_m);
+    double nearest = kCornerSearchM;
+    for (const std::size_t i : minima) {
       double d = std::abs(model.s_m[i] - corner.s_m);
       d = std::min(d, model.length_m - d);
-      if (d <= kCornerSearchM) lowest = std::min(lowest, model.v_mps[i]);
+      if (d <= nearest) {
+        nearest = d;
+        corner.model_mps = model.v_mps[i];
+      }
     }
-    corner.model_mps = std::isfinite(lowest) ? lowest
-                                             : periodic_interpolate(model.s_m, model.v_mps,
-                                                                    model.length_m, corner.s_m);
     c.corners.push_back(corner);
   }
   return c;

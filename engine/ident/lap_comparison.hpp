@@ -20,8 +20,8 @@ struct ModelTrace {
 // both sides (the apex finder of the QSS lap, engine/qss/apexes.hpp), at their places on the line.
 std::vector<std::size_t> measured_corners(const MeasuredLap& lap, double prominence_mps);
 
-// The model's lowest speed within this distance of a measured corner minimum is its corner
-// speed: the two apexes need not sit at the same sample.
+// The model's local speed minimum nearest to a measured corner minimum, within this distance, is
+// its corner speed: the two apexes need not sit at the same sample.
 inline constexpr double kCornerSearchM = 60.0;
 
 // `s_on_line`: the measured samples' places (positions_on_line); `corners`: indices of the

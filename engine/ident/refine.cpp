@@ -23,8 +23,13 @@ Car apply(const Car& start, const std::vector<FitParameter>& parameters, const d
   return car;
 }
 
-// The residuals of one measured lap as a function of the parameters; the Jacobian by forward
-// differences. A lap that does not solve makes the point unusable (Ceres shrinks its step).
+// The residuals of one measured lap as a function of the car's parameters and of the lap's
+// shift along the line (metres added to the alignment's: the shift that best matches a QSS lap
+// is a few metres off the one that matches an energy-managed lap). The Jacobian is by forward
+// differences: one lap solve per car parameter, none for the shift (the same lap, interpolated
+// elsewhere). Ceres asks for one point's values more than once; the laps of the last point and
+// of its difference steps are kept. A lap that does not solve makes the point unusable (Ceres
+// shrinks its step).
 class LapSpeedCost final : public ceres::CostFunction {
  public:
   LapSpeedCost(const Car& start, const std::vector<FitParameter>& parameters, const Track& track,
@@ -40,47 +45,90 @@ class LapSpeedCost final : public ceres::CostFunction {
         last_failure_(last_failure) {
     set_num_residuals(static_cast<int>(residual_count(lap.s_on_line.size(), lap.corners.size())));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(parameters.size()));
+    mutable_parameter_block_sizes()->push_back(1);
   }
 
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
     const std::size_t p = parameters_.size();
-    std::vector<double> base;
-    if (!residuals_at(x[0], base, true)) return false;
+    const double shift = x[1][0];
+    if (!base_at(x[0])) return false;
+    const std::vector<double> base = residuals_of(base_trace_, shift);
     std::copy(base.begin(), base.end(), residuals);
-    if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+    if (jacobians == nullptr) return true;
     const std::size_t m = base.size();
-    std::vector<double> xp(x[0], x[0] + p);
-    for (std::size_t i = 0; i < p; ++i) {
-      const double h = settings_.difference_step;
-      xp[i] = x[0][i] + h;
-      std::vector<double> r;
-      if (!residuals_at(xp.data(), r, false)) {
-        // A step that breaks the lap: difference backwards instead.
-        xp[i] = x[0][i] - h;
-        if (!residuals_at(xp.data(), r, false)) return false;
-        for (std::size_t k = 0; k < m; ++k) jacobians[0][k * p + i] = (base[k] - r[k]) / h;
-      } else {
-        for (std::size_t k = 0; k < m; ++k) jacobians[0][k * p + i] = (r[k] - base[k]) / h;
+    if (jacobians[0] != nullptr) {
+      if (!steps_at(x[0])) return false;
+      for (std::size_t i = 0; i < p; ++i) {
+        const std::vector<double> r = residuals_of(step_traces_[i], shift);
+        for (std::size_t k = 0; k < m; ++k)
+          jacobians[0][k * p + i] = (r[k] - base[k]) / step_sizes_[i];
       }
-      xp[i] = x[0][i];
+    }
+    if (jacobians[1] != nullptr) {
+      constexpr double kShiftStepM = 0.25;
+      const std::vector<double> r = residuals_of(base_trace_, shift + kShiftStepM);
+      for (std::size_t k = 0; k < m; ++k) jacobians[1][k] = (r[k] - base[k]) / kShiftStepM;
     }
     return true;
   }
 
  private:
-  bool residuals_at(const double* x, std::vector<double>& r, bool keep_warm) const {
-    const Car car = apply(start_, parameters_, x);
-    ++solves_;
-    ModelLap lap = drive_lap(settings_.model, track_, car, rules_, lap_.conditions,
-                             settings_.lap_options, warm_.empty() ? nullptr : &warm_);
-    if (!lap.ok) {
-      last_failure_ = lap.reason;
-      return false;
-    }
-    if (keep_warm && settings_.model == LapModel::kNlp) warm_ = std::move(lap.warm_start);
-    r = weighted_residuals(compare_lap(*lap_.lap, lap_.s_on_line, lap_.corners, lap.trace),
-                           settings_.weights);
+  // The unperturbed lap, solved cold so that one point always gives the same residuals (a warm
+  // start may inherit another point's brake regimes and land in another local minimum).
+  bool base_at(const double* x) const {
+    const std::vector<double> key(x, x + parameters_.size());
+    if (base_ok_ && key == base_x_) return true;
+    base_x_ = key;
+    step_x_.clear();
+    base_ok_ = false;
+    ModelLap lap = solve(x, nullptr);
+    if (!lap.ok) return false;
+    base_trace_ = std::move(lap.trace);
+    warm_ = std::move(lap.warm_start);
+    base_ok_ = true;
     return true;
+  }
+
+  // One lap per parameter, each started from the unperturbed lap.
+  bool steps_at(const double* x) const {
+    const std::vector<double> key(x, x + parameters_.size());
+    if (key == step_x_) return true;
+    const std::size_t p = parameters_.size();
+    step_traces_.assign(p, {});
+    step_sizes_.assign(p, 0.0);
+    std::vector<double> xp(key);
+    const WarmStart* warm = warm_.empty() ? nullptr : &warm_;
+    for (std::size_t i = 0; i < p; ++i) {
+      const double h = settings_.difference_step;
+      xp[i] = key[i] + h;
+      ModelLap lap = solve(xp.data(), warm);
+      step_sizes_[i] = h;
+      if (!lap.ok) {
+        // A step that breaks the lap: difference backwards instead.
+        xp[i] = key[i] - h;
+        lap = solve(xp.data(), warm);
+        step_sizes_[i] = -h;
+        if (!lap.ok) return false;
+      }
+      step_traces_[i] = std::move(lap.trace);
+      xp[i] = key[i];
+    }
+    step_x_ = key;
+    return true;
+  }
+
+  ModelLap solve(const double* x, const WarmStart* warm) const {
+    ++solves_;
+    ModelLap lap = drive_lap(settings_.model, track_, apply(start_, parameters_, x), rules_,
+                             lap_.conditions, settings_.lap_options, warm);
+    if (!lap.ok) last_failure_ = lap.reason;
+    return lap;
+  }
+
+  std::vector<double> residuals_of(const ModelTrace& trace, double shift) const {
+    std::vector<double> s(lap_.s_on_line);
+    for (double& v : s) v += shift;
+    return weighted_residuals(compare_lap(*lap_.lap, s, lap_.corners, trace), settings_.weights);
   }
 
   const Car& start_;
@@ -91,7 +139,12 @@ class LapSpeedCost final : public ceres::CostFunction {
   const RefineSettings& settings_;
   int& solves_;
   std::string& last_failure_;
+  mutable std::vector<double> base_x_, step_x_;
+  mutable bool base_ok_ = false;
+  mutable ModelTrace base_trace_;
   mutable WarmStart warm_;
+  mutable std::vector<ModelTrace> step_traces_;
+  mutable std::vector<double> step_sizes_;
 };
 
 class Progress final : public ceres::IterationCallback {
@@ -141,7 +194,9 @@ RefineResult refine_car(const Car& start, const std::vector<FitParameter>& param
   const auto t0 = Clock::now();
   RefineResult out;
   out.car = start;
-  out.stage.name = settings.model == LapModel::kQss ? "qss" : "nlp";
+  out.stage.name = !settings.stage_name.empty()       ? settings.stage_name
+                   : settings.model == LapModel::kQss ? "qss"
+                                                      : "nlp";
   const std::size_t p = parameters.size();
   std::vector<double> x(p, 0.0);
   int solves = 0;
@@ -150,10 +205,14 @@ RefineResult refine_car(const Car& start, const std::vector<FitParameter>& param
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  for (const auto& lap : laps)
+  std::vector<double> shifts(laps.size(), 0.0);
+  for (std::size_t i = 0; i < laps.size(); ++i) {
     problem.AddResidualBlock(
-        new LapSpeedCost(start, parameters, track, rules, lap, settings, solves, last_failure),
-        nullptr, x.data());
+        new LapSpeedCost(start, parameters, track, rules, laps[i], settings, solves, last_failure),
+        nullptr, x.data(), &shifts[i]);
+    problem.SetParameterLowerBound(&shifts[i], 0, -kMaxShiftChangeM);
+    problem.SetParameterUpperBound(&shifts[i], 0, kMaxShiftChangeM);
+  }
   for (std::size_t i = 0; i < p; ++i) {
     const ParameterScale sc = parameter_scale(parameters[i]);
     const double v0 = parameter_value(start, parameters[i]);
@@ -195,6 +254,7 @@ RefineResult refine_car(const Car& start, const std::vector<FitParameter>& param
                       " residual and " + std::to_string(summary.num_jacobian_evaluations) +
                       " Jacobian evaluations)";
   out.car = apply(start, parameters, x.data());
+  out.shift_change_m = shifts;
 
   // Standard errors: cov = s^2 (JᵀJ)^-1 with s^2 the residual variance, at the solution.
   out.std_error.assign(p, std::numeric_limits<double>::quiet_NaN());
@@ -208,7 +268,8 @@ RefineResult refine_car(const Car& start, const std::vector<FitParameter>& param
       for (int k = jac.rows[static_cast<std::size_t>(r)];
            k < jac.rows[static_cast<std::size_t>(r) + 1]; ++k)
         j(r, jac.cols[static_cast<std::size_t>(k)]) = jac.values[static_cast<std::size_t>(k)];
-    const auto dof = static_cast<double>(residuals.size()) - static_cast<double>(p);
+    // Both blocks' columns count: the car's parameters first, then the laps' shifts.
+    const auto dof = static_cast<double>(residuals.size()) - static_cast<double>(jac.num_cols);
     if (dof > 0) {
       const double s2 = 2.0 * cost / dof;
       const Eigen::MatrixXd jtj = j.transpose() * j;

@@ -32,8 +32,12 @@ struct ParameterScale {
 };
 ParameterScale parameter_scale(FitParameter parameter);
 
+// How far the refinement may move a lap's shift from its alignment.
+inline constexpr double kMaxShiftChangeM = 50.0;
+
 struct RefineResult {
   Car car;
+  std::vector<double> shift_change_m;  // per lap, added to its alignment's shift
   CarFitStage stage;
   bool lap_failed = false;
   std::string reason;
@@ -43,6 +47,7 @@ struct RefineResult {
 
 struct RefineSettings {
   LapModel model = LapModel::kQss;
+  std::string stage_name;  // in the stage record and progress; empty: "qss" or "nlp"
   int max_iterations = 30;
   ResidualWeights weights;
   LapOptions lap_options;
