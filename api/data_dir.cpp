@@ -15,6 +15,10 @@ std::filesystem::path data_dir() {
   return PITWALL_DEFAULT_DATA_DIR;
 }
 
+std::filesystem::path shared_dir() {
+  return std::filesystem::path(PITWALL_DEFAULT_SHARED_DIR).lexically_normal();
+}
+
 std::filesystem::path cache_dir() {
   std::filesystem::path dir;
   if (const char* env = std::getenv("PITWALL_CACHE_DIR"); env != nullptr && *env != '\0') {

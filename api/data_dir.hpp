@@ -12,6 +12,10 @@ std::filesystem::path data_dir();
 // when set, else $XDG_CACHE_HOME/pitwall, else ~/.cache/pitwall. Created on first use.
 std::filesystem::path cache_dir();
 
+// The shared public data beside the checkout (racing lines in tracks/racelines, read in place,
+// never copied into the repository): the build's PITWALL_SHARED_DIR, ../shared by default.
+std::filesystem::path shared_dir();
+
 // data_dir() / kind / (name + ".json"), e.g. ("cars", "f1-2021"). Throws engine::InputError
 // naming the field and the names that exist when there is no such file.
 std::filesystem::path builtin_file(const std::string& kind, const std::string& name,

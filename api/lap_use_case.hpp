@@ -49,11 +49,38 @@ namespace pitwall::api {
 
 // ---- Nominal lap parameters (issue 3; the paper's §V nominal allocation).
 
-// Race laps of the known tracks, the one place they are kept: Bahrain 57 laps (5.412 km,
-// 308.2 km race), Spa-Francorchamps 44 laps (7.004 km, 308.1 km). Looked up by the track's
-// name, case-insensitively ("bahrain", "sakhir", "spa", "spa-francorchamps"); nullopt when
-// unknown (a track file: pass the laps explicitly).
+// Race laps of the known tracks, the one place they are kept: every public racing line in
+// ../shared/tracks/racelines (by its file name, e.g. "Monza") and the built-in tracks "bahrain"
+// and "spa". Two rules, one per entry (KnownRaceLaps::basis):
+//   Grand Prix: the laps of the circuit's Formula 1 Grand Prix (Bahrain 57 on 5.412 km, Spa 44
+//     on 7.004 km, Monza 53, ...; Nuerburgring the 2020 Eifel GP, IMS the 2000-07 US GP,
+//     BrandsHatch the 1986 British GP, YasMarina the 2009-20 Abu Dhabi GP of the line's layout).
+//     Measured on a racing line, which cuts the corners and is 1-4 % shorter than the official lap,
+//     the race is about 290-305 km.
+//   Race distance: circuits that never held a Grand Prix (MoscowRaceway, Norisring,
+//     Oschersleben) take the Sporting Regulations' rule, the fewest laps that exceed 305 km,
+//     on the racing line's own length.
+// Looked up by the track's name, case-insensitively, with the aliases "bahrain" = "sakhir" and
+// "spa" = "spa-francorchamps"; nullopt when unknown (a track file of another name: pass the
+// laps explicitly).
 std::optional<int> race_laps_of(const std::string& track_name);
+
+enum class RaceLapsBasis { kGrandPrix, kRaceDistance };
+struct KnownRaceLaps {
+  std::vector<std::string> names;  // lower case; the first is the racing line's file name
+  int laps = 0;
+  RaceLapsBasis basis = RaceLapsBasis::kGrandPrix;
+  std::string event;  // the Grand Prix, or the 305 km rule on the line's length
+  std::string note;   // where the racing line is not the layout the laps were raced on
+};
+// Every entry race_laps_of knows, in the order of the racing lines' names.
+const std::vector<KnownRaceLaps>& known_race_laps();
+// The entry of a track name (as race_laps_of looks it up); nullptr when unknown.
+const KnownRaceLaps* race_laps_entry(const std::string& track_name);
+// "Grand Prix" or "305 km rule".
+std::string race_laps_basis_name(RaceLapsBasis basis);
+// The Sporting Regulations' race distance, 305 km; a race is the fewest laps exceeding it.
+inline constexpr double kRaceDistanceM = 305000.0;
 
 // The nominal lap: Delta E_f = race fuel x H_lhv / race laps, Delta E_b = 0, m = car + half the
 // race fuel, E_b,init = 2 MJ. The race fuel is the rules' allowance, or the tank capacity when

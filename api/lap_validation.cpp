@@ -10,6 +10,7 @@
 #include "api/car_io.hpp"
 #include "api/lap_json.hpp"
 #include "api/lap_use_case.hpp"
+#include "api/markdown.hpp"
 #include "api/svg_plot.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/error.hpp"
@@ -69,31 +70,6 @@ struct Check {
   bool pass = false;
   bool informational = false;  // a comparison with the paper, not a pass/fail property
 };
-
-std::string md_table(const std::vector<std::string>& head,
-                     const std::vector<std::vector<std::string>>& rows) {
-  std::ostringstream o;
-  // A '|' inside a cell would end it.
-  auto cell = [](const std::string& c) {
-    std::string out;
-    for (char ch : c) {
-      if (ch == '|') out += '\\';
-      out += ch;
-    }
-    return out;
-  };
-  o << "|";
-  for (const auto& h : head) o << " " << cell(h) << " |";
-  o << "\n|";
-  for (std::size_t i = 0; i < head.size(); ++i) o << (i == 0 ? "---|" : "---:|");
-  o << "\n";
-  for (const auto& r : rows) {
-    o << "|";
-    for (const auto& c : r) o << " " << cell(c) << " |";
-    o << "\n";
-  }
-  return o.str();
-}
 
 class Runner {
  public:
@@ -674,6 +650,17 @@ Report validate_lap(const LapValidationRequest& req) {
       md << run.figure(chart, "validation-qss.svg", "QSS consistency") << "\n\n";
     }
   }
+
+  // ---- 8. The racing lines: their own page (pitwall validate lines), linked from here so that
+  // regenerating either page keeps the other.
+  md << "## 8. Nominal laps on the public racing lines\n\n"
+     << "The nominal lap of car A `f1-2021-public` (the public figures) against car B `" << car.name
+     << "` (this page's car) on every public racing line of ../shared/tracks/racelines, with "
+        "the race laps of each line (api::race_laps_of), lap time, top speed, dT/dm, dT/dΔE_f, "
+        "solver status and solve time, and notes on each lap that does not converge: "
+        "[validation-lines.md](validation-lines.md). Its own command regenerates it, and must be "
+        "re-run whenever a car changes: `pitwall validate lines --car-a f1-2021-public --car-b "
+     << car.name << " --out docs/validation-lines.md`.\n\n";
 
   // ---- Checks and solves.
   std::vector<std::vector<std::string>> check_rows;

@@ -5,7 +5,9 @@
 // multipliers against finite differences of two solves, incl. the mass sensitivity vs the
 // paper's 0.0351 / 0.0528 s/kg; Fig. 5 (two scenarios), Fig. 6 (battery path bounds), Fig. 8
 // (the two branches of lap time vs Delta E_f); convergence in the step (5 m vs 2.5 m) and the
-// consistency of the NLP with the QSS lap.
+// consistency of the NLP with the QSS lap; and a link to the racing lines' own page
+// (docs/validation-lines.md, written by `pitwall validate lines`, api/lines_validation.hpp), so
+// that regenerating either page keeps the other.
 //
 // All solves run one after another in this process (Ipopt 3.11.9 + MUMPS is not thread-safe).
 #include <functional>

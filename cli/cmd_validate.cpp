@@ -1,7 +1,11 @@
 // pitwall validate lap: regenerates docs/validation.md and its figures (api/lap_validation.cpp).
+// pitwall validate lines: the nominal lap of two cars on every public racing line, written to
+// docs/validation-lines.md (api/lines_validation.cpp).
 #include <iostream>
+#include <sstream>
 
 #include "api/lap_validation.hpp"
+#include "api/lines_validation.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
 #include "engine/model/error.hpp"
@@ -34,6 +38,48 @@ int run_validate_lap(const Args& args, std::ostream& out) {
   return 0;
 }
 
+// --lines A,B,C: names of lines in --lines-dir.
+std::vector<std::string> line_names(const std::string& text) {
+  std::vector<std::string> out;
+  if (!text.empty() && text.back() == ',') {
+    throw engine::InputError("--lines", "has an empty name in '" + text + "'",
+                             "comma-separated line names, e.g. Monza,Spa");
+  }
+  std::stringstream ss(text);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    if (name.empty()) {
+      throw engine::InputError("--lines", "has an empty name in '" + text + "'",
+                               "comma-separated line names, e.g. Monza,Spa");
+    }
+    out.push_back(name);
+  }
+  if (out.empty()) {
+    throw engine::InputError("--lines", "is empty", "comma-separated line names, e.g. Monza,Spa");
+  }
+  return out;
+}
+
+int run_validate_lines(const Args& args, std::ostream& out) {
+  api::LinesValidationRequest req;
+  req.fields = {"--car-a", "--car-b", "--regulations", "--lines-dir",
+                "--lines", "--out",   "--step-m",      "--time-limit-s"};
+  req.car_a = args.get_or("car-a", req.car_a);
+  req.car_b = args.get_or("car-b", req.car_b);
+  req.regulations = args.get_or("regulations", req.regulations);
+  req.lines_dir = args.get_or("lines-dir", req.lines_dir);
+  if (const auto lines = args.get("lines")) req.lines = line_names(*lines);
+  req.out_file = args.get_or("out", req.out_file);
+  req.step_m = args.number_or("step-m", req.step_m);
+  req.time_limit_s = args.number("time-limit-s");
+  if (!args.has("quiet")) {
+    req.progress = [](const std::string& line) { std::cerr << line << std::endl; };
+  }
+  const api::Report report = api::validate_lines(req);
+  print_report(report, args.get_or("format", "table"), out);
+  return 0;
+}
+
 }  // namespace
 
 std::vector<Command> validate_commands() {
@@ -53,7 +99,26 @@ std::vector<Command> validate_commands() {
           {"quiet", "", "no progress lines on stderr", ""},
       },
       0};
-  return {Command{lap, run_validate_lap}};
+  CommandSpec lines{
+      "validate lines",
+      "the nominal lap of car A vs car B on every public racing line (docs/validation-lines.md)",
+      "pitwall validate lines [--car-a NAME|FILE] [--car-b NAME|FILE] [--lines-dir DIR] "
+      "[--lines A,B] [--out FILE.md] [--step-m 5] [--quiet] [--format table|json|csv]",
+      {
+          {"car-a", "NAME|FILE", "first car: built-in (data/cars) or car JSON file",
+           "f1-2021-public"},
+          {"car-b", "NAME|FILE", "second car: built-in (data/cars) or car JSON file", "f1-2021"},
+          {"regulations", "NAME|FILE", "built-in regulation set or JSON file", "f1-2014-2021"},
+          {"lines-dir", "DIR", "folder of racing-line CSV files, each of known race laps",
+           api::default_lines_dir().string()},
+          {"lines", "A,B", "only these lines of --lines-dir (file names without .csv)", "all"},
+          {"out", "FILE.md", "write the table and its notes as a markdown page", ""},
+          {"step-m", "DS", "step of the lap solves, m", "5"},
+          {"time-limit-s", "T", "wall-clock limit of each solve, s", "30"},
+          {"quiet", "", "no progress lines on stderr", ""},
+      },
+      0};
+  return {Command{lap, run_validate_lap}, Command{lines, run_validate_lines}};
 }
 
 }  // namespace pitwall::cli

@@ -17,6 +17,7 @@
 
 #include "api/lap_use_case.hpp"
 #include "engine/model/error.hpp"
+#include "unlisted_line.hpp"
 #include "xml_check.hpp"
 
 namespace pitwall {
@@ -70,7 +71,8 @@ TEST(LapNominal, DefaultsAreTheDocumentedNominalAllocation) {
   EXPECT_EQ(api::race_laps_of("bahrain"), 57);
   EXPECT_EQ(api::race_laps_of("Sakhir"), 57);
   EXPECT_EQ(api::race_laps_of("spa"), 44);
-  EXPECT_FALSE(api::race_laps_of("Monza").has_value());
+  EXPECT_EQ(api::race_laps_of("Monza"), 53);
+  EXPECT_FALSE(api::race_laps_of("Unlisted").has_value());
 
   api::LapRequest req;
   req.track = "bahrain";
@@ -108,7 +110,7 @@ TEST(LapNominal, DefaultsAreTheDocumentedNominalAllocation) {
 
 TEST(LapNominal, UnknownRaceLapsNeedLapsOrFuel) {
   api::LapRequest req;
-  req.track = std::string(PITWALL_SHARED_DIR) + "/tracks/racelines/Monza.csv";
+  req.track = test::unlisted_line();
   req.step_m = 10.0;
   try {
     api::resolve_lap(req);
@@ -204,7 +206,7 @@ TEST(LapCli, BadFlagsNameTheFlagAndLimit) {
   struct Bad {
     std::string args, flag, limit;
   };
-  const std::string monza = std::string(PITWALL_SHARED_DIR) + "/tracks/racelines/Monza.csv";
+  const std::string unlisted = test::unlisted_line();  // no known race laps
   const std::vector<Bad> cases = {
       {"--fuel-mj -5", "--fuel-mj", "0 < fuel_mj <= 500"},
       {"--fuel-mj abc", "--fuel-mj", "neither a number nor free"},
@@ -228,10 +230,10 @@ TEST(LapCli, BadFlagsNameTheFlagAndLimit) {
     EXPECT_NE(r.err.find(c.flag), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.limit), std::string::npos) << c.args << "\n" << r.err;
   }
-  auto r = pitwall("lap --track " + monza + " --step-m 10");
+  auto r = pitwall("lap --track " + unlisted + " --step-m 10");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--laps"), std::string::npos) << r.err;
-  r = pitwall("lap --track " + monza + " --step-m 10 --laps 53 --variant in-lap");
+  r = pitwall("lap --track " + unlisted + " --step-m 10 --laps 53 --variant in-lap");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--variant"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no pit lane"), std::string::npos) << r.err;
