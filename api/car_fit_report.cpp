@@ -255,6 +255,16 @@ Report car_fit_report(const CarFitInputs& in, const ident::CarFitResult& r) {
     engine::Car car = r.car;
     car.name = in.fitted_name;
     d["car"] = to_json(car, provenance);
+    // What the car is, in its own file: the start car, what was fitted and from what.
+    std::string fitted, files;
+    for (const auto& p : r.parameters)
+      fitted += (fitted.empty() ? "" : ", ") + std::string(ident::to_string(p.parameter));
+    for (const auto& t : in.telemetry) files += (files.empty() ? "" : ", ") + t.lap.name;
+    d["car"]["description"] = in.problem.start_car.name + " with " + fitted +
+                              " identified by `pitwall car fit` from " + files + " on the line '" +
+                              in.problem.track.name +
+                              "' (docs/car-fit.md); the inputs, conditions and metrics of the fit "
+                              "are in provenance.";
   } else {
     d["car"] = nullptr;
   }

@@ -44,10 +44,12 @@ std::string file_sha256(const std::filesystem::path& path) {
   return sha256_hex(text.str());
 }
 
-// Where a car, rule set or line came from: {name, source, sha256 of the file}.
+// Where a car, rule set or line came from: {name, source, sha256 of the file}. A file is named
+// by its file name, not its path: the hash identifies it, and a car file travels between
+// machines whose paths mean nothing to each other.
 json origin(const std::string& name, const std::filesystem::path& path, bool builtin) {
   return {{"name", name},
-          {"source", builtin ? "built-in (" + path.filename().string() + ")" : path.string()},
+          {"source", (builtin ? "built-in (" : "file (") + path.filename().string() + ")"},
           {"sha256", file_sha256(path)}};
 }
 
@@ -289,7 +291,7 @@ void add_plots(Report& report, const CarFitRequest& req, const CarFitInputs& in,
                const std::vector<ident::ForcePoints>& points) {
   if (req.plot_file.empty()) return;
   json files = json::array();
-  const std::string title = in.problem.track.name + ": measured vs " + car.name;
+  const std::string title = in.problem.track.name + ": measured lap against the model's";
   if (!laps.empty()) {
     svg::write_svg_file(car_fit_speed_chart(title, in.problem.track.length_m, laps), req.plot_file,
                         req.fields.plot);
@@ -331,7 +333,9 @@ Report run_car_fit(const CarFitRequest& req) {
                     i < r.start_comparison.size() ? &r.start_comparison[i] : nullptr,
                     &r.comparison[i], r.converged() ? in.fitted_name : "fit (not converged)"});
   }
-  add_plots(report, req, in, laps, r.converged() ? r.car : in.problem.start_car, r.force_points);
+  engine::Car plotted = r.converged() ? r.car : in.problem.start_car;
+  if (r.converged()) plotted.name = in.fitted_name;
+  add_plots(report, req, in, laps, plotted, r.force_points);
   report.document["notes"] = report.notes;
   return report;
 }

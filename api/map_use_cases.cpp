@@ -203,9 +203,6 @@ Report fit_map(const MapFitRequest& request) {
                              "all grid points");
   }
   const engine::MapFitOptions options = build_fit_options();
-  // §V's ripple check decides between nominal fits (engine/map/map_fit.hpp): up to
-  // kNominalFitAttempts initialisations, so a fit stays well under the 20 s goal.
-  constexpr int kNominalFitAttempts = 4;
   engine::RippleCheckOptions ro;
   ro.nominal_fuel_j = in.grid.nominal_fuel_j;
   const auto fit = in.grid.nominal_fuel_j > 0

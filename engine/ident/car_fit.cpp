@@ -59,19 +59,28 @@ Prepared prepare(const CarFitProblem& problem, const CarFitOptions& options) {
   return out;
 }
 
-// The NLP lap of a car at every measured lap, compared; false (with reason) if one fails.
+// The NLP lap of a car at every measured lap, compared, each lap's shift refined against that
+// lap (best_shift_change; the fit refines it with the car): false (with reason) if a lap fails.
+// `shift_changes` receives the change applied per lap.
 bool compare_all(const CarFitProblem& problem, const Car& car, const std::vector<AlignedLap>& laps,
-                 const LapOptions& lap_options, std::vector<LapComparison>& out,
-                 std::string& reason) {
+                 const CarFitOptions& options, std::vector<LapComparison>& out,
+                 std::vector<double>& shift_changes, std::string& reason) {
   out.clear();
+  shift_changes.clear();
+  const ResidualWeights weights{options.corner_weight, options.top_speed_weight};
   for (std::size_t i = 0; i < laps.size(); ++i) {
     const ModelLap lap = drive_lap(LapModel::kNlp, problem.track, car, problem.rules,
-                                   laps[i].conditions, lap_options);
+                                   laps[i].conditions, options.lap_options);
     if (!lap.ok) {
       reason = "laps[" + std::to_string(i) + "]: " + lap.reason;
       return false;
     }
-    out.push_back(compare_lap(*laps[i].lap, laps[i].s_on_line, laps[i].corners, lap.trace));
+    const double change = best_shift_change(*laps[i].lap, laps[i].s_on_line, laps[i].corners,
+                                            lap.trace, weights, kMaxShiftChangeM);
+    std::vector<double> s(laps[i].s_on_line);
+    for (double& v : s) v += change;
+    out.push_back(compare_lap(*laps[i].lap, s, laps[i].corners, lap.trace));
+    shift_changes.push_back(change);
   }
   return true;
 }
@@ -213,11 +222,13 @@ CarCheckResult check_car(const CarFitProblem& problem, const CarFitOptions& opti
   try {
     const Prepared prep = prepare(problem, options);
     out.alignment = prep.alignment;
-    if (!compare_all(problem, problem.start_car, prep.aligned, options.lap_options, out.comparison,
+    std::vector<double> changes;
+    if (!compare_all(problem, problem.start_car, prep.aligned, options, out.comparison, changes,
                      out.reason)) {
       out.status = CarFitStatus::kLapFailed;
       return out;
     }
+    for (std::size_t i = 0; i < changes.size(); ++i) out.alignment[i].shift_m += changes[i];
     out.status = CarFitStatus::kConverged;
   } catch (const InputError& e) {
     out.input_problems = e.problems();
@@ -327,18 +338,20 @@ CarFitResult fit_car(const CarFitProblem& problem, const CarFitOptions& options)
     out.car = car;
 
     std::string reason;
-    if (!compare_all(problem, problem.start_car, prep.aligned, options.lap_options,
-                     out.start_comparison, reason))
+    std::vector<double> changes;
+    if (!compare_all(problem, problem.start_car, prep.aligned, options, out.start_comparison,
+                     changes, reason))
       out.warnings.push_back("the start car's lap does not solve: " + reason);
-    if (!compare_all(problem, car, prep.aligned, options.lap_options, out.comparison, reason)) {
+    // The fitted car's comparison at the shift that fits it best, as `car check` aligns a car.
+    if (!compare_all(problem, car, prep.aligned, options, out.comparison, changes, reason)) {
       out.status = CarFitStatus::kLapFailed;
       out.reason = "the fitted car's lap: " + reason;
-    } else if (!converged) {
-      out.status = CarFitStatus::kNotConverged;
-      out.reason = "the " + out.stages.back().name +
-                   " refinement did not converge: " + out.stages.back().message;
     } else {
-      out.status = CarFitStatus::kConverged;
+      for (std::size_t i = 0; i < changes.size(); ++i) out.alignment[i].shift_m += changes[i];
+      out.status = converged ? CarFitStatus::kConverged : CarFitStatus::kNotConverged;
+      if (!converged)
+        out.reason = "the " + out.stages.back().name +
+                     " refinement did not converge: " + out.stages.back().message;
     }
   } catch (const InputError& e) {
     out.status = CarFitStatus::kInvalidInput;

@@ -86,7 +86,7 @@ struct CarFitOptions {
   bool refine = true;          // false: step 1 only
   bool refine_nlp = true;      // after the QSS refinement, the lap NLP
   int max_iterations = 30;     // Levenberg-Marquardt iterations per stage
-  int polish_iterations = 4;   // on the fine track, after a refinement on refine_track
+  int polish_iterations = 10;  // on the fine track, after a refinement on refine_track
   double corner_weight = 3.0;  // weight of a corner minimum relative to one speed sample
   double top_speed_weight = 3.0;
   // Corner minima: local minima of the measured speed that rise by this on both sides.

@@ -78,4 +78,48 @@ std::vector<double> weighted_residuals(const LapComparison& comparison,
   return r;
 }
 
+double best_shift_change(const MeasuredLap& lap, const std::vector<double>& s_on_line,
+                         const std::vector<std::size_t>& corners, const ModelTrace& model,
+                         const ResidualWeights& weights, double max_change_m) {
+  auto cost = [&](double shift) {
+    std::vector<double> s(s_on_line);
+    for (double& v : s) v += shift;
+    double sum = 0.0;
+    for (const double r : weighted_residuals(compare_lap(lap, s, corners, model), weights))
+      sum += r * r;
+    return sum;
+  };
+  constexpr double kGridM = 0.5;
+  double best = 0.0, best_cost = cost(0.0);
+  for (double shift = -max_change_m; shift <= max_change_m + 1e-9; shift += kGridM) {
+    const double c = cost(shift);
+    if (c < best_cost) {
+      best_cost = c;
+      best = shift;
+    }
+  }
+  // Golden section on [best - grid, best + grid].
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = best - kGridM, b = best + kGridM;
+  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+  double f1 = cost(x1), f2 = cost(x2);
+  for (int i = 0; i < 30; ++i) {
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - phi * (b - a);
+      f1 = cost(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + phi * (b - a);
+      f2 = cost(x2);
+    }
+  }
+  const double refined = 0.5 * (a + b);
+  return cost(refined) < best_cost ? refined : best;
+}
+
 }  // namespace pitwall::engine::ident

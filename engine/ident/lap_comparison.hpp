@@ -39,4 +39,11 @@ std::vector<double> weighted_residuals(const LapComparison& comparison,
                                        const ResidualWeights& weights);
 std::size_t residual_count(std::size_t samples, std::size_t corners);
 
+// The change of a lap's shift along the line, within +-max_change_m, that minimises the sum of
+// squared weighted residuals against a model lap (a 0.5 m grid, then a golden-section search in
+// the best cell): how a lap is aligned to a car's own lap when the car is not being fitted.
+double best_shift_change(const MeasuredLap& lap, const std::vector<double>& s_on_line,
+                         const std::vector<std::size_t>& corners, const ModelTrace& model,
+                         const ResidualWeights& weights, double max_change_m);
+
 }  // namespace pitwall::engine::ident

@@ -13,13 +13,34 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The physical value of a parameter at x, and its slope dp/dx. The bounds enter through a
+// smooth clamp, p = lo + (z + sqrt(z^2 + eps^2)) / 2 below and likewise above, not as bounds of
+// the optimiser: Ceres projects a step that crosses a bound onto it, and the projected step's
+// real cost change no longer matches the model's, so steps that raise the cost were accepted.
+// eps is a hundredth of the scale: away from a bound, p = p_start + scale x to within eps^2/z.
+struct Mapped {
+  double value, slope;
+};
+Mapped map_parameter(const ParameterScale& sc, double start, double x) {
+  const double eps = 0.01 * sc.scale;
+  const double z = start + sc.scale * x - sc.lower;
+  const double root_lo = std::sqrt(z * z + eps * eps);
+  const double above_lo = 0.5 * (z + root_lo);
+  const double slope_lo = 0.5 * (1.0 + z / root_lo);
+  const double w = sc.upper - sc.lower - above_lo;
+  const double root_hi = std::sqrt(w * w + eps * eps);
+  const double value = sc.upper - 0.5 * (w + root_hi);
+  const double slope_hi = 0.5 * (1.0 + w / root_hi);
+  return {value, sc.scale * slope_lo * slope_hi};
+}
+
 Car apply(const Car& start, const std::vector<FitParameter>& parameters, const double* x) {
   Car car = start;
-  for (std::size_t i = 0; i < parameters.size(); ++i) {
-    const ParameterScale sc = parameter_scale(parameters[i]);
-    set_parameter_value(car, parameters[i],
-                        parameter_value(start, parameters[i]) + sc.scale * x[i]);
-  }
+  for (std::size_t i = 0; i < parameters.size(); ++i)
+    set_parameter_value(
+        car, parameters[i],
+        map_parameter(parameter_scale(parameters[i]), parameter_value(start, parameters[i]), x[i])
+            .value);
   return car;
 }
 
@@ -213,13 +234,6 @@ RefineResult refine_car(const Car& start, const std::vector<FitParameter>& param
     problem.SetParameterLowerBound(&shifts[i], 0, -kMaxShiftChangeM);
     problem.SetParameterUpperBound(&shifts[i], 0, kMaxShiftChangeM);
   }
-  for (std::size_t i = 0; i < p; ++i) {
-    const ParameterScale sc = parameter_scale(parameters[i]);
-    const double v0 = parameter_value(start, parameters[i]);
-    problem.SetParameterLowerBound(x.data(), static_cast<int>(i), (sc.lower - v0) / sc.scale);
-    problem.SetParameterUpperBound(x.data(), static_cast<int>(i), (sc.upper - v0) / sc.scale);
-  }
-
   double cost0 = 0.0;
   if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost0, nullptr, nullptr, nullptr)) {
     out.lap_failed = true;
@@ -235,7 +249,7 @@ RefineResult refine_car(const Car& start, const std::vector<FitParameter>& param
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = settings.max_iterations;
-  options.function_tolerance = 1e-3;
+  options.function_tolerance = 1e-4;
   options.parameter_tolerance = 1e-5;
   options.gradient_tolerance = 1e-8;
   options.num_threads = 1;  // lap solves: one per process (Ipopt/MUMPS are not thread-safe)
@@ -278,7 +292,9 @@ RefineResult refine_car(const Car& start, const std::vector<FitParameter>& param
         const Eigen::MatrixXd cov = s2 * lu.inverse();
         for (std::size_t i = 0; i < p; ++i) {
           const double var = cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i));
-          if (var >= 0.0) out.std_error[i] = parameter_scale(parameters[i]).scale * std::sqrt(var);
+          const Mapped m = map_parameter(parameter_scale(parameters[i]),
+                                         parameter_value(start, parameters[i]), x[i]);
+          if (var >= 0.0) out.std_error[i] = m.slope * std::sqrt(var);
         }
       }
     }

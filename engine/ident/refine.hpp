@@ -23,8 +23,8 @@ struct AlignedLap {
 };
 
 // Each parameter is moved in units of a typical magnitude (x = (p - p_start) / scale), so that
-// one difference step and one trust region suit all of them; bounds keep the car loadable
-// (docs/model.md, validation limits).
+// one difference step and one trust region suit all of them; the bounds, through a smooth clamp
+// (refine.cpp), keep the car one the lap NLP and the car loader accept.
 struct ParameterScale {
   double scale = 1.0;
   double lower = 0.0;

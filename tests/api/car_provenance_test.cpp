@@ -13,13 +13,14 @@ namespace {
 
 using nlohmann::json;
 
+// The public-figures car: a car file without provenance.
 json shipped_car() {
-  return read_json_file(std::filesystem::path(PITWALL_SOURCE_DIR) / "data/cars/f1-2021.json",
+  return read_json_file(std::filesystem::path(PITWALL_SOURCE_DIR) / "data/cars/f1-2021-public.json",
                         "car");
 }
 
 TEST(CarProvenance, RoundTripsThroughTheCarFile) {
-  const engine::Car car = car_from_json(shipped_car(), "f1-2021.json");
+  const engine::Car car = car_from_json(shipped_car(), "f1-2021-public.json");
   const json provenance{{"format", "pitwall-car-fit/1"},
                         {"telemetry", {{{"file", "lap56.csv"}, {"sha256", "ab12"}}}},
                         {"parameters", {{{"name", "c1"}, {"start", 2.68}, {"fitted", 2.9}}}}};
@@ -33,7 +34,11 @@ TEST(CarProvenance, RoundTripsThroughTheCarFile) {
 TEST(CarProvenance, IsOptionalAndAbsentMeansNull) {
   const json doc = shipped_car();
   EXPECT_TRUE(car_provenance(doc).is_null());
-  EXPECT_FALSE(to_json(car_from_json(doc, "f1-2021.json"), nullptr).contains("provenance"));
+  // The identified default car carries its fit's.
+  const json fitted =
+      read_json_file(std::filesystem::path(PITWALL_SOURCE_DIR) / "data/cars/f1-2021.json", "car");
+  EXPECT_EQ(car_provenance(fitted).at("format"), "pitwall-car-fit/1");
+  EXPECT_FALSE(to_json(car_from_json(doc, "f1-2021-public.json"), nullptr).contains("provenance"));
 }
 
 TEST(CarProvenance, MustBeAnObjectAndOtherUnknownKeysStayErrors) {

@@ -233,7 +233,7 @@ TEST(ShippedMap, TheRippleCheckedFitHasNoFalseMinimum) {
   const engine::MapFitOptions options;
   const auto plain = engine::fit_lap_time_map(points, options);
   const auto plain_ripples = engine::check_ripples(plain.map, points, ro);
-  const auto checked = engine::fit_lap_time_map(points, options, ro, 4);
+  const auto checked = engine::fit_lap_time_map(points, options, ro, api::kNominalFitAttempts);
   ASSERT_TRUE(checked.report.ripple.has_value());
   EXPECT_TRUE(checked.report.ripple->ok());
   if (plain_ripples.ok()) {
