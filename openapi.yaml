@@ -1652,20 +1652,20 @@ components:
       examples:
         - {
            "name": "f1-2021",
-           "description": "Project default 2014-2021 hybrid F1 car: f1-2021-public calibrated for the lap NLP (engine efficiency x 0.8, drag x 1.2) so that the nominal Bahrain lap is fuel-limited as in the paper. Reasoning and figures: docs/model.md, Calibration; docs/validation.md.",
+           "description": "f1-2021-public with c1, c3, d1_traction, d3_traction, d1_braking, d3_braking, cd0 identified by `pitwall car fit` from bahrain-2021-race-lap56.csv on the line 'Sakhir' (docs/car-fit.md); the inputs, conditions and metrics of the fit are in provenance.",
            "mass_car_kg": 752.0,
            "mass_nominal_kg": 800.0,
            "fuel_tank_capacity_kg": 110.0,
            "gravity_mps2": 9.81,
-           "cd0_kg_per_m": 1.104,
+           "cd0_kg_per_m": 1.1085,
            "cd1_kg": 40.0,
            "c_roll": 0.015,
            "c_s": 0.95,
            "h_lhv_j_per_kg": 43440000.0,
            "p_aux_w": 1500.0,
            "engine": {
-            "eta_e_wg_closed": 0.3912,
-            "eta_e_wg_open": 0.40776,
+            "eta_e_wg_closed": 0.489,
+            "eta_e_wg_open": 0.5097,
             "p_e0_w": 40000.0
            },
            "mgu_h": {
@@ -1682,19 +1682,19 @@ components:
            },
            "envelope": {
             "lateral": {
-             "c1_n_s2_per_m2": 2.68,
+             "c1_n_s2_per_m2": 7.0486,
              "c2_n_s_per_m": 50.4,
-             "c3_n": 14126.0
+             "c3_n": 10400.84
             },
             "traction": {
-             "d1_n_s2_per_m2": 1.8,
+             "d1_n_s2_per_m2": 1.3113,
              "d2_n_s_per_m": 0.0,
-             "d3_n": 9300.0
+             "d3_n": 9091.52
             },
             "braking": {
-             "d1_n_s2_per_m2": 2.32,
+             "d1_n_s2_per_m2": 1.0353,
              "d2_n_s_per_m": 0.0,
-             "d3_n": 14126.0
+             "d3_n": 16026.05
             }
            },
            "brake_balance": {
@@ -1829,6 +1829,13 @@ components:
             k_bb_tot: {type: number, exclusiveMinimum: 0, maximum: 10}
             k_bb_fric: {type: number, exclusiveMinimum: 0, maximum: 10}
           additionalProperties: false
+        provenance:
+          type: object
+          description: >-
+            Where an identified car came from (written by `pitwall car fit` and POST /v1/cars/fits):
+            the telemetry files and their SHA-256, the line, the conditions, the start car, every
+            fitted parameter with its start, step-1 and fitted value and standard error, the
+            alignment, the fit's metrics and stages. Optional; kept as it is.
       additionalProperties: false
     EnvelopeAxisD:
       type: object
@@ -1860,7 +1867,7 @@ components:
            "c_s": 0.95,
            "cd0_kg_per_m": 1.104,
            "cd1_kg": 40.0,
-           "description": "Project default 2014-2021 hybrid F1 car: f1-2021-public calibrated for the lap NLP (engine efficiency x 0.8, drag x 1.2) so that the nominal Bahrain lap is fuel-limited as in the paper. Reasoning and figures: docs/model.md, Calibration; docs/validation.md.",
+           "description": "f1-2021-public with c1, c3, d1_traction, d3_traction, d1_braking, d3_braking, cd0 identified by `pitwall car fit` from bahrain-2021-race-lap56.csv on the line 'Sakhir' (docs/car-fit.md); the inputs, conditions and metrics of the fit are in provenance.",
            "engine": {
             "eta_e_wg_closed": 0.3912,
             "eta_e_wg_open": 0.40776,

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/ident/alignment.hpp"
+#include "engine/model/golden_section.hpp"
 #include "engine/qss/apexes.hpp"
 
 namespace pitwall::engine::ident {
@@ -98,27 +99,7 @@ double best_shift_change(const MeasuredLap& lap, const std::vector<double>& s_on
       best = shift;
     }
   }
-  // Golden section on [best - grid, best + grid].
-  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = best - kGridM, b = best + kGridM;
-  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-  double f1 = cost(x1), f2 = cost(x2);
-  for (int i = 0; i < 30; ++i) {
-    if (f1 < f2) {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - phi * (b - a);
-      f1 = cost(x1);
-    } else {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + phi * (b - a);
-      f2 = cost(x2);
-    }
-  }
-  const double refined = 0.5 * (a + b);
+  const double refined = golden_section_minimum(cost, best - kGridM, best + kGridM, 1e-3);
   return cost(refined) < best_cost ? refined : best;
 }
 

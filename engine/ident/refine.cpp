@@ -1,5 +1,6 @@
 #include "engine/ident/refine.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -23,14 +24,17 @@ struct Mapped {
 };
 Mapped map_parameter(const ParameterScale& sc, double start, double x) {
   const double eps = 0.01 * sc.scale;
-  const double z = start + sc.scale * x - sc.lower;
-  const double root_lo = std::sqrt(z * z + eps * eps);
-  const double above_lo = 0.5 * (z + root_lo);
-  const double slope_lo = 0.5 * (1.0 + z / root_lo);
-  const double w = sc.upper - sc.lower - above_lo;
-  const double root_hi = std::sqrt(w * w + eps * eps);
-  const double value = sc.upper - 0.5 * (w + root_hi);
-  const double slope_hi = 0.5 * (1.0 + w / root_hi);
+  // (z + sqrt(z^2 + eps^2)) / 2 and its slope, written so that neither cancels for z << 0.
+  auto soft_positive = [eps](double z, double& slope) {
+    const double root = std::sqrt(z * z + eps * eps);
+    slope = 0.5 * (1.0 + z / root);
+    return z >= 0.0 ? 0.5 * (z + root) : 0.5 * eps * eps / (root - z);
+  };
+  double slope_lo = 0.0, slope_hi = 0.0;
+  const double above_lo = soft_positive(start + sc.scale * x - sc.lower, slope_lo);
+  const double below_hi = soft_positive(sc.upper - sc.lower - above_lo, slope_hi);
+  // Rounding aside, lower < value < upper; the clamp only keeps the last bit of it.
+  const double value = std::clamp(sc.upper - below_hi, sc.lower, sc.upper);
   return {value, sc.scale * slope_lo * slope_hi};
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/model/error.hpp"
+#include "engine/model/golden_section.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
 
@@ -112,7 +113,6 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
     double a = std::max(out.points[best].fuel_load_kg - step, sweep.fuel_min_kg);
     if (std::isfinite(out.minimum_fuel_load_kg)) a = std::max(a, out.minimum_fuel_load_kg);
     double b = std::min(out.points[best].fuel_load_kg + step, sweep.fuel_max_kg);
-    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
     auto value = [&](double f) {
       out.refinement.push_back(solve_at(f, nullptr));
       const double t = out.refinement.back().race_time_s;
@@ -123,23 +123,8 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
       return std::isfinite(t) ? t : std::numeric_limits<double>::infinity();
     };
     warm = grid_warm[best];  // the refinement chain starts from the best grid point
-    double c = b - r * (b - a), d = a + r * (b - a);
-    double fc = value(c), fd = value(d);
-    while (b - a > sweep.refine_tolerance_kg) {
-      if (fc < fd) {
-        b = d;
-        d = c;
-        fd = fc;
-        c = b - r * (b - a);
-        fc = value(c);
-      } else {
-        a = c;
-        c = d;
-        fc = fd;
-        d = a + r * (b - a);
-        fd = value(d);
-      }
-    }
+    // The best value seen is kept by `value` itself; the bracket's midpoint is not needed.
+    golden_section_minimum(value, a, b, sweep.refine_tolerance_kg);
   }
   // The plan at the optimum (a warm re-solve).
   p.fuel_load_kg = out.optimal_fuel_load_kg;

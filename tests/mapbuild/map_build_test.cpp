@@ -209,14 +209,13 @@ TEST_F(MapBuildTest, InputsMakeTheRegimeSearchAndRecordIt) {
 
 // A map build stores a line's first far point as its tangent bound, unsolved, and skips the rest
 // (api/rising_branch_stop.hpp). Default car, 752 kg, ΔE_b = -3.4 MJ (`lap_bench --car f1-2021
-// --mass-kg 752 --battery-mj -3.4 --max-iter 250 --chain 90,94,96,98`): 96.3038 s at 90 MJ,
-// 98.4926 s at 94 MJ with dT/dΔE_f 0.89 s/MJ, so 96 MJ is at least 98.49 s + 2 MJ x 0.829 s/MJ
-// (the slope capped at 1 / P_f,max) = 100.15 s > 96.30 + 3 s; solved, it is 102.467 s after 405
-// iterations.
+// --mass-kg 752 --battery-mj -3.4 --max-iter 250 --chain 82,84,87,89`): 91.1600 s at 82 MJ (the
+// kink), 92.0771 s at 84 MJ with dT/dΔE_f 2.05 s/MJ, so 87 MJ is at least 92.08 s + 3 MJ x
+// 0.829 s/MJ (the slope capped at 1 / P_f,max) = 94.56 s > 91.16 + 3 s.
 TEST_F(MapBuildTest, AFirstFarPointIsStoredAsItsTangentBoundUnsolved) {
   std::ofstream(dir_ / "grid.json") << R"({
       "name": "far",
-      "nominal": {"fuel_mj": [90, 94, 96, 98], "battery_delta_mj": [-3.4], "mass_kg": [752]},
+      "nominal": {"fuel_mj": [82, 84, 87, 89], "battery_delta_mj": [-3.4], "mass_kg": [752]},
       "battery": {"fuel_mj": [80], "battery_delta_mj": [1], "mass_kg": [800],
                   "battery_init_mj": [3.5]}})";
   build_map_points(request("far.db"), [](const MapBuildProgress&) {});
@@ -230,7 +229,7 @@ TEST_F(MapBuildTest, AFirstFarPointIsStoredAsItsTangentBoundUnsolved) {
   const double fastest = std::min(*points[0].lap_time_s, *points[1].lap_time_s);
   EXPECT_GT(*points[2].lap_time_s, fastest + 3.0);
   EXPECT_GT(*points[2].lap_time_s, *points[1].lap_time_s);
-  EXPECT_NE(points[2].reason.find("94.000 MJ"), std::string::npos) << points[2].reason;
+  EXPECT_NE(points[2].reason.find("84.000 MJ"), std::string::npos) << points[2].reason;
   EXPECT_EQ(points[3].status, "skipped") << points[3].reason;
 }
 
