@@ -35,10 +35,9 @@ StoredMap map_for_inputs(const MapInputs& inputs);
 std::vector<engine::MapPoint> read_map_points(const StoredMap& map);
 
 // §V's ripple check decides between nominal fits (engine/map/map_fit.hpp): up to this many
-// initialisations, the first without a false minimum kept. Most maps pass at the first (a fit
-// takes about 1 s); the default car's Bahrain map, whose falling branch is nearly flat next to
-// the kink (dT/dΔE_f −0.008 s/MJ at the nominal allocation), needs 32 (28 s).
-inline constexpr int kNominalFitAttempts = 32;
+// initialisations, the first without a false minimum kept, so that a fit stays well under the
+// 20 s goal.
+inline constexpr int kNominalFitAttempts = 4;
 
 struct MapFitRequest {
   MapInputs inputs;

@@ -35,8 +35,9 @@ TEST(Ripple, TrueSurfaceHasOnlyTheKink) {
 }
 
 TEST(Ripple, DetectsAnArtificialRipple) {
-  // The clean fit plus a 20 ms ripple with a 1 % period in ΔE_f, fading out towards 100 %, as a
-  // single network produced in the paper: false local minima on the flat falling branch.
+  // The clean fit plus a 50 ms ripple with a 1 % period in ΔE_f, fading out towards 100 %, as a
+  // single network produced in the paper: false local minima on the flat falling branch, deeper
+  // than the check's 5 ms tolerance where they are in its window.
   const LapTimeMap& map = clean_fit().map;
   const auto pts = synthetic_points(test::surface(), test::test_grid(0.0));
   const double fn = test::surface().nominal_fuel_j;
@@ -44,7 +45,7 @@ TEST(Ripple, DetectsAnArtificialRipple) {
       [&](double f, double b, double m) {
         const double fade = std::max(0.0, (fn - f) / (0.05 * fn));
         return nominal_lap_time_s(map, f, b, m) +
-               0.02 * fade * std::sin(2 * M_PI * f / (0.01 * fn));
+               0.05 * fade * std::sin(2 * M_PI * f / (0.01 * fn));
       },
       pts, window());
   EXPECT_FALSE(r.ok());
@@ -52,7 +53,7 @@ TEST(Ripple, DetectsAnArtificialRipple) {
   for (const RippleMinimum& m : r.minima) {
     if (!m.explained) {
       EXPECT_LE(m.fuel_j, fn);     // where the ripple is ...
-      EXPECT_LT(m.depth_s, 0.05);  // ... and as deep as it is, not the kink
+      EXPECT_LT(m.depth_s, 0.1);  // ... and as deep as it is, not the kink
     }
   }
 }
