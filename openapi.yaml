@@ -127,8 +127,22 @@ paths:
           content:
             application/yaml:
               schema: {type: string}
+        "206":
+          description: |
+            One byte range of the document (`Range: bytes=first-last`, with `Content-Range`).
+            Static files honour at most one range; API and error answers ignore `Range`.
+          content:
+            application/yaml:
+              schema: {type: string}
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
+        "416":
+          description: |
+            More than one byte range, or one outside the document (`range-not-satisfiable`;
+            `Content-Range: bytes */<size>`).
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
   /:
     get:
@@ -1115,8 +1129,12 @@ components:
     BadRequest:
       description: |
         Malformed JSON (`malformed-json`), a malformed request (`malformed-request`: a body on a
-        GET, two Content-Length headers, ...) or invalid fields (`invalid-field`: each in
-        `errors` with its JSON pointer and the limit it broke).
+        GET, two Content-Length headers, ...), a body beyond the JSON limits checked before any
+        operation reads it (`body-too-complex`: nesting deeper than 64, more than 100000 values,
+        an array of more than 10000 items or a string of more than 4 MiB; `errors[0].path` is
+        the pointer of the offending value) or invalid fields (`invalid-field`: each in
+        `errors` with its JSON pointer and the limit it broke; a number beyond double's range
+        is one).
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -1228,10 +1246,10 @@ components:
           type: string
           pattern: "^https://pitwall\\.dev/problems/[a-z][a-z-]*$"
           description: |
-            One of malformed-json, malformed-request, invalid-field, unauthorized, not-found,
-            conflict, length-required, payload-too-large, unsupported-media-type,
-            headers-too-large, infeasible, solver-failed, overloaded, shutting-down,
-            storage-unavailable, timeout.
+            One of malformed-json, malformed-request, body-too-complex, invalid-field,
+            unauthorized, not-found, conflict, length-required, payload-too-large,
+            unsupported-media-type, range-not-satisfiable, headers-too-large, infeasible,
+            solver-failed, overloaded, shutting-down, storage-unavailable, timeout.
         title: {type: string}
         status: {type: integer, minimum: 400, maximum: 599}
         detail: {type: string}

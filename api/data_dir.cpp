@@ -41,9 +41,22 @@ std::filesystem::path cache_dir() {
 
 std::filesystem::path builtin_file(const std::string& kind, const std::string& name,
                                    const std::string& field) {
+  // A name becomes a file name under data_dir(): checked before it touches the file system (a
+  // name longer than NAME_MAX made is_regular_file throw, with the absolute path in its text).
+  const bool plain =
+      !name.empty() && name.size() <= kBuiltinNameMax &&
+      std::all_of(name.begin(), name.end(), [](unsigned char c) {
+        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+      });
+  if (!plain) {
+    throw engine::InputError(
+        field, "is not a valid built-in name",
+        "1.." + std::to_string(kBuiltinNameMax) + " characters of [a-z0-9._-]");
+  }
   const auto dir = data_dir() / kind;
   const auto path = dir / (name + ".json");
-  if (std::filesystem::is_regular_file(path)) return path;
+  std::error_code exists_ec;
+  if (std::filesystem::is_regular_file(path, exists_ec)) return path;
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
@@ -52,8 +65,7 @@ std::filesystem::path builtin_file(const std::string& kind, const std::string& n
   std::sort(names.begin(), names.end());
   std::string known;
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-  throw engine::InputError(field,
-                           "no built-in " + kind + " named '" + name + "' in " + dir.string(),
+  throw engine::InputError(field, "no built-in " + kind + " named '" + name + "'",
                            known.empty() ? "none found" : "one of: " + known);
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 #include <filesystem>
 #include <string>
 
@@ -16,8 +17,12 @@ std::filesystem::path cache_dir();
 // never copied into the repository): the build's PITWALL_SHARED_DIR, ../shared by default.
 std::filesystem::path shared_dir();
 
+// The longest built-in name: names are 1..kBuiltinNameMax characters of [a-z0-9._-].
+inline constexpr std::size_t kBuiltinNameMax = 64;
+
 // data_dir() / kind / (name + ".json"), e.g. ("cars", "f1-2021"). Throws engine::InputError
-// naming the field and the names that exist when there is no such file.
+// naming the field and the names that exist when there is no such file, and naming the field
+// and the form of a name when `name` is not one (the message never shows the folder).
 std::filesystem::path builtin_file(const std::string& kind, const std::string& name,
                                    const std::string& field);
 

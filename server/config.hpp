@@ -12,6 +12,15 @@ struct RequestLimits {
   std::size_t max_body_bytes = 8u << 20;     // 413 above
   std::size_t max_header_count = 64;         // 431 above
   std::size_t max_header_bytes = 16u << 10;  // all names and values together; 431 above
+  // A JSON body is scanned against these before any handler parses it (check_json_body in
+  // server/request_limits.hpp): nlohmann's copy and destructor recurse, so depth is what a
+  // hostile body uses to exhaust the stack. The values and items limits are far above any
+  // request the API defines (its longest list: 10 000 map evaluation points), the string limit
+  // is a car fit's telemetry CSV (4 MiB); 400 body-too-complex above.
+  std::size_t max_json_depth = 64;               // nested arrays and objects
+  std::size_t max_json_values = 100000;          // every value, containers included
+  std::size_t max_json_array_items = 10000;      // items of any one array
+  std::size_t max_json_string_bytes = 4u << 20;  // any one string or key, decoded
 };
 
 struct ServerConfig {

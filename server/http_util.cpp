@@ -1,8 +1,10 @@
 #include "server/http_util.hpp"
 
 #include <fstream>
+#include <memory>
 #include <random>
 
+#include "server/request_limits.hpp"
 #include "storage/database.hpp"
 
 namespace pitwall::server {
@@ -36,12 +38,74 @@ void send_problem(httplib::Response& res, const Problem& p) {
                   "application/problem+json");
 }
 
+void send_static(httplib::Response& res, std::string body, const std::string& type) {
+  const auto& ranges = request_state().ranges;
+  const auto size = static_cast<long long>(body.size());
+  if (ranges.empty()) {
+    res.status = 200;
+    res.set_content(std::move(body), type.c_str());
+    return;
+  }
+  // httplib's pairs: {first, last}, -1 for an absent bound ("-500": the last 500 bytes).
+  long long first = ranges.front().first;
+  long long last = ranges.front().second;
+  if (first < 0 && last >= 0) {
+    first = std::max(0LL, size - last);
+    last = size - 1;
+  } else if (last < 0 || last >= size) {
+    last = size - 1;
+  }
+  if (ranges.size() > 1 || first < 0 || first >= size || first > last) {
+    res.set_header("Content-Range", "bytes */" + std::to_string(size));
+    send_problem(
+        res, make_problem(416, "range-not-satisfiable", "Range not satisfiable",
+                          ranges.size() > 1 ? "at most one byte range is served"
+                                            : "the range lies outside the " + std::to_string(size) +
+                                                  " bytes of the file"));
+    return;
+  }
+  res.status = 206;
+  res.set_header("Content-Range", "bytes " + std::to_string(first) + "-" + std::to_string(last) +
+                                      "/" + std::to_string(size));
+  res.set_content(
+      body.substr(static_cast<std::size_t>(first), static_cast<std::size_t>(last - first + 1)),
+      type.c_str());
+}
+
+void close_after_answer(const httplib::Request& req, httplib::Response& res) {
+  // httplib writes "Connection: close" (and no Keep-Alive) when the request's first Connection
+  // header says close; a client's own "keep-alive" would come first, so it is replaced.
+  auto& headers = const_cast<httplib::Request&>(req).headers;
+  headers.erase("Connection");
+  headers.emplace("Connection", "close");
+  // httplib writes no body for HEAD, so the provider would not run and the connection would
+  // stay open on the unread body: the refusal is answered as for GET (a HEAD client ignores
+  // the bytes after the headers, and the connection ends right after them).
+  if (req.method == "HEAD") const_cast<httplib::Request&>(req).method = "GET";
+  auto body = std::make_shared<std::string>(std::move(res.body));
+  res.body.clear();
+  const auto type = res.get_header_value("Content-Type");
+  res.headers.erase("Content-Type");
+  res.set_content_provider(body->size(), type,
+                           [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             sink.write(body->data() + offset, length);
+                             return false;  // all written: the failure only ends the connection
+                           });
+}
+
 void add_route(httplib::Server& http, Context& ctx, Method method, const std::string& pattern,
                const std::string& route, Handler handler) {
   auto wrapped = [&ctx, route, handler = std::move(handler)](const httplib::Request& req,
                                                              httplib::Response& res) {
     request_state().route = route;
     try {
+      // The one body gate: no handler parses or copies a body that exceeds the JSON limits.
+      if (!req.body.empty()) {
+        if (auto p = check_json_body(req.body, ctx.config.limits)) {
+          send_problem(res, *p);
+          return;
+        }
+      }
       handler(req, res);
     } catch (const HttpError& e) {
       send_problem(res, e.problem());
@@ -54,6 +118,14 @@ void add_route(httplib::Server& http, Context& ctx, Method method, const std::st
                             "the request was not stored; retry later");
       p.retry_after_s = ctx.config.retry_after_s;
       send_problem(res, p);
+    } catch (const nlohmann::json::exception& e) {
+      // A member of an unexpected JSON type read without a check: the client's input, but the
+      // library's text is not an answer (it may quote the body), so it is logged.
+      ctx.log(
+          {{"level", "error"}, {"request_id", request_state().request_id}, {"error", e.what()}});
+      send_problem(
+          res, make_problem(400, "malformed-request", "The request body has an unexpected shape",
+                            "a member has the wrong JSON type; see the API description"));
     } catch (const std::exception& e) {
       ctx.log(
           {{"level", "error"}, {"request_id", request_state().request_id}, {"error", e.what()}});
@@ -76,6 +148,9 @@ json json_body(const httplib::Request& req) {
     auto p = make_problem(400, "malformed-json", "The request body is not valid JSON",
                           "JSON parse error at byte " + std::to_string(e.byte));
     throw HttpError(p);
+  } catch (const json::exception&) {
+    // out_of_range (a number beyond double's): check_json_body names its path first.
+    fail(400, "malformed-json", "The request body is not valid JSON", "a number is out of range");
   }
   if (!body.is_object()) {
     fail(400, "malformed-json", "The request body must be a JSON object",

@@ -23,6 +23,9 @@ struct RequestState {
   std::string route = "unmatched";  // the matched pattern, e.g. "/v1/plans/{id}"
   std::string request_id;
   std::chrono::steady_clock::time_point started;
+  // The request's byte ranges, taken off the request by the pre-routing handler so that
+  // httplib applies none to API and error answers; only send_static honours them.
+  httplib::Ranges ranges;
 };
 RequestState& request_state();
 
@@ -36,6 +39,15 @@ void send_json(httplib::Response& res, int status, const nlohmann::json& body);
 std::string json_text(const nlohmann::json& body);
 void send_json_text(httplib::Response& res, int status, const std::string& text);
 void send_problem(httplib::Response& res, const Problem& problem);
+// A static file's bytes (openapi.yaml, the dashboard): 200, or 206 with Content-Range for one
+// satisfiable byte range; more than one range, or one past the end, is 416 problem+json (a
+// multipart answer of many overlapping ranges would be a client-chosen amplification).
+void send_static(httplib::Response& res, std::string body, const std::string& type);
+// Makes the answer already in `res` end its connection once it is written: httplib 0.11.4
+// keeps a connection open unless the request asked otherwise or a write fails, so the body is
+// sent by a content provider that writes it all and then reports failure. For refusals whose
+// body was never read: its bytes must not be taken for the next request.
+void close_after_answer(const httplib::Request& req, httplib::Response& res);
 
 // The body as a JSON object: 400 malformed-json (with the parser's position) otherwise.
 nlohmann::json json_body(const httplib::Request& req);

@@ -373,8 +373,16 @@ json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<b
   while (!ctx_.compute.wait_for(ticket, std::chrono::milliseconds(200), out)) {
     if (stop()) ctx_.compute.cancel(ticket);
   }
-  if (out.kind == ComputeOutcome::Kind::kError)
-    throw HttpError(problem_from_worker_error(worker_error));
+  if (out.kind == ComputeOutcome::Kind::kError) {
+    auto p = problem_from_worker_error(worker_error);
+    if (p.status >= 500) {
+      ctx_.log({{"level", "error"},
+                {"event", "car_fit_failed"},
+                {"job_id", job.id},
+                {"error", worker_error.value("message", std::string())}});
+    }
+    throw HttpError(p);
+  }
   if (out.kind == ComputeOutcome::Kind::kFailure) {
     fail(422, "solver-failed", "The car fit failed", "the solver worker ended: " + out.reason);
   }

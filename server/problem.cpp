@@ -106,8 +106,10 @@ Problem problem_from_worker_error(const json& error) {
     return problem_from_input_error(engine::InputError(problems), infeasible ? 422 : 400,
                                     infeasible ? "infeasible" : "invalid-field");
   }
+  // The worker's message is an exception's text (it may name files of the server): the
+  // caller logs it with the request id, the answer does not carry it.
   return make_problem(500, "internal-error", "The computation failed unexpectedly",
-                      error.value("message", std::string("unknown error")));
+                      "an unexpected error was logged with the request id");
 }
 
 }  // namespace pitwall::server

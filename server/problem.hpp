@@ -46,7 +46,8 @@ std::string json_pointer_of(const std::string& field);
 // 400 invalid-field (or 422 infeasible) with one errors[] entry per problem.
 Problem problem_from_input_error(const engine::InputError& e, int status = 400,
                                  const std::string& slug = "invalid-field");
-// The same from the worker protocol's [{"field", "message", "limit"}].
+// The same from the worker protocol's [{"field", "message", "limit"}]; any other class is a
+// 500 whose detail never repeats the worker's message (callers log it).
 Problem problem_from_worker_error(const nlohmann::json& error);
 
 }  // namespace pitwall::server

@@ -17,4 +17,13 @@ namespace pitwall::server {
 
 std::optional<Problem> check_request(const httplib::Request& req, const ServerConfig& config);
 
+// The request-body gate, run on every POST body before its handler sees it: one pass of
+// nlohmann's SAX parser (iterative, it builds nothing) that refuses, with the JSON pointer of
+// the offending value, a body nested deeper than limits.max_json_depth, with more than
+// max_json_values values, an array longer than max_json_array_items or a string or key longer
+// than max_json_string_bytes (400 body-too-complex), a number out of double's range (400
+// invalid-field: nlohmann would throw out_of_range) and text that is not JSON (400
+// malformed-json with the byte). A body that passes is parsed once by json_body.
+std::optional<Problem> check_json_body(const std::string& body, const RequestLimits& limits);
+
 }  // namespace pitwall::server

@@ -47,7 +47,11 @@ void register_batch_routes(httplib::Server& http, Context& ctx) {
         for (std::size_t i = 0; i < items.size(); ++i) {
           const auto at = "request body: items/" + std::to_string(i);
           const auto& item = items[i];
-          const auto kind = item.is_object() ? item.value("kind", "") : "";
+          // value() would throw type_error on a kind that is not a string: checked first.
+          const auto* kind_member =
+              item.is_object() && item.contains("kind") ? &item["kind"] : nullptr;
+          const std::string kind =
+              kind_member && kind_member->is_string() ? kind_member->get<std::string>() : "";
           if (!item.is_object() || (kind != "plan" && kind != "sweep") ||
               !item.contains("request") || item.size() != 2) {
             problems.push_back({at, "must be {\"kind\": \"plan\" | \"sweep\", \"request\": {...}}",

@@ -59,7 +59,7 @@ void register_ops_routes(httplib::Server& http, Context& ctx) {
               const auto text = openapi_text(ctx);
               if (text.empty())
                 fail(404, "not-found", "Not found", "openapi.yaml is not installed");
-              res.set_content(text, "application/yaml");
+              send_static(res, text, "application/yaml");
             });
 }
 

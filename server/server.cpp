@@ -98,6 +98,11 @@ int Server::start() {
     const auto given = req.get_header_value("X-Request-Id");
     st.request_id = plain_request_id(given) ? given : random_id();
     res.set_header("X-Request-Id", st.request_id);
+    // httplib 0.11.4 applies a request's byte ranges to whatever is answered, API and error
+    // bodies too, and as many as the client lists (a multipart answer each): they are taken
+    // off the request and only static files honour one (send_static).
+    st.ranges = std::move(const_cast<httplib::Request&>(req).ranges);
+    const_cast<httplib::Request&>(req).ranges.clear();
     std::optional<Problem> problem = check_request(req, ctx.config);
     if (!problem && !ctx.accepting) {
       problem = make_problem(503, "shutting-down", "The server is shutting down",
@@ -117,14 +122,17 @@ int Server::start() {
     st.route = "rejected";
     ctx.metrics.count_rejected(problem->slug);
     send_problem(res, *problem);
-    // The body (if any) is never read, so the connection must not carry another request:
-    // httplib answers "Connection: close" and closes only when the request asked for it.
-    const_cast<httplib::Request&>(req).set_header("Connection", "close");
+    // The body (if any) is never read, so the connection must not carry another request.
+    close_after_answer(req, res);
     return httplib::Server::HandlerResponse::Handled;
   });
   http.set_error_handler(
-      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
-        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        // Error answers are whole: httplib applies the ranges after this handler, and a Range
+        // it could not parse (416 before any routing) may have left some on the request.
+        const_cast<httplib::Request&>(req).ranges.clear();
+        if (!res.body.empty() || res.content_provider_)
+          return httplib::Server::HandlerResponse::Unhandled;
         const auto slug = status_slug(res.status);
         send_problem(
             res, make_problem(res.status, slug, slug, res.status == 404 ? "no such endpoint" : ""));

@@ -102,8 +102,7 @@ void serve_file(const fs::path& root, const std::string& rel, const httplib::Req
   std::ifstream in(*file, std::ios::binary);
   std::ostringstream body;
   body << in.rdbuf();
-  res.status = 200;
-  res.set_content(body.str(), type->c_str());
+  send_static(res, body.str(), *type);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "api/lap_use_case.hpp"
 #include "api/race_use_cases.hpp"
+#include "server/http_util.hpp"
 #include "server/problem.hpp"
 
 namespace pitwall::server {
@@ -54,8 +55,16 @@ json run_use_case(Context& ctx, const UseCaseCall& call) {
   switch (out.kind) {
     case K::kResult:
       return out.message.value("document", json());
-    case K::kError:
-      throw HttpError(problem_from_worker_error(out.message));
+    case K::kError: {
+      auto p = problem_from_worker_error(out.message);
+      if (p.status >= 500) {
+        ctx.log({{"level", "error"},
+                 {"request_id", request_state().request_id},
+                 {"use_case", call.use_case},
+                 {"error", out.message.value("message", std::string())}});
+      }
+      throw HttpError(p);
+    }
     case K::kTimeout:
       fail(504, "timeout", "Time limit exceeded",
            "the " + call.use_case + " did not finish within " +
