@@ -52,7 +52,7 @@ TEST(Ripple, DetectsAnArtificialRipple) {
   EXPECT_GE(r.unexplained, r.lines_checked / 2);  // on most lines
   for (const RippleMinimum& m : r.minima) {
     if (!m.explained) {
-      EXPECT_LE(m.fuel_j, fn);     // where the ripple is ...
+      EXPECT_LE(m.fuel_j, fn);    // where the ripple is ...
       EXPECT_LT(m.depth_s, 0.1);  // ... and as deep as it is, not the kink
     }
   }
