@@ -22,6 +22,22 @@ namespace {
 // Thrown inside a job when it was stopped (cancel or shutdown) before it finished.
 struct Stopped {};
 
+// Durable jobs wait for a compute slot without a deadline (the queue may be full of
+// synchronous work) and cancel their task when the job is stopped.
+ComputeOutcome run_in_compute_slot(ComputeQueue& compute, ComputeTask task,
+                                   const std::function<bool()>& stop) {
+  ComputeQueue::TicketPtr ticket;
+  while (!(ticket = compute.submit(task))) {
+    if (stop()) throw Stopped{};
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ComputeOutcome out;
+  while (!compute.wait_for(ticket, std::chrono::milliseconds(200), out)) {
+    if (stop()) compute.cancel(ticket);
+  }
+  return out;
+}
+
 }  // namespace
 
 JobRunner::JobRunner(Context& ctx, std::size_t threads)
@@ -211,15 +227,7 @@ json JobRunner::run_map_build(const storage::JobRecord& job, const std::function
     out.kind = ComputeOutcome::Kind::kResult;
     return out;
   };
-  ComputeQueue::TicketPtr ticket;
-  while (!(ticket = ctx_.compute.submit(task))) {
-    if (stop()) throw Stopped{};
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  ComputeOutcome out;
-  while (!ctx_.compute.wait_for(ticket, std::chrono::milliseconds(200), out)) {
-    if (stop()) ctx_.compute.cancel(ticket);
-  }
+  ComputeOutcome out = run_in_compute_slot(ctx_.compute, task, stop);
   if (out.kind == ComputeOutcome::Kind::kFailure) {
     fail(500, "internal-error", "The map build failed", out.reason);
   }
@@ -364,15 +372,7 @@ json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<b
         stopped);
     return out;
   };
-  ComputeQueue::TicketPtr ticket;
-  while (!(ticket = ctx_.compute.submit(task))) {
-    if (stop()) throw Stopped{};
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  ComputeOutcome out;
-  while (!ctx_.compute.wait_for(ticket, std::chrono::milliseconds(200), out)) {
-    if (stop()) ctx_.compute.cancel(ticket);
-  }
+  ComputeOutcome out = run_in_compute_slot(ctx_.compute, task, stop);
   if (out.kind == ComputeOutcome::Kind::kError) {
     auto p = problem_from_worker_error(worker_error);
     if (p.status >= 500) {
