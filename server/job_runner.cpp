@@ -314,9 +314,12 @@ json JobRunner::run_batch(const storage::JobRecord& job, const std::function<boo
 json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<bool()>& stop) {
   const auto request = json::parse(job.request_json);
   const json& body = request.at("body");
-  // Progress: refinement iterations of all stages (QSS, then the lap NLP unless "nlp": false).
-  const std::int64_t per_stage = engine::ident::CarFitOptions{}.max_iterations;
-  const std::int64_t total = per_stage * (body.value("nlp", true) ? 2 : 1);
+  // Progress: the iteration budgets of the refinement's stages (QSS; then, unless "nlp": false,
+  // the lap NLP on the coarse line and its polish on the fine one; engine/ident/car_fit.hpp).
+  const engine::ident::CarFitOptions fit_options;
+  const std::int64_t per_stage = fit_options.max_iterations;
+  const bool nlp = body.value("nlp", true);
+  const std::int64_t total = per_stage + (nlp ? per_stage + fit_options.polish_iterations : 0);
   ctx_.store.update_job_progress(job.id, 0, total, 0.0, std::nullopt);
   json document;
   json worker_error;
@@ -343,8 +346,10 @@ json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<b
           if (!l.final) {
             if (m.value("type", "") != "progress") return;
             const auto stage = m.value("stage", std::string());
-            const std::int64_t done =
-                std::min(total, (stage == "nlp" ? per_stage : 0) + m.value("iteration", 0));
+            const std::int64_t before = stage == "nlp"        ? per_stage
+                                        : stage == "nlp-fine" ? 2 * per_stage
+                                                              : 0;
+            const std::int64_t done = std::min(total, before + m.value("iteration", 0));
             ctx_.store.update_job_progress(
                 job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
                 std::nullopt);
