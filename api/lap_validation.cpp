@@ -207,7 +207,7 @@ Report validate_lap(const LapValidationRequest& req) {
                          [](engine::LapProblem& p) { p.model.fuel_energy = false; });
   {
     md << "## 1. Nominal laps and the binding fuel allocation\n\n"
-       << "Nominal allocation (issue 3): ΔE_f = race fuel × H_lhv / race laps, ΔE_b = 0, m = car "
+       << "Nominal allocation (§V): ΔE_f = race fuel × H_lhv / race laps, ΔE_b = 0, m = car "
           "+ half the race fuel, E_b,init = 2 MJ, no battery path bounds. Race laps: Bahrain "
        << nom_b.race_laps << ", Spa " << nom_s.race_laps << " (api/lap_use_case.hpp).\n\n";
     auto coast = [](const Case& c) { return lift_and_coast_m(c.problem.track, c.sol.trajectory); };
@@ -583,7 +583,7 @@ Report validate_lap(const LapValidationRequest& req) {
                     {fmt(req.fine_step_m), std::to_string(fine.problem.track.size()),
                      fmt(fine.t(), "%.4f"), std::to_string(fine.sol.diagnostics.iterations),
                      fmt(fine.sol.diagnostics.wall_time_s, "%.2f")}})
-       << "\nRelative difference " << fmt(100.0 * rel, "%.4f") << " % (issue 3: < 0.05 %).\n\n";
+       << "\nRelative difference " << fmt(100.0 * rel, "%.4f") << " % (the bar: < 0.05 %).\n\n";
     run.check("convergence", "Bahrain T(5 m) vs T(2.5 m)", fmt(100.0 * rel, "%.4f") + " %",
               "< 0.05 %", b0.ok() && fine.ok() && rel < 5e-4);
   }
