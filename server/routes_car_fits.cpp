@@ -7,7 +7,7 @@
 // did not converge.
 #include "api/car_fit_use_case.hpp"
 #include "server/http_util.hpp"
-#include "server/job_runner.hpp"
+#include "server/job_objects.hpp"
 #include "server/objects.hpp"
 #include "server/routes.hpp"
 
@@ -16,9 +16,8 @@ namespace {
 
 using nlohmann::json;
 
-json pending_answer(Context& ctx, const std::string& job_id, const std::string& id) {
-  const auto job = ctx.store.find_job(job_id);
-  return {{"job", job ? job_json(*job) : json()}, {"fit_id", id}, {"url", "/v1/cars/fits/" + id}};
+JobObjectAddress fit_address(const std::string& id) {
+  return {"car_fit", id, "fit_id", "/v1/cars/fits/" + id};
 }
 
 }  // namespace
@@ -31,29 +30,12 @@ void register_car_fit_routes(httplib::Server& http, Context& ctx) {
               // job.
               api::check_car_fit_request(
                   api::car_fit_request_from_json(body, "request body", false), true);
-              const auto id = inputs_hash_of("car_fit", body);
-              if (auto o = ctx.store.find_object("car_fit", id); o && o->status != "failed") {
-                if (o->status == "pending") {
-                  const auto r = json::parse(o->result_json);
-                  send_json(res, 202, pending_answer(ctx, r.value("job_id", ""), id));
-                } else {
-                  send_json(res, 200, object_json(*o));
-                }
+              const auto at = fit_address(inputs_hash_of("car_fit", body));
+              if (answer_stored_object(
+                      ctx, res, ctx.store.find_object("car_fit", at.id), at,
+                      [&](const storage::ObjectRecord& o) { send_json(res, 200, object_json(o)); }))
                 return;
-              }
-              storage::ObjectRecord o;
-              o.id = id;
-              o.kind = "car_fit";
-              o.inputs_hash = id;
-              o.request_json = body.dump();
-              const auto job_id = ctx.jobs->create("car_fit", id, {{"body", body}});
-              o.status = "pending";
-              o.result_json = json{{"job_id", job_id}}.dump();
-              if (!ctx.store.insert_object(o)) {
-                ctx.store.update_object("car_fit", id, "pending", o.result_json);
-              }
-              res.set_header("Location", "/v1/cars/fits/" + id);
-              send_json(res, 202, pending_answer(ctx, job_id, id));
+              start_job_object(ctx, res, at, body.dump(), "car_fit", {{"body", body}});
             });
   add_route(http, ctx, Method::kGet, "/v1/cars/fits/([0-9a-f]{1,64})", "/v1/cars/fits/{id}",
             [&ctx](const httplib::Request& req, httplib::Response& res) {

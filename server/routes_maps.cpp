@@ -9,7 +9,7 @@
 #include "api/map_use_cases.hpp"
 #include "api/service_requests.hpp"
 #include "server/http_util.hpp"
-#include "server/job_runner.hpp"
+#include "server/job_objects.hpp"
 #include "server/objects.hpp"
 #include "server/references.hpp"
 #include "server/routes.hpp"
@@ -25,9 +25,8 @@ json inputs_json(const api::MapInputs& in) {
           {"grid", api::grid_of(in)}, {"variant", in.variant}, {"step_m", in.step_m}};
 }
 
-json pending_answer(Context& ctx, const std::string& job_id, const std::string& id) {
-  const auto job = ctx.store.find_job(job_id);
-  return {{"job", job ? job_json(*job) : json()}, {"map_id", id}, {"url", "/v1/maps/" + id}};
+JobObjectAddress map_address(const std::string& id) {
+  return {"map", id, "map_id", "/v1/maps/" + id};
 }
 
 }  // namespace
@@ -41,22 +40,18 @@ void register_map_routes(httplib::Server& http, Context& ctx) {
         resolve_references(ctx, resolved);
         const auto inputs = api::map_inputs_from_json(resolved, "request body");
         const auto id = api::resolve_map_inputs(inputs).id;
-        if (auto o = ctx.store.find_object("map", id); o && o->status != "failed") {
-          if (o->status == "pending") {
-            const auto r = json::parse(o->result_json);
-            send_json(res, 202, pending_answer(ctx, r.value("job_id", ""), id));
-          } else {
-            send_json(res, 200, object_json(*o));
-          }
+        const auto at = map_address(id);
+        if (answer_stored_object(
+                ctx, res, ctx.store.find_object("map", id), at,
+                [&](const storage::ObjectRecord& o) { send_json(res, 200, object_json(o)); }))
           return;
-        }
-        storage::ObjectRecord o;
-        o.id = id;
-        o.kind = "map";
-        o.inputs_hash = id;
-        o.request_json = body.dump();
         if (auto m = api::find_map(id)) {
           // Built before (the CLI, a shipped map): no solve.
+          storage::ObjectRecord o;
+          o.id = id;
+          o.kind = "map";
+          o.inputs_hash = id;
+          o.request_json = body.dump();
           o.result_json = json{{"map", api::show_map(*m).document},
                                {"download_url", "/v1/maps/" + id + "/download"}}
                               .dump();
@@ -65,13 +60,7 @@ void register_map_routes(httplib::Server& http, Context& ctx) {
           send_json(res, 200, object_json(*ctx.store.find_object("map", id)));
           return;
         }
-        const auto job_id = ctx.jobs->create("map_build", id, {{"inputs", inputs_json(inputs)}});
-        o.status = "pending";
-        o.result_json = json{{"job_id", job_id}}.dump();
-        if (!ctx.store.insert_object(o))
-          ctx.store.update_object("map", id, "pending", o.result_json);
-        res.set_header("Location", "/v1/maps/" + id);
-        send_json(res, 202, pending_answer(ctx, job_id, id));
+        start_job_object(ctx, res, at, body.dump(), "map_build", {{"inputs", inputs_json(inputs)}});
       });
   add_route(http, ctx, Method::kGet, "/v1/maps", "/v1/maps",
             [&ctx](const httplib::Request& req, httplib::Response& res) {

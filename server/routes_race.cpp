@@ -3,6 +3,7 @@
 // stored object without a solve.
 #include "api/race_use_cases.hpp"
 #include "server/http_util.hpp"
+#include "server/job_objects.hpp"
 #include "server/job_runner.hpp"
 #include "server/objects.hpp"
 #include "server/references.hpp"
@@ -32,12 +33,6 @@ bool send_cached(Context& ctx, httplib::Response& res, const std::string& kind,
   return true;
 }
 
-json job_answer(Context& ctx, const std::string& job_id, const std::string& key,
-                const std::string& id, const std::string& url) {
-  const auto job = ctx.store.find_job(job_id);
-  return {{"job", job ? job_json(*job) : json()}, {key, id}, {"url", url}};
-}
-
 void register_kind(httplib::Server& http, Context& ctx, const std::string& kind,
                    const std::string& plural) {
   const std::string base = "/v1/" + plural;
@@ -59,29 +54,14 @@ void register_kind(httplib::Server& http, Context& ctx, const std::string& kind,
         if (send_cached(ctx, res, kind, hash)) return;
         res.set_header("X-Pitwall-Cache", "miss");
         const auto ticket = ctx.responses.ticket();
-        if (auto o = ctx.store.find_object_by_hash(kind, hash); o && o->status != "failed") {
-          if (o->status == "pending") {
-            const auto r = json::parse(o->result_json);
-            send_json(res, 202, job_answer(ctx, r.value("job_id", ""), kind + "_id", hash, url));
-          } else {
-            send_json_text(res, 200, object_text(ctx, *o, ticket));
-          }
+        const JobObjectAddress at{kind, hash, kind + "_id", url};
+        if (answer_stored_object(ctx, res, ctx.store.find_object_by_hash(kind, hash), at,
+                                 [&](const storage::ObjectRecord& o) {
+                                   send_json_text(res, 200, object_text(ctx, o, ticket));
+                                 }))
           return;
-        }
         if (post_evaluate) {
-          const auto job_id = ctx.jobs->create("post_evaluation", hash, json{{"body", resolved}});
-          storage::ObjectRecord o;
-          o.id = hash;
-          o.kind = kind;
-          o.inputs_hash = hash;
-          o.status = "pending";
-          o.request_json = body.dump();
-          o.result_json = json{{"job_id", job_id}}.dump();
-          if (!ctx.store.insert_object(o)) {
-            ctx.store.update_object(kind, hash, "pending", o.result_json);  // a failed one
-          }
-          res.set_header("Location", url);
-          send_json(res, 202, job_answer(ctx, job_id, kind + "_id", hash, url));
+          start_job_object(ctx, res, at, body.dump(), "post_evaluation", json{{"body", resolved}});
           return;
         }
         UseCaseCall call;
