@@ -152,8 +152,8 @@ struct TestServer {
   }
 };
 
-// Sends `request` as is and returns the server's first response (or what came in 10 s).
-inline std::string raw_http(int port, const std::string& request) {
+// A TCP connection to the server on loopback with `request` sent as is; -1 if it cannot connect.
+inline int connect_and_send(int port, const std::string& request) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -161,7 +161,7 @@ inline std::string raw_http(int port, const std::string& request) {
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
     ::close(fd);
-    return "";
+    return -1;
   }
   std::size_t sent = 0;
   while (sent < request.size()) {
@@ -169,6 +169,13 @@ inline std::string raw_http(int port, const std::string& request) {
     if (n <= 0) break;
     sent += static_cast<std::size_t>(n);
   }
+  return fd;
+}
+
+// Sends `request` as is and returns the server's first response (or what came in 10 s).
+inline std::string raw_http(int port, const std::string& request) {
+  const int fd = connect_and_send(port, request);
+  if (fd < 0) return "";
   std::string out;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (std::chrono::steady_clock::now() < until) {
