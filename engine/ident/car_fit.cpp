@@ -85,6 +85,17 @@ bool compare_all(const CarFitProblem& problem, const Car& car, const std::vector
   return true;
 }
 
+// The problem's and the options' problems, and the reason a fit or a check gives for them:
+// true when there are any (nothing is solved then).
+bool invalid_input(const CarFitProblem& problem, const CarFitOptions& options,
+                   std::vector<FieldProblem>& problems, std::string& reason) {
+  problems = car_fit_problem_problems(problem);
+  for (auto& q : options.problems()) problems.push_back(std::move(q));
+  if (problems.empty()) return false;
+  reason = "invalid input";
+  return true;
+}
+
 bool is_envelope(FitParameter p) {
   return p != FitParameter::kCd0 && p != FitParameter::kEngineEfficiency &&
          p != FitParameter::kBrakeBalance;
@@ -213,12 +224,7 @@ void validate_car_fit_problem(const CarFitProblem& problem) {
 
 CarCheckResult check_car(const CarFitProblem& problem, const CarFitOptions& options) {
   CarCheckResult out;
-  out.input_problems = car_fit_problem_problems(problem);
-  for (auto& q : options.problems()) out.input_problems.push_back(q);
-  if (!out.input_problems.empty()) {
-    out.reason = "invalid input";
-    return out;
-  }
+  if (invalid_input(problem, options, out.input_problems, out.reason)) return out;
   try {
     const Prepared prep = prepare(problem, options);
     out.alignment = prep.alignment;
@@ -241,12 +247,7 @@ CarFitResult fit_car(const CarFitProblem& problem, const CarFitOptions& options)
   const auto t0 = Clock::now();
   CarFitResult out;
   out.car = problem.start_car;
-  out.input_problems = car_fit_problem_problems(problem);
-  for (auto& q : options.problems()) out.input_problems.push_back(q);
-  if (!out.input_problems.empty()) {
-    out.reason = "invalid input";
-    return out;
-  }
+  if (invalid_input(problem, options, out.input_problems, out.reason)) return out;
   try {
     Prepared prep = prepare(problem, options);
     out.alignment = prep.alignment;
