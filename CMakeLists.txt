@@ -9,16 +9,34 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PITWALL_BUILD_TESTS "Build the test suite" ON)
 option(PITWALL_BUILD_BENCH "Build the benchmarks" ON)
 option(PITWALL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(PITWALL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+# For the hardened preset, whose builds must stay short: libraries compiled without the
+# sanitizers (they are still linked with them), and precompiled common headers.
+set(PITWALL_SANITIZE_SKIP "" CACHE STRING "Libraries built without the sanitizers (;-list)")
+option(PITWALL_PRECOMPILE_HEADERS "Precompile the common headers of api/, server/, cli/, tests" OFF)
 
 # Warnings are errors on our own code only; third-party headers come in as SYSTEM.
 add_library(pitwall_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false -Wrestrict overlaps inside std::string concatenation at
 # -O3 (GCC bug 105329, fixed in GCC 13); the warning is not about our code.
 target_compile_options(pitwall_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                                  -Wno-sign-conversion -Wno-restrict -Werror)
+                                                  -Wno-sign-conversion -Werror
+                                                  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+# Any report of the sanitizers ends the process (no "recoverable" undefined behaviour that a test
+# run would print and pass over).
 if(PITWALL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+# The fuzz targets need libFuzzer (clang's -fsanitize=fuzzer, Debian's libfuzzer-14-dev), and
+# coverage feedback from every library they call, so all of our code is instrumented for it;
+# binaries other than the fuzz targets link without libFuzzer and are unaffected.
+if(PITWALL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PITWALL_FUZZ needs clang (libFuzzer): use the hardened preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -44,6 +62,34 @@ if(PITWALL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(PITWALL_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# -fno-sanitize=all comes after the directory's -fsanitize flags and so wins.
+foreach(target IN LISTS PITWALL_SANITIZE_SKIP)
+  target_compile_options(${target} PRIVATE -fno-sanitize=all)
+endforeach()
+if(PITWALL_PRECOMPILE_HEADERS)
+  # Eigen first: httplib.h pulls in <resolv.h>, whose _res macro breaks Eigen's headers.
+  set(pitwall_pch <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <filesystem> <functional> <map>
+                  <memory> <optional> <set> <sstream> <string> <vector>)
+  set(pitwall_http_pch_targets pitwall_server)
+  if(PITWALL_BUILD_TESTS)
+    get_property(test_targets DIRECTORY tests PROPERTY BUILDSYSTEM_TARGETS)
+    list(FILTER test_targets INCLUDE REGEX "^test_")
+    list(APPEND pitwall_http_pch_targets ${test_targets})
+  endif()
+  if(PITWALL_FUZZ)
+    list(APPEND pitwall_http_pch_targets fuzz_requests)
+  endif()
+  foreach(target pitwall_api pitwall_cli)
+    target_precompile_headers(${target} PRIVATE ${pitwall_pch})
+  endforeach()
+  foreach(target IN LISTS pitwall_http_pch_targets)
+    target_precompile_headers(${target} PRIVATE ${pitwall_pch} <httplib.h>)
+  endforeach()
 endif()
 if(PITWALL_BUILD_BENCH)
   add_subdirectory(bench)

@@ -5,7 +5,7 @@ info:
   version: 0.6.0
   summary: Minimum-race-time energy allocation for the hybrid-electric F1 power unit, as a service.
   description: |
-    The REST/JSON API of `pitwall serve` (issue 6). It calls the same use cases as the
+    The REST/JSON API of `pitwall serve`. It calls the same use cases as the
     `pitwall` CLI: a result document here is the document `pitwall ... --format json` prints,
     wrapped in a stored-object envelope. The physics is Duhr et al., "Minimum-Race-Time Energy
     Allocation Strategies for the Hybrid-Electric F1 Power Unit", IEEE TVT 2023.
@@ -30,6 +30,40 @@ info:
       (POST) needs `Authorization: Bearer <token>`; reads stay open.
     - Computations run in solver worker processes behind a bounded queue; when it is full the
       server answers 429 or 503 with `Retry-After`.
+    - `Host` must name the server (against DNS rebinding; the port is ignored). Bound to a
+      loopback address (the default) it answers `localhost`, `127.0.0.1`, `[::1]` and the bound
+      address; bound to another address, that address and the loopback names; bound to
+      `0.0.0.0` or `::`, any name. `--allowed-host` (`PITWALL_ALLOWED_HOSTS`) names more, `*`
+      any. Another name is 421 `host-not-allowed` (the `HostNotAllowed` response), an HTTP/1.1
+      request without exactly one `Host` of the form host[:port] is 400; both close the
+      connection and the value is never repeated.
+    - A path asked with a method it does not have is 405 `method-not-allowed` with `Allow`
+      (`MethodNotAllowed`); `OPTIONS` on any path below is 204 with `Allow` and runs nothing.
+      `HEAD` is answered wherever `GET` is. Neither appears as an operation below.
+    - Cross-origin (CORS): none unless origins are named with `--cors-origin`
+      (`PITWALL_CORS_ORIGINS`), matched exactly. Their requests get
+      `Access-Control-Allow-Origin: <origin>`, `Vary: Origin` and
+      `Access-Control-Expose-Headers` (X-Request-Id, Location, Retry-After, X-Pitwall-Cache,
+      WWW-Authenticate, Content-Range, Content-Disposition); their preflight (`OPTIONS` with
+      `Access-Control-Request-Method`) is 204 with `Access-Control-Allow-Methods` (the path's),
+      `-Allow-Headers: Authorization, Content-Type, X-Request-Id` and `-Max-Age: 600`. An
+      `OPTIONS` or a write whose `Origin` is neither named nor the server's own is 403
+      `origin-not-allowed` (`OriginNotAllowed`); reads from such origins get no CORS headers.
+      The bearer token is still needed for writes; an `OPTIONS` never stands in for one.
+    - A write the server cannot store (the database refuses writes, the stored files' folder
+      cannot be written, the disk is full) is 503 `storage-unavailable` with `Retry-After`;
+      `/readyz` then says which check failed.
+    - Stored names (`name` of a stored track, car, regulation set, inline grid or fitted car)
+      are 1-64 characters of `[a-z0-9._-]`, as built-in names are (400 naming `/name`). A track,
+      car, regulation set or grid is kept as a file of at most 2 MiB (`--max-stored-file-bytes`),
+      checked before it is written (413 naming the member and the limit).
+    - Connections are bounded before any operation sees them (docs/service.md, Connections):
+      more than `--max-connections` open → 503 `too-many-connections`, more than
+      `--max-client-connections` from one address → 429 `too-many-connections`, a request
+      whose headers and body do not all arrive within `--request-timeout-s` (10 s) → 408
+      `request-timeout`; each of these answers closes its connection.
+    - An error lists at most 20 field problems in `errors`, and their count in `errors_total`
+      when there were more.
 servers:
   - url: http://127.0.0.1:8080
     description: "`pitwall serve` with its defaults (loopback, port 8080)"
@@ -75,7 +109,11 @@ paths:
     get:
       operationId: getReadiness
       tags: [ops]
-      summary: Readiness (database open, workers up, queue not full)
+      summary: Readiness (database open and writable, files writable, workers up, queue not full)
+      description: |
+        Every check is cheap: a write transaction begun and rolled back (waiting at most 1 s
+        for another process's lock) and one small file made and removed in the stored files'
+        folder. `failed` names the checks that failed; no answer names a file.
       security: []
       responses:
         "200":
@@ -83,10 +121,13 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Readiness"}
-              example: {status: ready, database: true, workers: 2, queue_depth: 0,
-                        queue_running: 0, queue_capacity: 16, accepting: true}
+              example: {status: ready, failed: [], database: true, database_writable: true,
+                        files_writable: true, workers: 2, queue_depth: 0, queue_running: 0,
+                        queue_capacity: 16, accepting: true}
         "503":
-          description: Not ready (starting, shutting down, or the queue is full).
+          description: |
+            Not ready (starting, shutting down, the queue is full, or storage cannot be written:
+            `failed` says which), with `Retry-After`.
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Readiness"}
@@ -1048,6 +1089,7 @@ paths:
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/jobs/{id}/events:
     parameters:
       - {$ref: "#/components/parameters/Id"}
@@ -1175,7 +1217,10 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     PayloadTooLarge:
-      description: Content-Length above the limit (8 MiB by default); the body is not read.
+      description: |
+        Content-Length above the limit (8 MiB by default; the body is not read), or a stored
+        track, car, regulation set or grid file above its limit (2 MiB by default; checked
+        before anything is written, `errors[0]` names the member and the limit).
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -1221,11 +1266,41 @@ components:
     Unavailable:
       description: |
         Overloaded (`overloaded`: the compute queue is full; retry after `Retry-After` seconds),
-        shutting down (`shutting-down`), or the database is unavailable (`storage-unavailable`).
+        shutting down (`shutting-down`), or storage is unavailable (`storage-unavailable`: the
+        database refuses writes or a stored file cannot be written; nothing was stored).
       headers:
         Retry-After:
-          description: Seconds to wait before retrying (always sent with `overloaded`).
+          description: Seconds to wait before retrying (always sent with `overloaded` and
+            `storage-unavailable`).
           schema: {type: integer, minimum: 1}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    MethodNotAllowed:
+      description: |
+        A path of the API asked with a method it does not have (`method-not-allowed`); `Allow`
+        lists the methods it has. Answered for every path, so no operation lists it.
+      headers:
+        Allow:
+          description: The path's methods, e.g. `GET, HEAD, POST, OPTIONS`.
+          required: true
+          schema: {type: string}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    HostNotAllowed:
+      description: |
+        A `Host` the server does not answer for (`host-not-allowed`, 421; see the conventions
+        above): `errors[0].field` is `Host`, the value is not repeated, and the connection
+        closes. Answered before any operation, so none lists it.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    OriginNotAllowed:
+      description: |
+        An `OPTIONS` or a write from a page of an origin the server was not started with
+        (`origin-not-allowed`, 403); the connection closes. Answered before any operation, so
+        none lists it.
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -1249,13 +1324,19 @@ components:
             One of malformed-json, malformed-request, body-too-complex, invalid-field,
             unauthorized, not-found, conflict, length-required, payload-too-large,
             unsupported-media-type, range-not-satisfiable, headers-too-large, infeasible,
-            solver-failed, overloaded, shutting-down, storage-unavailable, timeout.
+            solver-failed, overloaded, shutting-down, storage-unavailable, timeout,
+            request-timeout, too-many-connections.
         title: {type: string}
         status: {type: integer, minimum: 400, maximum: 599}
         detail: {type: string}
         errors:
           type: array
+          maxItems: 20
           items: {$ref: "#/components/schemas/FieldError"}
+        errors_total:
+          type: integer
+          minimum: 21
+          description: How many field problems the request had, when errors lists only the first 20.
       additionalProperties: false
     FieldError:
       type: object
@@ -1282,7 +1363,13 @@ components:
       required: [status]
       properties:
         status: {enum: [ready, not_ready]}
+        failed:
+          type: array
+          description: The checks that failed; empty when ready.
+          items: {enum: [database, database_writable, files_writable, workers, queue, accepting]}
         database: {type: boolean}
+        database_writable: {type: boolean, description: The database takes a write transaction.}
+        files_writable: {type: boolean, description: A file can be made in the stored files' folder.}
         workers: {type: integer, minimum: 0}
         queue_depth: {type: integer, minimum: 0}
         queue_running: {type: integer, minimum: 0}
@@ -1517,13 +1604,14 @@ components:
       description: A track as segments (the format of data/tracks/*.json).
       required: [name, segments]
       properties:
-        name: {type: string, minLength: 1}
+        name: {type: string, minLength: 1, maxLength: 4194304}
         length_m: {type: number, exclusiveMinimum: 0, description: Optional; checked when given.}
         pit_entry_m: {type: number, minimum: 0}
         pit_exit_m: {type: number, minimum: 0}
         derived_from: {type: object, description: How the description was derived from a line.}
         segments:
           type: array
+          maxItems: 10000
           minItems: 1
           items: {$ref: "#/components/schemas/Segment"}
       additionalProperties: false
@@ -1532,9 +1620,10 @@ components:
       description: Exactly one of `csv` and `segments`.
       required: [name]
       properties:
-        name: {type: string, minLength: 1}
+        name: {type: string, minLength: 1, maxLength: 64, pattern: "^[a-z0-9._-]{1,64}$"}
         csv:
           type: string
+          maxLength: 2097152
           description: |
             A racing-line CSV: a header naming the columns (`x_m,y_m`, optionally
             `w_tr_right_m,w_tr_left_m`, `slope_rad`), then at least 10 points in driving order
@@ -1781,8 +1870,8 @@ components:
                  cd0_kg_per_m, cd1_kg, c_roll, c_s, h_lhv_j_per_kg, p_aux_w, engine, mgu_h,
                  mgu_k, battery, envelope, brake_balance]
       properties:
-        name: {type: string, minLength: 1}
-        description: {type: string}
+        name: {type: string, minLength: 1, maxLength: 64, pattern: "^[a-z0-9._-]{1,64}$"}
+        description: {type: string, maxLength: 4194304}
         mass_car_kg: {type: number, exclusiveMinimum: 0, maximum: 5000, description: Car and driver without fuel.}
         mass_nominal_kg: {type: number, exclusiveMinimum: 0, maximum: 10000}
         fuel_tank_capacity_kg: {type: number, minimum: 0, maximum: 500}
@@ -2001,8 +2090,8 @@ components:
                  mgu_k, battery_window_j, es_to_k_max_per_lap_j, k_to_es_max_per_lap_j,
                  race_fuel_max_kg, minimum_mass_kg, pit_lane_speed_limit_kph]
       properties:
-        name: {type: string, minLength: 1}
-        description: {type: string}
+        name: {type: string, minLength: 1, maxLength: 64, pattern: "^[a-z0-9._-]{1,64}$"}
+        description: {type: string, maxLength: 4194304}
         fuel_mass_flow_max_kg_per_h:
           type: [number, "null"]
           exclusiveMinimum: 0
@@ -2021,6 +2110,7 @@ components:
               oneOf:
                 - {type: "null"}
                 - type: array
+                  maxItems: 10000
                   minItems: 1
                   items:
                     type: object
@@ -2502,8 +2592,8 @@ components:
         ranges {from, to, count}; at most 200 000 points.
       required: [nominal, battery]
       properties:
-        name: {type: string}
-        description: {type: string}
+        name: {type: string, minLength: 1, maxLength: 64, pattern: "^[a-z0-9._-]{1,64}$"}
+        description: {type: string, maxLength: 4194304}
         nominal_fuel_mj: {type: number, exclusiveMinimum: 0}
         nominal:
           type: object
@@ -2522,6 +2612,7 @@ components:
             battery_init_mj: {$ref: "#/components/schemas/GridAxis"}
     GridAxis:
       type: array
+      maxItems: 10000
       minItems: 1
       items:
         oneOf:
@@ -2720,9 +2811,9 @@ components:
       required: [track, laps]
       additionalProperties: false
       properties:
-        track: {type: string, description: A built-in track (GET /v1/tracks).}
-        car: {type: string, default: f1-2021, description: The start car, built-in.}
-        regulations: {type: string, default: f1-2014-2021}
+        track: {type: string, maxLength: 64, description: A built-in track (GET /v1/tracks).}
+        car: {type: string, maxLength: 64, default: f1-2021, description: The start car, built-in.}
+        regulations: {type: string, maxLength: 64, default: f1-2014-2021}
         laps:
           type: array
           minItems: 1
@@ -2732,7 +2823,7 @@ components:
             required: [telemetry_csv, mass_kg, battery_mj, battery_init_mj]
             additionalProperties: false
             properties:
-              name: {type: string, description: The lap's name in the report and provenance.}
+              name: {type: string, maxLength: 4194304, description: The lap's name in the report and provenance.}
               telemetry_csv:
                 type: string
                 maxLength: 4194304
@@ -2742,11 +2833,12 @@ components:
               battery_init_mj: {type: number, description: E_b at the lap's start.}
         fit:
           type: array
+          maxItems: 10000
           minItems: 1
           items:
             enum: [c1, c2, c3, d1_traction, d2_traction, d3_traction, d1_braking, d2_braking,
                    d3_braking, cd0, eta_e, k_bb_tot]
-        name: {type: string, description: "The fitted car's name (default: <car>-fit)."}
+        name: {type: string, minLength: 1, maxLength: 64, pattern: "^[a-z0-9._-]{1,64}$", description: "The fitted car's name (default: <car>-fit)."}
         step_m: {type: number, minimum: 0.5, maximum: 50, default: 5}
         nlp: {type: boolean, default: true, description: "false: refine on the QSS lap only."}
         time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600}
@@ -2905,6 +2997,7 @@ components:
         maps: {$ref: "#/components/schemas/RaceMaps"}
     PitLaps:
       type: array
+      maxItems: 10000
       description: In-laps (a stop at the end of each); needs in-lap and out-lap maps.
       items: {type: integer, minimum: 1, maximum: 200}
     PlanRequest:
@@ -2931,6 +3024,7 @@ components:
       properties:
         pit_stops:
           type: array
+          maxItems: 10000
           items:
             type: object
             required: [in_lap]
@@ -2939,6 +3033,7 @@ components:
             additionalProperties: false
         safety_cars:
           type: array
+          maxItems: 10000
           items:
             type: object
             required: [first_lap, last_lap]
@@ -2948,6 +3043,7 @@ components:
             additionalProperties: false
         forced:
           type: array
+          maxItems: 10000
           description: Allocations the driver was told to use on a lap (fuel_mj, battery_mj or both).
           items:
             type: object

@@ -53,8 +53,10 @@ json origin(const std::string& name, const std::filesystem::path& path, bool bui
           {"sha256", file_sha256(path)}};
 }
 
+// A built-in name; a backslash makes a path as it does for api/car_io.cpp's car and rules files.
 bool is_builtin(const std::string& name_or_path) {
-  return name_or_path.find('/') == std::string::npos && !ends_with(name_or_path, ".json") &&
+  return name_or_path.find('/') == std::string::npos &&
+         name_or_path.find('\\') == std::string::npos && !ends_with(name_or_path, ".json") &&
          !ends_with(name_or_path, ".csv");
 }
 

@@ -34,7 +34,10 @@ std::filesystem::path resolve_file(const std::string& kind, const std::string& n
   }
   if (!looks_like_path(name_or_path)) return builtin_file(kind, name_or_path, field);
   const std::filesystem::path p = name_or_path;
-  if (!std::filesystem::is_regular_file(p)) {
+  // The error_code form: a name the file system refuses (longer than NAME_MAX) is no such file,
+  // not a filesystem_error.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) {
     throw InputError(field, "no such file '" + name_or_path + "'",
                      "a built-in " + kind + " name or an existing .json file");
   }

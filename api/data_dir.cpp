@@ -7,6 +7,25 @@
 #include "engine/model/error.hpp"
 
 namespace pitwall::api {
+namespace {
+
+std::string name_rule() {
+  return "1.." + std::to_string(kBuiltinNameMax) + " characters of [a-z0-9._-]";
+}
+
+}  // namespace
+
+bool is_plain_name(const std::string& name) {
+  return !name.empty() && name.size() <= kBuiltinNameMax &&
+         std::all_of(name.begin(), name.end(), [](unsigned char c) {
+           return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+                  c == '-';
+         });
+}
+
+void check_name(const std::string& name, const std::string& field) {
+  if (!is_plain_name(name)) throw engine::InputError(field, "is not a valid name", name_rule());
+}
 
 std::filesystem::path data_dir() {
   if (const char* env = std::getenv("PITWALL_DATA_DIR"); env != nullptr && *env != '\0') {
@@ -43,15 +62,8 @@ std::filesystem::path builtin_file(const std::string& kind, const std::string& n
                                    const std::string& field) {
   // A name becomes a file name under data_dir(): checked before it touches the file system (a
   // name longer than NAME_MAX made is_regular_file throw, with the absolute path in its text).
-  const bool plain =
-      !name.empty() && name.size() <= kBuiltinNameMax &&
-      std::all_of(name.begin(), name.end(), [](unsigned char c) {
-        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
-      });
-  if (!plain) {
-    throw engine::InputError(
-        field, "is not a valid built-in name",
-        "1.." + std::to_string(kBuiltinNameMax) + " characters of [a-z0-9._-]");
+  if (!is_plain_name(name)) {
+    throw engine::InputError(field, "is not a valid built-in name", name_rule());
   }
   const auto dir = data_dir() / kind;
   const auto path = dir / (name + ".json");

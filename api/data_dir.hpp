@@ -20,6 +20,13 @@ std::filesystem::path shared_dir();
 // The longest built-in name: names are 1..kBuiltinNameMax characters of [a-z0-9._-].
 inline constexpr std::size_t kBuiltinNameMax = 64;
 
+// The one rule for names, built-in or of objects stored through the service (tracks, cars,
+// regulation sets, grids, fitted cars): 1..kBuiltinNameMax characters of [a-z0-9._-], so that a
+// name is safe as a file name and in a listing. check_name throws engine::InputError naming
+// `field` and the rule (never echoing the value) when `name` is not one.
+bool is_plain_name(const std::string& name);
+void check_name(const std::string& name, const std::string& field);
+
 // data_dir() / kind / (name + ".json"), e.g. ("cars", "f1-2021"). Throws engine::InputError
 // naming the field and the names that exist when there is no such file, and naming the field
 // and the form of a name when `name` is not one (the message never shows the folder).

@@ -9,6 +9,9 @@ packages=(
   libeigen3-dev libceres-dev libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libssl-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang-format
+  # scripts/test-hardened.sh: clang with its sanitizer runtimes and libFuzzer (the runtimes are
+  # only recommended by clang), and llvm-symbolizer for readable sanitizer reports.
+  clang libclang-rt-14-dev libfuzzer-14-dev llvm
   python3-jsonschema python3-yaml wrk curl chromium
 )
 missing=()

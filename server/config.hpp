@@ -21,6 +21,26 @@ struct RequestLimits {
   std::size_t max_json_values = 100000;          // every value, containers included
   std::size_t max_json_array_items = 10000;      // items of any one array
   std::size_t max_json_string_bytes = 4u << 20;  // any one string or key, decoded
+  // A stored track, car, regulation set or grid file, checked before it is written: a track's
+  // racing line is tens of kB (the longest public one 32 kB), so this is a bound, not a
+  // constraint; 413 above.
+  std::size_t max_stored_file_bytes = 2u << 20;
+};
+
+// Connections, enforced before httplib reads a request (server/connection_manager.hpp): a
+// request's headers and body are read without a thread, under one deadline for the whole
+// request, so slow clients hold a socket and a buffer, never an HTTP thread.
+struct ConnectionLimits {
+  std::size_t max_connections = 512;            // open at once; 503 too-many-connections above
+  std::size_t max_connections_per_client = 64;  // per client address; 429 above
+  double request_deadline_s = 10.0;  // from a request's first byte (or the accept) to its last
+  double idle_timeout_s = 5.0;       // a keep-alive connection waiting for its next request
+  double answer_deadline_s = 60.0;   // writing one answer, from its first byte
+  std::size_t max_requests_per_connection = 1000;
+  // Request bytes read ahead of the HTTP threads, all connections together: above it a
+  // request is handed to a thread as soon as its headers are complete and the thread reads
+  // the rest of its body (under the same deadline).
+  std::size_t max_buffered_bytes = 64u << 20;
 };
 
 struct ServerConfig {
@@ -40,8 +60,18 @@ struct ServerConfig {
   double sync_time_limit_s = 120.0;  // plans, sweeps, MPC steps, map evaluations
   int retry_after_s = 5;             // Retry-After when overloaded
   std::string token;                 // non-empty: writes need "Authorization: Bearer <token>"
-  std::string openapi_path;          // empty: the repository's openapi.yaml
+  // Host header names answered (against DNS rebinding; server/request_policy.hpp): empty: the
+  // loopback names and `host` itself, or any Host when `host` is a wildcard (0.0.0.0, ::);
+  // "*": any. Named hosts are allowed beside the loopback names and `host`.
+  std::vector<std::string> allowed_hosts;
+  // Origins given cross-origin access (CORS), each exactly as a browser sends it
+  // ("https://pit.example:8443"); empty: none.
+  std::vector<std::string> cors_origins;
+  // How long a database write waits for another process's lock before the answer is 503.
+  int storage_busy_timeout_ms = 10'000;
+  std::string openapi_path;  // empty: the repository's openapi.yaml
   RequestLimits limits;
+  ConnectionLimits connections;
   // Serialised answers of stored plans and sweeps kept in memory (server/response_cache.hpp);
   // 0: none.
   std::size_t response_cache_bytes = 32u << 20;

@@ -22,8 +22,9 @@ std::size_t worker_count(const ServerConfig& c) {
 
 Context::Context(const ServerConfig& c)
     : config(c),
+      access(access_policy(c)),  // first: a bad name stops the start before anything opens
       files_dir(files_dir_of(c)),
-      store(c.db_path),
+      store(c.db_path, c.storage_busy_timeout_ms),
       responses(c.response_cache_bytes),
       compute(c.worker_argv, worker_count(c), c.queue_limit, metrics),
       jobs(std::make_unique<JobRunner>(*this, c.job_threads)) {

@@ -10,6 +10,7 @@
 #include "server/compute_queue.hpp"
 #include "server/config.hpp"
 #include "server/metrics.hpp"
+#include "server/request_policy.hpp"
 #include "server/response_cache.hpp"
 #include "storage/service_store.hpp"
 
@@ -19,6 +20,8 @@ class JobRunner;
 
 struct Context {
   ServerConfig config;
+  AccessPolicy access;  // Host allowlist and CORS origins (request_policy.hpp)
+  RouteTable routes;    // every route's methods, as add_route registers them
   std::filesystem::path files_dir;
   storage::ServiceStore store;
   ResponseCache responses;  // answers of stored objects; the store drops those it changes

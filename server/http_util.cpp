@@ -1,9 +1,11 @@
 #include "server/http_util.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <random>
 
+#include "server/objects.hpp"
 #include "server/request_limits.hpp"
 #include "storage/database.hpp"
 
@@ -30,11 +32,27 @@ void send_json(httplib::Response& res, int status, const json& body) {
   send_json_text(res, status, json_text(body));
 }
 
+namespace {
+
+// A problem's texts may quote a use case's messages, which name the files they read: the
+// server's paths never reach a client (the last line of defence; handlers name fields).
+void hide_paths_in_strings(json& node) {
+  if (node.is_string()) {
+    node = hide_paths_in_text(node.get<std::string>());
+  } else if (node.is_structured()) {
+    for (auto& v : node) hide_paths_in_strings(v);
+  }
+}
+
+}  // namespace
+
 void send_problem(httplib::Response& res, const Problem& p) {
   res.status = p.status;
   if (p.retry_after_s) res.set_header("Retry-After", std::to_string(*p.retry_after_s));
   if (p.status == 401) res.set_header("WWW-Authenticate", "Bearer");
-  res.set_content(p.to_json().dump(-1, ' ', false, json::error_handler_t::replace),
+  auto doc = p.to_json();
+  hide_paths_in_strings(doc);
+  res.set_content(doc.dump(-1, ' ', false, json::error_handler_t::replace),
                   "application/problem+json");
 }
 
@@ -93,8 +111,27 @@ void close_after_answer(const httplib::Request& req, httplib::Response& res) {
                            });
 }
 
+namespace {
+
+// Every storage failure of a route (the database refusing a write, a stored file that cannot
+// be written) is one answer: 503 with Retry-After; the cause (which names files) is logged.
+void send_storage_unavailable(Context& ctx, httplib::Response& res, const std::exception& e) {
+  ctx.log({{"level", "error"},
+           {"event", "storage_unavailable"},
+           {"request_id", request_state().request_id},
+           {"error", e.what()}});
+  auto p = make_problem(503, "storage-unavailable", "Storage is unavailable",
+                        "the request was not stored; retry later");
+  p.retry_after_s = ctx.config.retry_after_s;
+  send_problem(res, p);
+}
+
+}  // namespace
+
 void add_route(httplib::Server& http, Context& ctx, Method method, const std::string& pattern,
                const std::string& route, Handler handler) {
+  // The one list of routes: 405 + Allow and OPTIONS read the methods of a path from it.
+  ctx.routes.add(pattern, route, method == Method::kGet ? "GET" : "POST");
   auto wrapped = [&ctx, route, handler = std::move(handler)](const httplib::Request& req,
                                                              httplib::Response& res) {
     request_state().route = route;
@@ -112,12 +149,11 @@ void add_route(httplib::Server& http, Context& ctx, Method method, const std::st
     } catch (const engine::InputError& e) {
       send_problem(res, problem_from_input_error(e));
     } catch (const storage::StorageError& e) {
-      ctx.log(
-          {{"level", "error"}, {"request_id", request_state().request_id}, {"error", e.what()}});
-      auto p = make_problem(503, "storage-unavailable", "The database is unavailable",
-                            "the request was not stored; retry later");
-      p.retry_after_s = ctx.config.retry_after_s;
-      send_problem(res, p);
+      send_storage_unavailable(ctx, res, e);
+    } catch (const std::filesystem::filesystem_error& e) {
+      // The files a handler touches are the server's own (stored files, the map cache): one
+      // that cannot be created or read is storage failing, not the request.
+      send_storage_unavailable(ctx, res, e);
     } catch (const nlohmann::json::exception& e) {
       // A member of an unexpected JSON type read without a check: the client's input, but the
       // library's text is not an answer (it may quote the body), so it is logged.

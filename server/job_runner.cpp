@@ -136,9 +136,18 @@ void JobRunner::loop() {
       id = queue_.front();
       queue_.pop_front();
     }
-    const auto job = ctx_.store.find_job(id);
-    if (!job || job_finished(job->state)) continue;
-    run(*job);
+    try {
+      const auto job = ctx_.store.find_job(id);
+      if (!job || job_finished(job->state)) continue;
+      run(*job);
+    } catch (const std::exception& e) {
+      // The database refused the job's own bookkeeping (its state, its object): the row
+      // stays queued or running and is taken up again at the next start; this thread goes on.
+      ctx_.log({{"level", "error"},
+                {"event", "job_storage_failed"},
+                {"job_id", id},
+                {"error", e.what()}});
+    }
   }
 }
 
@@ -167,7 +176,11 @@ void JobRunner::run(const storage::JobRecord& job) {
   } catch (const engine::InputError& e) {
     error = problem_from_input_error(e, 422).to_json();
   } catch (const std::exception& e) {
-    error = make_problem(500, "internal-error", "The job failed", e.what()).to_json();
+    // The text may name the server's files (a database, a build folder): logged, not shown.
+    ctx_.log({{"level", "error"}, {"event", "job_error"}, {"job_id", job.id}, {"error", e.what()}});
+    error = make_problem(500, "internal-error", "The job failed",
+                         "an unexpected error was logged with the job id")
+                .to_json();
   }
   // A job that ends without a result marks its object failed before the job's own state
   // changes: a client that sees the job cancelled or failed sees the object failed too.

@@ -73,6 +73,21 @@ json public_document(json doc) {
   return doc;
 }
 
+std::string hide_paths_in_text(std::string text) {
+  // A path in a message ends where the sentence goes on: at a space, a quote, a colon
+  // ("file.csv: line 3"), a comma or a bracket.
+  static constexpr const char* kEnds = " \t\r\n'\"`,;:()[]{}<>";
+  for (const auto& root : roots()) {
+    for (auto at = text.find(root); at != std::string::npos; at = text.find(root, at)) {
+      const auto end = std::min(text.find_first_of(kEnds, at), text.size());
+      const auto stem = std::filesystem::path(text.substr(at, end - at)).stem().string();
+      text.replace(at, end - at, stem);
+      at += stem.size();
+    }
+  }
+  return text;
+}
+
 json object_json(const storage::ObjectRecord& o) {
   return {{"id", o.id},
           {"kind", o.kind},

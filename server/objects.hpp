@@ -24,6 +24,9 @@ nlohmann::json object_json(const storage::ObjectRecord& o);
 // cache, data/) becomes the file's stem, i.e. the id or built-in name the client sent. The
 // CLI prints the documents unchanged: its files are the local user's own.
 nlohmann::json public_document(nlohmann::json doc);
+// The same for free text (a problem's detail, an error message from a use case): every path
+// under a private root in `text` becomes its file's stem.
+std::string hide_paths_in_text(std::string text);
 // Registers a folder whose paths public_document hides (every server registers its own).
 void add_private_root(const std::filesystem::path& dir);
 // Changes whenever a root is added (server/response_cache.hpp drops the bodies made before).

@@ -34,6 +34,7 @@ json Problem::to_json() const {
            {"status", status},
            {"detail", detail}};
   if (!errors.is_null()) doc["errors"] = errors;
+  if (errors_total) doc["errors_total"] = *errors_total;
   return doc;
 }
 
@@ -88,8 +89,13 @@ Problem problem_from_input_error(const engine::InputError& e, int status, const 
       e.problems().size() == 1 ? e.problems().front().field + ": " + e.problems().front().message
                                : std::to_string(e.problems().size()) + " problems, see errors");
   p.errors = json::array();
-  for (const auto& fp : e.problems())
+  for (const auto& fp : e.problems()) {
+    if (p.errors.size() == kListedProblems) {
+      p.errors_total = e.problems().size();
+      break;
+    }
     p.errors.push_back(error_entry(fp.field, fp.message, fp.limit));
+  }
   return p;
 }
 

@@ -2,6 +2,7 @@
 // RFC 9457 problem documents: every error the service answers is one of these, sent as
 // application/problem+json. Validation problems (engine::InputError) become "errors" entries
 // with the JSON pointer of the bad field in the request body and the limit it broke.
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,12 +13,18 @@
 
 namespace pitwall::server {
 
+// An answer lists this many field problems at most (and their count): a body with thousands of
+// bad items must not get an answer thousands of times its size.
+inline constexpr std::size_t kListedProblems = 20;
+
 struct Problem {
   int status = 500;
   std::string slug;  // type = https://pitwall.dev/problems/<slug>
   std::string title;
   std::string detail;
-  nlohmann::json errors = nullptr;   // [{path, field, message, limit}] or null
+  nlohmann::json errors = nullptr;  // [{path, field, message, limit}] or null
+  // Set when errors lists only the first kListedProblems of this many.
+  std::optional<std::size_t> errors_total;
   std::optional<int> retry_after_s;  // 429 / 503: the Retry-After header
 
   nlohmann::json to_json() const;

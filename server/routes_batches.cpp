@@ -76,14 +76,19 @@ void register_batch_routes(httplib::Server& http, Context& ctx) {
         }
         if (!problems.empty()) throw engine::InputError(problems);
         const auto hash = inputs_hash_of("batch", body);
-        if (auto o = ctx.store.find_object_by_hash("batch", hash)) {
-          const auto r = json::parse(o->result_json);
+        const auto stored = ctx.store.find_object_by_hash("batch", hash);
+        if (stored) {
+          const auto r = json::parse(stored->result_json);
           const auto job = ctx.store.find_job(r.value("job_id", ""));
-          send_json(res, 200,
-                    {{"batch_id", o->id},
-                     {"url", "/v1/batches/" + o->id},
-                     {"job", job ? job_json(*job) : json()}});
-          return;
+          // A batch whose job was cancelled or failed runs again when it is asked for again
+          // (as a map build does); its finished plans and sweeps are found by their inputs.
+          if (!job || (job->state != "cancelled" && job->state != "failed")) {
+            send_json(res, 200,
+                      {{"batch_id", stored->id},
+                       {"url", "/v1/batches/" + stored->id},
+                       {"job", job ? job_json(*job) : json()}});
+            return;
+          }
         }
         for (std::size_t i = 0; i < resolved_items.size(); ++i) {
           storage::ChildRecord c;
@@ -101,7 +106,11 @@ void register_batch_routes(httplib::Server& http, Context& ctx) {
         o.inputs_hash = hash;
         o.request_json = body.dump();
         o.result_json = json{{"job_id", job_id}, {"items", items.size()}}.dump();
-        ctx.store.insert_object(o);
+        if (stored) {
+          ctx.store.update_object("batch", hash, stored->status, o.result_json);
+        } else {
+          ctx.store.insert_object(o);
+        }
         res.set_header("Location", "/v1/batches/" + hash);
         send_json(res, 202,
                   {{"batch_id", hash},

@@ -9,6 +9,7 @@
 #include "server/http_util.hpp"
 #include "server/job_objects.hpp"
 #include "server/objects.hpp"
+#include "server/references.hpp"
 #include "server/routes.hpp"
 
 namespace pitwall::server {
@@ -30,6 +31,8 @@ void register_car_fit_routes(httplib::Server& http, Context& ctx) {
               // job.
               api::check_car_fit_request(
                   api::car_fit_request_from_json(body, "request body", false), true);
+              // The fitted car's name is a stored name like a car's.
+              if (body.contains("name")) check_stored_name(body["name"], "request body: name");
               const auto at = fit_address(inputs_hash_of("car_fit", body));
               if (answer_stored_object(
                       ctx, res, ctx.store.find_object("car_fit", at.id), at,

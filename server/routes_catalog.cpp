@@ -103,17 +103,6 @@ json builtin_json(const std::string& kind, const std::string& id, const fs::path
           {"result", std::move(result)}};
 }
 
-void write_file(const fs::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
-}
-
 // Stores an object (201) or answers the equal one stored before (200).
 void store_and_answer(Context& ctx, httplib::Response& res, storage::ObjectRecord o) {
   if (!ctx.store.insert_object(o)) {
@@ -181,6 +170,7 @@ void register_track_routes(httplib::Server& http, Context& ctx) {
                 top.problem("segments", "must be a segment description object", "an object");
               }
               if (!problems.empty()) throw engine::InputError(problems);
+              check_stored_name(body.value("name", json()), "request body: name");
               const auto hash = inputs_hash_of("track", body);
               if (auto o = ctx.store.find_object_by_hash("track", hash)) {
                 send_json(res, 200, catalog_json(*o));
@@ -188,20 +178,40 @@ void register_track_routes(httplib::Server& http, Context& ctx) {
               }
               const std::string ext = csv ? ".csv" : ".json";
               const auto file = stored_file(ctx, "track", hash, ext);
-              write_file(file, csv ? *csv : segments->dump(1) + "\n");
+              // Compact: the file is read by the server, not by people.
+              write_stored_file(ctx, file, csv ? *csv : segments->dump() + "\n",
+                                csv ? "/csv" : "/segments");
               json summary;
               try {
                 summary = track_summary(file.string());
               } catch (const engine::InputError& e) {
-                fs::remove(file);
-                // Problems name the stored file; say the request's member instead.
+                std::error_code ec;
+                fs::remove(file, ec);
+                // Problems name the stored file ("<hash>.json: segments[0].length_m",
+                // "<hash>.csv:17 column x_m"): say the request's member instead, a CSV line
+                // in the message.
+                const std::string stored_name = file.filename().string();
                 std::vector<engine::FieldProblem> named;
                 for (auto p : e.problems()) {
-                  p.field = std::string("request body: ") + (csv ? "csv" : "segments") + " (" +
-                            p.field.substr(p.field.find_last_of('/') + 1) + ")";
+                  const auto at = p.field.find(stored_name);
+                  const std::string rest = at == std::string::npos
+                                               ? std::string()
+                                               : p.field.substr(at + stored_name.size());
+                  if (csv) {
+                    p.field = "request body: csv";
+                    if (rest.size() > 1 && rest[0] == ':')
+                      p.message = "line " + rest.substr(1) + ": " + p.message;
+                  } else {
+                    p.field = "request body: segments" + (rest.rfind(": ", 0) == 0 ? rest : "");
+                  }
                   named.push_back(p);
                 }
                 throw engine::InputError(named);
+              } catch (...) {
+                // Not a track: no file stays behind for it.
+                std::error_code ec;
+                fs::remove(file, ec);
+                throw;
               }
               summary["name"] = name;
               storage::ObjectRecord o;
@@ -258,12 +268,13 @@ void register_document_routes(httplib::Server& http, Context& ctx, const std::st
               } else {
                 canonical = api::to_json(api::regulations_from_json(body, "request body"));
               }
+              check_stored_name(body.value("name", json()), "request body: name");
               const auto hash = inputs_hash_of(kind, body);
               if (auto o = ctx.store.find_object_by_hash(kind, hash)) {
                 send_json(res, 200, catalog_json(*o));
                 return;
               }
-              write_file(stored_file(ctx, kind, hash, ".json"), body.dump(1) + "\n");
+              write_stored_file(ctx, stored_file(ctx, kind, hash, ".json"), body.dump() + "\n", "");
               storage::ObjectRecord o;
               o.id = hash;
               o.kind = kind;

@@ -1,6 +1,7 @@
 #include "server/server.hpp"
 
 #include <httplib.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include <cctype>
@@ -10,12 +11,14 @@
 #include <thread>
 
 #include "server/context.hpp"
+#include "server/http_server.hpp"
 #include "server/http_util.hpp"
 #include "server/job_runner.hpp"
 #include "server/request_limits.hpp"
+#include "server/request_policy.hpp"
 #include "server/routes.hpp"
 
-// The dashboard (issue 7) is another helper's server/static_files.*: mounted when present.
+// The dashboard (server/static_files.*) is mounted when its files are part of the build.
 #if __has_include("server/static_files.hpp")
 #include "server/static_files.hpp"
 #define PITWALL_HAS_DASHBOARD 1
@@ -26,8 +29,10 @@ namespace {
 
 using nlohmann::json;
 
-// Threads beyond the compute tasks' for keep-alive clients (see Server::start).
-constexpr std::size_t kKeepAliveClientThreads = 64;
+// HTTP threads beyond the compute tasks' (see http_threads).
+constexpr std::size_t kSpareHttpThreads = 64;
+// Descriptors besides the connections: the database, worker pipes, files being served.
+constexpr std::size_t kReservedDescriptors = 64;
 
 // A client's X-Request-Id is kept only when it is short and plain, never reflected otherwise.
 bool plain_request_id(const std::string& id) {
@@ -59,10 +64,42 @@ std::string status_slug(int status) {
   }
 }
 
+// A synchronous request holds its HTTP thread while it waits for a worker, so there must be
+// threads for every waiting and running task; the spare ones are for requests that need no
+// worker (idle connections hold no thread: server/connection_manager.hpp).
+std::size_t http_threads(const ServerConfig& cfg, std::size_t workers) {
+  return cfg.http_threads ? cfg.http_threads : workers + cfg.queue_limit + kSpareHttpThreads;
+}
+
+// Every open connection is a descriptor: the soft limit (often 1024) is raised to the hard
+// one so that the connection limit, not the descriptor limit, is what a client meets.
+void raise_descriptor_limit(Context& ctx) {
+  rlimit lim{};
+  if (::getrlimit(RLIMIT_NOFILE, &lim) != 0) return;
+  if (lim.rlim_cur < lim.rlim_max) {
+    lim.rlim_cur = lim.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &lim);
+    ::getrlimit(RLIMIT_NOFILE, &lim);
+  }
+  const auto needed = ctx.config.connections.max_connections + kReservedDescriptors;
+  if (lim.rlim_cur < needed) {
+    ctx.log({{"level", "warning"},
+             {"event", "descriptor_limit"},
+             {"message", "the open-file limit is below max_connections + " +
+                             std::to_string(kReservedDescriptors)},
+             {"limit", static_cast<std::uint64_t>(lim.rlim_cur)}});
+  }
+}
+
 }  // namespace
 
-Server::Server(const ServerConfig& config)
-    : ctx_(std::make_unique<Context>(config)), http_(std::make_unique<httplib::Server>()) {}
+Server::Server(const ServerConfig& config) : ctx_(std::make_unique<Context>(config)) {
+  Context* ctx = ctx_.get();
+  http_ = std::make_unique<HttpServer>(
+      config.connections, config.limits, http_threads(config, ctx->compute.workers()),
+      [ctx](const std::string& slug) { ctx->metrics.count_rejected(slug); });
+  http_->connections().retry_after_s = config.retry_after_s;
+}
 
 Server::~Server() {
   stop();
@@ -72,20 +109,7 @@ int Server::start() {
   Context& ctx = *ctx_;
   auto& http = *http_;
   const auto& cfg = ctx.config;
-  // A synchronous request holds its HTTP thread while it waits for a worker, so there must be
-  // threads for every waiting and running task, and httplib keeps a keep-alive connection on
-  // its thread for up to keep_alive_max_count requests: a client beyond the thread count waits
-  // for another connection to end (seconds: with 26 threads, 6 of 32 keep-alive clients saw
-  // p99 1.3 s once cached plans took 0.1 ms). The spare threads are for those clients; idle,
-  // a thread costs its stack's few touched pages.
-  const std::size_t threads =
-      cfg.http_threads ? cfg.http_threads
-                       : ctx.compute.workers() + cfg.queue_limit + kKeepAliveClientThreads;
-  http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  http.set_read_timeout(10, 0);
-  http.set_write_timeout(30, 0);
-  http.set_keep_alive_timeout(5);
-  http.set_keep_alive_max_count(1000);
+  raise_descriptor_limit(ctx);
   http.set_payload_max_length(cfg.limits.max_body_bytes);
   // A response is written in pieces (headers, body): with Nagle's algorithm the last piece
   // waits for the ACK of the first, which a keep-alive client delays (~40 ms on Linux).
@@ -103,11 +127,19 @@ int Server::start() {
     // off the request and only static files honour one (send_static).
     st.ranges = std::move(const_cast<httplib::Request&>(req).ranges);
     const_cast<httplib::Request&>(req).ranges.clear();
-    std::optional<Problem> problem = check_request(req, ctx.config);
+    // Host and Origin first: a request for a host this server does not answer (DNS
+    // rebinding) or a write from a foreign page is refused before anything else is looked at.
+    std::optional<Problem> problem = check_access(req, res, ctx.access);
+    if (!problem) problem = check_request(req, ctx.config);
     if (!problem && !ctx.accepting) {
       problem = make_problem(503, "shutting-down", "The server is shutting down",
                              "retry against another instance or later");
       problem->retry_after_s = ctx.config.retry_after_s;
+    }
+    if (!problem && req.method == "OPTIONS") {
+      // Answered from the route table, never by a route handler (httplib has none for it).
+      answer_options(req, res, ctx.access, ctx.routes);
+      return httplib::Server::HandlerResponse::Handled;
     }
     if (!problem) {
       // RFC 9112 §6.3: a request with neither Transfer-Encoding nor Content-Length has no
@@ -126,13 +158,16 @@ int Server::start() {
     close_after_answer(req, res);
     return httplib::Server::HandlerResponse::Handled;
   });
-  http.set_error_handler(
-      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+  http.set_error_handler(httplib::Server::HandlerWithResponse(
+      [&ctx](const httplib::Request& req, httplib::Response& res) {
         // Error answers are whole: httplib applies the ranges after this handler, and a Range
         // it could not parse (416 before any routing) may have left some on the request.
         const_cast<httplib::Request&>(req).ranges.clear();
         if (!res.body.empty() || res.content_provider_)
           return httplib::Server::HandlerResponse::Unhandled;
+        // httplib answers 404 for a known path asked with another method.
+        if (answer_method_not_allowed(req, res, ctx.routes))
+          return httplib::Server::HandlerResponse::Handled;
         const auto slug = status_slug(res.status);
         send_problem(
             res, make_problem(res.status, slug, slug, res.status == 404 ? "no such endpoint" : ""));
@@ -164,7 +199,7 @@ int Server::start() {
   register_car_fit_routes(http, ctx);
 #ifdef PITWALL_HAS_DASHBOARD
   // $PITWALL_DASHBOARD_DIR, the installed copy (the docker image's) or the source tree's.
-  mount_dashboard(http, default_dashboard_dir());
+  mount_dashboard(http, default_dashboard_dir(), &ctx.routes);
 #endif
 
   // Debian's compiled httplib 0.11.4 listens with a backlog of 5: in a burst of new
@@ -177,6 +212,7 @@ int Server::start() {
     *listen_fd = sock;
   });
   ctx.jobs->start();
+  http.start_connections();
   if (cfg.port == 0) {
     port_ = http.bind_to_any_port(cfg.host.c_str());
   } else {
@@ -227,6 +263,7 @@ void Server::stop() {
   http_->stop();
   ctx_->jobs->stop();
   ctx_->compute.shutdown();
+  http_->stop_connections();
 }
 
 }  // namespace pitwall::server

@@ -1,5 +1,5 @@
 #pragma once
-// The Pitwall HTTP service (issue 6): cpp-httplib's server with the request limits, routes,
+// The Pitwall HTTP service: cpp-httplib's server with the request limits, routes,
 // logging and metrics of server/, over one database, a bounded compute queue of solver worker
 // processes and the durable job runner. `pitwall serve` (cli/cmd_serve.cpp) and the tests
 // start it; docs/service.md describes it.
@@ -9,13 +9,10 @@
 
 #include "server/config.hpp"
 
-namespace httplib {
-class Server;
-}
-
 namespace pitwall::server {
 
 struct Context;
+class HttpServer;
 
 class Server {
  public:
@@ -37,7 +34,7 @@ class Server {
 
  private:
   std::unique_ptr<Context> ctx_;
-  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<HttpServer> http_;
   int port_ = -1;
   // httplib 0.11.4's stop() acts only once its listen loop has set is_running(): a stop()
   // between run() being called and that point was lost and the loop blocked in accept()

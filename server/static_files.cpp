@@ -117,23 +117,28 @@ fs::path default_dashboard_dir() {
   return fs::path(PITWALL_SOURCE_DIR) / "server" / "dashboard";
 }
 
-void mount_dashboard(httplib::Server& http, const fs::path& dir) {
+void mount_dashboard(httplib::Server& http, const fs::path& dir, RouteTable* routes) {
   std::error_code ec;
   fs::path root = fs::canonical(dir, ec);
   if (ec) root = fs::absolute(dir, ec);  // served as 404s until the folder exists
-  http.Get("/", [root](const httplib::Request& req, httplib::Response& res) {
+  const auto get = [&](const std::string& pattern, const std::string& route, Handler handler) {
+    if (routes != nullptr) routes->add(pattern, route, "GET");
+    http.Get(pattern, std::move(handler));
+  };
+  get("/", "/", [root](const httplib::Request& req, httplib::Response& res) {
     request_state().route = "/";
     serve_file(root, "index.html", req, res);
   });
-  http.Get("/dashboard", [](const httplib::Request&, httplib::Response& res) {
+  get("/dashboard", "/dashboard", [](const httplib::Request&, httplib::Response& res) {
     request_state().route = "/dashboard";
     res.status = 301;
     res.set_header("Location", "/");
   });
-  http.Get("/dashboard/(.+)", [root](const httplib::Request& req, httplib::Response& res) {
-    request_state().route = "/dashboard/{file}";
-    serve_file(root, req.matches[1].str(), req, res);
-  });
+  get("/dashboard/(.+)", "/dashboard/{file}",
+      [root](const httplib::Request& req, httplib::Response& res) {
+        request_state().route = "/dashboard/{file}";
+        serve_file(root, req.matches[1].str(), req, res);
+      });
 }
 
 }  // namespace pitwall::server

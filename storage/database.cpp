@@ -6,22 +6,30 @@ namespace pitwall::storage {
 
 Database::Database(const std::string& path, const std::vector<Migration>& migrations)
     : path_(path) {
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
-      SQLITE_OK) {
-    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw StorageError("cannot open database " + path + ": " + msg);
-  }
-  // Several processes (shards, a CLI beside the server) may share a file: wait for the lock
-  // instead of failing at once.
-  sqlite3_busy_timeout(db_, 10'000);
+  open();
   try {
     configure(migrations);
   } catch (...) {
     sqlite3_close_v2(db_);  // the destructor does not run for a throwing constructor
     throw;
   }
+}
+
+Database::Database(const std::string& path) : path_(path) {
+  open();
+}
+
+void Database::open() {
+  if (sqlite3_open_v2(path_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StorageError("cannot open database " + path_ + ": " + msg);
+  }
+  // Several processes (shards, a CLI beside the server) may share a file: wait for the lock
+  // instead of failing at once.
+  sqlite3_busy_timeout(db_, busy_timeout_ms_);
 }
 
 void Database::configure(const std::vector<Migration>& migrations) {
@@ -88,6 +96,19 @@ std::string Database::integrity_check() {
     out += s.column_text(0);
   }
   return out;
+}
+
+void Database::set_busy_timeout(int ms) {
+  busy_timeout_ms_ = ms;
+  sqlite3_busy_timeout(db_, ms);
+}
+
+bool Database::can_begin_write(int wait_ms) {
+  sqlite3_busy_timeout(db_, wait_ms);
+  const bool ok = sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK;
+  if (ok) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_busy_timeout(db_, busy_timeout_ms_);
+  return ok;
 }
 
 Database::Transaction::Transaction(Database& db) : db_(db) {

@@ -34,6 +34,9 @@ class Database {
   // file's PRAGMA user_version, each in its own transaction. A file written by a newer
   // Pitwall (user_version above the last migration) is refused rather than misread.
   Database(const std::string& path, const std::vector<Migration>& migrations);
+  // One more connection to an existing file that another Database migrates (another process's
+  // view of it): opened as it is, nothing applied.
+  explicit Database(const std::string& path);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -42,6 +45,13 @@ class Database {
   Statement prepare(std::string_view sql);
   int schema_version();
   std::string integrity_check();  // "ok" when the file is sound
+  // How long a statement waits for another connection's lock before it fails (10 s unless
+  // set): a process sharing the file (a CLI beside the server) holds it for moments only.
+  void set_busy_timeout(int ms);
+  // Whether a write transaction can begin within `wait_ms` (BEGIN IMMEDIATE, then ROLLBACK):
+  // false when the file is read-only or another connection keeps the write lock. Writes
+  // nothing, so it does not notice a full disk. Call outside a transaction.
+  bool can_begin_write(int wait_ms);
   const std::string& path() const { return path_; }
 
   // BEGIN IMMEDIATE ... COMMIT; rolled back if destroyed without commit().
@@ -58,10 +68,12 @@ class Database {
 
  private:
   friend class Statement;
+  void open();                                               // the file, the busy timeout
   void configure(const std::vector<Migration>& migrations);  // pragmas and migrations
   [[noreturn]] void fail(const std::string& what);
   sqlite3* db_ = nullptr;
   std::string path_;
+  int busy_timeout_ms_ = 10'000;
 };
 
 class Statement {

@@ -155,7 +155,9 @@ const std::string& child_table(const std::string& table) {
 
 }  // namespace
 
-ServiceStore::ServiceStore(const std::string& path) : db_(path, kMigrations) {}
+ServiceStore::ServiceStore(const std::string& path, int busy_timeout_ms) : db_(path, kMigrations) {
+  db_.set_busy_timeout(busy_timeout_ms);
+}
 
 bool ServiceStore::insert_object(const ObjectRecord& o) {
   std::lock_guard lock(mutex_);
@@ -367,6 +369,11 @@ std::string ServiceStore::integrity_check() {
 int ServiceStore::schema_version() {
   std::lock_guard lock(mutex_);
   return db_.schema_version();
+}
+
+bool ServiceStore::accepts_writes(int wait_ms) {
+  std::lock_guard lock(mutex_);
+  return db_.can_begin_write(wait_ms);
 }
 
 }  // namespace pitwall::storage

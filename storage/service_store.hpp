@@ -64,7 +64,9 @@ struct ChildRecord {  // an MPC session's lap or a batch's item
 
 class ServiceStore {
  public:
-  explicit ServiceStore(const std::string& path);
+  // `busy_timeout_ms`: how long a write waits for another process's lock before it fails
+  // (Database::set_busy_timeout).
+  explicit ServiceStore(const std::string& path, int busy_timeout_ms = 10'000);
 
   // Objects. insert_object returns false (and stores nothing) when an object of the same kind
   // with the same inputs_hash or id exists.
@@ -102,6 +104,9 @@ class ServiceStore {
 
   std::string integrity_check();
   int schema_version();
+  // Whether the database takes a write transaction within `wait_ms` (readiness; see
+  // Database::can_begin_write).
+  bool accepts_writes(int wait_ms);
 
  private:
   std::mutex mutex_;

@@ -16,7 +16,8 @@ function(pitwall_test_dir dir)
     PITWALL_SHARED_DIR="${PITWALL_SHARED_DIR}"
     PITWALL_CLI_PATH="$<TARGET_FILE:pitwall>")
   add_dependencies(${target} pitwall)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Each test carries its folder as a label: `ctest -L server` runs the tests of tests/server.
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${dir})
 endfunction()
 
 foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api server ident)
@@ -41,6 +42,17 @@ add_test(NAME openapi_conformance
                  --synthetic-map $<TARGET_FILE:openapi_synthetic_map>)
 set_tests_properties(openapi_lint PROPERTIES TIMEOUT 60)
 set_tests_properties(openapi_conformance PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+
+# Hostile clients against the real binary (docs/service.md, "Hostile-client suite"): reproducers
+# of known attacks, mutations of every request example of openapi.yaml in three identical passes
+# (RSS must not grow), and a slow-client flood while /healthz is probed. It opens 200 loopback
+# connections and times /healthz, so it runs alone. Needs Debian's python3-yaml (and
+# python3-jsonschema, which tests/openapi/conformance.py, imported for its functions, needs).
+add_test(NAME service_hostile
+         COMMAND /usr/bin/python3 ${PITWALL_SOURCE_DIR}/tests/service/hostile.py
+                 --pitwall $<TARGET_FILE:pitwall> --spec ${PITWALL_SOURCE_DIR}/openapi.yaml
+                 --synthetic-map $<TARGET_FILE:openapi_synthetic_map>)
+set_tests_properties(service_hostile PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS service)
 
 # The dashboard in a real browser (issue 7): starts `pitwall serve` on loopback with synthetic maps
 # and drives Debian's chromium with playwright-core. Needs scripts/install-dashboard.sh (run by

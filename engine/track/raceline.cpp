@@ -183,6 +183,12 @@ void check_geometry(Raceline& r) {
   }
   if (!problems.empty()) throw InputError(std::move(problems));
 
+  double loop_m = distance(r, r.size() - 1, 0);
+  for (const double d : spacing) loop_m += d;
+  if (!(loop_m <= kMaxLoopLengthM)) {
+    throw InputError(r.source, "the loop is " + fmt(loop_m) + " m long",
+                     "at most " + fmt(kMaxLoopLengthM, 0) + " m");
+  }
   const double gap = distance(r, r.size() - 1, 0);
   if (gap > kMaxClosingGapSpacings * step) {
     throw InputError(where(r.source, r.file_line.back()),

@@ -25,6 +25,9 @@ inline constexpr const char* kColumnWidthLeft = "w_tr_left_m";
 inline constexpr const char* kColumnSlope = "slope_rad";
 
 inline constexpr std::size_t kMinLinePoints = 10;  // fewer cannot describe a circuit
+// The longest loop accepted (the Nordschleife is 20.8 km): longer ones are not circuits, and a
+// loop of 1e308 m would overflow every sample count taken of it.
+inline constexpr double kMaxLoopLengthM = 100000.0;
 // Closing gap last -> first, in units of the median point spacing. The public files close with
 // a gap of 0.999-1.001 spacings; more than 2 means the loop was cut or is not a loop.
 inline constexpr double kMaxClosingGapSpacings = 2.0;

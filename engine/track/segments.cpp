@@ -45,9 +45,10 @@ void validate(const SegmentDescription& d, const std::string& source) {
   for (std::size_t i = 0; i < d.segments.size(); ++i) {
     const Segment& s = d.segments[i];
     const std::string at = source + ": segments[" + std::to_string(i) + "]";
-    if (!(std::isfinite(s.length_m) && s.length_m >= kMinSegmentLengthM)) {
-      problems.push_back({at + ".length_m", "length " + fmt(s.length_m) + " m is not allowed",
-                          ">= " + fmt(kMinSegmentLengthM) + " m"});
+    if (!(s.length_m >= kMinSegmentLengthM && s.length_m <= kMaxLoopLengthM)) {
+      problems.push_back(
+          {at + ".length_m", "length " + fmt(s.length_m) + " m is not allowed",
+           fmt(kMinSegmentLengthM) + " m <= length <= " + fmt(kMaxLoopLengthM) + " m"});
     }
     for (const auto& [k, name] : {std::pair{s.curvature_start_per_m, "curvature_start_per_m"},
                                   std::pair{s.curvature_end_per_m, "curvature_end_per_m"}}) {
@@ -72,9 +73,10 @@ void validate(const SegmentDescription& d, const std::string& source) {
   }
   if (!problems.empty()) throw InputError(std::move(problems));
   const double length = d.length_m();
-  if (length < static_cast<double>(kMinLinePoints)) {
-    throw InputError(source + ": segments", "total length " + fmt(length) + " m is too short",
-                     ">= " + std::to_string(kMinLinePoints) + " m");
+  if (length < static_cast<double>(kMinLinePoints) || length > kMaxLoopLengthM) {
+    throw InputError(
+        source + ": segments", "total length " + fmt(length) + " m is not allowed",
+        std::to_string(kMinLinePoints) + " m <= length <= " + fmt(kMaxLoopLengthM) + " m");
   }
   check_pit_positions(d.pit_entry_m, d.pit_exit_m, length, source + ": pit_entry_m",
                       source + ": pit_exit_m");

@@ -14,28 +14,10 @@
 namespace pitwall::server_test {
 namespace {
 
-std::string telemetry_2021() {
-  std::ifstream in(fs::path(PITWALL_SHARED_DIR) / "telemetry" / "bahrain-2021-race-lap56.csv");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-json fit_body() {
-  return {{"track", "bahrain"},
-          {"nlp", false},
-          {"laps",
-           {{{"name", "lap56"},
-             {"telemetry_csv", telemetry_2021()},
-             {"mass_kg", 760},
-             {"battery_mj", -2},
-             {"battery_init_mj", 4}}}}};
-}
-
 TEST(CarFitJob, BadInputIs400WithThePointerAndNoJob) {
   TestServer srv("car-fit-bad");
   auto c = srv.client();
-  json body = fit_body();
+  json body = car_fit_body();
   body["laps"][0]["mass_kg"] = 700;
   body["laps"][0]["telemetry_csv"] = "Time,Distance\n0.0,1.0\n";
   const auto r = c.Post("/v1/cars/fits", body.dump(), "application/json");
@@ -49,7 +31,7 @@ TEST(CarFitJob, BadInputIs400WithThePointerAndNoJob) {
   EXPECT_TRUE(paths.count("/laps/0/telemetry_csv")) << r->body;
   EXPECT_NE(r->body.find("column Speed"), std::string::npos) << r->body;
   // A server file path is refused: the client cannot know the server's files.
-  body = fit_body();
+  body = car_fit_body();
   body["car"] = "/etc/passwd";
   const auto p = c.Post("/v1/cars/fits", body.dump(), "application/json");
   ASSERT_TRUE(p);
@@ -61,7 +43,7 @@ TEST(CarFitJob, BadInputIs400WithThePointerAndNoJob) {
 TEST(CarFitJob, FitRunsAsAJobAndStoresTheReportWithTheCar) {
   TestServer srv("car-fit-job");
   auto c = srv.client();
-  const auto r = c.Post("/v1/cars/fits", fit_body().dump(), "application/json");
+  const auto r = c.Post("/v1/cars/fits", car_fit_body().dump(), "application/json");
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 202) << r->body;
   const auto answer = json::parse(r->body);
@@ -96,7 +78,7 @@ TEST(CarFitJob, FitRunsAsAJobAndStoresTheReportWithTheCar) {
   EXPECT_EQ(job["result_url"], url);
   EXPECT_EQ(job["done"], job["total"]);
   // The same request finds the stored fit.
-  const auto again = c.Post("/v1/cars/fits", fit_body().dump(), "application/json");
+  const auto again = c.Post("/v1/cars/fits", car_fit_body().dump(), "application/json");
   ASSERT_TRUE(again);
   EXPECT_EQ(again->status, 200);
   EXPECT_EQ(json::parse(again->body)["id"], id);

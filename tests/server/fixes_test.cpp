@@ -345,7 +345,7 @@ TEST_F(FixesTest, ServerConnectionsHaveTcpNodelay) {
   addr.sin_port = htons(static_cast<std::uint16_t>(srv().port));
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-  const std::string req = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string req = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   ASSERT_EQ(::send(fd, req.data(), req.size(), MSG_NOSIGNAL), static_cast<ssize_t>(req.size()));
   char buf[1024];
   ASSERT_GT(::recv(fd, buf, sizeof buf, 0), 0);  // answered; the connection stays open
@@ -417,16 +417,18 @@ TEST_F(FixesTest, APostWithoutLengthHasAnEmptyBody) {
   auto r = post("/v1/maps", {{"track", "bahrain"}, {"grid", tiny_grid()}, {"step_m", 40}});
   ASSERT_EQ(r->status, 202) << r->body;
   const std::string job = body_json(r)["job"]["id"];
-  auto raw = raw_http(srv().port, "POST /v1/jobs/" + job + "/cancel HTTP/1.1\r\nHost: x\r\n\r\n");
+  auto raw =
+      raw_http(srv().port, "POST /v1/jobs/" + job + "/cancel HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
   EXPECT_EQ(status_of(raw), 202) << raw;
   // A use case that needs a body says the (empty) body is not JSON, at once.
-  raw = raw_http(srv().port,
-                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n");
+  raw = raw_http(
+      srv().port,
+      "POST /v1/laps HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n\r\n");
   EXPECT_EQ(status_of(raw), 400) << raw;
   EXPECT_NE(raw.find("malformed-json"), std::string::npos) << raw;
   // Chunked bodies are still refused unread.
   raw = raw_http(srv().port,
-                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                 "POST /v1/laps HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                  "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n");
   EXPECT_EQ(status_of(raw), 411) << raw;
   auto c = srv().client();

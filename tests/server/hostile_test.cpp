@@ -12,6 +12,7 @@
 #include "tests/server/server_support.hpp"
 
 #include "api/data_dir.hpp"
+#include "server/problem.hpp"
 
 namespace pitwall::server_test {
 namespace {
@@ -65,32 +66,6 @@ void expect_alive(const TestServer& s) {
   const auto r = c.Get("/healthz");
   ASSERT_TRUE(r) << "the server no longer answers";
   EXPECT_EQ(r->status, 200);
-}
-
-// Sends `request` and reads until the server closes the connection (or 5 s pass): the whole
-// byte stream it answered, and whether it closed.
-struct RawExchange {
-  std::string bytes;
-  bool closed = false;
-};
-RawExchange raw_until_close(int port, const std::string& request) {
-  RawExchange out;
-  const int fd = connect_and_send(port, request);
-  if (fd < 0) return out;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (std::chrono::steady_clock::now() < until) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 100) <= 0) continue;
-    char buf[4096];
-    const auto n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) {
-      out.closed = true;
-      break;
-    }
-    out.bytes.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return out;
 }
 
 std::size_t answers_in(const std::string& bytes) {
@@ -184,6 +159,26 @@ TEST(HostileInput, BatchItemKindThatIsNotAStringIs400) {
   expect_alive(s);
 }
 
+TEST(HostileInput, BadTrackUploadsNameTheRequestMember) {
+  TestServer s("hostile_tracks", 1, 2);
+  auto c = s.client();
+  const json segments = {{"name", "oval"},
+                         {"segments", {{{"kind", "straight"}, {"length_m", 1e308}}}}};
+  auto r = c.Post("/v1/tracks", json{{"name", "oval"}, {"segments", segments}}.dump(),
+                  "application/json");
+  ASSERT_EQ(client_problem(r), "");
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(first_error(r).value("path", ""), "/segments/segments/0/length_m") << r->body;
+  EXPECT_EQ(first_error(r).value("limit", ""), "0.01 m <= length <= 100000 m") << r->body;
+  r = c.Post("/v1/tracks", json{{"name", "my-line"}, {"csv", "# a,b\n0,0\n5,0\n"}}.dump(),
+             "application/json");
+  ASSERT_EQ(client_problem(r), "");
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(first_error(r).value("path", ""), "/csv") << r->body;
+  EXPECT_EQ(r->body.find(".csv"), std::string::npos) << "names the stored file: " << r->body;
+  expect_alive(s);
+}
+
 TEST(HostileInput, LongNamesAre400NamingTheFieldWithoutAPath) {
   TestServer s("hostile_names", 1, 2);
   auto c = s.client();
@@ -257,7 +252,7 @@ TEST(HostileRange, ApiAndErrorAnswersIgnoreRange) {
 
 TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
   TestServer s("hostile_desync", 1, 2, "secret");
-  const std::string inner = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string inner = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   const auto length = std::to_string(inner.size());
   struct Case {
     int status;
@@ -265,19 +260,19 @@ TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
   };
   const std::vector<Case> cases = {
       {415,
-       "POST /v1/plans HTTP/1.1\r\nHost: x\r\nConnection: keep-alive\r\nContent-Type: "
+       "POST /v1/plans HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: keep-alive\r\nContent-Type: "
        "text/plain\r\nAuthorization: Bearer secret\r\nContent-Length: " +
            length + "\r\n\r\n"},
       {401,
-       "POST /v1/plans HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+       "POST /v1/plans HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
        "Content-Length: " +
            length + "\r\n\r\n"},
-      {400, "GET /healthz HTTP/1.1\r\nHost: x\r\nContent-Length: " + length + "\r\n\r\n"},
-      {400, "HEAD /healthz HTTP/1.1\r\nHost: x\r\nContent-Length: " + length + "\r\n\r\n"},
-      {411, "POST /v1/plans HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n"},
+      {400, "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: " + length + "\r\n\r\n"},
+      {400, "HEAD /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: " + length + "\r\n\r\n"},
+      {411, "POST /v1/plans HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\n"},
       // Announces more than the limit: the server refuses before reading any of it.
       {413,
-       "POST /v1/plans HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+       "POST /v1/plans HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
        "Authorization: Bearer secret\r\nContent-Length: 99999999\r\n\r\n"},
   };
   for (const auto& k : cases) {
@@ -298,7 +293,8 @@ TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
   ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
   std::string got;
   for (const std::string& request :
-       {inner, std::string("GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")}) {
+       {inner,
+        std::string("GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n")}) {
     ASSERT_EQ(::send(fd, request.data(), request.size(), MSG_NOSIGNAL),
               static_cast<ssize_t>(request.size()));
     const auto before = answers_in(got);
@@ -317,6 +313,24 @@ TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
   ::close(fd);
   EXPECT_EQ(answers_in(got), 2u) << got;
   expect_alive(s);
+}
+
+TEST(HostileInput, AnAnswerListsABoundedNumberOfProblems) {
+  std::vector<engine::FieldProblem> many;
+  for (int i = 0; i < 1000; ++i) {
+    many.push_back({"request body: events: pit_stops[" + std::to_string(i) + "].in_lap",
+                    "must be >= 1", ">= 1"});
+  }
+  const auto doc = server::problem_from_input_error(engine::InputError(many)).to_json();
+  ASSERT_EQ(doc["errors"].size(), server::kListedProblems);
+  EXPECT_EQ(doc["errors"][0]["path"], "/events/pit_stops/0/in_lap");
+  EXPECT_EQ(doc.value("errors_total", 0), 1000);
+  EXPECT_EQ(doc["detail"], "1000 problems, see errors");
+  // A few problems are all listed, without a count.
+  many.resize(3);
+  const auto few = server::problem_from_input_error(engine::InputError(many)).to_json();
+  EXPECT_EQ(few["errors"].size(), 3u);
+  EXPECT_FALSE(few.contains("errors_total"));
 }
 
 }  // namespace

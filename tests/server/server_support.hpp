@@ -18,7 +18,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -120,8 +122,10 @@ struct TestServer {
   std::thread thread;
   int port = -1;
 
+  // `tune` may change the config (limits, timeouts) before the server starts.
   explicit TestServer(const std::string& name, std::size_t workers = 2, std::size_t queue = 2,
-                      const std::string& token = "") {
+                      const std::string& token = "",
+                      const std::function<void(server::ServerConfig&)>& tune = {}) {
     // Before the server and its workers start: they inherit the isolated environment.
     own_map = put_synthetic_map_in_cache();
     dir = race_api_test::map_files().dir / name;
@@ -129,6 +133,7 @@ struct TestServer {
     c.queue_limit = queue;
     c.token = token;
     c.openapi_path = (dir / "openapi.yaml").string();
+    if (tune) tune(c);
     server = std::make_unique<server::Server>(c);
     port = server->start();
     thread = std::thread([this] { server->run(); });
@@ -195,6 +200,52 @@ inline std::string raw_http(int port, const std::string& request) {
   }
   ::close(fd);
   return out;
+}
+
+// Sends `request` and reads until the server closes the connection (or 5 s pass): the whole
+// byte stream it answered, and whether it closed.
+struct RawExchange {
+  std::string bytes;
+  bool closed = false;
+};
+inline RawExchange raw_until_close(int port, const std::string& request) {
+  RawExchange out;
+  const int fd = connect_and_send(port, request);
+  if (fd < 0) return out;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < until) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 100) <= 0) continue;
+    char buf[4096];
+    const auto n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) {
+      out.closed = true;
+      break;
+    }
+    out.bytes.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return out;
+}
+
+// The 2021 Bahrain race's fastest lap (FastF1 export) as CSV text.
+inline std::string telemetry_2021() {
+  std::ifstream in(fs::path(PITWALL_SHARED_DIR) / "telemetry" / "bahrain-2021-race-lap56.csv");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A car fit request on that lap: QSS refinement only (no lap NLP), quick enough for tests.
+inline json car_fit_body() {
+  return {{"track", "bahrain"},
+          {"nlp", false},
+          {"laps",
+           {{{"name", "lap56"},
+             {"telemetry_csv", telemetry_2021()},
+             {"mass_kg", 760},
+             {"battery_mj", -2},
+             {"battery_init_mj", 4}}}}};
 }
 
 inline int status_of(const std::string& raw) {

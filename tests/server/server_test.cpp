@@ -107,28 +107,30 @@ TEST_F(ServiceTest, WrongMediaTypeIs415) {
 
 TEST_F(ServiceTest, OversizedAndChunkedBodiesAreRefusedUnread) {
   // A Content-Length above the limit is answered before a byte of the body is sent.
-  auto raw = raw_http(srv().port,
-                      "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                      "Content-Length: 9000000\r\n\r\n");
+  auto raw =
+      raw_http(srv().port,
+               "POST /v1/laps HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+               "Content-Length: 9000000\r\n\r\n");
   EXPECT_EQ(status_of(raw), 413) << raw;
   EXPECT_NE(raw.find("application/problem+json"), std::string::npos);
   EXPECT_NE(raw.find("payload-too-large"), std::string::npos);
   EXPECT_NE(raw.find("Connection: close"), std::string::npos);
   raw = raw_http(srv().port,
-                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                 "POST /v1/laps HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                  "Transfer-Encoding: chunked\r\n\r\n5\r\n{\"a\":\r\n0\r\n\r\n");
   EXPECT_EQ(status_of(raw), 411) << raw;
   EXPECT_NE(raw.find("length-required"), std::string::npos);
   // Neither Content-Length nor Transfer-Encoding: no body (RFC 9112 §6.3), not JSON here.
-  raw = raw_http(srv().port,
-                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n");
+  raw = raw_http(
+      srv().port,
+      "POST /v1/laps HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n\r\n");
   EXPECT_EQ(status_of(raw), 400) << raw;
   raw = raw_http(srv().port,
-                 "POST /v1/laps HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                 "POST /v1/laps HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                  "Content-Length: 2\r\nContent-Length: 2\r\n\r\n{}");
   EXPECT_EQ(status_of(raw), 400) << raw;
   // Too many headers.
-  std::string many = "GET /healthz HTTP/1.1\r\nHost: x\r\n";
+  std::string many = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n";
   for (int i = 0; i < 80; ++i) many += "X-H" + std::to_string(i) + ": 1\r\n";
   raw = raw_http(srv().port, many + "\r\n");
   EXPECT_EQ(status_of(raw), 431) << raw;
@@ -387,6 +389,34 @@ TEST_F(ServiceTest, ABatchComputesEveryItemAndNamesBadOnes) {
   EXPECT_EQ(batch["items"][1]["error"]["status"], 422);
   const auto item = body_json(c.Get((answer["url"].get<std::string>() + "/items/0").c_str()));
   EXPECT_TRUE(item["object"]["result"]["ok"].get<bool>()) << item;
+}
+
+TEST_F(ServiceTest, ACancelledBatchRunsAgainWhenAskedAgain) {
+  const json body = {
+      {"items", {{{"kind", "plan"}, {"request", {{"laps", 20}, {"fuel_kg", 40.5}}}}}}};
+  // The workers are busy, so the batch cannot finish before it is cancelled.
+  auto& q = srv().ctx().compute;
+  auto held = hold_compute_slots(q, q.workers());
+  auto first = post("/v1/batches", body);
+  ASSERT_EQ(first->status, 202) << first->body;
+  const std::string job_id = body_json(first)["job"]["id"];
+  auto c = srv().client();
+  c.Post(("/v1/jobs/" + job_id + "/cancel").c_str(), "", "application/json");
+  const auto cancelled = wait_job(
+      c, job_id, [](const json& j) { return server::job_finished(j["state"]); }, 60);
+  for (auto& t : held) q.cancel(t);
+  for (auto& t : held) q.wait(t);
+  ASSERT_EQ(cancelled["state"], "cancelled") << cancelled;
+  auto again = post("/v1/batches", body);
+  ASSERT_EQ(again->status, 202) << again->body;
+  const auto answer = body_json(again);
+  EXPECT_NE(answer["job"]["id"], job_id);
+  EXPECT_EQ(answer["batch_id"], body_json(first)["batch_id"]);
+  const auto job = wait_job(
+      c, answer["job"]["id"], [](const json& j) { return server::job_finished(j["state"]); }, 60);
+  EXPECT_EQ(job["state"], "succeeded") << job;
+  const auto batch = body_json(c.Get(answer["url"].get<std::string>().c_str()));
+  EXPECT_EQ(batch["job"]["id"], answer["job"]["id"]) << batch;
 }
 
 TEST_F(ServiceTest, PostEvaluationRunsAsAJobAndCompletesThePlan) {

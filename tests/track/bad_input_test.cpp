@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -223,6 +224,25 @@ TEST(BadSegmentJson, EachProblemNamesItsPath) {
   expect_json_rejected(doc(R"("pit_entry_m": 800, "pit_exit_m": 900, )", ok_segments),
                        "x.json: pit_exit_m");
   expect_json_rejected(doc("", "{}"), "x.json: segments: must be an array");
+  // A loop of 1e308 m would overflow every sample count taken of it.
+  expect_json_rejected(doc("", R"([{"kind": "straight", "length_m": 1e308}])"),
+                       "x.json: segments[0].length_m: length");
+  expect_json_rejected(doc("", R"([{"kind": "straight", "length_m": 1e308}])"),
+                       "length <= 100000 m");
+  expect_json_rejected(
+      doc("",
+          R"([{"kind": "straight", "length_m": 60000}, {"kind": "straight", "length_m": 60000}])"),
+      "x.json: segments: total length 120000 m is not allowed");
+}
+
+TEST(BadLine, LoopLongerThanAnyCircuit) {
+  // Twelve points on a circle of 10 000 km: evenly spaced and closed, but no circuit.
+  std::string csv = "x_m,y_m\n";
+  for (int i = 0; i < 12; ++i) {
+    const double a = 2.0 * 3.141592653589793 * i / 12.0;
+    csv += std::to_string(1e7 * std::cos(a)) + "," + std::to_string(1e7 * std::sin(a)) + "\n";
+  }
+  expect_rejected(csv, {"bad.csv", "the loop is", "at most 100000 m"});
 }
 
 // Runs the CLI, returning its exit code and combined output.
