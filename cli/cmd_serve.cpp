@@ -88,9 +88,9 @@ int run_serve(const Args& args, std::ostream&) {
       static_cast<std::size_t>(whole_in(args, "queue-limit", "PITWALL_QUEUE_LIMIT", 16, 1, 10000));
   c.sync_time_limit_s = whole_in(args, "time-limit-s", "PITWALL_TIME_LIMIT_S", 120, 1, 3600);
   c.connections.max_connections = static_cast<std::size_t>(
-      whole_in(args, "max-connections", "PITWALL_MAX_CONNECTIONS", 512, 1, 100000));
+      whole_in(args, "max-connections", "PITWALL_MAX_CONNECTIONS", 1024, 1, 100000));
   c.connections.max_connections_per_client = static_cast<std::size_t>(
-      whole_in(args, "max-client-connections", "PITWALL_MAX_CLIENT_CONNECTIONS", 64, 1, 100000));
+      whole_in(args, "max-client-connections", "PITWALL_MAX_CLIENT_CONNECTIONS", 128, 1, 100000));
   c.connections.request_deadline_s =
       whole_in(args, "request-timeout-s", "PITWALL_REQUEST_TIMEOUT_S", 10, 1, 600);
   c.token = args.get_or("token", env_or("PITWALL_TOKEN", ""));
@@ -143,9 +143,9 @@ std::vector<Command> serve_commands() {
        {"time-limit-s", "S", "time limit of plans, sweeps, MPC steps ($PITWALL_TIME_LIMIT_S)",
         "120"},
        {"max-connections", "N", "connections open at once; 503 beyond ($PITWALL_MAX_CONNECTIONS)",
-        "512"},
+        "1024"},
        {"max-client-connections", "N",
-        "connections from one client address; 429 beyond ($PITWALL_MAX_CLIENT_CONNECTIONS)", "64"},
+        "connections from one client address; 429 beyond ($PITWALL_MAX_CLIENT_CONNECTIONS)", "128"},
        {"request-timeout-s", "S",
         "a request's headers and body must arrive within S; 408 beyond "
         "($PITWALL_REQUEST_TIMEOUT_S)",

@@ -31,8 +31,8 @@ struct RequestLimits {
 // request's headers and body are read without a thread, under one deadline for the whole
 // request, so slow clients hold a socket and a buffer, never an HTTP thread.
 struct ConnectionLimits {
-  std::size_t max_connections = 512;            // open at once; 503 too-many-connections above
-  std::size_t max_connections_per_client = 64;  // per client address; 429 above
+  std::size_t max_connections = 1024;            // open at once; 503 too-many-connections above
+  std::size_t max_connections_per_client = 128;  // per client address; 429 above
   double request_deadline_s = 10.0;  // from a request's first byte (or the accept) to its last
   double idle_timeout_s = 5.0;       // a keep-alive connection waiting for its next request
   double answer_deadline_s = 60.0;   // writing one answer, from its first byte

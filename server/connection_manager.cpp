@@ -1,6 +1,7 @@
 #include "server/connection_manager.hpp"
 
 #include <httplib.h>
+#include <poll.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
@@ -61,6 +62,10 @@ std::string raw_answer(const Problem& p) {
 void send_now(int fd, const std::string& text) {
   (void)::send(fd, text.data(), text.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
 }
+
+// How long an HTTP thread waits for a keep-alive client's next request before handing the
+// connection back to the loop.
+constexpr auto kFollowUpWait = std::chrono::milliseconds(2);
 
 std::chrono::nanoseconds seconds(double s) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
@@ -307,23 +312,59 @@ void ConnectionManager::unwait(Connection& c) {
   buffered_bytes_ -= std::min(buffered_bytes_, c.buffer.size());
 }
 
+ConnectionManager::FollowUp ConnectionManager::follow_up(Connection& c) {
+  if (scan_request(c.buffer, request_limits_) == RequestProgress::kComplete)
+    return FollowUp::kReady;
+  const bool was_idle = c.buffer.empty();
+  if (!wait_for(c.fd, POLLIN, SteadyClock::now() + kFollowUpWait)) return FollowUp::kNotYet;
+  std::array<char, 16384> chunk{};
+  const ssize_t n = ::recv(c.fd, chunk.data(), chunk.size(), MSG_DONTWAIT);
+  if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
+    return FollowUp::kClosed;
+  }
+  if (n > 0) {
+    c.buffer.append(chunk.data(), static_cast<std::size_t>(n));
+    if (was_idle) {
+      c.reading = true;
+      c.deadline = SteadyClock::now() + seconds(limits_.request_deadline_s);
+    }
+  }
+  return scan_request(c.buffer, request_limits_) == RequestProgress::kComplete ? FollowUp::kReady
+                                                                               : FollowUp::kNotYet;
+}
+
 void ConnectionManager::dispatch(Connection& c) {
   unwait(c);
   pool_->enqueue([this, conn = &c] {
-    bool last = conn->requests + 1 >= limits_.max_requests_per_connection;
-    {
-      const std::lock_guard lock(mutex_);
-      last = last || stopping_;
+    for (;;) {
+      bool last = conn->requests + 1 >= limits_.max_requests_per_connection;
+      {
+        const std::lock_guard lock(mutex_);
+        last = last || stopping_;
+      }
+      bool keep = false;
+      try {
+        keep = serve_(*conn, last);
+      } catch (...) {
+        keep = false;  // httplib answers handler exceptions itself; anything else ends it
+      }
+      ++conn->requests;
+      if (!keep || last) {
+        close(*conn);
+        return;
+      }
+      // Most clients send their next request as soon as they have the answer: it is answered
+      // right here, which costs less than a trip through the loop (a cached plan at 32
+      // keep-alive clients: docs/benchmarks.md). Anything else goes back to the loop.
+      const FollowUp next = follow_up(*conn);
+      if (next == FollowUp::kClosed) {
+        close(*conn);
+        return;
+      }
+      if (next == FollowUp::kNotYet) break;
     }
-    bool keep = false;
-    try {
-      keep = serve_(*conn, last);
-    } catch (...) {
-      keep = false;  // httplib answers handler exceptions itself; anything else ends it
-    }
-    ++conn->requests;
     bool handed_back = false;
-    if (keep && !last) {
+    {
       const std::lock_guard lock(mutex_);
       if (!stopping_) {
         handed_back_.emplace_back(conn, false);

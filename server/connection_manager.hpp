@@ -67,6 +67,9 @@ class ConnectionManager {
   void read_from(Connection& c);
   void judge(Connection& c, bool eof);
   void dispatch(Connection& c);
+  enum class FollowUp { kReady, kNotYet, kClosed };
+  // On an HTTP thread, after an answer: is the connection's next request here (or soon)?
+  FollowUp follow_up(Connection& c);
   void answer_and_close(Connection& c, int status, const std::string& slug,
                         const std::string& title, const std::string& detail);
   void close(Connection& c);   // any thread; the connection must be out of the epoll set

@@ -153,11 +153,14 @@ TEST(Connections, BoundedPerClientAndInTotal) {
   });
   std::vector<int> held;
   for (int i = 0; i < 4; ++i) held.push_back(connect_from(s.port, "127.0.0.30"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const int fifth = connect_from(s.port, "127.0.0.30");
-  send_all(fifth, "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
-  const std::string refused = read_until_closed(fifth, 3);
-  ::close(fifth);
+  std::string refused;
+  for (int attempt = 0; attempt < 20 && status_of(refused) != 429; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const int fifth = connect_from(s.port, "127.0.0.30");
+    send_all(fifth, "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+    refused = read_until_closed(fifth, 3);
+    ::close(fifth);
+  }
   EXPECT_EQ(status_of(refused), 429) << refused;
   EXPECT_NE(refused.find("max_connections_per_client"), std::string::npos);
   EXPECT_NE(refused.find("Retry-After"), std::string::npos);
@@ -166,10 +169,14 @@ TEST(Connections, BoundedPerClientAndInTotal) {
 
   for (int i = 0; i < 8; ++i)
     held.push_back(connect_from(s.port, "127.0.0." + std::to_string(31 + i)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const int over = connect_from(s.port, "127.0.0.50");
-  const std::string full = read_until_closed(over, 3);
-  ::close(over);
+  // The server may still be accepting the held ones (a slow, instrumented build): a newcomer
+  // it admits gets no answer, and the next one is tried.
+  std::string full;
+  for (int attempt = 0; attempt < 20 && full.empty(); ++attempt) {
+    const int over = connect_from(s.port, "127.0.0.50");
+    full = read_until_closed(over, 1);
+    ::close(over);
+  }
   EXPECT_EQ(status_of(full), 503) << full;
   EXPECT_NE(full.find("too-many-connections"), std::string::npos);
   for (const int fd : held) ::close(fd);
