@@ -53,14 +53,6 @@ std::string client_problem(const httplib::Result& r) {
   return "";
 }
 
-json first_error(const httplib::Result& r) {
-  const auto doc = body_json(r);
-  return doc.is_object() && doc.contains("errors") && doc["errors"].is_array() &&
-                 !doc["errors"].empty()
-             ? doc["errors"][0]
-             : json();
-}
-
 void expect_alive(const TestServer& s) {
   auto c = s.client();
   const auto r = c.Get("/healthz");

@@ -51,14 +51,6 @@ void expect_no_path(const std::string& body, const TestServer& s) {
   }
 }
 
-json first_error(const httplib::Result& r) {
-  const auto doc = body_json(r);
-  return doc.is_object() && doc.contains("errors") && doc["errors"].is_array() &&
-                 !doc["errors"].empty()
-             ? doc["errors"][0]
-             : json();
-}
-
 json oval_segments(const std::string& name) {
   const double arc = 3.141592653589793 * 80.0;
   return {{"name", name},

@@ -256,6 +256,15 @@ inline json body_json(const httplib::Result& r) {
   return r ? json::parse(r->body, nullptr, false) : json();
 }
 
+// The first entry of a problem answer's errors[] (null when there is none).
+inline json first_error(const httplib::Result& r) {
+  const auto doc = body_json(r);
+  return doc.is_object() && doc.contains("errors") && doc["errors"].is_array() &&
+                 !doc["errors"].empty()
+             ? doc["errors"][0]
+             : json();
+}
+
 // Polls GET /v1/jobs/{id} until `done` says so or `seconds` pass; returns the last job.
 template <class Done>
 json wait_job(httplib::Client& c, const std::string& id, Done done, double seconds) {
