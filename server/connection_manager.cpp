@@ -66,6 +66,8 @@ void send_now(int fd, const std::string& text) {
 // How long an HTTP thread waits for a keep-alive client's next request before handing the
 // connection back to the loop.
 constexpr auto kFollowUpWait = std::chrono::milliseconds(2);
+// How often the loop looks for connections past their deadline (their precision).
+constexpr auto kDeadlineScan = std::chrono::milliseconds(50);
 
 std::chrono::nanoseconds seconds(double s) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
@@ -220,6 +222,7 @@ void ConnectionManager::loop() {
   std::array<epoll_event, 64> events{};
   std::vector<std::pair<Connection*, bool>> batch;
   std::vector<Connection*> expired;
+  auto next_scan = SteadyClock::now();
   for (;;) {
     const int n = ::epoll_wait(epoll_fd_, events.data(), static_cast<int>(events.size()), 100);
     {
@@ -236,7 +239,11 @@ void ConnectionManager::loop() {
       if (fd == wake_fd_) continue;
       if (auto it = waiting_.find(fd); it != waiting_.end()) read_from(*it->second);
     }
+    // Deadlines are checked every kDeadlineScan, not on every wake-up: under load the loop
+    // wakes thousands of times a second and the scan walks every waiting connection.
     const auto now = SteadyClock::now();
+    if (now < next_scan) continue;
+    next_scan = now + kDeadlineScan;
     expired.clear();
     for (const auto& [fd, c] : waiting_) {
       if (c->deadline <= now) expired.push_back(c);
