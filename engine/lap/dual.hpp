@@ -169,6 +169,15 @@ PITWALL_DUAL_INLINE Dual2<K> sqrt(const Dual2<K>& a) {
   return chain(a, r, 0.5 / r, -0.25 / (r * a.v));
 }
 
+// smooth_hinge (engine/model/physics.hpp) of a Dual2: softplus, with sigma = 1 / (1 + e^(-z)).
+template <int K>
+PITWALL_DUAL_INLINE Dual2<K> smooth_hinge(const Dual2<K>& a, double w) {
+  const double z = a.v / w;
+  const double sigma = z > 0.0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
+  const double f = z > 0.0 ? a.v + w * std::log1p(std::exp(-z)) : w * std::log1p(std::exp(z));
+  return chain(a, f, sigma, sigma * (1.0 - sigma) / w);
+}
+
 inline double square(double a) {
   return a * a;
 }

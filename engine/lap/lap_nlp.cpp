@@ -21,6 +21,17 @@ int find_entry(const std::vector<std::uint64_t>& keys, int row, int col) {
   return static_cast<int>(it - keys.begin());
 }
 
+// A linear piece's value at interval i: its offset plus its coefficients times the variables
+// the interval has (vars < 0: a local it lacks, e.g. E_b(S)).
+template <typename D>
+double linear_value(const D& d, int i, const double* x) {
+  constexpr int K = D::PieceType::K;
+  double v = d.offset;
+  for (int k = 0; k < K; ++k)
+    if (const int j = d.vars[i * K + k]; j >= 0) v += d.coef[k] * x[j];
+  return v;
+}
+
 template <typename P, typename T>
 std::array<T, P::K> gather(const std::vector<int>& vars, int interval, const double* x) {
   std::array<T, P::K> a{};
@@ -77,21 +88,25 @@ void add_psd_part(const double* h, double w, const int* dest, double* values) {
 
 std::size_t NlpLayout::key() const {
   std::size_t h = std::hash<int>{}(nodes);
-  const int parts[] = {vars_per_node,
-                       battery_states ? 1 : 0,
-                       row_brake_balance,
-                       row_battery_state,
-                       row_harvest_power,
-                       row_rear_brake,
-                       rows_per_interval,
-                       row_fuel,
-                       row_deploy,
-                       row_harvest,
-                       row_battery,
-                       n,
-                       m};
-  for (int p : parts) h = h * 1000003u ^ std::hash<int>{}(p);
+  auto mix = [&](int p) { h = h * 1000003u ^ std::hash<int>{}(p); };
+  mix(vars_per_node);
+  mix(battery_states ? 1 : 0);
+  for (int o : offset) mix(o);
+  mix(rows_per_interval);
+  mix(n);
+  mix(m);
   return h;
+}
+
+Family NlpLayout::family_of_row(int r, int* interval) const {
+  const int block_rows = nodes * rows_per_interval;
+  const int o = r < block_rows ? r % rows_per_interval : r;
+  *interval = r < block_rows ? r / rows_per_interval : -1;
+  for (int f = 0; f < kFamilyCount; ++f) {
+    const bool per_lap = family_descriptors()[f].extent == Extent::kPerLap;
+    if (offset[f] == o && per_lap == (r >= block_rows)) return static_cast<Family>(f);
+  }
+  return Family::kCount;
 }
 
 NlpLayout make_layout(int nodes, const LayoutRows& rows) {
@@ -99,18 +114,14 @@ NlpLayout make_layout(int nodes, const LayoutRows& rows) {
   l.nodes = nodes;
   l.battery_states = rows.battery_states;
   l.vars_per_node = rows.battery_states ? 7 : 6;
-  l.mgu_k_rows_merged = rows.merged_mgu_k_rows;
-  int next = 5;
-  l.row_harvest_power = rows.merged_mgu_k_rows ? -1 : next++;
-  l.row_rear_brake = rows.rear_brake ? next++ : -1;
-  l.row_brake_balance = rows.brake_balance ? next++ : -1;
-  l.row_battery_state = rows.battery_states ? next++ : -1;
+  l.offset.fill(-1);
+  int next = 0;
+  for (const FamilyDescriptor& d : family_descriptors())
+    if (d.extent == Extent::kPerInterval && rows[d.family]) l.offset[index_of(d.family)] = next++;
   l.rows_per_interval = next;
   int row = nodes * l.rows_per_interval;
-  if (rows.fuel) l.row_fuel = row++;
-  if (rows.deploy) l.row_deploy = row++;
-  if (rows.harvest) l.row_harvest = row++;
-  if (rows.battery && !rows.battery_states) l.row_battery = row++;
+  for (const FamilyDescriptor& d : family_descriptors())
+    if (d.extent == Extent::kPerLap && rows[d.family]) l.offset[index_of(d.family)] = row++;
   l.n = nodes * l.vars_per_node;
   l.m = row;
   return l;
@@ -120,19 +131,11 @@ std::vector<double> remap_row_values(const std::vector<double>& values, const Nl
                                      const NlpLayout& to) {
   std::vector<double> out(static_cast<std::size_t>(to.m), 0.0);
   if (from.nodes != to.nodes || values.size() != static_cast<std::size_t>(from.m)) return out;
-  constexpr int NlpLayout::*kIntervalRows[] = {
-      &NlpLayout::row_power,      &NlpLayout::row_interval_grip, &NlpLayout::row_node_grip,
-      &NlpLayout::row_fuel_power, &NlpLayout::row_deploy_power,  &NlpLayout::row_harvest_power,
-      &NlpLayout::row_rear_brake, &NlpLayout::row_brake_balance, &NlpLayout::row_battery_state};
-  for (const auto row : kIntervalRows) {
-    if (from.*row < 0 || to.*row < 0) continue;
-    for (int i = 0; i < to.nodes; ++i)
-      out[to.interval_row(i, to.*row)] = values[from.interval_row(i, from.*row)];
+  for (const FamilyDescriptor& d : family_descriptors()) {
+    if (!from.has(d.family) || !to.has(d.family)) continue;
+    const int count = d.extent == Extent::kPerInterval ? to.nodes : 1;
+    for (int i = 0; i < count; ++i) out[to.row(d.family, i)] = values[from.row(d.family, i)];
   }
-  constexpr int NlpLayout::*kLapRows[] = {&NlpLayout::row_fuel, &NlpLayout::row_deploy,
-                                          &NlpLayout::row_harvest, &NlpLayout::row_battery};
-  for (const auto row : kLapRows)
-    if (from.*row >= 0 && to.*row >= 0) out[to.*row] = values[from.*row];
   return out;
 }
 
@@ -159,52 +162,31 @@ Dual2<P::K> LapNlp::at_zero(const PieceContext& c) const {
 void LapNlp::configure_pieces() {
   const NlpLayout& l = setup_.layout;
   const int nodes = l.nodes;
-  auto configure = [&](auto& d, bool active, bool objective, int row_offset, int fixed_row) {
-    d.active = active;
-    d.objective = objective;
-    d.row_offset = row_offset;
-    d.fixed_row = fixed_row;
-  };
-  auto& p = pieces_;
   const PieceContext& c = setup_.ctx;
-  configure(std::get<PieceData<TimePiece>>(p), true, true, -1, -1);
-  configure(std::get<PieceData<PenaltyPiece>>(p),
-            c.mgu_k_split_weight > 0.0 || c.control_regularization > 0.0, true, -1, -1);
-  configure(std::get<PieceData<KineticForcePiece>>(p), true, false, l.row_power, -1);
-  configure(std::get<PieceData<ControlForcePiece>>(p), true, false, l.row_power, -1);
-  configure(std::get<PieceData<FuelPowerPiece>>(p), true, false, l.row_fuel_power, -1);
-  configure(std::get<PieceData<MguKPowerPiece<1>>>(p), !l.mgu_k_rows_merged, false,
-            l.row_deploy_power, -1);
-  configure(std::get<PieceData<MguKPowerPiece<2>>>(p), !l.mgu_k_rows_merged, false,
-            l.row_harvest_power, -1);
-  configure(std::get<PieceData<MguKPowerPiece<3>>>(p), l.mgu_k_rows_merged, false,
-            l.row_deploy_power, -1);
-  configure(std::get<PieceData<IntervalGripPiece>>(p), true, false, l.row_interval_grip, -1);
-  configure(std::get<PieceData<NodeGripPiece>>(p), true, false, l.row_node_grip, -1);
-  configure(std::get<PieceData<RearBrakePiece>>(p), l.row_rear_brake >= 0, false, l.row_rear_brake,
-            -1);
-  configure(std::get<PieceData<BrakeBalancePiece>>(p), l.row_brake_balance >= 0, false,
-            l.row_brake_balance, -1);
-  configure(std::get<PieceData<FuelPiece>>(p), l.row_fuel >= 0, false, -1, l.row_fuel);
-  configure(std::get<PieceData<DeployPiece>>(p), l.row_deploy >= 0, false, -1, l.row_deploy);
-  configure(std::get<PieceData<HarvestPiece>>(p), l.row_harvest >= 0, false, -1, l.row_harvest);
-  if (l.battery_states) {
-    configure(std::get<PieceData<BatteryPiece>>(p), true, false, l.row_battery_state, -1);
-  } else {
-    configure(std::get<PieceData<BatteryPiece>>(p), l.row_battery >= 0, false, -1, l.row_battery);
-  }
-
   for_each_piece([&](auto& d) {
     using D = std::remove_reference_t<decltype(d)>;
     using P = typename D::PieceType;
+    d.objective = P::kFamily == kObjective;
+    if constexpr (P::kFamily == kObjective) {
+      if constexpr (requires { P::active(c); })
+        d.active = P::active(c);
+      else
+        d.active = true;
+    } else {
+      d.active = l.has(P::kFamily);
+    }
     if (!d.active) return;
     constexpr int K = P::K;
     constexpr int KK = K * (K + 1) / 2;
+    if (!d.objective) {
+      d.rows.resize(static_cast<std::size_t>(nodes));
+      for (int i = 0; i < nodes; ++i) d.rows[i] = l.row(P::kFamily, i);
+    }
     d.vars.resize(static_cast<std::size_t>(nodes) * K);
     for (int i = 0; i < nodes; ++i)
       for (int k = 0; k < K; ++k) d.vars[i * K + k] = l.local_var(i, P::locals[k]);
     d.val.assign(nodes, 0.0);
-    if constexpr (LinearPiece<P>) {
+    if constexpr (P::kKind == PieceKind::kLinear) {
       // Constant gradient and offset, from the same function the row is defined by.
       const Dual2<K> r = at_zero<P>(c);
       for (int k = 0; k < K; ++k) d.coef[k] = r.g[k];
@@ -212,7 +194,7 @@ void LapNlp::configure_pieces() {
     } else {
       d.grad.assign(static_cast<std::size_t>(nodes) * K, 0.0);
       d.hess.assign(static_cast<std::size_t>(nodes) * KK, 0.0);
-      if constexpr (QuadraticPiece<P>) {
+      if constexpr (P::kKind == PieceKind::kQuadratic) {
         // Gradient at 0 and the constant Hessian, from the same function; every node's block
         // is that Hessian, set here once.
         const Dual2<K> r = at_zero<P>(c);
@@ -235,9 +217,9 @@ void LapNlp::build_structure() {
     for (int i = 0; i < nodes; ++i) {
       const int row = piece_row(d, i);
       for (int k = 0; k < K; ++k) {
-        if (row >= 0) jac.push_back(entry_key(row, d.vars[i * K + k]));
+        if (row >= 0 && d.vars[i * K + k] >= 0) jac.push_back(entry_key(row, d.vars[i * K + k]));
       }
-      if constexpr (!LinearPiece<P>) {
+      if constexpr (P::kKind != PieceKind::kLinear) {
         for (int a = 0; a < K; ++a)
           for (int b = 0; b <= a; ++b) {
             const int ga = d.vars[i * K + a], gb = d.vars[i * K + b];
@@ -246,13 +228,6 @@ void LapNlp::build_structure() {
       }
     }
   });
-  if (l.battery_states) {
-    for (int i = 0; i < nodes; ++i) {
-      const int row = l.interval_row(i, l.row_battery_state);
-      jac.push_back(entry_key(row, l.var(i, kSlotEb)));
-      if (i + 1 < nodes) jac.push_back(entry_key(row, l.var(i + 1, kSlotEb)));
-    }
-  }
   std::sort(jac.begin(), jac.end());
   jac.erase(std::unique(jac.begin(), jac.end()), jac.end());
   std::sort(hess.begin(), hess.end());
@@ -273,9 +248,10 @@ void LapNlp::build_structure() {
       d.jac_dest.resize(static_cast<std::size_t>(nodes) * K);
       for (int i = 0; i < nodes; ++i)
         for (int k = 0; k < K; ++k)
-          d.jac_dest[i * K + k] = find_entry(jac, piece_row(d, i), d.vars[i * K + k]);
+          d.jac_dest[i * K + k] =
+              d.vars[i * K + k] < 0 ? -1 : find_entry(jac, piece_row(d, i), d.vars[i * K + k]);
     }
-    if constexpr (!LinearPiece<P>) {
+    if constexpr (P::kKind != PieceKind::kLinear) {
       d.hess_dest.resize(static_cast<std::size_t>(nodes) * K * (K + 1) / 2);
       for (int i = 0; i < nodes; ++i)
         for (int a = 0; a < K; ++a)
@@ -286,14 +262,6 @@ void LapNlp::build_structure() {
           }
     }
   });
-  if (l.battery_states) {
-    battery_jac_dest_.assign(static_cast<std::size_t>(nodes) * 2, -1);
-    for (int i = 0; i < nodes; ++i) {
-      const int row = l.interval_row(i, l.row_battery_state);
-      battery_jac_dest_[2 * i] = find_entry(jac, row, l.var(i, kSlotEb));
-      if (i + 1 < nodes) battery_jac_dest_[2 * i + 1] = find_entry(jac, row, l.var(i + 1, kSlotEb));
-    }
-  }
 }
 
 // flatten: inline the model functions (engine/model/physics.hpp, lap_model.hpp) into the
@@ -316,24 +284,23 @@ void LapNlp::build_structure() {
     constexpr int K = P::K;
     for (int i = 0; i < nodes; ++i) {
       const IntervalGeometry& g = setup_.geometry[i];
-      if constexpr (LinearPiece<P>) {
-        double v = d.offset;
-        for (int k = 0; k < K; ++k) v += d.coef[k] * x[d.vars[i * K + k]];
-        d.val[i] = v;
-      } else if constexpr (OfSpeedsPiece<P>) {
+      if constexpr (P::kKind == PieceKind::kLinear) {
+        d.val[i] = linear_value(d, i, x);
+      } else if constexpr (P::kKind == PieceKind::kOfSpeeds) {
         d.val[i] = P::of_speeds(speeds_value_[i], g);
-      } else if constexpr (OfForcePiece<P>) {
+      } else if constexpr (P::kKind == PieceKind::kOfForce) {
         d.val[i] = P::of_force(force_value_[i], speeds_value_[i], c, g, setup_.mass_kg);
-      } else if constexpr (OfForcesPiece<P>) {
+      } else if constexpr (P::kKind == PieceKind::kOfForces) {
         const double v0 = speeds_value_[i].v0;
         const double vm = sqrt(c.sc.v2 * x[d.vars[i * K]]);
         const double f_prev = propulsive_force_n(*c.car, g.previous(), vm, v0, setup_.mass_kg);
         d.val[i] = P::of_forces(f_prev, force_value_[i], v0, c, g, setup_.mass_kg);
-      } else if constexpr (ThroughMeanPiece<P>) {
+      } else if constexpr (P::kKind == PieceKind::kThroughMean) {
         std::array<double, K - 2> u;
         for (int k = 0; k < K - 2; ++k) u[k] = x[d.vars[i * K + k + 2]];
         d.val[i] = P::of_mean(speeds_value_[i].mean, u, c, g);
       } else {
+        static_assert(P::kKind == PieceKind::kQuadratic);
         const auto a = gather<P, double>(d.vars, i, x);
         d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
       }
@@ -367,11 +334,9 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
     constexpr int K = P::K;
     constexpr int KK = K * (K + 1) / 2;
     for (int i = 0; i < nodes; ++i) {
-      if constexpr (LinearPiece<P>) {
-        double v = d.offset;
-        for (int k = 0; k < K; ++k) v += d.coef[k] * x[d.vars[i * K + k]];
-        d.val[i] = v;
-      } else if constexpr (QuadraticPiece<P>) {
+      if constexpr (P::kKind == PieceKind::kLinear) {
+        d.val[i] = linear_value(d, i, x);
+      } else if constexpr (P::kKind == PieceKind::kQuadratic) {
         // Gradient coef + H x of the exact quadratic (coef and H from configure_pieces).
         const auto a = gather<P, double>(d.vars, i, x);
         d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
@@ -382,16 +347,13 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
             s += d.quad_hess[packed_index(std::max(r, q), std::min(r, q))] * a[q];
           grad[r] = s;
         }
-      } else if constexpr (OfSpeedsPiece<P>) {
-        static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
+      } else if constexpr (P::kKind == PieceKind::kOfSpeeds) {
         store(d, i, P::of_speeds(speeds_[i], setup_.geometry[i]));
-      } else if constexpr (OfForcePiece<P>) {
-        static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
+      } else if constexpr (P::kKind == PieceKind::kOfForce) {
         store(d, i, P::of_force(force_[i], speeds_[i], c, setup_.geometry[i], setup_.mass_kg));
-      } else if constexpr (OfForcesPiece<P>) {
+      } else if constexpr (P::kKind == PieceKind::kOfForces) {
         // Locals (y_m, y0, y1): this interval's force and v0 are shared (in (y0, y1)); the
         // previous interval's force law at (v_m, v0) is evaluated here in (y_m, y0).
-        static_assert(P::locals[0] == kYm && P::locals[1] == kY0 && P::locals[2] == kY1);
         const Dual2<2> vm = sqrt(c.sc.v2 * Dual2<2>::input(x[d.vars[i * K]], 0));
         const Dual2<2> v0 = sqrt(c.sc.v2 * Dual2<2>::input(x[d.vars[i * K + 1]], 1));
         const Dual2<2> f_prev =
@@ -399,8 +361,8 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
         store(d, i,
               P::of_forces(embed<3>(f_prev, {0, 1}), embed<3>(force_[i], {1, 2}),
                            embed<3>(speeds_[i].v0, {1, 2}), c, setup_.geometry[i], setup_.mass_kg));
-      } else if constexpr (ThroughMeanPiece<P>) {
-        static_assert(P::locals[0] == kY0 && P::locals[1] == kY1);
+      } else {
+        static_assert(P::kKind == PieceKind::kThroughMean);
         constexpr int N = K - 1;  // v_mean and the controls
         const Dual2<2>& m = speeds_[i].mean;
         if constexpr (requires { P::of_mean_derivatives; }) {
@@ -417,10 +379,6 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
           d.val[i] = r.v;
           lift_through_mean<K>(m, r, d.grad.data() + i * K, d.hess.data() + i * KK);
         }
-      } else {
-        std::array<Dual2<K>, K> a;
-        for (int k = 0; k < K; ++k) a[k] = Dual2<K>::input(x[d.vars[i * K + k]], k);
-        store(d, i, P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg));
       }
     }
   });
@@ -478,7 +436,7 @@ bool LapNlp::objective_gradient(const double* x, bool new_x, double* grad_f) {
   for_each_piece([&](const auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
     if (!d.active || !d.objective) return;
-    if constexpr (!LinearPiece<P>) {
+    if constexpr (P::kKind != PieceKind::kLinear) {
       for (std::size_t k = 0; k < d.vars.size(); ++k) grad_f[d.vars[k]] += d.grad[k];
     }
   });
@@ -494,13 +452,6 @@ bool LapNlp::constraints(const double* x, bool new_x, double* g) {
     if (!d.active || d.objective) return;
     for (int i = 0; i < l.nodes; ++i) g[piece_row(d, i)] += d.val[i];
   });
-  if (l.battery_states) {
-    for (int i = 0; i < l.nodes; ++i) {
-      double& gi = g[l.interval_row(i, l.row_battery_state)];
-      gi -= x[l.var(i, kSlotEb)];
-      if (i + 1 < l.nodes) gi += x[l.var(i + 1, kSlotEb)];
-    }
-  }
   return true;
 }
 
@@ -520,20 +471,14 @@ bool LapNlp::jacobian_values(const double* x, bool new_x, double* values) {
     constexpr int K = P::K;
     for (int i = 0; i < nodes; ++i) {
       for (int k = 0; k < K; ++k) {
-        if constexpr (LinearPiece<P>) {
-          values[d.jac_dest[i * K + k]] += d.coef[k];
+        if constexpr (P::kKind == PieceKind::kLinear) {
+          if (d.jac_dest[i * K + k] >= 0) values[d.jac_dest[i * K + k]] += d.coef[k];
         } else {
           values[d.jac_dest[i * K + k]] += d.grad[i * K + k];
         }
       }
     }
   });
-  if (setup_.layout.battery_states) {
-    for (int i = 0; i < nodes; ++i) {
-      values[battery_jac_dest_[2 * i]] -= 1.0;
-      if (i + 1 < nodes) values[battery_jac_dest_[2 * i + 1]] += 1.0;
-    }
-  }
   return true;
 }
 
@@ -551,7 +496,7 @@ bool LapNlp::hessian_values(const double* x, bool new_x, double obj_factor, cons
   for_each_piece([&](const auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
     if (!d.active) return;
-    if constexpr (!LinearPiece<P>) {
+    if constexpr (P::kKind != PieceKind::kLinear) {
       constexpr int KK = P::K * (P::K + 1) / 2;
       for (int i = 0; i < nodes; ++i) {
         const double w = d.objective ? obj_factor : lambda[piece_row(d, i)];
@@ -585,7 +530,7 @@ double LapNlp::mass_derivative(const double* x, const double* lambda, double obj
   for_each_piece([&](const auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
     if (!d.active) return;
-    if constexpr (!LinearPiece<P>) {
+    if constexpr (P::kKind != PieceKind::kLinear) {
       for (int i = 0; i < nodes; ++i) {
         const auto a = gather<P, D>(d.vars, i, x);
         const D r = P::eval(a, setup_.ctx, setup_.geometry[i], mass);

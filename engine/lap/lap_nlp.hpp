@@ -7,58 +7,61 @@
 #include <tuple>
 #include <vector>
 
+#include "engine/lap/lap_families.hpp"
 #include "engine/lap/lap_pieces.hpp"
 #include "engine/model/smooth_nlp.hpp"
 
 namespace pitwall::engine::lap {
 
-// Variables of node i (its speed) and of interval i = [s_i, s_{i+1}] (its controls), stored
-// together so that the KKT matrix is banded apart from the periodic wrap and the lap sums.
+// Variables of node i (its speed, and its battery energy with node states) and of interval
+// i = [s_i, s_{i+1}] (its controls), stored together so that the KKT matrix is banded apart from
+// the periodic wrap and the lap sums.
 enum Slot : int { kSlotY, kSlotFa, kSlotFw, kSlotFkp, kSlotFkm, kSlotFb, kSlotEb };
 
+// Variables and rows, generated from the families a problem has (lap_families.hpp): each
+// per-interval family takes one row of every interval's block, in Family order; each per-lap
+// family one row after the blocks.
 struct NlpLayout {
   int nodes = 0;
   int vars_per_node = 6;  // 7 with battery states E_b (variant battery_path_bounds)
   bool battery_states = false;
-  // Row offsets within an interval's block; -1 when absent. With equal MGU-K deploy and harvest
-  // limits one row f_k+ - f_k- <= P_max / v_mean (row_deploy_power) bounds both.
-  int row_power = 0, row_interval_grip = 1, row_node_grip = 2, row_fuel_power = 3,
-      row_deploy_power = 4, row_harvest_power = 5, row_rear_brake = -1, row_brake_balance = -1,
-      row_battery_state = -1;
-  bool mgu_k_rows_merged = false;
-  int rows_per_interval = 6;
-  // Lap rows after the interval blocks; -1 when absent.
-  int row_fuel = -1, row_deploy = -1, row_harvest = -1, row_battery = -1;
+  // Per-interval family: its row within an interval's block; per-lap family: its row; -1 absent.
+  std::array<int, kFamilyCount> offset{};
+  int rows_per_interval = 0;
   int n = 0, m = 0;
 
+  bool has(Family f) const { return offset[index_of(f)] >= 0; }
+  // The row of family f for `interval` (a per-lap family's one row whatever the interval); -1
+  // when the layout does not have f.
+  int row(Family f, int interval = 0) const {
+    const int o = offset[index_of(f)];
+    if (o < 0 || descriptor(f).extent == Extent::kPerLap) return o;
+    return interval * rows_per_interval + o;
+  }
+  // The family of `row`, and its interval (-1 for a lap row).
+  Family family_of_row(int row, int* interval) const;
+
   int var(int node, int slot) const { return node * vars_per_node + slot; }
-  int interval_row(int interval, int offset) const { return interval * rows_per_interval + offset; }
-  // Global variable of interval i's local variable (lap_pieces.hpp, Local).
+  // Global variable of interval i's local variable (lap_pieces.hpp, Local); -1 for a local the
+  // interval does not have (E_b at the end of the last interval: E_b(S) is not a variable).
   int local_var(int interval, int local) const {
     if (local == kY0) return var(interval, kSlotY);
     if (local == kY1) return var((interval + 1) % nodes, kSlotY);
     if (local == kYm) return var((interval + nodes - 1) % nodes, kSlotY);
+    if (local == kEb0) return var(interval, kSlotEb);
+    if (local == kEb1) return interval + 1 < nodes ? var(interval + 1, kSlotEb) : -1;
     return var(interval, local - 1);
   }
-  // A number that changes whenever the layout does (warm starts must match it).
+  // A number that changes whenever the layout does (warm starts must match it): a hash of every
+  // family's offset and the sizes.
   std::size_t key() const;
 };
 
-// Which rows a layout has.
-struct LayoutRows {
-  bool battery_states = false;     // E_b node states (37) instead of the lap row (39)
-  bool rear_brake = false;         // (23) rear under the balance (51)-(52)
-  bool brake_balance = false;      // (55), only once brake regimes are fixed (phase 2)
-  bool merged_mgu_k_rows = false;  // one MGU-K power row (equal deploy and harvest limits)
-  bool fuel = false, deploy = false, harvest = false, battery = false;  // lap rows
-};
-
-// Builds the layout for `nodes` intervals and the given rows.
 NlpLayout make_layout(int nodes, const LayoutRows& rows);
 
-// Multipliers of `from`'s rows carried to `to`'s (same nodes and variables): rows that both
-// have keep their values, rows only `to` has start at 0. For warm starts between the brake
-// phases, whose layouts differ by the (55) rows.
+// Multipliers of `from`'s rows carried to `to`'s (same nodes and variables): the rows of the
+// families both have keep their values, the rows of families only `to` has start at 0. For warm
+// starts between the brake phases, whose layouts differ by the (55) rows.
 std::vector<double> remap_row_values(const std::vector<double>& values, const NlpLayout& from,
                                      const NlpLayout& to);
 
@@ -82,19 +85,9 @@ struct NlpSetup {
 };
 
 template <typename P>
-concept LinearPiece = P::kLinear;
-template <typename P>
-concept EnergyRowPiece = P::kEnergyRow;
-template <typename P>
-concept ThroughMeanPiece = P::kThroughMean;
-template <typename P>
-concept QuadraticPiece = P::kQuadratic;
-template <typename P>
-concept OfSpeedsPiece = P::kOfSpeeds;
-template <typename P>
-concept OfForcePiece = P::kOfForce;
-template <typename P>
-concept OfForcesPiece = P::kOfForces;
+concept EnergyRowPiece = requires {
+  requires P::kEnergyRow;
+};
 
 class LapNlp : public SmoothNlp {
  public:
@@ -136,9 +129,8 @@ class LapNlp : public SmoothNlp {
     using PieceType = P;
     bool active = false;
     bool objective = false;
-    int row_offset = -1;         // per-interval row offset, or
-    int fixed_row = -1;          // a lap row shared by all intervals
-    std::vector<int> vars;       // nodes * K global variables
+    std::vector<int> rows;       // nodes: its row at each interval (constraint pieces)
+    std::vector<int> vars;       // nodes * K global variables (-1: absent, linear pieces)
     std::vector<int> jac_dest;   // nodes * K positions in the Jacobian values
     std::vector<int> hess_dest;  // nodes * K(K+1)/2 positions in the Hessian values
     std::vector<double> val, grad, hess;
@@ -146,20 +138,19 @@ class LapNlp : public SmoothNlp {
     double offset = 0.0;              // linear pieces: value at 0
     std::array<double, P::K*(P::K + 1) / 2> quad_hess{};  // quadratic pieces: the Hessian
   };
-  using Pieces =
-      std::tuple<PieceData<TimePiece>, PieceData<PenaltyPiece>, PieceData<KineticForcePiece>,
-                 PieceData<ControlForcePiece>, PieceData<IntervalGripPiece>,
-                 PieceData<NodeGripPiece>, PieceData<FuelPowerPiece>, PieceData<MguKPowerPiece<1>>,
-                 PieceData<MguKPowerPiece<2>>, PieceData<MguKPowerPiece<3>>,
-                 PieceData<RearBrakePiece>, PieceData<BrakeBalancePiece>, PieceData<FuelPiece>,
-                 PieceData<DeployPiece>, PieceData<HarvestPiece>, PieceData<BatteryPiece>>;
+  template <typename List>
+  struct DataOf;
+  template <typename... P>
+  struct DataOf<PieceList<P...>> {
+    using type = std::tuple<PieceData<P>...>;
+  };
+  using Pieces = typename DataOf<LapPieceList>::type;
 
   void configure_pieces();
   void build_structure();
   template <typename P>
-  int piece_row(const PieceData<P>& d, int interval) const {
-    if (d.objective) return -1;
-    return d.fixed_row >= 0 ? d.fixed_row : setup_.layout.interval_row(interval, d.row_offset);
+  static int piece_row(const PieceData<P>& d, int interval) {
+    return d.objective ? -1 : d.rows[interval];
   }
   void compute_values(const double* x);
   void compute_derivatives(const double* x);
@@ -180,14 +171,12 @@ class LapNlp : public SmoothNlp {
   NlpSetup setup_;
   Pieces pieces_;
   std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
-  std::vector<int> battery_jac_dest_;
   // Shared by the pieces in compute_derivatives (lap_pieces.hpp): each interval's speeds and
   // propulsive force F_p as functions of its (y0, y1).
   std::vector<Speeds<Dual2<2>>> speeds_;
   std::vector<Dual2<2>> force_;
   std::vector<Speeds<double>> speeds_value_;  // the same, values only (compute_values)
   std::vector<double> force_value_;           //
-                                              // E_b state terms: 2 per interval (E_i, E_{i+1})
   bool values_valid_ = false, derivatives_valid_ = false;
   bool convexify_ = false;  // setup_.convex_energy_hessian until mu <= exact_hessian_mu
 };

@@ -13,6 +13,7 @@
 // every power-unit expression is evaluated by the shared model functions on those powers.
 #include <array>
 
+#include "engine/lap/lap_families.hpp"
 #include "engine/lap/lap_model.hpp"
 
 namespace pitwall::engine::lap {
@@ -23,8 +24,22 @@ struct Scales {
   double e_j = 1e6;    // energy, J
 };
 
-// The interval's local variables: squared node speeds at both ends, then its controls.
-enum Local : int { kY0, kY1, kFa, kFw, kFkp, kFkm, kFb, kYm, kLocalCount };  // kYm: node i-1
+// The interval's local variables: squared node speeds at both ends, then its controls; kYm the
+// squared speed of node i-1; kEb0, kEb1 the battery energy states of its nodes (node states
+// only; the last interval has no kEb1: E_b(S) is fixed by (39)).
+enum Local : int { kY0, kY1, kFa, kFw, kFkp, kFkm, kFb, kYm, kEb0, kEb1, kLocalCount };
+
+// How the NLP evaluates a piece and its derivatives (lap_nlp.cpp); each piece has exactly one.
+enum class PieceKind {
+  kLinear,       // constant gradient: value and coefficients taken once, at 0
+  kQuadratic,    // constant Hessian, taken once; gradient coef + H x
+  kOfSpeeds,     // a function of the interval's node speeds (shared per interval)
+  kOfForce,      // ... and of its propulsive force F_p (shared per interval)
+  kOfForces,     // ... and of the previous interval's force law at its node
+  kThroughMean,  // of v_mean and controls: of_mean differentiated in (v_mean, u)
+};
+// The objective's pieces name this instead of a family.
+inline constexpr Family kObjective = Family::kCount;
 
 struct PieceContext {
   const Car* car = nullptr;  // the effective car (MGU-H off if the rules forbid it)
@@ -33,8 +48,9 @@ struct PieceContext {
   double fuel_power_max_w = 0.0;  // (27)
   double deploy_max_w = 0.0;      // MGU-K shaft limits
   double harvest_max_w = 0.0;
-  double mgu_k_split_weight = 0.0;      // penalty weight of P_k+ P_k- (0: term absent)
-  double control_regularization = 0.0;  // weight of the controls' squares, s per (sc.f_n)^2
+  double mgu_k_split_weight = 0.0;          // penalty weight of P_k+ P_k- (0: term absent)
+  double control_regularization = 0.0;      // weight of the controls' squares, s per (sc.f_n)^2
+  physics::SmoothDeployTaper deploy_taper;  // empty: the rules have none
 };
 
 // Node speeds and the interval's mean speed v_mean = (v0 + v1) / 2 = ds / dt.
@@ -56,7 +72,8 @@ Speeds<T> speeds(const T& y0, const T& y1, const PieceContext& c) {
 
 // Objective: interval time dt (14), seconds.
 struct TimePiece {
-  static constexpr bool kOfSpeeds = true;
+  static constexpr PieceKind kKind = PieceKind::kOfSpeeds;
+  static constexpr Family kFamily = kObjective;
   static constexpr int K = 2;
   static constexpr std::array<int, K> locals{kY0, kY1};
   template <typename T, typename M>
@@ -74,7 +91,8 @@ struct TimePiece {
 // speeds (this one: -F_p and the engine drag -c_s P_e0 / v_mean of (28)) and a linear part of
 // the controls (ControlForcePiece), in units of sc.f_n.
 struct KineticForcePiece {
-  static constexpr bool kOfForce = true;
+  static constexpr PieceKind kKind = PieceKind::kOfForce;
+  static constexpr Family kFamily = Family::kPower;
   static constexpr int K = 2;
   static constexpr std::array<int, K> locals{kY0, kY1};
   template <typename T, typename M>
@@ -95,7 +113,8 @@ struct KineticForcePiece {
 // evaluated on the per-metre controls (the expression is linear in the powers apart from the
 // constant -P_e0, which the kinetic piece carries).
 struct ControlForcePiece {
-  static constexpr bool kLinear = true;
+  static constexpr PieceKind kKind = PieceKind::kLinear;
+  static constexpr Family kFamily = Family::kPower;
   static constexpr int K = 5;
   static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
   template <typename T, typename M>
@@ -109,7 +128,8 @@ struct ControlForcePiece {
 // (43)-(47), second-order accurate and checked where the speed is (docs/lap-solver.md,
 // "Grip"): on each interval, its force at its mean speed against the envelope there; ...
 struct IntervalGripPiece {
-  static constexpr bool kOfForce = true;
+  static constexpr PieceKind kKind = PieceKind::kOfForce;
+  static constexpr Family kFamily = Family::kIntervalGrip;
   static constexpr int K = 2;
   static constexpr std::array<int, K> locals{kY0, kY1};
   template <typename T, typename M>
@@ -127,7 +147,8 @@ struct IntervalGripPiece {
 // ... and at each node, the mean of the two adjacent intervals' forces at the node's speed and
 // curvature (the force a continuous profile has there, to second order).
 struct NodeGripPiece {
-  static constexpr bool kOfForces = true;
+  static constexpr PieceKind kKind = PieceKind::kOfForces;
+  static constexpr Family kFamily = Family::kNodeGrip;
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kYm, kY0, kY1};
   template <typename T, typename M>
@@ -159,7 +180,8 @@ std::array<T, P::K - 2> controls_of(const std::array<T, P::K>& x) {
 
 // Fuel power (27): f_a + f_w - P_f,max / v_mean <= 0.
 struct FuelPowerPiece {
-  static constexpr bool kThroughMean = true;
+  static constexpr PieceKind kKind = PieceKind::kThroughMean;
+  static constexpr Family kFamily = Family::kFuelPower;
   static constexpr int K = 4;
   static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw};
   template <typename T, typename M>
@@ -179,7 +201,10 @@ struct FuelPowerPiece {
 // and its slack fewer per interval in Ipopt's KKT system).
 template <int Which>
 struct MguKPowerPiece {
-  static constexpr bool kThroughMean = true;
+  static constexpr PieceKind kKind = PieceKind::kThroughMean;
+  static constexpr Family kFamily = Which == 1   ? Family::kDeployPower
+                                    : Which == 2 ? Family::kHarvestPower
+                                                 : Family::kMguKPower;
   static constexpr int K = Which == 3 ? 4 : 3;
   static constexpr std::array<int, K> locals = [] {
     if constexpr (Which == 3)
@@ -214,7 +239,8 @@ T pu_rear_force(const std::array<T, 5>& x, const PieceContext& c) {
 
 // (23) for the rear brake while braking: P_brk,r = (u + k_tot B) / (1 + k_tot) >= 0.
 struct RearBrakePiece {
-  static constexpr bool kLinear = true;
+  static constexpr PieceKind kKind = PieceKind::kLinear;
+  static constexpr Family kFamily = Family::kRearBrake;
   static constexpr int K = 5;
   static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
   template <typename T, typename M>
@@ -228,7 +254,8 @@ struct RearBrakePiece {
 // intervals the solver classifies as braking get the bound (lap_solver.cpp, "brake phases");
 // elsewhere the row is inactive and the brakes are fixed at 0 or left free.
 struct BrakeBalancePiece {
-  static constexpr bool kLinear = true;
+  static constexpr PieceKind kKind = PieceKind::kLinear;
+  static constexpr Family kFamily = Family::kBrakeBalance;
   static constexpr int K = 5;
   static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
   template <typename T, typename M>
@@ -245,10 +272,14 @@ struct BrakeBalancePiece {
 // Tikhonov term on the controls, which makes the optimum unique where the lap time alone does
 // not fix it (e.g. where surplus fuel is burned against the brakes): docs/lap-solver.md.
 struct PenaltyPiece {
+  static constexpr PieceKind kKind = PieceKind::kQuadratic;
+  static constexpr Family kFamily = kObjective;
   // A quadratic in the controls alone: the NLP takes its (constant) Hessian once and forms the
-  // gradient from it (lap_nlp.cpp, QuadraticPiece).
-  static constexpr bool kQuadratic = true;
+  // gradient from it (lap_nlp.cpp).
   static constexpr int K = 5;
+  static bool active(const PieceContext& c) {
+    return c.mgu_k_split_weight > 0.0 || c.control_regularization > 0.0;
+  }
   static constexpr std::array<int, K> locals{kFa, kFw, kFkp, kFkm, kFb};
   template <typename T, typename M>
   static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry&,
@@ -261,7 +292,8 @@ struct PenaltyPiece {
 
 // (34)-(36): fuel energy (f_a + f_w) ds, MJ.
 struct FuelPiece {
-  static constexpr bool kLinear = true;
+  static constexpr PieceKind kKind = PieceKind::kLinear;
+  static constexpr Family kFamily = Family::kFuel;
   static constexpr int K = 2;
   static constexpr std::array<int, K> locals{kFa, kFw};
   template <typename T, typename M>
@@ -273,8 +305,9 @@ struct FuelPiece {
 
 // Store -> MGU-K DC energy of the deploy part (31), P_k,dc dt, MJ.
 struct DeployPiece {
+  static constexpr PieceKind kKind = PieceKind::kThroughMean;
+  static constexpr Family kFamily = Family::kDeploy;
   static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
-  static constexpr bool kThroughMean = true;
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kY0, kY1, kFkp};
   template <typename T, typename M>
@@ -292,8 +325,9 @@ struct DeployPiece {
 
 // MGU-K -> store DC energy of the harvest part (31), MJ (positive).
 struct HarvestPiece {
+  static constexpr PieceKind kKind = PieceKind::kThroughMean;
+  static constexpr Family kFamily = Family::kHarvest;
   static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
-  static constexpr bool kThroughMean = true;
   static constexpr int K = 3;
   static constexpr std::array<int, K> locals{kY0, kY1, kFkm};
   template <typename T, typename M>
@@ -309,10 +343,13 @@ struct HarvestPiece {
   }
 };
 
-// (37): battery internal energy P_i dt, MJ (the store loses it).
+// (37): battery internal energy P_i dt, MJ (the store loses it): summed over the lap into (39)
+// (family kBattery), or per interval into the node-state rows (kBatteryState).
+template <Family F>
 struct BatteryPiece {
+  static constexpr PieceKind kKind = PieceKind::kThroughMean;
+  static constexpr Family kFamily = F;
   static constexpr bool kEnergyRow = true;  // convexified with fixed regimes (lap_nlp.hpp)
-  static constexpr bool kThroughMean = true;
   static constexpr int K = 6;
   static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw, kFkp, kFkm};
   template <typename T, typename M>
@@ -381,5 +418,82 @@ struct BatteryPiece {
     return e;
   }
 };
+
+// The node states' part of (37): E_b(s_{i+1}) - E_b(s_i), MJ, so that each row reads
+// E_b(s_{i+1}) = E_b(s_i) - P_i dt. The last interval ends at E_b(S), which (39) fixes: its
+// row has no kEb1 and is bounded by E_b,init + Delta E_b instead (lap_families.cpp).
+struct BatteryStepPiece {
+  static constexpr PieceKind kKind = PieceKind::kLinear;
+  static constexpr Family kFamily = Family::kBatteryState;
+  static constexpr int K = 2;
+  static constexpr std::array<int, K> locals{kEb0, kEb1};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext&, const IntervalGeometry&, const M&) {
+    return x[1] - x[0];
+  }
+};
+
+// The speed-dependent MGU-K deploy limit (2026 C5.2.8, regulations.mgu_k.deploy_taper) at the
+// interval's mean speed, at the rules' measuring point: P_k+ (or its DC power (31)) <= p(v_mean),
+// with p the table made smooth (physics::SmoothDeployTaper), per metre in units of sc.f_n.
+struct DeployTaperPiece {
+  static constexpr PieceKind kKind = PieceKind::kThroughMean;
+  static constexpr Family kFamily = Family::kDeployTaper;
+  static constexpr int K = 3;
+  static constexpr std::array<int, K> locals{kY0, kY1, kFkp};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M&) {
+    return of_mean(speeds(x[0], x[1], c).mean, controls_of<DeployTaperPiece>(x), c, g);
+  }
+  template <typename T>
+  static T of_mean(const T& mean, const std::array<T, K - 2>& u, const PieceContext& c,
+                   const IntervalGeometry&) {
+    const T p = (c.sc.f_n * u[0]) * mean;
+    const T measured =
+        c.deploy_taper.at_dc ? physics::with_quadratic_loss(c.car->alpha_k_per_w, p) : p;
+    return (measured - physics::smooth_deploy_taper_w(c.deploy_taper, mean)) / (c.sc.f_n * mean);
+  }
+};
+
+// Every piece of the NLP, in the order their values are summed into a row.
+template <typename... P>
+struct PieceList {};
+using LapPieceList =
+    PieceList<TimePiece, PenaltyPiece, KineticForcePiece, ControlForcePiece, IntervalGripPiece,
+              NodeGripPiece, FuelPowerPiece, MguKPowerPiece<1>, MguKPowerPiece<2>,
+              MguKPowerPiece<3>, RearBrakePiece, BrakeBalancePiece, FuelPiece, DeployPiece,
+              HarvestPiece, BatteryPiece<Family::kBattery>, BatteryPiece<Family::kBatteryState>,
+              BatteryStepPiece, DeployTaperPiece>;
+
+// Static checks of the list: every piece names a kind and a family (or the objective); a piece
+// whose locals include kEb1 is linear (the last interval lacks it); every family has a piece.
+template <typename P>
+constexpr bool piece_is_well_formed() {
+  constexpr PieceKind kind = P::kKind;
+  constexpr Family family = P::kFamily;
+  static_assert(index_of(family) <= kFamilyCount);
+  bool uses_eb1 = false;
+  for (int l : P::locals) uses_eb1 = uses_eb1 || l == kEb1;
+  if (uses_eb1 && kind != PieceKind::kLinear) return false;
+  if (kind == PieceKind::kThroughMean || kind == PieceKind::kOfSpeeds ||
+      kind == PieceKind::kOfForce)
+    if (P::locals[0] != kY0 || P::locals[1] != kY1) return false;
+  if (kind == PieceKind::kOfForces)
+    if (P::locals[0] != kYm || P::locals[1] != kY0 || P::locals[2] != kY1) return false;
+  return true;
+}
+template <typename... P>
+constexpr bool every_family_has_a_piece(PieceList<P...>) {
+  for (int f = 0; f < kFamilyCount; ++f)
+    if (!((index_of(P::kFamily) == f) || ...)) return false;
+  return true;
+}
+template <typename... P>
+constexpr bool all_well_formed(PieceList<P...>) {
+  return (piece_is_well_formed<P>() && ...);
+}
+static_assert(all_well_formed(LapPieceList{}), "a piece's kind does not fit its locals");
+static_assert(every_family_has_a_piece(LapPieceList{}), "a family has no piece in LapPieceList");
 
 }  // namespace pitwall::engine::lap

@@ -39,7 +39,11 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
   }
   const double se = d.sc.e_j;
   if (worst < 0 || worst_v < 1e-6) return "no constraint is violated at the final point";
-  if (worst == l.row_fuel) {
+  int interval = -1;
+  const Family family = l.family_of_row(worst, &interval);
+  const bool lap_battery_row =
+      family == Family::kBattery || (family == Family::kBatteryState && interval == l.nodes - 1);
+  if (family == Family::kFuel) {
     const double used = g[worst] * se;
     std::string s = "fuel energy (36): the closest lap Ipopt found burns " + mj(used) +
                     " against the allocation Delta E_f = " + mj(p.fuel_j);
@@ -49,8 +53,7 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
                "brakes only as far as the brake balance (51)-(55) allows)";
     return s;
   }
-  if (worst == l.row_battery || (l.battery_states && l.row_battery_state >= 0 &&
-                                 worst == l.interval_row(l.nodes - 1, l.row_battery_state))) {
+  if (lap_battery_row) {
     const double got = sol.energy.battery_delta_j;
     std::string s = "battery energy (39): the closest lap Ipopt found changes the store by " +
                     mj(got) + " against the allocation Delta E_b = " + mj(p.battery_delta_j);
@@ -64,32 +67,16 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
                    mj(p.rules.es_to_k_max_per_lap_j) + " per lap)";
     return s;
   }
-  if (worst == l.row_deploy)
+  if (family == Family::kDeploy)
     return "per-lap store -> MGU-K energy limit " + mj(p.rules.es_to_k_max_per_lap_j) +
            " cannot be kept: the closest lap deploys " + mj(g[worst] * se);
-  if (worst == l.row_harvest)
+  if (family == Family::kHarvest)
     return "per-lap MGU-K -> store energy limit " + mj(p.rules.k_to_es_max_per_lap_j) +
            " cannot be kept: the closest lap harvests " + mj(g[worst] * se);
-  const int interval = worst / l.rows_per_interval;
-  const int offset = worst % l.rows_per_interval;
-  const std::string at = " at s = " + fmt(p.track.s_m[interval], 6) + " m";
-  std::string what;
-  if (offset == l.row_power)
-    what = "power balance (20)-(24)";
-  else if (offset == l.row_interval_grip || offset == l.row_node_grip)
-    what = "grip (46)-(47)";
-  else if (offset == l.row_fuel_power)
-    what = "fuel power limit (27)";
-  else if (offset == l.row_deploy_power)
-    what = l.mgu_k_rows_merged ? "MGU-K power limit" : "MGU-K deploy power limit";
-  else if (offset == l.row_harvest_power)
-    what = "MGU-K harvest power limit";
-  else if (offset == l.row_rear_brake)
-    what = "rear friction brake (23) under the balance (51)-(52)";
-  else if (offset == l.row_brake_balance)
-    what = "brake balance (54)-(55)";
-  else if (offset == l.row_battery_state)
-    what = "battery energy state (37) within (40)-(41)";
+  const std::string what =
+      family == Family::kCount ? "a constraint" : std::string(descriptor(family).description);
+  const std::string at =
+      interval >= 0 ? " at s = " + fmt(p.track.s_m[interval], 6) + " m" : std::string();
   std::string s = what + at + " is violated by " + fmt(worst_v, 3) + " (scaled)";
   if (p.variant.pit != PitVariant::kNone) s += "; the pit-lane speed limit applies";
   return s;
@@ -285,12 +272,13 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
   if (sol.converged()) {
     LapSensitivities& s = sol.sensitivities;
     s.valid = true;
-    s.fuel_priced = l.row_fuel >= 0;
-    if (s.fuel_priced) s.dt_dfuel_s_per_j = -lambda[l.row_fuel] / sc.e_j;
-    if (l.row_battery >= 0) {
-      s.dt_dbattery_s_per_j = lambda[l.row_battery] / sc.e_j;
-    } else if (l.battery_states && p.model.battery_energy) {
-      s.dt_dbattery_s_per_j = lambda[l.interval_row(n - 1, l.row_battery_state)] / sc.e_j;
+    s.fuel_priced = l.has(Family::kFuel);
+    if (s.fuel_priced) s.dt_dfuel_s_per_j = -lambda[l.row(Family::kFuel)] / sc.e_j;
+    if (l.has(Family::kBattery)) {
+      s.dt_dbattery_s_per_j = lambda[l.row(Family::kBattery)] / sc.e_j;
+    } else if (l.has(Family::kBatteryState) && p.model.battery_energy) {
+      // The last state row holds E_b(S) = E_b,init + Delta E_b (lap_families.cpp).
+      s.dt_dbattery_s_per_j = lambda[l.row(Family::kBatteryState, n - 1)] / sc.e_j;
     }
     s.dt_dmass_s_per_kg = nlp.mass_derivative(x.data(), lambda.data(), 1.0);
   }

@@ -11,6 +11,9 @@ namespace {
 constexpr double kInf = 1e20;  // Ipopt treats |bound| >= 1e19 as no bound
 constexpr double kMinSpeedMps = 1.0;
 constexpr double kMaxSpeedMps = 150.0;
+// Width of the deploy taper's smooth corners (physics::SmoothDeployTaper): 0.9 km/h, so that
+// the smooth limit is within 1 % of the 2026 table at its corners and on it 2 km/h away.
+constexpr double kDeployTaperSmoothingMps = 0.25;
 
 }  // namespace
 
@@ -86,22 +89,18 @@ std::vector<signed char> regime_of_profile(const Car& car, const ProblemData& d,
   return regime;
 }
 
+FamilyContext family_context(const LapProblem& p, const PowerLimits& limits,
+                             const std::vector<signed char>& regime, const Scales& sc) {
+  return {.problem = &p,
+          .limits = &limits,
+          .regime = &regime,
+          .energy_unit_j = sc.e_j,
+          .nodes = static_cast<int>(p.track.size())};
+}
+
 LayoutRows layout_rows(const LapProblem& p, const PowerLimits& limits,
                        const std::vector<signed char>& regime) {
-  const Regulations& r = p.rules;
-  const bool per_lap = p.model.per_lap_mgu_k_limits;
-  LayoutRows rows;
-  rows.battery_states = p.variant.battery_path_bounds;
-  rows.rear_brake = p.model.brake_balance;
-  // (55) is a row only once the regimes are fixed; in phase 1 it would be an inequality that
-  // never binds, i.e. a slack and a row more per interval in every KKT factorisation.
-  rows.brake_balance = p.model.brake_balance && !regime.empty();
-  rows.merged_mgu_k_rows = std::abs(limits.deploy_max_w - limits.harvest_max_w) <= 1e-6;
-  rows.fuel = p.model.fuel_energy;
-  rows.deploy = per_lap && std::isfinite(r.es_to_k_max_per_lap_j);
-  rows.harvest = per_lap && std::isfinite(r.k_to_es_max_per_lap_j);
-  rows.battery = p.model.battery_energy;
-  return rows;
+  return present_families(family_context(p, limits, regime, Scales{}));
 }
 
 NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& limits,
@@ -110,7 +109,7 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
   const Regulations& r = p.rules;
   const int n = static_cast<int>(d.geometry.size());
   NlpSetup s;
-  s.layout = make_layout(n, layout_rows(p, limits, regime));
+  s.layout = make_layout(n, present_families(family_context(p, limits, regime, d.sc)));
   const NlpLayout& l = s.layout;
   s.car = car;
   s.ctx.bb = d.bb;
@@ -120,6 +119,8 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
   s.ctx.fuel_power_max_w = limits.fuel_power_max_w;
   s.ctx.deploy_max_w = limits.deploy_max_w;
   s.ctx.harvest_max_w = limits.harvest_max_w;
+  if (l.has(Family::kDeployTaper))
+    s.ctx.deploy_taper = physics::smooth_deploy_taper(r, kDeployTaperSmoothingMps);
   s.geometry = d.geometry;
   s.mass_kg = p.mass_kg;
 
@@ -128,7 +129,6 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
   s.x_u.assign(l.n, 0.0);
   s.x0.assign(l.n, 0.0);
   const Guess& g = d.guess;
-  const double e_end = p.battery_init_j + p.battery_delta_j;
   for (int i = 0; i < n; ++i) {
     auto set = [&](int slot, double lo, double hi, double x0) {
       const int k = l.var(i, slot);
@@ -157,42 +157,19 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
     }
   }
 
+  // Row bounds, family by family (lap_families.cpp).
   s.g_l.assign(l.m, 0.0);
   s.g_u.assign(l.m, 0.0);
-  for (int i = 0; i < n; ++i) {
-    auto row = [&](int offset, double lo, double hi) {
-      if (offset < 0) return;
-      s.g_l[l.interval_row(i, offset)] = lo;
-      s.g_u[l.interval_row(i, offset)] = hi;
-    };
-    row(l.row_power, 0.0, 0.0);            // (20), (22)
-    row(l.row_interval_grip, -kInf, 1.0);  // (43)-(47) on the interval
-    row(l.row_node_grip, -kInf, 1.0);      // (43)-(47) at its start node
-    row(l.row_fuel_power, -kInf, 0.0);     // (27)
-    row(l.row_deploy_power, -kInf, 0.0);   // MGU-K deploy (and harvest, if merged) power limit
-    row(l.row_harvest_power, -kInf, 0.0);  // MGU-K harvest power limit
-    row(l.row_rear_brake, 0.0, kInf);      // (23) rear, from (51)-(52)
-    // (55) on braking intervals; elsewhere a bound that never binds keeps the row's shape.
-    row(l.row_brake_balance, !regime.empty() && regime[i] == kRegimeBraking ? 0.0 : -1e6, kInf);
-    if (l.battery_states) {
-      // (37) per interval; the last one ends at E_b(S) = E_b,init + Delta E_b (39).
-      if (i + 1 < n)
-        row(l.row_battery_state, 0.0, 0.0);
-      else if (p.model.battery_energy)
-        row(l.row_battery_state, -e_end / sc.e_j, -e_end / sc.e_j);
-      else
-        row(l.row_battery_state, -kInf, kInf);
+  const FamilyContext fc = family_context(p, limits, regime, sc);
+  for (const FamilyDescriptor& f : family_descriptors()) {
+    if (!l.has(f.family)) continue;
+    const bool per_lap = f.extent == Extent::kPerLap;
+    for (int i = 0; i < (per_lap ? 1 : n); ++i) {
+      const RowBounds b = f.bounds(fc, per_lap ? -1 : i);
+      s.g_l[l.row(f.family, i)] = b.lo;
+      s.g_u[l.row(f.family, i)] = b.hi;
     }
   }
-  auto lap_row = [&](int row, double lo, double hi) {
-    if (row < 0) return;
-    s.g_l[row] = lo;
-    s.g_u[row] = hi;
-  };
-  lap_row(l.row_fuel, p.fuel_j / sc.e_j, p.fuel_j / sc.e_j);  // (36)
-  lap_row(l.row_deploy, -kInf, r.es_to_k_max_per_lap_j / sc.e_j);
-  lap_row(l.row_harvest, -kInf, r.k_to_es_max_per_lap_j / sc.e_j);
-  lap_row(l.row_battery, -p.battery_delta_j / sc.e_j, -p.battery_delta_j / sc.e_j);  // (39)
   return s;
 }
 

@@ -9,12 +9,6 @@
 
 namespace pitwall::engine::lap {
 
-struct PowerLimits {
-  double fuel_power_max_w = 0.0;  // (27)
-  double deploy_max_w = 0.0;      // MGU-K shaft deploy limit, min(car, rules)
-  double harvest_max_w = 0.0;     // MGU-K shaft harvest limit (magnitude)
-};
-
 PowerLimits power_limits(const Car& effective_car, const Regulations& rules);
 
 struct ProblemData {
@@ -28,13 +22,6 @@ struct ProblemData {
 
 ProblemData build_problem_data(const LapProblem& problem, const Car& effective_car,
                                const PowerLimits& limits);
-
-// Per-interval brake regime (docs/lap-solver.md, "Brake balance").
-enum BrakeRegime : signed char {
-  kRegimeFree = 0,        // friction brakes free, (55) not imposed (phase 1)
-  kRegimeBraking = 1,     // (55) imposed as a row; the car decelerates at least as in coasting
-  kRegimeNotBraking = 2,  // no friction braking, B = 0
-};
 
 // The regime each interval of a speed profile (node speeds) must have: braking where
 // r = P_p + c_s P_e0 < 0, i.e. where the car decelerates faster than coasting against the

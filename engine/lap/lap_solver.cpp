@@ -171,7 +171,7 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start sta
 // The lap's fuel price dT/dE_f in s/MJ: minus the multiplier of (36), whose row is in MJ; 0
 // without that row.
 double fuel_price_s_per_mj(const std::vector<double>& lambda, const lap::NlpLayout& layout) {
-  const int row = layout.row_fuel;
+  const int row = layout.row(lap::Family::kFuel);
   return row >= 0 && static_cast<std::size_t>(row) < lambda.size()
              ? -lambda[static_cast<std::size_t>(row)]
              : 0.0;
@@ -292,11 +292,6 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     sol.warnings.push_back(
         "k_bb_tot * k_bb_fric >= 1: (52) and (55) together cap the friction braking at a few "
         "times the MGU-K harvest power, forcing harvest in every braking zone");
-  }
-  if (!problem.rules.mgu_k_deploy_taper.empty()) {
-    sol.warnings.push_back(
-        "the regulation's speed-dependent MGU-K deploy taper is not modelled by the lap NLP; "
-        "its low-speed limit is used as a constant bound");
   }
   if (const std::string why = precheck(problem, car, limits); !why.empty()) {
     sol.status = LapStatus::kInfeasible;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "engine/model/car.hpp"
 #include "engine/model/regulations.hpp"
@@ -128,6 +129,55 @@ inline double deploy_taper_limit_w(const Regulations& rules, double v_mps) {
     }
   }
   return pts.back().p_max_w;
+}
+
+// The smooth hinge w log(1 + exp(x / w)) (softplus): max(0, x) within w ln 2 at x = 0 and to
+// within w e^(-|x| / w) away from it, with derivatives of every order.
+inline double smooth_hinge(double x, double w) {
+  const double z = x / w;
+  return z > 0.0 ? x + w * std::log1p(std::exp(-z)) : w * std::log1p(std::exp(z));
+}
+
+// The deploy taper as the lap NLP needs it, with second derivatives in the speed: the
+// piecewise-linear table p(v) written as p_0 + sum_j s_j max(0, v - v_j) (s_j the change of
+// slope at point j), each hinge replaced by smooth_hinge of width width_mps. The smooth limit
+// lies within width_mps ln 2 |s_j| of the table at point j, below it where the table bends
+// down and above it where it bends up (the end of the taper at 0 W), and on it elsewhere.
+struct SmoothDeployTaper {
+  struct Hinge {
+    double v_mps, slope_change_w_per_mps;
+  };
+  double p0_w = 0.0;
+  std::vector<Hinge> hinges;
+  double width_mps = 0.25;
+  bool at_dc = false;  // the rules measure the limit at the DC terminal (31)
+  bool empty() const { return hinges.empty(); }
+};
+
+inline SmoothDeployTaper smooth_deploy_taper(const Regulations& rules, double width_mps) {
+  SmoothDeployTaper t;
+  t.width_mps = width_mps;
+  t.at_dc = rules.mgu_k_limit_point == PowerMeasurePoint::kDc;
+  const auto& pts = rules.mgu_k_deploy_taper;
+  if (pts.empty()) return t;
+  t.p0_w = pts.front().p_max_w;
+  double slope = 0.0;  // flat below the first point, as deploy_taper_limit_w
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    const double next = j + 1 < pts.size() ? (pts[j + 1].p_max_w - pts[j].p_max_w) /
+                                                 (pts[j + 1].v_mps - pts[j].v_mps)
+                                           : 0.0;  // flat beyond the last point
+    if (next != slope) t.hinges.push_back({pts[j].v_mps, next - slope});
+    slope = next;
+  }
+  return t;
+}
+
+template <typename T>
+T smooth_deploy_taper_w(const SmoothDeployTaper& t, const T& v_mps) {
+  T p = T(t.p0_w);
+  for (const auto& h : t.hinges)
+    p = p + h.slope_change_w_per_mps * smooth_hinge(v_mps - h.v_mps, t.width_mps);
+  return p;
 }
 
 // Largest MGU-K shaft power for deploy (P_k >= 0) at speed v: the car's hardware limit and the

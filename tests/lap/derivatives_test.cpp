@@ -21,6 +21,8 @@ namespace pitwall {
 namespace {
 
 using engine::LapProblem;
+using engine::lap::Extent;
+using engine::lap::Family;
 using engine::lap::LapNlp;
 using engine::lap::NlpSetup;
 
@@ -29,12 +31,18 @@ using engine::lap::NlpSetup;
 // harvest shaft limits differ and the NLP keeps two MGU-K power rows; without, they are equal
 // and it merges them into one. Without the MGU-H, (29) is 0 (the battery piece's written-out
 // derivatives take its coefficients from the model function, lap_pieces.hpp).
+// With battery states the rules also have a deploy taper (the 2026 rules' kind), its corners
+// placed among the random points' speeds (about 25-60 m/s) so that its smooth hinges are curved
+// there.
 LapProblem small_problem(bool battery_states, bool mgu_h = true) {
   LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(60.0, 25.0, 10.0));
   p.fuel_j = 2.5e6;
   p.car.has_mgu_h = mgu_h;
   p.variant.battery_path_bounds = battery_states;
-  if (battery_states) p.rules.mgu_k_limit_point = engine::PowerMeasurePoint::kDc;
+  if (battery_states) {
+    p.rules.mgu_k_limit_point = engine::PowerMeasurePoint::kDc;
+    p.rules.mgu_k_deploy_taper = {{30.0, 120e3}, {40.0, 60e3}, {45.0, 0.0}};
+  }
   return p;
 }
 
@@ -45,8 +53,9 @@ TEST(LapLayout, MergesTheMguKPowerRowsOnlyForEqualLimits) {
     const LapProblem p = small_problem(states);
     const auto limits = engine::lap::power_limits(p.car, p.rules);
     const auto l = make_setup(p).layout;
-    EXPECT_EQ(l.mgu_k_rows_merged, !states);
-    EXPECT_EQ(l.row_harvest_power < 0, !states);
+    EXPECT_EQ(l.has(Family::kMguKPower), !states);
+    EXPECT_EQ(l.has(Family::kDeployPower), states);
+    EXPECT_EQ(l.has(Family::kHarvestPower), states);
     EXPECT_EQ(limits.deploy_max_w == limits.harvest_max_w, !states);
   }
 }
@@ -167,8 +176,11 @@ TEST_P(DerivativesTest, JacobianMatchesFiniteDifferences) {
         const double exact = jac[r * s.n + k];
         const double err = std::abs(fd - exact) / scale_of(fd, exact);
         worst = std::max(worst, err);
-        ASSERT_LT(err, 1e-6) << "row " << r << " (offset " << r % setup.layout.rows_per_interval
-                             << ") column " << k << ": exact " << exact << " fd " << fd;
+        int interval = 0;
+        const Family f = setup.layout.family_of_row(r, &interval);
+        ASSERT_LT(err, 1e-6) << "row " << r << " (" << engine::lap::descriptor(f).name
+                             << ", interval " << interval << ") column " << k << ": exact " << exact
+                             << " fd " << fd;
       }
     }
     EXPECT_LT(worst, 1e-6);
@@ -207,19 +219,19 @@ TEST_P(DerivativesTest, HessianBlocksMatchFiniteDifferences) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> lam(-1.0, 1.0);
   std::vector<double> x = random_point(setup, rng);
-  // Blocks: -1 = objective, 0..rows_per_interval-1 = interval row kinds, and each lap row.
+  // Blocks: -1 = objective, then each family the layout has (its rows' multipliers random).
   std::vector<int> blocks = {-1};
-  for (int r = 0; r < l.rows_per_interval; ++r) blocks.push_back(r);
-  for (int r = l.nodes * l.rows_per_interval; r < l.m; ++r) blocks.push_back(100 + r);
+  for (int f = 0; f < engine::lap::kFamilyCount; ++f)
+    if (l.has(static_cast<Family>(f))) blocks.push_back(f);
   for (int block : blocks) {
     std::vector<double> lambda(s.m, 0.0);
     double sigma = 0.0;
     if (block == -1) {
       sigma = 1.0;
-    } else if (block < 100) {
-      for (int i = 0; i < l.nodes; ++i) lambda[l.interval_row(i, block)] = lam(rng);
     } else {
-      lambda[block - 100] = lam(rng);
+      const Family f = static_cast<Family>(block);
+      const int count = engine::lap::descriptor(f).extent == Extent::kPerLap ? 1 : l.nodes;
+      for (int i = 0; i < count; ++i) lambda[l.row(f, i)] = lam(rng);
     }
     const auto hess = dense_hessian(nlp, s, x, sigma, lambda);
     for (int k = 0; k < s.n; ++k) {
@@ -294,7 +306,8 @@ TEST(ConvexifiedHessian, EnergyRowsEnterByTheirPositiveSemidefinitePart) {
     const Eigen::Map<const Eigen::MatrixXd> a(dense.data(), s.n, s.n);
     return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues().minCoeff();
   };
-  for (int row : {l.row_fuel, l.row_deploy, l.row_harvest, l.row_battery}) {
+  for (Family f : {Family::kFuel, Family::kDeploy, Family::kHarvest, Family::kBattery}) {
+    const int row = l.row(f);
     if (row < 0) continue;
     for (double sign : {1.0, -1.0}) {
       std::vector<double> lambda(s.m, 0.0);
@@ -305,7 +318,7 @@ TEST(ConvexifiedHessian, EnergyRowsEnterByTheirPositiveSemidefinitePart) {
       for (std::size_t k = 0; k < diff.size(); ++k) diff[k] = h_convex[k] - h_exact[k];
       EXPECT_GE(min_eigenvalue(h_convex), -1e-10) << "row " << row << " sign " << sign;
       EXPECT_GE(min_eigenvalue(diff), -1e-10) << "row " << row << " sign " << sign;
-      if (row == l.row_fuel) {  // linear: no curvature to remove
+      if (f == Family::kFuel) {  // linear: no curvature to remove
         EXPECT_NEAR(min_eigenvalue(h_exact), 0.0, 1e-12);
       } else {
         EXPECT_LT(min_eigenvalue(h_exact), -1e-8) << "row " << row << " sign " << sign;
