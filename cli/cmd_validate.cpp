@@ -1,4 +1,5 @@
-// pitwall validate lap: regenerates docs/validation.md and its figures (api/lap_validation.cpp).
+// pitwall validate lap: regenerates docs/validation.md and its figures (api/lap_validation.cpp);
+// with --quick, the CI form: the quick scenarios and every check on them, no page unless --out.
 // pitwall validate lines: the nominal lap of two cars on every public racing line, written to
 // docs/validation-lines.md (api/lines_validation.cpp).
 #include <iostream>
@@ -15,10 +16,12 @@ namespace {
 
 int run_validate_lap(const Args& args, std::ostream& out) {
   api::LapValidationRequest req;
+  req.quick = args.has("quick");
   req.car = args.get_or("car", req.car);
   req.regulations = args.get_or("regulations", req.regulations);
-  req.out_file = args.get_or("out", req.out_file);
-  req.img_dir = args.get_or("img-dir", req.img_dir);
+  // A quick run must not overwrite the published page: it writes one only where told to.
+  req.out_file = args.get_or("out", req.quick ? "" : req.out_file);
+  req.img_dir = args.get_or("img-dir", req.quick ? "" : req.img_dir);
   req.step_m = args.number_or("step-m", req.step_m);
   req.fine_step_m = args.number_or("fine-step-m", req.fine_step_m);
   if (!(req.fine_step_m > 0.0 && req.fine_step_m < req.step_m)) {
@@ -86,11 +89,17 @@ std::vector<Command> validate_commands() {
   CommandSpec lap{
       "validate lap",
       "regenerate docs/validation.md: the lap solver against the paper and itself",
-      "pitwall validate lap [--out docs/validation.md] [--img-dir docs/img] [--car NAME|FILE] "
-      "[--step-m 5] [--fine-step-m 2.5] [--quiet] [--format table|json|csv]",
+      "pitwall validate lap [--quick] [--out docs/validation.md] [--img-dir docs/img] "
+      "[--car NAME|FILE] [--step-m 5] [--fine-step-m 2.5] [--quiet] [--format table|json|csv]",
       {
-          {"out", "FILE.md", "the validation document to write", "docs/validation.md"},
-          {"img-dir", "DIR", "where the SVG figures go (linked relative to --out)", "docs/img"},
+          {"quick", "",
+           "the quick scenarios only (Fig. 8 on the points bracketing the kink), about 10 s; "
+           "writes no page unless --out is given",
+           ""},
+          {"out", "FILE.md", "the validation document to write",
+           "docs/validation.md (none with --quick)"},
+          {"img-dir", "DIR", "where the SVG figures go (linked relative to --out)",
+           "docs/img (none with --quick)"},
           {"car", "NAME|FILE", "built-in car (data/cars) or car JSON file", "f1-2021"},
           {"regulations", "NAME|FILE", "built-in regulation set or JSON file", "f1-2014-2021"},
           {"step-m", "DS", "step of the lap solves, m", "5"},
