@@ -2704,6 +2704,24 @@ components:
             variant: {type: string}
             step_m: {type: number}
             software: {type: string}
+            solver:
+              type: string
+              description: >-
+                The lap solver revision that solved the map's points ("sha256:" and 64 hex digits,
+                engine/revision/lap_solver_revision.hpp; "unrecorded" or a name for maps built
+                before revisions were recorded). Not part of the map id (docs/maps.md, "Shipped
+                maps and staleness").
+        solver_revision:
+          type: object
+          description: >-
+            provenance.solver against this build's lap solver revision. A difference is not an
+            error: any edit of the solver's sources changes the revision; re-solving the map's
+            points tells whether its lap times still hold (docs/maps.md).
+          required: [map, this_build, same]
+          properties:
+            map: {type: string}
+            this_build: {type: string}
+            same: {type: boolean}
     NamedHash:
       type: object
       required: [name, hash]

@@ -14,6 +14,7 @@
 #include "api/track_io.hpp"
 #include "api/worker_pool.hpp"
 #include "api/worker_protocol.hpp"
+#include "engine/revision/lap_solver_revision.hpp"
 #include "storage/map_build_store.hpp"
 
 namespace pitwall::api {
@@ -21,13 +22,15 @@ namespace {
 
 using nlohmann::json;
 
-// Bump when the lap formulation changes what a point's lap time is: old maps then no longer
-// match a request and are rebuilt instead of reused. Not bumped for how Ipopt is driven to the
-// same NLP's solution (the linear solver's cached analysis; the fixed-regime Hessian and barrier
-// restart of 2026-12-14, which let more far-rising-branch points converge and may pick a
-// neighbouring local minimum there, docs/lap-solver.md): like the rising-branch stop, how points
-// are obtained, not what they are.
-constexpr const char* kLapSolverRevision = "lap-nlp-1";
+// The hashed inputs' "solver" entry: part of every map id since the first maps, and so fixed. It
+// is not the solver's revision, which is engine::lap_solver_revision(), computed from the
+// sources and recorded beside the inputs (build_record) and in a map's provenance, not in its
+// id: any edit of those sources would change every id and orphan every stored build and map.
+// Whether a stored map's lap times still hold is decided by re-solving its points
+// (tests/map/shipped_map_resolve_test.cpp, docs/maps.md "Shipped maps and staleness"). Change
+// this only with maps rebuilt, when a change of the lap problem's answers is to make every
+// stored build and map unusable.
+constexpr const char* kMapIdSolverKey = "lap-nlp-1";
 
 engine::PitVariant pit_variant(const std::string& name) {
   if (name == "nominal") return engine::PitVariant::kNone;
@@ -112,9 +115,25 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
               {"variant", in.variant},
               {"step_m", in.step_m},
               {"options", to_json(r.options)},
-              {"solver", kLapSolverRevision}};
+              {"solver", kMapIdSolverKey}};
   r.id = content_hash(r.inputs);
+  r.solver_revision = std::string(engine::lap_solver_revision());
   return r;
+}
+
+nlohmann::json build_record(const ResolvedMapInputs& inputs) {
+  auto record = inputs.inputs;
+  record["solver_revision"] = inputs.solver_revision;
+  return record;
+}
+
+std::string recorded_solver_revision(const std::string& build_record_json) {
+  const auto record = json::parse(build_record_json, nullptr, false);
+  if (record.is_object() && record.contains("solver_revision") &&
+      record["solver_revision"].is_string()) {
+    return record["solver_revision"].get<std::string>();
+  }
+  return kUnrecordedSolverRevision;
 }
 
 engine::MapFitOptions build_fit_options() {
@@ -131,7 +150,7 @@ std::string default_build_db(const std::string& id, const Shard& shard) {
 
 std::size_t merge_build_shard(const ResolvedMapInputs& inputs, const std::string& into,
                               const std::string& shard_path) {
-  storage::MapBuildStore store(into, inputs.id, inputs.inputs.dump());
+  storage::MapBuildStore store(into, inputs.id, build_record(inputs).dump());
   try {
     return store.merge_from(shard_path);
   } catch (const storage::StorageError& e) {
@@ -149,7 +168,7 @@ Report build_map_points(const MapBuildRequest& request,
   const auto in = resolve_map_inputs(request.inputs);
   const auto db_path =
       request.db_path.empty() ? default_build_db(in.id, request.shard) : request.db_path;
-  storage::MapBuildStore store(db_path, in.id, in.inputs.dump());
+  storage::MapBuildStore store(db_path, in.id, build_record(in).dump());
   const auto setup_json = lap_setup_to_json(in.setup);
   const double window_j = in.setup.rules.battery_window_j;
 

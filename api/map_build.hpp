@@ -50,8 +50,19 @@ struct ResolvedMapInputs {
   engine::LapOptions options;
   nlohmann::json inputs;  // hashed: track samples, car, rules, grid, variant, solver settings
   std::string id;         // content_hash(inputs)
+  // engine::lap_solver_revision() of this binary: recorded, not hashed (docs/maps.md, "Shipped
+  // maps and staleness").
+  std::string solver_revision;
 };
 ResolvedMapInputs resolve_map_inputs(const MapInputs& inputs);
+
+// What a build database records as its build's inputs when it is created: the hashed inputs and,
+// beside them, the solver revision of the binary that started the build.
+nlohmann::json build_record(const ResolvedMapInputs& inputs);
+// The solver revision a build database's record names; kUnrecordedSolverRevision for one
+// written before revisions were recorded (or an empty record).
+inline constexpr const char* kUnrecordedSolverRevision = "unrecorded";
+std::string recorded_solver_revision(const std::string& build_record_json);
 
 // The options `pitwall map fit` fits a build's points with. The build reads its far-rising stop
 // from them (api/rising_branch_stop.hpp): it skips what this fit would only floor.

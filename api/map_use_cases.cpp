@@ -13,6 +13,7 @@
 #include "engine/map/curvature.hpp"
 #include "engine/map/map_fit.hpp"
 #include "engine/map/ripple.hpp"
+#include "engine/revision/lap_solver_revision.hpp"
 #include "storage/map_build_store.hpp"
 
 namespace pitwall::api {
@@ -91,6 +92,34 @@ json piece_json(const engine::PieceEval& p, bool derivatives) {
     }
   }
   return out;
+}
+
+// The lap solver revision a map's points were solved by (provenance.solver) against this
+// build's. A difference is information, not an error (engine/revision/lap_solver_revision.hpp).
+std::string map_solver_revision(const json& prov) {
+  return prov.contains("solver") && prov["solver"].is_string() ? prov["solver"].get<std::string>()
+                                                               : kUnrecordedSolverRevision;
+}
+
+json solver_revision_json(const json& prov) {
+  const auto built = map_solver_revision(prov);
+  const std::string current(engine::lap_solver_revision());
+  return {{"map", built}, {"this_build", current}, {"same", built == current}};
+}
+
+// "sha256:" and 16 hex digits, as map ids are shown; anything else (a name) in full.
+std::string short_revision(const std::string& revision) {
+  const std::string prefix = "sha256:";
+  return revision.rfind(prefix, 0) == 0 ? revision.substr(0, prefix.size() + 16) : revision;
+}
+
+std::string solver_revision_text(const json& prov) {
+  const auto built = map_solver_revision(prov);
+  const std::string current(engine::lap_solver_revision());
+  if (built == current)
+    return "built by solver revision " + short_revision(built) + " (this build)";
+  return "built by solver revision " + short_revision(built) +
+         " (this build: " + short_revision(current) + ")";
 }
 
 }  // namespace
@@ -246,7 +275,9 @@ Report fit_map(const MapFitRequest& request) {
       {"grid", {{"name", in.grid.name}, {"hash", content_hash(in.grid.spec)}}},
       {"variant", request.inputs.variant},
       {"step_m", request.inputs.step_m},
-      {"solver", in.inputs.at("solver")},
+      // The revision of the binary that started the build, which solved its points; not the
+      // fitting binary's (docs/maps.md, "Shipped maps and staleness").
+      {"solver", recorded_solver_revision(store.inputs_json())},
       {"solver_options_hash", content_hash(in.inputs.at("options"))},
       {"software", std::string("pitwall ") + PITWALL_VERSION},
       {"data_points",
@@ -313,13 +344,15 @@ Report show_map(const StoredMap& m) {
                   {"battery", map.counts.battery_total},
                   {"excluded", map.counts.excluded},
                   {"far_rising", map.counts.nominal_far_rising}}},
-                {"provenance", prov}};
+                {"provenance", prov},
+                {"solver_revision", solver_revision_json(prov)}};
   Table t{"map " + m.id.substr(0, 16), {"quantity", "value"}, {}};
   auto row = [&](const std::string& k, const json& v) { t.rows.push_back({k, v}); };
   row("track", prov.contains("track") ? prov["track"].value("name", "") : "");
   row("car", prov.contains("car") ? prov["car"].value("name", "") : "");
   row("regulations", prov.contains("regulations") ? prov["regulations"].value("name", "") : "");
   row("variant", prov.value("variant", ""));
+  row("solver", solver_revision_text(prov));
   row("rmse_nominal_s", map.metrics.rmse_nominal_s);
   row("rmse_full_s", map.metrics.rmse_full_s);
   row("max_abs_nominal_s", map.metrics.max_abs_nominal_s);
@@ -337,6 +370,12 @@ Report show_map(const StoredMap& m) {
   row("battery_init_mj", fmt(map.ranges.battery_init_j.min / 1e6, "%.2f") + " .. " +
                              fmt(map.ranges.battery_init_j.max / 1e6, "%.2f"));
   r.tables.push_back(std::move(t));
+  if (!r.document["solver_revision"]["same"].get<bool>()) {
+    r.notes.push_back(
+        "the map's points were solved by another lap solver revision than this build's: not an "
+        "error (any edit of the solver's sources changes it); re-solving a sample of its points "
+        "tells whether its lap times still hold (docs/maps.md, \"Shipped maps and staleness\")");
+  }
   return r;
 }
 

@@ -169,8 +169,12 @@ std::vector<std::string> provenance_mismatches(const api::StoredMap& m,
   if (prov.value("variant", "") != inputs.variant) out.push_back("provenance.variant differs");
   if (prov.value("solver_options_hash", "") != api::content_hash(in.inputs.at("options")))
     out.push_back("provenance.solver_options_hash differs from the current lap options");
-  if (!prov.contains("solver") || prov["solver"] != in.inputs.at("solver"))
-    out.push_back("provenance.solver differs from the current lap solver revision");
+  // The solver revision that solved the points is recorded; that it differs from this build's
+  // is no mismatch (any edit of the solver's sources changes it): re-solving the points
+  // decides whether they are stale (shipped_map_resolve_test.cpp).
+  if (!prov.contains("solver") || !prov["solver"].is_string() ||
+      prov["solver"].get<std::string>().empty())
+    out.push_back("provenance.solver (the lap solver revision of the build) is missing");
   return out;
 }
 
