@@ -1,7 +1,6 @@
 #include "api/lap_use_case.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -10,6 +9,7 @@
 #include "api/json_fields.hpp"
 #include "api/lap_json.hpp"
 #include "api/track_io.hpp"
+#include "engine/analysis/lap_analysis.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/error.hpp"
 #include "engine/qss/qss.hpp"
@@ -29,11 +29,6 @@ std::string fmt(double x, const char* spec = "%.6g") {
   char buf[48];
   std::snprintf(buf, sizeof buf, spec, x);
   return buf;
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 // ---- Inputs shared by both methods.
@@ -115,32 +110,8 @@ void check_mass(const engine::Car& car, double mass_kg, const std::string& field
 }
 
 std::string race_fuel_text(const NominalLap& nom) {
-  return fmt(nom.race_fuel_kg) + " kg (" + nom.race_fuel_source + ")";
-}
-
-// Local speed minima whose speed rises by at least `prominence` on both sides before it falls
-// lower, on the periodic lap (as the QSS's apexes).
-std::vector<std::size_t> apexes(const std::vector<double>& v, double prominence) {
-  std::vector<std::size_t> out;
-  const std::size_t n = v.size();
-  if (n < 3) return out;
-  auto at = [&](long i) {
-    return v[static_cast<std::size_t>(((i % long(n)) + long(n)) % long(n))];
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const long li = static_cast<long>(i);
-    if (!(v[i] <= at(li - 1) && v[i] < at(li + 1))) continue;
-    auto rises = [&](int dir) {
-      for (long k = 1; k < long(n); ++k) {
-        const double w = at(li + dir * k);
-        if (w < v[i]) return false;
-        if (w >= v[i] + prominence) return true;
-      }
-      return false;
-    };
-    if (rises(1) && rises(-1)) out.push_back(i);
-  }
-  return out;
+  return fmt(nom.race_fuel_kg) + " kg (" + engine::race_fuel_source_name(nom.race_fuel_source) +
+         ")";
 }
 
 // ---- QSS.
@@ -431,11 +402,10 @@ Report run_nlp(const LapRequest& req) {
   json corners = json::array();
   Table corner_table{"corners", {"corner", "s_m", "v_kph", "v_mps"}, {}};
   if (main.converged()) {
-    const auto& tr = main.trajectory;
-    const auto idx = apexes(tr.v_mps, 2.0);
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      const double s = tr.s_m[idx[k]];
-      const double v = tr.v_mps[idx[k]];
+    const auto lap_corners = engine::lap_corners(main.trajectory);
+    for (std::size_t k = 0; k < lap_corners.size(); ++k) {
+      const double s = lap_corners[k].s_m;
+      const double v = lap_corners[k].v_mps;
       corners.push_back({{"number", k + 1}, {"s_m", s}, {"v_mps", v}, {"v_kph", v * kKphPerMps}});
       corner_table.rows.push_back({json(k + 1), s, v * kKphPerMps, v});
     }
@@ -524,86 +494,6 @@ Report run_nlp(const LapRequest& req) {
 
 }  // namespace
 
-const std::vector<KnownRaceLaps>& known_race_laps() {
-  // Grand Prix: the laps of the circuit's Formula 1 Grand Prix on its official layout.
-  auto gp = [](std::vector<std::string> names, int laps, std::string event, std::string note = {}) {
-    return KnownRaceLaps{std::move(names), laps, RaceLapsBasis::kGrandPrix, std::move(event),
-                         std::move(note)};
-  };
-  // Race distance: no Grand Prix was held there, so the Sporting Regulations' rule, the fewest
-  // laps exceeding 305 km, on the racing line's length (../shared/tracks/README.md).
-  auto distance = [](std::vector<std::string> names, int laps, std::string event) {
-    return KnownRaceLaps{
-        std::move(names), laps, RaceLapsBasis::kRaceDistance, std::move(event), {}};
-  };
-  static const std::vector<KnownRaceLaps> table = {
-      gp({"austin"}, 56, "United States GP (Circuit of the Americas)"),
-      gp({"brandshatch"}, 75, "British GP 1986",
-         "the line is today's 3.9 km Grand Prix circuit; the 1986 race ran 75 laps of the "
-         "4.21 km layout of the time"),
-      gp({"budapest"}, 70, "Hungarian GP"),
-      gp({"catalunya"}, 66, "Spanish GP"),
-      gp({"hockenheim"}, 67, "German GP"),
-      gp({"ims"}, 73, "United States GP 2000-07",
-         "the line is the 2.5-mile oval (4 corners, radii of 225 m and more), not the 4.19 km "
-         "road course the Grand Prix ran on"),
-      gp({"melbourne"}, 58, "Australian GP"),
-      gp({"mexicocity"}, 71, "Mexico City GP"),
-      gp({"montreal"}, 70, "Canadian GP"),
-      gp({"monza"}, 53, "Italian GP"),
-      // 3974.9 m: 76 laps are 302.1 km, 77 laps 306.1 km.
-      distance({"moscowraceway"}, 77, "305 km rule on the 3974.9 m line"),
-      // 2260.3 m: 134 laps are 302.9 km, 135 laps 305.1 km.
-      distance({"norisring"}, 135, "305 km rule on the 2260.3 m line"),
-      gp({"nuerburgring"}, 60, "Eifel GP 2020"),
-      // 3631.6 m: 83 laps are 301.4 km, 84 laps 305.1 km.
-      distance({"oschersleben"}, 84, "305 km rule on the 3631.6 m line"),
-      gp({"sakhir", "bahrain"}, 57, "Bahrain GP"),
-      gp({"saopaulo"}, 71, "Sao Paulo (Brazilian) GP"),
-      gp({"sepang"}, 56, "Malaysian GP"),
-      gp({"shanghai"}, 56, "Chinese GP"),
-      gp({"silverstone"}, 52, "British GP"),
-      gp({"sochi"}, 53, "Russian GP"),
-      gp({"spa", "spa-francorchamps"}, 44, "Belgian GP"),
-      gp({"spielberg"}, 71, "Austrian GP"),
-      gp({"suzuka"}, 53, "Japanese GP"),
-      // The line is the 2009-20 layout (5.554 km): 55 laps then, 58 on the shorter 5.281 km
-      // layout since 2021 (58 laps of this line would be 317 km).
-      gp({"yasmarina"}, 55, "Abu Dhabi GP 2009-20"),
-      gp({"zandvoort"}, 72, "Dutch GP"),
-  };
-  return table;
-}
-
-const KnownRaceLaps* race_laps_entry(const std::string& track_name) {
-  const std::string n = lower(track_name);
-  for (const auto& entry : known_race_laps()) {
-    if (std::find(entry.names.begin(), entry.names.end(), n) != entry.names.end()) return &entry;
-  }
-  return nullptr;
-}
-
-std::optional<int> race_laps_of(const std::string& track_name) {
-  if (const KnownRaceLaps* entry = race_laps_entry(track_name)) return entry->laps;
-  return std::nullopt;
-}
-
-std::string race_laps_basis_name(RaceLapsBasis basis) {
-  return basis == RaceLapsBasis::kGrandPrix ? "Grand Prix" : "305 km rule";
-}
-
-NominalLap nominal_lap(const engine::Car& car, const engine::Regulations& rules, int race_laps) {
-  NominalLap nom;
-  nom.race_laps = race_laps;
-  const bool allowance = rules.race_fuel_max_kg <= car.fuel_tank_capacity_kg;
-  nom.race_fuel_kg = allowance ? rules.race_fuel_max_kg : car.fuel_tank_capacity_kg;
-  nom.race_fuel_source = allowance ? "race fuel allowance" : "tank capacity";
-  nom.fuel_j = race_laps > 0 ? nom.race_fuel_kg * car.h_lhv_j_per_kg / race_laps
-                             : std::numeric_limits<double>::quiet_NaN();
-  nom.mass_kg = car.mass_car_kg + 0.5 * nom.race_fuel_kg;
-  return nom;
-}
-
 ResolvedLap resolve_lap(const LapRequest& req) {
   const Inputs in = load_inputs(req);
   if (req.method != "nlp")
@@ -616,7 +506,9 @@ ResolvedLap resolve_lap(const LapRequest& req) {
                      "nominal | bounds on this track");
   }
 
-  const std::optional<int> laps = req.laps ? req.laps : race_laps_of(track.name);
+  // The race laps: requested, else the track's (track data, api/track_io.hpp).
+  std::optional<int> laps = req.laps;
+  if (!laps && track.race_laps > 0) laps = track.race_laps;
   ResolvedLap out;
   out.nominal = nominal_lap(in.car, in.rules, laps.value_or(0));
   const NominalLap& nom = out.nominal;
@@ -750,109 +642,6 @@ std::string lap_failure(const Report& report) {
   return {};
 }
 
-LapRequest lap_request_from_json(const json& body, const std::string& source) {
-  std::vector<FieldProblem> problems;
-  JsonFields top(&body, source, "", problems);
-  if (!top.valid()) throw InputError(source, "must be a JSON object (a lap request)");
-  LapRequest req;
-  req.fields.track = top.field("track");
-  req.fields.car = top.field("car");
-  req.fields.regulations = top.field("regulations");
-  req.fields.method = top.field("method");
-  req.fields.step_m = top.field("step_m");
-  req.fields.mass_kg = top.field("mass_kg");
-  req.fields.fuel_mj = top.field("fuel_mj");
-  req.fields.battery_mj = top.field("battery_mj");
-  req.fields.battery_init_mj = top.field("battery_init_mj");
-  req.fields.variant = top.field("variant");
-  req.fields.laps = top.field("laps");
-  req.fields.time_limit_s = top.field("time_limit_s");
-  req.fields.compare_fuel_mj = top.field("compare/fuel_mj");
-  req.fields.compare_battery_mj = top.field("compare/battery_mj");
-  req.fields.compare_mass_kg = top.field("compare/mass_kg");
-  req.track = top.text("track");
-  // A name, a file, or the whole document inline.
-  auto named_or_inline = [&](const std::string& key, std::string& name, auto parse) {
-    const json* m = top.member(key);
-    if (m == nullptr) return;
-    if (m->is_string() && !m->get<std::string>().empty()) {
-      name = m->get<std::string>();
-    } else if (m->is_object()) {
-      try {
-        parse(*m, top.field(key));
-      } catch (const InputError& e) {
-        problems.insert(problems.end(), e.problems().begin(), e.problems().end());
-      }
-    } else {
-      top.problem(key, "must be a name or a JSON object", "a non-empty string or an object");
-    }
-  };
-  named_or_inline("car", req.car, [&](const json& doc, const std::string& where) {
-    req.car_inline = car_from_json(doc, where);
-  });
-  named_or_inline("regulations", req.regulations, [&](const json& doc, const std::string& where) {
-    req.regulations_inline = regulations_from_json(doc, where);
-  });
-  if (auto m = top.optional_text("method")) req.method = *m;
-  if (auto s = top.optional_number("step_m", Range::closed(kStepMinM, kStepMaxM))) req.step_m = *s;
-  // Optional numbers; null means "the default".
-  auto nullable = [](JsonFields& f, const std::string& key,
-                     const Range& range) -> std::optional<double> {
-    const json* m = f.member(key);
-    if (m == nullptr || m->is_null()) return std::nullopt;
-    return f.optional_number(key, range);
-  };
-  req.mass_kg = nullable(top, "mass_kg", Range::positive(5000.0));
-  // A fuel allocation in MJ, or "free" for the free-fuel lap (only the flow limit (27) binds).
-  const Range fuel_range{0.0, kFuelMaxMj, true, false};
-  auto fuel = [&](JsonFields& f, std::optional<double>& mj, bool& free) {
-    const json* m = f.member("fuel_mj");
-    if (m != nullptr && m->is_string()) {
-      if (m->get<std::string>() == kFreeFuel)
-        free = true;
-      else
-        f.problem("fuel_mj", "is \"" + m->get<std::string>() + "\"",
-                  fuel_range.text("fuel_mj") + ", or \"free\"");
-      return;
-    }
-    if (m != nullptr && !m->is_null() && !m->is_number()) {
-      f.problem("fuel_mj", "must be a number or \"free\", not " + std::string(m->type_name()),
-                fuel_range.text("fuel_mj") + ", or \"free\"");
-      return;
-    }
-    mj = nullable(f, "fuel_mj", fuel_range);
-  };
-  fuel(top, req.fuel_mj, req.fuel_free);
-  req.battery_mj = nullable(top, "battery_mj", Range::closed(-100.0, 100.0));
-  req.battery_init_mj = nullable(top, "battery_init_mj", Range::closed(0.0, 100.0));
-  if (auto v = top.optional_text("variant")) req.variant = *v;
-  if (auto l = nullable(top, "laps", Range::closed(1.0, kLapsMax))) {
-    if (std::floor(*l) != *l) {
-      top.problem("laps", "must be a whole number", "1 <= laps <= " + std::to_string(kLapsMax));
-    } else {
-      req.laps = static_cast<int>(*l);
-    }
-  }
-  req.time_limit_s = nullable(top, "time_limit_s", {0.0, kTimeLimitMaxS, true, false});
-  if (const json* c = top.member("compare"); c != nullptr && !c->is_null()) {
-    JsonFields cf = top.object("compare");
-    if (cf.valid()) {
-      LapParameters cp;
-      fuel(cf, cp.fuel_mj, cp.fuel_free);
-      cp.battery_mj = nullable(cf, "battery_mj", Range::closed(-100.0, 100.0));
-      cp.mass_kg = nullable(cf, "mass_kg", Range::positive(5000.0));
-      cf.finish();
-      req.compare = cp;
-    }
-  }
-  if (auto t = top.optional_boolean("trajectory_table")) req.trajectory_table = *t;
-  top.finish();
-  if (!problems.empty()) throw InputError(std::move(problems));
-  return req;
-}
-
-// ---- Plot.
-
 json trajectory_to_json(const engine::LapTrajectory& t) {
   return {{"s_m", t.s_m},
           {"t_s", t.t_s},
@@ -870,129 +659,6 @@ json trajectory_to_json(const engine::LapTrajectory& t) {
           {"brake_balance_slack_w", t.brake_balance_slack_w},
           {"grip_traction", t.grip_traction},
           {"grip_braking", t.grip_braking}};
-}
-
-std::vector<bool> corner_or_braking_mask(const engine::Track& track,
-                                         const engine::LapTrajectory& tr) {
-  const std::size_t n = tr.s_m.size();
-  std::vector<bool> mask(n, false);
-  const bool has_curvature = track.curvature_per_m.size() == n;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool braking = tr.p_brake_front_w[i] + tr.p_brake_rear_w[i] > 1e3;
-    const bool corner = has_curvature && std::abs(track.curvature_per_m[i]) > 1.0 / 300.0;
-    mask[i] = braking || corner;
-  }
-  // Close gaps shorter than 20 m (a braking zone running into its corner).
-  const double step = n > 1 ? tr.s_m[1] - tr.s_m[0] : 1.0;
-  const std::size_t max_gap = static_cast<std::size_t>(std::max(1.0, 20.0 / step));
-  for (std::size_t i = 0; i < n;) {
-    if (mask[i]) {
-      ++i;
-      continue;
-    }
-    std::size_t j = i;
-    while (j < n && !mask[j]) ++j;
-    if (i > 0 && j < n && j - i <= max_gap) {
-      for (std::size_t k = i; k < j; ++k) mask[k] = true;
-    }
-    i = j;
-  }
-  return mask;
-}
-
-double lift_and_coast_m(const engine::Track& track, const engine::LapTrajectory& tr) {
-  const std::vector<bool> corner = corner_or_braking_mask(track, tr);
-  double m = 0.0;
-  const std::size_t n = tr.s_m.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ds = (i + 1 < n ? tr.s_m[i + 1] : track.length_m) - tr.s_m[i];
-    if (!corner[i] && tr.p_e_w[i] <= 0.0 && tr.p_brake_front_w[i] + tr.p_brake_rear_w[i] < 1e3)
-      m += ds;
-  }
-  return m;
-}
-
-svg::Chart lap_plot_chart(const std::string& title, const engine::Track& track,
-                          const std::vector<PlotLap>& laps) {
-  svg::Chart chart;
-  chart.title = title;
-  chart.x_label = "s [m]";
-  chart.x_min = 0.0;
-  chart.x_max = track.length_m;
-  chart.band_label = "corner / braking zone";
-  if (laps.empty() || laps.front().solution == nullptr) return chart;
-  const engine::LapSolution& first = *laps.front().solution;
-  const auto& ft = first.trajectory;
-  const std::vector<bool> corner = corner_or_braking_mask(track, ft);
-  chart.bands = svg::bands_from_mask(ft.s_m, corner, track.length_m);
-  // Lift and coast of the first lap outside the corners and braking zones (as lift_and_coast_m).
-  std::vector<bool> coast(ft.s_m.size());
-  for (std::size_t i = 0; i < coast.size(); ++i) {
-    coast[i] =
-        !corner[i] && ft.p_e_w[i] <= 0.0 && ft.p_brake_front_w[i] + ft.p_brake_rear_w[i] < 1e3;
-  }
-  for (auto b : svg::bands_from_mask(ft.s_m, coast, track.length_m)) {
-    b.color = "#f9c58d";
-    b.label = "lift and coast (" + laps.front().label + ")";
-    chart.bands.push_back(b);
-  }
-
-  // Node values, closed at s = S (periodic states; controls held, so the last is repeated).
-  auto closed = [&](const std::vector<double>& y, double scale, std::optional<double> at_end) {
-    std::vector<double> out;
-    out.reserve(y.size() + 1);
-    for (double v : y) out.push_back(v * scale);
-    if (!y.empty()) out.push_back(at_end ? *at_end * scale : y.back() * scale);
-    return out;
-  };
-  const std::vector<double> s = closed(first.trajectory.s_m, 1.0, track.length_m);
-  const char* const colours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7"};
-
-  svg::Panel v{"v [km/h]", {}, {}, {}, 170.0, {}};
-  svg::Panel pe{"P_e [kW]", {}, {}, {}, 110.0, {0.0}};
-  svg::Panel pk{"P_k [kW]", {}, {}, {}, 110.0, {0.0}};
-  svg::Panel ph{"P_h [kW]", {}, {}, {}, 80.0, {0.0}};
-  svg::Panel pb{"P_brk fric. [kW]", {}, {}, {}, 90.0, {0.0}};
-  svg::Panel eb{"E_b [MJ]", {}, {}, {}, 110.0, {}};
-  svg::Panel dt{"accumulated Δt [s]", {}, {}, {}, 110.0, {0.0}};
-  for (std::size_t k = 0; k < laps.size(); ++k) {
-    const engine::LapSolution& sol = *laps[k].solution;
-    const auto& tr = sol.trajectory;
-    const std::string c = colours[k % 4];
-    const bool dashed = k > 0;
-    auto series = [&](const std::string& label, std::vector<double> y) {
-      svg::Series ser;
-      ser.label = label;
-      ser.x = s;
-      ser.y = std::move(y);
-      ser.color = c;
-      ser.dashed = dashed;
-      return ser;
-    };
-    const std::string label = laps[k].label + " (" + fmt(sol.lap_time_s, "%.3f") + " s)";
-    v.series.push_back(series(label, closed(tr.v_mps, kKphPerMps, tr.v_mps.front())));
-    pe.series.push_back(series(laps[k].label, closed(tr.p_e_w, kKwPerW, std::nullopt)));
-    pk.series.push_back(series(laps[k].label, closed(tr.p_k_w, kKwPerW, std::nullopt)));
-    ph.series.push_back(series(laps[k].label, closed(tr.p_h_w, kKwPerW, std::nullopt)));
-    std::vector<double> brake(tr.p_brake_front_w.size());
-    for (std::size_t i = 0; i < brake.size(); ++i)
-      brake[i] = tr.p_brake_front_w[i] + tr.p_brake_rear_w[i];
-    pb.series.push_back(series(laps[k].label, closed(brake, kKwPerW, std::nullopt)));
-    const double e_b_end_j = tr.e_b_j.empty() ? 0.0 : tr.e_b_j.front() + sol.energy.battery_delta_j;
-    eb.series.push_back(series(laps[k].label, closed(tr.e_b_j, kMjPerJ, e_b_end_j)));
-    if (k > 0) {
-      const auto& t0 = first.trajectory.t_s;
-      std::vector<double> diff(std::min(t0.size(), tr.t_s.size()));
-      for (std::size_t i = 0; i < diff.size(); ++i) diff[i] = tr.t_s[i] - t0[i];
-      diff.push_back(sol.lap_time_s - first.lap_time_s);
-      svg::Series ser = series(laps[k].label + " − " + laps[0].label, std::move(diff));
-      ser.x.resize(ser.y.size());
-      dt.series.push_back(std::move(ser));
-    }
-  }
-  chart.panels = {v, pe, pk, ph, pb, eb};
-  if (laps.size() > 1) chart.panels.push_back(dt);
-  return chart;
 }
 
 }  // namespace pitwall::api

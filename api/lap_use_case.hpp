@@ -12,7 +12,7 @@
 //     battery_init_mj, sources {each: "nominal" or "requested"}}, nominal {race_laps, race_fuel_kg,
 //     fuel_mj, battery_mj, mass_kg, battery_init_mj},
 //   converged, status, reason, warnings, lap_time_s (null unless converged),
-//   top_speed_kph, average_speed_kph, lift_and_coast_m (lift_and_coast_m below),
+//   top_speed_kph, average_speed_kph, lift_and_coast_m (engine::lift_and_coast_m),
 //   energy {fuel_mj, fuel_kg, es_to_k_mj, k_to_es_mj, mgu_h_mj, aux_mj, battery_delta_mj},
 //   sensitivities {dt_dfuel_s_per_mj (null for the free-fuel lap), dt_dbattery_s_per_mj,
 //     dt_dmass_s_per_kg} | null,
@@ -20,7 +20,7 @@
 //     constraints, warm_started, max_constraint_violation, complementarity_max_w,
 //     mgu_k_split_max_w, penalty_s, fuel_residual_j (null for the free-fuel lap),
 //     battery_residual_j, max_grip_usage},
-//   corners [{number, s_m, v_mps, v_kph}]   (apexes: local speed minima),
+//   corners [{number, s_m, v_mps, v_kph}]   (engine::lap_corners),
 //   trajectory {s_m, t_s, v_mps, p_f_w, p_e_w, p_k_w, p_h_w, p_b_w, e_f_j, e_b_j,
 //     p_brake_front_w, p_brake_rear_w, r_wg, brake_balance_slack_w, grip_traction,
 //     grip_braking}   (per node, n = track.samples; the lap closes at s = length_m),
@@ -38,63 +38,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/lap_plot.hpp"
 #include "api/report.hpp"
-#include "api/svg_plot.hpp"
+#include "api/track_io.hpp"
+#include "engine/analysis/lap_analysis.hpp"
 #include "engine/lap/lap_problem.hpp"
 #include "engine/lap/lap_solution.hpp"
 #include "engine/model/car.hpp"
+#include "engine/model/nominal_lap.hpp"
 #include "engine/model/regulations.hpp"
 
 namespace pitwall::api {
 
-// ---- Nominal lap parameters (issue 3; the paper's §V nominal allocation).
-
-// Race laps of the known tracks, the one place they are kept: every public racing line in
-// ../shared/tracks/racelines (by its file name, e.g. "Monza") and the built-in tracks "bahrain"
-// and "spa". Two rules, one per entry (KnownRaceLaps::basis):
-//   Grand Prix: the laps of the circuit's Formula 1 Grand Prix (Bahrain 57 on 5.412 km, Spa 44
-//     on 7.004 km, Monza 53, ...; Nuerburgring the 2020 Eifel GP, IMS the 2000-07 US GP,
-//     BrandsHatch the 1986 British GP, YasMarina the 2009-20 Abu Dhabi GP of the line's layout).
-//     Measured on a racing line, which cuts the corners and is 1-4 % shorter than the official lap,
-//     the race is about 290-305 km.
-//   Race distance: circuits that never held a Grand Prix (MoscowRaceway, Norisring,
-//     Oschersleben) take the Sporting Regulations' rule, the fewest laps that exceed 305 km,
-//     on the racing line's own length.
-// Looked up by the track's name, case-insensitively, with the aliases "bahrain" = "sakhir" and
-// "spa" = "spa-francorchamps"; nullopt when unknown (a track file of another name: pass the
-// laps explicitly).
-std::optional<int> race_laps_of(const std::string& track_name);
-
-enum class RaceLapsBasis { kGrandPrix, kRaceDistance };
-struct KnownRaceLaps {
-  std::vector<std::string> names;  // lower case; the first is the racing line's file name
-  int laps = 0;
-  RaceLapsBasis basis = RaceLapsBasis::kGrandPrix;
-  std::string event;  // the Grand Prix, or the 305 km rule on the line's length
-  std::string note;   // where the racing line is not the layout the laps were raced on
-};
-// Every entry race_laps_of knows, in the order of the racing lines' names.
-const std::vector<KnownRaceLaps>& known_race_laps();
-// The entry of a track name (as race_laps_of looks it up); nullptr when unknown.
-const KnownRaceLaps* race_laps_entry(const std::string& track_name);
-// "Grand Prix" or "305 km rule".
-std::string race_laps_basis_name(RaceLapsBasis basis);
-// The Sporting Regulations' race distance, 305 km; a race is the fewest laps exceeding it.
-inline constexpr double kRaceDistanceM = 305000.0;
-
-// The nominal lap: Delta E_f = race fuel x H_lhv / race laps, Delta E_b = 0, m = car + half the
-// race fuel, E_b,init = 2 MJ. The race fuel is the rules' allowance, or the tank capacity when
-// the rules set none or the tank is smaller.
-struct NominalLap {
-  int race_laps = 0;
-  double race_fuel_kg = 0.0;
-  std::string race_fuel_source;  // "race fuel allowance" or "tank capacity"
-  double fuel_j = 0.0;
-  double battery_delta_j = 0.0;
-  double mass_kg = 0.0;
-  double battery_init_j = 2e6;
-};
-NominalLap nominal_lap(const engine::Car& car, const engine::Regulations& rules, int race_laps);
+// ---- Nominal lap parameters: the paper's §V nominal allocation (engine/model/nominal_lap.hpp),
+// at the track's race laps (track data, api/track_io.hpp).
+using engine::nominal_lap;
+using engine::NominalLap;
 
 // ---- The request.
 
@@ -143,7 +102,7 @@ struct LapRequest {
   std::optional<double> mass_kg;          // car, driver and fuel
   std::optional<double> battery_init_mj;  // E_b,init (matters with battery path bounds)
   std::string variant = "nominal";     // nominal | bounds | in-lap | out-lap | in-lap-bounds | ...
-  std::optional<int> laps;             // race laps for the nominal fuel; default race_laps_of
+  std::optional<int> laps;             // race laps for the nominal fuel; default the track's
   std::optional<double> time_limit_s;  // solver wall-clock limit per solve (default 30 s)
   // A second lap to compare with (Fig. 5's two scenarios): omitted parameters are the main
   // lap's. Adds the "compare" column, document member and the accumulated time difference.
@@ -196,26 +155,10 @@ std::string lap_failure(const Report& report);
 // out-of-range values are InputErrors naming "<source>: <field>".
 LapRequest lap_request_from_json(const nlohmann::json& body, const std::string& source);
 
-// ---- The lap plot (the paper's Fig. 5): speed, engine, MGU-K, MGU-H and friction-brake
-// power, battery energy and (with two or more laps) the accumulated time difference to the
-// first lap, against s. Corners and braking zones of the first lap are shaded.
-struct PlotLap {
-  std::string label;
-  const engine::LapSolution* solution = nullptr;
-};
-// `track` is the sampled track the laps were solved on (for the shading of corners).
-svg::Chart lap_plot_chart(const std::string& title, const engine::Track& track,
-                          const std::vector<PlotLap>& laps);
-
-// The nodes of a lap shaded as corner or braking zone: friction braking above 1 kW or a radius
-// below 300 m, with gaps shorter than 20 m closed.
-std::vector<bool> corner_or_braking_mask(const engine::Track& track,
-                                         const engine::LapTrajectory& trajectory);
-
-// Lift and coast: the distance outside corners and braking zones (corner_or_braking_mask)
-// driven with neither engine power (P_e <= 0: fuel off or nearly, engine drag -P_e0) nor
-// friction brakes, possibly with MGU-K harvest; shaded in the lap plot.
-double lift_and_coast_m(const engine::Track& track, const engine::LapTrajectory& trajectory);
+// Corner and braking zones and lift and coast: engine/analysis/lap_analysis.hpp (lap_validation
+// reads lift_and_coast_m through these names).
+using engine::corner_or_braking_mask;
+using engine::lift_and_coast_m;
 
 // The per-node trajectory as JSON (SI units, keys as in the report document).
 nlohmann::json trajectory_to_json(const engine::LapTrajectory& trajectory);

@@ -249,7 +249,7 @@ int race_laps(const RaceBase& base, std::vector<std::string>* notes) {
   int laps = 0;
   if (base.laps) {
     laps = *base.laps;
-  } else if (const auto known = race_laps_of(base.track)) {
+  } else if (const auto known = track_race_laps(base.track, f.track)) {
     laps = *known;
     if (notes)
       notes->push_back("laps: " + std::to_string(laps) + " (the race distance of " + base.track +
@@ -277,7 +277,7 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
   // Fuel load: at most the tank and the race allowance (6), (13).
   const NominalLap nominal = nominal_lap(r.car, r.rules, laps);
   r.fuel_load_max_kg = nominal.race_fuel_kg;
-  r.fuel_load_max_source = nominal.race_fuel_source;
+  r.fuel_load_max_source = engine::race_fuel_source_name(nominal.race_fuel_source);
   const double fuel_kg = base.fuel_kg.value_or(r.fuel_load_max_kg);
   r.fuel_load_source = base.fuel_kg ? "requested" : r.fuel_load_max_source;
   if (!std::isfinite(fuel_kg) || fuel_kg < 0.0) {

@@ -110,8 +110,8 @@ struct ResolvedRace {
   const RaceMap* map_of(engine::LapKind kind) const;
 };
 
-// N: the request's laps, else the track's race distance (race_laps_of); InputError naming the
-// laps field outside 1..kRaceLapsMax or for a track of unknown distance.
+// N: the request's laps, else the track's race laps (track data, track_race_laps); InputError
+// naming the laps field outside 1..kRaceLapsMax or for a track of unknown race laps.
 int race_laps(const RaceBase& base, std::vector<std::string>* notes = nullptr);
 
 // Resolves car, rules and the maps of `kinds` (normal is always resolved). `why` says which

@@ -12,6 +12,7 @@
 #include "engine/model/error.hpp"
 #include "engine/race/fuel_sweep.hpp"
 #include "engine/race/mpc.hpp"
+#include "engine/race/overtake_scenario.hpp"
 #include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_plan.hpp"
 #include "engine/race/race_solver.hpp"
@@ -24,7 +25,6 @@ using engine::LapKind;
 using nlohmann::json;
 
 constexpr double kMj = 1e-6;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(double x, const char* spec = "%.4g") {
   char buf[64];
@@ -373,28 +373,15 @@ Report sweep_fuel(const SweepRequest& req) {
     for (const auto& p : sweep.points) points.push_back(point_json(p));
     for (const auto& p : sweep.refinement) refinement.push_back(point_json(p));
     const bool found = std::isfinite(sweep.optimal_race_time_s);
-    // Fig. 13's reading: the cost of a fuel load 5 % off the optimum (linear between points).
-    auto time_at = [&](double kg) -> double {
-      for (std::size_t i = 1; i < sweep.points.size(); ++i) {
-        const auto& a = sweep.points[i - 1];
-        const auto& b = sweep.points[i];
-        if (kg >= a.fuel_load_kg && kg <= b.fuel_load_kg) {
-          const double t = (kg - a.fuel_load_kg) / (b.fuel_load_kg - a.fuel_load_kg);
-          return a.race_time_s + t * (b.race_time_s - a.race_time_s);
-        }
-      }
-      return kNaN;
-    };
+    // Fig. 13's reading: the cost of a fuel load 5 % off the optimum.
     json sensitivity = nullptr;
-    if (found) {
-      const double best = sweep.optimal_race_time_s, m = sweep.optimal_fuel_load_kg;
-      const double lo = time_at(0.95 * m), hi = time_at(1.05 * m);
-      sensitivity = {{"minus_5pct_fuel_kg", 0.95 * m},
-                     {"minus_5pct_cost_s", finite_or_null(lo - best)},
-                     {"minus_5pct_cost_pct", finite_or_null(100.0 * (lo / best - 1.0))},
-                     {"plus_5pct_fuel_kg", 1.05 * m},
-                     {"plus_5pct_cost_s", finite_or_null(hi - best)},
-                     {"plus_5pct_cost_pct", finite_or_null(100.0 * (hi / best - 1.0))}};
+    if (const auto c = engine::fuel_load_sensitivity(sweep)) {
+      sensitivity = {{"minus_5pct_fuel_kg", c->minus_5pct_fuel_kg},
+                     {"minus_5pct_cost_s", finite_or_null(c->minus_5pct_cost_s)},
+                     {"minus_5pct_cost_pct", finite_or_null(c->minus_5pct_cost_pct)},
+                     {"plus_5pct_fuel_kg", c->plus_5pct_fuel_kg},
+                     {"plus_5pct_cost_s", finite_or_null(c->plus_5pct_cost_s)},
+                     {"plus_5pct_cost_pct", finite_or_null(c->plus_5pct_cost_pct)}};
     }
     report.document["sweep"] = {{"from_kg", from},
                                 {"to_kg", to},
@@ -521,35 +508,8 @@ Report mpc_step(const MpcStepRequest& req) {
 
 // ---- mpc simulate --------------------------------------------------------------------------
 
-namespace {
-
-// Fig. 14's laps, scaled from the paper's 57.
-int scaled_lap(int lap57, int n) {
-  return std::max(1, static_cast<int>(std::lround(lap57 * static_cast<double>(n) / 57.0)));
-}
-
-}  // namespace
-
 engine::SimulationScenario default_scenario(const ResolvedRace& race) {
-  const int n = race.setup.laps;
-  engine::SimulationScenario s;
-  s.pit_stops = {{scaled_lap(10, n)}, {scaled_lap(35, n)}};
-  const auto& r = race.map_of(LapKind::kNormal)->model->ranges();
-  // The battle for position of Fig. 14: more fuel than the even share, and the battery drawn
-  // almost empty over the two laps: 40 % of what the plan with the pit stops (and without the
-  // battle) has at its start, per lap, at most 1 MJ per lap.
-  const int overtake = scaled_lap(45, n);
-  double battery_start_j = race.setup.battery_window_j;
-  const engine::RaceSolution plan =
-      engine::solve_race(engine::race_problem(race.setup, {s.pit_stops, {}, {}}));
-  if (plan.ok() && overtake <= static_cast<int>(plan.plan.laps.size()))
-    battery_start_j = plan.plan.laps[overtake - 1].battery_j;
-  const double even_j = race.setup.fuel_load_kg * race.setup.h_lhv_j_per_kg / n;
-  const double fuel_j = std::clamp(1.05 * even_j, r.fuel_j.min, r.fuel_j.max);
-  const double battery_j = std::clamp(-std::min(1.0e6, 0.4 * battery_start_j),
-                                      r.battery_delta_j.min, std::min(0.0, r.battery_delta_j.max));
-  s.overrides = {{overtake, fuel_j, battery_j}, {overtake + 1, fuel_j, battery_j}};
-  return s;
+  return engine::overtake_scenario(race.setup);
 }
 
 Report simulate_mpc(const SimulateRequest& req) {
@@ -559,12 +519,13 @@ Report simulate_mpc(const SimulateRequest& req) {
     engine::SimulationScenario scenario;
     const bool by_default = !req.scenario;
     if (by_default) {
-      if (n < 8)
-        throw InputError(f.laps,
-                         "the default scenario (Fig. 14, scaled from 57 laps) needs at least 8 "
-                         "laps; give a scenario",
-                         ">= 8 laps or a scenario");
-      scenario.pit_stops = {{scaled_lap(10, n)}, {scaled_lap(35, n)}};
+      if (n < engine::kOvertakeScenarioMinLaps)
+        throw InputError(
+            f.laps,
+            "the default scenario (Fig. 14, scaled from 57 laps) needs at least " +
+                std::to_string(engine::kOvertakeScenarioMinLaps) + " laps; give a scenario",
+            ">= " + std::to_string(engine::kOvertakeScenarioMinLaps) + " laps or a scenario");
+      scenario.pit_stops = engine::overtake_scenario_pit_stops(n);
     } else {
       scenario = *req.scenario;
     }

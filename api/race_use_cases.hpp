@@ -1,5 +1,5 @@
 #pragma once
-// The race strategy use cases (issue 5), called by `pitwall plan | sweep | mpc step |
+// The race strategy use cases, called by `pitwall plan | sweep | mpc step |
 // mpc simulate` and later by the server: typed requests, their JSON request bodies (strict:
 // unknown fields, wrong types and values out of range are InputErrors naming the field), and
 // functions returning an api::Report. The computation is engine/race (docs/race.md); maps,
@@ -88,10 +88,7 @@ struct SimulateRequest {
 };
 Report simulate_mpc(const SimulateRequest& request);
 
-// The paper's Fig. 14 for an N-lap race (laps scaled from 57): pit stops after laps 10 and 35,
-// and an overtake in laps 45-46 on which the driver burns 5 % more fuel than the even share and
-// draws 40 % of the battery energy that the plan with the pit stops has at lap 45, at most 1 MJ,
-// per lap (so the battery is nearly empty after it); both within the normal map's ranges.
+// The paper's Fig. 14 for the race's N laps (engine::overtake_scenario).
 engine::SimulationScenario default_scenario(const ResolvedRace& race);
 
 // Empty when the report's solves succeeded; otherwise what failed.

@@ -159,7 +159,8 @@ std::string read_text(const std::filesystem::path& path, const std::string& fiel
 
 SegmentDescription segments_from_json(const json& doc, const std::string& source) {
   const ObjectReader r(doc, "", source);
-  r.allow_only({"name", "length_m", "pit_entry_m", "pit_exit_m", "derived_from", "segments"});
+  r.allow_only(
+      {"name", "length_m", "pit_entry_m", "pit_exit_m", "race_laps", "derived_from", "segments"});
   SegmentDescription d;
   d.name = r.string("name");
   if (d.name.empty()) r.fail("name", "must not be empty", "a name");
@@ -180,6 +181,13 @@ SegmentDescription segments_from_json(const json& doc, const std::string& source
          {std::pair{d.pit_entry_m, "pit_entry_m"}, std::pair{d.pit_exit_m, "pit_exit_m"}}) {
       if (v < 0.0) r.fail(key, "must not be negative", ">= 0 m");
     }
+  }
+  if (r.has("race_laps")) {
+    const double laps = r.number("race_laps");
+    if (!(laps >= 1.0 && laps <= kTrackRaceLapsMax && std::floor(laps) == laps))
+      r.fail("race_laps", "must be a whole number of laps",
+             "1 <= race_laps <= " + std::to_string(kTrackRaceLapsMax));
+    d.race_laps = static_cast<int>(laps);
   }
   if (r.has("derived_from")) {
     const ObjectReader o(r.get("derived_from"), "derived_from", source);
@@ -229,6 +237,7 @@ std::string to_json_text(const SegmentDescription& d) {
     head["pit_entry_m"] = d.pit_entry_m;
     head["pit_exit_m"] = d.pit_exit_m;
   }
+  if (d.race_laps > 0) head["race_laps"] = d.race_laps;
   std::string out = "{\n";
   for (const auto& [key, value] : head.items()) {
     out += "  " + json(key).dump() + ": " + value.dump() + ",\n";

@@ -37,6 +37,7 @@ struct TrackDeriveRequest {
   double step_m = 2.0;        // fitting grid
   double pit_entry_m = -1.0;  // < 0: none
   double pit_exit_m = -1.0;
+  int race_laps = 0;  // the circuit's race laps, kept in the description; 0: none
   engine::track::CurvatureOptions curvature;
   engine::track::FitOptions fit;
   std::string out_json;  // empty: write nothing (the document still carries the description)

@@ -35,6 +35,8 @@ add_subdirectory(lap)
 add_subdirectory(map)
 add_subdirectory(race)
 add_subdirectory(ident)
+add_subdirectory(analysis)
 
 add_library(pitwall_engine INTERFACE)
-target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap pitwall_map pitwall_race pitwall_ident)
+target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap pitwall_map pitwall_race pitwall_ident
+                      pitwall_analysis)

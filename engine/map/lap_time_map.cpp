@@ -29,8 +29,8 @@ PieceEval BatteryCorrection::eval(double battery_delta_j, double battery_init_j)
     out.value = kDisabledCorrection_s;
     return out;
   }
-  const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, battery_delta_j);
-  const NetworkEval z = zeta.eval(x);
+  const NetworkDerivatives<1> z =
+      eval_network<1>(zeta, Eigen::Matrix<double, 1, 1>(battery_delta_j));
   out.value = kappa_s_per_j * battery_init_j + z.value;
   out.gradient(1) = z.gradient(0);
   out.gradient(3) = kappa_s_per_j;
@@ -44,8 +44,8 @@ double BatteryCorrection::value(double battery_delta_j, double battery_init_j) c
 }
 
 PieceEval nominal_piece(const TanhNetwork& net, const MapInput& in) {
-  const Eigen::Vector3d x(in.fuel_j, in.battery_delta_j, in.mass_kg);
-  const NetworkEval e = net.eval(x);
+  const NetworkDerivatives<3> e =
+      eval_network<3>(net, Eigen::Vector3d(in.fuel_j, in.battery_delta_j, in.mass_kg));
   PieceEval out;
   out.value = e.value;
   out.gradient.head<3>() = e.gradient;

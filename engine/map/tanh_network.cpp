@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "engine/model/error.hpp"
 
@@ -21,21 +22,9 @@ double TanhNetwork::value(const Eigen::Ref<const Eigen::VectorXd>& x) const {
 }
 
 NetworkEval TanhNetwork::eval(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  const Eigen::VectorXd x_n = normalise_input(x);
-  const Eigen::ArrayXd t = (w1 * x_n + b1).array().tanh();
-  const Eigen::ArrayXd dt = 1.0 - t * t;     // tanh'
-  const Eigen::ArrayXd d2t = -2.0 * t * dt;  // tanh''
-  NetworkEval out;
-  out.value = output_center + output_scale * (b2 + w2.dot(t.matrix()));
-  // Chain rule through the input scaling: d/dx_i = (1 / s_i) d/dx_n,i.
-  const Eigen::ArrayXd inv_s = input_scale.array().inverse();
-  const Eigen::VectorXd g_n = w1.transpose() * (w2.array() * dt).matrix();
-  out.gradient = output_scale * (g_n.array() * inv_s).matrix();
-  const Eigen::MatrixXd h_n = w1.transpose() * (w2.array() * d2t).matrix().asDiagonal() * w1;
-  out.hessian = output_scale * (inv_s.matrix().asDiagonal() * h_n * inv_s.matrix().asDiagonal());
-  // Exactly symmetric (round-off in the products above is not), as a Hessian for the NLP must be.
-  out.hessian = 0.5 * (out.hessian + out.hessian.transpose()).eval();
-  return out;
+  const Eigen::VectorXd in = x;
+  NetworkDerivatives<Eigen::Dynamic> d = eval_network<Eigen::Dynamic>(*this, in);
+  return {d.value, std::move(d.gradient), std::move(d.hessian)};
 }
 
 Eigen::VectorXd TanhNetwork::parameters() const {

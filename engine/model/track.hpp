@@ -16,6 +16,9 @@ struct Track {
   std::vector<double> slope_rad;        // theta(s), uphill > 0
   double pit_entry_m = -1.0;            // s where the pit lane leaves the line (eq. 70); < 0: none
   double pit_exit_m = -1.0;             // s where it rejoins (eq. 71); < 0: none
+  // N of a race on the circuit (the nominal allocation of §V divides the race fuel by it);
+  // 0: unknown. Track data, not geometry: the sampled track's content hash leaves it out.
+  int race_laps = 0;
 
   std::size_t size() const { return s_m.size(); }
   bool has_pit_lane() const { return pit_entry_m >= 0.0 && pit_exit_m >= 0.0; }

@@ -4,7 +4,8 @@
 
 namespace pitwall::engine::qss {
 
-std::vector<std::size_t> find_apexes(const std::vector<double>& v, double prominence) {
+std::vector<std::size_t> find_apexes(const std::vector<double>& v, double prominence,
+                                     FlatApex flat) {
   const std::size_t n = v.size();
   std::vector<std::size_t> out;
   if (n == 0) return out;
@@ -27,8 +28,11 @@ std::vector<std::size_t> find_apexes(const std::vector<double>& v, double promin
          k = next(k), ++steps) {
       right_peak = std::max(right_peak, v[k]);
     }
-    if (std::min(left_peak, right_peak) - v[i] >= prominence) out.push_back(i);
+    if (std::min(left_peak, right_peak) - v[i] >= prominence)
+      out.push_back(flat == FlatApex::kFirst ? i : end);
   }
+  // A flat minimum across the lap's start ends at a low index: keep the apexes in order.
+  if (flat == FlatApex::kLast) std::sort(out.begin(), out.end());
   return out;
 }
 

@@ -137,4 +137,31 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
   return out;
 }
 
+double sweep_race_time_at_s(const FuelSweepResult& sweep, double kg) {
+  for (std::size_t i = 1; i < sweep.points.size(); ++i) {
+    const FuelSweepPoint& a = sweep.points[i - 1];
+    const FuelSweepPoint& b = sweep.points[i];
+    if (kg >= a.fuel_load_kg && kg <= b.fuel_load_kg) {
+      const double t = (kg - a.fuel_load_kg) / (b.fuel_load_kg - a.fuel_load_kg);
+      return a.race_time_s + t * (b.race_time_s - a.race_time_s);
+    }
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+std::optional<FuelLoadSensitivity> fuel_load_sensitivity(const FuelSweepResult& sweep) {
+  if (!std::isfinite(sweep.optimal_race_time_s)) return std::nullopt;
+  const double best = sweep.optimal_race_time_s, m = sweep.optimal_fuel_load_kg;
+  const double lo = sweep_race_time_at_s(sweep, 0.95 * m);
+  const double hi = sweep_race_time_at_s(sweep, 1.05 * m);
+  FuelLoadSensitivity out;
+  out.minus_5pct_fuel_kg = 0.95 * m;
+  out.minus_5pct_cost_s = lo - best;
+  out.minus_5pct_cost_pct = 100.0 * (lo / best - 1.0);
+  out.plus_5pct_fuel_kg = 1.05 * m;
+  out.plus_5pct_cost_s = hi - best;
+  out.plus_5pct_cost_pct = 100.0 * (hi / best - 1.0);
+  return out;
+}
+
 }  // namespace pitwall::engine

@@ -4,6 +4,7 @@
 // search to a given tolerance. A fuel load too small to finish is a point of the curve with
 // status infeasible (and the least fuel load that finishes is reported), not an error.
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,5 +50,22 @@ struct FuelSweepResult {
 // below the first lap's map mass range) is not an error: those points are infeasible.
 FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions& sweep,
                                 const RaceOptions& options = {});
+
+// The race time of the sweep's grid at a fuel load, linear between neighbouring points; NaN
+// outside the grid or next to a point without a race time.
+double sweep_race_time_at_s(const FuelSweepResult& sweep, double fuel_load_kg);
+
+// Fig. 13's reading: what a fuel load 5 % below and 5 % above the optimal one costs in race time
+// (sweep_race_time_at_s against the optimum; NaN where the grid does not reach).
+struct FuelLoadSensitivity {
+  double minus_5pct_fuel_kg = 0.0;
+  double minus_5pct_cost_s = 0.0;
+  double minus_5pct_cost_pct = 0.0;
+  double plus_5pct_fuel_kg = 0.0;
+  double plus_5pct_cost_s = 0.0;
+  double plus_5pct_cost_pct = 0.0;
+};
+// nullopt when the sweep found no optimum.
+std::optional<FuelLoadSensitivity> fuel_load_sensitivity(const FuelSweepResult& sweep);
 
 }  // namespace pitwall::engine

@@ -27,49 +27,6 @@ double LapTimeModel::lap_time_s(const MapInput& in) const {
 
 namespace {
 
-// TanhNetwork::eval without heap allocations (the race NLP evaluates every lap's networks at
-// every Ipopt iteration). Same formulas; `in` holds the network's inputs in SI units, and the
-// result lands in the rows/columns `index` of a four-input piece.
-template <int N>
-void eval_network(const TanhNetwork& net, const std::array<double, N>& in,
-                  const std::array<int, N>& index, PieceEval& out) {
-  std::array<double, N> xn{};
-  std::array<double, N> inv_s{};
-  for (int i = 0; i < N; ++i) {
-    inv_s[i] = 1.0 / net.input_scale(i);
-    xn[i] = (in[i] - net.input_center(i)) * inv_s[i];
-  }
-  double y = net.b2;
-  std::array<double, N> g{};
-  std::array<double, N * N> h{};
-  const Eigen::Index hidden = net.hidden();
-  for (Eigen::Index k = 0; k < hidden; ++k) {
-    double a = net.b1(k);
-    for (int i = 0; i < N; ++i) a += net.w1(k, i) * xn[i];
-    const double t = std::tanh(a);
-    const double dt = 1.0 - t * t;
-    const double w = net.w2(k);
-    y += w * t;
-    const double wd = w * dt;
-    const double wd2 = w * (-2.0 * t * dt);
-    for (int i = 0; i < N; ++i) {
-      g[i] += wd * net.w1(k, i);
-      for (int j = 0; j <= i; ++j) h[i * N + j] += wd2 * net.w1(k, i) * net.w1(k, j);
-    }
-  }
-  out.value = net.output_center + net.output_scale * y;
-  out.gradient.setZero();
-  out.hessian.setZero();
-  for (int i = 0; i < N; ++i) {
-    out.gradient(index[i]) = net.output_scale * g[i] * inv_s[i];
-    for (int j = 0; j <= i; ++j) {
-      const double v = net.output_scale * h[i * N + j] * inv_s[i] * inv_s[j];
-      out.hessian(index[i], index[j]) = v;
-      out.hessian(index[j], index[i]) = v;
-    }
-  }
-}
-
 void check_network(const TanhNetwork& net, Eigen::Index inputs, const char* field) {
   validate_network(net, field);
   if (net.inputs() != inputs || net.hidden() < 1)
@@ -107,17 +64,12 @@ MapLapTimeModel::MapLapTimeModel(LapTimeMap map) : map_(std::move(map)) {
 void MapLapTimeModel::evaluate(const MapInput& in, LapPieces& out) const {
   out.nominal_count = 2;
   out.correction_count = corrections_;
-  const std::array<double, 3> x{in.fuel_j, in.battery_delta_j, in.mass_kg};
-  const std::array<int, 3> idx{0, 1, 2};
-  eval_network<3>(map_.n1, x, idx, out.nominal[0]);
-  eval_network<3>(map_.n2, x, idx, out.nominal[1]);
+  out.nominal[0] = nominal_piece(map_.n1, in);  // N1, N2 (58)
+  out.nominal[1] = nominal_piece(map_.n2, in);
   const BatteryCorrection* corr[2] = {&map_.lower, &map_.upper};
   for (int j = 0; j < corrections_; ++j) {
-    const BatteryCorrection& c = *corr[enabled_[j]];
-    PieceEval& p = out.correction[j];
-    eval_network<1>(c.zeta, {in.battery_delta_j}, {1}, p);  // ζ_x(ΔE_b) (61)
-    p.value += c.kappa_s_per_j * in.battery_init_j;         // + κ_x E_b,init (59)-(60)
-    p.gradient(3) = c.kappa_s_per_j;
+    // κ_x E_b,init + ζ_x(ΔE_b) (59)-(61)
+    out.correction[j] = corr[enabled_[j]]->eval(in.battery_delta_j, in.battery_init_j);
   }
 }
 

@@ -69,9 +69,9 @@ RacePlan evaluate_plan(const RaceProblem& p, const std::vector<Allocation>& allo
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(alloc[i].fuel_j) || !std::isfinite(alloc[i].battery_delta_j))
       throw InputError("allocations[" + std::to_string(i) + "]", "not finite");
-    states[i + 1] = {states[i].fuel_used_j + alloc[i].fuel_j,                  // (3)
-                     states[i].battery_j + alloc[i].battery_delta_j,           // (7)
-                     states[i].mass_kg - alloc[i].fuel_j / p.h_lhv_j_per_kg};  // (12)
+    states[i + 1] = {states[i].fuel_used_j + alloc[i].fuel_j,         // (3)
+                     states[i].battery_j + alloc[i].battery_delta_j,  // (7)
+                     mass_after_fuel_kg(states[i].mass_kg, alloc[i].fuel_j, p.h_lhv_j_per_kg)};
   }
   RacePlan plan = race::plan_with_states(p, alloc, states);
   // Constraints the plan breaks (a tolerance of 1 J / 1 mJ for round-off).

@@ -23,6 +23,13 @@ struct RaceLap {
   std::optional<double> fixed_battery_delta_j;
 };
 
+// The car's mass after burning fuel energy fuel_j, eq. (12): m[i+1] = m[i] - ΔE_f[i] / H_lhv.
+// From m[1] = m_car + m_f (13) and the fuel energy used since the start it is the mass of
+// Problem 3's first lap, m[k] = m_car + m_f - E_f,measured / H_lhv.
+inline double mass_after_fuel_kg(double mass_kg, double fuel_j, double h_lhv_j_per_kg) {
+  return mass_kg - fuel_j / h_lhv_j_per_kg;
+}
+
 struct RaceProblem {
   std::vector<RaceLap> laps;  // N >= 1 laps, numbered first_lap, first_lap + 1, ...
   int first_lap = 1;          // 1 for Problem 1, k for Problem 3 (numbering only)
@@ -48,7 +55,7 @@ struct RaceProblem {
   double initial_battery_or_full_j() const { return initial_battery_j.value_or(battery_window_j); }
   // m at the start of the first lap, from (12)-(13).
   double initial_mass_kg() const {
-    return car_mass_kg + fuel_load_kg - initial_fuel_used_j / h_lhv_j_per_kg;
+    return mass_after_fuel_kg(car_mass_kg + fuel_load_kg, initial_fuel_used_j, h_lhv_j_per_kg);
   }
   // The most fuel energy the laps may burn in total: m_f H_lhv minus the reserve, minus E_f[first].
   double fuel_budget_j() const {

@@ -52,7 +52,7 @@ RacePlan drive(const RaceProblem& full, const std::vector<Allocation>& alloc, co
     used[i] = {r.fuel_j, r.battery_delta_j};
     times[i] = r.lap_time_s;
     states[i + 1] = {states[i].fuel_used_j + r.fuel_j, states[i].battery_j + r.battery_delta_j,
-                     states[i].mass_kg - r.fuel_j / full.h_lhv_j_per_kg};
+                     mass_after_fuel_kg(states[i].mass_kg, r.fuel_j, full.h_lhv_j_per_kg)};
   }
   RacePlan plan = race::plan_with_states(full, used, states);
   plan.race_time_s = 0.0;
@@ -142,8 +142,8 @@ SimulationResult simulate_race(const RaceSetup& setup, const SimulationScenario&
     }
     // Drive lap k from the measured state (the plant's energies are the measurement).
     const RaceLap& lap = driven_problem.laps[k - 1];
-    const double mass =
-        setup.car_mass_kg + setup.fuel_load_kg - measured.fuel_used_j / setup.h_lhv_j_per_kg;
+    const double mass = mass_after_fuel_kg(setup.car_mass_kg + setup.fuel_load_kg,
+                                           measured.fuel_used_j, setup.h_lhv_j_per_kg);
     const PlantResult r =
         p(PlantLap{k,
                    lap.kind,

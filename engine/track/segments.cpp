@@ -107,6 +107,7 @@ Track sample_segments(const SegmentDescription& d, double step_m, const std::str
   t.slope_rad = PeriodicPiecewiseLinear(knots, slope, slope, length).cell_means(n);
   t.pit_entry_m = d.pit_entry_m < 0.0 ? -1.0 : d.pit_entry_m;
   t.pit_exit_m = d.pit_exit_m < 0.0 ? -1.0 : d.pit_exit_m;
+  t.race_laps = d.race_laps;
   return t;
 }
 

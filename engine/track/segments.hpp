@@ -49,6 +49,7 @@ struct SegmentDescription {
   DerivationRecord derivation;
   double pit_entry_m = -1.0;  // < 0: none; else 0 <= exit < entry < length
   double pit_exit_m = -1.0;
+  int race_laps = 0;  // the circuit's race laps (Track::race_laps); 0: unknown
   std::vector<Segment> segments;
 
   double length_m() const;
