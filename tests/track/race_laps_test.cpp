@@ -52,7 +52,7 @@ TEST(RaceLaps, ReadWrittenAndCheckedInTrackFiles) {
   const auto d = api::segments_from_json(doc, "t.json");
   EXPECT_EQ(d.race_laps, 120);
   EXPECT_EQ(api::segments_from_json(json::parse(api::to_json_text(d)), "t.json").race_laps, 120);
-  for (const json bad : {json(0), json(12.5), json(201), json("57")}) {
+  for (const json& bad : {json(0), json(12.5), json(201), json("57")}) {
     doc["race_laps"] = bad;
     try {
       api::segments_from_json(doc, "t.json");
