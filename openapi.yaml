@@ -189,7 +189,7 @@ paths:
     get:
       operationId: getDashboard
       tags: [ops]
-      summary: The web dashboard (issue 7; static files)
+      summary: The web dashboard (static files)
       security: []
       responses:
         "200":

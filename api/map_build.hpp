@@ -1,5 +1,5 @@
 #pragma once
-// The map-build use case (issue 4, "Data generation"): run the lap solver over a grid in
+// The map-build use case (paper §V, "Data generation"): run the lap solver over a grid in
 // worker processes and store every point durably as it finishes. Resumable (a restarted build
 // solves only what is not stored), shardable (--shard k/n runs every n-th chain), and the
 // same code path for the CLI and the server's map jobs.

@@ -1,5 +1,5 @@
 #pragma once
-// Map grids (issue 4, paper §V): which lap solves a map build runs. A grid file
+// Map grids (paper §V): which lap solves a map build runs. A grid file
 // (data/grids/NAME.json) gives two data sets, as the paper does:
 //   "nominal": the lap solver without battery path bounds, features ΔE_f, ΔE_b, m;
 //   "battery": with the path bounds (40)-(41), adding E_b,init.

@@ -250,12 +250,11 @@ engine::MapFitOptions read_options(Reader r) {
     Reader br = n.object("branches");
     o.nominal.branches.min_line_points = br.integer("min_line_points");
     o.nominal.branches.neighbours = br.integer("neighbours");
-    // Maps fitted before the far-rising cap fitted every rising point: no "far_rising_cap_s".
+    // A map without "far_rising_cap_s" was fitted on every rising point: cap 0 (none).
     o.nominal.branches.far_rising_cap_s =
         br.has("far_rising_cap_s") ? br.number("far_rising_cap_s") : 0.0;
     br.finish();
-    // Maps fitted before the convexity penalty existed have no "convexity": they were fitted
-    // without it, and say so when read back.
+    // A map without "convexity" was fitted without the penalty, and says so when read back.
     o.nominal.convexity.weight = 0.0;
     if (n.has("convexity")) {
       Reader cv = n.object("convexity");
@@ -272,7 +271,7 @@ engine::MapFitOptions read_options(Reader r) {
     Reader b = r.object("battery");
     o.battery.affected_min_s = b.number("affected_min_s");
     o.battery.affected_rmse_factor = b.number("affected_rmse_factor");
-    // Maps fitted before 2026-12-21 took the RMSE over the whole map.
+    // A map without "affected_rmse_local" took the RMSE over the whole map.
     o.battery.affected_rmse_local =
         b.has("affected_rmse_local") && b.boolean("affected_rmse_local");
     o.battery.affected_weight = b.number("affected_weight");

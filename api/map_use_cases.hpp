@@ -1,5 +1,5 @@
 #pragma once
-// Map use cases after the build (issue 4): fit a build's points into the paper's map and keep it
+// Map use cases after the build: fit a build's points into the paper's map and keep it
 // as an artifact, find a map by its id (the hash of its inputs), show and evaluate it. Both
 // front ends call these.
 //

@@ -3,10 +3,10 @@
 // solve fails past the kink of Fig. 8 - the line's last converged point has dT/dΔE_f > 0 - the
 // points further up the line are stored as "skipped" instead of solved: they lie further out on
 // the rising branch, which converges slowly and at its far end not at all (docs/lap-solver.md,
-// Gaps). In the default map 86 of the 87 points after such a failure failed too, each at the
-// cost of two brake phases' full iteration budget (docs/maps.md, "Building the data").
-// With a far-rising cap (the map fit's BranchOptions::far_rising_cap_s), the line also stops
-// once a converged point right of the line's fastest so far is more than the cap slower than
+// Gaps). In a default-grid build without this rule 86 of the 87 points after such a failure
+// failed too, each at the cost of two brake phases' full iteration budget (docs/maps.md, "Building
+// the data"). With a far-rising cap (the map fit's BranchOptions::far_rising_cap_s), the line also
+// stops once a converged point right of the line's fastest so far is more than the cap slower than
 // it: the fit does not fit such points, it only holds the map above their line's kink + cap, and
 // the points beyond are further up still and the costliest of the line to solve (the regime
 // search, docs/lap-solver.md).

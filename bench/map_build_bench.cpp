@@ -1,4 +1,4 @@
-// Map-build benchmark (docs/benchmarks.md "Map build", issue 4): points per core-second with and
+// Map-build benchmark (docs/benchmarks.md "Map build"): points per core-second with and
 // without warm start on one line of constant (ΔE_b, m) of the default Bahrain grid, solved by the
 // code a `pitwall map build` worker runs (api::handle_worker_task on a lap_chain task, in this
 // process): "warm" is one chain of N fuel values, each solve warm-started from the last

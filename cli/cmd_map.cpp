@@ -1,4 +1,4 @@
-// pitwall map ...: lap-time maps (issue 4). Flag parsing only; the work is in api/map_*.cpp,
+// pitwall map ...: lap-time maps (paper §V). Flag parsing only; the work is in api/map_*.cpp,
 // which the server's map jobs call too.
 #include <unistd.h>
 

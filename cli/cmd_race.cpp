@@ -1,4 +1,4 @@
-// pitwall plan | sweep | mpc step | mpc simulate: race strategy (issue 5). Flag parsing only;
+// pitwall plan | sweep | mpc step | mpc simulate: race strategy (paper §VI). Flag parsing only;
 // the work is in api/race_use_cases.cpp, which the server calls too.
 #include <cmath>
 #include <filesystem>

@@ -1,10 +1,10 @@
-# The Pitwall service with its database on a named volume (issue 6).
+# The Pitwall service with its database on a named volume.
 #
 #   docker compose -f docker/compose.yaml up -d --build
 #   curl -s http://127.0.0.1:8080/readyz
 #   PITWALL_TOKEN=secret docker compose -f docker/compose.yaml up -d    # writes need the token
 #
-# This machine has no Docker engine: the file is kept correct by reading, not by running it.
+# No test runs this file (CI has no Docker engine): keep it in step with docker/Dockerfile.
 # The image is docker/Dockerfile (its CMD: pitwall serve --host 0.0.0.0 --port 8080
 # --db /var/lib/pitwall/pitwall.db); every setting below is an environment variable that
 # `pitwall serve` reads (cli/cmd_serve.cpp), a flag overriding it.

@@ -1,12 +1,10 @@
 #!/usr/bin/env bash
-# Builds and fits the lap-time maps shipped in data/maps/ (issue 4): the Bahrain map of the
+# Builds and fits the lap-time maps shipped in data/maps/: the Bahrain map of the
 # default car and rules on the default grid (2200 points), and its in-lap and out-lap maps on the
 # sparse pit grid (291 points each). Each build solves in worker processes, stores every point
 # in SQLite as it finishes, and resumes where it stopped (Ctrl-C and run again); a map that
-# exists is not rebuilt. About 10 min on 2 cores (2026-12-21, with the rising-branch regime
-# search, 250 iterations per run and the tangent bounds: 6 min 05 s, 1 min 43 s and 2 min 03 s
-# for the points, 10 min 02 s in all with the fits). Arguments go to every `pitwall map build`
-# (e.g. --jobs 4).
+# exists is not rebuilt. About 10 min on 2 cores with the fits (docs/benchmarks.md, "Map
+# build"). Arguments go to every `pitwall map build` (e.g. --jobs 4).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 pitwall="${PITWALL:-$root/build/release/cli/pitwall}"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the dashboard's npm packages (issue 7) exactly as tests/dashboard/package-lock.json
+# Installs the dashboard's npm packages exactly as tests/dashboard/package-lock.json
 # pins them (uPlot, and playwright-core for the end-to-end test, which downloads no browser) and
 # copies the plotting library into server/dashboard/vendor/, where `pitwall serve` serves it:
 # the dashboard loads nothing from a CDN. Debian's chromium, which the end-to-end test drives,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/validation-race.md (issue 5's validation on Bahrain, 57 laps) from the shipped
+# Regenerates docs/validation-race.md (the race validation on Bahrain, 57 laps) from the shipped
 # map: the optimal plan against the heuristic (Fig. 12), the fuel-load curve (Fig. 13) and the MPC
 # against the non-causal optimum (Fig. 14), with the commands that produced each figure. The
 # pit-stop scenario of Fig. 14 needs the in-lap and out-lap maps (scripts/build-default-maps.sh);

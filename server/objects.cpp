@@ -12,7 +12,7 @@ namespace pitwall::server {
 using nlohmann::json;
 
 namespace {
-// Parsed once (a plan's result is ~50 kB: parsing it twice was a third of a cached answer).
+// Parsed once (a plan's result is ~50 kB: parsing it twice costs a third of a cached answer).
 json parse_or_null(const std::string& text) {
   auto doc = json::parse(text, nullptr, false);
   return doc.is_discarded() ? json() : doc;

@@ -36,7 +36,7 @@ bool looks_like_path(const std::string& s) {
 }
 
 // Stored objects' ids are lowercase hex (content hashes, random ids); built-in names never are
-// ("bahrain", "f1-2021"), so those need no database lookup (it was a tenth of a cached plan).
+// ("bahrain", "f1-2021"), so those need no database lookup (which costs a tenth of a cached plan).
 bool could_be_id(const std::string& s) {
   return !s.empty() && s.size() <= 64 &&
          s.find_first_not_of("0123456789abcdef") == std::string::npos;

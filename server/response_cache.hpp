@@ -2,7 +2,7 @@
 // The serialised answers of recently served stored objects (race plans, sweeps), by kind and
 // id, so that a repeated request is answered without reading the object from SQLite, parsing
 // its ~50 kB result, hiding its paths and serialising it again (~2.5 ms of CPU per cached
-// plan before, docs/benchmarks.md "Service"). A hit sends the very bytes the uncached path
+// plan without it, docs/benchmarks.md "Service"). A hit sends the very bytes the uncached path
 // produced for the same record, so answers are byte-identical.
 //
 // Bounded: least recently used entries are dropped beyond max_bytes (bodies larger than an

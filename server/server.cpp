@@ -17,12 +17,8 @@
 #include "server/request_limits.hpp"
 #include "server/request_policy.hpp"
 #include "server/routes.hpp"
-
-// The dashboard (server/static_files.*) is mounted when its files are part of the build.
-#if __has_include("server/static_files.hpp")
+// The dashboard: static files served beside the API (GET /, GET /dashboard/<file>).
 #include "server/static_files.hpp"
-#define PITWALL_HAS_DASHBOARD 1
-#endif
 
 namespace pitwall::server {
 namespace {
@@ -197,10 +193,8 @@ int Server::start() {
   register_batch_routes(http, ctx);
   register_job_routes(http, ctx);
   register_car_fit_routes(http, ctx);
-#ifdef PITWALL_HAS_DASHBOARD
   // $PITWALL_DASHBOARD_DIR, the installed copy (the docker image's) or the source tree's.
   mount_dashboard(http, default_dashboard_dir(), &ctx.routes);
-#endif
 
   // Debian's compiled httplib 0.11.4 listens with a backlog of 5: in a burst of new
   // connections the rest are dropped and their clients retry after 0.2-1 s (p99 350 ms for 32

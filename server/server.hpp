@@ -37,7 +37,7 @@ class Server {
   std::unique_ptr<HttpServer> http_;
   int port_ = -1;
   // httplib 0.11.4's stop() acts only once its listen loop has set is_running(): a stop()
-  // between run() being called and that point was lost and the loop blocked in accept()
+  // between run() being called and that point is lost and the loop blocks in accept()
   // for good (a SIGTERM right after start, or a test that made no request).
   std::mutex run_mutex_;
   bool stop_requested_ = false;  // guarded by run_mutex_

@@ -1,5 +1,5 @@
 #pragma once
-// The database of one map build (issue 4): the build's inputs and one row per grid point,
+// The database of one map build: the build's inputs and one row per grid point,
 // written as each point finishes so that a build killed at any moment (SIGKILL included)
 // resumes without recomputing or losing a stored point. Shards of one build are separate files
 // with the same inputs and are merged into one.

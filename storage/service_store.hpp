@@ -1,8 +1,8 @@
 #pragma once
-// The HTTP service's database (issue 6): one SQLite file (WAL, synchronous=FULL, see
+// The HTTP service's database: one SQLite file (WAL, synchronous=FULL, see
 // storage/database.hpp) holding every stored object (tracks, cars, regulation sets, laps, maps,
-// plans, sweeps, MPC sessions, batches), the laps of MPC sessions, the items of batches and the
-// durable jobs. Every object carries the hash of the inputs it was computed from; (kind,
+// plans, sweeps, MPC sessions, batches, car fits), the laps of MPC sessions, the items of batches
+// and the durable jobs. Every object carries the hash of the inputs it was computed from; (kind,
 // inputs_hash) is unique, so an equal request finds the stored object instead of a new one.
 // Each write is one transaction committed before the call returns: an acknowledged write
 // survives a SIGKILL. One connection, guarded by a mutex (HTTP threads and job threads share it).
@@ -20,7 +20,8 @@ namespace pitwall::storage {
 
 struct ObjectRecord {
   std::string id;
-  std::string kind;  // track | car | regulations | lap | map | plan | sweep | mpc_session | batch
+  // track | car | regulations | lap | map | plan | sweep | mpc_session | batch | car_fit
+  std::string kind;
   std::string inputs_hash;
   std::string status = "ready";  // ready | pending (a map being built, a plan being evaluated)
   std::string request_json = "{}";
@@ -31,7 +32,7 @@ struct ObjectRecord {
 
 struct JobRecord {
   std::string id;
-  std::string kind;              // map_build | post_evaluation | batch
+  std::string kind;              // map_build | post_evaluation | batch | car_fit
   std::string state = "queued";  // queued | running | succeeded | failed | cancelled
   double progress_pct = 0.0;
   std::int64_t done = 0;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Load benchmark of `pitwall serve` with wrk (Debian package `wrk`), over loopback (issue 6,
-# docs/benchmarks.md "Service"). Measures requests/s and latency percentiles of
+# Load benchmark of `pitwall serve` with wrk (Debian package `wrk`), over loopback
+# (docs/benchmarks.md "Service"). Measures requests/s and latency percentiles of
 #   GET  /healthz                      (the HTTP stack alone)
 #   GET  /v1/tracks                    (a catalog read)
 #   POST /v1/plans, the same body      (the cached path: hash the request, answer the stored
@@ -19,7 +19,7 @@
 # --workers N (own server's solver workers, default 2), --threads N (wrk threads, default 2),
 # --token T (bearer token for the POSTs).
 # A server started here gets a fresh database and synthetic lap-time maps (the plans need a map;
-# a real one takes hours to build), the same ones the API conformance test uses; with --url the
+# building a real one takes minutes), the same ones the API conformance test uses; with --url the
 # server must already have a Bahrain map for f1-2021 / f1-2014-2021 (e.g. `pitwall map build`).
 # Output: one line per run, then a Markdown table for docs/benchmarks.md.
 set -euo pipefail

@@ -17,7 +17,7 @@ using Clock = std::chrono::steady_clock;
 // The physical value of a parameter at x, and its slope dp/dx. The bounds enter through a
 // smooth clamp, p = lo + (z + sqrt(z^2 + eps^2)) / 2 below and likewise above, not as bounds of
 // the optimiser: Ceres projects a step that crosses a bound onto it, and the projected step's
-// real cost change no longer matches the model's, so steps that raise the cost were accepted.
+// real cost change no longer matches the model's, so steps that raise the cost would be accepted.
 // eps is a hundredth of the scale: away from a bound, p = p_start + scale x to within eps^2/z.
 struct Mapped {
   double value, slope;

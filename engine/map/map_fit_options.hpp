@@ -63,16 +63,16 @@ struct BatteryFitOptions {
   // has no plateau, when its residual over T_nom exceeds
   // max(affected_min_s, affected_rmse_factor * training RMSE of T_nom).
   // 5 ms: against a plateau the effect is exact to the solver's tolerance (~1e-5 s). With 20 ms
-  // (maps before 2026-12-21) the correction ignored bounds that cost 15-25 ms a lap, and the
-  // race plan kept the battery where they do: on the default Bahrain map its laps re-solved
-  // 1.0 s slower over 57 laps than the map said, and 0.11 s slower than the heuristic's; with
-  // 5 ms (the shipped map) 0.74 s, and 0.41 s faster than the heuristic (docs/maps.md).
+  // the correction ignores bounds that cost 15-25 ms a lap, and the race plan keeps the battery
+  // where they do: on the default Bahrain map its laps re-solve 1.0 s slower over 57 laps than
+  // the map says, and 0.11 s slower than the heuristic's; with 5 ms (the shipped map) 0.74 s,
+  // and 0.41 s faster than the heuristic (docs/maps.md).
   double affected_min_s = 0.005;
   double affected_rmse_factor = 3.0;
   // The training RMSE of T_nom in that rule is taken near the battery points (nominal points at
   // their ΔE_f, widened to the next nominal ΔE_f each side), not over the whole map, whose
   // rising branch fits 3-6 times worse (map_fit.cpp). false: over all nominal training points
-  // (maps fitted before 2026-12-21).
+  // (what a stored map without this field was fitted with).
   bool affected_rmse_local = true;
   // Weighted squared-hinge loss for (κ_x, ζ_x) (see battery_fit.hpp): affected points count
   // affected_weight when the correction overestimates them and affected_weight *

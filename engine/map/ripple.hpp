@@ -22,9 +22,9 @@ struct RippleCheckOptions {
   int samples = 401;  // per line, equally spaced over the window
   // Shallower minima are below the map's accuracy (a validation RMSE of about 0.03 s), not
   // ripples worth another initialisation: forcing a fit free of them can cost accuracy where races
-  // live. The default car's Bahrain map, fitted again until its two 2.9 ms minima were gone
-  // (32 initialisations), put the kink of Fig. 8 0.1-0.2 s wrong at high masses, and its race
-  // plan re-solved lap by lap lost 1.9 s to the heuristic; the first fit's plan gains 0.8 s.
+  // live. Fitting the default car's Bahrain map again until its two 2.9 ms minima are gone
+  // (32 initialisations) puts the kink of Fig. 8 0.1-0.2 s wrong at high masses, and its race
+  // plan re-solved lap by lap loses 1.9 s to the heuristic; the first fit's plan gains 0.8 s.
   double depth_tolerance_s = 5e-3;
   std::size_t min_line_points = 3;  // data points a line needs to be checked
   // A fit minimum within this many data spacings of a local minimum of the data is the data's
