@@ -1,6 +1,6 @@
 #pragma once
-// The "lap" use case: one flying lap of a track with a car under a regulation set (pitwall lap,
-// and later the server's lap endpoint). Two methods:
+// The "lap" use case: one flying lap of a track with a car under a regulation set (pitwall lap
+// and the server's lap endpoint). Two methods:
 //   nlp (default): the minimum-lap-time problem (Duhr et al. 2023, Problem 2, engine/lap) at the
 //        lap's fuel allocation Delta E_f, battery allocation Delta E_b, mass m and initial battery
 //        energy E_b,init; each omitted parameter takes its nominal value (nominal_lap below).

@@ -1,6 +1,6 @@
 #pragma once
 // The race strategy use cases, called by `pitwall plan | sweep | mpc step |
-// mpc simulate` and later by the server: typed requests, their JSON request bodies (strict:
+// mpc simulate` and by the server: typed requests, their JSON request bodies (strict:
 // unknown fields, wrong types and values out of range are InputErrors naming the field), and
 // functions returning an api::Report. The computation is engine/race (docs/race.md); maps,
 // car and rules come from api/race_setup.hpp; post-evaluation from api/post_evaluation.hpp.

@@ -1,4 +1,4 @@
-# server/: the HTTP service (issue 6) over Debian's cpp-httplib 0.11.4 (a compiled library:
+# server/: the HTTP service over Debian's cpp-httplib 0.11.4 (a compiled library:
 # its pkg-config flags must match how it was built). No solver runs in this library's threads:
 # every use case goes to `pitwall worker` processes through the compute queue.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
