@@ -1,10 +1,11 @@
 #pragma once
-// The lap NLP's constraint families (in the spirit of ifopt's ConstraintSet): each family is one
-// descriptor - its name, whether it has a row per interval or one per lap, when a problem has
-// it, the bounds of its rows and what its violation means to a person - and the pieces of
-// lap_pieces.hpp that add to its rows name it (Piece::kFamily). The row layout, the warm-start
-// key and the remap of multipliers between layouts, the row bounds and the diagnostics are all
-// generated from this table (lap_nlp.cpp, lap_setup.cpp, lap_postprocess.cpp).
+// The lap NLP's constraint families (engine/model/row_families.hpp, the mechanism the race NLP
+// shares): each family is one descriptor - its name, whether it has a row per interval (a block)
+// or one per lap (per problem), when a problem has it, the bounds of its rows and what its
+// violation means to a person - and the pieces of lap_pieces.hpp that add to its rows name it
+// (Piece::kFamily). The row layout, the warm-start key and the remap of multipliers between
+// layouts, the row bounds and the diagnostics are all generated from this table (lap_nlp.cpp,
+// lap_setup.cpp, lap_postprocess.cpp).
 //
 // Adding a constraint (docs/lap-solver.md, "Adding a constraint"): a Family value here, its
 // descriptor in lap_families.cpp, and its piece in lap_pieces.hpp (appended to LapPieceList).
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "engine/lap/lap_problem.hpp"
+#include "engine/model/row_families.hpp"
 
 namespace pitwall::engine::lap {
 
@@ -42,8 +44,6 @@ constexpr int index_of(Family f) {
   return static_cast<int>(f);
 }
 
-enum class Extent { kPerInterval, kPerLap };
-
 // Which families a problem has, and whether the battery energy is a node state E_b (the
 // variant battery_path_bounds), which adds a variable per node.
 struct LayoutRows {
@@ -58,10 +58,6 @@ enum BrakeRegime : signed char {
   kRegimeFree = 0,        // friction brakes free, (55) not imposed (phase 1)
   kRegimeBraking = 1,     // (55) imposed as a row; the car decelerates at least as in coasting
   kRegimeNotBraking = 2,  // no friction braking, B = 0
-};
-
-struct RowBounds {
-  double lo, hi;
 };
 
 // The power limits of a problem's effective car under its rules (lap_setup.cpp).
@@ -80,18 +76,12 @@ struct FamilyContext {
   int nodes = 0;
 };
 
-struct FamilyDescriptor {
-  Family family;
-  std::string_view name;         // identifier, e.g. in diagnostics: "fuel_power"
-  std::string_view description;  // for a person: "fuel power limit (27)"
-  Extent extent;
-  bool (*present)(const FamilyContext&);
-  // Bounds of the family's row of `interval` (per lap: interval is -1).
-  RowBounds (*bounds)(const FamilyContext&, int interval);
-};
+// Blocks are intervals: a per-block family has one row per interval, a per-problem family one
+// row per lap (rows: one). Bounds get the interval (per lap: -1) and k = 0.
+using FamilyDescriptor = RowFamily<Family, FamilyContext>;
 
 // The table, indexed by Family.
-const std::array<FamilyDescriptor, kFamilyCount>& family_descriptors();
+const RowFamilyTable<Family, FamilyContext>& family_descriptors();
 inline const FamilyDescriptor& descriptor(Family f) {
   return family_descriptors()[index_of(f)];
 }

@@ -87,43 +87,26 @@ void add_psd_part(const double* h, double w, const int* dest, double* values) {
 }  // namespace
 
 std::size_t NlpLayout::key() const {
-  std::size_t h = std::hash<int>{}(nodes);
+  std::size_t h = families.key();
   auto mix = [&](int p) { h = h * 1000003u ^ std::hash<int>{}(p); };
+  mix(nodes);
   mix(vars_per_node);
   mix(battery_states ? 1 : 0);
-  for (int o : offset) mix(o);
-  mix(rows_per_interval);
   mix(n);
-  mix(m);
   return h;
-}
-
-Family NlpLayout::family_of_row(int r, int* interval) const {
-  const int block_rows = nodes * rows_per_interval;
-  const int o = r < block_rows ? r % rows_per_interval : r;
-  *interval = r < block_rows ? r / rows_per_interval : -1;
-  for (int f = 0; f < kFamilyCount; ++f) {
-    const bool per_lap = family_descriptors()[f].extent == Extent::kPerLap;
-    if (offset[f] == o && per_lap == (r >= block_rows)) return static_cast<Family>(f);
-  }
-  return Family::kCount;
 }
 
 NlpLayout make_layout(int nodes, const LayoutRows& rows) {
   NlpLayout l;
+  RowLayout<Family>::Extents extent{};
+  for (const FamilyDescriptor& d : family_descriptors()) extent[index_of(d.family)] = d.extent;
+  l.families = RowLayout<Family>(nodes, rows.has, extent, [](Family, int) { return 1; });
   l.nodes = nodes;
   l.battery_states = rows.battery_states;
   l.vars_per_node = rows.battery_states ? 7 : 6;
-  l.offset.fill(-1);
-  int next = 0;
-  for (const FamilyDescriptor& d : family_descriptors())
-    if (d.extent == Extent::kPerInterval && rows[d.family]) l.offset[index_of(d.family)] = next++;
-  l.rows_per_interval = next;
-  int row = nodes * l.rows_per_interval;
-  for (const FamilyDescriptor& d : family_descriptors())
-    if (d.extent == Extent::kPerLap && rows[d.family]) l.offset[index_of(d.family)] = row++;
+  l.rows_per_interval = nodes > 0 ? l.families.block_end(0) - l.families.block_begin(0) : 0;
   l.n = nodes * l.vars_per_node;
-  l.m = row;
+  l.m = l.families.rows();
   return l;
 }
 
@@ -131,11 +114,8 @@ std::vector<double> remap_row_values(const std::vector<double>& values, const Nl
                                      const NlpLayout& to) {
   std::vector<double> out(static_cast<std::size_t>(to.m), 0.0);
   if (from.nodes != to.nodes || values.size() != static_cast<std::size_t>(from.m)) return out;
-  for (const FamilyDescriptor& d : family_descriptors()) {
-    if (!from.has(d.family) || !to.has(d.family)) continue;
-    const int count = d.extent == Extent::kPerInterval ? to.nodes : 1;
-    for (int i = 0; i < count; ++i) out[to.row(d.family, i)] = values[from.row(d.family, i)];
-  }
+  to.families.remap_from(from.families, values.data(), out.data(),
+                         [](Family, int, int, int) { return 0.0; });
   return out;
 }
 

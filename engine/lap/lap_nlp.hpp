@@ -18,28 +18,26 @@ namespace pitwall::engine::lap {
 // the periodic wrap and the lap sums.
 enum Slot : int { kSlotY, kSlotFa, kSlotFw, kSlotFkp, kSlotFkm, kSlotFb, kSlotEb };
 
-// Variables and rows, generated from the families a problem has (lap_families.hpp): each
+// Variables and rows, the rows generated from the families a problem has (lap_families.hpp) by
+// the shared row layout (engine/model/row_families.hpp) with the intervals as its blocks: each
 // per-interval family takes one row of every interval's block, in Family order; each per-lap
 // family one row after the blocks.
 struct NlpLayout {
+  RowLayout<Family> families;
   int nodes = 0;
   int vars_per_node = 6;  // 7 with battery states E_b (variant battery_path_bounds)
   bool battery_states = false;
-  // Per-interval family: its row within an interval's block; per-lap family: its row; -1 absent.
-  std::array<int, kFamilyCount> offset{};
   int rows_per_interval = 0;
   int n = 0, m = 0;
 
-  bool has(Family f) const { return offset[index_of(f)] >= 0; }
+  bool has(Family f) const { return families.has(f); }
   // The row of family f for `interval` (a per-lap family's one row whatever the interval); -1
   // when the layout does not have f.
-  int row(Family f, int interval = 0) const {
-    const int o = offset[index_of(f)];
-    if (o < 0 || descriptor(f).extent == Extent::kPerLap) return o;
-    return interval * rows_per_interval + o;
-  }
+  int row(Family f, int interval = 0) const { return families.row(f, interval); }
   // The family of `row`, and its interval (-1 for a lap row).
-  Family family_of_row(int row, int* interval) const;
+  Family family_of_row(int row, int* interval) const {
+    return families.family_of_row(row, interval);
+  }
 
   int var(int node, int slot) const { return node * vars_per_node + slot; }
   // Global variable of interval i's local variable (lap_pieces.hpp, Local); -1 for a local the
@@ -52,16 +50,17 @@ struct NlpLayout {
     if (local == kEb1) return interval + 1 < nodes ? var(interval + 1, kSlotEb) : -1;
     return var(interval, local - 1);
   }
-  // A number that changes whenever the layout does (warm starts must match it): a hash of every
-  // family's offset and the sizes.
+  // A number that changes whenever the layout does (warm starts must match it): the row
+  // layout's key mixed with the variables' layout.
   std::size_t key() const;
 };
 
 NlpLayout make_layout(int nodes, const LayoutRows& rows);
 
 // Multipliers of `from`'s rows carried to `to`'s (same nodes and variables): the rows of the
-// families both have keep their values, the rows of families only `to` has start at 0. For warm
-// starts between the brake phases, whose layouts differ by the (55) rows.
+// families both have keep their values, the rows of families only `to` has start at 0
+// (RowLayout::remap_from). For warm starts between the brake phases, whose layouts differ by
+// the (55) rows.
 std::vector<double> remap_row_values(const std::vector<double>& values, const NlpLayout& from,
                                      const NlpLayout& to);
 

@@ -160,16 +160,8 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
   // Row bounds, family by family (lap_families.cpp).
   s.g_l.assign(l.m, 0.0);
   s.g_u.assign(l.m, 0.0);
-  const FamilyContext fc = family_context(p, limits, regime, sc);
-  for (const FamilyDescriptor& f : family_descriptors()) {
-    if (!l.has(f.family)) continue;
-    const bool per_lap = f.extent == Extent::kPerLap;
-    for (int i = 0; i < (per_lap ? 1 : n); ++i) {
-      const RowBounds b = f.bounds(fc, per_lap ? -1 : i);
-      s.g_l[l.row(f.family, i)] = b.lo;
-      s.g_u[l.row(f.family, i)] = b.hi;
-    }
-  }
+  fill_row_bounds(family_descriptors(), family_context(p, limits, regime, sc), l.families,
+                  s.g_l.data(), s.g_u.data());
   return s;
 }
 

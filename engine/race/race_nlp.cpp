@@ -36,23 +36,17 @@ NlpSetup build_nlp_setup(const RaceProblem& p) {
   s.mass_per_mj = kMJ / p.h_lhv_j_per_kg;
   s.x_l.assign(s.n, -kInf);
   s.x_u.assign(s.n, kInf);
-  int row = 0;
-  for (const RaceLap& lap : p.laps) {
-    s.models.push_back(lap.model.get());
-    s.row_offset.push_back(row);
-    s.nominal_rows.push_back(lap.model->nominal_pieces());
-    s.correction_rows.push_back(lap.model->correction_pieces());
-    const int pieces = s.nominal_rows.back() + s.correction_rows.back();
-    row += 3 + pieces;
-    s.nnz_jac += 9 + 5 * pieces;
+  s.layout = make_race_layout(p);
+  for (int i = 0; i < n_laps; ++i) {
+    s.models.push_back(p.laps[i].model.get());
+    // A balance row has 3 nonzeros, an epigraph row 5 (its T and the four map inputs).
+    s.nnz_jac += 9 + 5 * (s.nominal_rows(i) + s.correction_rows(i));
     s.nnz_hess += 10;
   }
-  s.m = row;
+  s.m = s.layout.rows();
   s.g_l.assign(s.m, 0.0);
   s.g_u.assign(s.m, 0.0);
-  for (int i = 0; i < n_laps; ++i)
-    for (int j = 3; j < 3 + s.nominal_rows[i] + s.correction_rows[i]; ++j)
-      s.g_u[s.row_offset[i] + j] = kInf;
+  fill_row_bounds(family_descriptors(), FamilyContext{&p}, s.layout, s.g_l.data(), s.g_u.data());
 
   // Bounds.
   for (int i = 0; i < n_laps; ++i) {
@@ -61,7 +55,7 @@ NlpSetup build_nlp_setup(const RaceProblem& p) {
     set_bounds(s, s.lap_var(i, kBatteryDelta), b.battery_delta_j.lo / kMJ,
                b.battery_delta_j.hi / kMJ);
     // ΔT_b >= 0 (64); without correction pieces ΔT_b = max{0} = 0.
-    set_bounds(s, s.lap_var(i, kCorrection), 0.0, s.correction_rows[i] > 0 ? kInf : 0.0);
+    set_bounds(s, s.lap_var(i, kCorrection), 0.0, s.correction_rows(i) > 0 ? kInf : 0.0);
     set_bounds(s, s.lap_var(i, kBattery), b.battery_j.lo / kMJ, b.battery_j.hi / kMJ);  // (10)-(11)
     set_bounds(s, s.lap_var(i, kMass), b.mass_kg.lo, b.mass_kg.hi);
   }
@@ -109,7 +103,7 @@ NlpSetup build_nlp_setup(const RaceProblem& p) {
     LapPieces pc;
     s.models[i]->evaluate(input_at(s, s.x0.data(), i), pc);
     s.x0[s.lap_var(i, kNominal)] = pc.nominal_s();
-    s.x0[s.lap_var(i, kCorrection)] = s.correction_rows[i] > 0 ? pc.correction_s() : 0.0;
+    s.x0[s.lap_var(i, kCorrection)] = s.correction_rows(i) > 0 ? pc.correction_s() : 0.0;
     ef += s.x0[f];
     eb += s.x0[b];
     m -= s.x0[f] * s.mass_per_mj;
@@ -121,6 +115,54 @@ NlpSetup build_nlp_setup(const RaceProblem& p) {
 }
 
 namespace {
+
+// The warm start's row multipliers carried to this problem's layout family by family: its laps
+// are the blocks of a layout of its own. Rows without a counterpart, and the epigraph rows of a
+// lap whose map has other pieces than the warm start's (e.g. a pit stop was announced), start
+// from T_nom's unit price shared by the nominal rows (stationarity in T_nom: sum λ = -1) and
+// ΔT_b's price 0; the balances' multipliers carry over.
+void remap_warm_multipliers(NlpSetup& s, const RaceWarmStart& w) {
+  auto epigraph = [](Family f) {
+    return f == Family::kNominalEpigraph || f == Family::kCorrectionEpigraph;
+  };
+  auto start = [](Family f, int, int, int rows) {
+    return f == Family::kNominalEpigraph ? -1.0 / rows : 0.0;
+  };
+  // A lap's multipliers count only if they are as many as its family_rows say.
+  auto consistent = [&](int lap) {
+    int rows = 0;
+    for (int n : w.laps[lap].family_rows) rows += n;
+    return static_cast<std::size_t>(rows) == w.laps[lap].lambda.size();
+  };
+  std::vector<double> values;
+  for (int i = 0; i < s.laps; ++i)
+    if (consistent(i))
+      values.insert(values.end(), w.laps[i].lambda.begin(), w.laps[i].lambda.end());
+  RaceLayout::Flags present{};
+  RaceLayout::Extents extent{};
+  for (const FamilyDescriptor& d : family_descriptors()) {
+    present[static_cast<int>(d.family)] = true;
+    extent[static_cast<int>(d.family)] = d.extent;
+  }
+  const RaceLayout from(s.laps, present, extent, [&](Family f, int lap) {
+    return consistent(lap) ? w.laps[lap].family_rows[static_cast<int>(f)] : 0;
+  });
+  s.layout.remap_from(from, values.data(), s.lambda0.data(), start);
+  for (int i = 0; i < s.laps; ++i) {
+    bool same_map = true;
+    for (int f = 0; f < kFamilyCount; ++f)
+      same_map = same_map &&
+                 from.count(static_cast<Family>(f), i) == s.layout.count(static_cast<Family>(f), i);
+    if (same_map) continue;
+    for (int f = 0; f < kFamilyCount; ++f) {
+      const Family family = static_cast<Family>(f);
+      if (!epigraph(family)) continue;
+      const int rows = s.layout.count(family, i);
+      for (int k = 0; k < rows; ++k)
+        s.lambda0[s.layout.row(family, i, k)] = start(family, i, k, rows);
+    }
+  }
+}
 
 void rebalance_warm_start(NlpSetup& s, const RaceWarmStart& w) {
   constexpr double kActive = 1e-8;  // multiplier above which a bound counts as active
@@ -175,19 +217,8 @@ bool apply_warm_start(NlpSetup& s, const RaceWarmStart& w) {
       s.z_l0[k] = w.laps[i].z_l[v];
       s.z_u0[k] = w.laps[i].z_u[v];
     }
-    const int rows = 3 + s.nominal_rows[i] + s.correction_rows[i];
-    if (w.laps[i].lambda.size() == static_cast<std::size_t>(rows)) {
-      std::copy(w.laps[i].lambda.begin(), w.laps[i].lambda.end(),
-                s.lambda0.begin() + s.row_offset[i]);
-    } else {
-      // The lap's map changed (e.g. a pit stop was announced): the dynamics' multipliers carry
-      // over, the epigraph rows share T_nom's unit price (stationarity in T_nom: sum λ = -1).
-      std::copy_n(w.laps[i].lambda.begin(), std::min<std::size_t>(3, w.laps[i].lambda.size()),
-                  s.lambda0.begin() + s.row_offset[i]);
-      for (int j = 0; j < s.nominal_rows[i]; ++j)
-        s.lambda0[s.row_offset[i] + 3 + j] = -1.0 / s.nominal_rows[i];
-    }
   }
+  remap_warm_multipliers(s, w);
   for (int v = 0; v < RaceWarmStart::kEndVariables; ++v) {
     const int k = s.end_var(v);
     s.x0[k] = std::clamp(w.x_end[v], s.x_l[k], s.x_u[k]);
@@ -219,7 +250,7 @@ bool apply_warm_start(NlpSetup& s, const RaceWarmStart& w) {
     s.models[i]->evaluate(input_at(s, s.x0.data(), i), pc);
     double& t_nom = s.x0[s.lap_var(i, kNominal)];
     t_nom = std::max(t_nom, pc.nominal_s());
-    if (s.correction_rows[i] > 0) {
+    if (s.correction_rows(i) > 0) {
       double& t_corr = s.x0[s.lap_var(i, kCorrection)];
       t_corr = std::max(t_corr, pc.correction_s());
     }
@@ -290,18 +321,22 @@ bool RaceNlp::objective_gradient(const double*, bool, double* grad) {
 bool RaceNlp::constraints(const double* x, bool new_x, double* g) {
   update(x, new_x);
   for (int i = 0; i < s_.laps; ++i) {
-    const int r = s_.row_offset[i];
-    g[r] = x[next_state(s_, i, kFuelUsed, kEndFuelUsed)] - x[s_.lap_var(i, kFuelUsed)] -
-           x[s_.lap_var(i, kFuel)];
-    g[r + 1] = x[next_state(s_, i, kBattery, kEndBattery)] - x[s_.lap_var(i, kBattery)] -
-               x[s_.lap_var(i, kBatteryDelta)];
-    g[r + 2] = x[next_state(s_, i, kMass, kEndMass)] - x[s_.lap_var(i, kMass)] +
-               x[s_.lap_var(i, kFuel)] * s_.mass_per_mj;
+    const RaceLayout& l = s_.layout;
+    g[l.row(Family::kFuelBalance, i)] = x[next_state(s_, i, kFuelUsed, kEndFuelUsed)] -
+                                        x[s_.lap_var(i, kFuelUsed)] - x[s_.lap_var(i, kFuel)];
+    g[l.row(Family::kBatteryBalance, i)] = x[next_state(s_, i, kBattery, kEndBattery)] -
+                                           x[s_.lap_var(i, kBattery)] -
+                                           x[s_.lap_var(i, kBatteryDelta)];
+    g[l.row(Family::kMassBalance, i)] = x[next_state(s_, i, kMass, kEndMass)] -
+                                        x[s_.lap_var(i, kMass)] +
+                                        x[s_.lap_var(i, kFuel)] * s_.mass_per_mj;
     const LapPieces& pc = pieces_[i];
-    for (int j = 0; j < s_.nominal_rows[i]; ++j)
-      g[r + 3 + j] = x[s_.lap_var(i, kNominal)] - pc.nominal[j].value;
-    for (int j = 0; j < s_.correction_rows[i]; ++j)
-      g[r + 3 + s_.nominal_rows[i] + j] = x[s_.lap_var(i, kCorrection)] - pc.correction[j].value;
+    const int nominal = l.row(Family::kNominalEpigraph, i);
+    const int correction = l.row(Family::kCorrectionEpigraph, i);
+    for (int j = 0; j < s_.nominal_rows(i); ++j)
+      g[nominal + j] = x[s_.lap_var(i, kNominal)] - pc.nominal[j].value;
+    for (int j = 0; j < s_.correction_rows(i); ++j)
+      g[correction + j] = x[s_.lap_var(i, kCorrection)] - pc.correction[j].value;
   }
   return true;
 }
@@ -309,8 +344,9 @@ bool RaceNlp::constraints(const double* x, bool new_x, double* g) {
 void RaceNlp::jacobian_structure(int* iRow, int* jCol) {
   int k = 0;
   for (int i = 0; i < s_.laps; ++i) {
-    const int r = s_.row_offset[i];
-    const int rows[3] = {r, r + 1, r + 2};
+    const RaceLayout& l = s_.layout;
+    const int rows[3] = {l.row(Family::kFuelBalance, i), l.row(Family::kBatteryBalance, i),
+                         l.row(Family::kMassBalance, i)};
     const int cols[3][3] = {
         {next_state(s_, i, kFuelUsed, kEndFuelUsed), s_.lap_var(i, kFuelUsed),
          s_.lap_var(i, kFuel)},
@@ -322,11 +358,13 @@ void RaceNlp::jacobian_structure(int* iRow, int* jCol) {
         iRow[k] = rows[d];
         jCol[k++] = cols[d][c];
       }
-    const int pieces = s_.nominal_rows[i] + s_.correction_rows[i];
+    // The epigraph rows, nominal (63) then correction (64): each its T and the map inputs.
+    const int nominal = s_.nominal_rows(i), pieces = nominal + s_.correction_rows(i);
     for (int j = 0; j < pieces; ++j) {
-      const int rr = r + 3 + j;
+      const int rr = j < nominal ? l.row(Family::kNominalEpigraph, i, j)
+                                 : l.row(Family::kCorrectionEpigraph, i, j - nominal);
       iRow[k] = rr;
-      jCol[k++] = s_.lap_var(i, j < s_.nominal_rows[i] ? kNominal : kCorrection);
+      jCol[k++] = s_.lap_var(i, j < nominal ? kNominal : kCorrection);
       for (int in = 0; in < 4; ++in) {
         iRow[k] = rr;
         jCol[k++] = s_.input_var(i, in);
@@ -342,10 +380,9 @@ bool RaceNlp::jacobian_values(const double* x, bool new_x, double* values) {
     const double dyn[9] = {1.0, -1.0, -1.0, 1.0, -1.0, -1.0, 1.0, -1.0, s_.mass_per_mj};
     for (double v : dyn) values[k++] = v;
     const LapPieces& pc = pieces_[i];
-    const int pieces = s_.nominal_rows[i] + s_.correction_rows[i];
+    const int nominal = s_.nominal_rows(i), pieces = nominal + s_.correction_rows(i);
     for (int j = 0; j < pieces; ++j) {
-      const PieceEval& e =
-          j < s_.nominal_rows[i] ? pc.nominal[j] : pc.correction[j - s_.nominal_rows[i]];
+      const PieceEval& e = j < nominal ? pc.nominal[j] : pc.correction[j - nominal];
       values[k++] = 1.0;
       for (int in = 0; in < 4; ++in) values[k++] = -e.gradient(in) * kInputScale[in];
     }
@@ -371,11 +408,12 @@ bool RaceNlp::hessian_values(const double* x, bool new_x, double, const double* 
   update(x, new_x);
   for (int i = 0; i < s_.laps; ++i) {
     const LapPieces& pc = pieces_[i];
-    const int r = s_.row_offset[i] + 3;
+    const int nominal = s_.layout.row(Family::kNominalEpigraph, i);
+    const int correction = s_.layout.row(Family::kCorrectionEpigraph, i);
     Eigen::Matrix4d h = Eigen::Matrix4d::Zero();
-    for (int j = 0; j < s_.nominal_rows[i]; ++j) h -= lambda[r + j] * pc.nominal[j].hessian;
-    for (int j = 0; j < s_.correction_rows[i]; ++j)
-      h -= lambda[r + s_.nominal_rows[i] + j] * pc.correction[j].hessian;
+    for (int j = 0; j < s_.nominal_rows(i); ++j) h -= lambda[nominal + j] * pc.nominal[j].hessian;
+    for (int j = 0; j < s_.correction_rows(i); ++j)
+      h -= lambda[correction + j] * pc.correction[j].hessian;
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b <= a; ++b) values[k++] = h(a, b) * kInputScale[a] * kInputScale[b];
   }

@@ -5,7 +5,7 @@
 // Variables, per lap i (block of 7 at 7i):  ΔE_f, ΔE_b, T_nom, ΔT_b, E_f[i], E_b[i], m[i]
 //            after the last lap (at 7N):      E_f[N+1], E_b[N+1], m[N+1]
 // Objective (1): sum_i T_nom[i] + ΔT_b[i]   (= sum T_lap by (57); (65) is tight at the optimum)
-// Constraints, per lap i:
+// Constraints, per lap i, in the order of their families (race_families.hpp), a block per lap:
 //   E_f[i+1] - E_f[i] - ΔE_f[i] = 0                 (3)
 //   E_b[i+1] - E_b[i] - ΔE_b[i] = 0                 (7)
 //   m[i+1] - m[i] + ΔE_f[i] / H_lhv = 0             (12)
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/model/smooth_nlp.hpp"
+#include "engine/race/race_families.hpp"
 #include "engine/race/race_problem.hpp"
 #include "engine/race/race_solution.hpp"
 
@@ -32,8 +33,7 @@ struct NlpSetup {
   int n = 0;
   int m = 0;
   std::vector<const LapTimeModel*> models;
-  std::vector<int> row_offset;  // first constraint row of each lap
-  std::vector<int> nominal_rows, correction_rows;
+  RaceLayout layout;         // the rows, family by family, a block per lap (race_families.hpp)
   double mass_per_mj = 0.0;  // 1 MJ / H_lhv in kg
   std::vector<double> x_l, x_u, g_l, g_u;
   std::vector<double> x0, z_l0, z_u0, lambda0;
@@ -43,6 +43,8 @@ struct NlpSetup {
 
   int lap_var(int lap, int var) const { return 7 * lap + var; }
   int end_var(int var) const { return 7 * laps + var; }
+  int nominal_rows(int lap) const { return layout.count(Family::kNominalEpigraph, lap); }
+  int correction_rows(int lap) const { return layout.count(Family::kCorrectionEpigraph, lap); }
   // Index of the variable holding map input k (MapInput order) of lap i.
   int input_var(int lap, int k) const {
     static constexpr int kVar[4] = {kFuel, kBatteryDelta, kMass, kBattery};
@@ -53,8 +55,9 @@ struct NlpSetup {
 // Builds the layout, bounds and a cold initial point for a validated, feasible problem.
 NlpSetup build_nlp_setup(const RaceProblem& problem);
 // Replaces the start by a warm start; false when its lap count does not fit (then unchanged).
-// Laps whose map has other pieces than the warm start's keep its primal values and get default
-// epigraph multipliers.
+// The row multipliers are carried family by family (RowLayout::remap_from); laps whose map has
+// other pieces than the warm start's keep its primal values and balance multipliers and get
+// default epigraph multipliers.
 bool apply_warm_start(NlpSetup& setup, const RaceWarmStart& warm);
 
 class RaceNlp : public SmoothNlp {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/race/race_families.hpp"
 #include "engine/race/race_problem.hpp"
 
 namespace pitwall::engine {
@@ -56,7 +57,10 @@ struct RaceWarmStart {
   static constexpr int kEndVariables = 3;  // E_f, E_b, m after the last lap
   struct Lap {
     std::array<double, kLapVariables> x{}, z_l{}, z_u{};
-    std::vector<double> lambda;  // 3 dynamics (3), (7), (12), then the epigraph rows (63)-(64)
+    // The lap's row multipliers family by family (race_families.hpp): the balances (3), (7),
+    // (12), then the epigraph rows (63)-(64); family_rows: how many rows each family had.
+    std::vector<double> lambda;
+    std::array<int, race::kFamilyCount> family_rows{};
   };
   std::vector<Lap> laps;
   std::array<double, kEndVariables> x_end{}, z_l_end{}, z_u_end{};

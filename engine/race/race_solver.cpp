@@ -123,9 +123,10 @@ RaceWarmStart warm_from(const race::RaceNlp& nlp, const NlpResult& r) {
       w.laps[i].z_l[v] = r.z_l[k];
       w.laps[i].z_u[v] = r.z_u[k];
     }
-    const int rows = 3 + s.nominal_rows[i] + s.correction_rows[i];
-    w.laps[i].lambda.assign(r.lambda.begin() + s.row_offset[i],
-                            r.lambda.begin() + s.row_offset[i] + rows);
+    w.laps[i].lambda.assign(r.lambda.begin() + s.layout.block_begin(i),
+                            r.lambda.begin() + s.layout.block_end(i));
+    for (int f = 0; f < race::kFamilyCount; ++f)
+      w.laps[i].family_rows[f] = s.layout.count(static_cast<race::Family>(f), i);
   }
   for (int v = 0; v < RaceWarmStart::kEndVariables; ++v) {
     const int k = s.end_var(v);

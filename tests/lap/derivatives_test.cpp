@@ -21,7 +21,7 @@ namespace pitwall {
 namespace {
 
 using engine::LapProblem;
-using engine::lap::Extent;
+using engine::RowExtent;
 using engine::lap::Family;
 using engine::lap::LapNlp;
 using engine::lap::NlpSetup;
@@ -230,7 +230,7 @@ TEST_P(DerivativesTest, HessianBlocksMatchFiniteDifferences) {
       sigma = 1.0;
     } else {
       const Family f = static_cast<Family>(block);
-      const int count = engine::lap::descriptor(f).extent == Extent::kPerLap ? 1 : l.nodes;
+      const int count = engine::lap::descriptor(f).extent == RowExtent::kPerProblem ? 1 : l.nodes;
       for (int i = 0; i < count; ++i) lambda[l.row(f, i)] = lam(rng);
     }
     const auto hess = dense_hessian(nlp, s, x, sigma, lambda);

@@ -19,8 +19,8 @@ namespace pitwall {
 namespace {
 
 using engine::LapProblem;
+using engine::RowExtent;
 using engine::lap::descriptor;
-using engine::lap::Extent;
 using engine::lap::Family;
 using engine::lap::kFamilyCount;
 using engine::lap::LayoutRows;
@@ -43,7 +43,7 @@ TEST(LapFamilies, LayoutGivesEachFamilyItsRowsInTableOrder) {
     for (int f = 0; f < kFamilyCount; ++f) {
       const Family family = static_cast<Family>(f);
       ASSERT_TRUE(l.has(family)) << descriptor(family).name;
-      const int count = descriptor(family).extent == Extent::kPerLap ? 1 : nodes;
+      const int count = descriptor(family).extent == RowExtent::kPerProblem ? 1 : nodes;
       (count == 1 ? per_lap : per_interval) += 1;
       for (int i = 0; i < count; ++i) {
         const int r = l.row(family, i);
@@ -78,13 +78,13 @@ TEST(LapFamilies, EveryFamilyChangesTheWarmStartKeyAndRemapKeepsTheShared) {
     for (int g = 0; g < kFamilyCount; ++g) {
       const Family other = static_cast<Family>(g);
       if (other == family) continue;
-      const int count = descriptor(other).extent == Extent::kPerLap ? 1 : nodes;
+      const int count = descriptor(other).extent == RowExtent::kPerProblem ? 1 : nodes;
       for (int i = 0; i < count; ++i)
         EXPECT_EQ(down[l.row(other, i)], values[full.row(other, i)]) << descriptor(other).name;
     }
     // without -> full: the missing family's rows start at 0.
     const auto up = engine::lap::remap_row_values(down, l, full);
-    const int count = descriptor(family).extent == Extent::kPerLap ? 1 : nodes;
+    const int count = descriptor(family).extent == RowExtent::kPerProblem ? 1 : nodes;
     for (int i = 0; i < count; ++i) EXPECT_EQ(up[full.row(family, i)], 0.0);
   }
 }
@@ -111,7 +111,7 @@ TEST(LapFamilies, RowBoundsComeFromTheDescriptors) {
   for (int r = 0; r < l.m; ++r) {
     int interval = 0;
     const Family f = l.family_of_row(r, &interval);
-    const auto b = descriptor(f).bounds(fc, interval);
+    const auto b = descriptor(f).bounds(fc, interval, 0);
     EXPECT_EQ(setup.g_l[r], b.lo) << descriptor(f).name << " interval " << interval;
     EXPECT_EQ(setup.g_u[r], b.hi) << descriptor(f).name << " interval " << interval;
   }
