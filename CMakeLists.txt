@@ -14,14 +14,23 @@ option(PITWALL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF
 # sanitizers (they are still linked with them), and precompiled common headers.
 set(PITWALL_SANITIZE_SKIP "" CACHE STRING "Libraries built without the sanitizers (;-list)")
 option(PITWALL_PRECOMPILE_HEADERS "Precompile the common headers of api/, server/, cli/, tests" OFF)
+# CI builds with warnings as errors (the ci preset); a user's build of a newer compiler, whose new
+# warnings we have not met yet, still builds.
+option(PITWALL_WERROR "Treat compiler warnings as errors" OFF)
 
-# Warnings are errors on our own code only; third-party headers come in as SYSTEM.
+include(GNUInstallDirs)
+
+# Warnings (errors with PITWALL_WERROR) on our own code only; third-party headers come in as
+# SYSTEM. Flags one compiler does not know are given to that compiler only.
 add_library(pitwall_warnings INTERFACE)
+target_compile_options(pitwall_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                  -Wno-sign-conversion
+                                                  $<$<BOOL:${PITWALL_WERROR}>:-Werror>)
 # -Wno-restrict: GCC 12 reports false -Wrestrict overlaps inside std::string concatenation at
 # -O3 (GCC bug 105329, fixed in GCC 13); the warning is not about our code.
-target_compile_options(pitwall_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                                  -Wno-sign-conversion -Werror
-                                                  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+target_compile_options(pitwall_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+# __FILE__ (assertions, logging) relative to the repository: no source path in the binaries.
+add_compile_options(-fmacro-prefix-map=${CMAKE_CURRENT_SOURCE_DIR}/=)
 # Any report of the sanitizers ends the process (no "recoverable" undefined behaviour that a test
 # run would print and pass over).
 if(PITWALL_SANITIZE)
@@ -46,11 +55,19 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
+find_package(fmt 9 REQUIRED)
 
-# The repository root, so that tools find data/ from any build directory, and the shared
-# public track files, which tests and benchmarks read in place (never copied into the repo).
+# The repository root, and the shared public track files, which tests and benchmarks read in
+# place (never copied into the repo).
 set(PITWALL_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 set(PITWALL_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Shared data (paper, tracks)")
+# Binaries of a build tree find the source tree's data/ and the shared data through these
+# markers, each a path relative to the build directory (api/data_dir.hpp, docs/building.md):
+# no absolute path is compiled in, and an installed binary uses <prefix>/share/pitwall instead.
+file(RELATIVE_PATH pitwall_rel_data "${CMAKE_BINARY_DIR}" "${PITWALL_SOURCE_DIR}/data")
+file(RELATIVE_PATH pitwall_rel_shared "${CMAKE_BINARY_DIR}" "${PITWALL_SHARED_DIR}")
+file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/pitwall-data-dir" CONTENT "${pitwall_rel_data}\n")
+file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/pitwall-shared-dir" CONTENT "${pitwall_rel_shared}\n")
 
 add_subdirectory(engine)
 add_subdirectory(storage)
@@ -94,3 +111,11 @@ endif()
 if(PITWALL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The installed tree mirrors the repository's layout under <prefix>/share/pitwall: data/, the
+# dashboard's files (served at run time by `pitwall serve`) and openapi.yaml (GET /openapi.yaml).
+install(TARGETS pitwall RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(pitwall_share "${CMAKE_INSTALL_DATADIR}/pitwall")
+install(DIRECTORY data/ DESTINATION ${pitwall_share}/data)
+install(DIRECTORY server/dashboard/ DESTINATION ${pitwall_share}/server/dashboard)
+install(FILES openapi.yaml DESTINATION ${pitwall_share})

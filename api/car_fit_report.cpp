@@ -4,9 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <optional>
+
+#include <fmt/format.h>
 
 #include "api/car_io.hpp"
 #include "api/race_report.hpp"
@@ -20,12 +21,6 @@ namespace ident = engine::ident;
 
 constexpr double kKphPerMps = 3.6;
 constexpr double kMjPerJ = 1e-6;
-
-std::string fmt(double x, const char* spec = "%.6g") {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
-}
 
 json kph(const std::vector<double>& v_mps) {
   json out = json::array();
@@ -426,14 +421,16 @@ svg::Chart car_fit_speed_chart(const std::string& title, double length_m,
     if (lap.model == nullptr) continue;
     const auto& m = *lap.model;
     svg::Panel v{"v [km/h], " + lap.label, {}, {}, {}, 220.0, {}};
-    v.series.push_back(series("measured (" + fmt(m.lap_time_measured_s, "%.3f") + " s)", m.s_m,
-                              m.measured_mps, "#000000", false));
+    v.series.push_back(series("measured (" + fmt::format("{:.3f}", m.lap_time_measured_s) + " s)",
+                              m.s_m, m.measured_mps, "#000000", false));
     if (lap.start != nullptr) {
-      v.series.push_back(series("start car (" + fmt(lap.start->lap_time_model_s, "%.3f") + " s)",
-                                lap.start->s_m, lap.start->model_mps, "#999999", true));
+      v.series.push_back(
+          series("start car (" + fmt::format("{:.3f}", lap.start->lap_time_model_s) + " s)",
+                 lap.start->s_m, lap.start->model_mps, "#999999", true));
     }
-    v.series.push_back(series(lap.model_label + " (" + fmt(m.lap_time_model_s, "%.3f") + " s)",
-                              m.s_m, m.model_mps, "#0072B2", false));
+    v.series.push_back(
+        series(lap.model_label + " (" + fmt::format("{:.3f}", m.lap_time_model_s) + " s)", m.s_m,
+               m.model_mps, "#0072B2", false));
     svg::Panel diff{"model − measured [km/h]", {}, {}, {}, 120.0, {0.0}};
     auto delta = [&](const ident::LapComparison& c, const std::string& label,
                      const std::string& color, bool dashed) {
@@ -455,7 +452,7 @@ svg::Chart car_fit_speed_chart(const std::string& title, double length_m,
 svg::Chart car_fit_gg_chart(const std::string& title, const engine::Car& car, double mass_kg,
                             const std::vector<ident::ForcePoints>& points) {
   svg::Chart chart;
-  chart.title = title + " (m = " + fmt(mass_kg) + " kg)";
+  chart.title = title + " (m = " + fmt::format("{:.6g}", mass_kg) + " kg)";
   chart.x_label = "|lateral| [g]";
   chart.width_px = 720.0;
   const double weight_n = mass_kg * car.gravity_mps2;
@@ -467,8 +464,8 @@ svg::Chart car_fit_gg_chart(const std::string& title, const engine::Car& car, do
     const double lo = b == 0 ? 0.0 : 0.5 * (speeds_mps[b - 1] + speeds_mps[b]);
     const double hi = b == 3 ? 1e9 : 0.5 * (speeds_mps[b] + speeds_mps[b + 1]);
     svg::Series s;
-    s.label = "measured, " + fmt(lo * kKphPerMps, "%.0f") + "-" +
-              (b == 3 ? std::string("") : fmt(hi * kKphPerMps, "%.0f")) + " km/h";
+    s.label = "measured, " + fmt::format("{:.0f}", lo * kKphPerMps) + "-" +
+              (b == 3 ? std::string("") : fmt::format("{:.0f}", hi * kKphPerMps)) + " km/h";
     s.color = colours[b];
     s.markers = true;
     s.line = false;
@@ -492,7 +489,7 @@ svg::Chart car_fit_gg_chart(const std::string& title, const engine::Car& car, do
     const double brk =
         engine::physics::envelope_force_n(car.braking, v, mass_kg, car.mass_nominal_kg);
     svg::Series e;
-    e.label = "envelope at " + fmt(v * kKphPerMps, "%.0f") + " km/h";
+    e.label = "envelope at " + fmt::format("{:.0f}", v * kKphPerMps) + " km/h";
     e.color = colours[b];
     e.width_px = 1.8;
     constexpr int kSteps = 90;

@@ -1,10 +1,11 @@
 #include "api/car_fit_use_case.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include <fmt/format.h>
 
 #include "api/car_fit_report.hpp"
 #include "api/car_io.hpp"
@@ -25,12 +26,6 @@ using nlohmann::json;
 namespace ident = engine::ident;
 
 constexpr double kJPerMj = 1e6;
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
@@ -83,9 +78,10 @@ void check_conditions(const CarFitLapInput& lap, const engine::Car& car,
     const Range mass = Range::closed(car.mass_car_kg, car.mass_car_kg + car.fuel_tank_capacity_kg);
     if (!(std::isfinite(*lap.mass_kg) && mass.contains(*lap.mass_kg))) {
       problems.push_back({lap.mass_field,
-                          "is " + fmt(*lap.mass_kg) + " kg; car '" + car.name + "' weighs " +
-                              fmt(car.mass_car_kg) + " kg empty and holds " +
-                              fmt(car.fuel_tank_capacity_kg) + " kg of fuel",
+                          "is " + fmt::format("{:.6g}", *lap.mass_kg) + " kg; car '" + car.name +
+                              "' weighs " + fmt::format("{:.6g}", car.mass_car_kg) +
+                              " kg empty and holds " +
+                              fmt::format("{:.6g}", car.fuel_tank_capacity_kg) + " kg of fuel",
                           mass.text("mass_kg")});
     }
   }
@@ -96,8 +92,9 @@ void check_conditions(const CarFitLapInput& lap, const engine::Car& car,
     const Range batt = Range::closed(-window_mj, window_mj);
     if (!(std::isfinite(*lap.battery_mj) && batt.contains(*lap.battery_mj))) {
       problems.push_back({lap.battery_field,
-                          "is " + fmt(*lap.battery_mj) + " MJ; the store's window under '" +
-                              rules.name + "' is " + fmt(window_mj) + " MJ",
+                          "is " + fmt::format("{:.6g}", *lap.battery_mj) +
+                              " MJ; the store's window under '" + rules.name + "' is " +
+                              fmt::format("{:.6g}", window_mj) + " MJ",
                           batt.text("battery_mj")});
     }
   }
@@ -107,18 +104,20 @@ void check_conditions(const CarFitLapInput& lap, const engine::Car& car,
     const Range init = Range::closed(0.0, window_mj);
     if (!(std::isfinite(*lap.battery_init_mj) && init.contains(*lap.battery_init_mj))) {
       problems.push_back({lap.battery_init_field,
-                          "is " + fmt(*lap.battery_init_mj) + " MJ; the store's window under '" +
-                              rules.name + "' is " + fmt(window_mj) + " MJ",
+                          "is " + fmt::format("{:.6g}", *lap.battery_init_mj) +
+                              " MJ; the store's window under '" + rules.name + "' is " +
+                              fmt::format("{:.6g}", window_mj) + " MJ",
                           init.text("battery_init_mj")});
     } else if (has_battery && std::isfinite(*lap.battery_mj)) {
       // The store cannot end the lap outside its window either.
       const double end = *lap.battery_init_mj + *lap.battery_mj;
       if (end < 0.0 || end > window_mj) {
-        problems.push_back({lap.battery_field,
-                            "ends the lap at " + fmt(end) + " MJ (" + lap.battery_init_field + " " +
-                                fmt(*lap.battery_init_mj) + " MJ + " + fmt(*lap.battery_mj) +
-                                " MJ), outside the store's window",
-                            "0 <= battery_init_mj + battery_mj <= " + fmt(window_mj) + " MJ"});
+        problems.push_back(
+            {lap.battery_field,
+             "ends the lap at " + fmt::format("{:.6g}", end) + " MJ (" + lap.battery_init_field +
+                 " " + fmt::format("{:.6g}", *lap.battery_init_mj) + " MJ + " +
+                 fmt::format("{:.6g}", *lap.battery_mj) + " MJ), outside the store's window",
+             "0 <= battery_init_mj + battery_mj <= " + fmt::format("{:.6g}", window_mj) + " MJ"});
       }
     }
   }
@@ -154,13 +153,14 @@ CarFitInputs resolve(const CarFitRequest& req, bool fit) {
   }
   const Range step = Range::closed(kStepMinM, kStepMaxM);
   if (!(std::isfinite(req.step_m) && step.contains(req.step_m))) {
-    problems.push_back({f.step_m, "is " + fmt(req.step_m) + " m", step.text("step_m")});
+    problems.push_back(
+        {f.step_m, "is " + fmt::format("{:.6g}", req.step_m) + " m", step.text("step_m")});
   }
   if (req.time_limit_s) {
     const Range r{0.0, kTimeLimitMaxS, true, false};
     if (!(std::isfinite(*req.time_limit_s) && r.contains(*req.time_limit_s))) {
-      problems.push_back(
-          {f.time_limit_s, "is " + fmt(*req.time_limit_s) + " s", r.text("time_limit_s")});
+      problems.push_back({f.time_limit_s, "is " + fmt::format("{:.6g}", *req.time_limit_s) + " s",
+                          r.text("time_limit_s")});
     }
   }
   CarFitInputs in;
@@ -248,10 +248,11 @@ CarFitInputs resolve(const CarFitRequest& req, bool fit) {
     if (!(std::abs(ratio - 1.0) <= kTelemetryLineMismatchMax)) {
       problems.push_back(
           {req.laps[i].telemetry_field,
-           t.source + " measures the lap " + fmt(t.lap.measured_length_m) + " m long, line '" +
-               track.name + "' is " + fmt(track.length_m) + " m (" + fmt(100.0 * (ratio - 1.0)) +
-               " %): another circuit?",
-           "within " + fmt(100.0 * kTelemetryLineMismatchMax) + " % of the line's length"});
+           t.source + " measures the lap " + fmt::format("{:.6g}", t.lap.measured_length_m) +
+               " m long, line '" + track.name + "' is " + fmt::format("{:.6g}", track.length_m) +
+               " m (" + fmt::format("{:.6g}", 100.0 * (ratio - 1.0)) + " %): another circuit?",
+           "within " + fmt::format("{:.6g}", 100.0 * kTelemetryLineMismatchMax) +
+               " % of the line's length"});
     }
   }
   if (!problems.empty()) throw InputError(std::move(problems));

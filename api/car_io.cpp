@@ -1,11 +1,11 @@
 #include "api/car_io.hpp"
 
+#include <fmt/format.h>
+
 #include "api/json_fields.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "api/data_dir.hpp"
 
@@ -15,12 +15,6 @@ namespace {
 using engine::FieldProblem;
 using engine::InputError;
 using nlohmann::json;
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 bool looks_like_path(const std::string& s) {
   return s.find('/') != std::string::npos || s.find('\\') != std::string::npos ||
@@ -61,7 +55,8 @@ engine::EnvelopeAxis read_axis(JsonFields& parent, const std::string& key, const
       std::isfinite(a.quadratic_n_s2_per_m2) && std::isfinite(a.constant_n) &&
       a.linear_n_s_per_m * a.linear_n_s_per_m >= 4.0 * a.quadratic_n_s2_per_m2 * a.constant_n) {
     f.problem(l + "_n_s_per_m",
-              "is " + fmt(a.linear_n_s_per_m) + ": the half-axis would reach zero at some speed",
+              "is " + fmt::format("{:.6g}", a.linear_n_s_per_m) +
+                  ": the half-axis would reach zero at some speed",
               l + "^2 < 4 " + q + " " + c + " when " + l + " < 0");
   }
   return a;
@@ -139,8 +134,10 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
     for (const auto& [key, etas] : positions) {
       const double total = etas.first - etas.second;
       if (std::isfinite(total) && total >= 1.0) {
-        f.problem(key, "eta_e + |eta_h| is " + fmt(total) + ", more than all the fuel power",
-                  "eta_e + |eta_h| < 1");
+        f.problem(
+            key,
+            "eta_e + |eta_h| is " + fmt::format("{:.6g}", total) + ", more than all the fuel power",
+            "eta_e + |eta_h| < 1");
       }
     }
   }
@@ -155,7 +152,8 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
   if (car.alpha_k_per_w * car.mgu_k_power_max_w >= 0.5) {
     // Past |P| = 1 / (2 alpha) the harvest of (31) shrinks as shaft power grows.
     k.problem("alpha_per_w",
-              "alpha_per_w x power_max_w is " + fmt(car.alpha_k_per_w * car.mgu_k_power_max_w) +
+              "alpha_per_w x power_max_w is " +
+                  fmt::format("{:.6g}", car.alpha_k_per_w * car.mgu_k_power_max_w) +
                   ": losses would grow faster than power within the machine's range",
               "alpha_per_w x power_max_w < 0.5");
   }
@@ -178,7 +176,7 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
     // With (52) and (55), k_tot k_fric > 1 caps friction braking at k_fric |P_k| /
     // (k_tot k_fric - 1): a few times the MGU-K power, and none without harvesting.
     bb.problem("k_bb_fric",
-               "k_bb_tot x k_bb_fric is " + fmt(car.k_bb_tot * car.k_bb_fric) +
+               "k_bb_tot x k_bb_fric is " + fmt::format("{:.6g}", car.k_bb_tot * car.k_bb_fric) +
                    ": the brake balance (51), (55) would cap friction braking at a few times "
                    "the MGU-K power",
                "k_bb_tot x k_bb_fric <= 1");
@@ -189,8 +187,9 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
       (car.mass_nominal_kg < 0.5 * car.mass_car_kg ||
        car.mass_nominal_kg > 2.0 * car.mass_car_kg)) {
     top.problem("mass_nominal_kg",
-                "is " + fmt(car.mass_nominal_kg) + " kg, far from the car's mass of " +
-                    fmt(car.mass_car_kg) + " kg",
+                "is " + fmt::format("{:.6g}", car.mass_nominal_kg) +
+                    " kg, far from the car's mass of " + fmt::format("{:.6g}", car.mass_car_kg) +
+                    " kg",
                 "0.5 x mass_car_kg <= mass_nominal_kg <= 2 x mass_car_kg");
   }
   if (!problems.empty()) throw InputError(std::move(problems));
@@ -297,7 +296,8 @@ engine::Regulations regulations_from_json(const json& doc, const std::string& so
         const engine::SpeedPowerPoint point{v_kph / 3.6, p_max};
         if (!r.mgu_k_deploy_taper.empty() && std::isfinite(point.v_mps) &&
             !(point.v_mps > r.mgu_k_deploy_taper.back().v_mps)) {
-          p.problem("v_kph", "is " + fmt(v_kph) + ", not above the previous point's speed",
+          p.problem("v_kph",
+                    "is " + fmt::format("{:.6g}", v_kph) + ", not above the previous point's speed",
                     "increasing v_kph");
         }
         r.mgu_k_deploy_taper.push_back(point);
@@ -367,23 +367,24 @@ void check_car_against_regulations(const engine::Car& car, const std::string& ca
                                    const std::string& rules_source) {
   std::vector<FieldProblem> problems;
   if (car.mass_car_kg < rules.minimum_mass_kg) {
-    problems.push_back({car_source + ": mass_car_kg",
-                        "is " + fmt(car.mass_car_kg) +
-                            " kg, below the minimum mass of regulations '" + rules.name + "' (" +
-                            rules_source + ": minimum_mass_kg = " + fmt(rules.minimum_mass_kg) +
-                            " kg)",
-                        ">= " + fmt(rules.minimum_mass_kg) + " kg"});
+    problems.push_back(
+        {car_source + ": mass_car_kg",
+         "is " + fmt::format("{:.6g}", car.mass_car_kg) +
+             " kg, below the minimum mass of regulations '" + rules.name + "' (" + rules_source +
+             ": minimum_mass_kg = " + fmt::format("{:.6g}", rules.minimum_mass_kg) + " kg)",
+         ">= " + fmt::format("{:.6g}", rules.minimum_mass_kg) + " kg"});
   }
   const double p_f_max = engine::fuel_power_max_w(rules, car.h_lhv_j_per_kg);
   const double eta = std::max(car.eta_e_wg_closed, car.eta_e_wg_open);
   if (std::isfinite(p_f_max) && eta * p_f_max <= car.p_e0_w) {
-    problems.push_back({car_source + ": engine/p_e0_w",
-                        "is " + fmt(car.p_e0_w) +
-                            " W, so the engine makes no power at the fuel "
-                            "limit of regulations '" +
-                            rules.name + "' (" + rules_source + ", " + fmt(p_f_max) +
-                            " W of fuel power)",
-                        "p_e0_w < eta_e x P_f,max = " + fmt(eta * p_f_max) + " W"});
+    problems.push_back(
+        {car_source + ": engine/p_e0_w",
+         "is " + fmt::format("{:.6g}", car.p_e0_w) +
+             " W, so the engine makes no power at the fuel "
+             "limit of regulations '" +
+             rules.name + "' (" + rules_source + ", " + fmt::format("{:.6g}", p_f_max) +
+             " W of fuel power)",
+         "p_e0_w < eta_e x P_f,max = " + fmt::format("{:.6g}", eta * p_f_max) + " W"});
   }
   if (!problems.empty()) throw InputError(std::move(problems));
 }

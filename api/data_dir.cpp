@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <optional>
 #include <vector>
 
 #include "engine/model/error.hpp"
@@ -9,8 +11,66 @@
 namespace pitwall::api {
 namespace {
 
+namespace fs = std::filesystem;
+
 std::string name_rule() {
   return "1.." + std::to_string(kBuiltinNameMax) + " characters of [a-z0-9._-]";
+}
+
+std::optional<fs::path> env_path(const char* name) {
+  if (const char* env = std::getenv(name); env != nullptr && *env != '\0') return fs::path(env);
+  return std::nullopt;
+}
+
+// The folder of the running executable (empty if /proc is not mounted).
+fs::path exe_dir() {
+  std::error_code ec;
+  const auto exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+// The path in the build tree's marker file `name` (relative to the marker's folder), looked for in
+// `dir` and each folder above it; nullopt when there is none.
+std::optional<fs::path> build_tree_marker(fs::path dir, const char* name) {
+  std::error_code ec;
+  while (!dir.empty()) {
+    const auto marker = dir / name;
+    if (fs::is_regular_file(marker, ec)) {
+      std::ifstream in(marker);
+      std::string line;
+      if (std::getline(in, line) && !line.empty()) return (dir / line).lexically_normal();
+    }
+    if (dir == dir.root_path()) break;
+    dir = dir.parent_path();
+  }
+  return std::nullopt;
+}
+
+struct Located {
+  fs::path data;       // data_dir() without $PITWALL_DATA_DIR
+  fs::path resources;  // resource_dir()
+  std::optional<fs::path> shared;
+};
+
+// Found once: the executable does not move while it runs.
+const Located& located() {
+  static const Located where = [] {
+    Located l;
+    const auto dir = exe_dir();
+    const auto installed = (dir / ".." / "share" / "pitwall").lexically_normal();
+    std::error_code ec;
+    if (!dir.empty() && fs::is_directory(installed / "data", ec)) {
+      l.resources = installed;
+    } else if (auto data = build_tree_marker(dir, "pitwall-data-dir")) {
+      l.resources = data->parent_path();
+    } else {
+      l.resources = installed;
+    }
+    l.data = l.resources / "data";
+    l.shared = build_tree_marker(dir, "pitwall-shared-dir");
+    return l;
+  }();
+  return where;
 }
 
 }  // namespace
@@ -28,14 +88,18 @@ void check_name(const std::string& name, const std::string& field) {
 }
 
 std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("PITWALL_DATA_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return PITWALL_DEFAULT_DATA_DIR;
+  if (auto env = env_path("PITWALL_DATA_DIR")) return *env;
+  return located().data;
+}
+
+std::filesystem::path resource_dir() {
+  return located().resources;
 }
 
 std::filesystem::path shared_dir() {
-  return std::filesystem::path(PITWALL_DEFAULT_SHARED_DIR).lexically_normal();
+  if (auto env = env_path("PITWALL_SHARED_DIR")) return *env;
+  if (located().shared) return *located().shared;
+  return fs::path("..") / "shared";
 }
 
 std::filesystem::path cache_dir() {
@@ -66,7 +130,7 @@ std::filesystem::path builtin_file(const std::string& kind, const std::string& n
     throw engine::InputError(field, "is not a valid built-in name", name_rule());
   }
   const auto dir = data_dir() / kind;
-  const auto path = dir / (name + ".json");
+  auto path = dir / (name + ".json");
   std::error_code exists_ec;
   if (std::filesystem::is_regular_file(path, exists_ec)) return path;
   std::vector<std::string> names;

@@ -5,16 +5,32 @@
 
 namespace pitwall::api {
 
-// The folder holding built-in cars, regulations, tracks and maps: $PITWALL_DATA_DIR when set,
-// else the repository's data/ (the container sets PITWALL_DATA_DIR to its installed copy).
+// The folder holding built-in cars, regulations, tracks and maps, found at run time (no path is
+// compiled in, so that an installed tree can be moved), the first of:
+//   1. $PITWALL_DATA_DIR when set;
+//   2. an installed tree: <prefix>/share/pitwall/data for the binary <prefix>/bin/pitwall (the
+//      running executable, /proc/self/exe, symbolic links resolved), when it exists;
+//   3. a build tree: the folder named by the file `pitwall-data-dir` that CMake writes into the
+//      build directory (one line, a path relative to that directory: the source tree's data/),
+//      looked for in the executable's folder and each folder above it.
+// With none of them, the installed location of 2 (which then holds nothing: every built-in name
+// is unknown). docs/building.md.
 std::filesystem::path data_dir();
+
+// The folder that holds data/, openapi.yaml and server/dashboard/ as shipped: <prefix>/share/
+// pitwall or the source tree, found as in 2 and 3 of data_dir() (never from $PITWALL_DATA_DIR,
+// which may name a copy of data/ alone, e.g. in the tests).
+std::filesystem::path resource_dir();
 
 // Where computed artifacts are kept between runs (map builds and fitted maps): $PITWALL_CACHE_DIR
 // when set, else $XDG_CACHE_HOME/pitwall, else ~/.cache/pitwall. Created on first use.
 std::filesystem::path cache_dir();
 
 // The shared public data beside the checkout (racing lines in tracks/racelines, read in place,
-// never copied into the repository): the build's PITWALL_SHARED_DIR, ../shared by default.
+// never copied into the repository): $PITWALL_SHARED_DIR when set, else the folder named by the
+// build tree's `pitwall-shared-dir` file (the build's PITWALL_SHARED_DIR, ../shared beside the
+// checkout by default; looked for as in 3 of data_dir()), else ../shared from the working
+// directory.
 std::filesystem::path shared_dir();
 
 // The longest built-in name: names are 1..kBuiltinNameMax characters of [a-z0-9._-].

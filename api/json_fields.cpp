@@ -1,8 +1,9 @@
 #include "api/json_fields.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include <fmt/format.h>
 
 namespace pitwall::api {
 namespace {
@@ -14,12 +15,6 @@ using nlohmann::json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
 }  // namespace
 
 // ---- Range and JsonFields.
@@ -28,10 +23,11 @@ std::string Range::text(const std::string& name) const {
   const bool has_lo = std::isfinite(lo);
   const bool has_hi = std::isfinite(hi);
   if (has_lo && has_hi) {
-    return fmt(lo) + (lo_open ? " < " : " <= ") + name + (hi_open ? " < " : " <= ") + fmt(hi);
+    return fmt::format("{:.6g}", lo) + (lo_open ? " < " : " <= ") + name +
+           (hi_open ? " < " : " <= ") + fmt::format("{:.6g}", hi);
   }
-  if (has_lo) return name + (lo_open ? " > " : " >= ") + fmt(lo);
-  if (has_hi) return name + (hi_open ? " < " : " <= ") + fmt(hi);
+  if (has_lo) return name + (lo_open ? " > " : " >= ") + fmt::format("{:.6g}", lo);
+  if (has_hi) return name + (hi_open ? " < " : " <= ") + fmt::format("{:.6g}", hi);
   return name + " finite";
 }
 
@@ -70,7 +66,8 @@ double JsonFields::checked(const std::string& key, const json& value, const Rang
     return kNaN;
   }
   if (!range.contains(x)) {
-    problem(key, "is " + fmt(x) + ", outside its physical range", range.text(key));
+    problem(key, "is " + fmt::format("{:.6g}", x) + ", outside its physical range",
+            range.text(key));
     return kNaN;
   }
   return x;

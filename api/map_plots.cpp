@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
+
+#include <fmt/format.h>
 
 #include "engine/model/error.hpp"
 
@@ -25,12 +26,6 @@ constexpr double kMatchTolerance = 1e-6;  // of a range's width: "lies on the cr
 
 const char* colour(std::size_t i) {
   return kColours[i % (sizeof kColours / sizeof *kColours)];
-}
-
-std::string fmt(double x, const char* spec = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
 }
 
 double tolerance(const engine::InputRange& r) {
@@ -146,7 +141,7 @@ void add_line(MapFigure& fig, svg::Panel& p, const LapTimeMap& map, MapPiece pie
 }
 
 std::string mj_label(const char* name, double j) {
-  return std::string(name) + " = " + fmt(j * kMj, "%.3g") + " MJ";
+  return std::string(name) + " = " + fmt::format("{:.3g}", j * kMj) + " MJ";
 }
 
 // Fig. 7: T_nom vs ΔE_f for several ΔE_b at the chosen mass.
@@ -163,7 +158,8 @@ MapFigure fuel_figure(const LapTimeMap& map, const std::vector<const MapPoint*>&
   for (double f : fuel) fuel_mj.push_back(f * kMj);
 
   MapFigure fig{"fig7-fuel", "7", {}, {}};
-  fig.chart.title = title + ": T_nom vs ΔE_f at m = " + fmt(in.mass_kg, "%.1f") + " kg (Fig. 7)";
+  fig.chart.title =
+      title + ": T_nom vs ΔE_f at m = " + fmt::format("{:.1f}", in.mass_kg) + " kg (Fig. 7)";
   fig.chart.x_label = "ΔE_f [MJ]";
   svg::Panel p;
   p.y_label = "T_nom [s]";
@@ -212,7 +208,7 @@ MapFigure branch_figure(const LapTimeMap& map, const std::vector<const MapPoint*
   }
   MapFigure fig{"fig8-branches", "8", {}, {}};
   fig.chart.title = title + ": N1, N2 and max{N1, N2} at " + mj_label("ΔE_b", in.battery_delta_j) +
-                    ", m = " + fmt(in.mass_kg, "%.1f") + " kg (Fig. 8)";
+                    ", m = " + fmt::format("{:.1f}", in.mass_kg) + " kg (Fig. 8)";
   fig.chart.x_label = "ΔE_f [MJ]";
   svg::Panel p;
   p.y_label = "T_nom [s]";
@@ -337,9 +333,9 @@ MapPlotInputs resolve_plot_inputs(const LapTimeMap& map, const std::vector<MapPo
   if (options.mass_kg) {
     in.mass_kg = *options.mass_kg;
     if (!r.mass_kg.contains(in.mass_kg)) {
-      problems.push_back(
-          {"mass_kg", "is outside the map's data range (it does not extrapolate)",
-           fmt(r.mass_kg.min, "%.1f") + " <= mass_kg <= " + fmt(r.mass_kg.max, "%.1f")});
+      problems.push_back({"mass_kg", "is outside the map's data range (it does not extrapolate)",
+                          fmt::format("{:.1f}", r.mass_kg.min) +
+                              " <= mass_kg <= " + fmt::format("{:.1f}", r.mass_kg.max)});
     }
   } else {
     // The data's mass nearest the middle, so that Figs. 7-8 show solved laps.
@@ -355,10 +351,10 @@ MapPlotInputs resolve_plot_inputs(const LapTimeMap& map, const std::vector<MapPo
   }
   in.battery_delta_j = options.battery_delta_j.value_or(0.0);
   if (!r.battery_delta_j.contains(in.battery_delta_j)) {
-    problems.push_back({"battery_delta_mj",
-                        "is outside the map's data range (it does not extrapolate)",
-                        fmt(r.battery_delta_j.min * kMj, "%.3g") +
-                            " <= battery_delta_mj <= " + fmt(r.battery_delta_j.max * kMj, "%.3g")});
+    problems.push_back(
+        {"battery_delta_mj", "is outside the map's data range (it does not extrapolate)",
+         fmt::format("{:.3g}", r.battery_delta_j.min * kMj) +
+             " <= battery_delta_mj <= " + fmt::format("{:.3g}", r.battery_delta_j.max * kMj)});
   }
   if (options.samples < 20 || options.samples > 2000) {
     problems.push_back({"samples", "is out of range", "20 <= samples <= 2000"});
@@ -371,9 +367,9 @@ MapPlotInputs resolve_plot_inputs(const LapTimeMap& map, const std::vector<MapPo
     });
     if (!on_line) {
       std::string list;
-      for (double m : masses) list += (list.empty() ? "" : ", ") + fmt(m, "%.1f");
-      in.notes.push_back("no solved lap lies on m = " + fmt(in.mass_kg, "%.1f") + " kg, " +
-                         mj_label("ΔE_b", in.battery_delta_j) +
+      for (double m : masses) list += (list.empty() ? "" : ", ") + fmt::format("{:.1f}", m);
+      in.notes.push_back("no solved lap lies on m = " + fmt::format("{:.1f}", in.mass_kg) +
+                         " kg, " + mj_label("ΔE_b", in.battery_delta_j) +
                          ": Figs. 7-8 show the fit only there (data masses: " + list + " kg)");
     }
   }

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "api/content_hash.hpp"
 #include "api/data_dir.hpp"
 #include "api/json_fields.hpp"
@@ -40,12 +42,6 @@ std::optional<StoredMap> load_if_map(const fs::path& path) {
   m.path = path;
   m.id = m.document.provenance.value("map_id", "");
   return m;
-}
-
-std::string fmt(double x, const char* spec = "%.6g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
 }
 
 engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
@@ -328,14 +324,14 @@ Report show_map(const StoredMap& m) {
   row("points_excluded", map.counts.excluded);
   // Held above their line's kink + cap, not fitted (docs/maps.md, "How far up the rising branch").
   row("points_far_rising", map.counts.nominal_far_rising);
-  row("fuel_mj",
-      fmt(map.ranges.fuel_j.min / 1e6, "%.2f") + " .. " + fmt(map.ranges.fuel_j.max / 1e6, "%.2f"));
-  row("battery_delta_mj", fmt(map.ranges.battery_delta_j.min / 1e6, "%.2f") + " .. " +
-                              fmt(map.ranges.battery_delta_j.max / 1e6, "%.2f"));
-  row("mass_kg",
-      fmt(map.ranges.mass_kg.min, "%.1f") + " .. " + fmt(map.ranges.mass_kg.max, "%.1f"));
-  row("battery_init_mj", fmt(map.ranges.battery_init_j.min / 1e6, "%.2f") + " .. " +
-                             fmt(map.ranges.battery_init_j.max / 1e6, "%.2f"));
+  row("fuel_mj", fmt::format("{:.2f}", map.ranges.fuel_j.min / 1e6) + " .. " +
+                     fmt::format("{:.2f}", map.ranges.fuel_j.max / 1e6));
+  row("battery_delta_mj", fmt::format("{:.2f}", map.ranges.battery_delta_j.min / 1e6) + " .. " +
+                              fmt::format("{:.2f}", map.ranges.battery_delta_j.max / 1e6));
+  row("mass_kg", fmt::format("{:.1f}", map.ranges.mass_kg.min) + " .. " +
+                     fmt::format("{:.1f}", map.ranges.mass_kg.max));
+  row("battery_init_mj", fmt::format("{:.2f}", map.ranges.battery_init_j.min / 1e6) + " .. " +
+                             fmt::format("{:.2f}", map.ranges.battery_init_j.max / 1e6));
   r.tables.push_back(std::move(t));
   return r;
 }

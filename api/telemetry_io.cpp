@@ -4,12 +4,13 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <optional>
 #include <sstream>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "api/content_hash.hpp"
 #include "engine/model/error.hpp"
@@ -23,12 +24,6 @@ using engine::InputError;
 constexpr double kMpsPerKph = 1.0 / 3.6;
 // A bad file usually breaks the same way on many lines: the first few say enough.
 constexpr std::size_t kMaxProblems = 10;
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
@@ -232,8 +227,8 @@ Telemetry read_telemetry_csv(std::string_view text, const std::string& source,
       continue;
     }
     if (*v < 0.0 || *v > kTelemetrySpeedMaxKph) {
-      problems.add(line_no, "Speed is " + fmt(*v) + " km/h",
-                   "0 <= Speed <= " + fmt(kTelemetrySpeedMaxKph) + " km/h");
+      problems.add(line_no, "Speed is " + fmt::format("{:.6g}", *v) + " km/h",
+                   "0 <= Speed <= " + fmt::format("{:.6g}", kTelemetrySpeedMaxKph) + " km/h");
       continue;
     }
     if (!sample_lines.empty()) {
@@ -242,19 +237,22 @@ Telemetry read_telemetry_csv(std::string_view text, const std::string& source,
       const std::string previous = " (line " + std::to_string(sample_lines.back()) + ": ";
       if (!(*d > d0)) {
         problems.add(line_no,
-                     "Distance " + fmt(*d) + " m is not above the previous sample's" + previous +
-                         fmt(d0) + " m)",
+                     "Distance " + fmt::format("{:.6g}", *d) +
+                         " m is not above the previous sample's" + previous +
+                         fmt::format("{:.6g}", d0) + " m)",
                      "Distance increasing from sample to sample");
       } else if (*d - d0 > kTelemetryMaxGapM) {
         problems.add(line_no,
-                     "Distance jumps " + fmt(*d - d0) + " m from the previous sample" + previous +
-                         fmt(d0) + " m)",
-                     "at most " + fmt(kTelemetryMaxGapM) + " m between consecutive samples");
+                     "Distance jumps " + fmt::format("{:.6g}", *d - d0) +
+                         " m from the previous sample" + previous + fmt::format("{:.6g}", d0) +
+                         " m)",
+                     "at most " + fmt::format("{:.6g}", kTelemetryMaxGapM) +
+                         " m between consecutive samples");
       }
       if (!(*t > t0)) {
         problems.add(line_no,
-                     "Time " + fmt(*t) + " s is not after the previous sample's" + previous +
-                         fmt(t0) + " s)",
+                     "Time " + fmt::format("{:.6g}", *t) + " s is not after the previous sample's" +
+                         previous + fmt::format("{:.6g}", t0) + " s)",
                      "Time increasing from sample to sample");
       }
     }
@@ -277,20 +275,24 @@ Telemetry read_telemetry_csv(std::string_view text, const std::string& source,
   // The samples must cover the whole lap: no long unmeasured stretch at its start or end.
   if (out.lap.distance_m.front() > kTelemetryMaxGapM) {
     problems.add(sample_lines.front(),
-                 "the first sample is at Distance " + fmt(out.lap.distance_m.front()) +
+                 "the first sample is at Distance " +
+                     fmt::format("{:.6g}", out.lap.distance_m.front()) +
                      " m, so the lap's start is not measured",
-                 "at most " + fmt(kTelemetryMaxGapM) + " m from the start line");
+                 "at most " + fmt::format("{:.6g}", kTelemetryMaxGapM) + " m from the start line");
   }
   if (max_distance_m - out.lap.distance_m.back() > kTelemetryMaxGapM) {
     problems.add(sample_lines.back(),
-                 "the last sample is at Distance " + fmt(out.lap.distance_m.back()) +
-                     " m, the lap is " + fmt(max_distance_m) + " m long",
-                 "at most " + fmt(kTelemetryMaxGapM) + " m from the finish line");
+                 "the last sample is at Distance " +
+                     fmt::format("{:.6g}", out.lap.distance_m.back()) + " m, the lap is " +
+                     fmt::format("{:.6g}", max_distance_m) + " m long",
+                 "at most " + fmt::format("{:.6g}", kTelemetryMaxGapM) + " m from the finish line");
   }
   if (!(out.lap.lap_time_s > 0.0) || out.lap.lap_time_s < out.lap.time_s.back()) {
-    problems.add(lines.back().first,
-                 "the lap time (the last row's Time) is " + fmt(out.lap.lap_time_s) + " s",
-                 "> 0 and not before the last sample's " + fmt(out.lap.time_s.back()) + " s");
+    problems.add(
+        lines.back().first,
+        "the lap time (the last row's Time) is " + fmt::format("{:.6g}", out.lap.lap_time_s) + " s",
+        "> 0 and not before the last sample's " + fmt::format("{:.6g}", out.lap.time_s.back()) +
+            " s");
   }
   problems.raise_if_any();
   return out;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "api/car_io.hpp"
+#include "api/data_dir.hpp"
 #include "api/telemetry_io.hpp"
 #include "api/track_io.hpp"
 #include "engine/ident/car_fit.hpp"
@@ -40,9 +41,9 @@ void print_comparison(const char* label, const engine::ident::LapComparison& c) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string telemetry =
-      std::string(PITWALL_SHARED_DIR) + "/telemetry/bahrain-2021-race-lap56.csv";
-  std::string track = std::string(PITWALL_SHARED_DIR) + "/tracks/racelines/Sakhir.csv";
+  const auto shared = pitwall::api::shared_dir();
+  std::string telemetry = (shared / "telemetry" / "bahrain-2021-race-lap56.csv").string();
+  std::string track = (shared / "tracks" / "racelines" / "Sakhir.csv").string();
   std::string car_name = "f1-2021-public";
   std::string fit, out_file, points_file;
   double mass = 754.0, battery = -3.5, battery_init = 4.0;

@@ -26,8 +26,12 @@
 #include <vector>
 
 #include "api/car_io.hpp"
+#include "api/data_dir.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/cached_mumps.hpp"
+// The fixtures' default shared folder: the one every binary finds at run time, not a path
+// compiled in (benchmarks, like the pitwall binary, run from any build or install tree).
+#define PITWALL_SHARED_DIR pitwall::api::shared_dir().string()
 #include "tests/lap/lap_fixtures.hpp"
 
 namespace {
@@ -79,7 +83,7 @@ void write_trajectory(const LapSolution& x, const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string shared = PITWALL_SHARED_DIR;
+  std::string shared = pitwall::api::shared_dir().string();
   int runs = 5;
   double step = 5.0;
   LapOptions options;

@@ -17,34 +17,31 @@ RUN ./scripts/install-deps.sh
 # The root .dockerignore keeps the host's build/, node_modules/ and databases out.
 COPY . .
 # A build/ folder from the host would hold CMake caches of other paths: start from a clean one.
+# `cmake --install` lays out the tree the binary finds on its own (api/data_dir.hpp): bin/pitwall,
+# share/pitwall/data, share/pitwall/openapi.yaml and share/pitwall/server/dashboard (with the
+# vendored plotting library, checked first: without it the dashboard cannot draw).
 RUN rm -rf build \
- && cmake --preset release -DPITWALL_BUILD_TESTS=OFF -DPITWALL_BUILD_BENCH=OFF \
- && cmake --build --preset release \
- && install -D build/release/cli/pitwall /out/usr/local/bin/pitwall \
- && mkdir -p /out/usr/local/share/pitwall \
- && cp -r data /out/usr/local/share/pitwall/data \
- && install -m 0644 openapi.yaml /out/usr/local/share/pitwall/openapi.yaml \
  && test -f server/dashboard/vendor/uPlot.esm.js \
- && mkdir -p /out/usr/local/share/pitwall/server \
- && cp -r server/dashboard /out/usr/local/share/pitwall/server/dashboard
+ && cmake --preset release -DPITWALL_BUILD_TESTS=OFF -DPITWALL_BUILD_BENCH=OFF \
+      -DCMAKE_INSTALL_PREFIX=/usr/local \
+ && cmake --build --preset release \
+ && DESTDIR=/out cmake --install build/release --strip
 
 FROM debian:bookworm
 # Runtime libraries only: Ipopt with MUMPS (sequential) and single-threaded OpenBLAS, SQLite,
-# OpenSSL, Debian's compiled cpp-httplib (the server links libcpp-httplib.so.0.11), and curl
-# for the HEALTHCHECK.
+# OpenSSL, Debian's compiled cpp-httplib (the server links libcpp-httplib.so.0.11), libfmt, and
+# curl for the HEALTHCHECK.
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends coinor-libipopt1v5 libmumps-seq-5.5 \
-      libopenblas0-serial libsqlite3-0 libssl3 libcpp-httplib0.11 curl ca-certificates \
+      libopenblas0-serial libsqlite3-0 libssl3 libcpp-httplib0.11 libfmt9 curl ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --create-home --home-dir /var/lib/pitwall pitwall
 COPY --from=build /out/ /
-# PITWALL_DATA_DIR: the built-in cars, rules, tracks, grids and maps; the server finds
-# openapi.yaml beside it (/usr/local/share/pitwall/openapi.yaml) for GET /openapi.yaml and the
-# dashboard's static files in /usr/local/share/pitwall/server/dashboard (with vendor/) for GET /
-# (server/static_files.hpp's default_dashboard_dir(); PITWALL_DASHBOARD_DIR overrides it).
-# PITWALL_CACHE_DIR: computed artifacts (map builds and fitted maps), on the volume.
-ENV PITWALL_DATA_DIR=/usr/local/share/pitwall/data \
-    PITWALL_CACHE_DIR=/var/lib/pitwall/cache \
+# /usr/local/bin/pitwall finds the built-in cars, rules, tracks, grids and maps in
+# /usr/local/share/pitwall/data, openapi.yaml (GET /openapi.yaml) and the dashboard's static files
+# (GET /) beside it, with no setting (api/data_dir.hpp; PITWALL_DATA_DIR and PITWALL_DASHBOARD_DIR
+# override them). PITWALL_CACHE_DIR: computed artifacts (map builds and fitted maps), on the volume.
+ENV PITWALL_CACHE_DIR=/var/lib/pitwall/cache \
     OPENBLAS_NUM_THREADS=1
 USER pitwall
 WORKDIR /var/lib/pitwall

@@ -1,6 +1,9 @@
 # engine/: pure computation. No HTTP, JSON or SQL here; each area is its own library.
 add_library(pitwall_model INTERFACE)
 target_include_directories(pitwall_model INTERFACE ${PITWALL_SOURCE_DIR})
+# Number formatting in messages and reports, everywhere (libfmt: GCC 12's libstdc++ has no
+# <format>).
+target_link_libraries(pitwall_model INTERFACE fmt::fmt)
 
 # pitwall_engine_library(NAME [DEPENDENCY ...]): a static library from the area's *.cpp files
 # (header-only while an area has none), linked publicly to its dependencies.

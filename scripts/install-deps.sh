@@ -7,8 +7,9 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   coinor-libipopt-dev libmumps-seq-dev libopenblas0-serial
   libeigen3-dev libceres-dev libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libssl-dev
+  libfmt-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  clang-format
+  clang-format clang-tidy
   # scripts/test-hardened.sh: clang with its sanitizer runtimes and libFuzzer (the runtimes are
   # only recommended by clang), and llvm-symbolizer for readable sanitizer reports.
   clang libclang-rt-14-dev libfuzzer-14-dev llvm

@@ -69,7 +69,7 @@ struct ServerConfig {
   std::vector<std::string> cors_origins;
   // How long a database write waits for another process's lock before the answer is 503.
   int storage_busy_timeout_ms = 10'000;
-  std::string openapi_path;  // empty: the repository's openapi.yaml
+  std::string openapi_path;  // empty: the shipped openapi.yaml (api::resource_dir())
   RequestLimits limits;
   ConnectionLimits connections;
   // Serialised answers of stored plans and sweeps kept in memory (server/response_cache.hpp);

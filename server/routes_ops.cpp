@@ -20,7 +20,7 @@ std::string openapi_text(const Context& ctx) {
   std::vector<std::filesystem::path> candidates;
   if (!ctx.config.openapi_path.empty()) candidates.push_back(ctx.config.openapi_path);
   candidates.push_back(api::data_dir().parent_path() / "openapi.yaml");
-  candidates.push_back(std::filesystem::path(PITWALL_SOURCE_DIR) / "openapi.yaml");
+  candidates.push_back(api::resource_dir() / "openapi.yaml");
   for (const auto& p : candidates) {
     std::ifstream in(p);
     if (in) {

@@ -112,9 +112,9 @@ fs::path default_dashboard_dir() {
     return env;
   }
   std::error_code ec;
-  const auto installed = api::data_dir().parent_path() / "server" / "dashboard";
-  if (fs::is_regular_file(installed / "index.html", ec)) return installed;
-  return fs::path(PITWALL_SOURCE_DIR) / "server" / "dashboard";
+  const auto beside_data = api::data_dir().parent_path() / "server" / "dashboard";
+  if (fs::is_regular_file(beside_data / "index.html", ec)) return beside_data;
+  return api::resource_dir() / "server" / "dashboard";
 }
 
 void mount_dashboard(httplib::Server& http, const fs::path& dir, RouteTable* routes) {

@@ -11,8 +11,8 @@ class Server;
 
 namespace pitwall::server {
 
-// $PITWALL_DASHBOARD_DIR if set, else server/dashboard beside the installed data/ folder, else
-// the source tree's server/dashboard.
+// $PITWALL_DASHBOARD_DIR if set, else server/dashboard beside the data/ folder, else the shipped
+// one (api::resource_dir(): the installed share/pitwall or the source tree).
 std::filesystem::path default_dashboard_dir();
 
 class RouteTable;

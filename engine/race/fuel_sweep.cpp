@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "engine/model/error.hpp"
 #include "engine/model/golden_section.hpp"
 #include "engine/race/race_bounds.hpp"
@@ -11,36 +13,39 @@
 namespace pitwall::engine {
 namespace {
 
-using race::fmt;
-
 void validate_sweep(const RaceProblem& base, const FuelSweepOptions& s) {
   std::vector<FieldProblem> out;
   if (!std::isfinite(s.fuel_min_kg) || s.fuel_min_kg < 0.0)
-    out.push_back(
-        {"sweep.fuel_min_kg", "must be a non-negative mass, got " + fmt(s.fuel_min_kg), ">= 0 kg"});
+    out.push_back({"sweep.fuel_min_kg",
+                   "must be a non-negative mass, got " + fmt::format("{:.5g}", s.fuel_min_kg),
+                   ">= 0 kg"});
   if (!std::isfinite(s.fuel_max_kg) || s.fuel_max_kg <= s.fuel_min_kg)
-    out.push_back({"sweep.fuel_max_kg", "must exceed fuel_min_kg, got " + fmt(s.fuel_max_kg),
-                   "> " + fmt(s.fuel_min_kg) + " kg"});
-  else if (s.fuel_max_kg > base.fuel_load_max_kg)
     out.push_back({"sweep.fuel_max_kg",
-                   fmt(s.fuel_max_kg) + " kg exceeds the tank capacity / fuel allowance",
-                   "<= " + fmt(base.fuel_load_max_kg) + " kg"});
+                   "must exceed fuel_min_kg, got " + fmt::format("{:.5g}", s.fuel_max_kg),
+                   "> " + fmt::format("{:.5g}", s.fuel_min_kg) + " kg"});
+  else if (s.fuel_max_kg > base.fuel_load_max_kg)
+    out.push_back(
+        {"sweep.fuel_max_kg",
+         fmt::format("{:.5g}", s.fuel_max_kg) + " kg exceeds the tank capacity / fuel allowance",
+         "<= " + fmt::format("{:.5g}", base.fuel_load_max_kg) + " kg"});
   if (s.points < 2 || s.points > 1000)
     out.push_back({"sweep.points", "got " + std::to_string(s.points), "2..1000"});
   if (s.refine && (!std::isfinite(s.refine_tolerance_kg) || s.refine_tolerance_kg <= 0.0))
     out.push_back({"sweep.refine_tolerance_kg",
-                   "must be positive, got " + fmt(s.refine_tolerance_kg), "> 0 kg"});
+                   "must be positive, got " + fmt::format("{:.5g}", s.refine_tolerance_kg),
+                   "> 0 kg"});
   if (!out.empty()) throw InputError(out);
   if (base.laps.empty() || !base.laps.front().model) validate_race_problem(base);
   // Above the first lap's map mass range the map has no data: bad input. Below the least fuel
   // load that finishes (exact, whatever sets it) the points are part of the curve, infeasible.
   const InputRange& mr = base.laps.front().model->ranges().mass_kg;
   if (base.car_mass_kg + s.fuel_max_kg > mr.max && !mr.contains(base.car_mass_kg + s.fuel_max_kg))
-    out.push_back({"sweep.fuel_max_kg",
-                   "car mass " + fmt(base.car_mass_kg) + " kg + fuel " + fmt(s.fuel_max_kg) +
-                       " kg is above the map's mass range " +
-                       race::interval(fmt(mr.min), fmt(mr.max), " kg"),
-                   "<= " + fmt(mr.max - base.car_mass_kg) + " kg"});
+    out.push_back(
+        {"sweep.fuel_max_kg",
+         "car mass " + fmt::format("{:.5g}", base.car_mass_kg) + " kg + fuel " +
+             fmt::format("{:.5g}", s.fuel_max_kg) + " kg is above the map's mass range " +
+             race::interval(fmt::format("{:.5g}", mr.min), fmt::format("{:.5g}", mr.max), " kg"),
+         "<= " + fmt::format("{:.5g}", mr.max - base.car_mass_kg) + " kg"});
   if (!out.empty()) throw InputError(out);
 }
 
@@ -76,8 +81,8 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
       warm = s.warm;
       if (keep != nullptr) *keep = std::move(s);
     } else if (s.status != RaceStatus::kInfeasible) {
-      out.warnings.push_back("m_f = " + fmt(fuel_kg) + " kg: " + race_status_name(s.status) + ": " +
-                             s.reason);
+      out.warnings.push_back("m_f = " + fmt::format("{:.5g}", fuel_kg) +
+                             " kg: " + race_status_name(s.status) + ": " + s.reason);
     }
     return pt;
   };
@@ -98,7 +103,7 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
     out.warnings.push_back(
         finish.empty() ? std::string("no fuel load finishes the race on these maps")
                        : "no fuel load of the range finishes the race; the least that does is " +
-                             fmt(out.minimum_fuel_load_kg) + " kg");
+                             fmt::format("{:.5g}", out.minimum_fuel_load_kg) + " kg");
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   }
@@ -130,9 +135,10 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
   p.fuel_load_kg = out.optimal_fuel_load_kg;
   out.optimum = solve_race(p, options, warm.empty() ? nullptr : &warm);
   if (out.optimum.ok() && out.optimum.plan.race_time_s > out.optimal_race_time_s + 1e-6)
-    out.warnings.push_back("the re-solve at the optimum found a plan " +
-                           fmt(out.optimum.plan.race_time_s - out.optimal_race_time_s) +
-                           " s slower (another local optimum of the map)");
+    out.warnings.push_back(
+        "the re-solve at the optimum found a plan " +
+        fmt::format("{:.5g}", out.optimum.plan.race_time_s - out.optimal_race_time_s) +
+        " s slower (another local optimum of the map)");
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

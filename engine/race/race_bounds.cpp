@@ -1,7 +1,8 @@
 #include "engine/race/race_bounds.hpp"
 
 #include <algorithm>
-#include <sstream>
+
+#include <fmt/format.h>
 
 namespace pitwall::engine::race {
 
@@ -19,18 +20,11 @@ LapBounds lap_bounds(const RaceLap& lap, double battery_window_j) {
   return b;
 }
 
-std::string fmt(double v, int digits) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 std::string fmt_mj(double j) {
-  return fmt(j / 1e6) + " MJ";
+  return fmt::format("{:.5g}", j / 1e6) + " MJ";
 }
 std::string fmt_kg(double kg) {
-  return fmt(kg) + " kg";
+  return fmt::format("{:.5g}", kg) + " kg";
 }
 
 std::string interval(const std::string& lo, const std::string& hi, const std::string& suffix) {

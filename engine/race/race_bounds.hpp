@@ -23,8 +23,7 @@ struct LapBounds {
 
 LapBounds lap_bounds(const RaceLap& lap, double battery_window_j);
 
-// "1.234" with the given significant digits, for messages.
-std::string fmt(double v, int digits = 5);
+// Energies and masses in messages, to 5 significant digits.
 std::string fmt_mj(double j);   // "1.234 MJ"
 std::string fmt_kg(double kg);  // "1.234 kg"
 // "[lo, hi]" + suffix, built by appending (GCC 12 warns falsely on "[" + std::string at -O3).

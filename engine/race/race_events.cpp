@@ -2,13 +2,14 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "engine/model/error.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
 
 namespace pitwall::engine {
 
-using race::fmt;
 using race::fmt_mj;
 
 const LapTimeModelPtr& RaceMaps::for_kind(LapKind kind) const {
@@ -222,17 +223,19 @@ RaceProblem mpc_problem(const RaceSetup& s, const RaceEvents& known, const MpcMe
     // (finishing_fuel_load_range), not just lap k's map range.
     const FuelLoadRange finish = finishing_fuel_load_range(p);
     const double h = s.h_lhv_j_per_kg, used_kg = m.fuel_used_j / h;
-    std::string limit = "car mass in " + race::interval(fmt(r.mass_kg.min), fmt(r.mass_kg.max),
+    std::string limit = "car mass in " + race::interval(fmt::format("{:.5g}", r.mass_kg.min),
+                                                        fmt::format("{:.5g}", r.mass_kg.max),
                                                         " kg (no fuel use finishes the race)");
     if (!finish.empty())
       limit = "fuel used in " +
               race::interval(fmt_mj(std::max(0.0, s.fuel_load_kg - (finish.max_kg - used_kg)) * h),
                              fmt_mj((s.fuel_load_kg - (finish.min_kg - used_kg)) * h));
     throw InputError("measured.fuel_used_j",
-                     "car mass " + fmt(p.initial_mass_kg()) + " kg at lap " +
+                     "car mass " + fmt::format("{:.5g}", p.initial_mass_kg()) + " kg at lap " +
                          std::to_string(m.lap) + " from the consumed fuel is outside the map's " +
                          "mass range " +
-                         race::interval(fmt(r.mass_kg.min), fmt(r.mass_kg.max), " kg"),
+                         race::interval(fmt::format("{:.5g}", r.mass_kg.min),
+                                        fmt::format("{:.5g}", r.mass_kg.max), " kg"),
                      limit);
   }
   validate_race_problem(p, "mpc.");

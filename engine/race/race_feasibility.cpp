@@ -4,11 +4,12 @@
 #include <cmath>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "engine/race/race_bounds.hpp"
 
 namespace pitwall::engine {
 
-using race::fmt;
 using race::fmt_kg;
 using race::fmt_mj;
 using race::Interval;

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "engine/model/error.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
@@ -26,7 +28,6 @@ const char* lap_kind_name(LapKind kind) {
 
 namespace {
 
-using race::fmt;
 using race::fmt_kg;
 using race::fmt_mj;
 
@@ -36,9 +37,9 @@ bool finite(double v) {
 
 std::string range_text(const InputRange& r, double scale, const char* unit) {
   std::string s = "[";  // (not "[" + std::string: GCC 12 -Wrestrict false positive)
-  s += fmt(r.min / scale);
+  s += fmt::format("{:.5g}", r.min / scale);
   s += ", ";
-  s += fmt(r.max / scale);
+  s += fmt::format("{:.5g}", r.max / scale);
   s += "] ";
   s += unit;
   return s;
@@ -55,14 +56,18 @@ void validate_race_problem(const RaceProblem& p, const std::string& prefix, bool
   if (p.laps.empty()) add("laps", "the race needs at least one lap", "N >= 1");
   if (p.first_lap < 1) add("first_lap", "lap numbers start at 1", ">= 1");
   if (!finite(p.car_mass_kg) || p.car_mass_kg <= 0.0)
-    add("car_mass_kg", "must be a positive mass, got " + fmt(p.car_mass_kg), "> 0 kg");
+    add("car_mass_kg", "must be a positive mass, got " + fmt::format("{:.5g}", p.car_mass_kg),
+        "> 0 kg");
   if (!finite(p.h_lhv_j_per_kg) || p.h_lhv_j_per_kg <= 0.0)
-    add("h_lhv_j_per_kg", "must be a positive heating value, got " + fmt(p.h_lhv_j_per_kg),
+    add("h_lhv_j_per_kg",
+        "must be a positive heating value, got " + fmt::format("{:.5g}", p.h_lhv_j_per_kg),
         "> 0 J/kg");
   if (!finite(p.battery_window_j) || p.battery_window_j <= 0.0)
-    add("battery_window_j", "must be a positive energy, got " + fmt(p.battery_window_j), "> 0 J");
+    add("battery_window_j",
+        "must be a positive energy, got " + fmt::format("{:.5g}", p.battery_window_j), "> 0 J");
   if (!finite(p.fuel_load_kg) || p.fuel_load_kg < 0.0)
-    add("fuel_load_kg", "must be a non-negative mass, got " + fmt(p.fuel_load_kg), ">= 0 kg");
+    add("fuel_load_kg", "must be a non-negative mass, got " + fmt::format("{:.5g}", p.fuel_load_kg),
+        ">= 0 kg");
   else if (p.fuel_load_kg > p.fuel_load_max_kg)
     add("fuel_load_kg", fmt_kg(p.fuel_load_kg) + " exceeds the tank capacity / fuel allowance",
         "<= " + fmt_kg(p.fuel_load_max_kg));
@@ -140,8 +145,9 @@ void validate_race_problem(const RaceProblem& p, const std::string& prefix, bool
     std::string limit;
     if (finish.empty()) {
       message += "; no fuel load finishes the race on these maps";
-      limit = "fuel load in [" + fmt(r0.mass_kg.min - p.car_mass_kg + used_kg) + ", " +
-              fmt(r0.mass_kg.max - p.car_mass_kg + used_kg) + "] kg (no fuel load finishes)";
+      limit = "fuel load in [" + fmt::format("{:.5g}", r0.mass_kg.min - p.car_mass_kg + used_kg) +
+              ", " + fmt::format("{:.5g}", r0.mass_kg.max - p.car_mass_kg + used_kg) +
+              "] kg (no fuel load finishes)";
     } else if (light) {
       message += ": the fuel load is too small to finish (" + explain_minimum_fuel_load(p, finish) +
                  "); the least fuel load that finishes is " + fmt_kg(finish.min_kg) +

@@ -1,33 +1,26 @@
 #include "engine/track/line_track.hpp"
 
 #include <cmath>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "engine/model/error.hpp"
 #include "engine/track/resample.hpp"
 
 namespace pitwall::engine::track {
-namespace {
-
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
-
-}  // namespace
-
 void check_step(double step_m, double length_m, const std::string& step_field) {
   if (!(step_m >= kMinStepM && step_m <= kMaxStepM)) {
-    throw InputError(step_field, "step " + fmt(step_m) + " m is out of range",
-                     fmt(kMinStepM) + " m <= step <= " + fmt(kMaxStepM) + " m");
+    throw InputError(step_field, "step " + fmt::format("{:.3f}", step_m) + " m is out of range",
+                     fmt::format("{:.3f}", kMinStepM) +
+                         " m <= step <= " + fmt::format("{:.3f}", kMaxStepM) + " m");
   }
   if (sample_count(length_m, step_m) < kMinLinePoints) {
-    throw InputError(step_field,
-                     "step " + fmt(step_m) + " m leaves fewer than " +
-                         std::to_string(kMinLinePoints) + " samples on a " + fmt(length_m) +
-                         " m loop",
-                     "step <= " + fmt(length_m / static_cast<double>(kMinLinePoints)) + " m");
+    throw InputError(
+        step_field,
+        "step " + fmt::format("{:.3f}", step_m) + " m leaves fewer than " +
+            std::to_string(kMinLinePoints) + " samples on a " + fmt::format("{:.3f}", length_m) +
+            " m loop",
+        "step <= " + fmt::format("{:.3f}", length_m / static_cast<double>(kMinLinePoints)) + " m");
   }
 }
 
@@ -40,16 +33,17 @@ void check_pit_positions(double pit_entry_m, double pit_exit_m, double length_m,
   }
   for (const auto& [v, field] : {std::pair{pit_entry_m, entry_field}, {pit_exit_m, exit_field}}) {
     if (!std::isfinite(v) || (v >= 0.0 && v >= length_m) || (v < 0.0 && v != -1.0)) {
-      throw InputError(field, "position " + fmt(v) + " m is not on the loop",
-                       "0 <= s < " + fmt(length_m) + " m (the loop length)");
+      throw InputError(field, "position " + fmt::format("{:.3f}", v) + " m is not on the loop",
+                       "0 <= s < " + fmt::format("{:.3f}", length_m) + " m (the loop length)");
     }
   }
   if (has_entry && pit_exit_m >= pit_entry_m) {
     // Eqs. (70)-(71) cap [entry, S] on the in-lap and [0, exit] on the out-lap: the pit lane
     // must straddle the start/finish line, so the exit comes before the entry in s.
     throw InputError(exit_field,
-                     "pit exit " + fmt(pit_exit_m) + " m must come before pit entry " +
-                         fmt(pit_entry_m) + " m (the pit lane straddles the start/finish line)",
+                     "pit exit " + fmt::format("{:.3f}", pit_exit_m) +
+                         " m must come before pit entry " + fmt::format("{:.3f}", pit_entry_m) +
+                         " m (the pit lane straddles the start/finish line)",
                      "pit exit < pit entry");
   }
 }

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 #include <optional>
+
+#include <fmt/format.h>
 
 #include "engine/model/error.hpp"
 
@@ -35,12 +36,6 @@ std::vector<std::string_view> split_cells(std::string_view line) {
     start = comma + 1;
   }
   return cells;
-}
-
-std::string fmt(double v, int decimals = 3) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
 }
 
 std::string where(const std::string& source, std::size_t line) {
@@ -143,8 +138,9 @@ void check_geometry(Raceline& r) {
     throw InputError(r.source, "all points coincide", "distinct points in driving order");
   }
   const double tol = kDuplicateSpacingFraction * step;
-  const std::string tol_text = fmt(tol) + " m (" + fmt(100.0 * kDuplicateSpacingFraction, 0) +
-                               " % of the median spacing " + fmt(step) + " m)";
+  const std::string tol_text = fmt::format("{:.3f}", tol) + " m (" +
+                               fmt::format("{:.0f}", 100.0 * kDuplicateSpacingFraction) +
+                               " % of the median spacing " + fmt::format("{:.3f}", step) + " m)";
 
   // An explicit repeat of the first point closes the loop the other common way: accept it.
   if (distance(r, r.size() - 1, 0) < tol) {
@@ -157,8 +153,8 @@ void check_geometry(Raceline& r) {
   for (std::size_t j = 1; j < r.size() && problems.size() < kMaxReportedProblems; ++j) {
     if (distance(r, j - 1, j) < tol) {
       problems.push_back({where(r.source, r.file_line[j]),
-                          "point (" + fmt(r.x_m[j]) + ", " + fmt(r.y_m[j]) +
-                              ") duplicates the point on line " +
+                          "point (" + fmt::format("{:.3f}", r.x_m[j]) + ", " +
+                              fmt::format("{:.3f}", r.y_m[j]) + ") duplicates the point on line " +
                               std::to_string(r.file_line[j - 1]),
                           "consecutive points at least " + tol_text + " apart"});
     }
@@ -176,8 +172,9 @@ void check_geometry(Raceline& r) {
       const std::size_t b = std::max(order[i], order[k]);
       if (b == a + 1 || distance(r, a, b) >= tol) continue;  // consecutive: reported above
       problems.push_back({where(r.source, r.file_line[b]),
-                          "point (" + fmt(r.x_m[b]) + ", " + fmt(r.y_m[b]) +
-                              ") duplicates the point on line " + std::to_string(r.file_line[a]),
+                          "point (" + fmt::format("{:.3f}", r.x_m[b]) + ", " +
+                              fmt::format("{:.3f}", r.y_m[b]) + ") duplicates the point on line " +
+                              std::to_string(r.file_line[a]),
                           "points at least " + tol_text + " apart"});
     }
   }
@@ -186,17 +183,18 @@ void check_geometry(Raceline& r) {
   double loop_m = distance(r, r.size() - 1, 0);
   for (const double d : spacing) loop_m += d;
   if (!(loop_m <= kMaxLoopLengthM)) {
-    throw InputError(r.source, "the loop is " + fmt(loop_m) + " m long",
-                     "at most " + fmt(kMaxLoopLengthM, 0) + " m");
+    throw InputError(r.source, "the loop is " + fmt::format("{:.3f}", loop_m) + " m long",
+                     "at most " + fmt::format("{:.0f}", kMaxLoopLengthM) + " m");
   }
   const double gap = distance(r, r.size() - 1, 0);
   if (gap > kMaxClosingGapSpacings * step) {
-    throw InputError(where(r.source, r.file_line.back()),
-                     "the line is not closed: its last point is " + fmt(gap) +
-                         " m from the first point (line " + std::to_string(r.file_line.front()) +
-                         ")",
-                     "closing gap at most " + fmt(kMaxClosingGapSpacings, 0) +
-                         " x the median spacing = " + fmt(kMaxClosingGapSpacings * step) + " m");
+    throw InputError(
+        where(r.source, r.file_line.back()),
+        "the line is not closed: its last point is " + fmt::format("{:.3f}", gap) +
+            " m from the first point (line " + std::to_string(r.file_line.front()) + ")",
+        "closing gap at most " + fmt::format("{:.0f}", kMaxClosingGapSpacings) +
+            " x the median spacing = " + fmt::format("{:.3f}", kMaxClosingGapSpacings * step) +
+            " m");
   }
 }
 
@@ -246,17 +244,18 @@ Raceline parse_raceline_csv(std::string_view text, const std::string& source) {
           problem = "is infinite";
         } else if ((name == kColumnWidthRight || name == kColumnWidthLeft) &&
                    (*v < 0.0 || *v > kMaxWidthM)) {
-          problem = "width " + fmt(*v) + " m is out of range";
+          problem = "width " + fmt::format("{:.3f}", *v) + " m is out of range";
         } else if (name == kColumnSlope && std::abs(*v) > kMaxAbsSlopeRad) {
-          problem = "slope " + fmt(*v) + " rad is out of range";
+          problem = "slope " + fmt::format("{:.3f}", *v) + " rad is out of range";
         }
         if (!problem.empty()) {
           ok = false;
           std::string limit = "a finite decimal number";
           if (name == kColumnWidthRight || name == kColumnWidthLeft) {
-            limit = "0 <= width <= " + fmt(kMaxWidthM, 0) + " m";
+            limit = "0 <= width <= " + fmt::format("{:.0f}", kMaxWidthM) + " m";
           }
-          if (name == kColumnSlope) limit = "|slope| <= " + fmt(kMaxAbsSlopeRad, 2) + " rad";
+          if (name == kColumnSlope)
+            limit = "|slope| <= " + fmt::format("{:.2f}", kMaxAbsSlopeRad) + " rad";
           problems.push_back({where(source, line_no) + " column " + name, problem, limit});
         } else {
           values[c] = *v;

@@ -1,7 +1,8 @@
 #include "engine/track/segments.hpp"
 
 #include <cmath>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 #include "engine/model/error.hpp"
 #include "engine/track/line_track.hpp"
@@ -9,16 +10,6 @@
 #include "engine/track/resample.hpp"
 
 namespace pitwall::engine::track {
-namespace {
-
-std::string fmt(double v, const char* spec = "%.6g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, spec, v);
-  return buf;
-}
-
-}  // namespace
-
 const char* to_string(SegmentKind kind) {
   switch (kind) {
     case SegmentKind::kStraight:
@@ -46,16 +37,19 @@ void validate(const SegmentDescription& d, const std::string& source) {
     const Segment& s = d.segments[i];
     const std::string at = source + ": segments[" + std::to_string(i) + "]";
     if (!(s.length_m >= kMinSegmentLengthM && s.length_m <= kMaxLoopLengthM)) {
-      problems.push_back(
-          {at + ".length_m", "length " + fmt(s.length_m) + " m is not allowed",
-           fmt(kMinSegmentLengthM) + " m <= length <= " + fmt(kMaxLoopLengthM) + " m"});
+      problems.push_back({at + ".length_m",
+                          "length " + fmt::format("{:.6g}", s.length_m) + " m is not allowed",
+                          fmt::format("{:.6g}", kMinSegmentLengthM) +
+                              " m <= length <= " + fmt::format("{:.6g}", kMaxLoopLengthM) + " m"});
     }
     for (const auto& [k, name] : {std::pair{s.curvature_start_per_m, "curvature_start_per_m"},
                                   std::pair{s.curvature_end_per_m, "curvature_end_per_m"}}) {
       if (!(std::isfinite(k) && std::abs(k) <= kMaxSegmentCurvaturePerM)) {
-        problems.push_back({at + "." + name, "curvature " + fmt(k) + " 1/m is out of range",
-                            "|curvature| <= " + fmt(kMaxSegmentCurvaturePerM) +
-                                " 1/m (radius >= " + fmt(1.0 / kMaxSegmentCurvaturePerM) + " m)"});
+        problems.push_back(
+            {at + "." + name, "curvature " + fmt::format("{:.6g}", k) + " 1/m is out of range",
+             "|curvature| <= " + fmt::format("{:.6g}", kMaxSegmentCurvaturePerM) +
+                 " 1/m (radius >= " + fmt::format("{:.6g}", 1.0 / kMaxSegmentCurvaturePerM) +
+                 " m)"});
       }
     }
     if (s.kind == SegmentKind::kStraight &&
@@ -67,16 +61,18 @@ void validate(const SegmentDescription& d, const std::string& source) {
       problems.push_back({at, "an arc needs one non-zero curvature", "radius > 0"});
     }
     if (!(std::isfinite(s.slope_rad) && std::abs(s.slope_rad) <= kMaxSegmentSlopeRad)) {
-      problems.push_back({at + ".slope_rad", "slope " + fmt(s.slope_rad) + " rad is out of range",
-                          "|slope| <= " + fmt(kMaxSegmentSlopeRad) + " rad"});
+      problems.push_back({at + ".slope_rad",
+                          "slope " + fmt::format("{:.6g}", s.slope_rad) + " rad is out of range",
+                          "|slope| <= " + fmt::format("{:.6g}", kMaxSegmentSlopeRad) + " rad"});
     }
   }
   if (!problems.empty()) throw InputError(std::move(problems));
   const double length = d.length_m();
   if (length < static_cast<double>(kMinLinePoints) || length > kMaxLoopLengthM) {
-    throw InputError(
-        source + ": segments", "total length " + fmt(length) + " m is not allowed",
-        std::to_string(kMinLinePoints) + " m <= length <= " + fmt(kMaxLoopLengthM) + " m");
+    throw InputError(source + ": segments",
+                     "total length " + fmt::format("{:.6g}", length) + " m is not allowed",
+                     std::to_string(kMinLinePoints) +
+                         " m <= length <= " + fmt::format("{:.6g}", kMaxLoopLengthM) + " m");
   }
   check_pit_positions(d.pit_entry_m, d.pit_exit_m, length, source + ": pit_entry_m",
                       source + ": pit_exit_m");
