@@ -27,6 +27,11 @@ endforeach()
 # Formatting is part of the quality bar: every C++ file must match .clang-format.
 add_test(NAME clang_format COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-format.sh)
 
+# The installed tree (docs/building.md): installed, moved, and run from elsewhere with no setting,
+# it finds its data, dashboard and openapi.yaml; no path of the checkout is compiled in.
+add_test(NAME install_tree COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-install.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install_tree PROPERTIES TIMEOUT 300)
+
 # The REST API against its contract (issue 6): tests/openapi/conformance.py lints openapi.yaml
 # and validates every response of a live `pitwall serve` against it. Plans, sweeps and MPC
 # sessions run on synthetic lap-time maps written by openapi_synthetic_map (a real map build
