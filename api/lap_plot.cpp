@@ -1,5 +1,6 @@
 #include "api/lap_plot.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdio>
 #include <optional>
@@ -12,12 +13,6 @@ namespace {
 constexpr double kMjPerJ = 1e-6;
 constexpr double kKphPerMps = 3.6;
 constexpr double kKwPerW = 1e-3;
-
-std::string fmt(double x, const char* spec) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
-}
 
 }  // namespace
 
@@ -74,7 +69,7 @@ svg::Chart lap_plot_chart(const std::string& title, const engine::Track& track,
       ser.dashed = dashed;
       return ser;
     };
-    const std::string label = laps[k].label + " (" + fmt(sol.lap_time_s, "%.3f") + " s)";
+    const std::string label = laps[k].label + " (" + fmt::format("{:.3f}", sol.lap_time_s) + " s)";
     v.series.push_back(series(label, closed(tr.v_mps, kKphPerMps, tr.v_mps.front())));
     pe.series.push_back(series(laps[k].label, closed(tr.p_e_w, kKwPerW, std::nullopt)));
     pk.series.push_back(series(laps[k].label, closed(tr.p_k_w, kKwPerW, std::nullopt)));

@@ -1,5 +1,6 @@
 #include "api/lap_use_case.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,12 +26,6 @@ constexpr double kMjPerJ = 1e-6;
 constexpr double kKphPerMps = 3.6;
 constexpr double kKwPerW = 1e-3;
 
-std::string fmt(double x, const char* spec = "%.6g") {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
-}
-
 // ---- Inputs shared by both methods.
 
 struct Inputs {
@@ -49,7 +44,8 @@ Inputs load_inputs(const LapRequest& req) {
   }
   const Range step{kStepMinM, kStepMaxM, false, false};
   if (!(std::isfinite(req.step_m) && step.contains(req.step_m))) {
-    problems.push_back({req.fields.step_m, "is " + fmt(req.step_m) + " m", step.text("step_m")});
+    problems.push_back(
+        {req.fields.step_m, "is " + fmt::format("{:.6g}", req.step_m) + " m", step.text("step_m")});
   }
   if (req.laps && (*req.laps < 1 || *req.laps > kLapsMax)) {
     problems.push_back({req.fields.laps, "is " + std::to_string(*req.laps),
@@ -58,8 +54,9 @@ Inputs load_inputs(const LapRequest& req) {
   if (req.time_limit_s) {
     const Range r{0.0, kTimeLimitMaxS, true, false};
     if (!(std::isfinite(*req.time_limit_s) && r.contains(*req.time_limit_s)))
-      problems.push_back(
-          {req.fields.time_limit_s, "is " + fmt(*req.time_limit_s) + " s", r.text("time_limit_s")});
+      problems.push_back({req.fields.time_limit_s,
+                          "is " + fmt::format("{:.6g}", *req.time_limit_s) + " s",
+                          r.text("time_limit_s")});
   }
   if (req.method == "qss") {
     // The QSS lap has full power and unlimited energy: energy parameters do not apply.
@@ -102,16 +99,17 @@ void check_mass(const engine::Car& car, double mass_kg, const std::string& field
   const Range mass{car.mass_car_kg, car.mass_car_kg + car.fuel_tank_capacity_kg, false, false};
   if (!(std::isfinite(mass_kg) && mass.contains(mass_kg))) {
     problems.push_back({field,
-                        "is " + fmt(mass_kg) + " kg; car '" + car.name + "' weighs " +
-                            fmt(car.mass_car_kg) + " kg empty and holds " +
-                            fmt(car.fuel_tank_capacity_kg) + " kg of fuel",
+                        "is " + fmt::format("{:.6g}", mass_kg) + " kg; car '" + car.name +
+                            "' weighs " + fmt::format("{:.6g}", car.mass_car_kg) +
+                            " kg empty and holds " +
+                            fmt::format("{:.6g}", car.fuel_tank_capacity_kg) + " kg of fuel",
                         mass.text("mass_kg")});
   }
 }
 
 std::string race_fuel_text(const NominalLap& nom) {
-  return fmt(nom.race_fuel_kg) + " kg (" + engine::race_fuel_source_name(nom.race_fuel_source) +
-         ")";
+  return fmt::format("{:.6g}", nom.race_fuel_kg) + " kg (" +
+         engine::race_fuel_source_name(nom.race_fuel_source) + ")";
 }
 
 // ---- QSS.
@@ -127,7 +125,7 @@ Report run_qss(const LapRequest& req, const Inputs& in) {
     check_mass(in.car, *req.mass_kg, req.fields.mass_kg, problems);
     if (!problems.empty()) throw InputError(std::move(problems));
     mass_kg = *req.mass_kg;
-    mass_note = "mass " + fmt(mass_kg) + " kg as requested";
+    mass_note = "mass " + fmt::format("{:.6g}", mass_kg) + " kg as requested";
   }
   engine::QssOptions options;
   options.mass_kg = mass_kg;
@@ -137,16 +135,17 @@ Report run_qss(const LapRequest& req, const Inputs& in) {
   for (const auto& n : r.notes) notes.push_back(n);
   auto note_limit = [&](const std::string& what, double used_j, double limit_j) {
     if (std::isfinite(limit_j) && used_j > limit_j) {
-      notes.push_back("unlimited-energy QSS: " + what + " " + fmt(used_j * kMjPerJ, "%.2f") +
-                      " MJ exceeds the per-lap limit of " + fmt(limit_j * kMjPerJ, "%.2f") + " MJ");
+      notes.push_back(
+          "unlimited-energy QSS: " + what + " " + fmt::format("{:.2f}", used_j * kMjPerJ) +
+          " MJ exceeds the per-lap limit of " + fmt::format("{:.2f}", limit_j * kMjPerJ) + " MJ");
     }
   };
   note_limit("store -> MGU-K", r.es_to_k_j, in.rules.es_to_k_max_per_lap_j);
   note_limit("MGU-K -> store", r.k_to_es_j, in.rules.k_to_es_max_per_lap_j);
   if (std::abs(r.battery_delta_j) > in.rules.battery_window_j) {
     notes.push_back("unlimited-energy QSS: the store's net change of " +
-                    fmt(r.battery_delta_j * kMjPerJ, "%.2f") + " MJ exceeds its " +
-                    fmt(in.rules.battery_window_j * kMjPerJ, "%.2f") + " MJ window");
+                    fmt::format("{:.2f}", r.battery_delta_j * kMjPerJ) + " MJ exceeds its " +
+                    fmt::format("{:.2f}", in.rules.battery_window_j * kMjPerJ) + " MJ window");
   }
 
   const double fuel_kg = r.fuel_j / in.car.h_lhv_j_per_kg;
@@ -422,8 +421,9 @@ Report run_nlp(const LapRequest& req) {
   auto add_free_fuel_note = [&](const engine::LapSolution& s, const engine::LapProblem& q,
                                 const std::string& who) {
     if (q.model.fuel_energy || !s.converged()) return;
-    notes.push_back(who + "free fuel: the lap burns " + fmt(s.energy.fuel_j * kMjPerJ, "%.3f") +
-                    " MJ (" + fmt(s.energy.fuel_j / q.car.h_lhv_j_per_kg, "%.3f") + " kg)");
+    notes.push_back(who + "free fuel: the lap burns " +
+                    fmt::format("{:.3f}", s.energy.fuel_j * kMjPerJ) + " MJ (" +
+                    fmt::format("{:.3f}", s.energy.fuel_j / q.car.h_lhv_j_per_kg) + " kg)");
   };
   add_solution_notes(main, other ? "lap: " : "");
   add_free_fuel_note(main, p, other ? "lap: " : "");
@@ -475,10 +475,10 @@ Report run_nlp(const LapRequest& req) {
     if (main.converged() && (!other || other->converged())) {
       std::vector<PlotLap> laps{{other ? "lap" : p.track.name, &main}};
       if (other) laps.push_back({"compare", &*other});
-      auto fig =
-          lap_plot_chart(p.track.name + ", " + p.car.name + ": " + fmt(main.lap_time_s, "%.3f") +
-                             " s" + (other ? " vs " + fmt(other->lap_time_s, "%.3f") + " s" : ""),
-                         p.track, laps);
+      auto fig = lap_plot_chart(
+          p.track.name + ", " + p.car.name + ": " + fmt::format("{:.3f}", main.lap_time_s) + " s" +
+              (other ? " vs " + fmt::format("{:.3f}", other->lap_time_s) + " s" : ""),
+          p.track, laps);
       svg::write_svg_file(fig, req.plot_file, req.fields.plot);
       d["plot_file"] = req.plot_file;
       notes.push_back("wrote " + req.plot_file);
@@ -549,19 +549,21 @@ ResolvedLap resolve_lap(const LapRequest& req) {
                             1e6, "battery_init_mj");
     const Range fuel{0.0, kFuelMaxMj, true, false};
     if (p.model.fuel_energy && !(std::isfinite(p.fuel_j) && fuel.contains(p.fuel_j * kMjPerJ)))
-      problems.push_back({f_fuel, "is " + fmt(p.fuel_j * kMjPerJ) + " MJ", fuel.text("fuel_mj")});
+      problems.push_back({f_fuel, "is " + fmt::format("{:.6g}", p.fuel_j * kMjPerJ) + " MJ",
+                          fuel.text("fuel_mj")});
     const Range batt{-window_mj, window_mj, false, false};
     if (!(std::isfinite(p.battery_delta_j) && batt.contains(p.battery_delta_j * kMjPerJ)))
       problems.push_back({f_batt,
-                          "is " + fmt(p.battery_delta_j * kMjPerJ) + " MJ; the store's window is " +
-                              fmt(window_mj) + " MJ",
+                          "is " + fmt::format("{:.6g}", p.battery_delta_j * kMjPerJ) +
+                              " MJ; the store's window is " + fmt::format("{:.6g}", window_mj) +
+                              " MJ",
                           batt.text("battery_mj")});
     check_mass(in.car, p.mass_kg, f_mass, problems);
     const Range init{0.0, window_mj, false, false};
     if (!f_init.empty() &&
         !(std::isfinite(p.battery_init_j) && init.contains(p.battery_init_j * kMjPerJ)))
-      problems.push_back(
-          {f_init, "is " + fmt(p.battery_init_j * kMjPerJ) + " MJ", init.text("battery_init_mj")});
+      problems.push_back({f_init, "is " + fmt::format("{:.6g}", p.battery_init_j * kMjPerJ) + " MJ",
+                          init.text("battery_init_mj")});
     return sources;
   };
 
@@ -589,9 +591,10 @@ ResolvedLap resolve_lap(const LapRequest& req) {
 
   if (req.time_limit_s) out.options.max_cpu_time_s = *req.time_limit_s;
   if (fuel_needed) {
-    out.notes.push_back("fuel allocation " + fmt(p.fuel_j * kMjPerJ, "%.3f") + " MJ = " +
-                        race_fuel_text(nom) + " x " + fmt(in.car.h_lhv_j_per_kg * kMjPerJ) +
-                        " MJ/kg / " + std::to_string(nom.race_laps) + " laps");
+    out.notes.push_back("fuel allocation " + fmt::format("{:.3f}", p.fuel_j * kMjPerJ) +
+                        " MJ = " + race_fuel_text(nom) + " x " +
+                        fmt::format("{:.6g}", in.car.h_lhv_j_per_kg * kMjPerJ) + " MJ/kg / " +
+                        std::to_string(nom.race_laps) + " laps");
   }
   if (!p.model.fuel_energy || (out.compare && !out.compare->model.fuel_energy)) {
     // The free-fuel lap (docs/lap-solver.md, "The free-fuel lap").
@@ -600,18 +603,19 @@ ResolvedLap resolve_lap(const LapRequest& req) {
         std::string(p.model.fuel_energy ? "compare lap: " : "") +
         "fuel free: the fuel allocation (36) E_f(S) = Delta E_f is dropped and only the fuel-flow "
         "limit (27) P_f <= " +
-        fmt(p_f_max_w * kKwPerW, "%.1f") +
+        fmt::format("{:.1f}", p_f_max_w * kKwPerW) +
         " kW binds; energy.fuel_mj is the fuel the lap burns, and dT/dDelta E_f does not apply "
         "(null: there is no allocation to change)");
   }
   if (!req.mass_kg) {
-    out.notes.push_back("mass " + fmt(p.mass_kg) + " kg = car " + fmt(in.car.mass_car_kg) +
-                        " kg + half of " + race_fuel_text(nom));
+    out.notes.push_back("mass " + fmt::format("{:.6g}", p.mass_kg) + " kg = car " +
+                        fmt::format("{:.6g}", in.car.mass_car_kg) + " kg + half of " +
+                        race_fuel_text(nom));
   }
   if (!req.battery_mj || !req.battery_init_mj) {
     out.notes.push_back(
-        "battery allocation " + fmt(p.battery_delta_j * kMjPerJ) + " MJ, initial battery energy " +
-        fmt(p.battery_init_j * kMjPerJ) + " MJ" +
+        "battery allocation " + fmt::format("{:.6g}", p.battery_delta_j * kMjPerJ) +
+        " MJ, initial battery energy " + fmt::format("{:.6g}", p.battery_init_j * kMjPerJ) + " MJ" +
         (req.battery_mj && !req.battery_init_mj ? " (nominal)" : "") +
         (variant.battery_path_bounds ? "" : " (bounds off: E_b,init only shifts E_b)"));
   }

@@ -1,5 +1,6 @@
 #include "api/race_setup.hpp"
 
+#include <fmt/format.h>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -19,18 +20,12 @@ using engine::InputError;
 using engine::LapKind;
 using nlohmann::json;
 
-std::string fmt(double x, const char* spec = "%.6g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
-}
-
 std::string kg(double x) {
-  return fmt(x, "%.4g") + " kg";
+  return fmt::format("{:.4g}", x) + " kg";
 }
 
 std::string mj(double x) {
-  return fmt(x, "%.4g") + " MJ";
+  return fmt::format("{:.4g}", x) + " MJ";
 }
 
 const char* kind_label(LapKind kind) {
@@ -281,7 +276,9 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
   const double fuel_kg = base.fuel_kg.value_or(r.fuel_load_max_kg);
   r.fuel_load_source = base.fuel_kg ? "requested" : r.fuel_load_max_source;
   if (!std::isfinite(fuel_kg) || fuel_kg < 0.0) {
-    throw InputError(f.fuel_kg, "must be a non-negative fuel mass, got " + fmt(fuel_kg), ">= 0 kg");
+    throw InputError(f.fuel_kg,
+                     "must be a non-negative fuel mass, got " + fmt::format("{:.6g}", fuel_kg),
+                     ">= 0 kg");
   }
   if (fuel_kg > r.fuel_load_max_kg) {
     throw InputError(f.fuel_kg,
@@ -293,7 +290,7 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
   if (base.battery_init_mj && (!std::isfinite(*base.battery_init_mj) ||
                                *base.battery_init_mj < 0.0 || *base.battery_init_mj > window_mj)) {
     throw InputError(f.battery_init_mj,
-                     "battery energy " + fmt(*base.battery_init_mj) +
+                     "battery energy " + fmt::format("{:.6g}", *base.battery_init_mj) +
                          " MJ at the start is outside the battery window",
                      "0 <= E_b <= " + mj(window_mj));
   }
@@ -340,9 +337,11 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
     const double hi = std::min(r.fuel_load_max_kg, ranges.mass_kg.max - r.car.mass_car_kg);
     throw InputError(f.fuel_kg,
                      "car " + kg(r.car.mass_car_kg) + " + fuel " + kg(fuel_kg) + " = " + kg(m0) +
-                         " is outside the map's mass range [" + fmt(ranges.mass_kg.min) + ", " +
-                         fmt(ranges.mass_kg.max) + "] kg",
-                     lo <= hi ? "fuel load in [" + fmt(lo, "%.4g") + ", " + fmt(hi, "%.4g") + "] kg"
+                         " is outside the map's mass range [" +
+                         fmt::format("{:.6g}", ranges.mass_kg.min) + ", " +
+                         fmt::format("{:.6g}", ranges.mass_kg.max) + "] kg",
+                     lo <= hi ? "fuel load in [" + fmt::format("{:.4g}", lo) + ", " +
+                                    fmt::format("{:.4g}", hi) + "] kg"
                               : "no fuel load fits this map");
   }
   const double e_b0_j =
@@ -351,8 +350,8 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
     throw InputError(
         f.battery_init_mj,
         "battery energy " + mj(e_b0_j / 1e6) + " at the start is outside the map's E_b,init range",
-        "[" + fmt(ranges.battery_init_j.min / 1e6) + ", " + fmt(ranges.battery_init_j.max / 1e6) +
-            "] MJ");
+        "[" + fmt::format("{:.6g}", ranges.battery_init_j.min / 1e6) + ", " +
+            fmt::format("{:.6g}", ranges.battery_init_j.max / 1e6) + "] MJ");
   }
 
   engine::RaceSetup& s = r.setup;

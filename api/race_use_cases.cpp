@@ -1,5 +1,6 @@
 #include "api/race_use_cases.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,12 +26,6 @@ using engine::LapKind;
 using nlohmann::json;
 
 constexpr double kMj = 1e-6;
-
-std::string fmt(double x, const char* spec = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, spec, x);
-  return buf;
-}
 
 // Pit stops from in-lap numbers: each in 1..N-1 (the out-lap must exist), no two sharing a lap
 // (an in-lap right after another stop's in-lap would be that stop's out-lap).
@@ -113,11 +108,11 @@ void check_fuel_lasts(const engine::RaceProblem& p, const std::string& field) {
   const engine::FuelLoadRange r = engine::finishing_fuel_load_range(p);
   if (r.empty() || r.contains(p.fuel_load_kg) || p.fuel_load_kg > r.max_kg) return;
   throw InputError(field,
-                   "a fuel load of " + fmt(p.fuel_load_kg, "%.2f") +
+                   "a fuel load of " + fmt::format("{:.2f}", p.fuel_load_kg) +
                        " kg is too small to finish: " + engine::explain_minimum_fuel_load(p, r) +
-                       "; the least fuel load that finishes is " + fmt(r.min_kg, "%.3f") + " kg" +
-                       engine::above_tank(p, r.min_kg),
-                   ">= " + fmt(ceil_centi(r.min_kg), "%.2f") + " kg");
+                       "; the least fuel load that finishes is " + fmt::format("{:.3f}", r.min_kg) +
+                       " kg" + engine::above_tank(p, r.min_kg),
+                   ">= " + fmt::format("{:.2f}", ceil_centi(r.min_kg)) + " kg");
 }
 
 // The same for a measurement: the fuel used so far leaves too little for laps k..N.
@@ -129,12 +124,12 @@ void check_fuel_remains(const engine::RaceProblem& p, const std::string& field) 
   const double max_used_mj = (p.fuel_load_kg - (r.min_kg - used_kg)) * p.h_lhv_j_per_kg * kMj;
   throw InputError(
       field,
-      fmt(p.initial_fuel_used_j * kMj, "%.2f") + " MJ used leaves " +
-          fmt(p.fuel_budget_j() * kMj, "%.2f") + " MJ of the " + fmt(p.fuel_load_kg, "%.2f") +
-          " kg fuel load, too little for laps " + std::to_string(p.first_lap) + ".." +
-          std::to_string(p.first_lap + p.lap_count() - 1) + ": " +
-          engine::explain_minimum_fuel_load(p, r),
-      "<= " + fmt(std::floor(max_used_mj * 100.0 + 1e-6) / 100.0, "%.2f") + " MJ used");
+      fmt::format("{:.2f}", p.initial_fuel_used_j * kMj) + " MJ used leaves " +
+          fmt::format("{:.2f}", p.fuel_budget_j() * kMj) + " MJ of the " +
+          fmt::format("{:.2f}", p.fuel_load_kg) + " kg fuel load, too little for laps " +
+          std::to_string(p.first_lap) + ".." + std::to_string(p.first_lap + p.lap_count() - 1) +
+          ": " + engine::explain_minimum_fuel_load(p, r),
+      "<= " + fmt::format("{:.2f}", std::floor(max_used_mj * 100.0 + 1e-6) / 100.0) + " MJ used");
 }
 
 void write_plot(const svg::Chart& chart, const std::string& file, const std::string& field,
@@ -171,7 +166,7 @@ void add_maps_notes(const ResolvedRace& race, Report& report) {
                            (m.stored.path.empty() ? m.stored.id : m.stored.path.string()));
   }
   for (const auto& n : race.notes) report.notes.push_back(n);
-  report.notes.push_back("fuel load " + fmt(race.setup.fuel_load_kg, "%.2f") + " kg (" +
+  report.notes.push_back("fuel load " + fmt::format("{:.2f}", race.setup.fuel_load_kg) + " kg (" +
                          race.fuel_load_source + ")");
 }
 
@@ -293,16 +288,17 @@ Report plan_race(const PlanRequest& req) {
     summary.rows.push_back({"solver",
                             std::string(engine::race_status_name(optimal.status)) + ", " +
                                 std::to_string(optimal.diagnostics.iterations) + " iterations, " +
-                                fmt(optimal.diagnostics.wall_time_s * 1e3, "%.1f") + " ms",
+                                fmt::format("{:.1f}", optimal.diagnostics.wall_time_s * 1e3) +
+                                " ms",
                             "eq. (69)", nullptr});
     report.tables.push_back(std::move(laps));
     report.tables.push_back(std::move(summary));
     report.notes.push_back("race-time gain of the optimal plan over the heuristic: " +
-                           fmt(diff.total_s, "%.3f") + " s (map lap times)");
+                           fmt::format("{:.3f}", diff.total_s) + " s (map lap times)");
     if (post) {
       const json& g = report.document["post_evaluation"]["gain_s"];
       report.notes.push_back("race-time gain re-solved with the lap solver: " +
-                             (g.is_number() ? fmt(g.get<double>(), "%.3f") + " s" : "-"));
+                             (g.is_number() ? fmt::format("{:.3f}", g.get<double>()) + " s" : "-"));
     }
     for (const auto& w : optimal.plan.warnings) report.notes.push_back("optimal: " + w);
     for (const auto& w : heuristic.warnings) report.notes.push_back("heuristic: " + w);
@@ -336,10 +332,10 @@ Report sweep_fuel(const SweepRequest& req) {
     const double to = race.setup.fuel_load_kg;
     const double from = req.from_kg.value_or(0.85 * race.fuel_load_max_kg);
     if (!(from < to))
-      throw InputError(
-          f.from_kg,
-          "the sweep's range is empty: " + fmt(from) + " kg is not below " + fmt(to) + " kg",
-          "< " + fmt(to) + " kg (--to-kg)");
+      throw InputError(f.from_kg,
+                       "the sweep's range is empty: " + fmt::format("{:.4g}", from) +
+                           " kg is not below " + fmt::format("{:.4g}", to) + " kg",
+                       "< " + fmt::format("{:.4g}", to) + " kg (--to-kg)");
     // A range starting below the least fuel load that finishes (even below the map's mass
     // range) is not an error: those points are infeasible, minimum_fuel_load_kg says where the
     // curve starts.
@@ -404,7 +400,7 @@ Report sweep_fuel(const SweepRequest& req) {
       failure = std::isfinite(sweep.minimum_fuel_load_kg)
                     ? "no fuel load of the range gave a race plan (the least fuel load that "
                       "finishes is " +
-                          fmt(sweep.minimum_fuel_load_kg, "%.3f") + " kg)"
+                          fmt::format("{:.3f}", sweep.minimum_fuel_load_kg) + " kg)"
                     : "no fuel load finishes the race on these maps";
     report.document["failure"] = failure;
 
@@ -494,10 +490,10 @@ Report mpc_step(const MpcStepRequest& req) {
     t.rows.push_back({"remaining_race_time_s (map)", u.solution.plan.race_time_s});
     t.rows.push_back({"fuel_left_at_flag_kg", u.solution.plan.fuel_left_kg});
     t.rows.push_back({"battery_at_flag_mj", u.solution.plan.final_battery_j * kMj});
-    t.rows.push_back({"solver", std::string(engine::race_status_name(u.solution.status)) + ", " +
-                                    std::to_string(u.solution.diagnostics.iterations) +
-                                    " iterations, " +
-                                    fmt(u.solution.diagnostics.wall_time_s * 1e3, "%.1f") + " ms"});
+    t.rows.push_back(
+        {"solver", std::string(engine::race_status_name(u.solution.status)) + ", " +
+                       std::to_string(u.solution.diagnostics.iterations) + " iterations, " +
+                       fmt::format("{:.1f}", u.solution.diagnostics.wall_time_s * 1e3) + " ms"});
     report.tables.push_back(std::move(t));
     report.tables.push_back(plan_table(
         "plan for laps " + std::to_string(req.lap) + ".." + std::to_string(n), u.solution.plan));

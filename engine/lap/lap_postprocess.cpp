@@ -1,5 +1,7 @@
 #include "engine/lap/lap_postprocess.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,14 +13,8 @@
 namespace pitwall::engine::lap {
 namespace {
 
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 std::string mj(double j) {
-  return fmt(j / 1e6) + " MJ";
+  return fmt::format("{:.4g} MJ", j / 1e6);
 }
 
 // The most violated row of Ipopt's final point, described for a person.
@@ -75,9 +71,10 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
            " cannot be kept: the closest lap harvests " + mj(g[worst] * se);
   const std::string what =
       family == Family::kCount ? "a constraint" : std::string(descriptor(family).description);
-  const std::string at =
-      interval >= 0 ? " at s = " + fmt(p.track.s_m[interval], 6) + " m" : std::string();
-  std::string s = what + at + " is violated by " + fmt(worst_v, 3) + " (scaled)";
+  const std::string at = interval >= 0
+                             ? " at s = " + fmt::format("{:.6g}", p.track.s_m[interval]) + " m"
+                             : std::string();
+  std::string s = what + at + " is violated by " + fmt::format("{:.3g}", worst_v) + " (scaled)";
   if (p.variant.pit != PitVariant::kNone) s += "; the pit-lane speed limit applies";
   return s;
 }
@@ -292,10 +289,11 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
 
   switch (sol.status) {
     case LapStatus::kOptimal:
-      sol.reason = "optimal: lap time " + fmt(t, 7) + " s";
+      sol.reason = "optimal: lap time " + fmt::format("{:.7g}", t) + " s";
       break;
     case LapStatus::kAcceptable:
-      sol.reason = "converged to Ipopt's acceptable tolerance only: lap time " + fmt(t, 7) + " s";
+      sol.reason = "converged to Ipopt's acceptable tolerance only: lap time " +
+                   fmt::format("{:.7g}", t) + " s";
       break;
     case LapStatus::kInfeasible:
       sol.reason = "infeasible: " + describe_violation(p, d, nlp, result, sol);

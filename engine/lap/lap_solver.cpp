@@ -1,5 +1,6 @@
 #include "engine/lap/lap_solver.hpp"
 
+#include <fmt/format.h>
 #include <malloc.h>
 #include <IpIpoptApplication.hpp>
 #include <IpJournalist.hpp>
@@ -52,10 +53,7 @@ Car effective_car(const Car& car, const Regulations& rules) {
 }
 
 std::string mj(double j) {
-  std::ostringstream s;
-  s.precision(4);
-  s << j / 1e6 << " MJ";
-  return s.str();
+  return fmt::format("{:.4g} MJ", j / 1e6);
 }
 
 // Cheap necessary conditions, checked before Ipopt. Empty when none is violated.
