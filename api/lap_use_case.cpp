@@ -118,8 +118,9 @@ Report run_qss(const LapRequest& req, const Inputs& in) {
   const engine::Track track = resolve_track(req.track, req.step_m, req.fields.track);
   const NominalLap nom = nominal_lap(in.car, in.rules, 1);
   double mass_kg = nom.mass_kg;
-  std::string mass_note = "mass " + fmt(mass_kg) + " kg = car " + fmt(in.car.mass_car_kg) +
-                          " kg + half of " + race_fuel_text(nom);
+  std::string mass_note = "mass " + fmt::format("{:.6g}", mass_kg) + " kg = car " +
+                          fmt::format("{:.6g}", in.car.mass_car_kg) + " kg + half of " +
+                          race_fuel_text(nom);
   if (req.mass_kg) {
     std::vector<FieldProblem> problems;
     check_mass(in.car, *req.mass_kg, req.fields.mass_kg, problems);
