@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "engine/lap/lap_solver.hpp"
@@ -97,16 +98,36 @@ double finite_difference(double h, Change change) {
   return (a.lap_time_s - b.lap_time_s) / (2.0 * h);
 }
 
+// |multiplier - finite difference| / |finite difference|, printed so that the tolerances below
+// shows how close each quantity is to its tolerance.
+double relative_error(const char* quantity, double multiplier, double fd) {
+  const double e = std::abs(multiplier - fd) / std::abs(fd);
+  std::printf("[ sensitivity ] %s: multiplier %.6e, finite difference %.6e, error %.4f %%\n",
+              quantity, multiplier, fd, 100.0 * e);
+  return e;
+}
+
+// Each quantity has its own relative tolerance: about twice the error measured on this lap, and
+// never below what the finite difference itself resolves. Two solves of one problem agree to
+// about 1e-5 s, so a central difference over a lap-time change dT is good to about 2e-5 s / dT.
+// dT/dE_b: measured 0.061 %, under the 0.073 % that dT = 0.027 s over +-0.1 MJ resolves: twice
+// that.
+constexpr double kBatteryTolerance = 0.0015;
+// dT/dm: measured 0.0004 %, far under the 0.027 % that dT = 0.075 s over +-2 kg resolves: twice
+// that.
+constexpr double kMassTolerance = 0.0005;
+
 TEST(FreeFuel, BatteryAndMassSensitivitiesMatchFiniteDifferences) {
   const LapSolution& f = free_solution();
   ASSERT_TRUE(f.converged()) << f.reason;
   const double fd_b =
       finite_difference(0.1e6, [](LapProblem& p, double h) { p.battery_delta_j += h; });
   EXPECT_GT(f.sensitivities.dt_dbattery_s_per_j, 0.0);
-  EXPECT_NEAR(f.sensitivities.dt_dbattery_s_per_j, fd_b, 0.05 * std::abs(fd_b));
+  EXPECT_LT(relative_error("dT/dE_b", f.sensitivities.dt_dbattery_s_per_j, fd_b),
+            kBatteryTolerance);
   const double fd_m = finite_difference(2.0, [](LapProblem& p, double h) { p.mass_kg += h; });
   EXPECT_GT(f.sensitivities.dt_dmass_s_per_kg, 0.0);
-  EXPECT_NEAR(f.sensitivities.dt_dmass_s_per_kg, fd_m, 0.05 * std::abs(fd_m));
+  EXPECT_LT(relative_error("dT/dm", f.sensitivities.dt_dmass_s_per_kg, fd_m), kMassTolerance);
 }
 
 bool ignored(const LapSolution& s) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "engine/lap/battery_bounds.hpp"
@@ -49,12 +50,32 @@ double finite_difference(double h, Change change) {
   return (a.lap_time_s - b.lap_time_s) / (2.0 * h);
 }
 
+// |multiplier - finite difference| / |finite difference|, printed so that the tolerances below
+// shows how close each quantity is to its tolerance.
+double relative_error(const char* quantity, double multiplier, double fd) {
+  const double e = std::abs(multiplier - fd) / std::abs(fd);
+  std::printf("[ sensitivity ] %s: multiplier %.6e, finite difference %.6e, error %.4f %%\n",
+              quantity, multiplier, fd, 100.0 * e);
+  return e;
+}
+
+// Each quantity has its own relative tolerance: about twice the error measured on this problem
+// (Bahrain at 10 m, 65 MJ), and never below what the finite difference itself resolves. Two
+// solves of one problem agree to about 1e-5 s (WarmStart below), so a central difference over a
+// lap-time change dT is good to about 2e-5 s / dT.
+// dT/dE_f: measured 0.064 %; dT = 0.098 s over +-0.25 MJ resolves 0.02 %.
+constexpr double kFuelTolerance = 0.0015;
+// dT/dE_b: measured 0.053 %; dT = 0.061 s over +-0.1 MJ resolves 0.03 %.
+constexpr double kBatteryTolerance = 0.0012;
+// dT/dm: measured 0.010 %, under the 0.025 % that dT = 0.079 s over +-2 kg resolves: twice that.
+constexpr double kMassTolerance = 0.0005;
+
 TEST(Sensitivities, FuelMatchesFiniteDifference) {
   ASSERT_TRUE(base_solution().converged());
   const double fd = finite_difference(0.25e6, [](LapProblem& p, double h) { p.fuel_j += h; });
   const double mult = base_solution().sensitivities.dt_dfuel_s_per_j;
   EXPECT_LT(mult, 0.0);
-  EXPECT_NEAR(mult, fd, 0.05 * std::abs(fd));
+  EXPECT_LT(relative_error("dT/dE_f", mult, fd), kFuelTolerance);
 }
 
 TEST(Sensitivities, BatteryMatchesFiniteDifference) {
@@ -62,14 +83,14 @@ TEST(Sensitivities, BatteryMatchesFiniteDifference) {
       finite_difference(0.1e6, [](LapProblem& p, double h) { p.battery_delta_j += h; });
   const double mult = base_solution().sensitivities.dt_dbattery_s_per_j;
   EXPECT_GT(mult, 0.0);  // charging the store costs time
-  EXPECT_NEAR(mult, fd, 0.05 * std::abs(fd));
+  EXPECT_LT(relative_error("dT/dE_b", mult, fd), kBatteryTolerance);
 }
 
 TEST(Sensitivities, MassMatchesFiniteDifference) {
   const double fd = finite_difference(2.0, [](LapProblem& p, double h) { p.mass_kg += h; });
   const double mult = base_solution().sensitivities.dt_dmass_s_per_kg;
   EXPECT_GT(mult, 0.0);
-  EXPECT_NEAR(mult, fd, 0.05 * std::abs(fd));
+  EXPECT_LT(relative_error("dT/dm", mult, fd), kMassTolerance);
 }
 
 TEST(WarmStart, ReachesTheSameOptimumInFewerIterations) {
