@@ -3,6 +3,7 @@
 // without solving a stored point again (also after SIGKILL), shards merge into the whole.
 #include <gtest/gtest.h>
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,7 +12,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 #include "api/lap_json.hpp"
 #include "api/map_build.hpp"
@@ -104,37 +104,80 @@ TEST_F(MapBuildTest, ResumeSolvesNothingTwice) {
   }
 }
 
+// The build runs in a child process that, once its first point is solved and stored, blocks in
+// its progress callback (so nothing more is stored) and says so; then it is SIGKILLed with its
+// workers. So the kill always comes after a solved point was stored and before the last one,
+// however loaded the machine is, and the resumed run must solve only the rest and end with the
+// points of an uninterrupted build.
 TEST_F(MapBuildTest, SigkilledBuildResumesWithNoLostPoint) {
-  const auto db = (dir_ / "k.db").string();
+  build_map_points(request("whole.db"), [](const MapBuildProgress&) {});
+  const auto whole = stored("whole.db");
+  ASSERT_EQ(whole.size(), 5u);
+
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    ::execl(PITWALL_CLI_PATH, PITWALL_CLI_PATH, "map", "build", "--grid",
-            (dir_ / "grid.json").c_str(), "--db", db.c_str(), "--jobs", "1", "--no-fit",
-            static_cast<char*>(nullptr));
-    _exit(127);
+    ::setpgid(0, 0);  // its workers join the group, and die with it
+    ::close(ready[0]);
+    auto r = request("k.db");
+    r.jobs = 1;
+    try {
+      build_map_points(r, [&](const MapBuildProgress& p) {
+        if (p.done < 1) return;
+        const char stored_one = 1;
+        if (::write(ready[1], &stored_one, 1) != 1) _exit(126);
+        for (;;) ::pause();
+      });
+    } catch (...) {
+    }
+    _exit(127);  // the build ended without solving a point
   }
-  // Kill it as soon as something beyond the inadmissible point is stored.
-  const auto in = resolve_map_inputs(request("k.db").inputs);
-  for (int i = 0; i < 600; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (!fs::exists(db)) continue;
-    storage::MapBuildStore store(db, in.id, in.inputs.dump());
-    if (store.count() >= 2) break;
-  }
-  ::kill(child, SIGKILL);
+  ::setpgid(child, child);
+  ::close(ready[1]);
+  pollfd p{ready[0], POLLIN, 0};
+  char byte = 0;
+  const bool one_stored = ::poll(&p, 1, 300'000) == 1 && ::read(ready[0], &byte, 1) == 1;
+  ::close(ready[0]);
+  ::kill(-child, SIGKILL);
   int status = 0;
   ::waitpid(child, &status, 0);
+  ASSERT_TRUE(one_stored) << "the build stored no solved point (exit status " << status << ")";
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
+
   const auto before = stored("k.db");
-  ASSERT_GE(before.size(), 1u);
+  const auto solved_before = std::count_if(before.begin(), before.end(),
+                                           [](const auto& r) { return r.status == "optimal"; });
+  ASSERT_GE(solved_before, 1);
+  ASSERT_LT(before.size(), 5u);
+
   const auto report = build_map_points(request("k.db"), [](const MapBuildProgress&) {});
   EXPECT_TRUE(report.document["complete"].get<bool>());
-  EXPECT_EQ(report.document["points_solved"].get<std::size_t>() +
-                report.document["points_stored_before"].get<std::size_t>() +
+  // Only what was not stored is solved again.
+  EXPECT_EQ(report.document["points_solved"].get<std::size_t>(), 5u - before.size());
+  EXPECT_EQ(report.document["points_stored_before"].get<std::size_t>() +
                 report.document["points_inadmissible"].get<std::size_t>(),
-            5u);
-  EXPECT_EQ(stored("k.db").size(), 5u);
-  expect_solved(stored("k.db"));
+            before.size());
+  const auto after = stored("k.db");
+  ASSERT_EQ(after.size(), 5u);
+  expect_solved(after);
+  for (const auto& r : before) {
+    const auto& again = after[static_cast<std::size_t>(r.index)];
+    EXPECT_EQ(again.lap_time_s, r.lap_time_s) << "point " << r.index << " was solved again";
+    EXPECT_EQ(again.solve_time_s, r.solve_time_s) << "point " << r.index << " was solved again";
+  }
+  // The same points as the uninterrupted build. A point solved after the resume starts its chain
+  // without the warm start of the point before it; measured, it ends 1.4e-10 s from the
+  // uninterrupted build's, and 1e-6 s is still far below the lap-time steps between neighbouring
+  // grid points.
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    EXPECT_EQ(after[i].status, whole[i].status) << "point " << i;
+    ASSERT_EQ(after[i].lap_time_s.has_value(), whole[i].lap_time_s.has_value()) << "point " << i;
+    if (after[i].lap_time_s) {
+      EXPECT_NEAR(*after[i].lap_time_s, *whole[i].lap_time_s, 1e-6) << "point " << i;
+    }
+  }
 }
 
 TEST_F(MapBuildTest, ShardsMergeIntoTheWholeBuild) {

@@ -120,6 +120,9 @@ TEST(ServiceCrash, SigkilledMapBuildResumesWithoutRecomputingStoredPoints) {
                 build["points_solved"].get<std::size_t>(),
             build["points_total"].get<std::size_t>())
       << build;
+  // The kill came before the last point: the resumed run had work left, and did it.
+  EXPECT_LT(stored.size(), build["points_total"].get<std::size_t>()) << build;
+  EXPECT_GE(build["points_solved"].get<std::size_t>(), 1u) << build;
   EXPECT_TRUE(build["complete"].get<bool>());
   EXPECT_TRUE(map["result"]["map"]["metrics"].is_object()) << map;
   // Evaluating the fitted map: more fuel is faster on the falling branch.
@@ -142,11 +145,14 @@ TEST(ServiceCrash, SigkilledMapBuildResumesWithoutRecomputingStoredPoints) {
 
   storage::MapBuildStore store(build_db.string(), map_id, "");
   EXPECT_EQ(store.integrity_check(), "ok");
+  std::size_t kept = 0;
   for (const auto& p : store.points()) {
     if (stored.count(p.index)) {
       EXPECT_EQ(p.solve_time_s, stored[p.index]) << p.index;
+      ++kept;
     }
   }
+  EXPECT_EQ(kept, stored.size());  // no point stored before the kill was lost
   storage::ServiceStore svc((dir / "service.db").string());
   EXPECT_EQ(svc.integrity_check(), "ok");
 }
