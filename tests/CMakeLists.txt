@@ -1,5 +1,12 @@
 include(GoogleTest)
 
+# The one way tests run the pitwall binary and capture what it prints (tests/support/run_cli.hpp).
+add_library(pitwall_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/run_cli.cpp)
+target_include_directories(pitwall_test_support PUBLIC ${PITWALL_SOURCE_DIR})
+target_compile_definitions(pitwall_test_support PRIVATE PITWALL_CLI_PATH="$<TARGET_FILE:pitwall>")
+target_link_libraries(pitwall_test_support PRIVATE pitwall_warnings)
+add_dependencies(pitwall_test_support pitwall)
+
 # One test executable per folder of tests/, discovered by ctest test by test.
 # Tests find the repository's data/ and the shared public track files through these macros.
 function(pitwall_test_dir dir)
@@ -16,10 +23,15 @@ function(pitwall_test_dir dir)
     PITWALL_SHARED_DIR="${PITWALL_SHARED_DIR}"
     PITWALL_CLI_PATH="$<TARGET_FILE:pitwall>")
   add_dependencies(${target} pitwall)
+  if(dir IN_LIST PITWALL_TESTS_RUNNING_THE_CLI)
+    target_link_libraries(${target} PRIVATE pitwall_test_support)
+  endif()
   # Each test carries its folder as a label: `ctest -L server` runs the tests of tests/server.
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${dir})
 endfunction()
 
+# The test folders whose tests run the pitwall binary.
+set(PITWALL_TESTS_RUNNING_THE_CLI track qss map cli lap_cli race_api)
 foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api server ident)
   pitwall_test_dir(${dir})
 endforeach()

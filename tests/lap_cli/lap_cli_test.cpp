@@ -17,6 +17,7 @@
 
 #include "api/lap_use_case.hpp"
 #include "engine/model/error.hpp"
+#include "tests/support/run_cli.hpp"
 #include "unlisted_line.hpp"
 #include "xml_check.hpp"
 
@@ -26,30 +27,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using testing::CliRun;
 
+// stderr apart: stdout is the JSON or CSV document the tests parse.
 CliRun pitwall(const std::string& args) {
-  const fs::path err_file =
-      fs::temp_directory_path() / ("lap_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(PITWALL_CLI_PATH) + " " + args + " 2>" + err_file.string();
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_file);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  fs::remove(err_file);
-  return r;
+  return testing::run_cli(args, testing::Stderr::kSeparate);
 }
 
 std::string read_file(const fs::path& p) {

@@ -137,7 +137,8 @@ const std::vector<std::string> kColumns = {"line",
 
 TEST(ValidateLines, JsonAndMarkdownOnTwoLines) {
   const fs::path md = fs::temp_directory_path() / ("lines-" + std::to_string(::getpid()) + ".md");
-  const auto r = run_cli(kTwoLines + " --format json --out " + md.string(), false);
+  const auto r =
+      run_cli(kTwoLines + " --format json --out " + md.string(), testing::Stderr::kDiscarded);
   ASSERT_EQ(r.code, 0) << r.out;
   const json d = json::parse(r.out);
   EXPECT_EQ(d["cars"]["a"], "f1-2021-public");
@@ -169,7 +170,7 @@ TEST(ValidateLines, JsonAndMarkdownOnTwoLines) {
   // The same lap as `pitwall lap` on that line: one use case.
   const auto lap = run_cli("lap --track " + (kLines / "Norisring.csv").string() +
                                " --car f1-2021 --step-m 10 --format json",
-                           false);
+                           testing::Stderr::kDiscarded);
   ASSERT_EQ(lap.code, 0);
   EXPECT_NEAR(json::parse(lap.out)["lap_time_s"].get<double>(),
               d["lines"][0]["b"]["lap_time_s"].get<double>(), 1e-9);
@@ -189,7 +190,7 @@ TEST(ValidateLines, JsonAndMarkdownOnTwoLines) {
 }
 
 TEST(ValidateLines, CsvAndTableHaveTheColumns) {
-  auto r = run_cli(kTwoLines + " --format csv", false);
+  auto r = run_cli(kTwoLines + " --format csv", testing::Stderr::kDiscarded);
   ASSERT_EQ(r.code, 0) << r.out;
   std::stringstream csv(r.out);
   std::string header, row;
@@ -207,7 +208,7 @@ TEST(ValidateLines, CsvAndTableHaveTheColumns) {
   EXPECT_EQ(rows[0][0], "Norisring");
   EXPECT_EQ(rows[0][2], "135");
 
-  r = run_cli(kTwoLines, false);
+  r = run_cli(kTwoLines, testing::Stderr::kDiscarded);
   ASSERT_EQ(r.code, 0) << r.out;
   std::stringstream table(r.out);
   std::string title, head;

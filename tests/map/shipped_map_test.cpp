@@ -29,6 +29,7 @@
 #include "engine/map/ripple.hpp"
 #include "engine/map/synthetic.hpp"
 #include "storage/map_build_store.hpp"
+#include "tests/support/run_cli.hpp"
 
 namespace pitwall {
 namespace {
@@ -184,15 +185,9 @@ TEST(ShippedMap, BahrainDefaultIsInDataMapsAndShownByMapShow) {
   api::StoredMap m;
   ASSERT_NO_FATAL_FAILURE(find_shipped_map(m));
   // The CLI finds the same file.
-  const std::string cmd =
-      std::string(PITWALL_CLI_PATH) + " map show --track bahrain --format json 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string text;
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;)
-    text.append(buf.data(), n);
-  ASSERT_EQ(::pclose(p), 0) << text;
+  const auto r = testing::run_cli("map show --track bahrain --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string& text = r.out;
   const auto doc = json::parse(text);
   EXPECT_EQ(doc.at("map_id"), m.id);
   EXPECT_EQ(fs::canonical(doc.at("file").get<std::string>()), fs::canonical(m.path));

@@ -8,6 +8,7 @@
 
 #include "api/lap_use_case.hpp"
 #include "engine/model/error.hpp"
+#include "tests/support/run_cli.hpp"
 
 namespace pitwall {
 namespace {
@@ -121,48 +122,35 @@ TEST(LapUseCase, RequestBodiesAreStrict) {
   EXPECT_TRUE(has("body: car: mass_car_kg"));  // inline car, checked as strictly as a file
 }
 
-struct Run {
-  int status;
-  std::string output;
-};
-
-Run run_cli(const std::string& args) {
-  const std::string command = std::string(PITWALL_CLI_PATH) + " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  Run r{-1, {}};
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe.get()) != nullptr) r.output += buf.data();
-  r.status = pclose(pipe.release());
-  return r;
-}
+using testing::run_cli;
 
 TEST(LapCli, FormatsAndExitCodes) {
   const std::string base = "lap --method qss --car f1-2021-public --track " + kSakhir;
   auto r = run_cli(base + " --format json");
-  ASSERT_EQ(r.status, 0) << r.output;
-  const json d = json::parse(r.output);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json d = json::parse(r.out);
   EXPECT_GT(d["lap_time_s"].get<double>(), 85.0);
 
   r = run_cli(base + " --format csv");
-  ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(r.output.rfind("# summary", 0), 0u) << r.output.substr(0, 200);
-  EXPECT_NE(r.output.find("\n# corners\ncorner,s_m,v_kph,v_mps\n"), std::string::npos);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("# summary", 0), 0u) << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("\n# corners\ncorner,s_m,v_kph,v_mps\n"), std::string::npos);
 
   r = run_cli(base);
-  ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("lap_time_s"), std::string::npos);
-  EXPECT_EQ(r.output.find("trajectory"), std::string::npos);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("lap_time_s"), std::string::npos);
+  EXPECT_EQ(r.out.find("trajectory"), std::string::npos);
 
   r = run_cli("lap --help");
-  EXPECT_EQ(r.status, 0);
-  EXPECT_NE(r.output.find("--mass-kg"), std::string::npos);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--mass-kg"), std::string::npos);
 
   for (const std::string& bad :
        {std::string("lap"), base + " --mass-kg heavy", base + " --method nlp2",
         base + " --car nonesuch", base + " --format xml", base + " --step-m 500"}) {
     r = run_cli(bad);
-    EXPECT_NE(r.status, 0) << bad;
-    EXPECT_NE(r.output.find("invalid input"), std::string::npos) << bad << "\n" << r.output;
+    EXPECT_NE(r.code, 0) << bad;
+    EXPECT_NE(r.out.find("invalid input"), std::string::npos) << bad << "\n" << r.out;
   }
 }
 

@@ -24,6 +24,7 @@
 #include "engine/map/map_fit.hpp"
 #include "engine/map/synthetic.hpp"
 #include "tests/support/isolated_data_dir.hpp"
+#include "tests/support/run_cli.hpp"
 
 namespace pitwall::race_api_test {
 
@@ -143,27 +144,11 @@ Problem input_error(F&& f) {
   return {"no error", "", ""};
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using testing::CliRun;
 
-// Runs the real binary; stderr goes to a file beside the maps.
+// Runs the real binary, stderr apart: stdout is the document the tests parse.
 inline CliRun pitwall(const std::string& args) {
-  const auto err_file = map_files().dir / "stderr.txt";
-  const std::string cmd = std::string(PITWALL_CLI_PATH) + " " + args + " 2>" + err_file.string();
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return r;
+  return testing::run_cli(args, testing::Stderr::kSeparate);
 }
 
 }  // namespace pitwall::race_api_test

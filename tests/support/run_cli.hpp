@@ -1,31 +1,24 @@
 #pragma once
-// Runs the real pitwall binary (PITWALL_CLI_PATH) through a shell and captures its exit code
-// and output, for the end-to-end tests of every command.
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
+// Runs the real pitwall binary (PITWALL_CLI_PATH) and captures its exit code and output, for the
+// tests of every command that go through the binary the way a user does: through a shell, so
+// `args` may quote, redirect and pipe.
 #include <string>
 
 namespace pitwall::testing {
 
-struct CliRun {
-  int code = -1;    // exit code; -1 when the process did not exit normally
-  std::string out;  // stdout, and stderr too when merge_stderr
+// Where the command's stderr goes.
+enum class Stderr {
+  kMerged,     // into CliRun::out, interleaved as a terminal would show it
+  kSeparate,   // into CliRun::err, so that stdout stays a parseable document
+  kDiscarded,  // nowhere
 };
 
-inline CliRun run_cli(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd =
-      std::string(PITWALL_CLI_PATH) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+struct CliRun {
+  int code = -1;    // exit code; -1 when the process did not exit normally (a signal)
+  std::string out;  // stdout, and stderr too with Stderr::kMerged
+  std::string err;  // stderr with Stderr::kSeparate, empty otherwise
+};
+
+CliRun run_cli(const std::string& args, Stderr stderr_to = Stderr::kMerged);
 
 }  // namespace pitwall::testing

@@ -18,6 +18,7 @@
 #include "engine/model/error.hpp"
 #include "engine/track/line_track.hpp"
 #include "engine/track/raceline.hpp"
+#include "tests/support/run_cli.hpp"
 #include "track_test_util.hpp"
 
 namespace pitwall {
@@ -247,15 +248,9 @@ TEST(BadLine, LoopLongerThanAnyCircuit) {
 
 // Runs the CLI, returning its exit code and combined output.
 int run_cli(const std::string& args, std::string& output) {
-  const std::string command = std::string(PITWALL_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return -1;
-  std::array<char, 4096> buf{};
-  output.clear();
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr)
-    output += buf.data();
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto r = testing::run_cli(args);
+  output = std::move(r.out);
+  return r.code;
 }
 
 class CliBadInput : public ::testing::Test {
