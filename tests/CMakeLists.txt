@@ -39,7 +39,7 @@ endforeach()
 # Formatting is part of the quality bar: every C++ file must match .clang-format.
 add_test(NAME clang_format COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-format.sh)
 
-# The REST API against its contract (issue 6): tests/openapi/conformance.py lints openapi.yaml
+# The REST API against its contract: tests/openapi/conformance.py lints openapi.yaml
 # and validates every response of a live `pitwall serve` against it. Plans, sweeps and MPC
 # sessions run on synthetic lap-time maps written by openapi_synthetic_map (a real map build
 # takes hours). Needs Debian's python3-yaml and python3-jsonschema.
@@ -66,7 +66,7 @@ add_test(NAME service_hostile
                  --synthetic-map $<TARGET_FILE:openapi_synthetic_map>)
 set_tests_properties(service_hostile PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS service)
 
-# The dashboard in a real browser (issue 7): starts `pitwall serve` on loopback with synthetic maps
+# The dashboard in a real browser: starts `pitwall serve` on loopback with synthetic maps
 # and drives Debian's chromium with playwright-core. Needs scripts/install-dashboard.sh (run by
 # scripts/install-deps.sh) and the chromium package; FAILS (never skips) without them.
 # Screenshots: <build>/dashboard-screenshots/.

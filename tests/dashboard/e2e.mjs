@@ -1,4 +1,4 @@
-// End-to-end test of the dashboard (issue 7): a real `pitwall serve` on loopback with a fresh
+// End-to-end test of the dashboard: a real `pitwall serve` on loopback with a fresh
 // database, lap-time maps written by openapi_synthetic_map into its cache (a real map build takes
 // hours; a tiny one is built through the page to watch its job; the shipped maps of the same ids
 // are hidden from it), and Debian's Chromium driven headless by playwright-core (no browser

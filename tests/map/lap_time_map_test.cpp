@@ -102,7 +102,7 @@ TEST(LapTimeMap, RecordedMetricsReproduceOnTheStoredPoints) {
             static_cast<std::size_t>(std::llround(0.25 * static_cast<double>(c.nominal_total))));
   EXPECT_EQ(c.battery_validation,
             static_cast<std::size_t>(std::llround(0.25 * static_cast<double>(c.battery_total))));
-  // The full map is well within the goal (0.2 s) on this synthetic data. (The
+  // The full map is well within the map's goal (0.2 s, docs/maps.md) on this synthetic data. (The
   // conservative fraction is counted on a dozen noisy validation points here; the
   // conservativeness itself is tested against the true penalty in battery_fit_test.cpp.)
   EXPECT_LT(fit.map.metrics.rmse_full_s, 0.03);

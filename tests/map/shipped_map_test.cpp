@@ -1,5 +1,5 @@
-// The shipped default map (issue 4: "a test loads it and checks that its recorded metrics
-// reproduce on its stored points"): data/maps holds a map for the built-in Bahrain track, the
+// The shipped default map: a test loads it and checks that its recorded metrics reproduce on
+// its stored points. data/maps holds a map for the built-in Bahrain track, the
 // default car and regulations and the default grid, found by its inputs exactly as
 // `pitwall map show --track bahrain` finds it; its metrics and point counts reproduce on the
 // .points.csv beside it, and its provenance hashes are those of the built-in inputs. A missing

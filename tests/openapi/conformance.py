@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Validates a live `pitwall serve` against openapi.yaml (issue 6).
+"""Validates a live `pitwall serve` against openapi.yaml.
 
 Two steps, both failing the test on any problem:
 
@@ -186,7 +186,7 @@ def lint(spec):
                 problems.append(f"{where} {status}: error response is not {PROBLEM}")
         if not has_problem:
             problems.append(f"{where}: no {PROBLEM} response")
-        # The error classes every operation of its kind can meet (the issue's contract).
+        # The error classes every operation of its kind can meet (the API's contract, openapi.yaml).
         needed = {"400"}
         if method == "post":
             needed |= {"401", "411", "413", "415"}
@@ -604,7 +604,7 @@ def exercise(c, spec_bytes, timing):
     # ---- Ops.
     c.call("GET", "/healthz", expect={200})
     c.call("GET", "/readyz", expect={200})
-    c.call("GET", "/", expect={200, 404})  # the dashboard (issue 7) may not be installed yet
+    c.call("GET", "/", expect={200, 404})  # the dashboard may not be installed
     r = c.call("GET", "/openapi.yaml", expect={200})
     if r is not None and r.status == 200 and r.body != spec_bytes:
         c.fail("GET /openapi.yaml: the body differs from the spec file")

@@ -1,4 +1,4 @@
-// Issue 5's "Bad input" list through the race use cases (the server's and the CLI's path): the
+// Bad input to the race use cases (the server's and the CLI's path): the
 // least fuel load that finishes, an infeasible plan with its binding constraint, maps of another
 // track or car for every command, N < 1, events on laps that do not exist.
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
-// Fixes found by the API conformance test, each checked here so that it cannot come back:
-// a QSS lap without a time limit, an MPC measurement that cannot redefine the race, solver
-// processes of a cancelled job (and of a stopped server) that must not outlive it, TCP_NODELAY
-// on the server's connections and a long listen backlog, no server file paths in results, a POST
-// without a body, one envelope for built-in and stored catalog objects, the dashboard folder.
+// How the service behaves at its edges: a QSS lap needs no time limit, an MPC measurement
+// cannot redefine the race, solver processes of a cancelled job (and of a stopped server) do not
+// outlive it, the server's connections have TCP_NODELAY and its listen backlog is long, results
+// show no server file paths, a POST without a length has an empty body, built-in and stored
+// catalog objects share one envelope, and the dashboard comes from its default folder.
 #include <gtest/gtest.h>
 #include <netinet/tcp.h>
 #include <signal.h>
@@ -100,16 +100,17 @@ std::vector<pid_t> still_alive(const std::map<pid_t, int>& pids, double seconds)
 const json kPostEvaluatedPlan = {
     {"track", "bahrain"}, {"laps", 3}, {"fuel_kg", 6.0}, {"post_evaluate", true}};
 
-class FixesTest : public ::testing::Test {
+class ServerBehaviour : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     // The dashboard folder comes from default_dashboard_dir(): here a folder of the test's.
     const auto& files = race_api_test::map_files();
-    dashboard_ = files.dir / "fixes-dashboard";
+    dashboard_ = files.dir / "behaviour-dashboard";
     fs::create_directories(dashboard_);
-    std::ofstream(dashboard_ / "index.html") << "<!doctype html><title>fixes-dashboard</title>\n";
+    std::ofstream(dashboard_ / "index.html")
+        << "<!doctype html><title>behaviour-dashboard</title>\n";
     ::setenv("PITWALL_DASHBOARD_DIR", dashboard_.c_str(), 1);
-    server_ = new TestServer("fixes");
+    server_ = new TestServer("behaviour");
     ::unsetenv("PITWALL_DASHBOARD_DIR");
   }
   static void TearDownTestSuite() {
@@ -129,11 +130,11 @@ class FixesTest : public ::testing::Test {
   static TestServer* server_;
   static fs::path dashboard_;
 };
-TestServer* FixesTest::server_ = nullptr;
-fs::path FixesTest::dashboard_;
+TestServer* ServerBehaviour::server_ = nullptr;
+fs::path ServerBehaviour::dashboard_;
 
-// 1. The default time limit is the NLP's: a QSS lap takes none and is solved.
-TEST_F(FixesTest, AQssLapNeedsNoTimeLimit) {
+// The default time limit is the NLP's: a QSS lap takes none and is solved.
+TEST_F(ServerBehaviour, AQssLapNeedsNoTimeLimit) {
   auto r = post("/v1/laps", {{"track", "bahrain"}, {"method", "qss"}, {"step_m", 10.0}});
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 201) << r->body;
@@ -151,8 +152,8 @@ TEST_F(FixesTest, AQssLapNeedsNoTimeLimit) {
   EXPECT_NE(std::find(paths.begin(), paths.end(), "/time_limit_s"), paths.end()) << r->body;
 }
 
-// 2. A lap measurement is {lap, fuel_mj, battery_mj, events}; errors name the client's fields.
-TEST_F(FixesTest, AnMpcMeasurementCannotRedefineTheRace) {
+// A lap measurement is {lap, fuel_mj, battery_mj, events}; errors name the client's fields.
+TEST_F(ServerBehaviour, AnMpcMeasurementCannotRedefineTheRace) {
   auto r = post("/v1/mpc/sessions", {{"track", "bahrain"}, {"laps", 20}, {"fuel_kg", 40.0}});
   ASSERT_EQ(r->status, 201) << r->body;
   const std::string laps_url =
@@ -181,8 +182,8 @@ TEST_F(FixesTest, AnMpcMeasurementCannotRedefineTheRace) {
   EXPECT_EQ(body_json(r)["plan"]["laps"].size(), 19u);
 }
 
-// 3a. Cancelling a job whose worker started workers of its own ends all of them.
-TEST_F(FixesTest, ACancelledPostEvaluationLeavesNoSolverProcess) {
+// Cancelling a job whose worker started workers of its own ends all of them.
+TEST_F(ServerBehaviour, ACancelledPostEvaluationLeavesNoSolverProcess) {
   auto r = post("/v1/plans", kPostEvaluatedPlan);
   ASSERT_EQ(r->status, 202) << r->body;
   const std::string job = body_json(r)["job"]["id"];
@@ -200,14 +201,15 @@ TEST_F(FixesTest, ACancelledPostEvaluationLeavesNoSolverProcess) {
   EXPECT_EQ(still_alive(seen, 5), std::vector<pid_t>{}) << "orphaned `pitwall worker` processes";
 }
 
-// 3b. ... and so does SIGTERM to `pitwall serve` (the real binary) in the middle of one.
-TEST(FixesServe, SigtermLeavesNoSolverProcess) {
+// SIGTERM to `pitwall serve` (the real binary) in the middle of a post-evaluation leaves no
+// solver process either.
+TEST(ServeProcess, SigtermLeavesNoSolverProcess) {
   // The map the plan is looked up by (as TestServer puts it; this test runs without one).
   const auto maps = race_api_test::map_files().dir / "cache" / "maps";
   fs::create_directories(maps);
   race_api_test::write_map(maps, "bahrain-nominal-by-inputs",
                            race_api_test::provenance("bahrain", "f1-2021", "nominal"));
-  const auto dir = race_api_test::map_files().dir / "fixes-sigterm";
+  const auto dir = race_api_test::map_files().dir / "behaviour-sigterm";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto out = dir / "serve.out";
@@ -247,12 +249,12 @@ TEST(FixesServe, SigtermLeavesNoSolverProcess) {
   EXPECT_EQ(still_alive(seen, 5), std::vector<pid_t>{}) << "orphaned `pitwall worker` processes";
 }
 
-// 3c. A stop() that comes before run() has entered httplib's listen loop is not lost: run()
-// returns (it used to block in accept() for good: a SIGTERM right after start, or a test server
-// stopped without a request). Each order is tried; a run() that does not return within 20 s
+// A stop() that comes before run() has entered httplib's listen loop is not lost: run()
+// returns, rather than block in accept() for good (a SIGTERM right after start, or a test
+// server stopped without a request). Each order is tried; a run() that does not return within 20 s
 // fails the test and ends the process, so that ctest reports it instead of hanging.
-TEST(FixesStop, StopBeforeOrWhileRunEntersReturns) {
-  const auto dir = race_api_test::map_files().dir / "fixes-stop";
+TEST(ServerStop, StopBeforeOrWhileRunEntersReturns) {
+  const auto dir = race_api_test::map_files().dir / "behaviour-stop";
   for (int order = 0; order < 3; ++order) {
     for (int round = 0; round < 5; ++round) {
       server::Server srv(test_server_config(dir, 1));
@@ -285,9 +287,9 @@ TEST(FixesStop, StopBeforeOrWhileRunEntersReturns) {
   }
 }
 
-// 3d. The pool itself: a worker's own children die with it when it is killed.
-TEST(FixesPool, KillingAWorkerKillsItsProcessGroup) {
-  const auto marker = race_api_test::map_files().dir / "fixes-grandchild.pid";
+// The pool itself: a worker's own children die with it when it is killed.
+TEST(WorkerPoolProcessGroup, KillingAWorkerKillsItsProcessGroup) {
+  const auto marker = race_api_test::map_files().dir / "behaviour-grandchild.pid";
   fs::remove(marker);
   api::WorkerPoolOptions o;
   // The worker starts a child of its own, says so, and hangs.
@@ -336,9 +338,9 @@ std::vector<int> server_sockets(int port, bool listening_ones) {
   return out;
 }
 
-// 4. Responses are not held back by Nagle's algorithm: the server's connections have
+// Responses are not held back by Nagle's algorithm: the server's connections have
 // TCP_NODELAY. (The server runs in this process, so its accepted socket is one of our fds.)
-TEST_F(FixesTest, ServerConnectionsHaveTcpNodelay) {
+TEST_F(ServerBehaviour, ServerConnectionsHaveTcpNodelay) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -361,10 +363,10 @@ TEST_F(FixesTest, ServerConnectionsHaveTcpNodelay) {
   EXPECT_EQ(nodelay, accepted);
 }
 
-// 4b. A burst of new connections is not dropped at the door: the server's listening socket has
+// A burst of new connections is not dropped at the door: the server's listening socket has
 // a backlog far above httplib's 5 (Linux reports a listening socket's backlog limit as
 // tcpi_sacked of TCP_INFO).
-TEST_F(FixesTest, TheServerListensWithALongBacklog) {
+TEST_F(ServerBehaviour, TheServerListensWithALongBacklog) {
   int listening_sockets = 0;
   std::uint32_t backlog = 0;
   for (const int s : server_sockets(srv().port, true)) {
@@ -378,8 +380,8 @@ TEST_F(FixesTest, TheServerListensWithALongBacklog) {
   EXPECT_GE(backlog, 128u);
 }
 
-// 5. Results over HTTP carry map ids and object ids, never the server's file paths.
-TEST_F(FixesTest, ResultsDoNotShowServerFilePaths) {
+// Results over HTTP carry map ids and object ids, never the server's file paths.
+TEST_F(ServerBehaviour, ResultsDoNotShowServerFilePaths) {
   auto r = post("/v1/plans", {{"track", "bahrain"}, {"laps", 20}, {"fuel_kg", 41.5}});
   ASSERT_EQ(r->status, 201) << r->body;
   const auto doc = body_json(r);
@@ -397,7 +399,7 @@ TEST_F(FixesTest, ResultsDoNotShowServerFilePaths) {
   }
 }
 
-TEST(FixesUnits, PublicDocumentsNameObjectsNotFiles) {
+TEST(PublicDocuments, NameObjectsNotFiles) {
   server::add_private_root("/srv/pitwall/db.files");
   const auto doc = server::public_document(json::parse(R"({
     "car": "/srv/pitwall/db.files/cars/0123abcd.json", "track": "bahrain",
@@ -412,8 +414,8 @@ TEST(FixesUnits, PublicDocumentsNameObjectsNotFiles) {
   EXPECT_EQ(doc["laps"][0]["note"], "77");
 }
 
-// 6. A POST without Content-Length and Transfer-Encoding has an empty body (RFC 9112 §6.3).
-TEST_F(FixesTest, APostWithoutLengthHasAnEmptyBody) {
+// A POST without Content-Length and Transfer-Encoding has an empty body (RFC 9112 §6.3).
+TEST_F(ServerBehaviour, APostWithoutLengthHasAnEmptyBody) {
   auto r = post("/v1/maps", {{"track", "bahrain"}, {"grid", tiny_grid()}, {"step_m", 40}});
   ASSERT_EQ(r->status, 202) << r->body;
   const std::string job = body_json(r)["job"]["id"];
@@ -436,8 +438,8 @@ TEST_F(FixesTest, APostWithoutLengthHasAnEmptyBody) {
       c, job, [](const json& j) { return server::job_finished(j.value("state", "")); }, 30);
 }
 
-// 7. Built-in and stored cars (and tracks) answer one envelope with one shape of result.
-TEST_F(FixesTest, BuiltinAndStoredCatalogObjectsShareTheirEnvelope) {
+// Built-in and stored cars (and tracks) answer one envelope with one shape of result.
+TEST_F(ServerBehaviour, BuiltinAndStoredCatalogObjectsShareTheirEnvelope) {
   auto keys = [](const json& o) {
     std::set<std::string> k;
     for (const auto& [key, v] : o.items()) k.insert(key);
@@ -447,7 +449,7 @@ TEST_F(FixesTest, BuiltinAndStoredCatalogObjectsShareTheirEnvelope) {
   ASSERT_EQ(builtin["builtin"], true) << builtin;
   auto car = builtin["result"]["document"];
   ASSERT_TRUE(car.contains("mass_car_kg")) << builtin;
-  car["name"] = "fixes-envelope";
+  car["name"] = "behaviour-envelope";
   car["mass_car_kg"] = car["mass_car_kg"].get<double>() + 5.0;
   const auto stored = body_json(post("/v1/cars", car));
   EXPECT_EQ(stored["builtin"], false) << stored;
@@ -470,12 +472,12 @@ TEST_F(FixesTest, BuiltinAndStoredCatalogObjectsShareTheirEnvelope) {
   EXPECT_NEAR(track["result"]["summary"]["length_m"].get<double>(), 5355.4, 1.0);
 }
 
-// 8. The dashboard is served from default_dashboard_dir() (the installed copy in the image).
-TEST_F(FixesTest, TheDashboardComesFromTheDefaultDashboardDir) {
+// The dashboard is served from default_dashboard_dir() (the installed copy in the image).
+TEST_F(ServerBehaviour, TheDashboardComesFromTheDefaultDashboardDir) {
   const auto r = srv().client().Get("/");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
-  EXPECT_NE(r->body.find("fixes-dashboard"), std::string::npos) << r->body.substr(0, 200);
+  EXPECT_NE(r->body.find("behaviour-dashboard"), std::string::npos) << r->body.substr(0, 200);
   ::setenv("PITWALL_DASHBOARD_DIR", "/nonexistent-dashboard", 1);
   EXPECT_EQ(server::default_dashboard_dir(), fs::path("/nonexistent-dashboard"));
   ::unsetenv("PITWALL_DASHBOARD_DIR");

@@ -90,7 +90,8 @@ double healthz_seconds(int port) {
 }
 
 TEST(Connections, SlowClientsHoldNoThread) {
-  // Fewer HTTP threads than slow clients: each slow client used to hold one.
+  // Fewer HTTP threads than slow clients: were a slow client to hold a thread, new clients
+  // would wait.
   TestServer s("connections-slow", 1, 1, "", [](server::ServerConfig& c) { c.http_threads = 8; });
   std::vector<int> slow;
   for (int i = 0; i < 200; ++i) {

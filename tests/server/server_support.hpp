@@ -137,7 +137,7 @@ struct TestServer {
     server = std::make_unique<server::Server>(c);
     port = server->start();
     thread = std::thread([this] { server->run(); });
-    // Ready when it answers (Server::stop() is safe before that too: FixesStop in fixes_test).
+    // Ready when it answers (Server::stop() is safe before that too: ServerStop in behaviour_test).
     for (int i = 0; i < 1000; ++i) {
       httplib::Client probe("127.0.0.1", port);
       probe.set_connection_timeout(1, 0);

@@ -290,8 +290,8 @@ TEST_F(ServiceTest, AJobCanBeCancelledAndItsEventsEnd) {
   expect_problem(c.Get("/v1/jobs?state=sleeping"), 400, "invalid-field");
 }
 
-// A job cancelled while it still waits in the job queue fails its object at once (it used to
-// stay "pending" for good: the runner skips finished jobs). The one job thread is held by a
+// A job cancelled while it still waits in the job queue fails its object at once, rather than
+// stay "pending" for good (the runner skips finished jobs). The one job thread is held by a
 // first map build, which itself waits for a compute slot while two sleep tasks hold both.
 TEST_F(ServiceTest, AJobCancelledWhileQueuedFailsItsObjectAtOnce) {
   auto& q = srv().ctx().compute;
