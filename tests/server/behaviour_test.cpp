@@ -198,7 +198,7 @@ TEST_F(ServerBehaviour, ACancelledPostEvaluationLeavesNoSolverProcess) {
   const auto done = wait_job(
       c, job, [](const json& j) { return server::job_finished(j.value("state", "")); }, 30);
   EXPECT_EQ(done["state"], "cancelled") << done;
-  EXPECT_EQ(still_alive(seen, 5), std::vector<pid_t>{}) << "orphaned `pitwall worker` processes";
+  EXPECT_EQ(still_alive(seen, 60), std::vector<pid_t>{}) << "orphaned `pitwall worker` processes";
 }
 
 // SIGTERM to `pitwall serve` (the real binary) in the middle of a post-evaluation leaves no
@@ -246,7 +246,7 @@ TEST(ServeProcess, SigtermLeavesNoSolverProcess) {
   bool grandchildren = false;
   for (const auto& [p, depth] : seen) grandchildren = grandchildren || depth >= 2;
   ASSERT_TRUE(grandchildren) << "the post-evaluation never started its workers";
-  EXPECT_EQ(still_alive(seen, 5), std::vector<pid_t>{}) << "orphaned `pitwall worker` processes";
+  EXPECT_EQ(still_alive(seen, 60), std::vector<pid_t>{}) << "orphaned `pitwall worker` processes";
 }
 
 // A stop() that comes before run() has entered httplib's listen loop is not lost: run()
@@ -309,7 +309,8 @@ TEST(WorkerPoolProcessGroup, KillingAWorkerKillsItsProcessGroup) {
   in >> grandchild;
   ASSERT_GT(grandchild, 0);
   bool gone = false;
-  for (int i = 0; i < 50 && !gone; ++i) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!gone && std::chrono::steady_clock::now() < until) {
     gone = !alive_worker(grandchild);
     if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }

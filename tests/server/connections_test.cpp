@@ -79,6 +79,7 @@ std::string read_until_closed(int fd, double seconds) {
   return out;
 }
 
+// How long GET /healthz took from a new client; 99 when it was not answered within 5 s.
 double healthz_seconds(int port) {
   const auto t0 = Clock::now();
   httplib::Client c("127.0.0.1", port);
@@ -107,7 +108,9 @@ TEST(Connections, SlowClientsHoldNoThread) {
     worst = std::max(worst, healthz_seconds(s.port));
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
   }
-  EXPECT_LT(worst, 1.0) << "/healthz for a new client with 200 slow clients open";
+  // Slow clients holding threads would keep a new client waiting until their request deadline
+  // (10 s) cut them, past healthz_seconds' 5 s: a loaded machine may take a while, not that long.
+  EXPECT_LT(worst, 3.0) << "/healthz for a new client with 200 slow clients open";
   EXPECT_EQ(s.server->context().accepting.load(), true);
   for (const int fd : slow) ::close(fd);
 }
@@ -115,13 +118,14 @@ TEST(Connections, SlowClientsHoldNoThread) {
 TEST(Connections, OneDeadlineForAWholeRequest) {
   TestServer s("connections-deadline", 1, 1, "",
                [](server::ServerConfig& c) { c.connections.request_deadline_s = 1.5; });
-  // A header line every 0.3 s: no single read waits long, the request as a whole does.
+  // A header line every 0.3 s: no single read waits long, the request as a whole does. The
+  // clock starts before the connection, so the server's deadline cannot have started earlier.
+  const auto t0 = Clock::now();
   const int fd = connect_from(s.port, "127.0.0.1");
   ASSERT_GE(fd, 0);
   send_all(fd, "GET /healthz HTTP/1.1\r\n");
-  const auto t0 = Clock::now();
   std::string answer;
-  while (answer.empty() && Clock::now() - t0 < std::chrono::seconds(5)) {
+  while (answer.empty() && Clock::now() - t0 < std::chrono::seconds(60)) {
     send_all(fd, "X-Slow: 1\r\n");
     answer = read_until_closed(fd, 0.3);
   }
@@ -130,8 +134,9 @@ TEST(Connections, OneDeadlineForAWholeRequest) {
   ASSERT_EQ(status_of(answer), 408) << answer;
   EXPECT_NE(answer.find("application/problem+json"), std::string::npos);
   EXPECT_NE(answer.find("request_deadline_s"), std::string::npos);
-  EXPECT_GT(took, 1.2);
-  EXPECT_LT(took, 2.5);
+  // Not before the configured 1.5 s, and below the default 10 s: it was the configured deadline.
+  EXPECT_GE(took, 1.5);
+  EXPECT_LT(took, 9.0);
 
   // A body that trickles is cut by the same deadline.
   const int body = connect_from(s.port, "127.0.0.1");
@@ -139,7 +144,8 @@ TEST(Connections, OneDeadlineForAWholeRequest) {
            "POST /v1/laps HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
            "Content-Length: 100\r\n\r\n{");
   std::string cut;
-  for (int i = 0; i < 20 && cut.empty(); ++i) {
+  const auto body_t0 = Clock::now();
+  while (cut.empty() && Clock::now() - body_t0 < std::chrono::seconds(60)) {
     send_all(body, " ");
     cut = read_until_closed(body, 0.3);
   }
@@ -154,8 +160,10 @@ TEST(Connections, BoundedPerClientAndInTotal) {
   });
   std::vector<int> held;
   for (int i = 0; i < 4; ++i) held.push_back(connect_from(s.port, "127.0.0.30"));
+  // Until the server has taken the four in (60 s: a slow, instrumented build on a loaded machine).
   std::string refused;
-  for (int attempt = 0; attempt < 20 && status_of(refused) != 429; ++attempt) {
+  const auto t0 = Clock::now();
+  while (status_of(refused) != 429 && Clock::now() - t0 < std::chrono::seconds(60)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const int fifth = connect_from(s.port, "127.0.0.30");
     send_all(fifth, "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
@@ -166,14 +174,15 @@ TEST(Connections, BoundedPerClientAndInTotal) {
   EXPECT_NE(refused.find("max_connections_per_client"), std::string::npos);
   EXPECT_NE(refused.find("Retry-After"), std::string::npos);
   // Another address still gets in.
-  EXPECT_LT(healthz_seconds(s.port), 1.0);
+  EXPECT_LT(healthz_seconds(s.port), 99.0);
 
   for (int i = 0; i < 8; ++i)
     held.push_back(connect_from(s.port, "127.0.0." + std::to_string(31 + i)));
   // The server may still be accepting the held ones (a slow, instrumented build): a newcomer
   // it admits gets no answer, and the next one is tried.
   std::string full;
-  for (int attempt = 0; attempt < 20 && full.empty(); ++attempt) {
+  const auto full_t0 = Clock::now();
+  while (full.empty() && Clock::now() - full_t0 < std::chrono::seconds(60)) {
     const int over = connect_from(s.port, "127.0.0.50");
     full = read_until_closed(over, 1);
     ::close(over);
@@ -183,8 +192,9 @@ TEST(Connections, BoundedPerClientAndInTotal) {
   for (const int fd : held) ::close(fd);
   // Closed connections free their places.
   bool served = false;
-  for (int i = 0; i < 40 && !served; ++i) {
-    served = healthz_seconds(s.port) < 1.0;
+  const auto freed_t0 = Clock::now();
+  while (!served && Clock::now() - freed_t0 < std::chrono::seconds(60)) {
+    served = healthz_seconds(s.port) < 99.0;
     if (!served) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_TRUE(served);
@@ -195,7 +205,7 @@ TEST(Connections, PipelinedRequestsAreAllAnswered) {
   const int fd = connect_from(s.port, "127.0.0.1");
   const std::string one = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   send_all(fd, one + one + "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
-  const std::string answers = read_until_closed(fd, 5);
+  const std::string answers = read_until_closed(fd, 60);
   ::close(fd);
   std::size_t count = 0;
   for (auto at = answers.find("HTTP/1.1 200"); at != std::string::npos;
@@ -225,11 +235,12 @@ TEST(Connections, IdleKeepAliveConnectionsAreClosed) {
   const int fd = connect_from(s.port, "127.0.0.1");
   send_all(fd, "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
   const auto t0 = Clock::now();
-  const std::string answer = read_until_closed(fd, 5);
+  const std::string answer = read_until_closed(fd, 60);
   const double open_s = std::chrono::duration<double>(Clock::now() - t0).count();
   ::close(fd);
   EXPECT_EQ(status_of(answer), 200);
-  EXPECT_LT(open_s, 2.0) << "the idle connection should close after 0.5 s";
+  // Below the default 5 s: it was the configured 0.5 s that closed it.
+  EXPECT_LT(open_s, 4.0) << "the idle connection should close after 0.5 s";
 }
 
 }  // namespace

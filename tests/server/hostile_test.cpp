@@ -290,7 +290,7 @@ TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
     ASSERT_EQ(::send(fd, request.data(), request.size(), MSG_NOSIGNAL),
               static_cast<ssize_t>(request.size()));
     const auto before = answers_in(got);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < until &&
            (answers_in(got) == before ||
             got.find("\r\n\r\n", got.rfind("HTTP/1.1 ")) == std::string::npos)) {

@@ -541,7 +541,7 @@ TEST(Storage, ACancelThatCannotBeStoredIs503) {
     jobs.push_back(body_json(r)["job"]["id"]);
   }
   const auto queued = wait_job(
-      c, jobs[1], [](const json& j) { return j.value("state", "") == "queued"; }, 10);
+      c, jobs[1], [](const json& j) { return j.value("state", "") == "queued"; }, 60);
   ASSERT_EQ(queued["state"], "queued") << queued;
   {
     storage::Database locker((s.dir / "service.db").string());

@@ -109,7 +109,9 @@ inline std::vector<server::ComputeQueue::TicketPtr> hold_compute_slots(server::C
   for (std::size_t i = 0; i < n; ++i) {
     held.push_back(q.submit(sleep));
     if (!held.back()) break;
-    for (int k = 0; k < 100 && q.running() < std::min(i + 1, q.workers()); ++k)
+    // Until the worker has taken it (60 s: a loaded machine starts processes slowly).
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (q.running() < std::min(i + 1, q.workers()) && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return held;
@@ -137,8 +139,10 @@ struct TestServer {
     server = std::make_unique<server::Server>(c);
     port = server->start();
     thread = std::thread([this] { server->run(); });
-    // Ready when it answers (Server::stop() is safe before that too: ServerStop in behaviour_test).
-    for (int i = 0; i < 1000; ++i) {
+    // Ready when it answers (Server::stop() is safe before that too: ServerStop in
+    // behaviour_test), within 60 s however loaded the machine is.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < until) {
       httplib::Client probe("127.0.0.1", port);
       probe.set_connection_timeout(1, 0);
       if (auto r = probe.Get("/healthz"); r && r->status == 200) break;
@@ -177,12 +181,12 @@ inline int connect_and_send(int port, const std::string& request) {
   return fd;
 }
 
-// Sends `request` as is and returns the server's first response (or what came in 10 s).
+// Sends `request` as is and returns the server's first response (or what came in 60 s).
 inline std::string raw_http(int port, const std::string& request) {
   const int fd = connect_and_send(port, request);
   if (fd < 0) return "";
   std::string out;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < until) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 200) <= 0) continue;
@@ -202,7 +206,7 @@ inline std::string raw_http(int port, const std::string& request) {
   return out;
 }
 
-// Sends `request` and reads until the server closes the connection (or 5 s pass): the whole
+// Sends `request` and reads until the server closes the connection (or 60 s pass): the whole
 // byte stream it answered, and whether it closed.
 struct RawExchange {
   std::string bytes;
@@ -212,7 +216,7 @@ inline RawExchange raw_until_close(int port, const std::string& request) {
   RawExchange out;
   const int fd = connect_and_send(port, request);
   if (fd < 0) return out;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < until) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 100) <= 0) continue;
