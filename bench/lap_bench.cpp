@@ -28,7 +28,7 @@
 #include "api/car_io.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/cached_mumps.hpp"
-#include "tests/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/lap_fixtures.hpp"
 
 namespace {
 
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   double mass_delta_kg = 0.0;
   double battery_step_j = 0.0;
   double fuel_mj = -1.0, battery_mj = 0.0, mass_kg = -1.0;
-  std::string car_name;  // empty: the public car of tests/lap/lap_fixtures.hpp
+  std::string car_name;  // empty: the public car of tests/engine/lap/lap_fixtures.hpp
   pitwall::engine::LapModelSwitches model;
   bool warm_runs_on = true;
   bool battery_bounds = false;

@@ -2,7 +2,7 @@
 # Derives the built-in tracks data/tracks/{bahrain,spa}.json from the public racing lines in
 # ../shared/tracks/racelines (TUMFTM/racetrack-database, LGPL-3.0; never copied into the repo).
 # The derivation is deterministic: re-running this script reproduces the committed files byte
-# for byte (tests/track/builtin_test.cpp checks it). Pit-lane positions: docs/tracks.md.
+# for byte (tests/engine/track/builtin_test.cpp checks it). Pit-lane positions: docs/tracks.md.
 #
 # Usage: scripts/derive-builtin-tracks.sh [BUILD_DIR | PATH/TO/pitwall]
 #        (default: build/release/cli/pitwall)

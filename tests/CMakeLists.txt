@@ -7,34 +7,58 @@ target_compile_definitions(pitwall_test_support PRIVATE PITWALL_CLI_PATH="$<TARG
 target_link_libraries(pitwall_test_support PRIVATE pitwall_warnings)
 add_dependencies(pitwall_test_support pitwall)
 
-# One test executable per folder of tests/, discovered by ctest test by test.
-# Tests find the repository's data/ and the shared public track files through these macros.
-function(pitwall_test_dir dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+# Test groups. The folders of tests/ mirror the source tree (engine/<module>, api, cli, storage,
+# server); a group is one executable, test_<group>, whose tests ctest discovers one by one and
+# labels <group> (`ctest -L server` runs the tests of tests/server). A group's files are the
+# ones its patterns (relative to tests/) match that no group before it took, so `api` and `cli`,
+# listed after the groups with files in their folders, take the rest of them. RUNS_CLI links
+# tests/support/run_cli for the groups whose tests run the pitwall binary. Tests find the
+# repository's data/, the shared public files and the binary through the macros below.
+set(pitwall_grouped_test_sources "")
+function(pitwall_test_group group)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "RUNS_CLI" "" "FILES")
+  set(sources "")
+  foreach(pattern IN LISTS arg_FILES)
+    file(GLOB matched CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${pattern})
+    list(APPEND sources ${matched})
+  endforeach()
+  foreach(taken IN LISTS pitwall_grouped_test_sources)
+    list(REMOVE_ITEM sources ${taken})
+  endforeach()
   if(NOT sources)
-    return()
+    message(FATAL_ERROR "test group ${group}: no files match ${arg_FILES}")
   endif()
-  set(target test_${dir})
+  set(pitwall_grouped_test_sources ${pitwall_grouped_test_sources} ${sources} PARENT_SCOPE)
+  set(target test_${group})
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE pitwall_cli pitwall_api pitwall_engine GTest::gtest
                         GTest::gtest_main pitwall_warnings)
+  if(arg_RUNS_CLI)
+    target_link_libraries(${target} PRIVATE pitwall_test_support)
+  endif()
   target_compile_definitions(${target} PRIVATE
     PITWALL_SOURCE_DIR="${PITWALL_SOURCE_DIR}"
     PITWALL_SHARED_DIR="${PITWALL_SHARED_DIR}"
     PITWALL_CLI_PATH="$<TARGET_FILE:pitwall>")
   add_dependencies(${target} pitwall)
-  if(dir IN_LIST PITWALL_TESTS_RUNNING_THE_CLI)
-    target_link_libraries(${target} PRIVATE pitwall_test_support)
-  endif()
-  # Each test carries its folder as a label: `ctest -L server` runs the tests of tests/server.
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${dir})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${group})
 endfunction()
 
-# The test folders whose tests run the pitwall binary.
-set(PITWALL_TESTS_RUNNING_THE_CLI track qss map cli lap_cli race_api)
-foreach(dir model track qss lap api storage cli map race mapbuild lap_cli race_api server ident)
-  pitwall_test_dir(${dir})
-endforeach()
+pitwall_test_group(model FILES engine/model/*.cpp)
+pitwall_test_group(track RUNS_CLI FILES engine/track/*.cpp)
+pitwall_test_group(qss RUNS_CLI FILES engine/qss/*.cpp api/lap_use_case_test.cpp)
+pitwall_test_group(lap FILES engine/lap/*.cpp)
+pitwall_test_group(map RUNS_CLI FILES engine/map/*.cpp)
+pitwall_test_group(race FILES engine/race/*.cpp)
+pitwall_test_group(ident FILES engine/ident/*.cpp)
+pitwall_test_group(mapbuild FILES api/map_build_test.cpp)
+pitwall_test_group(lap_cli RUNS_CLI FILES cli/lap_cli_test.cpp cli/lines_cli_test.cpp
+                   api/svg_plot_test.cpp)
+pitwall_test_group(race_api RUNS_CLI FILES api/race_*_test.cpp cli/race_cli_test.cpp)
+pitwall_test_group(api FILES api/*.cpp)
+pitwall_test_group(cli RUNS_CLI FILES cli/*.cpp)
+pitwall_test_group(storage FILES storage/*.cpp)
+pitwall_test_group(server FILES server/*.cpp)
 
 # Formatting is part of the quality bar: every C++ file must match .clang-format.
 add_test(NAME clang_format COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-format.sh)

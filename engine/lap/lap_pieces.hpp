@@ -330,7 +330,7 @@ struct BatteryPiece {
   }
   // of_mean's gradient and Hessian in (v_mean, u), written out: by Dual2 this piece cost ~40 %
   // of all derivative evaluations, and most of that work multiplies structural zeros. The same
-  // equations as of_mean (tests/lap/derivatives_test.cpp checks both against differences of
+  // equations as of_mean (tests/engine/lap/derivatives_test.cpp checks both against differences of
   // eval): with f = f_n v_mean the terminal power (30)-(32) is
   //   P_b = sum_j (alpha_j (f l_j)^2 + f l_j) + P_aux,  l = (f_k+, f_k-, h),
   // h = P_h / f linear in (f_a, f_w) by (29) (its coefficients taken from the model function),

@@ -6,7 +6,7 @@
 // plans find it by their inputs; the shipped maps (data/maps) are hidden from the test process
 // and every process it starts (tests/support/isolated_data_dir.hpp, via race_api_support.hpp).
 // Eigen first: httplib.h pulls in <resolv.h>, whose _res macro breaks Eigen's headers.
-#include "tests/race_api/race_api_support.hpp"
+#include "tests/api/race_api_support.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

@@ -7,7 +7,7 @@
 
 #include "api/svg_plot.hpp"
 #include "engine/model/error.hpp"
-#include "xml_check.hpp"
+#include "tests/support/xml_check.hpp"
 
 namespace pitwall {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "engine/ident/envelope_fit.hpp"
 #include "engine/model/physics.hpp"
-#include "tests/ident/ident_fixtures.hpp"
+#include "tests/engine/ident/ident_fixtures.hpp"
 
 namespace pitwall {
 namespace {

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/lap/lap_solver.hpp"
-#include "tests/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/lap_fixtures.hpp"
 
 namespace pitwall {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "engine/ident/car_fit.hpp"
 #include "engine/qss/qss.hpp"
-#include "tests/ident/ident_fixtures.hpp"
+#include "tests/engine/ident/ident_fixtures.hpp"
 
 namespace pitwall {
 namespace {

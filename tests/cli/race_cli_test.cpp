@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "race_api_support.hpp"
+#include "tests/api/race_api_support.hpp"
 
 namespace pitwall::race_api_test {
 namespace {

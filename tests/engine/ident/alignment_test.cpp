@@ -8,7 +8,7 @@
 
 #include "engine/ident/alignment.hpp"
 #include "engine/qss/qss.hpp"
-#include "tests/ident/ident_fixtures.hpp"
+#include "tests/engine/ident/ident_fixtures.hpp"
 
 namespace pitwall {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "api/post_evaluation.hpp"
 #include "engine/lap/lap_solver.hpp"
-#include "tests/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/lap_fixtures.hpp"
 
 namespace pitwall::api {
 namespace {

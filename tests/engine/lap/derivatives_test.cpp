@@ -15,7 +15,7 @@
 #include "engine/lap/lap_nlp.hpp"
 #include "engine/lap/lap_setup.hpp"
 #include "engine/lap/lap_solver.hpp"
-#include "tests/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/lap_fixtures.hpp"
 
 namespace pitwall {
 namespace {

@@ -21,7 +21,7 @@
 #include "engine/ident/refine.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/physics.hpp"
-#include "tests/ident/ident_fixtures.hpp"
+#include "tests/engine/ident/ident_fixtures.hpp"
 
 namespace pitwall {
 namespace {

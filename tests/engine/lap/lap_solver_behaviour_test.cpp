@@ -11,7 +11,7 @@
 #include "engine/lap/battery_bounds.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "engine/lap/rising_tangent.hpp"
-#include "tests/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/lap_fixtures.hpp"
 
 namespace pitwall {
 namespace {

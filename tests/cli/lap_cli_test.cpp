@@ -18,8 +18,8 @@
 #include "api/lap_use_case.hpp"
 #include "engine/model/error.hpp"
 #include "tests/support/run_cli.hpp"
+#include "tests/support/xml_check.hpp"
 #include "unlisted_line.hpp"
-#include "xml_check.hpp"
 
 namespace pitwall {
 namespace {

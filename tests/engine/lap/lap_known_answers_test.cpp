@@ -9,7 +9,7 @@
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/physics.hpp"
 #include "engine/qss/qss.hpp"
-#include "tests/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/lap_fixtures.hpp"
 
 namespace pitwall {
 namespace {
