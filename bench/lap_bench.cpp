@@ -32,7 +32,7 @@
 // The fixtures' default shared folder: the one every binary finds at run time, not a path
 // compiled in (benchmarks, like the pitwall binary, run from any build or install tree).
 #define PITWALL_SHARED_DIR pitwall::api::shared_dir().string()
-#include "tests/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/lap_fixtures.hpp"
 
 namespace {
 
@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   double mass_delta_kg = 0.0;
   double battery_step_j = 0.0;
   double fuel_mj = -1.0, battery_mj = 0.0, mass_kg = -1.0;
-  std::string car_name;  // empty: the public car of tests/lap/lap_fixtures.hpp
+  std::string car_name;  // empty: the public car of tests/engine/lap/lap_fixtures.hpp
   pitwall::engine::LapModelSwitches model;
   bool warm_runs_on = true;
   bool battery_bounds = false;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Validates a live `pitwall serve` against openapi.yaml (issue 6).
+"""Validates a live `pitwall serve` against openapi.yaml.
 
 Two steps, both failing the test on any problem:
 
@@ -22,7 +22,7 @@ Two steps, both failing the test on any problem:
    (a cancelled job must stop its solvers).
 
 Plans, sweeps and MPC sessions need lap-time maps; building a real one takes hours, so the test
-writes synthetic maps (the openapi_synthetic_map tool, as tests/race_api does) into the
+writes synthetic maps (the openapi_synthetic_map tool, as the race use-case tests in tests/api do) into the
 server's cache directory, where the race use cases find them by their inputs. They have the
 inputs, hence the ids, of the maps shipped in data/maps, which the server searches first: the
 servers run with PITWALL_DATA_DIR set to a copy of data/ without maps/ (symlinks, in the
@@ -186,7 +186,7 @@ def lint(spec):
                 problems.append(f"{where} {status}: error response is not {PROBLEM}")
         if not has_problem:
             problems.append(f"{where}: no {PROBLEM} response")
-        # The error classes every operation of its kind can meet (the issue's contract).
+        # The error classes every operation of its kind can meet (the API's contract, openapi.yaml).
         needed = {"400"}
         if method == "post":
             needed |= {"401", "411", "413", "415"}
@@ -604,7 +604,7 @@ def exercise(c, spec_bytes, timing):
     # ---- Ops.
     c.call("GET", "/healthz", expect={200})
     c.call("GET", "/readyz", expect={200})
-    c.call("GET", "/", expect={200, 404})  # the dashboard (issue 7) may not be installed yet
+    c.call("GET", "/", expect={200, 404})  # the dashboard may not be installed
     r = c.call("GET", "/openapi.yaml", expect={200})
     if r is not None and r.status == 200 and r.body != spec_bytes:
         c.fail("GET /openapi.yaml: the body differs from the spec file")
