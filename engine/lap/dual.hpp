@@ -29,7 +29,9 @@ struct Dual2 {
   std::array<double, kPacked> h{};
 
   Dual2() = default;
-  Dual2(double value) : v(value) {}  // NOLINT: constants convert implicitly
+  // Constants convert implicitly.
+  // NOLINTNEXTLINE(google-explicit-constructor)
+  Dual2(double value) : v(value) {}
 
   // The i-th input, with value `value`.
   PITWALL_DUAL_INLINE static Dual2 input(double value, int i) {
