@@ -163,7 +163,7 @@ TEST(LapValidationQuick, ChecksAgreeWithThePublishedPage) {
   const auto r =
       run_cli("validate lap --quick --quiet --format json --out " +
                   (dir / "validation.md").string() + " --img-dir " + (dir / "img").string(),
-              false);
+              testing::Stderr::kSeparate);
   const json doc = json::parse(r.out, nullptr, false);
   ASSERT_FALSE(doc.is_discarded()) << r.out;
   EXPECT_TRUE(doc.at("quick").get<bool>());
