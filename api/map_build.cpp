@@ -27,8 +27,8 @@ using nlohmann::json;
 // sources and recorded beside the inputs (build_record) and in a map's provenance, not in its
 // id: any edit of those sources would change every id and orphan every stored build and map.
 // Whether a stored map's lap times still hold is decided by re-solving its points
-// (tests/engine/map/shipped_map_resolve_test.cpp, docs/maps.md "Shipped maps and staleness"). Change
-// this only with maps rebuilt, when a change of the lap problem's answers is to make every
+// (tests/engine/map/shipped_map_resolve_test.cpp, docs/maps.md "Shipped maps and staleness").
+// Change this only with maps rebuilt, when a change of the lap problem's answers is to make every
 // stored build and map unusable.
 constexpr const char* kMapIdSolverKey = "lap-nlp-1";
 

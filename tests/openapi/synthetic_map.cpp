@@ -1,9 +1,9 @@
 // openapi_synthetic_map DIR [VARIANT...]: writes lap-time maps for Bahrain, f1-2021, f1-2014-2021,
 // the default grid and step 5 m into DIR/<id prefix>.json, fitted on engine/map's synthetic
-// surface (as the race use-case tests in tests/api do) with the provenance a real build would give them. The API
-// conformance test (conformance.py) points the server's PITWALL_CACHE_DIR at DIR/.. so that plan,
-// sweep and MPC requests find a map by their inputs without hours of lap solves. Prints one line
-// per map: "<variant> <map id> <path>".
+// surface (as the race use-case tests in tests/api do) with the provenance a real build would give
+// them. The API conformance test (conformance.py) points the server's PITWALL_CACHE_DIR at DIR/..
+// so that plan, sweep and MPC requests find a map by their inputs without hours of lap solves.
+// Prints one line per map: "<variant> <map id> <path>".
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
