@@ -1864,7 +1864,7 @@ components:
       type: object
       description: |
         A car (data/cars/*.json; docs/model.md), validated exactly as the files are. The ranges
-        are the loader's; cross-checks (e.g. eta_e + |eta_h| < 1, alpha_k x P_k,max < 0.5,
+        are the engine's (engine/model/car.hpp, the ones the lap solver applies); cross-checks (e.g. eta_e + |eta_h| < 1, alpha_k x P_k,max < 0.5,
         k_bb_tot x k_bb_fric <= 1, 0.5 m_car <= m_nominal <= 2 m_car) are reported the same way.
       required: [name, mass_car_kg, mass_nominal_kg, fuel_tank_capacity_kg, gravity_mps2,
                  cd0_kg_per_m, cd1_kg, c_roll, c_s, h_lhv_j_per_kg, p_aux_w, engine, mgu_h,
@@ -1879,15 +1879,15 @@ components:
         cd0_kg_per_m: {type: number, exclusiveMinimum: 0, maximum: 10, description: "Drag, F_d = cd0 v^2 (14)."}
         cd1_kg: {type: number, minimum: 0, maximum: 1000}
         c_roll: {type: number, minimum: 0, maximum: 0.1}
-        c_s: {type: number, exclusiveMinimum: 0, maximum: 1}
+        c_s: {type: number, minimum: 0.001, maximum: 1}
         h_lhv_j_per_kg: {type: number, exclusiveMinimum: 0, maximum: 150000000}
         p_aux_w: {type: number, minimum: 0, maximum: 50000}
         engine:
           type: object
           required: [eta_e_wg_closed, eta_e_wg_open, p_e0_w]
           properties:
-            eta_e_wg_closed: {type: number, minimum: 0, exclusiveMaximum: 1}
-            eta_e_wg_open: {type: number, minimum: 0, exclusiveMaximum: 1}
+            eta_e_wg_closed: {type: number, minimum: 0.001, exclusiveMaximum: 1}
+            eta_e_wg_open: {type: number, minimum: 0.001, exclusiveMaximum: 1}
             p_e0_w: {type: number, minimum: 0, maximum: 1000000}
           additionalProperties: false
         mgu_h:
@@ -1923,7 +1923,7 @@ components:
               required: [c1_n_s2_per_m2, c2_n_s_per_m, c3_n]
               properties:
                 c1_n_s2_per_m2: {type: number, minimum: 0, maximum: 100}
-                c2_n_s_per_m: {type: number, minimum: -10000, maximum: 10000}
+                c2_n_s_per_m: {type: number, minimum: 0, maximum: 10000}
                 c3_n: {type: number, exclusiveMinimum: 0, maximum: 1000000}
               additionalProperties: false
             traction: {$ref: "#/components/schemas/EnvelopeAxisD"}
@@ -1949,7 +1949,7 @@ components:
       required: [d1_n_s2_per_m2, d2_n_s_per_m, d3_n]
       properties:
         d1_n_s2_per_m2: {type: number, minimum: 0, maximum: 100}
-        d2_n_s_per_m: {type: number, minimum: -10000, maximum: 10000}
+        d2_n_s_per_m: {type: number, minimum: 0, maximum: 10000}
         d3_n: {type: number, exclusiveMinimum: 0, maximum: 1000000}
       additionalProperties: false
     CarObject:

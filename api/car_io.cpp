@@ -46,24 +46,27 @@ std::filesystem::path resolve_file(const std::string& kind, const std::string& n
 
 // ---- Cars.
 
+// One row of the engine's car table, by the engine field's name.
+const engine::FieldLimit& car_limit(const std::string& field) {
+  return engine::limit_named(engine::car_limit_table(), field);
+}
+
+// Reads member `key` into car field `field` (engine name), bound for naming its problems.
+double car_number(JsonFields& f, const std::string& key, const std::string& field,
+                  FieldPaths& paths) {
+  return f.engine_number(key, car_limit(field), field, paths);
+}
+
 // One envelope half-axis (48)-(50); `q`, `l`, `c` are the paper's names for its terms.
 engine::EnvelopeAxis read_axis(JsonFields& parent, const std::string& key, const std::string& q,
-                               const std::string& l, const std::string& c) {
+                               const std::string& l, const std::string& c, FieldPaths& paths) {
   engine::EnvelopeAxis a;
   JsonFields f = parent.object(key);
-  a.quadratic_n_s2_per_m2 = f.number(q + "_n_s2_per_m2", Range::closed(0.0, 100.0));
-  a.linear_n_s_per_m = f.number(l + "_n_s_per_m", Range::closed(-1e4, 1e4));
-  a.constant_n = f.number(c + "_n", Range::positive(1e6));
+  a.quadratic_n_s2_per_m2 =
+      car_number(f, q + "_n_s2_per_m2", key + ".quadratic_n_s2_per_m2", paths);
+  a.linear_n_s_per_m = car_number(f, l + "_n_s_per_m", key + ".linear_n_s_per_m", paths);
+  a.constant_n = car_number(f, c + "_n", key + ".constant_n", paths);
   f.finish();
-  // The half-axis must stay positive at every speed: with c3 > 0 and c1 >= 0 a negative
-  // linear term is allowed only while the quadratic has no positive root.
-  if (f.valid() && std::isfinite(a.linear_n_s_per_m) && a.linear_n_s_per_m < 0.0 &&
-      std::isfinite(a.quadratic_n_s2_per_m2) && std::isfinite(a.constant_n) &&
-      a.linear_n_s_per_m * a.linear_n_s_per_m >= 4.0 * a.quadratic_n_s2_per_m2 * a.constant_n) {
-    f.problem(l + "_n_s_per_m",
-              "is " + fmt(a.linear_n_s_per_m) + ": the half-axis would reach zero at some speed",
-              l + "^2 < 4 " + q + " " + c + " when " + l + " < 0");
-  }
   return a;
 }
 
@@ -86,6 +89,7 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
   std::vector<FieldProblem> problems;
   JsonFields top(&doc, source, "", problems);
   if (!top.valid()) throw InputError(source, "must be a JSON object describing a car");
+  FieldPaths paths;
   engine::Car car;
   car.name = top.text("name");
   top.optional_text("description");
@@ -93,27 +97,24 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
     top.problem("provenance", "must be a JSON object, not " + std::string(p->type_name()),
                 "an object (where the car's values came from), or no provenance key");
   }
-  car.mass_car_kg = top.number("mass_car_kg", Range::positive(5000.0));
-  car.mass_nominal_kg = top.number("mass_nominal_kg", Range::positive(10000.0));
-  car.fuel_tank_capacity_kg = top.number("fuel_tank_capacity_kg", Range::non_negative(500.0));
-  car.gravity_mps2 = top.number("gravity_mps2", Range::closed(9.7, 9.9));
-  car.cd0_kg_per_m = top.number("cd0_kg_per_m", Range::positive(10.0));
-  car.cd1_kg = top.number("cd1_kg", Range::non_negative(1000.0));
-  car.c_roll = top.number("c_roll", Range::non_negative(0.1));
-  car.c_s = top.number("c_s", Range::positive(1.0));
-  car.h_lhv_j_per_kg = top.number("h_lhv_j_per_kg", Range::positive(150e6));
-  car.p_aux_w = top.number("p_aux_w", Range::non_negative(50e3));
+  for (const auto& [key, value] : {std::pair<const char*, double*>{"mass_car_kg", &car.mass_car_kg},
+                                   {"mass_nominal_kg", &car.mass_nominal_kg},
+                                   {"fuel_tank_capacity_kg", &car.fuel_tank_capacity_kg},
+                                   {"gravity_mps2", &car.gravity_mps2},
+                                   {"cd0_kg_per_m", &car.cd0_kg_per_m},
+                                   {"cd1_kg", &car.cd1_kg},
+                                   {"c_roll", &car.c_roll},
+                                   {"c_s", &car.c_s},
+                                   {"h_lhv_j_per_kg", &car.h_lhv_j_per_kg},
+                                   {"p_aux_w", &car.p_aux_w}}) {
+    *value = car_number(top, key, key, paths);
+  }
 
   JsonFields engine = top.object("engine");
-  const Range efficiency{0.0, 1.0, false, true};
-  car.eta_e_wg_closed = engine.number("eta_e_wg_closed", efficiency);
-  car.eta_e_wg_open = engine.number("eta_e_wg_open", efficiency);
-  car.p_e0_w = engine.number("p_e0_w", Range::non_negative(1e6));
+  car.eta_e_wg_closed = car_number(engine, "eta_e_wg_closed", "eta_e_wg_closed", paths);
+  car.eta_e_wg_open = car_number(engine, "eta_e_wg_open", "eta_e_wg_open", paths);
+  car.p_e0_w = car_number(engine, "p_e0_w", "p_e0_w", paths);
   engine.finish();
-  if (car.eta_e_wg_closed == 0.0 && car.eta_e_wg_open == 0.0) {
-    engine.problem("", "both efficiencies are 0, so the engine makes no power",
-                   "eta_e > 0 for at least one waste-gate position");
-  }
 
   // The MGU-H is an object, or null for a car without one (2026 rules).
   const json* h = top.member("mgu_h");
@@ -126,73 +127,39 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
                 "a JSON object, or null for a car without an MGU-H");
   } else {
     car.has_mgu_h = true;
-    JsonFields f(h, source, "mgu_h", problems);
-    const Range generating{-1.0, 0.0, true, false};
-    car.eta_h_wg_closed = f.number("eta_h_wg_closed", generating);
-    car.eta_h_wg_open = f.number("eta_h_wg_open", generating);
-    car.alpha_h_per_w = f.number("alpha_per_w", Range::non_negative(1e-5));
+    JsonFields f = top.object("mgu_h");
+    car.eta_h_wg_closed = car_number(f, "eta_h_wg_closed", "eta_h_wg_closed", paths);
+    car.eta_h_wg_open = car_number(f, "eta_h_wg_open", "eta_h_wg_open", paths);
+    car.alpha_h_per_w = car_number(f, "alpha_per_w", "alpha_h_per_w", paths);
     f.finish();
-    // Engine and MGU-H together cannot turn more than the fuel power into work.
-    const std::pair<const char*, std::pair<double, double>> positions[] = {
-        {"eta_h_wg_closed", {car.eta_e_wg_closed, car.eta_h_wg_closed}},
-        {"eta_h_wg_open", {car.eta_e_wg_open, car.eta_h_wg_open}}};
-    for (const auto& [key, etas] : positions) {
-      const double total = etas.first - etas.second;
-      if (std::isfinite(total) && total >= 1.0) {
-        f.problem(key, "eta_e + |eta_h| is " + fmt(total) + ", more than all the fuel power",
-                  "eta_e + |eta_h| < 1");
-      }
-    }
   }
   if (!car.has_mgu_h) {
     car.eta_h_wg_closed = car.eta_h_wg_open = car.alpha_h_per_w = 0.0;
   }
 
   JsonFields k = top.object("mgu_k");
-  car.mgu_k_power_max_w = k.number("power_max_w", Range::non_negative(2e6));
-  car.alpha_k_per_w = k.number("alpha_per_w", Range::non_negative(1e-5));
+  car.mgu_k_power_max_w = car_number(k, "power_max_w", "mgu_k_power_max_w", paths);
+  car.alpha_k_per_w = car_number(k, "alpha_per_w", "alpha_k_per_w", paths);
   k.finish();
-  if (car.alpha_k_per_w * car.mgu_k_power_max_w >= 0.5) {
-    // Past |P| = 1 / (2 alpha) the harvest of (31) shrinks as shaft power grows.
-    k.problem("alpha_per_w",
-              "alpha_per_w x power_max_w is " + fmt(car.alpha_k_per_w * car.mgu_k_power_max_w) +
-                  ": losses would grow faster than power within the machine's range",
-              "alpha_per_w x power_max_w < 0.5");
-  }
 
   JsonFields b = top.object("battery");
-  car.alpha_b_per_w = b.number("alpha_per_w", Range::non_negative(1e-5));
+  car.alpha_b_per_w = car_number(b, "alpha_per_w", "alpha_b_per_w", paths);
   b.finish();
 
   JsonFields env = top.object("envelope");
-  car.lateral = read_axis(env, "lateral", "c1", "c2", "c3");
-  car.traction = read_axis(env, "traction", "d1", "d2", "d3");
-  car.braking = read_axis(env, "braking", "d1", "d2", "d3");
+  car.lateral = read_axis(env, "lateral", "c1", "c2", "c3", paths);
+  car.traction = read_axis(env, "traction", "d1", "d2", "d3", paths);
+  car.braking = read_axis(env, "braking", "d1", "d2", "d3", paths);
   env.finish();
 
   JsonFields bb = top.object("brake_balance");
-  car.k_bb_tot = bb.number("k_bb_tot", Range::positive(10.0));
-  car.k_bb_fric = bb.number("k_bb_fric", Range::positive(10.0));
+  car.k_bb_tot = car_number(bb, "k_bb_tot", "k_bb_tot", paths);
+  car.k_bb_fric = car_number(bb, "k_bb_fric", "k_bb_fric", paths);
   bb.finish();
-  if (car.k_bb_tot * car.k_bb_fric > 1.0) {
-    // With (52) and (55), k_tot k_fric > 1 caps friction braking at k_fric |P_k| /
-    // (k_tot k_fric - 1): a few times the MGU-K power, and none without harvesting.
-    bb.problem("k_bb_fric",
-               "k_bb_tot x k_bb_fric is " + fmt(car.k_bb_tot * car.k_bb_fric) +
-                   ": the brake balance (51), (55) would cap friction braking at a few times "
-                   "the MGU-K power",
-               "k_bb_tot x k_bb_fric <= 1");
-  }
 
   top.finish();
-  if (std::isfinite(car.mass_car_kg) && std::isfinite(car.mass_nominal_kg) &&
-      (car.mass_nominal_kg < 0.5 * car.mass_car_kg ||
-       car.mass_nominal_kg > 2.0 * car.mass_car_kg)) {
-    top.problem("mass_nominal_kg",
-                "is " + fmt(car.mass_nominal_kg) + " kg, far from the car's mass of " +
-                    fmt(car.mass_car_kg) + " kg",
-                "0.5 x mass_car_kg <= mass_nominal_kg <= 2 x mass_car_kg");
-  }
+  // The ranges and relations are the engine's (engine/model/car.hpp), named by member.
+  for (auto& p : car.problems(paths.namer(source))) problems.push_back(std::move(p));
   if (!problems.empty()) throw InputError(std::move(problems));
   return car;
 }
@@ -247,24 +214,24 @@ engine::Regulations regulations_from_json(const json& doc, const std::string& so
   std::vector<FieldProblem> problems;
   JsonFields top(&doc, source, "", problems);
   if (!top.valid()) throw InputError(source, "must be a JSON object describing a regulation set");
+  FieldPaths paths;
+  const auto& table = engine::regulations_limit_table();
+  // Member `key` (in `scale` x the SI unit) into field `field`; values in the member's unit.
+  const auto read = [&](JsonFields& f, const char* key, const char* field, double scale = 1.0) {
+    return f.engine_number(key, engine::limit_named(table, field), field, paths, scale);
+  };
   engine::Regulations r;
   r.name = top.text("name");
   top.optional_text("description");
-  const double mass_flow_kg_per_h =
-      top.number_or_null("fuel_mass_flow_max_kg_per_h", Range::positive(1000.0));
-  r.fuel_mass_flow_max_kg_per_s = mass_flow_kg_per_h / 3600.0;
-  const double energy_flow_mj_per_h =
-      top.number_or_null("fuel_energy_flow_max_mj_per_h", Range::positive(1e5));
-  r.fuel_energy_flow_max_w = energy_flow_mj_per_h * 1e6 / 3600.0;
-  if (std::isinf(mass_flow_kg_per_h) && std::isinf(energy_flow_mj_per_h)) {
-    top.problem("fuel_mass_flow_max_kg_per_h",
-                "and fuel_energy_flow_max_mj_per_h are both null: engine power would be unbounded",
-                "at least one fuel-flow limit");
-  }
+  r.fuel_mass_flow_max_kg_per_s =
+      read(top, "fuel_mass_flow_max_kg_per_h", "fuel_mass_flow_max_kg_per_s", 3600.0) / 3600.0;
+  r.fuel_energy_flow_max_w =
+      read(top, "fuel_energy_flow_max_mj_per_h", "fuel_energy_flow_max_w", 3600.0 / 1e6) * 1e6 /
+      3600.0;
   r.mgu_h_allowed = top.boolean("mgu_h_allowed");
 
   JsonFields k = top.object("mgu_k");
-  r.mgu_k_power_max_w = k.number_or_null("power_max_w", Range::non_negative(2e6));
+  r.mgu_k_power_max_w = read(k, "power_max_w", "mgu_k_power_max_w");
   if (k.valid()) {
     const std::string at = k.text("limit_measured_at");
     if (at == "dc") {
@@ -275,7 +242,7 @@ engine::Regulations regulations_from_json(const json& doc, const std::string& so
       k.problem("limit_measured_at", "is '" + at + "'", "\"mechanical\" or \"dc\"");
     }
   }
-  // The deploy taper: null, or points of increasing speed.
+  // The deploy taper: null, or points (of increasing speed: the engine checks).
   if (const json* taper = k.member("deploy_taper"); k.valid() && taper == nullptr) {
     k.problem("deploy_taper", "is missing", "an array of {v_kph, p_max_w}, or null for none");
   } else if (taper != nullptr && !taper->is_null()) {
@@ -283,36 +250,36 @@ engine::Regulations regulations_from_json(const json& doc, const std::string& so
       k.problem("deploy_taper", "must be a non-empty array or null",
                 "an array of {v_kph, p_max_w}, or null for none");
     } else {
+      const auto& point_table = engine::deploy_taper_limit_table();
       for (std::size_t i = 0; i < taper->size(); ++i) {
-        JsonFields p(&(*taper)[i], source, "mgu_k/deploy_taper[" + std::to_string(i) + "]",
-                     problems);
+        JsonFields p = k.element("deploy_taper", i);
         if (!p.valid()) {
-          k.problem("deploy_taper[" + std::to_string(i) + "]", "must be a JSON object",
+          k.problem("deploy_taper/" + std::to_string(i), "must be a JSON object",
                     "{v_kph, p_max_w}");
           continue;
         }
-        const double v_kph = p.number("v_kph", Range::positive(500.0));
-        const double p_max = p.number("p_max_w", Range::non_negative(2e6));
+        const std::string prefix = engine::deploy_taper_point_field(i);
+        const double v_kph = p.engine_number("v_kph", engine::limit_named(point_table, "v_mps"),
+                                             prefix + "v_mps", paths, 3.6);
+        const double p_max = p.engine_number("p_max_w", engine::limit_named(point_table, "p_max_w"),
+                                             prefix + "p_max_w", paths);
         p.finish();
-        const engine::SpeedPowerPoint point{v_kph / 3.6, p_max};
-        if (!r.mgu_k_deploy_taper.empty() && std::isfinite(point.v_mps) &&
-            !(point.v_mps > r.mgu_k_deploy_taper.back().v_mps)) {
-          p.problem("v_kph", "is " + fmt(v_kph) + ", not above the previous point's speed",
-                    "increasing v_kph");
-        }
-        r.mgu_k_deploy_taper.push_back(point);
+        r.mgu_k_deploy_taper.push_back({v_kph / 3.6, p_max});
       }
     }
   }
   k.finish();
 
-  r.battery_window_j = top.number("battery_window_j", Range::positive(100e6));
-  r.es_to_k_max_per_lap_j = top.number_or_null("es_to_k_max_per_lap_j", Range::non_negative(100e6));
-  r.k_to_es_max_per_lap_j = top.number_or_null("k_to_es_max_per_lap_j", Range::non_negative(100e6));
-  r.race_fuel_max_kg = top.number_or_null("race_fuel_max_kg", Range::positive(500.0));
-  r.minimum_mass_kg = top.number("minimum_mass_kg", Range::positive(5000.0));
-  r.pit_lane_speed_limit_mps = top.number("pit_lane_speed_limit_kph", Range::positive(400.0)) / 3.6;
+  r.battery_window_j = read(top, "battery_window_j", "battery_window_j");
+  r.es_to_k_max_per_lap_j = read(top, "es_to_k_max_per_lap_j", "es_to_k_max_per_lap_j");
+  r.k_to_es_max_per_lap_j = read(top, "k_to_es_max_per_lap_j", "k_to_es_max_per_lap_j");
+  r.race_fuel_max_kg = read(top, "race_fuel_max_kg", "race_fuel_max_kg");
+  r.minimum_mass_kg = read(top, "minimum_mass_kg", "minimum_mass_kg");
+  r.pit_lane_speed_limit_mps =
+      read(top, "pit_lane_speed_limit_kph", "pit_lane_speed_limit_mps", 3.6) / 3.6;
   top.finish();
+  // The ranges and relations are the engine's (engine/model/regulations.hpp), named by member.
+  for (auto& p : r.problems(paths.namer(source))) problems.push_back(std::move(p));
   if (!problems.empty()) throw InputError(std::move(problems));
   return r;
 }
@@ -342,6 +309,88 @@ json to_json(const engine::Regulations& r) {
       {"minimum_mass_kg", r.minimum_mass_kg},
       {"pit_lane_speed_limit_kph", r.pit_lane_speed_limit_mps * 3.6},
   };
+}
+
+// ---- Limits of the documents' members.
+
+std::vector<LimitedMember> car_limited_members() {
+  const std::pair<const char*, const char*> members[] = {
+      {"/mass_car_kg", "mass_car_kg"},
+      {"/mass_nominal_kg", "mass_nominal_kg"},
+      {"/fuel_tank_capacity_kg", "fuel_tank_capacity_kg"},
+      {"/gravity_mps2", "gravity_mps2"},
+      {"/cd0_kg_per_m", "cd0_kg_per_m"},
+      {"/cd1_kg", "cd1_kg"},
+      {"/c_roll", "c_roll"},
+      {"/c_s", "c_s"},
+      {"/h_lhv_j_per_kg", "h_lhv_j_per_kg"},
+      {"/p_aux_w", "p_aux_w"},
+      {"/engine/eta_e_wg_closed", "eta_e_wg_closed"},
+      {"/engine/eta_e_wg_open", "eta_e_wg_open"},
+      {"/engine/p_e0_w", "p_e0_w"},
+      {"/mgu_h/eta_h_wg_closed", "eta_h_wg_closed"},
+      {"/mgu_h/eta_h_wg_open", "eta_h_wg_open"},
+      {"/mgu_h/alpha_per_w", "alpha_h_per_w"},
+      {"/mgu_k/power_max_w", "mgu_k_power_max_w"},
+      {"/mgu_k/alpha_per_w", "alpha_k_per_w"},
+      {"/battery/alpha_per_w", "alpha_b_per_w"},
+      {"/envelope/lateral/c1_n_s2_per_m2", "lateral.quadratic_n_s2_per_m2"},
+      {"/envelope/lateral/c2_n_s_per_m", "lateral.linear_n_s_per_m"},
+      {"/envelope/lateral/c3_n", "lateral.constant_n"},
+      {"/envelope/traction/d1_n_s2_per_m2", "traction.quadratic_n_s2_per_m2"},
+      {"/envelope/traction/d2_n_s_per_m", "traction.linear_n_s_per_m"},
+      {"/envelope/traction/d3_n", "traction.constant_n"},
+      {"/envelope/braking/d1_n_s2_per_m2", "braking.quadratic_n_s2_per_m2"},
+      {"/envelope/braking/d2_n_s_per_m", "braking.linear_n_s_per_m"},
+      {"/envelope/braking/d3_n", "braking.constant_n"},
+      {"/brake_balance/k_bb_tot", "k_bb_tot"},
+      {"/brake_balance/k_bb_fric", "k_bb_fric"},
+  };
+  std::vector<LimitedMember> out;
+  for (const auto& [pointer, field] : members) out.push_back({pointer, car_limit(field), 1.0});
+  return out;
+}
+
+std::vector<LimitedMember> regulations_limited_members() {
+  const auto& table = engine::regulations_limit_table();
+  const auto& point = engine::deploy_taper_limit_table();
+  return {
+      {"/fuel_mass_flow_max_kg_per_h", engine::limit_named(table, "fuel_mass_flow_max_kg_per_s"),
+       3600.0},
+      {"/fuel_energy_flow_max_mj_per_h", engine::limit_named(table, "fuel_energy_flow_max_w"),
+       3600.0 / 1e6},
+      {"/mgu_k/power_max_w", engine::limit_named(table, "mgu_k_power_max_w"), 1.0},
+      {"/mgu_k/deploy_taper/*/v_kph", engine::limit_named(point, "v_mps"), 3.6},
+      {"/mgu_k/deploy_taper/*/p_max_w", engine::limit_named(point, "p_max_w"), 1.0},
+      {"/battery_window_j", engine::limit_named(table, "battery_window_j"), 1.0},
+      {"/es_to_k_max_per_lap_j", engine::limit_named(table, "es_to_k_max_per_lap_j"), 1.0},
+      {"/k_to_es_max_per_lap_j", engine::limit_named(table, "k_to_es_max_per_lap_j"), 1.0},
+      {"/race_fuel_max_kg", engine::limit_named(table, "race_fuel_max_kg"), 1.0},
+      {"/minimum_mass_kg", engine::limit_named(table, "minimum_mass_kg"), 1.0},
+      {"/pit_lane_speed_limit_kph", engine::limit_named(table, "pit_lane_speed_limit_mps"), 3.6},
+  };
+}
+
+json input_limits_json() {
+  const auto rows = [](const std::vector<LimitedMember>& members) {
+    json out = json::array();
+    for (const auto& m : members) {
+      const auto bound = [&](double x) { return std::isfinite(x) ? json(x * m.scale) : json(); };
+      out.push_back({{"pointer", m.pointer},
+                     {"field", m.limit.name},
+                     {"si_unit", m.limit.unit},
+                     {"scale", m.scale},
+                     {"min", bound(m.limit.min)},
+                     {"max", bound(m.limit.max)},
+                     {"min_inclusive", m.limit.min_inclusive},
+                     {"max_inclusive", m.limit.max_inclusive},
+                     {"null_is_unlimited", m.limit.unlimited_ok},
+                     {"why", m.limit.why}});
+    }
+    return out;
+  };
+  return {{"Car", rows(car_limited_members())},
+          {"Regulations", rows(regulations_limited_members())}};
 }
 
 std::filesystem::path car_file(const std::string& name_or_path, const std::string& field) {

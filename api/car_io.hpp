@@ -1,8 +1,9 @@
 #pragma once
-// Cars and regulation sets from their JSON files (data/cars, data/regulations), validated
-// strictly: a missing or unknown field, a value of the wrong type or outside its physical range
-// is an engine::InputError naming "<file>: <json/path>" and the limit. All problems of a
-// document are collected and reported together. Formats and ranges: docs/model.md.
+// Cars and regulation sets from their JSON files (data/cars, data/regulations), read strictly:
+// a missing or unknown field or a value of the wrong type is an engine::InputError naming
+// "<file>: <json/pointer>"; the ranges are the engine's (Car::problems(),
+// Regulations::problems()), reported at the member the value was read from, with the limit in
+// the member's unit. All problems of a document are reported together. Formats: docs/model.md.
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -32,6 +33,22 @@ nlohmann::json to_json(const engine::Car& car);
 nlohmann::json to_json(const engine::Car& car, const nlohmann::json& provenance);
 nlohmann::json car_provenance(const nlohmann::json& car_document);
 nlohmann::json to_json(const engine::Regulations& rules);
+
+// The members of a car or regulation document that hold a limited engine field: the member's
+// JSON pointer (the elements of an array as "*"), the engine's limit (engine::car_limit_table(),
+// regulations_limit_table(), deploy_taper_limit_table()) and the factor from the field's SI unit
+// to the member's (3.6 for km/h). The readers read exactly these members into these fields; the
+// tests check them, and openapi.yaml's minimum/maximum against them.
+struct LimitedMember {
+  std::string pointer;  // e.g. "/mgu_k/deploy_taper/*/v_kph"
+  engine::FieldLimit limit;
+  double scale = 1.0;
+};
+std::vector<LimitedMember> car_limited_members();
+std::vector<LimitedMember> regulations_limited_members();
+// {"Car": [...], "Regulations": [...]}: each member's pointer, engine field, unit, bounds in the
+// member's unit, inclusiveness, whether null (unlimited) is allowed and why.
+nlohmann::json input_limits_json();
 
 // A built-in name ("f1-2021") or a path to a JSON file (anything with a '/' or ending in
 // ".json"). `field` names the input in errors (e.g. "--car").

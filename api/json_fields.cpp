@@ -22,6 +22,36 @@ std::string fmt(double x) {
 
 }  // namespace
 
+std::string json_pointer_token(const std::string& key) {
+  std::string out;
+  for (const char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void FieldPaths::bind(const std::string& engine_field, engine::FieldName name, bool read) {
+  if (read) {
+    names_[engine_field] = std::move(name);
+  } else {
+    names_[engine_field] = std::nullopt;
+  }
+}
+
+engine::FieldNamer FieldPaths::namer(const std::string& source) const {
+  return [names = names_, source](const std::string& field) -> std::optional<engine::FieldName> {
+    const auto it = names.find(field);
+    if (it == names.end()) return engine::FieldName{source + ": " + field, field, 1.0};
+    return it->second;
+  };
+}
+
 // ---- Range and JsonFields.
 
 std::string Range::text(const std::string& name) const {
@@ -45,6 +75,16 @@ JsonFields::JsonFields(const json* object, std::string source, std::string path,
 std::string JsonFields::field(const std::string& key) const {
   const std::string p = path_.empty() ? key : (key.empty() ? path_ : path_ + "/" + key);
   return p.empty() ? source_ : source_ + ": " + p;
+}
+
+JsonFields JsonFields::element(const std::string& key, std::size_t index) {
+  const json* array = member(key);
+  const json* item =
+      array != nullptr && array->is_array() && index < array->size() ? &(*array)[index] : nullptr;
+  const std::string k = json_pointer_token(key);
+  return JsonFields(item, source_,
+                    (path_.empty() ? k : path_ + "/" + k) + "/" + std::to_string(index),
+                    *problems_);
 }
 
 void JsonFields::problem(const std::string& key, const std::string& message,
@@ -151,8 +191,32 @@ std::optional<std::string> JsonFields::optional_text(const std::string& key) {
   return v->get<std::string>();
 }
 
+double JsonFields::engine_number(const std::string& key, const engine::FieldLimit& limit,
+                                 const std::string& engine_field, FieldPaths& paths, double scale) {
+  std::string text = engine::limit_text(limit, key, scale);
+  double x = kNaN;
+  if (object_ != nullptr) {
+    const json* v = member(key);
+    if (v == nullptr) {
+      problem(key, limit.unlimited_ok ? "is missing (null means unlimited)" : "is missing",
+              limit.unlimited_ok ? text + " or null" : text);
+    } else if (v->is_null() && limit.unlimited_ok) {
+      x = kInf;
+    } else if (!v->is_number()) {
+      problem(key, "must be a number, not " + std::string(v->type_name()), text);
+    } else if (!std::isfinite(v->get<double>())) {
+      problem(key, "is not a finite number", text);
+    } else {
+      x = v->get<double>();
+    }
+  }
+  paths.bind(engine_field, {field(key), key, scale}, !std::isnan(x));
+  return x;
+}
+
 JsonFields JsonFields::object(const std::string& key) {
-  const std::string path = path_.empty() ? key : path_ + "/" + key;
+  const std::string path =
+      path_.empty() ? json_pointer_token(key) : path_ + "/" + json_pointer_token(key);
   if (object_ == nullptr) return JsonFields(nullptr, source_, path, *problems_);
   const json* v = member(key);
   if (v == nullptr) {
@@ -169,7 +233,7 @@ void JsonFields::finish() {
     if (known_.count(key) == 0) {
       std::string allowed;
       for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
-      problem(key, "is not a known field", "one of: " + allowed);
+      problem(json_pointer_token(key), "is not a known field", "one of: " + allowed);
     }
   }
 }

@@ -1,11 +1,18 @@
 #pragma once
 // Strict JSON reading, shared by every loader of api/ (cars, regulations, tracks, grids,
 // requests): each problem of a document (missing or unknown member, wrong type, non-finite or
-// out-of-range number) is collected with its "<source>: <json/path>" and the limit, so all of
-// them are reported together as one engine::InputError.
+// out-of-range number) is collected with its "<source>: <json/pointer>" and the limit, so all of
+// them are reported together as one engine::InputError. Paths are RFC 6901 JSON pointers
+// written without their leading '/' after the source ("car.json: mgu_k/deploy_taper/0/v_kph",
+// "~" and "/" in keys escaped as "~0" and "~1"); the service answers them with the '/'.
+//
+// Values of engine types are read without a range of their own: the reader binds each engine
+// field to the member it came from (FieldPaths), and the engine type's problems() - its one
+// table of limits (engine/model/limits.hpp) - is reported at that member, in its unit.
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -14,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/model/error.hpp"
+#include "engine/model/limits.hpp"
 
 namespace pitwall::api {
 
@@ -44,6 +52,22 @@ struct Range {
   static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 };
 
+// "key" as one reference token of a JSON pointer (RFC 6901): "~" -> "~0", "/" -> "~1".
+std::string json_pointer_token(const std::string& key);
+
+// The JSON members engine fields were read from, so that an engine type's problems() name the
+// member, its key and its unit (engine::FieldNamer). A field whose member could not be read
+// (missing, wrong type; reported already) is not reported again.
+class FieldPaths {
+ public:
+  void bind(const std::string& engine_field, engine::FieldName name, bool read);
+  // Unbound fields are named "<source>: <engine field>".
+  engine::FieldNamer namer(const std::string& source) const;
+
+ private:
+  std::map<std::string, std::optional<engine::FieldName>> names_;
+};
+
 // Reads the members of one JSON object, recording every problem (missing member, wrong type,
 // non-finite or out-of-range number) in `problems` instead of throwing, so that a document's
 // problems are reported together. A failed read returns NaN / false / "" and the caller goes
@@ -58,6 +82,13 @@ class JsonFields {
   // JSON null means "unlimited": returns +infinity.
   double number_or_null(const std::string& key, const Range& range);
   std::optional<double> optional_number(const std::string& key, const Range& range);
+  // The value of engine field `engine_field` (limit: its row of the engine type's table), read
+  // from member `key` in a unit of `scale` x the SI unit (the caller converts the value returned,
+  // in the member's unit, to SI). Only the type and
+  // finiteness are checked here; the range is the engine's, reported through `paths`. With
+  // limit.unlimited_ok, JSON null is the unlimited value (+infinity) and the member is required.
+  double engine_number(const std::string& key, const engine::FieldLimit& limit,
+                       const std::string& engine_field, FieldPaths& paths, double scale = 1.0);
   bool boolean(const std::string& key);
   std::optional<bool> optional_boolean(const std::string& key);
   std::string text(const std::string& key);
@@ -69,7 +100,11 @@ class JsonFields {
   const nlohmann::json* member(const std::string& key);
   void finish();
 
-  std::string field(const std::string& key) const;  // "<source>: <path>/<key>"
+  // "<source>: <path>/<key>"; `key` is a member's name or a pointer below this object
+  // ("points/3"): the caller escapes names that hold "~" or "/" (json_pointer_token).
+  std::string field(const std::string& key) const;
+  // The reader of element `index` of array member `key` (which the caller has checked).
+  JsonFields element(const std::string& key, std::size_t index);
   void problem(const std::string& key, const std::string& message, const std::string& limit);
   std::vector<engine::FieldProblem>& problems() { return *problems_; }
 

@@ -80,52 +80,14 @@ void check_track(const Track& t, Checker& c) {
   }
 }
 
-void check_car(const Car& car, Checker& c) {
-  c.positive("car.mass_nominal_kg", car.mass_nominal_kg);
-  c.non_negative("car.cd0_kg_per_m", car.cd0_kg_per_m);
-  c.non_negative("car.cd1_kg", car.cd1_kg);
-  c.non_negative("car.c_roll", car.c_roll);
-  c.in_range("car.c_s", car.c_s, 1e-3, 1.0, "(0, 1]");
-  c.positive("car.gravity_mps2", car.gravity_mps2);
-  c.positive("car.h_lhv_j_per_kg", car.h_lhv_j_per_kg);
-  c.in_range("car.eta_e_wg_closed", car.eta_e_wg_closed, 1e-3, 1.0, "(0, 1)");
-  c.in_range("car.eta_e_wg_open", car.eta_e_wg_open, 1e-3, 1.0, "(0, 1)");
-  c.non_negative("car.p_e0_w", car.p_e0_w);
-  if (car.has_mgu_h) {
-    // (29) needs P_h <= 0 at every waste-gate position.
-    c.in_range("car.eta_h_wg_closed", car.eta_h_wg_closed, -1.0, 0.0, "[-1, 0]");
-    c.in_range("car.eta_h_wg_open", car.eta_h_wg_open, -1.0, 0.0, "[-1, 0]");
+// The car's and the rules' own limits (engine/model/car.hpp, regulations.hpp), named as members
+// of the problem: "car.c_s", "rules.mgu_k_deploy_taper[0].v_mps".
+void append_prefixed(std::vector<FieldProblem> problems, const std::string& prefix,
+                     std::vector<FieldProblem>& out) {
+  for (auto& p : problems) {
+    p.field = prefix + p.field;
+    out.push_back(std::move(p));
   }
-  c.non_negative("car.alpha_k_per_w", car.alpha_k_per_w);
-  c.non_negative("car.alpha_h_per_w", car.alpha_h_per_w);
-  c.non_negative("car.alpha_b_per_w", car.alpha_b_per_w);
-  c.non_negative("car.p_aux_w", car.p_aux_w);
-  c.non_negative("car.mgu_k_power_max_w", car.mgu_k_power_max_w);
-  for (const auto& [name, axis] :
-       {std::pair<const char*, const EnvelopeAxis*>{"lateral", &car.lateral},
-        {"traction", &car.traction},
-        {"braking", &car.braking}}) {
-    const std::string f = std::string("car.") + name + ".";
-    c.non_negative(f + "quadratic_n_s2_per_m2", axis->quadratic_n_s2_per_m2);
-    c.non_negative(f + "linear_n_s_per_m", axis->linear_n_s_per_m);
-    c.positive(f + "constant_n", axis->constant_n);
-  }
-  c.positive("car.k_bb_tot", car.k_bb_tot);
-  c.non_negative("car.k_bb_fric", car.k_bb_fric);
-}
-
-void check_rules(const Regulations& r, double h_lhv, Checker& c) {
-  const double p_f_max = fuel_power_max_w(r, h_lhv);
-  if (!(std::isfinite(p_f_max) && p_f_max > 0.0))
-    c.add("rules.fuel_mass_flow_max_kg_per_s",
-          "the fuel power limit (27) must be finite and positive (set a mass or energy flow limit)",
-          "0 < P_f,max < inf");
-  if (!(r.mgu_k_power_max_w >= 0.0))
-    c.add("rules.mgu_k_power_max_w", "must be zero or positive", ">= 0");
-  if (!(r.es_to_k_max_per_lap_j >= 0.0))
-    c.add("rules.es_to_k_max_per_lap_j", "must be zero or positive", ">= 0");
-  if (!(r.k_to_es_max_per_lap_j >= 0.0))
-    c.add("rules.k_to_es_max_per_lap_j", "must be zero or positive", ">= 0");
 }
 
 }  // namespace
@@ -134,14 +96,14 @@ std::vector<FieldProblem> lap_problem_problems(const LapProblem& p) {
   std::vector<FieldProblem> out;
   Checker c(out);
   check_track(p.track, c);
-  check_car(p.car, c);
-  check_rules(p.rules, p.car.h_lhv_j_per_kg, c);
+  // With both valid, the fuel power limit P_f,max (27) is finite and positive.
+  append_prefixed(p.car.problems(), "car.", out);
+  append_prefixed(p.rules.problems(), "rules.", out);
   c.positive("mass_kg", p.mass_kg);
   c.non_negative("fuel_j", p.fuel_j);
   c.finite("battery_delta_j", p.battery_delta_j);
   c.finite("battery_init_j", p.battery_init_j);
   if (p.variant.battery_path_bounds) {
-    c.positive("rules.battery_window_j", p.rules.battery_window_j);
     c.in_range("battery_init_j", p.battery_init_j, 0.0, p.rules.battery_window_j,
                "[0, rules.battery_window_j] (40)-(41)");
   }
@@ -149,7 +111,6 @@ std::vector<FieldProblem> lap_problem_problems(const LapProblem& p) {
     if (!p.track.has_pit_lane())
       c.add("variant.pit", "the track has no pit lane (pit_entry_m / pit_exit_m)",
             "track with a pit lane");
-    c.positive("rules.pit_lane_speed_limit_mps", p.rules.pit_lane_speed_limit_mps);
   }
   return out;
 }

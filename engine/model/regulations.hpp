@@ -2,9 +2,12 @@
 // A regulation set: the limits the rules put on the power unit and the race, kept apart from
 // the car so that a second rule set (2026: no MGU-H, larger MGU-K, energy-flow fuel limit) is a
 // new data file plus the switches below, not a new model. Shipped sets: data/regulations/.
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include "engine/model/limits.hpp"
 
 namespace pitwall::engine {
 
@@ -47,7 +50,95 @@ struct Regulations {
   double race_fuel_max_kg = kUnlimited;  // per-race fuel allowance
   double minimum_mass_kg = 0.0;          // car incl. driver, without fuel
   double pit_lane_speed_limit_mps = 0.0;
+
+  // Every value outside regulations_limit_table() / deploy_taper_limit_table() and every broken
+  // relation, named by `namer` (default: the engine's names, SI values). Empty when valid.
+  std::vector<FieldProblem> problems(const FieldNamer& namer = {}) const;
 };
+
+// The regulation set's limits, one row per field (docs/model.md, "Regulations"); kUnlimited is
+// allowed where a rule may be absent.
+inline const std::vector<LimitRow<Regulations>>& regulations_limit_table() {
+  static const std::vector<LimitRow<Regulations>> table = {
+      {{"fuel_mass_flow_max_kg_per_s", "kg/s", 0.0, 1000.0 / 3600.0, false, true, true,
+        "fuel-flow limit (27); 2014-21: 100 kg/h"},
+       [](const Regulations& r) { return r.fuel_mass_flow_max_kg_per_s; }},
+      {{"fuel_energy_flow_max_w", "W", 0.0, 1e5 * 1e6 / 3600.0, false, true, true,
+        "fuel energy-flow limit (27); 2026: 3000 MJ/h"},
+       [](const Regulations& r) { return r.fuel_energy_flow_max_w; }},
+      {{"mgu_k_power_max_w", "W", 0.0, 2e6, true, true, true,
+        "MGU-K power limit, deploy and harvest"},
+       [](const Regulations& r) { return r.mgu_k_power_max_w; }},
+      {{"battery_window_j", "J", 0.0, 100e6, false, true, false,
+        "usable state-of-energy window of the store (10)-(11), (40)-(41)"},
+       [](const Regulations& r) { return r.battery_window_j; }},
+      {{"es_to_k_max_per_lap_j", "J", 0.0, 100e6, true, true, true,
+        "per-lap DC energy store -> MGU-K"},
+       [](const Regulations& r) { return r.es_to_k_max_per_lap_j; }},
+      {{"k_to_es_max_per_lap_j", "J", 0.0, 100e6, true, true, true,
+        "per-lap DC energy MGU-K -> store"},
+       [](const Regulations& r) { return r.k_to_es_max_per_lap_j; }},
+      {{"race_fuel_max_kg", "kg", 0.0, 500.0, false, true, true, "per-race fuel allowance (5)"},
+       [](const Regulations& r) { return r.race_fuel_max_kg; }},
+      {{"minimum_mass_kg", "kg", 0.0, 5000.0, false, true, false, "car and driver without fuel"},
+       [](const Regulations& r) { return r.minimum_mass_kg; }},
+      {{"pit_lane_speed_limit_mps", "m/s", 0.0, 400.0 / 3.6, false, true, false,
+        "pit-lane speed limit (70)-(71)"},
+       [](const Regulations& r) { return r.pit_lane_speed_limit_mps; }},
+  };
+  return table;
+}
+
+// The limits of one point of the deploy taper (C5.2.8(i)).
+inline const std::vector<LimitRow<SpeedPowerPoint>>& deploy_taper_limit_table() {
+  static const std::vector<LimitRow<SpeedPowerPoint>> table = {
+      {{"v_mps", "m/s", 0.0, 500.0 / 3.6, false, true, false, "a speed the car can reach"},
+       [](const SpeedPowerPoint& p) { return p.v_mps; }},
+      {{"p_max_w", "W", 0.0, 2e6, true, true, false, "a deploy limit, as mgu_k_power_max_w"},
+       [](const SpeedPowerPoint& p) { return p.p_max_w; }},
+  };
+  return table;
+}
+
+// "mgu_k_deploy_taper[i]." : the engine's name of the taper's point i, prefix of its fields.
+inline std::string deploy_taper_point_field(std::size_t i) {
+  std::string s = "mgu_k_deploy_taper[";
+  s += std::to_string(i);
+  s += "].";
+  return s;
+}
+
+inline std::vector<FieldProblem> Regulations::problems(const FieldNamer& namer) const {
+  std::vector<FieldProblem> out;
+  apply_limits(regulations_limit_table(), *this, namer, "", out);
+  if (fuel_mass_flow_max_kg_per_s == kUnlimited && fuel_energy_flow_max_w == kUnlimited) {
+    // (27) needs a finite P_f,max: without one the engine power is unbounded.
+    const auto other = name_field(namer, "fuel_energy_flow_max_w");
+    if (const auto n = name_field(namer, "fuel_mass_flow_max_kg_per_s")) {
+      out.push_back({n->field,
+                     "and " + (other ? other->name : std::string("fuel_energy_flow_max_w")) +
+                         " are both unlimited: engine power would be unbounded",
+                     "at least one fuel-flow limit"});
+    }
+  }
+  for (std::size_t i = 0; i < mgu_k_deploy_taper.size(); ++i) {
+    const std::string prefix = deploy_taper_point_field(i);
+    apply_limits(deploy_taper_limit_table(), mgu_k_deploy_taper[i], namer, prefix, out);
+    // Linear between points of increasing speed (physics::deploy_taper_limit_w).
+    const auto& points = deploy_taper_limit_table();
+    if (i > 0 && within_limits(points, mgu_k_deploy_taper[i], "v_mps") &&
+        within_limits(points, mgu_k_deploy_taper[i - 1], "v_mps") &&
+        !(mgu_k_deploy_taper[i].v_mps > mgu_k_deploy_taper[i - 1].v_mps)) {
+      if (const auto n = name_field(namer, prefix + "v_mps")) {
+        out.push_back({n->field,
+                       "is " + format_limit_number(mgu_k_deploy_taper[i].v_mps * n->scale) +
+                           ", not above the previous point's speed",
+                       "increasing " + n->name});
+      }
+    }
+  }
+  return out;
+}
 
 // Fuel power limit P_f,max (eq. 27) for a car burning fuel of the given heating value.
 inline double fuel_power_max_w(const Regulations& r, double h_lhv_j_per_kg) {

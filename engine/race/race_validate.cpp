@@ -1,9 +1,12 @@
 // validate_race_problem: bad input is an InputError naming the field and the limit.
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/model/car.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/regulations.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_problem.hpp"
@@ -54,13 +57,17 @@ void validate_race_problem(const RaceProblem& p, const std::string& prefix, bool
 
   if (p.laps.empty()) add("laps", "the race needs at least one lap", "N >= 1");
   if (p.first_lap < 1) add("first_lap", "lap numbers start at 1", ">= 1");
-  if (!finite(p.car_mass_kg) || p.car_mass_kg <= 0.0)
-    add("car_mass_kg", "must be a positive mass, got " + fmt(p.car_mass_kg), "> 0 kg");
-  if (!finite(p.h_lhv_j_per_kg) || p.h_lhv_j_per_kg <= 0.0)
-    add("h_lhv_j_per_kg", "must be a positive heating value, got " + fmt(p.h_lhv_j_per_kg),
-        "> 0 J/kg");
-  if (!finite(p.battery_window_j) || p.battery_window_j <= 0.0)
-    add("battery_window_j", "must be a positive energy, got " + fmt(p.battery_window_j), "> 0 J");
+  // The car's and the rules' values, by their own limits (engine/model/car.hpp, regulations.hpp).
+  const auto own_limit = [&](const FieldLimit& limit, double value, const char* field) {
+    const FieldNamer namer = [&](const std::string&) -> std::optional<FieldName> {
+      return FieldName{prefix + field, field, 1.0};
+    };
+    if (auto problem = limit_problem(limit, value, namer, field)) out.push_back(*problem);
+  };
+  own_limit(limit_named(car_limit_table(), "mass_car_kg"), p.car_mass_kg, "car_mass_kg");
+  own_limit(limit_named(car_limit_table(), "h_lhv_j_per_kg"), p.h_lhv_j_per_kg, "h_lhv_j_per_kg");
+  own_limit(limit_named(regulations_limit_table(), "battery_window_j"), p.battery_window_j,
+            "battery_window_j");
   if (!finite(p.fuel_load_kg) || p.fuel_load_kg < 0.0)
     add("fuel_load_kg", "must be a non-negative mass, got " + fmt(p.fuel_load_kg), ">= 0 kg");
   else if (p.fuel_load_kg > p.fuel_load_max_kg)

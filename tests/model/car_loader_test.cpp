@@ -174,13 +174,15 @@ TEST_P(CarRangeTest, OutOfRangeValueIsNamedWithItsLimit) {
 INSTANTIATE_TEST_SUITE_P(
     PhysicalRanges, CarRangeTest,
     ::testing::Values(
-        RangeCase{"/c_s", 1.2, "c_s", "0 < c_s <= 1"},
-        RangeCase{"/c_s", 0.0, "c_s", "0 < c_s <= 1"},
+        // The lap solver's limits: (22) and (28) with the efficiencies at least 1e-3.
+        RangeCase{"/c_s", 1.2, "c_s", "0.001 <= c_s <= 1"},
+        RangeCase{"/c_s", 0.0, "c_s", "0.001 <= c_s <= 1"},
         RangeCase{"/mass_car_kg", -5.0, "mass_car_kg", "0 < mass_car_kg <= 5000"},
         RangeCase{"/gravity_mps2", 1.62, "gravity_mps2", "9.7 <= gravity_mps2 <= 9.9"},
         RangeCase{"/cd1_kg", -1.0, "cd1_kg", "0 <= cd1_kg <= 1000"},
         RangeCase{"/h_lhv_j_per_kg", 0.0, "h_lhv_j_per_kg", "0 < h_lhv_j_per_kg <= 1.5e+08"},
-        RangeCase{"/engine/eta_e_wg_open", 1.0, "engine/eta_e_wg_open", "0 <= eta_e_wg_open < 1"},
+        RangeCase{"/engine/eta_e_wg_open", 1.0, "engine/eta_e_wg_open",
+                  "0.001 <= eta_e_wg_open < 1"},
         RangeCase{"/engine/p_e0_w", -1.0, "engine/p_e0_w", "0 <= p_e0_w <= 1e+06"},
         RangeCase{"/mgu_h/eta_h_wg_closed", 0.1, "mgu_h/eta_h_wg_closed",
                   "-1 < eta_h_wg_closed <= 0"},
@@ -193,8 +195,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "0.5 x mass_car_kg <= mass_nominal_kg <= 2 x mass_car_kg"},
         RangeCase{"/brake_balance/k_bb_tot", 1.5, "brake_balance/k_bb_fric",
                   "k_bb_tot x k_bb_fric <= 1"},
+        // A negative linear envelope term: the lap NLP needs the envelope (48)-(50) growing.
         RangeCase{"/envelope/traction/d2_n_s_per_m", -1000.0, "envelope/traction/d2_n_s_per_m",
-                  "d2^2 < 4 d1 d3 when d2 < 0"},
+                  "0 <= d2_n_s_per_m <= 10000"},
         RangeCase{"/mgu_k/alpha_per_w", 5e-6, "mgu_k/alpha_per_w",
                   "alpha_per_w x power_max_w < 0.5"},
         RangeCase{"/mgu_h/eta_h_wg_closed", -0.6, "mgu_h/eta_h_wg_closed", "eta_e + |eta_h| < 1"}));
@@ -204,8 +207,10 @@ TEST(CarLoader, EngineThatMakesNoPowerIsRejected) {
   doc["engine"]["eta_e_wg_closed"] = 0.0;
   doc["engine"]["eta_e_wg_open"] = 0.0;
   const auto problems = car_problems(doc);
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0].field, "car.json: engine");
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].field, "car.json: engine/eta_e_wg_closed");
+  EXPECT_EQ(problems[1].field, "car.json: engine/eta_e_wg_open");
+  EXPECT_EQ(problems[1].limit, "0.001 <= eta_e_wg_open < 1");
 }
 
 TEST(CarLoader, AllProblemsAreReportedTogether) {
@@ -219,8 +224,9 @@ TEST(CarLoader, AllProblemsAreReportedTogether) {
   } catch (const engine::InputError& e) {
     EXPECT_EQ(e.problems().size(), 3u);
     const std::string what = e.what();
-    EXPECT_NE(what.find("car.json: c_s: is 2, outside its physical range (limit: 0 < c_s <= 1)"),
-              std::string::npos)
+    EXPECT_NE(
+        what.find("car.json: c_s: is 2, outside its physical range (limit: 0.001 <= c_s <= 1)"),
+        std::string::npos)
         << what;
     EXPECT_NE(what.find("car.json: cd0_kg_per_m"), std::string::npos);
     EXPECT_NE(what.find("car.json: extra"), std::string::npos);

@@ -122,9 +122,9 @@ INSTANTIATE_TEST_SUITE_P(
                        "at least one fuel-flow limit"},
         RulesRangeCase{"/mgu_k/limit_measured_at", "wheel", "mgu_k/limit_measured_at",
                        "\"mechanical\" or \"dc\""},
-        RulesRangeCase{"/mgu_k/deploy_taper/2/v_kph", 300.0, "mgu_k/deploy_taper[2]/v_kph",
+        RulesRangeCase{"/mgu_k/deploy_taper/2/v_kph", 300.0, "mgu_k/deploy_taper/2/v_kph",
                        "increasing v_kph"},
-        RulesRangeCase{"/mgu_k/deploy_taper/0/p_max_w", -1.0, "mgu_k/deploy_taper[0]/p_max_w",
+        RulesRangeCase{"/mgu_k/deploy_taper/0/p_max_w", -1.0, "mgu_k/deploy_taper/0/p_max_w",
                        "0 <= p_max_w <= 2e+06"}));
 
 TEST(RegulationsLoader, CarBelowMinimumMassNamesBoth) {
