@@ -12,6 +12,7 @@
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/regulations.hpp"
 #include "tests/engine/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/sensitivity_check.hpp"
 
 namespace pitwall {
 namespace {
@@ -85,28 +86,6 @@ TEST(FreeFuel, ReportsNoFuelPriceAndNoFuelResidual) {
   EXPECT_NEAR(s.diagnostics.fuel_residual_j, 0.0, 1.0);
 }
 
-// Central difference of two free solves warm-started from the free lap.
-template <typename Change>
-double finite_difference(double h, Change change) {
-  LapProblem plus = free_fuel(), minus = free_fuel();
-  change(plus, h);
-  change(minus, -h);
-  const LapSolution a = engine::solve_lap(plus, {}, &free_solution().warm_start);
-  const LapSolution b = engine::solve_lap(minus, {}, &free_solution().warm_start);
-  EXPECT_TRUE(a.converged()) << a.reason;
-  EXPECT_TRUE(b.converged()) << b.reason;
-  return (a.lap_time_s - b.lap_time_s) / (2.0 * h);
-}
-
-// |multiplier - finite difference| / |finite difference|, printed so that the tolerances below
-// shows how close each quantity is to its tolerance.
-double relative_error(const char* quantity, double multiplier, double fd) {
-  const double e = std::abs(multiplier - fd) / std::abs(fd);
-  std::printf("[ sensitivity ] %s: multiplier %.6e, finite difference %.6e, error %.4f %%\n",
-              quantity, multiplier, fd, 100.0 * e);
-  return e;
-}
-
 // Each quantity has its own relative tolerance: about twice the error measured on this lap, and
 // never below what the finite difference itself resolves. Two solves of one problem agree to
 // about 1e-5 s, so a central difference over a lap-time change dT is good to about 2e-5 s / dT.
@@ -121,13 +100,17 @@ TEST(FreeFuel, BatteryAndMassSensitivitiesMatchFiniteDifferences) {
   const LapSolution& f = free_solution();
   ASSERT_TRUE(f.converged()) << f.reason;
   const double fd_b =
-      finite_difference(0.1e6, [](LapProblem& p, double h) { p.battery_delta_j += h; });
+      lap_fixtures::finite_difference(free_fuel(), free_solution().warm_start, 0.1e6,
+                                      [](LapProblem& p, double h) { p.battery_delta_j += h; });
   EXPECT_GT(f.sensitivities.dt_dbattery_s_per_j, 0.0);
-  EXPECT_LT(relative_error("dT/dE_b", f.sensitivities.dt_dbattery_s_per_j, fd_b),
+  EXPECT_LT(lap_fixtures::relative_error("dT/dE_b", f.sensitivities.dt_dbattery_s_per_j, fd_b),
             kBatteryTolerance);
-  const double fd_m = finite_difference(2.0, [](LapProblem& p, double h) { p.mass_kg += h; });
+  const double fd_m =
+      lap_fixtures::finite_difference(free_fuel(), free_solution().warm_start, 2.0,
+                                      [](LapProblem& p, double h) { p.mass_kg += h; });
   EXPECT_GT(f.sensitivities.dt_dmass_s_per_kg, 0.0);
-  EXPECT_LT(relative_error("dT/dm", f.sensitivities.dt_dmass_s_per_kg, fd_m), kMassTolerance);
+  EXPECT_LT(lap_fixtures::relative_error("dT/dm", f.sensitivities.dt_dmass_s_per_kg, fd_m),
+            kMassTolerance);
 }
 
 bool ignored(const LapSolution& s) {

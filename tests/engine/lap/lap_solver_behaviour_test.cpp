@@ -12,6 +12,7 @@
 #include "engine/lap/lap_solver.hpp"
 #include "engine/lap/rising_tangent.hpp"
 #include "tests/engine/lap/lap_fixtures.hpp"
+#include "tests/engine/lap/sensitivity_check.hpp"
 
 namespace pitwall {
 namespace {
@@ -37,28 +38,6 @@ bool has_field(const LapSolution& s, const std::string& field) {
                      [&](const auto& p) { return p.field == field; });
 }
 
-// Central difference of two warm-started solves around the base problem.
-template <typename Change>
-double finite_difference(double h, Change change) {
-  LapProblem plus = bahrain(), minus = bahrain();
-  change(plus, h);
-  change(minus, -h);
-  const LapSolution a = engine::solve_lap(plus, {}, &base_solution().warm_start);
-  const LapSolution b = engine::solve_lap(minus, {}, &base_solution().warm_start);
-  EXPECT_TRUE(a.converged()) << a.reason;
-  EXPECT_TRUE(b.converged()) << b.reason;
-  return (a.lap_time_s - b.lap_time_s) / (2.0 * h);
-}
-
-// |multiplier - finite difference| / |finite difference|, printed so that the tolerances below
-// shows how close each quantity is to its tolerance.
-double relative_error(const char* quantity, double multiplier, double fd) {
-  const double e = std::abs(multiplier - fd) / std::abs(fd);
-  std::printf("[ sensitivity ] %s: multiplier %.6e, finite difference %.6e, error %.4f %%\n",
-              quantity, multiplier, fd, 100.0 * e);
-  return e;
-}
-
 // Each quantity has its own relative tolerance: about twice the error measured on this problem
 // (Bahrain at 10 m, 65 MJ), and never below what the finite difference itself resolves. Two
 // solves of one problem agree to about 1e-5 s (WarmStart below), so a central difference over a
@@ -72,25 +51,28 @@ constexpr double kMassTolerance = 0.0005;
 
 TEST(Sensitivities, FuelMatchesFiniteDifference) {
   ASSERT_TRUE(base_solution().converged());
-  const double fd = finite_difference(0.25e6, [](LapProblem& p, double h) { p.fuel_j += h; });
+  const double fd = lap_fixtures::finite_difference(bahrain(), base_solution().warm_start, 0.25e6,
+                                                    [](LapProblem& p, double h) { p.fuel_j += h; });
   const double mult = base_solution().sensitivities.dt_dfuel_s_per_j;
   EXPECT_LT(mult, 0.0);
-  EXPECT_LT(relative_error("dT/dE_f", mult, fd), kFuelTolerance);
+  EXPECT_LT(lap_fixtures::relative_error("dT/dE_f", mult, fd), kFuelTolerance);
 }
 
 TEST(Sensitivities, BatteryMatchesFiniteDifference) {
   const double fd =
-      finite_difference(0.1e6, [](LapProblem& p, double h) { p.battery_delta_j += h; });
+      lap_fixtures::finite_difference(bahrain(), base_solution().warm_start, 0.1e6,
+                                      [](LapProblem& p, double h) { p.battery_delta_j += h; });
   const double mult = base_solution().sensitivities.dt_dbattery_s_per_j;
   EXPECT_GT(mult, 0.0);  // charging the store costs time
-  EXPECT_LT(relative_error("dT/dE_b", mult, fd), kBatteryTolerance);
+  EXPECT_LT(lap_fixtures::relative_error("dT/dE_b", mult, fd), kBatteryTolerance);
 }
 
 TEST(Sensitivities, MassMatchesFiniteDifference) {
-  const double fd = finite_difference(2.0, [](LapProblem& p, double h) { p.mass_kg += h; });
+  const double fd = lap_fixtures::finite_difference(
+      bahrain(), base_solution().warm_start, 2.0, [](LapProblem& p, double h) { p.mass_kg += h; });
   const double mult = base_solution().sensitivities.dt_dmass_s_per_kg;
   EXPECT_GT(mult, 0.0);
-  EXPECT_LT(relative_error("dT/dm", mult, fd), kMassTolerance);
+  EXPECT_LT(lap_fixtures::relative_error("dT/dm", mult, fd), kMassTolerance);
 }
 
 TEST(WarmStart, ReachesTheSameOptimumInFewerIterations) {
