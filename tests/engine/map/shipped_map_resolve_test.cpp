@@ -36,6 +36,7 @@
 #include "api/rising_branch_stop.hpp"
 #include "api/worker_protocol.hpp"
 #include "engine/map/map_point.hpp"
+#include "tests/engine/map/scratch_dir.hpp"
 
 namespace pitwall {
 namespace {
@@ -52,23 +53,6 @@ using nlohmann::json;
 // by 0.06-0.26 s below the kink and by 0.006-0.11 s on the rising branch, where the kink moves
 // with it (docs/maps.md, "Shipped maps and staleness").
 constexpr double kLapTimeTolS = 1e-4;
-
-// An empty cache for the process, so that a map is only ever found in data/maps; removed at exit.
-struct TempCache {
-  fs::path path;
-  TempCache() {
-    path = fs::temp_directory_path() / ("pitwall-shipped-resolve-" + std::to_string(::getpid()));
-    fs::create_directories(path);
-    ::setenv("PITWALL_CACHE_DIR", path.c_str(), 1);
-  }
-  ~TempCache() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-void use_empty_cache() {
-  static const TempCache cache;
-}
 
 // A run of one chain from its first point to the point given by its coordinates (MJ, kg).
 struct Sample {
@@ -194,7 +178,7 @@ const char* answer_kind(const Answer& a) {
 }
 
 void expect_points_reproduce(const ShippedMap& shipped) {
-  use_empty_cache();
+  map_test::scratch_dir();
   api::MapInputs inputs;
   inputs.track = "bahrain";
   inputs.variant = shipped.variant;

@@ -29,6 +29,7 @@
 #include "engine/map/ripple.hpp"
 #include "engine/map/synthetic.hpp"
 #include "storage/map_build_store.hpp"
+#include "tests/engine/map/scratch_dir.hpp"
 #include "tests/support/run_cli.hpp"
 
 namespace pitwall {
@@ -38,24 +39,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr double kTolS = 1e-6;
-
-// An empty cache for the process, so that a map is only ever found in data/maps; removed at exit.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("pitwall-shipped-map-" + std::to_string(::getpid()));
-    fs::create_directories(path / "cache");
-    ::setenv("PITWALL_CACHE_DIR", (path / "cache").c_str(), 1);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-const fs::path& temp_dir() {
-  static const TempDir dir;
-  return dir.path;
-}
 
 // The inputs of the shipped default map: `pitwall map build --track bahrain` with every other
 // flag at its default.
@@ -68,7 +51,7 @@ api::MapInputs shipped_inputs() {
 // The shipped map, looked up by its inputs the way `map show --track bahrain` does. Fails the
 // calling test (ASSERT) when there is none.
 void find_shipped_map(api::StoredMap& out) {
-  temp_dir();
+  map_test::scratch_dir();
   try {
     out = api::map_for_inputs(shipped_inputs());
   } catch (const engine::InputError& e) {
@@ -258,7 +241,7 @@ TEST(ShippedMap, ProvenanceIsTheBuiltInTrackCarAndRegulations) {
 class ShippedMapChecks : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const auto dir = temp_dir() / "synthetic";
+    const auto dir = map_test::scratch_dir() / "synthetic";
     fs::create_directories(dir);
     std::ofstream(dir / "grid.json") << R"({"name": "check",
       "nominal": {"fuel_mj": [60, 66, 72, 76, 80, 82, 84, 86, 88, 90, 92, 94, 97, 100],

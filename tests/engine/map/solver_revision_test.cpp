@@ -15,29 +15,13 @@
 #include "engine/map/synthetic.hpp"
 #include "engine/revision/lap_solver_revision.hpp"
 #include "storage/map_build_store.hpp"
+#include "tests/engine/map/scratch_dir.hpp"
 
 namespace pitwall {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("pitwall-solver-revision-" + std::to_string(::getpid()));
-    fs::create_directories(path / "cache");
-    ::setenv("PITWALL_CACHE_DIR", (path / "cache").c_str(), 1);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-const fs::path& temp_dir() {
-  static const TempDir dir;
-  return dir.path;
-}
 
 api::MapInputs bahrain() {
   api::MapInputs in;
@@ -53,7 +37,7 @@ TEST(SolverRevision, IsTheSha256OfTheSources) {
 }
 
 TEST(SolverRevision, IsRecordedBesideTheInputsNotInTheMapId) {
-  temp_dir();
+  map_test::scratch_dir();
   const auto in = api::resolve_map_inputs(bahrain());
   EXPECT_EQ(in.solver_revision, engine::lap_solver_revision());
   EXPECT_FALSE(in.inputs.contains("solver_revision"));
@@ -71,7 +55,7 @@ TEST(SolverRevision, IsRecordedBesideTheInputsNotInTheMapId) {
 // A build started by this binary, fitted: the map names this build's revision, and `map show`
 // reports it as this build's; the same map with another revision is reported as such, no error.
 TEST(SolverRevision, AFittedMapNamesTheBuildsRevisionAndMapShowComparesIt) {
-  const auto dir = temp_dir() / "fit";
+  const auto dir = map_test::scratch_dir() / "fit";
   fs::create_directories(dir);
   std::ofstream(dir / "grid.json") << R"({"name": "revision",
     "nominal": {"fuel_mj": [60, 66, 72, 76, 80, 82, 84, 86, 88, 90, 92, 94, 97, 100],
