@@ -30,6 +30,7 @@
 #include "engine/map/synthetic.hpp"
 #include "storage/map_build_store.hpp"
 #include "tests/engine/map/scratch_dir.hpp"
+#include "tests/engine/map/synthetic_build.hpp"
 #include "tests/support/run_cli.hpp"
 
 namespace pitwall {
@@ -251,32 +252,7 @@ class ShippedMapChecks : public ::testing::Test {
     inputs_ = shipped_inputs();
     inputs_.grid = (dir / "grid.json").string();
     const auto in = api::resolve_map_inputs(inputs_);
-    engine::SyntheticSurface surface;
-    surface.nominal_fuel_j = 83.83e6;
-    const double window = in.setup.rules.battery_window_j;
-    {
-      storage::MapBuildStore store((dir / "build.db").string(), in.id, in.inputs.dump());
-      for (const auto& g : in.grid.points) {
-        storage::MapPointRecord r;
-        r.index = g.index;
-        r.dataset = g.battery_bounds ? "battery" : "nominal";
-        r.fuel_j = g.fuel_j;
-        r.battery_delta_j = g.battery_delta_j;
-        r.mass_kg = g.mass_kg;
-        r.battery_init_j = g.battery_init_j;
-        const double end = g.battery_init_j + g.battery_delta_j;
-        if (g.battery_bounds && (end < 0.0 || end > window)) {
-          r.status = "inadmissible";
-        } else if (g.index == 5) {
-          r.status = "numerical_failure";  // excluded from the fit and counted
-        } else {
-          r.status = "optimal";
-          r.lap_time_s =
-              surface.lap_time_s({g.fuel_j, g.battery_delta_j, g.mass_kg, g.battery_init_j});
-        }
-        store.put(r);
-      }
-    }
+    map_test::store_synthetic_points(in, (dir / "build.db").string(), in.inputs.dump(), 5);
     api::MapFitRequest fit;
     fit.inputs = inputs_;
     fit.db_path = (dir / "build.db").string();

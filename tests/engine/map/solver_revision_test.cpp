@@ -16,6 +16,7 @@
 #include "engine/revision/lap_solver_revision.hpp"
 #include "storage/map_build_store.hpp"
 #include "tests/engine/map/scratch_dir.hpp"
+#include "tests/engine/map/synthetic_build.hpp"
 
 namespace pitwall {
 namespace {
@@ -65,28 +66,7 @@ TEST(SolverRevision, AFittedMapNamesTheBuildsRevisionAndMapShowComparesIt) {
   auto inputs = bahrain();
   inputs.grid = (dir / "grid.json").string();
   const auto in = api::resolve_map_inputs(inputs);
-  engine::SyntheticSurface surface;
-  surface.nominal_fuel_j = 83.83e6;
-  {
-    storage::MapBuildStore store((dir / "build.db").string(), in.id, api::build_record(in).dump());
-    for (const auto& g : in.grid.points) {
-      storage::MapPointRecord r;
-      r.index = g.index;
-      r.dataset = g.battery_bounds ? "battery" : "nominal";
-      r.fuel_j = g.fuel_j;
-      r.battery_delta_j = g.battery_delta_j;
-      r.mass_kg = g.mass_kg;
-      r.battery_init_j = g.battery_init_j;
-      if (api::inadmissible_battery_point(g, in.setup.rules.battery_window_j)) {
-        r.status = "inadmissible";
-      } else {
-        r.status = "optimal";
-        r.lap_time_s =
-            surface.lap_time_s({g.fuel_j, g.battery_delta_j, g.mass_kg, g.battery_init_j});
-      }
-      store.put(r);
-    }
-  }
+  map_test::store_synthetic_points(in, (dir / "build.db").string(), api::build_record(in).dump());
   api::MapFitRequest fit;
   fit.inputs = inputs;
   fit.db_path = (dir / "build.db").string();
