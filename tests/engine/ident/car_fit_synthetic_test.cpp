@@ -72,7 +72,6 @@ Car start_car() {
 struct Synthetic {
   CarFitProblem problem;
   engine::LapSolution known_lap;  // the known car's NLP lap the measurement came from
-  CarFitResult result;
 };
 
 void print(const CarFitResult& r) {
@@ -121,11 +120,20 @@ const Synthetic& synthetic() {
     p.laps.push_back({ident_fixtures::feed_lap(profile, d, "synthetic.csv"), kConditions});
     p.start_car = start_car();
     p.parameters = kFitted;
-    out.result = engine::ident::fit_car(p, CarFitOptions{});
-    print(out.result);
     return out;
   }();
   return s;
+}
+
+// fit_car on the synthetic measurement: the expensive part (about 20 s), made once per process,
+// so the checks of its result share one test (ctest runs each test in its own process).
+const CarFitResult& fitted() {
+  static const CarFitResult r = [] {
+    CarFitResult out = engine::ident::fit_car(synthetic().problem, CarFitOptions{});
+    print(out);
+    return out;
+  }();
+  return r;
 }
 
 const MeasuredLap& measured() {
@@ -211,53 +219,54 @@ TEST(CarFitSynthetic, TheKnownCarMatchesItsOwnMeasurementToTheRoundingFloor) {
   EXPECT_NEAR(c.top_speed_model_mps * 3.6, c.top_speed_measured_mps * 3.6, 1.0);
 }
 
-TEST(CarFitSynthetic, AlignmentAgainstTheStartCarsQssLapFindsTheShift) {
-  // fit_car aligns against the start car's QSS lap; the measured lap was driven by another car
-  // with energy management (lift and coast, deploy). Corners sit at the same places, so the shift
-  // must still be found to 1 m: at 1 m the known car's lap misses the measurement by ~0.4 m/s in
-  // the braking zones already.
-  const CarFitResult& r = synthetic().result;
-  ASSERT_EQ(r.alignment.size(), 1u);
-  EXPECT_NEAR(r.alignment[0].distance_scale, 1.0 / kFeedScale, 1e-12);
-  EXPECT_NEAR(r.alignment[0].shift_m, kStartOnLineM, 1.0);
-  // Against the known car's own NLP lap the correlation peak is the true shift.
-  const auto& tr = synthetic().known_lap.trajectory;
-  const AlignmentResult own = engine::ident::align_to_reference(
-      measured(), synthetic().problem.track.length_m, tr.s_m, tr.v_mps, 400.0);
-  EXPECT_NEAR(own.shift_m, kStartOnLineM, 0.5);
-}
-
-TEST(CarFitSynthetic, Converges) {
-  const CarFitResult& r = synthetic().result;
-  ASSERT_EQ(r.status, engine::ident::CarFitStatus::kConverged) << r.reason;
-  ASSERT_EQ(r.stages.size(), 3u);
-  EXPECT_EQ(r.stages[0].name, "envelope");
-  EXPECT_EQ(r.stages[1].name, "qss");
-  EXPECT_EQ(r.stages[2].name, "nlp");
-  for (const auto& st : r.stages) EXPECT_LE(st.cost_end, st.cost_start) << st.name;
-  ASSERT_EQ(r.parameters.size(), kFitted.size());
-}
-
-TEST(CarFitSynthetic, RecoversTheKnownCar) {
-  const CarFitResult& r = synthetic().result;
-  ASSERT_NE(r.status, engine::ident::CarFitStatus::kInvalidInput) << r.reason;
-  expect_known_car(r.car, "fit_car");
-  // The report's values are the fitted car's.
-  for (const auto p : kFitted)
-    EXPECT_EQ(value_in(r.parameters, p), engine::ident::parameter_value(r.car, p));
-  // Held parameters are untouched.
-  EXPECT_EQ(r.car.traction.constant_n, known_car().traction.constant_n);
-  EXPECT_EQ(r.car.braking.linear_n_s_per_m, known_car().braking.linear_n_s_per_m);
-}
-
-TEST(CarFitSynthetic, FittedLapMatchesTheMeasurementToTheRoundingFloor) {
-  const CarFitResult& r = synthetic().result;
-  ASSERT_EQ(r.comparison.size(), 1u);
-  ASSERT_EQ(r.start_comparison.size(), 1u);
-  // The rounding floor is 0.29 km/h (the known car at the true alignment: 0.27 km/h).
-  EXPECT_LT(r.comparison[0].speed_rms_mps * 3.6, 0.5);
-  EXPECT_LT(r.comparison[0].speed_rms_mps, 0.2 * r.start_comparison[0].speed_rms_mps);
-  EXPECT_NEAR(r.comparison[0].lap_time_model_s, synthetic().known_lap.lap_time_s, 0.05);
+// fit_car recovers the known car: the alignment, convergence, the parameters and the fitted lap.
+TEST(CarFitSynthetic, FitRecoversTheKnownCar) {
+  const CarFitResult& r = fitted();
+  {
+    SCOPED_TRACE("AlignmentAgainstTheStartCarsQssLapFindsTheShift");
+    // fit_car aligns against the start car's QSS lap; the measured lap was driven by another car
+    // with energy management (lift and coast, deploy). Corners sit at the same places, so the shift
+    // must still be found to 1 m: at 1 m the known car's lap misses the measurement by ~0.4 m/s in
+    // the braking zones already.
+    ASSERT_EQ(r.alignment.size(), 1u);
+    EXPECT_NEAR(r.alignment[0].distance_scale, 1.0 / kFeedScale, 1e-12);
+    EXPECT_NEAR(r.alignment[0].shift_m, kStartOnLineM, 1.0);
+    // Against the known car's own NLP lap the correlation peak is the true shift.
+    const auto& tr = synthetic().known_lap.trajectory;
+    const AlignmentResult own = engine::ident::align_to_reference(
+        measured(), synthetic().problem.track.length_m, tr.s_m, tr.v_mps, 400.0);
+    EXPECT_NEAR(own.shift_m, kStartOnLineM, 0.5);
+  }
+  {
+    SCOPED_TRACE("Converges");
+    ASSERT_EQ(r.status, engine::ident::CarFitStatus::kConverged) << r.reason;
+    ASSERT_EQ(r.stages.size(), 3u);
+    EXPECT_EQ(r.stages[0].name, "envelope");
+    EXPECT_EQ(r.stages[1].name, "qss");
+    EXPECT_EQ(r.stages[2].name, "nlp");
+    for (const auto& st : r.stages) EXPECT_LE(st.cost_end, st.cost_start) << st.name;
+    ASSERT_EQ(r.parameters.size(), kFitted.size());
+  }
+  {
+    SCOPED_TRACE("RecoversTheKnownCar");
+    ASSERT_NE(r.status, engine::ident::CarFitStatus::kInvalidInput) << r.reason;
+    expect_known_car(r.car, "fit_car");
+    // The report's values are the fitted car's.
+    for (const auto p : kFitted)
+      EXPECT_EQ(value_in(r.parameters, p), engine::ident::parameter_value(r.car, p));
+    // Held parameters are untouched.
+    EXPECT_EQ(r.car.traction.constant_n, known_car().traction.constant_n);
+    EXPECT_EQ(r.car.braking.linear_n_s_per_m, known_car().braking.linear_n_s_per_m);
+  }
+  {
+    SCOPED_TRACE("FittedLapMatchesTheMeasurementToTheRoundingFloor");
+    ASSERT_EQ(r.comparison.size(), 1u);
+    ASSERT_EQ(r.start_comparison.size(), 1u);
+    // The rounding floor is 0.29 km/h (the known car at the true alignment: 0.27 km/h).
+    EXPECT_LT(r.comparison[0].speed_rms_mps * 3.6, 0.5);
+    EXPECT_LT(r.comparison[0].speed_rms_mps, 0.2 * r.start_comparison[0].speed_rms_mps);
+    EXPECT_NEAR(r.comparison[0].lap_time_model_s, synthetic().known_lap.lap_time_s, 0.05);
+  }
 }
 
 TEST(CarFitSynthetic, NlpRefinementAtTheTrueAlignmentRecoversTheKnownCar) {
