@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 
+#include "engine/model/physics.hpp"
+
 // The operations are small and called in long chains on stack temporaries; GCC keeps the larger
 // ones (K >= 3) out of line by its size heuristics, which costs a call and a copy of the result
 // per operation (~30 % of the evaluations' instructions). Forcing them inline lets the
@@ -176,8 +178,7 @@ template <int K>
 PITWALL_DUAL_INLINE Dual2<K> smooth_hinge(const Dual2<K>& a, double w) {
   const double z = a.v / w;
   const double sigma = z > 0.0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
-  const double f = z > 0.0 ? a.v + w * std::log1p(std::exp(-z)) : w * std::log1p(std::exp(z));
-  return chain(a, f, sigma, sigma * (1.0 - sigma) / w);
+  return chain(a, physics::smooth_hinge(a.v, w), sigma, sigma * (1.0 - sigma) / w);
 }
 
 inline double square(double a) {

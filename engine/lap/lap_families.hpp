@@ -60,6 +60,11 @@ enum BrakeRegime : signed char {
   kRegimeNotBraking = 2,  // no friction braking, B = 0
 };
 
+// Width of the deploy taper's smooth corners (physics::SmoothDeployTaper, Family::kDeployTaper):
+// 0.9 km/h, so that the smooth limit is within 1 % of the 2026 table at its corners and on it
+// 2 km/h away.
+inline constexpr double kDeployTaperSmoothingMps = 0.25;
+
 // The power limits of a problem's effective car under its rules (lap_setup.cpp).
 struct PowerLimits {
   double fuel_power_max_w = 0.0;  // (27)

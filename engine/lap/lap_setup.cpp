@@ -11,9 +11,6 @@ namespace {
 constexpr double kInf = 1e20;  // Ipopt treats |bound| >= 1e19 as no bound
 constexpr double kMinSpeedMps = 1.0;
 constexpr double kMaxSpeedMps = 150.0;
-// Width of the deploy taper's smooth corners (physics::SmoothDeployTaper): 0.9 km/h, so that
-// the smooth limit is within 1 % of the 2026 table at its corners and on it 2 km/h away.
-constexpr double kDeployTaperSmoothingMps = 0.25;
 
 }  // namespace
 

@@ -126,7 +126,7 @@ TEST(LapFamilies, RowBoundsComeFromTheDescriptors) {
 TEST(SmoothDeployTaper, FollowsTheTableWithinItsCornerBound) {
   engine::Regulations r;
   r.mgu_k_deploy_taper = {{290.0 / 3.6, 350e3}, {340.0 / 3.6, 100e3}, {345.0 / 3.6, 0.0}};
-  const double w = 0.25;
+  const double w = engine::lap::kDeployTaperSmoothingMps;
   const auto t = engine::physics::smooth_deploy_taper(r, w);
   ASSERT_EQ(t.hinges.size(), 3u);
   double max_change = 0.0;
@@ -160,7 +160,8 @@ TEST(DeployTaperFamily, HoldsAndBindsOnARealLap) {
   const auto tapered = engine::solve_lap(p, o);
   ASSERT_TRUE(tapered.converged()) << tapered.reason;
   EXPECT_GT(tapered.lap_time_s, free_lap.lap_time_s + 1e-3);
-  const auto taper = engine::physics::smooth_deploy_taper(p.rules, 0.25);
+  const auto taper =
+      engine::physics::smooth_deploy_taper(p.rules, engine::lap::kDeployTaperSmoothingMps);
   const auto& tr = tapered.trajectory;
   const int n = static_cast<int>(tr.v_mps.size());
   double worst = -1e30, deploy_fast = 0.0;
