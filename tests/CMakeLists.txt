@@ -41,6 +41,10 @@ function(pitwall_test_group group)
     PITWALL_SHARED_DIR="${PITWALL_SHARED_DIR}"
     PITWALL_CLI_PATH="$<TARGET_FILE:pitwall>")
   add_dependencies(${target} pitwall)
+  # The code under test is the libraries and the binary, optimised as the build type says; the
+  # tests' own code is compiled at -O1, a fifth less compile time for the largest part of the
+  # build, while the tests spend their time in the libraries (docs/building.md).
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${group})
 endfunction()
 

@@ -7,20 +7,17 @@
 
 #include "api/svg_plot.hpp"
 #include "engine/model/error.hpp"
+#include "tests/support/text.hpp"
 #include "tests/support/xml_check.hpp"
 
 namespace pitwall {
 namespace {
 
+using testing::count_occurrences;
+
 using api::svg::Chart;
 using api::svg::Panel;
 using api::svg::Series;
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
 
 Chart two_panels() {
   Chart c;
@@ -40,13 +37,13 @@ TEST(SvgPlot, WritesWellFormedXmlWithPanelsSeriesAndBands) {
   const std::string svg = api::svg::render_svg(two_panels());
   const std::string error = test::xml_error(svg);
   EXPECT_TRUE(error.empty()) << error;
-  EXPECT_EQ(count(svg, "<g class=\"panel\""), 2u);
-  EXPECT_EQ(count(svg, "<g class=\"series\""), 3u);
+  EXPECT_EQ(count_occurrences(svg, "<g class=\"panel\""), 2u);
+  EXPECT_EQ(count_occurrences(svg, "<g class=\"series\""), 3u);
   // Two bands behind each of the two panels (the second is clipped to the x range).
-  EXPECT_EQ(count(svg, "class=\"band\""), 4u);
+  EXPECT_EQ(count_occurrences(svg, "class=\"band\""), 4u);
   // The NaN breaks the second series' line into two polylines.
-  EXPECT_EQ(count(svg, "<polyline"), 4u);
-  EXPECT_EQ(count(svg, "<circle"), 3u);  // markers only at finite points
+  EXPECT_EQ(count_occurrences(svg, "<polyline"), 4u);
+  EXPECT_EQ(count_occurrences(svg, "<circle"), 3u);  // markers only at finite points
   EXPECT_NE(svg.find(">v [km/h]</text>"), std::string::npos);
   EXPECT_NE(svg.find(">P [kW]</text>"), std::string::npos);
   EXPECT_NE(svg.find(">s [m]</text>"), std::string::npos);

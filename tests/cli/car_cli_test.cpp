@@ -17,9 +17,7 @@ const std::string k2021 =
     (fs::path(PITWALL_SHARED_DIR) / "telemetry" / "bahrain-2021-race-lap56.csv").string();
 const std::string kConditions = " --mass-kg 760 --battery-mj -2 --battery-init-mj 4";
 
-pitwall::testing::CliRun pitwall(const std::string& args) {
-  return pitwall::testing::run_cli(args);
-}
+using pitwall::testing::pitwall;
 
 void expect_has(const std::string& text, const std::string& part) {
   EXPECT_NE(text.find(part), std::string::npos) << "'" << part << "' not in:\n" << text;

@@ -9,9 +9,7 @@
 
 namespace {
 
-pitwall::testing::CliRun pitwall(const std::string& args) {
-  return pitwall::testing::run_cli(args);
-}
+using pitwall::testing::pitwall;
 
 TEST(Cli, HelpListsCommandsAndExitsZero) {
   const auto r = pitwall("--help");

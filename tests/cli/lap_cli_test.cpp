@@ -18,11 +18,15 @@
 #include "api/lap_use_case.hpp"
 #include "engine/model/error.hpp"
 #include "tests/support/run_cli.hpp"
+#include "tests/support/text.hpp"
 #include "tests/support/xml_check.hpp"
 #include "unlisted_line.hpp"
 
 namespace pitwall {
 namespace {
+
+using testing::count_occurrences;
+using testing::read_file;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -32,19 +36,6 @@ using testing::CliRun;
 // stderr apart: stdout is the JSON or CSV document the tests parse.
 CliRun pitwall(const std::string& args) {
   return testing::run_cli(args, testing::Stderr::kSeparate);
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
 }
 
 // ---- Nominal parameters: what the docs say, resolved without a solve.
@@ -336,9 +327,11 @@ TEST_F(NominalBahrain, PlotIsWellFormedSvgWithTheFigureFivePanels) {
         ">accumulated Δt [s]<", ">s [m]<"}) {
     EXPECT_NE(svg.find(label), std::string::npos) << label;
   }
-  EXPECT_EQ(count(svg, "<g class=\"panel\""), 7u);
-  EXPECT_EQ(count(svg, "<g class=\"series\""), 13u);  // 6 panels x 2 laps + 1 time difference
-  EXPECT_GT(count(svg, "class=\"band\""), 7u);        // corners and braking zones in each panel
+  EXPECT_EQ(count_occurrences(svg, "<g class=\"panel\""), 7u);
+  EXPECT_EQ(count_occurrences(svg, "<g class=\"series\""),
+            13u);  // 6 panels x 2 laps + 1 time difference
+  EXPECT_GT(count_occurrences(svg, "class=\"band\""),
+            7u);  // corners and braking zones in each panel
   const json d = json::parse(run_->out);
   EXPECT_EQ(d["plot_file"], plot_->string());
 }

@@ -20,9 +20,12 @@
 #include "api/lap_validation_doc.hpp"
 #include "api/lap_validation_spec.hpp"
 #include "tests/support/run_cli.hpp"
+#include "tests/support/text.hpp"
 
 namespace pitwall {
 namespace {
+
+using testing::read_file;
 
 namespace fs = std::filesystem;
 namespace lv = api::lap_validation;
@@ -30,13 +33,6 @@ using nlohmann::json;
 using testing::run_cli;
 
 const fs::path kPage = fs::path(PITWALL_SOURCE_DIR) / "docs" / "validation.md";
-
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 // The cells of a markdown table row ("| a | b\|c |"), '\|' unescaped.
 std::vector<std::string> cells(const std::string& row) {

@@ -18,23 +18,19 @@
 #include "api/lap_use_case.hpp"
 #include "api/track_io.hpp"
 #include "tests/support/run_cli.hpp"
+#include "tests/support/text.hpp"
 #include "unlisted_line.hpp"
 
 namespace pitwall {
 namespace {
+
+using testing::read_file;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::run_cli;
 
 const fs::path kLines = fs::path(PITWALL_SHARED_DIR) / "tracks" / "racelines";
-
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out;

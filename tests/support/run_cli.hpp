@@ -21,4 +21,9 @@ struct CliRun {
 
 CliRun run_cli(const std::string& args, Stderr stderr_to = Stderr::kMerged);
 
+// `pitwall <args>` as a terminal shows it (stderr merged), the tests' shorthand.
+inline CliRun pitwall(const std::string& args) {
+  return run_cli(args);
+}
+
 }  // namespace pitwall::testing

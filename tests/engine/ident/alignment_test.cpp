@@ -10,7 +10,7 @@
 #include "engine/qss/qss.hpp"
 #include "tests/engine/ident/ident_fixtures.hpp"
 
-namespace pitwall {
+namespace pitwall::alignment_test {
 namespace {
 
 using engine::ident::AlignmentResult;
@@ -141,4 +141,4 @@ TEST(Alignment, PeriodicInterpolationClosesTheLoop) {
 }
 
 }  // namespace
-}  // namespace pitwall
+}  // namespace pitwall::alignment_test

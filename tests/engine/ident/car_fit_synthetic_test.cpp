@@ -23,7 +23,7 @@
 #include "engine/model/physics.hpp"
 #include "tests/engine/ident/ident_fixtures.hpp"
 
-namespace pitwall {
+namespace pitwall::car_fit_synthetic_test {
 namespace {
 
 using engine::Car;
@@ -289,4 +289,4 @@ TEST(CarFitSynthetic, NlpRefinementAtTheTrueAlignmentRecoversTheKnownCar) {
 }
 
 }  // namespace
-}  // namespace pitwall
+}  // namespace pitwall::car_fit_synthetic_test

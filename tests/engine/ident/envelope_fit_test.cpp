@@ -13,7 +13,7 @@
 #include "engine/model/physics.hpp"
 #include "tests/engine/ident/ident_fixtures.hpp"
 
-namespace pitwall {
+namespace pitwall::envelope_fit_test {
 namespace {
 
 using engine::Car;
@@ -172,4 +172,4 @@ TEST(EnvelopeFit, ForcePointsAreNewtonsSecondLaw) {
 }
 
 }  // namespace
-}  // namespace pitwall
+}  // namespace pitwall::envelope_fit_test

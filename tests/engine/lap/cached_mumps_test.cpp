@@ -82,7 +82,7 @@ TEST(CachedMumps, EliminatingTheSlackRowsSolvesTheSameLaps) {
     const auto before = engine::cached_mumps::counters();
     const LapSolution reduced = engine::solve_lap(p, with_reuse(true, true));
     const auto after = engine::cached_mumps::counters();
-    SCOPED_TRACE(testing::Message() << "fuel " << fuel_j << " J");
+    SCOPED_TRACE(::testing::Message() << "fuel " << fuel_j << " J");
     expect_same_laps(full, reduced);
     EXPECT_GT(after.factorizations, before.factorizations);
     EXPECT_EQ(after.reduced_factorizations - before.reduced_factorizations,
@@ -95,7 +95,7 @@ TEST(CachedMumps, EliminatingTheSlackRowsSolvesTheSameLaps) {
 // (none falls back to MUMPS), cold and warm-started, on both branches of Fig. 8.
 TEST(CachedMumps, TheFrontalFactorisationSolvesTheSameLaps) {
   for (const double fuel_j : {65e6, 84e6}) {
-    SCOPED_TRACE(testing::Message() << "fuel " << fuel_j << " J");
+    SCOPED_TRACE(::testing::Message() << "fuel " << fuel_j << " J");
     const LapProblem p = bahrain(10.0, fuel_j);
     const LapSolution mumps = engine::solve_lap(p, with_reuse(true, true, false));
     const auto before = engine::cached_mumps::counters();

@@ -98,7 +98,7 @@ void expect_solves(const Triplets& t, double pivot_tolerance, FrontalLdlt* out =
 TEST(FrontalLdlt, SolvesBandedIndefiniteSystemsWithTheirInertia) {
   for (unsigned seed : {1u, 2u, 3u})
     for (double u : {1e-6, 1e-2, 0.1}) {
-      SCOPED_TRACE(testing::Message() << "seed " << seed << ", u " << u);
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << ", u " << u);
       const Triplets t = kkt_like(60, seed);
       FrontalLdlt f(t.n, t.irn.data(), t.jcn.data(), t.values.size());
       EXPECT_EQ(f.dense_rows(), 2);

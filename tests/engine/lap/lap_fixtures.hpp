@@ -13,6 +13,7 @@
 #include "engine/lap/lap_problem.hpp"
 #include "engine/track/line_track.hpp"
 #include "engine/track/raceline.hpp"
+#include "tests/support/text.hpp"
 
 namespace pitwall::lap_fixtures {
 
@@ -75,20 +76,12 @@ inline Regulations f1_2021_rules() {
   return r;
 }
 
-inline std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The public Sakhir racing line (TUMFTM, LGPL) sampled at step_m, read in place from the shared
 // directory. Pit lane: entry 400 m before the line, exit 300 m after it (an estimate; the public
 // file has no pit-lane geometry).
 inline Track sakhir_track(double step_m, const std::string& shared_dir = PITWALL_SHARED_DIR) {
   const std::string path = shared_dir + "/tracks/racelines/Sakhir.csv";
-  const auto line = engine::track::parse_raceline_csv(read_file(path), path);
+  const auto line = engine::track::parse_raceline_csv(testing::read_file(path), path);
   engine::track::LineTrackOptions o;
   o.step_m = step_m;
   const auto length = engine::track::closed_arc_length(line.x_m, line.y_m).length_m;

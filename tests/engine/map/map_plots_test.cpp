@@ -14,19 +14,16 @@
 #include "api/map_use_cases.hpp"
 #include "engine/model/error.hpp"
 #include "fit_support.hpp"
+#include "tests/support/text.hpp"
 
 namespace pitwall {
 namespace {
 
+using testing::count_occurrences;
+
 namespace fs = std::filesystem;
 using engine::test::noisy_fit;
 using engine::test::noisy_points;
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
-  return n;
-}
 
 // The synthetic map as an artifact on disk: <dir>/synthetic.json and its .points.csv, written
 // in the format fit_map writes.
@@ -80,8 +77,9 @@ TEST_F(MapPlotTest, WritesFourSvgFilesWithTheExpectedSeries) {
     const std::string svg = text.str();
     EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
     EXPECT_NE(svg.rfind("</svg>"), std::string::npos);
-    EXPECT_EQ(count(svg, "<g"), count(svg, "</g>")) << path;  // balanced groups
-    EXPECT_EQ(count(svg, "<g class=\"series\""), expected[i].second) << path;
+    EXPECT_EQ(count_occurrences(svg, "<g"), count_occurrences(svg, "</g>"))
+        << path;  // balanced groups
+    EXPECT_EQ(count_occurrences(svg, "<g class=\"series\""), expected[i].second) << path;
     EXPECT_EQ(files[i]["series"].get<std::size_t>(), expected[i].second);
   }
   EXPECT_EQ(report.notes.size(), 4u);  // the four files, no warning: the default line has data

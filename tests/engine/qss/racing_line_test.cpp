@@ -12,7 +12,7 @@
 #include "engine/qss/qss.hpp"
 #include "qss_test_util.hpp"
 
-namespace pitwall {
+namespace pitwall::racing_line_test {
 namespace {
 
 constexpr double kMass = 807.0;
@@ -224,4 +224,4 @@ TEST(QssInputs, BadOptionsAreInputErrors) {
 }
 
 }  // namespace
-}  // namespace pitwall
+}  // namespace pitwall::racing_line_test

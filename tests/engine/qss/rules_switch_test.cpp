@@ -8,7 +8,7 @@
 #include "engine/qss/qss.hpp"
 #include "qss_test_util.hpp"
 
-namespace pitwall {
+namespace pitwall::rules_switch_test {
 namespace {
 
 constexpr double kMass = 820.0;
@@ -110,4 +110,4 @@ TEST(QssRulesSwitch, MguHRunsOnlyWhereTheRulesAllowIt) {
 }
 
 }  // namespace
-}  // namespace pitwall
+}  // namespace pitwall::rules_switch_test

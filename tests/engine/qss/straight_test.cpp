@@ -8,7 +8,7 @@
 #include "engine/qss/qss.hpp"
 #include "qss_test_util.hpp"
 
-namespace pitwall {
+namespace pitwall::straight_test {
 namespace {
 
 constexpr double kMass = 807.0;
@@ -119,4 +119,4 @@ TEST(QssStraight, LoopWithoutCornersRunsAtTopSpeedEverywhere) {
 }
 
 }  // namespace
-}  // namespace pitwall
+}  // namespace pitwall::straight_test

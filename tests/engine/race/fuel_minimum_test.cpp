@@ -14,6 +14,7 @@
 #include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_solver.hpp"
 #include "race_fixtures.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace pitwall::engine {
 namespace {
@@ -38,17 +39,7 @@ std::shared_ptr<QuadraticModel> heavy_floor_map() {
 }
 constexpr double kHeavyFloorMinimumKg = 20.0 + (kLaps - 1) * kLeastPerLapKg;  // 69 kg
 
-std::string field_of(const std::function<void()>& f, std::string* limit = nullptr,
-                     std::string* message = nullptr) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    if (limit != nullptr) *limit = e.problems().front().limit;
-    if (message != nullptr) *message = e.problems().front().message;
-    return e.problems().front().field;
-  }
-  return "no error";
-}
+using testing::field_of;
 
 TEST(MinimumFuelLoad, ExactWhenTheMapsLowestMassIsAboveTheCarsDryMass) {
   ASSERT_NEAR(kHeavyFloorMinimumKg, 69.0, 1e-12);

@@ -6,6 +6,7 @@
 #include "engine/model/error.hpp"
 #include "engine/race/race_simulator.hpp"
 #include "race_fixtures.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace pitwall::engine {
 namespace {
@@ -42,14 +43,7 @@ RaceSetup setup(bool pit_maps = true, bool correction = true) {
   return s;
 }
 
-std::string field_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.problems().front().field;
-  }
-  return "no error";
-}
+using testing::field_of;
 
 TEST(Mpc, WithoutDisturbancesReproducesTheOpenLoopPlan) {
   const RaceSetup s = setup();

@@ -16,9 +16,12 @@
 #include "engine/qss/qss.hpp"
 #include "engine/track/raceline.hpp"
 #include "engine/track/segments.hpp"
+#include "tests/support/text.hpp"
 
 namespace pitwall {
 namespace {
+
+using testing::read_file;
 
 struct Builtin {
   const char* name;
@@ -28,13 +31,6 @@ const Builtin kBuiltins[] = {{"bahrain", "Sakhir.csv"}, {"spa", "Spa.csv"}};
 
 std::string shared_line(const char* file) {
   return std::string(PITWALL_SHARED_DIR) + "/tracks/racelines/" + file;
-}
-
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 double public_line_length(const char* file) {
