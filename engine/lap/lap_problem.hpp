@@ -7,6 +7,7 @@
 
 #include "engine/model/car.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/limits.hpp"
 #include "engine/model/regulations.hpp"
 #include "engine/model/track.hpp"
 
@@ -111,7 +112,9 @@ struct LapOptions {
   // Expert: extra Ipopt options in ipopt.opt syntax ("name value" per line), applied last.
   std::string ipopt_options;
 
-  std::vector<FieldProblem> problems() const;  // empty when valid
+  // lap_options_limit_table() (engine/lap/lap_limits.hpp) and the values with gaps in their
+  // range, named by `namer`; empty when valid.
+  std::vector<FieldProblem> problems(const FieldNamer& namer = {}) const;
   bool IsValid() const { return problems().empty(); }
   void validate() const;  // throws InputError naming each bad field
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/lap/lap_limits.hpp"
 #include "engine/lap/lap_problem.hpp"
 #include "engine/lap/lap_solution.hpp"
 
@@ -120,27 +121,18 @@ void validate_lap_problem(const LapProblem& problem) {
   if (!problems.empty()) throw InputError(std::move(problems));
 }
 
-std::vector<FieldProblem> LapOptions::problems() const {
+std::vector<FieldProblem> LapOptions::problems(const FieldNamer& namer) const {
   std::vector<FieldProblem> out;
-  Checker c(out);
-  c.in_range("tolerance", tolerance, 1e-12, 1e-2, "[1e-12, 1e-2]");
-  if (max_iterations < 1 || max_iterations > 100000)
-    c.add("max_iterations", "is out of range", "[1, 100000]");
-  c.in_range("max_cpu_time_s", max_cpu_time_s, 1e-3, 86400.0, "(0, 86400] s (always set)");
-  c.in_range("relaxation.brake_balance_tolerance_w", relaxation.brake_balance_tolerance_w, 1e-6,
-             1e5, "[1e-6, 1e5] W");
-  c.in_range("relaxation.mgu_k_split_weight_s", relaxation.mgu_k_split_weight_s, 0.0, 1e6,
-             "[0, 1e6]");
+  apply_limits(lap_options_limit_table(), *this, namer, "", out);
+  const auto add = [&](const char* field, const char* limit) {
+    if (const auto n = name_field(namer, field))
+      out.push_back({n->field, "is out of range", limit});
+  };
+  // Ranges with a gap, or settings no request sets: not rows of the table.
   if (!(relaxation.fixed_regime_mu_init == 0.0 ||
         (relaxation.fixed_regime_mu_init >= 1e-9 && relaxation.fixed_regime_mu_init <= 1.0)))
-    c.add("relaxation.fixed_regime_mu_init", "is out of range", "0 (off) or [1e-9, 1]");
-  c.in_range("relaxation.regime_search_weight_s", relaxation.regime_search_weight_s, 0.0, 1.0,
-             "[0, 1] s per (10 kN)^2 (0: off)");
-  c.in_range("relaxation.regime_search_min_gap_s", relaxation.regime_search_min_gap_s, 0.0, 100.0,
-             "[0, 100] s (0: always search)");
-  if (print_level < 0 || print_level > 12) c.add("print_level", "is out of range", "[0, 12]");
-  if (!(mumps_pivot_order >= 0 && mumps_pivot_order <= 7))
-    c.add("mumps_pivot_order", "is out of range", "[0, 7]");
+    add("relaxation.fixed_regime_mu_init", "0 (off) or [1e-9, 1]");
+  if (print_level < 0 || print_level > 12) add("print_level", "[0, 12]");
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/model/limits.hpp"
 #include "engine/race/race_solver.hpp"
 
 namespace pitwall::engine {
@@ -18,6 +19,10 @@ struct FuelSweepOptions {
   int points = 21;                   // evenly spaced, both ends included
   bool refine = true;                // golden-section search around the best point
   double refine_tolerance_kg = 0.1;  // the bracket's final width
+
+  // Every value outside fuel_sweep_limit_table() (engine/race/race_limits.hpp); the range
+  // against the race is sweep_fuel_load's check.
+  std::vector<FieldProblem> problems(const FieldNamer& namer = {}) const;
 };
 
 struct FuelSweepPoint {

@@ -7,6 +7,7 @@
 #include "engine/model/error.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::engine {
 
@@ -54,27 +55,28 @@ void validate_events(const RaceSetup& s, const RaceEvents& e, const std::string&
   const int n = s.laps;
   // Who claims each lap's map (pit stops and safety cars), for the overlap check.
   std::vector<std::string> owner(n + 2);
-  auto claim = [&](int lap, const std::string& field) {
+  // `field` names the event, `what` the claim (an in-lap's out-lap is the stop's claim too).
+  auto claim = [&](int lap, const std::string& field, const std::string& what) {
     if (lap < 1 || lap > n) return;
     if (!owner[lap].empty())
       out.push_back({field, "lap " + std::to_string(lap) + " is already taken by " + owner[lap],
                      "events on distinct laps"});
     else
-      owner[lap] = field;
+      owner[lap] = what;
   };
   for (std::size_t j = 0; j < e.pit_stops.size(); ++j) {
-    const std::string f = prefix + "pit_stops[" + std::to_string(j) + "].in_lap";
+    const std::string f = prefix + event_field("pit_stops", j, "in_lap");
     const int in = e.pit_stops[j].in_lap;
     if (in < 1 || in > n - 1) {
       out.push_back({f, "in-lap " + std::to_string(in) + " does not exist or has no out-lap",
                      "1.." + std::to_string(n - 1)});
       continue;
     }
-    claim(in, f);
-    claim(in + 1, f + " (its out-lap)");
+    claim(in, f, f);
+    claim(in + 1, f, f + " (its out-lap)");
   }
   for (std::size_t j = 0; j < e.safety_cars.size(); ++j) {
-    const std::string f = prefix + "safety_cars[" + std::to_string(j) + "]";
+    const std::string f = prefix + event_field("safety_cars", j);
     const SafetyCar& sc = e.safety_cars[j];
     if (sc.first_lap < 1 || sc.first_lap > n) {
       out.push_back({f + ".first_lap", "lap " + std::to_string(sc.first_lap) + " does not exist",
@@ -88,11 +90,11 @@ void validate_events(const RaceSetup& s, const RaceEvents& e, const std::string&
            std::to_string(sc.first_lap) + ".." + std::to_string(n)});
       continue;
     }
-    for (int lap = sc.first_lap; lap <= sc.last_lap; ++lap) claim(lap, f);
+    for (int lap = sc.first_lap; lap <= sc.last_lap; ++lap) claim(lap, f, f);
   }
   std::vector<int> forced_at(n + 1, -1);
   for (std::size_t j = 0; j < e.forced.size(); ++j) {
-    const std::string f = prefix + "forced[" + std::to_string(j) + "]";
+    const std::string f = prefix + event_field("forced", j);
     const ForcedAllocation& a = e.forced[j];
     if (a.lap < 1 || a.lap > n) {
       out.push_back({f + ".lap", "lap " + std::to_string(a.lap) + " does not exist", lap_range(n)});
@@ -127,7 +129,7 @@ void validate_events(const RaceSetup& s, const RaceEvents& e, const std::string&
   // Forced energies inside their lap's map range.
   for (std::size_t j = 0; j < e.forced.size(); ++j) {
     const ForcedAllocation& a = e.forced[j];
-    const std::string f = prefix + "forced[" + std::to_string(j) + "]";
+    const std::string f = prefix + event_field("forced", j);
     const MapRanges& r = s.maps.for_kind(kinds[a.lap - 1])->ranges();
     if (a.fuel_j && (!std::isfinite(*a.fuel_j) || *a.fuel_j < 0.0 || !r.fuel_j.contains(*a.fuel_j)))
       out.push_back({f + ".fuel_j", "fuel energy " + fmt_mj(*a.fuel_j) + " outside the map's range",

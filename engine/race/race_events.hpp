@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/model/limits.hpp"
 #include "engine/race/race_problem.hpp"
 
 namespace pitwall::engine {
@@ -43,6 +44,10 @@ struct RaceEvents {
   std::vector<PitStop> pit_stops;
   std::vector<SafetyCar> safety_cars;
   std::vector<ForcedAllocation> forced;
+
+  // Each event against its table (engine/race/race_limits.hpp), named "pit_stops[j].in_lap",
+  // "forced[j].fuel_j", ... (event_field); the race's own laps are validate_events' check.
+  std::vector<FieldProblem> problems(const FieldNamer& namer = {}) const;
 };
 
 // Everything about the race that is fixed before the start.
@@ -57,6 +62,9 @@ struct RaceSetup {
   double final_battery_min_j = 0.0;
   double final_fuel_min_kg = 0.0;
   double fuel_load_max_kg = std::numeric_limits<double>::infinity();
+
+  // Every value outside race_setup_limit_table() (engine/race/race_limits.hpp).
+  std::vector<FieldProblem> problems(const FieldNamer& namer = {}) const;
 };
 
 // Throws InputError naming the field (prefix + "pit_stops[j].in_lap", ...): events on laps that
@@ -78,6 +86,9 @@ struct MpcMeasurement {
   int lap = 1;               // k
   double fuel_used_j = 0.0;  // E_f,measured: fuel energy consumed since the start
   double battery_j = 0.0;    // E_b,measured
+
+  // Every value outside mpc_measurement_limit_table() (engine/race/race_limits.hpp).
+  std::vector<FieldProblem> problems(const FieldNamer& namer = {}) const;
 };
 // Throws InputError naming "measured.lap", "measured.fuel_used_j", "measured.battery_j" (outside
 // the battery window or lap k's map range) and the events' fields.
