@@ -15,7 +15,9 @@
 #include "api/lap_use_case.hpp"
 #include "api/telemetry_io.hpp"
 #include "api/track_io.hpp"
+#include "engine/lap/lap_limits.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/track_sampling.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -151,16 +153,16 @@ CarFitInputs resolve(const CarFitRequest& req, bool fit) {
     problems.push_back({f.laps, "has " + std::to_string(req.laps.size()) + " laps",
                         "1 to " + std::to_string(kCarFitMaxLaps) + " measured laps"});
   }
-  const Range step = Range::closed(kStepMinM, kStepMaxM);
-  if (!(std::isfinite(req.step_m) && step.contains(req.step_m))) {
-    problems.push_back(
-        {f.step_m, "is " + fmt::format("{:.6g}", req.step_m) + " m", step.text("step_m")});
-  }
-  if (req.time_limit_s) {
-    const Range r{0.0, kTimeLimitMaxS, true, false};
-    if (!(std::isfinite(*req.time_limit_s) && r.contains(*req.time_limit_s))) {
-      problems.push_back({f.time_limit_s, "is " + fmt::format("{:.6g}", *req.time_limit_s) + " s",
-                          r.text("time_limit_s")});
+  // Flags and bodies alike: the engine's ranges, named as the request names them.
+  {
+    FieldPaths paths;
+    paths.bind("step_m", {f.step_m, "step_m", 1.0}, true);
+    paths.bind("time_limit_s", {f.time_limit_s, "time_limit_s", 1.0}, true);
+    for (auto& p : engine::TrackSampling{req.step_m}.problems(paths.bound_namer()))
+      problems.push_back(p);
+    if (req.time_limit_s) {
+      for (auto& p : engine::SolveBudget{*req.time_limit_s}.problems(paths.bound_namer()))
+        problems.push_back(p);
     }
   }
   CarFitInputs in;
@@ -395,8 +397,16 @@ CarFitRequest car_fit_request_from_json(const json& body, const std::string& sou
                   "a built-in name (GET /v1/tracks, /v1/cars, /v1/regulations)");
     }
   }
-  if (auto s = top.optional_number("step_m", Range::closed(kStepMinM, kStepMaxM))) req.step_m = *s;
-  req.time_limit_s = top.optional_number("time_limit_s", {0.0, kTimeLimitMaxS, true, false});
+  // The ranges are the engine's: the track sampling's, a solve's budget and a lap's inputs
+  // (engine/lap/lap_limits.hpp); resolve() checks them again for flags, and against the car.
+  FieldPaths paths;
+  if (auto s = top.optional_engine_number(
+          "step_m", engine::limit_named(engine::track_sampling_limit_table(), "step_m"), "step_m",
+          paths))
+    req.step_m = *s;
+  req.time_limit_s = top.optional_engine_number(
+      "time_limit_s", engine::limit_named(engine::solve_budget_limit_table(), "time_limit_s"),
+      "time_limit_s", paths);
   if (check) {
     for (const auto* key : {"fit", "name", "nlp"}) {
       if (top.member(key) != nullptr) top.problem(key, "applies to car fits only", "not here");
@@ -449,15 +459,34 @@ CarFitRequest car_fit_request_from_json(const json& body, const std::string& sou
       } else {
         lap.telemetry_csv = csv->get<std::string>();
       }
-      // Range checks against the car and rules follow in resolve(); here only the type.
-      lap.mass_kg = l.optional_number("mass_kg", Range::positive(5000.0));
-      lap.battery_mj = l.optional_number("battery_mj", Range::closed(-100.0, 100.0));
-      lap.battery_init_mj = l.optional_number("battery_init_mj", Range::closed(0.0, 100.0));
+      // Checks against the car and rules follow in resolve().
+      FieldPaths lap_paths;
+      const auto& inputs = engine::lap_inputs_limit_table();
+      const auto read = [&](const char* key, const char* field, double scale) {
+        return l.optional_engine_number(key, engine::limit_named(inputs, field), field, lap_paths,
+                                        scale);
+      };
+      lap.mass_kg = read("mass_kg", "mass_kg", 1.0);
+      lap.battery_mj = read("battery_mj", "battery_delta_j", 1.0 / kJPerMj);
+      lap.battery_init_mj = read("battery_init_mj", "battery_init_j", 1.0 / kJPerMj);
       l.finish();
+      const auto si = [](const std::optional<double>& mj) -> std::optional<double> {
+        if (mj) return *mj * kJPerMj;
+        return std::nullopt;
+      };
+      for (auto& p :
+           engine::LapInputs{std::nullopt, si(lap.battery_mj), lap.mass_kg, si(lap.battery_init_mj)}
+               .problems(lap_paths.bound_namer()))
+        problems.push_back(std::move(p));
       req.laps.push_back(std::move(lap));
     }
   }
   top.finish();
+  const engine::FieldNamer namer = paths.bound_namer();
+  for (auto& p : engine::TrackSampling{req.step_m}.problems(namer)) problems.push_back(p);
+  if (req.time_limit_s) {
+    for (auto& p : engine::SolveBudget{*req.time_limit_s}.problems(namer)) problems.push_back(p);
+  }
   if (!problems.empty()) throw InputError(std::move(problems));
   return req;
 }

@@ -47,6 +47,20 @@ engine::FieldNamer FieldPaths::namer(const std::string& source) const {
   };
 }
 
+engine::FieldNamer FieldPaths::bound_namer() const {
+  return [names = names_](const std::string& field) -> std::optional<engine::FieldName> {
+    const auto it = names.find(field);
+    if (it == names.end()) return std::nullopt;
+    return it->second;
+  };
+}
+
+std::optional<std::string> FieldPaths::member_of(const std::string& engine_field) const {
+  const auto it = names_.find(engine_field);
+  if (it == names_.end() || !it->second) return std::nullopt;
+  return it->second->field;
+}
+
 // ---- Range and JsonFields.
 
 std::string Range::text(const std::string& name) const {
@@ -70,7 +84,9 @@ JsonFields::JsonFields(const json* object, std::string source, std::string path,
 
 std::string JsonFields::field(const std::string& key) const {
   const std::string p = path_.empty() ? key : (key.empty() ? path_ : path_ + "/" + key);
-  return p.empty() ? source_ : source_ + ": " + p;
+  if (p.empty()) return source_;
+  // A source "<document>: <pointer>" is a member of that document: its pointer goes on.
+  return source_.find(": ") != std::string::npos ? source_ + "/" + p : source_ + ": " + p;
 }
 
 JsonFields JsonFields::element(const std::string& key, std::size_t index) {
@@ -209,6 +225,50 @@ double JsonFields::engine_number(const std::string& key, const engine::FieldLimi
   }
   paths.bind(engine_field, {field(key), key, scale}, !std::isnan(x));
   return x;
+}
+
+std::optional<double> JsonFields::optional_engine_number(const std::string& key,
+                                                         const engine::FieldLimit& limit,
+                                                         const std::string& engine_field,
+                                                         FieldPaths& paths, double scale,
+                                                         bool null_is_absent) {
+  const json* v = member(key);
+  if (v == nullptr || (null_is_absent && v->is_null())) return std::nullopt;
+  return engine_number(key, limit, engine_field, paths, scale);
+}
+
+std::optional<int> JsonFields::optional_engine_whole(const std::string& key,
+                                                     const engine::FieldLimit& limit,
+                                                     const std::string& engine_field,
+                                                     FieldPaths& paths, bool null_is_absent) {
+  const auto x = optional_engine_number(key, limit, engine_field, paths, 1.0, null_is_absent);
+  if (!x) return std::nullopt;
+  if (std::isnan(*x)) return 0;
+  // Beyond an int the value is no lap or count either: the engine's limit says so here,
+  // where the value still exists.
+  constexpr double kIntMax = 2147483647.0;
+  if (std::abs(*x) > kIntMax) {
+    if (auto p = engine::limit_problem(limit, *x, paths.bound_namer(), engine_field))
+      problems_->push_back(std::move(*p));
+    paths.bind(engine_field, {}, false);
+    return 0;
+  }
+  if (std::floor(*x) != *x) {
+    problem(key, "must be a whole number", engine::limit_text(limit, key));
+    paths.bind(engine_field, {}, false);
+    return 0;
+  }
+  return static_cast<int>(*x);
+}
+
+int JsonFields::engine_whole(const std::string& key, const engine::FieldLimit& limit,
+                             const std::string& engine_field, FieldPaths& paths) {
+  if (object_ != nullptr && member(key) == nullptr) {
+    problem(key, "is missing", engine::limit_text(limit, key));
+    paths.bind(engine_field, {}, false);
+    return 0;
+  }
+  return optional_engine_whole(key, limit, engine_field, paths).value_or(0);
 }
 
 JsonFields JsonFields::object(const std::string& key) {

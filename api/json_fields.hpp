@@ -63,6 +63,11 @@ class FieldPaths {
   void bind(const std::string& engine_field, engine::FieldName name, bool read);
   // Unbound fields are named "<source>: <engine field>".
   engine::FieldNamer namer(const std::string& source) const;
+  // Unbound fields are not reported: a request's struct holds defaults for the members it
+  // did not give, and only the given ones are checked.
+  engine::FieldNamer bound_namer() const;
+  // Where engine field `engine_field` was read from ("<source>: <json/pointer>"), if it was.
+  std::optional<std::string> member_of(const std::string& engine_field) const;
 
  private:
   std::map<std::string, std::optional<engine::FieldName>> names_;
@@ -89,6 +94,18 @@ class JsonFields {
   // limit.unlimited_ok, JSON null is the unlimited value (+infinity) and the member is required.
   double engine_number(const std::string& key, const engine::FieldLimit& limit,
                        const std::string& engine_field, FieldPaths& paths, double scale = 1.0);
+  // The same for an optional member: nullopt when absent (or null, with null_is_absent).
+  std::optional<double> optional_engine_number(const std::string& key,
+                                               const engine::FieldLimit& limit,
+                                               const std::string& engine_field, FieldPaths& paths,
+                                               double scale = 1.0, bool null_is_absent = false);
+  // A whole number (a lap, a count) into an int engine field: a fraction is a problem here,
+  // the range the engine's. After a problem: 0, and the field is not reported again.
+  std::optional<int> optional_engine_whole(const std::string& key, const engine::FieldLimit& limit,
+                                           const std::string& engine_field, FieldPaths& paths,
+                                           bool null_is_absent = false);
+  int engine_whole(const std::string& key, const engine::FieldLimit& limit,
+                   const std::string& engine_field, FieldPaths& paths);
   bool boolean(const std::string& key);
   std::optional<bool> optional_boolean(const std::string& key);
   std::string text(const std::string& key);
@@ -101,7 +118,9 @@ class JsonFields {
   void finish();
 
   // "<source>: <path>/<key>"; `key` is a member's name or a pointer below this object
-  // ("points/3"): the caller escapes names that hold "~" or "/" (json_pointer_token).
+  // ("points/3"): the caller escapes names that hold "~" or "/" (json_pointer_token). A source
+  // that is itself a member of a document ("request body: items/2/request") is continued:
+  // "request body: items/2/request/laps", one pointer into the one document.
   std::string field(const std::string& key) const;
   // The reader of element `index` of array member `key` (which the caller has checked).
   JsonFields element(const std::string& key, std::size_t index);

@@ -4,6 +4,7 @@
 
 #include "api/car_io.hpp"
 #include "api/json_fields.hpp"
+#include "engine/lap/lap_limits.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -99,22 +100,38 @@ json to_json(const engine::LapOptions& o) {
 engine::LapOptions lap_options_from_json(const json& doc, const std::string& source) {
   std::vector<FieldProblem> problems;
   JsonFields f(&doc, source, "", problems);
+  FieldPaths paths;
+  const auto& table = engine::lap_options_limit_table();
+  // Member `key` into option `field`; the range is the engine's (engine/lap/lap_limits.hpp).
+  const auto read = [&](const char* key, const char* field) {
+    return f.engine_number(key, engine::limit_named(table, field), field, paths);
+  };
+  const auto optional = [&](const char* key, const char* field, double fallback) {
+    return f.optional_engine_number(key, engine::limit_named(table, field), field, paths)
+        .value_or(fallback);
+  };
   engine::LapOptions o;
-  o.tolerance = f.number("tolerance", Range::positive(1.0));
-  o.max_iterations = static_cast<int>(f.number("max_iterations", Range::closed(1, 100000)));
-  o.max_cpu_time_s = f.number("max_cpu_time_s", Range::positive(86400));
+  o.tolerance = read("tolerance", "tolerance");
+  o.max_iterations = f.engine_whole("max_iterations", engine::limit_named(table, "max_iterations"),
+                                    "max_iterations", paths);
+  o.max_cpu_time_s = read("max_cpu_time_s", "max_cpu_time_s");
   o.relaxation.brake_balance_tolerance_w =
-      f.number("brake_balance_tolerance_w", Range::positive(1e6));
-  o.relaxation.mgu_k_split_weight_s = f.number("mgu_k_split_weight_s", Range::non_negative());
+      read("brake_balance_tolerance_w", "relaxation.brake_balance_tolerance_w");
+  o.relaxation.mgu_k_split_weight_s =
+      read("mgu_k_split_weight_s", "relaxation.mgu_k_split_weight_s");
   o.relaxation.control_regularization_s =
-      f.number("control_regularization_s", Range::non_negative());
+      read("control_regularization_s", "relaxation.control_regularization_s");
+  // Absent means off (maps built before these existed).
   o.relaxation.regime_search_weight_s =
-      f.optional_number("regime_search_weight_s", Range::closed(0.0, 1.0)).value_or(0.0);
+      optional("regime_search_weight_s", "relaxation.regime_search_weight_s", 0.0);
   o.relaxation.regime_search_min_gap_s =
-      f.optional_number("regime_search_min_gap_s", Range::closed(0.0, 100.0)).value_or(0.0);
+      optional("regime_search_min_gap_s", "relaxation.regime_search_min_gap_s", 0.0);
   o.ipopt_options = f.optional_text("ipopt_options").value_or("");
-  o.mumps_pivot_order = static_cast<int>(f.number("mumps_pivot_order", Range::closed(0, 7)));
+  o.mumps_pivot_order =
+      f.engine_whole("mumps_pivot_order", engine::limit_named(table, "mumps_pivot_order"),
+                     "mumps_pivot_order", paths);
   f.finish();
+  for (auto& p : o.problems(paths.bound_namer())) problems.push_back(std::move(p));
   if (!problems.empty()) throw engine::InputError(problems);
   return o;
 }

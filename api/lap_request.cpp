@@ -3,13 +3,20 @@
 #include "api/car_io.hpp"
 #include "api/json_fields.hpp"
 #include "api/lap_use_case.hpp"
+#include "engine/lap/lap_limits.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/track_sampling.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
 
 using engine::FieldProblem;
 using engine::InputError;
 using nlohmann::json;
+
+namespace {
+constexpr double kMjPerJ = 1e-6;
+}  // namespace
 
 LapRequest lap_request_from_json(const json& body, const std::string& source) {
   std::vector<FieldProblem> problems;
@@ -55,56 +62,90 @@ LapRequest lap_request_from_json(const json& body, const std::string& source) {
     req.regulations_inline = regulations_from_json(doc, where);
   });
   if (auto m = top.optional_text("method")) req.method = *m;
-  if (auto s = top.optional_number("step_m", Range::closed(kStepMinM, kStepMaxM))) req.step_m = *s;
-  // Optional numbers; null means "the default".
-  auto nullable = [](JsonFields& f, const std::string& key,
-                     const Range& range) -> std::optional<double> {
-    const json* m = f.member(key);
-    if (m == nullptr || m->is_null()) return std::nullopt;
-    return f.optional_number(key, range);
-  };
-  req.mass_kg = nullable(top, "mass_kg", Range::positive(5000.0));
-  // A fuel allocation in MJ, or "free" for the free-fuel lap (only the flow limit (27) binds).
-  const Range fuel_range{0.0, kFuelMaxMj, true, false};
-  auto fuel = [&](JsonFields& f, std::optional<double>& mj, bool& free) {
+  // The ranges are the engine's: the track sampling's, a lap's inputs' (engine/lap/lap_limits.hpp),
+  // the race's laps and a solve's budget. Null means "the default", as absent.
+  FieldPaths paths;
+  if (auto s = top.optional_engine_number(
+          "step_m", engine::limit_named(engine::track_sampling_limit_table(), "step_m"), "step_m",
+          paths))
+    req.step_m = *s;
+  const auto& inputs = engine::lap_inputs_limit_table();
+  // A lap's parameters from `f`, its engine fields named `prefix` + the lap input's name.
+  auto parameters = [&](JsonFields& f, const std::string& prefix, LapParameters& lp,
+                        bool with_init) {
+    auto read = [&](const char* key, const char* field, double scale) {
+      return f.optional_engine_number(key, engine::limit_named(inputs, field), prefix + field,
+                                      paths, scale, true);
+    };
+    // A fuel allocation in MJ, or "free" for the free-fuel lap (only the flow limit (27)).
+    const engine::FieldLimit& fuel = engine::limit_named(inputs, "fuel_j");
     const json* m = f.member("fuel_mj");
     if (m != nullptr && m->is_string()) {
       if (m->get<std::string>() == kFreeFuel)
-        free = true;
+        lp.fuel_free = true;
       else
         f.problem("fuel_mj", "is \"" + m->get<std::string>() + "\"",
-                  fuel_range.text("fuel_mj") + ", or \"free\"");
-      return;
-    }
-    if (m != nullptr && !m->is_null() && !m->is_number()) {
+                  engine::limit_text(fuel, "fuel_mj", kMjPerJ) + ", or \"free\"");
+    } else if (m != nullptr && !m->is_null() && !m->is_number()) {
       f.problem("fuel_mj", "must be a number or \"free\", not " + std::string(m->type_name()),
-                fuel_range.text("fuel_mj") + ", or \"free\"");
-      return;
-    }
-    mj = nullable(f, "fuel_mj", fuel_range);
-  };
-  fuel(top, req.fuel_mj, req.fuel_free);
-  req.battery_mj = nullable(top, "battery_mj", Range::closed(-100.0, 100.0));
-  req.battery_init_mj = nullable(top, "battery_init_mj", Range::closed(0.0, 100.0));
-  if (auto v = top.optional_text("variant")) req.variant = *v;
-  if (auto l = nullable(top, "laps", Range::closed(1.0, kLapsMax))) {
-    if (std::floor(*l) != *l) {
-      top.problem("laps", "must be a whole number", "1 <= laps <= " + std::to_string(kLapsMax));
+                engine::limit_text(fuel, "fuel_mj", kMjPerJ) + ", or \"free\"");
     } else {
-      req.laps = static_cast<int>(*l);
+      lp.fuel_mj = read("fuel_mj", "fuel_j", kMjPerJ);
     }
-  }
-  req.time_limit_s = nullable(top, "time_limit_s", {0.0, kTimeLimitMaxS, true, false});
+    lp.battery_mj = read("battery_mj", "battery_delta_j", kMjPerJ);
+    lp.mass_kg = read("mass_kg", "mass_kg", 1.0);
+    if (with_init) lp.battery_init_mj = read("battery_init_mj", "battery_init_j", kMjPerJ);
+  };
+  LapParameters main;
+  parameters(top, "", main, true);
+  req.fuel_mj = main.fuel_mj;
+  req.fuel_free = main.fuel_free;
+  req.battery_mj = main.battery_mj;
+  req.mass_kg = main.mass_kg;
+  req.battery_init_mj = main.battery_init_mj;
+  if (auto v = top.optional_text("variant")) req.variant = *v;
+  if (auto l = top.optional_engine_whole(
+          "laps", engine::limit_named(engine::race_setup_limit_table(), "laps"), "laps", paths,
+          true))
+    req.laps = *l;
+  req.time_limit_s = top.optional_engine_number(
+      "time_limit_s", engine::limit_named(engine::solve_budget_limit_table(), "time_limit_s"),
+      "time_limit_s", paths, 1.0, true);
   if (const json* c = top.member("compare"); c != nullptr && !c->is_null()) {
     JsonFields cf = top.object("compare");
     if (cf.valid()) {
       LapParameters cp;
-      fuel(cf, cp.fuel_mj, cp.fuel_free);
-      cp.battery_mj = nullable(cf, "battery_mj", Range::closed(-100.0, 100.0));
-      cp.mass_kg = nullable(cf, "mass_kg", Range::positive(5000.0));
+      parameters(cf, "compare.", cp, false);
       cf.finish();
       req.compare = cp;
     }
+  }
+  // Only the members given are checked.
+  const engine::FieldNamer namer = paths.bound_namer();
+  const auto si = [](const std::optional<double>& mj) -> std::optional<double> {
+    if (mj) return *mj * 1e6;
+    return std::nullopt;
+  };
+  for (auto& p : engine::TrackSampling{req.step_m}.problems(namer)) problems.push_back(p);
+  for (auto& p :
+       engine::LapInputs{si(req.fuel_mj), si(req.battery_mj), req.mass_kg, si(req.battery_init_mj)}
+           .problems(namer))
+    problems.push_back(p);
+  if (req.compare) {
+    const engine::FieldNamer compare = [&](const std::string& field) {
+      return namer("compare." + field);
+    };
+    const auto& c = *req.compare;
+    for (auto& p :
+         engine::LapInputs{si(c.fuel_mj), si(c.battery_mj), c.mass_kg, std::nullopt}.problems(
+             compare))
+      problems.push_back(p);
+  }
+  engine::RaceSetup race;
+  race.laps = req.laps.value_or(0);
+  for (auto& p : race.problems(namer)) problems.push_back(p);
+  if (req.time_limit_s) {
+    for (auto& p : engine::SolveBudget{*req.time_limit_s}.problems(namer)) problems.push_back(p);
   }
   if (auto t = top.optional_boolean("trajectory_table")) req.trajectory_table = *t;
   top.finish();

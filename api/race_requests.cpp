@@ -2,9 +2,12 @@
 // strict, every problem of a document reported together, each naming "<source>: <path>".
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "api/json_fields.hpp"
 #include "api/race_use_cases.hpp"
+#include "engine/model/track_sampling.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -13,17 +16,10 @@ using engine::FieldProblem;
 using engine::InputError;
 using nlohmann::json;
 
-constexpr double kEnergyMaxMj = 1000.0;
+constexpr double kMjPerJ = 1e-6;
 
-// A whole number in [lo, hi]; 0 after a problem (recorded).
-int whole(JsonFields& f, const std::string& key, int lo, int hi) {
-  const double v = f.number(key, Range::closed(lo, hi));
-  if (!std::isfinite(v)) return 0;
-  if (std::floor(v) != v) {
-    f.problem(key, "must be a whole number", std::to_string(lo) + ".." + std::to_string(hi));
-    return 0;
-  }
-  return static_cast<int>(v);
+const engine::FieldLimit& setup_limit(const char* field) {
+  return engine::limit_named(engine::race_setup_limit_table(), field);
 }
 
 // The source prefix without the path ("<source>: "), for nested readers.
@@ -36,12 +32,15 @@ struct Reader {
   }
 };
 
+// Reads the events into `events` and binds each engine field (engine::event_field) to the
+// member it came from in `paths`; their ranges are RaceEvents::problems(). `forced_key` is the
+// list of forced allocations ("forced", or "overrides" in a scenario).
 void read_events(const json& doc, const std::string& source, const std::string& path,
                  std::vector<FieldProblem>& problems, engine::RaceEvents& events,
-                 const char* forced_key) {
+                 const char* forced_key, FieldPaths& paths) {
   Reader r{source, problems};
   JsonFields top = r.at(&doc, path);
-  auto array = [&](const std::string& key, auto read) {
+  auto array = [&](const std::string& key, const char* list, auto read) {
     const json* a = top.member(key);
     if (a == nullptr) return;
     if (!a->is_array()) {
@@ -49,35 +48,48 @@ void read_events(const json& doc, const std::string& source, const std::string& 
       return;
     }
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const std::string sub = (path.empty() ? "" : path + "/") + key + "/" + std::to_string(i);
-      if (!(*a)[i].is_object()) {
-        problems.push_back({source + ": " + sub, "must be a JSON object", "an object"});
+      JsonFields item = top.element(key, i);
+      if (!item.valid()) {
+        top.problem(json_pointer_token(key) + "/" + std::to_string(i), "must be a JSON object",
+                    "an object");
         continue;
       }
-      JsonFields item = r.at(&(*a)[i], sub);
-      read(item);
+      const std::string name = engine::event_field(list, i);
+      paths.bind(name, {item.field(""), name, 1.0}, true);
+      read(item, name + ".");
       item.finish();
     }
   };
-  array("pit_stops",
-        [&](JsonFields& f) { events.pit_stops.push_back({whole(f, "in_lap", 1, kRaceLapsMax)}); });
-  array("safety_cars", [&](JsonFields& f) {
-    const int first = whole(f, "first_lap", 1, kRaceLapsMax);
-    const int last = whole(f, "last_lap", 1, kRaceLapsMax);
+  const auto& pit = engine::pit_stop_limit_table();
+  const auto& sc = engine::safety_car_limit_table();
+  const auto& forced = engine::forced_allocation_limit_table();
+  array("pit_stops", "pit_stops", [&](JsonFields& f, const std::string& at) {
+    events.pit_stops.push_back(
+        {f.engine_whole("in_lap", engine::limit_named(pit, "in_lap"), at + "in_lap", paths)});
+  });
+  array("safety_cars", "safety_cars", [&](JsonFields& f, const std::string& at) {
+    const int first =
+        f.engine_whole("first_lap", engine::limit_named(sc, "first_lap"), at + "first_lap", paths);
+    const int last =
+        f.engine_whole("last_lap", engine::limit_named(sc, "last_lap"), at + "last_lap", paths);
     events.safety_cars.push_back({first, last});
   });
-  array(forced_key, [&](JsonFields& f) {
+  array(forced_key, "forced", [&](JsonFields& f, const std::string& at) {
     engine::ForcedAllocation a;
-    a.lap = whole(f, "lap", 1, kRaceLapsMax);
-    if (auto v = f.optional_number("fuel_mj", Range::non_negative(kEnergyMaxMj)))
+    a.lap = f.engine_whole("lap", engine::limit_named(forced, "lap"), at + "lap", paths);
+    if (auto v = f.optional_engine_number("fuel_mj", engine::limit_named(forced, "fuel_j"),
+                                          at + "fuel_j", paths, kMjPerJ))
       a.fuel_j = *v * 1e6;
-    if (auto v = f.optional_number("battery_mj", Range::closed(-kEnergyMaxMj, kEnergyMaxMj)))
+    if (auto v =
+            f.optional_engine_number("battery_mj", engine::limit_named(forced, "battery_delta_j"),
+                                     at + "battery_delta_j", paths, kMjPerJ))
       a.battery_delta_j = *v * 1e6;
     if (!a.fuel_j && !a.battery_delta_j)
       f.problem("fuel_mj", "an allocation needs fuel_mj, battery_mj or both", "at least one");
     events.forced.push_back(a);
   });
   top.finish();
+  for (auto& p : events.problems(paths.bound_namer())) problems.push_back(std::move(p));
 }
 
 RaceFields body_fields(const JsonFields& top) {
@@ -97,8 +109,6 @@ RaceFields body_fields(const JsonFields& top) {
   f.out_lap_map = top.field("maps/out_lap");
   f.safety_car_map = top.field("maps/safety_car");
   f.pit_laps = top.field("pit_laps");
-  f.events = top.field("events") + "/";
-  f.scenario = top.field("scenario") + "/";
   f.from_kg = top.field("from_kg");
   f.to_kg = top.field("to_kg");
   f.points = top.field("points");
@@ -108,21 +118,31 @@ RaceFields body_fields(const JsonFields& top) {
   return f;
 }
 
-// The members every race request has.
+// The members every race request has; their ranges are the track sampling's and the race
+// setup's (engine/race/race_limits.hpp).
 RaceBase read_base(JsonFields& top) {
   RaceBase b;
   b.fields = body_fields(top);
+  FieldPaths paths;
   if (auto v = top.optional_text("track")) b.track = *v;
   if (auto v = top.optional_text("car")) b.car = *v;
   if (auto v = top.optional_text("regulations")) b.regulations = *v;
   if (auto v = top.optional_text("grid")) b.grid = *v;
-  if (auto v = top.optional_number("step_m", Range::closed(0.5, 50.0))) b.step_m = *v;
-  if (top.member("laps") != nullptr) b.laps = whole(top, "laps", 1, kRaceLapsMax);
-  b.fuel_kg = top.optional_number("fuel_kg", Range::non_negative(1000.0));
-  b.battery_init_mj = top.optional_number("battery_init_mj", Range::non_negative(kEnergyMaxMj));
-  if (auto v = top.optional_number("final_battery_min_mj", Range::non_negative(kEnergyMaxMj)))
+  if (auto v = top.optional_engine_number(
+          "step_m", engine::limit_named(engine::track_sampling_limit_table(), "step_m"), "step_m",
+          paths))
+    b.step_m = *v;
+  b.laps = top.optional_engine_whole("laps", setup_limit("laps"), "laps", paths);
+  b.fuel_kg =
+      top.optional_engine_number("fuel_kg", setup_limit("fuel_load_kg"), "fuel_load_kg", paths);
+  b.battery_init_mj = top.optional_engine_number(
+      "battery_init_mj", setup_limit("initial_battery_j"), "initial_battery_j", paths, kMjPerJ);
+  if (auto v =
+          top.optional_engine_number("final_battery_min_mj", setup_limit("final_battery_min_j"),
+                                     "final_battery_min_j", paths, kMjPerJ))
     b.final_battery_min_mj = *v;
-  if (auto v = top.optional_number("final_fuel_min_kg", Range::non_negative(1000.0)))
+  if (auto v = top.optional_engine_number("final_fuel_min_kg", setup_limit("final_fuel_min_kg"),
+                                          "final_fuel_min_kg", paths))
     b.final_fuel_min_kg = *v;
   if (top.member("maps") != nullptr) {
     JsonFields maps = top.object("maps");
@@ -132,9 +152,20 @@ RaceBase read_base(JsonFields& top) {
     if (auto v = maps.optional_text("safety_car")) b.maps.safety_car.file_or_id = *v;
     maps.finish();
   }
+  // Only the members given are checked (the rest take their defaults later).
+  const engine::FieldNamer namer = paths.bound_namer();
+  for (auto& p : engine::TrackSampling{b.step_m}.problems(namer)) top.problems().push_back(p);
+  engine::RaceSetup setup;
+  setup.laps = b.laps.value_or(0);
+  setup.fuel_load_kg = b.fuel_kg.value_or(0.0);
+  if (b.battery_init_mj) setup.initial_battery_j = *b.battery_init_mj * 1e6;
+  setup.final_battery_min_j = b.final_battery_min_mj * 1e6;
+  setup.final_fuel_min_kg = b.final_fuel_min_kg;
+  for (auto& p : setup.problems(namer)) top.problems().push_back(p);
   return b;
 }
 
+// In-laps of pit stops, each within the pit stop's limit.
 std::vector<int> read_pit_laps(JsonFields& top) {
   std::vector<int> laps;
   const json* a = top.member("pit_laps");
@@ -143,15 +174,30 @@ std::vector<int> read_pit_laps(JsonFields& top) {
     top.problem("pit_laps", "must be an array of in-lap numbers", "e.g. [10, 35]");
     return laps;
   }
+  const engine::FieldLimit& limit = engine::limit_named(engine::pit_stop_limit_table(), "in_lap");
+  engine::RaceEvents stops;
+  FieldPaths paths;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const json& v = (*a)[i];
-    if (!v.is_number_integer() || v.get<long>() < 1 || v.get<long>() > kRaceLapsMax) {
-      top.problem("pit_laps/" + std::to_string(i), "must be a lap number",
-                  "1.." + std::to_string(kRaceLapsMax));
+    const std::string at = "pit_laps/" + std::to_string(i);
+    if (!v.is_number_integer()) {
+      top.problem(at, "must be a lap number", engine::limit_text(limit, "in_lap"));
       continue;
     }
-    laps.push_back(v.get<int>());
+    const auto lap = v.get<long long>();
+    const std::string name = engine::event_field("pit_stops", stops.pit_stops.size(), "in_lap");
+    paths.bind(name, {top.field(at), "in_lap", 1.0}, true);
+    if (lap < std::numeric_limits<int>::min() || lap > std::numeric_limits<int>::max()) {
+      // No int holds it, so no pit stop: the limit says so here.
+      if (auto p =
+              engine::limit_problem(limit, static_cast<double>(lap), paths.bound_namer(), name))
+        top.problems().push_back(*p);
+      continue;
+    }
+    stops.pit_stops.push_back({static_cast<int>(lap)});
   }
+  for (auto& p : stops.problems(paths.bound_namer())) top.problems().push_back(p);
+  for (const auto& stop : stops.pit_stops) laps.push_back(stop.in_lap);
   return laps;
 }
 
@@ -170,20 +216,24 @@ void finish(JsonFields& top, std::vector<FieldProblem>& problems) {
 
 }  // namespace
 
-engine::RaceEvents race_events_from_json(const json& doc, const std::string& source) {
+engine::RaceEvents race_events_from_json(const json& doc, const std::string& source,
+                                         FieldPaths* paths) {
   if (!doc.is_object()) throw InputError(source, "must be a JSON object (race events)");
   std::vector<FieldProblem> problems;
   engine::RaceEvents e;
-  read_events(doc, source, "", problems, e, "forced");
+  FieldPaths local;
+  read_events(doc, source, "", problems, e, "forced", paths != nullptr ? *paths : local);
   if (!problems.empty()) throw InputError(problems);
   return e;
 }
 
-engine::SimulationScenario scenario_from_json(const json& doc, const std::string& source) {
+engine::SimulationScenario scenario_from_json(const json& doc, const std::string& source,
+                                              FieldPaths* paths) {
   if (!doc.is_object()) throw InputError(source, "must be a JSON object (a race scenario)");
   std::vector<FieldProblem> problems;
   engine::RaceEvents e;
-  read_events(doc, source, "", problems, e, "overrides");
+  FieldPaths local;
+  read_events(doc, source, "", problems, e, "overrides", paths != nullptr ? *paths : local);
   if (!problems.empty()) throw InputError(problems);
   return {e.pit_stops, e.safety_cars, e.forced};
 }
@@ -205,12 +255,27 @@ SweepRequest sweep_request_from_json(const json& body, const std::string& source
   SweepRequest req;
   req.race = read_base(top);
   req.pit_laps = read_pit_laps(top);
-  req.from_kg = top.optional_number("from_kg", Range::non_negative(1000.0));
-  req.to_kg = top.optional_number("to_kg", Range::non_negative(1000.0));
-  if (top.member("points") != nullptr) req.points = whole(top, "points", 2, kSweepPointsMax);
+  const auto& table = engine::fuel_sweep_limit_table();
+  FieldPaths paths;
+  req.from_kg = top.optional_engine_number("from_kg", engine::limit_named(table, "fuel_min_kg"),
+                                           "fuel_min_kg", paths);
+  req.to_kg = top.optional_engine_number("to_kg", engine::limit_named(table, "fuel_max_kg"),
+                                         "fuel_max_kg", paths);
+  if (auto v = top.optional_engine_whole("points", engine::limit_named(table, "points"), "points",
+                                         paths))
+    req.points = *v;
   if (auto v = top.optional_boolean("refine")) req.refine = *v;
-  if (auto v = top.optional_number("refine_tolerance_kg", Range::closed(0.001, 10.0)))
+  if (auto v = top.optional_engine_number("refine_tolerance_kg",
+                                          engine::limit_named(table, "refine_tolerance_kg"),
+                                          "refine_tolerance_kg", paths))
     req.refine_tolerance_kg = *v;
+  // The sweep's own limits, for the members given (the range's defaults follow from the race).
+  engine::FuelSweepOptions sweep;
+  sweep.fuel_min_kg = req.from_kg.value_or(0.0);
+  sweep.fuel_max_kg = req.to_kg.value_or(0.0);
+  sweep.points = req.points;
+  sweep.refine_tolerance_kg = req.refine_tolerance_kg;
+  for (auto& p : sweep.problems(paths.bound_namer())) problems.push_back(std::move(p));
   finish(top, problems);
   return req;
 }
@@ -220,14 +285,20 @@ MpcStepRequest mpc_step_request_from_json(const json& body, const std::string& s
   JsonFields top = top_of(body, source, problems, "an MPC step request");
   MpcStepRequest req;
   req.race = read_base(top);
-  req.lap = whole(top, "lap", 1, kRaceLapsMax);
-  req.fuel_used_mj = top.number("fuel_used_mj", Range::non_negative(1e5));
-  req.battery_mj = top.number("battery_mj", Range::closed(-kEnergyMaxMj, kEnergyMaxMj));
+  const auto& table = engine::mpc_measurement_limit_table();
+  FieldPaths paths;
+  req.lap = top.engine_whole("lap", engine::limit_named(table, "lap"), "lap", paths);
+  req.fuel_used_mj = top.engine_number("fuel_used_mj", engine::limit_named(table, "fuel_used_j"),
+                                       "fuel_used_j", paths, kMjPerJ);
+  req.battery_mj = top.engine_number("battery_mj", engine::limit_named(table, "battery_j"),
+                                     "battery_j", paths, kMjPerJ);
+  engine::MpcMeasurement measured{req.lap, req.fuel_used_mj * 1e6, req.battery_mj * 1e6};
+  for (auto& p : measured.problems(paths.bound_namer())) problems.push_back(std::move(p));
   if (const json* e = top.member("events")) {
     if (!e->is_object()) {
       top.problem("events", "must be a JSON object", "{pit_stops, safety_cars, forced}");
     } else {
-      read_events(*e, source, "events", problems, req.events, "forced");
+      read_events(*e, source, "events", problems, req.events, "forced", req.race.fields.events);
     }
   }
   finish(top, problems);
@@ -244,7 +315,7 @@ SimulateRequest simulate_request_from_json(const json& body, const std::string& 
       top.problem("scenario", "must be a JSON object", "{pit_stops, safety_cars, overrides}");
     } else {
       engine::RaceEvents e;
-      read_events(*s, source, "scenario", problems, e, "overrides");
+      read_events(*s, source, "scenario", problems, e, "overrides", req.race.fields.scenario);
       req.scenario = engine::SimulationScenario{e.pit_stops, e.safety_cars, e.forced};
     }
   }

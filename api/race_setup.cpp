@@ -197,26 +197,6 @@ bool starts_with(const std::string& s, const std::string& p) {
   return s.rfind(p, 0) == 0;
 }
 
-// "pit_stops[0].in_lap" -> "pit_stops/0/in_lap"; energies in J -> the request's MJ keys.
-std::string json_path(std::string s, bool scenario) {
-  std::string out;
-  for (char c : s) {
-    if (c == '[' || c == '.') {
-      out += '/';
-    } else if (c != ']') {
-      out += c;
-    }
-  }
-  auto replace_tail = [&](const std::string& from, const std::string& to) {
-    if (out.size() >= from.size() && out.compare(out.size() - from.size(), from.size(), from) == 0)
-      out = out.substr(0, out.size() - from.size()) + to;
-  };
-  replace_tail("battery_delta_j", "battery_mj");
-  replace_tail("fuel_j", "fuel_mj");
-  if (scenario && starts_with(out, "forced")) out = "overrides" + out.substr(6);
-  return out;
-}
-
 }  // namespace
 
 const char* map_variant_of(LapKind kind) {
@@ -253,10 +233,15 @@ int race_laps(const RaceBase& base, std::vector<std::string>* notes) {
     throw InputError(f.laps, "track '" + base.track + "' has no known race distance: give the laps",
                      "1 <= laps <= " + std::to_string(kRaceLapsMax));
   }
-  if (laps < 1 || laps > kRaceLapsMax) {
-    throw InputError(f.laps, "a race of " + std::to_string(laps) + " laps is not possible",
-                     "1 <= laps <= " + std::to_string(kRaceLapsMax));
-  }
+  // The range is the race setup's (engine/race/race_limits.hpp), for flags and bodies alike.
+  engine::RaceSetup setup;
+  setup.laps = laps;
+  const engine::FieldNamer namer =
+      [&](const std::string& field) -> std::optional<engine::FieldName> {
+    if (field != "laps") return std::nullopt;
+    return engine::FieldName{f.laps, "laps", 1.0};
+  };
+  if (auto problems = setup.problems(namer); !problems.empty()) throw InputError(problems);
   return laps;
 }
 
@@ -468,9 +453,9 @@ InputError translate_race_error(const InputError& e, const RaceFields& f) {
     if (const auto it = exact.find(p.field); it != exact.end()) {
       p.field = f.*(it->second);
     } else if (starts_with(p.field, "events.")) {
-      p.field = f.events + json_path(p.field.substr(7), false);
+      if (auto m = f.events.member_of(p.field.substr(7))) p.field = *m;
     } else if (starts_with(p.field, "scenario.")) {
-      p.field = f.scenario + json_path(p.field.substr(9), true);
+      if (auto m = f.scenario.member_of(p.field.substr(9))) p.field = *m;
     } else if (starts_with(p.field, "mpc.")) {
       p.field = p.field.substr(4);
       if (const auto it2 = exact.find(p.field); it2 != exact.end()) p.field = f.*(it2->second);

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/json_fields.hpp"
 #include "api/map_build.hpp"
 #include "api/map_use_cases.hpp"
 #include "engine/lap/lap_problem.hpp"
@@ -23,12 +24,14 @@
 #include "engine/model/error.hpp"
 #include "engine/model/regulations.hpp"
 #include "engine/race/race_events.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
 
-// How each input is named in errors: flags for the CLI, "<source>: <json path>" for a request
+// How each input is named in errors: flags for the CLI, "<source>: <json pointer>" for a request
 // body. Engine fields ("fuel_load_kg", "measured.battery_j", "events.pit_stops[0].in_lap", ...)
-// are translated to these (translate_race_error).
+// are translated to these (translate_race_error); the events' are looked up where the reader
+// read them.
 struct RaceFields {
   std::string track = "track";
   std::string car = "car";
@@ -45,9 +48,10 @@ struct RaceFields {
   std::string out_lap_map = "maps/out_lap";
   std::string safety_car_map = "maps/safety_car";
   std::string pit_laps = "pit_laps";
-  // Prefix of event fields: prefix + "pit_stops[0].in_lap", "forced[1].fuel_mj", ...
-  std::string events = "events: ";
-  std::string scenario = "scenario: ";
+  // The members the events and the scenario were read from, by engine field
+  // ("pit_stops[0].in_lap" -> "<source>: events/pit_stops/0/in_lap").
+  FieldPaths events;
+  FieldPaths scenario;
   std::string from_kg = "from_kg";
   std::string to_kg = "to_kg";
   std::string points = "points";
@@ -85,7 +89,7 @@ struct RaceBase {
   RaceFields fields;
 };
 
-inline constexpr int kRaceLapsMax = 200;
+inline constexpr int kRaceLapsMax = engine::kRaceLapsMax;
 
 // A resolved map of one lap kind.
 struct RaceMap {

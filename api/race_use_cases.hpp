@@ -66,7 +66,7 @@ struct SweepRequest {
   double refine_tolerance_kg = 0.1;
   std::string plot_file;  // Fig. 13
 };
-inline constexpr int kSweepPointsMax = 201;
+inline constexpr int kSweepPointsMax = engine::kSweepPointsMax;
 Report sweep_fuel(const SweepRequest& request);
 
 struct MpcStepRequest {
@@ -97,10 +97,13 @@ std::string race_failure(const Report& report);
 // ---- JSON (request bodies and the CLI's --events / --scenario files). Energies in MJ.
 
 // {"pit_stops": [{"in_lap": 10}], "safety_cars": [{"first_lap": 20, "last_lap": 22}],
-//  "forced": [{"lap": 45, "fuel_mj": 88, "battery_mj": -1}]}; every member optional.
-engine::RaceEvents race_events_from_json(const nlohmann::json& doc, const std::string& source);
+//  "forced": [{"lap": 45, "fuel_mj": 88, "battery_mj": -1}]}; every member optional. `paths`
+// (optional) receives the member each engine field was read from (RaceFields::events).
+engine::RaceEvents race_events_from_json(const nlohmann::json& doc, const std::string& source,
+                                         FieldPaths* paths = nullptr);
 // The same with "overrides" instead of "forced" (the driver's, unknown to the controller).
-engine::SimulationScenario scenario_from_json(const nlohmann::json& doc, const std::string& source);
+engine::SimulationScenario scenario_from_json(const nlohmann::json& doc, const std::string& source,
+                                              FieldPaths* paths = nullptr);
 
 // Request bodies: {"track", "car", "regulations", "grid", "step_m", "laps", "fuel_kg",
 // "battery_init_mj", "final_battery_min_mj", "final_fuel_min_kg", "maps": {"normal",

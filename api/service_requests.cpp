@@ -5,6 +5,8 @@
 
 #include "api/json_fields.hpp"
 #include "api/race_use_cases.hpp"
+#include "engine/lap/lap_limits.hpp"
+#include "engine/model/track_sampling.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -72,8 +74,14 @@ MapInputs map_inputs_from_json(const json& body, const std::string& source) {
   if (auto v = top.optional_text("regulations")) in.regulations = *v;
   if (auto v = top.optional_text("grid")) in.grid = *v;
   if (auto v = top.optional_text("variant")) in.variant = *v;
-  if (auto v = top.optional_number("step_m", Range::closed(0.5, 50.0))) in.step_m = *v;
+  FieldPaths paths;
+  if (auto v = top.optional_engine_number(
+          "step_m", engine::limit_named(engine::track_sampling_limit_table(), "step_m"), "step_m",
+          paths))
+    in.step_m = *v;
   top.finish();
+  for (auto& p : engine::TrackSampling{in.step_m}.problems(paths.bound_namer()))
+    problems.push_back(std::move(p));
   if (!problems.empty()) throw InputError(std::move(problems));
   return in;
 }
@@ -89,6 +97,7 @@ MapEvalRequest map_eval_request_from_json(const json& body, const std::string& s
     top.problem("points", "must be a non-empty array of points",
                 "1.." + std::to_string(kMapEvalPointsMax) + " points");
   } else {
+    const auto& inputs = engine::lap_inputs_limit_table();
     for (std::size_t i = 0; i < points->size(); ++i) {
       JsonFields p(&(*points)[i], source, "points/" + std::to_string(i), problems);
       if (!p.valid()) {
@@ -96,12 +105,21 @@ MapEvalRequest map_eval_request_from_json(const json& body, const std::string& s
                             "{fuel_mj, battery_mj, mass_kg, battery_init_mj}"});
         continue;
       }
+      // A map's inputs are a lap's (engine/lap/lap_limits.hpp).
+      FieldPaths paths;
+      const auto read = [&](const char* key, const char* field, double scale) {
+        return p.engine_number(key, engine::limit_named(inputs, field), field, paths, scale);
+      };
       engine::MapInput in;
-      in.fuel_j = p.number("fuel_mj", Range::positive(500.0)) * 1e6;
-      in.battery_delta_j = p.number("battery_mj", Range::closed(-100.0, 100.0)) * 1e6;
-      in.mass_kg = p.number("mass_kg", Range::positive(5000.0));
-      in.battery_init_j = p.number("battery_init_mj", Range::closed(0.0, 100.0)) * 1e6;
+      in.fuel_j = read("fuel_mj", "fuel_j", 1e-6) * 1e6;
+      in.battery_delta_j = read("battery_mj", "battery_delta_j", 1e-6) * 1e6;
+      in.mass_kg = read("mass_kg", "mass_kg", 1.0);
+      in.battery_init_j = read("battery_init_mj", "battery_init_j", 1e-6) * 1e6;
       p.finish();
+      for (auto& q :
+           engine::LapInputs{in.fuel_j, in.battery_delta_j, in.mass_kg, in.battery_init_j}.problems(
+               paths.bound_namer()))
+        problems.push_back(std::move(q));
       req.points.push_back(in);
     }
   }

@@ -54,7 +54,7 @@ class ObjectReader {
     return v.get<std::string>();
   }
   std::string path(const std::string& key) const {
-    return where_.empty() ? key : where_ + "." + key;
+    return where_.empty() ? key : where_ + "/" + key;  // a JSON pointer (RFC 6901)
   }
   [[noreturn]] void fail(const std::string& at, const std::string& message,
                          const std::string& limit) const {
@@ -167,8 +167,7 @@ SegmentDescription segments_from_json(const json& doc, const std::string& source
   const json& segments = r.get("segments");
   if (!segments.is_array()) r.fail("segments", "must be an array", "[...]");
   for (std::size_t i = 0; i < segments.size(); ++i) {
-    d.segments.push_back(
-        segment_from_json(segments[i], "segments[" + std::to_string(i) + "]", source));
+    d.segments.push_back(segment_from_json(segments[i], "segments/" + std::to_string(i), source));
   }
   if (r.has("pit_entry_m") != r.has("pit_exit_m")) {
     r.fail(r.has("pit_entry_m") ? "pit_exit_m" : "pit_entry_m", "is missing",

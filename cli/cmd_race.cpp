@@ -49,8 +49,8 @@ api::RaceBase race_base(const Args& args) {
        "--out-lap-map",
        "--safety-car-map",
        "--pit-laps",
-       "--events ",
-       "--scenario ",
+       {},  // events: bound when the --events file is read
+       {},  // scenario: likewise, --scenario
        "--from-kg",
        "--to-kg",
        "--points",
@@ -135,8 +135,8 @@ int run_mpc_step(const Args& args, std::ostream& out) {
   req.fuel_used_mj = *fuel;
   req.battery_mj = *battery;
   if (const auto file = args.get("events")) {
-    req.events = api::race_events_from_json(api::read_json_file(*file, "--events"), *file);
-    req.race.fields.events = *file + ": ";
+    req.events = api::race_events_from_json(api::read_json_file(*file, "--events"), *file,
+                                            &req.race.fields.events);
   }
   return finish("mpc step", api::mpc_step(req), args, out);
 }
@@ -145,8 +145,8 @@ int run_mpc_simulate(const Args& args, std::ostream& out) {
   api::SimulateRequest req;
   req.race = race_base(args);
   if (const auto file = args.get("scenario")) {
-    req.scenario = api::scenario_from_json(api::read_json_file(*file, "--scenario"), *file);
-    req.race.fields.scenario = *file + ": ";
+    req.scenario = api::scenario_from_json(api::read_json_file(*file, "--scenario"), *file,
+                                           &req.race.fields.scenario);
   }
   req.post_evaluation = post_evaluation(args);
   req.plot_file = args.get_or("plot", "");

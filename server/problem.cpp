@@ -7,12 +7,12 @@ namespace {
 
 using nlohmann::json;
 
-bool is_plain_path(const std::string& f) {
+// A field named by itself, e.g. a query parameter ("samples"): its own pointer.
+bool is_plain_name(const std::string& f) {
   if (f.empty() || !(std::islower(static_cast<unsigned char>(f[0])) || f[0] == '_')) return false;
   for (const char c : f) {
     if (!(std::islower(static_cast<unsigned char>(c)) ||
-          std::isdigit(static_cast<unsigned char>(c)) || c == '_' || c == '/' || c == '.' ||
-          c == '[' || c == ']')) {
+          std::isdigit(static_cast<unsigned char>(c)) || c == '_' || c == '/')) {
       return false;
     }
   }
@@ -54,32 +54,14 @@ void fail(int status, const std::string& slug, const std::string& title,
 }
 
 std::string json_pointer_of(const std::string& field) {
-  std::string f = field;
+  // The readers name a body's members "request body: <json pointer>" (api/json_fields.hpp).
   const std::string body = "request body";
-  if (f.rfind(body, 0) == 0) {
-    f = f.substr(body.size());
+  if (field.rfind(body, 0) == 0) {
+    std::string f = field.substr(body.size());
     if (f.rfind(": ", 0) == 0) f = f.substr(2);
-  } else if (!is_plain_path(f)) {
-    return "";
+    return "/" + f;
   }
-  std::string out = "/";
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const char c = f[i];
-    if (c == ':' && i + 1 < f.size() && f[i + 1] == ' ') {
-      ++i;
-      if (out.back() != '/') out += '/';
-    } else if (c == '.' || c == '/' || c == '[') {
-      if (out.back() != '/') out += '/';
-    } else if (c == ']') {
-      // the index was written already
-    } else if (c == '~') {
-      out += "~0";
-    } else {
-      out += c;
-    }
-  }
-  if (out.size() > 1 && out.back() == '/') out.pop_back();
-  return out;
+  return is_plain_name(field) ? "/" + field : "";
 }
 
 Problem problem_from_input_error(const engine::InputError& e, int status, const std::string& slug) {

@@ -45,9 +45,9 @@ Problem make_problem(int status, const std::string& slug, const std::string& tit
 [[noreturn]] void fail(int status, const std::string& slug, const std::string& title,
                        const std::string& detail);
 
-// "request body: compare/fuel_mj" -> "/compare/fuel_mj"; "request body: items/2/request:
-// events: pit_stops[0].in_lap" -> "/items/2/request/events/pit_stops/0/in_lap"; a bare field
-// name ("step_m") -> "/step_m". Empty for fields that are not in the body (a car file's line).
+// "request body: compare/fuel_mj" -> "/compare/fuel_mj" (the readers write the pointer); a bare
+// field name ("step_m") -> "/step_m". Empty for fields that are not in the body (a car file's
+// line).
 std::string json_pointer_of(const std::string& field);
 
 // 400 invalid-field (or 422 infeasible) with one errors[] entry per problem.

@@ -202,7 +202,8 @@ void register_track_routes(httplib::Server& http, Context& ctx) {
                     if (rest.size() > 1 && rest[0] == ':')
                       p.message = "line " + rest.substr(1) + ": " + p.message;
                   } else {
-                    p.field = "request body: segments" + (rest.rfind(": ", 0) == 0 ? rest : "");
+                    p.field = "request body: segments" +
+                              (rest.rfind(": ", 0) == 0 ? "/" + rest.substr(2) : std::string());
                   }
                   named.push_back(p);
                 }

@@ -35,9 +35,10 @@ void validate(const SegmentDescription& d, const std::string& source) {
   }
   for (std::size_t i = 0; i < d.segments.size(); ++i) {
     const Segment& s = d.segments[i];
-    const std::string at = source + ": segments[" + std::to_string(i) + "]";
+    // The member of the segment file: "<source>: segments/<i>/<key>" (a JSON pointer).
+    const std::string at = source + ": segments/" + std::to_string(i);
     if (!(s.length_m >= kMinSegmentLengthM && s.length_m <= kMaxLoopLengthM)) {
-      problems.push_back({at + ".length_m",
+      problems.push_back({at + "/length_m",
                           "length " + fmt::format("{:.6g}", s.length_m) + " m is not allowed",
                           fmt::format("{:.6g}", kMinSegmentLengthM) +
                               " m <= length <= " + fmt::format("{:.6g}", kMaxLoopLengthM) + " m"});
@@ -46,7 +47,7 @@ void validate(const SegmentDescription& d, const std::string& source) {
                                   std::pair{s.curvature_end_per_m, "curvature_end_per_m"}}) {
       if (!(std::isfinite(k) && std::abs(k) <= kMaxSegmentCurvaturePerM)) {
         problems.push_back(
-            {at + "." + name, "curvature " + fmt::format("{:.6g}", k) + " 1/m is out of range",
+            {at + "/" + name, "curvature " + fmt::format("{:.6g}", k) + " 1/m is out of range",
              "|curvature| <= " + fmt::format("{:.6g}", kMaxSegmentCurvaturePerM) +
                  " 1/m (radius >= " + fmt::format("{:.6g}", 1.0 / kMaxSegmentCurvaturePerM) +
                  " m)"});
@@ -61,7 +62,7 @@ void validate(const SegmentDescription& d, const std::string& source) {
       problems.push_back({at, "an arc needs one non-zero curvature", "radius > 0"});
     }
     if (!(std::isfinite(s.slope_rad) && std::abs(s.slope_rad) <= kMaxSegmentSlopeRad)) {
-      problems.push_back({at + ".slope_rad",
+      problems.push_back({at + "/slope_rad",
                           "slope " + fmt::format("{:.6g}", s.slope_rad) + " rad is out of range",
                           "|slope| <= " + fmt::format("{:.6g}", kMaxSegmentSlopeRad) + " rad"});
     }

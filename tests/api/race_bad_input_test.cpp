@@ -116,7 +116,8 @@ TEST(RaceBadInput, NoLapsAndEventsOnLapsThatDoNotExist) {
   // Forced allocations on laps 0 and 58 of a 57-lap race.
   step = api::MpcStepRequest{};
   step.race = bahrain();
-  step.race.fields.events = "events.json: ";
+  // The member the events' reader bound the lap to (api::race_events_from_json).
+  step.race.fields.events.bind("forced[0].lap", {"events.json: forced/0/lap", "lap", 1.0}, true);
   step.lap = 20;
   step.fuel_used_mj = 1600.0;
   step.battery_mj = 3.0;

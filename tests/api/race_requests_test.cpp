@@ -41,7 +41,6 @@ TEST(RaceRequests, APlanBodyIsReadWithItsDefaults) {
   // Errors later on name the body's paths.
   EXPECT_EQ(req.race.fields.fuel_kg, "body: fuel_kg");
   EXPECT_EQ(req.race.fields.map, "body: maps/normal");
-  EXPECT_EQ(req.race.fields.events, "body: events/");
 }
 
 TEST(RaceRequests, EveryProblemOfABodyIsReportedTogether) {
@@ -75,6 +74,10 @@ TEST(RaceRequests, MpcStepNeedsItsMeasurements) {
   ASSERT_EQ(req.events.forced.size(), 1u);
   EXPECT_DOUBLE_EQ(*req.events.forced[0].fuel_j, 90e6);
   EXPECT_FALSE(req.events.forced[0].battery_delta_j);
+  // The engine's later errors on events are named by the members they were read from.
+  EXPECT_EQ(req.race.fields.events.member_of("pit_stops[0].in_lap"),
+            "body: events/pit_stops/0/in_lap");
+  EXPECT_EQ(req.race.fields.events.member_of("forced[0].fuel_j"), "body: events/forced/0/fuel_mj");
 }
 
 TEST(RaceRequests, EventFilesAreStrict) {

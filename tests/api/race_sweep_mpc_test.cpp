@@ -110,7 +110,14 @@ TEST(MpcStepUseCase, BadMeasurementsAndEventsAreNamed) {
   auto step = [](auto edit) {
     api::MpcStepRequest req;
     req.race = bahrain_with_pit_maps();
-    req.race.fields.events = "events.json: ";
+    // What the events' reader binds (api::race_events_from_json of events.json).
+    auto& events = req.race.fields.events;
+    for (const auto& [field, member] :
+         {std::pair<const char*, const char*>{"pit_stops[0].in_lap", "pit_stops/0/in_lap"},
+          {"pit_stops[1].in_lap", "pit_stops/1/in_lap"},
+          {"forced[0].fuel_j", "forced/0/fuel_mj"}}) {
+      events.bind(field, {std::string("events.json: ") + member, field, 1.0}, true);
+    }
     req.lap = 20;
     req.fuel_used_mj = 1600.0;
     req.battery_mj = 3.0;
@@ -185,10 +192,9 @@ TEST(SimulateUseCase, WithoutEventsTheMpcReproducesTheOpenLoopPlan) {
 TEST(SimulateUseCase, AScenarioOnLapsThatDoNotExistIsNamed) {
   api::SimulateRequest req;
   req.race = bahrain_with_pit_maps();
-  req.race.fields.scenario = "scenario.json: ";
   req.scenario = api::scenario_from_json(
       json::parse(R"({"overrides": [{"lap": 45, "battery_mj": -1}, {"lap": 58, "fuel_mj": 80}]})"),
-      "scenario.json");
+      "scenario.json", &req.race.fields.scenario);
   const Problem p = input_error([&] { api::simulate_mpc(req); });
   EXPECT_EQ(p.field, "scenario.json: overrides/1/lap");
   EXPECT_EQ(p.limit, "1..57");

@@ -310,7 +310,7 @@ TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
 TEST(HostileInput, AnAnswerListsABoundedNumberOfProblems) {
   std::vector<engine::FieldProblem> many;
   for (int i = 0; i < 1000; ++i) {
-    many.push_back({"request body: events: pit_stops[" + std::to_string(i) + "].in_lap",
+    many.push_back({"request body: events/pit_stops/" + std::to_string(i) + "/in_lap",
                     "must be >= 1", ">= 1"});
   }
   const auto doc = server::problem_from_input_error(engine::InputError(many)).to_json();

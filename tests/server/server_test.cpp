@@ -442,8 +442,10 @@ TEST_F(ServiceTest, PostEvaluationRunsAsAJobAndCompletesThePlan) {
 
 TEST(ServiceUnits, FieldNamesBecomeJsonPointers) {
   EXPECT_EQ(server::json_pointer_of("request body: compare/fuel_mj"), "/compare/fuel_mj");
-  EXPECT_EQ(server::json_pointer_of("request body: items/2/request: events: pit_stops[0].in_lap"),
+  // The readers write the pointer; nothing is rewritten afterwards.
+  EXPECT_EQ(server::json_pointer_of("request body: items/2/request/events/pit_stops/0/in_lap"),
             "/items/2/request/events/pit_stops/0/in_lap");
+  EXPECT_EQ(server::json_pointer_of("options.max_cpu_time_s"), "");
   EXPECT_EQ(server::json_pointer_of("step_m"), "/step_m");
   EXPECT_EQ(server::json_pointer_of("cars/f1-2021.json: cd0"), "");
 }

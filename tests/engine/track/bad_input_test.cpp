@@ -209,16 +209,16 @@ TEST(BadSegmentJson, EachProblemNamesItsPath) {
                        "x.json: colour: is not a known field");
   expect_json_rejected(R"({"segments": [] })", "x.json: name: is missing");
   expect_json_rejected(doc("", R"([{"kind": "arc", "length_m": 10, "radius_m": 50}])"),
-                       "x.json: segments[0].turn: is missing");
+                       "x.json: segments/0/turn: is missing");
   expect_json_rejected(
       doc("", R"([{"kind": "arc", "length_m": 10, "radius_m": 2, "turn": "left"}])"),
-      "x.json: segments[0].radius_m: radius 2");
+      "x.json: segments/0/radius_m: radius 2");
   expect_json_rejected(doc("", R"([{"kind": "straight", "length_m": "long"}])"),
-                       "x.json: segments[0].length_m: must be a number");
+                       "x.json: segments/0/length_m: must be a number");
   expect_json_rejected(doc("", R"([{"kind": "hairpin", "length_m": 10}])"),
-                       "x.json: segments[0].kind: unknown segment kind");
+                       "x.json: segments/0/kind: unknown segment kind");
   expect_json_rejected(doc("", R"([{"kind": "straight", "length_m": 10, "radius_m": 3}])"),
-                       "x.json: segments[0].radius_m: is not a known field");
+                       "x.json: segments/0/radius_m: is not a known field");
   expect_json_rejected(doc(R"("length_m": 900, )", ok_segments), "x.json: length_m: is 900");
   expect_json_rejected(doc(R"("pit_entry_m": 800, )", ok_segments),
                        "x.json: pit_exit_m: is missing");
@@ -227,7 +227,7 @@ TEST(BadSegmentJson, EachProblemNamesItsPath) {
   expect_json_rejected(doc("", "{}"), "x.json: segments: must be an array");
   // A loop of 1e308 m would overflow every sample count taken of it.
   expect_json_rejected(doc("", R"([{"kind": "straight", "length_m": 1e308}])"),
-                       "x.json: segments[0].length_m: length");
+                       "x.json: segments/0/length_m: length");
   expect_json_rejected(doc("", R"([{"kind": "straight", "length_m": 1e308}])"),
                        "length <= 100000 m");
   expect_json_rejected(

@@ -128,13 +128,13 @@ TEST(Segments, InvalidDescriptionsAreRejectedWithTheirField) {
   };
   auto d = example_description();
   d.segments[2].length_m = -1.0;
-  expect_error(d, "x.json: segments[2].length_m");
+  expect_error(d, "x.json: segments/2/length_m");
   d = example_description();
   d.segments[1].curvature_end_per_m = 0.5;
-  expect_error(d, "x.json: segments[1].curvature_end_per_m");
+  expect_error(d, "x.json: segments/1/curvature_end_per_m");
   d = example_description();
   d.segments[0].curvature_start_per_m = 0.01;
-  expect_error(d, "x.json: segments[0]");
+  expect_error(d, "x.json: segments/0");
   d = example_description();
   d.pit_entry_m = 100.0;
   expect_error(d, "x.json: pit_exit_m");
