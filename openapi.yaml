@@ -2846,9 +2846,9 @@ components:
                 type: string
                 maxLength: 4194304
                 description: A FastF1 get_telemetry() CSV (Time, Distance, Speed columns).
-              mass_kg: {type: number, description: Car, driver and fuel during the lap.}
-              battery_mj: {type: number, description: Delta E_b of the lap (< 0 discharges).}
-              battery_init_mj: {type: number, description: E_b at the lap's start.}
+              mass_kg: {type: number, exclusiveMinimum: 0, maximum: 5000, description: Car, driver and fuel during the lap; also within the car's mass and tank.}
+              battery_mj: {type: number, minimum: -100, maximum: 100, description: Delta E_b of the lap (< 0 discharges); also within ± the rules' battery window.}
+              battery_init_mj: {type: number, minimum: 0, maximum: 100, description: E_b at the lap's start; also within the rules' battery window.}
         fit:
           type: array
           maxItems: 10000

@@ -14,11 +14,15 @@
 #include "api/car_io.hpp"
 #include "engine/lap/lap_problem.hpp"
 #include "loader_test_util.hpp"
+#include "openapi_schema.hpp"
 
 namespace pitwall {
 namespace {
 
 using nlohmann::json;
+using test::expect_bound;
+using test::member_schema;
+using test::openapi;
 using test::problems_of;
 
 // The document pointer of a member ("*": the first element of an array).
@@ -88,74 +92,6 @@ TEST(InputLimits, TheLapSolverRefusesWhatTheLoaderRefuses) {
   ASSERT_EQ(loader.size(), 1u);
   EXPECT_EQ(loader[0].field, "doc.json: engine/eta_e_wg_open");
   EXPECT_EQ(loader[0].limit, "0.001 <= eta_e_wg_open < 1");
-}
-
-// openapi.yaml as JSON (Debian's python3-yaml, as tests/openapi uses).
-json openapi() {
-  const std::string command =
-      "/usr/bin/python3 -c 'import json, sys, yaml; "
-      "json.dump(yaml.safe_load(open(sys.argv[1])), sys.stdout)' " +
-      std::string(PITWALL_SOURCE_DIR) + "/openapi.yaml";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return nullptr;
-  std::string text;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe.get())) > 0;) text.append(buf, n);
-  return json::parse(text, nullptr, false);
-}
-
-// The schema of the member at `pointer` below `schema`, following $ref, the non-null branch of
-// oneOf and an array's items ("*").
-const json* member_schema(const json& spec, const json* schema, const std::string& pointer) {
-  const auto resolve = [&](const json* s) {
-    for (int depth = 0; s != nullptr && depth < 8; ++depth) {
-      if (s->contains("$ref")) {
-        s = &spec.at(json::json_pointer(s->at("$ref").get<std::string>().substr(1)));
-      } else if (s->contains("oneOf")) {
-        const json* pick = nullptr;
-        for (const auto& branch : s->at("oneOf")) {
-          if (branch.value("type", json()) != "null") pick = &branch;
-        }
-        s = pick;
-      } else {
-        break;
-      }
-    }
-    return s;
-  };
-  const json* s = resolve(schema);
-  std::vector<std::string> tokens;  // the members' pointers have no escaped characters
-  for (std::size_t at = 1; at <= pointer.size();) {
-    const std::size_t end = std::min(pointer.find('/', at), pointer.size());
-    tokens.push_back(pointer.substr(at, end - at));
-    at = end + 1;
-  }
-  for (const auto& token : tokens) {
-    if (s == nullptr) return nullptr;
-    if (token == "*") {
-      s = s->contains("items") ? resolve(&s->at("items")) : nullptr;
-    } else if (s->contains("properties") && s->at("properties").contains(token)) {
-      s = resolve(&s->at("properties").at(token));
-    } else {
-      return nullptr;
-    }
-  }
-  return s;
-}
-
-void expect_bound(const json& schema, const char* inclusive, const char* exclusive, double bound,
-                  bool is_inclusive, const std::string& where) {
-  if (!std::isfinite(bound)) {
-    EXPECT_FALSE(schema.contains(inclusive) || schema.contains(exclusive)) << where;
-    return;
-  }
-  const char* key = is_inclusive ? inclusive : exclusive;
-  const char* other = is_inclusive ? exclusive : inclusive;
-  ASSERT_TRUE(schema.contains(key))
-      << where << ": openapi.yaml has no " << key << ", the engine " << bound;
-  EXPECT_FALSE(schema.contains(other)) << where;
-  EXPECT_NEAR(schema.at(key).get<double>(), bound, 1e-9 * std::max(1.0, std::abs(bound)))
-      << where << " " << key;
 }
 
 TEST(InputLimits, OpenapiStatesTheEngineLimits) {

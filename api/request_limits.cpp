@@ -1,0 +1,75 @@
+#include "api/request_limits.hpp"
+
+#include "engine/lap/lap_limits.hpp"
+#include "engine/model/track_sampling.hpp"
+#include "engine/race/race_limits.hpp"
+
+namespace pitwall::api {
+namespace {
+
+constexpr double kMjPerJ = 1e-6;
+
+template <class T>
+LimitedMember member(const char* pointer, const std::vector<engine::LimitRow<T>>& table,
+                     const char* field, double scale = 1.0) {
+  return {pointer, engine::limit_named(table, field), scale};
+}
+
+}  // namespace
+
+std::map<std::string, std::vector<LimitedMember>> request_limited_members() {
+  const auto& step = engine::track_sampling_limit_table();
+  const auto& lap = engine::lap_inputs_limit_table();
+  const auto& budget = engine::solve_budget_limit_table();
+  const auto& setup = engine::race_setup_limit_table();
+  const auto& sweep = engine::fuel_sweep_limit_table();
+  const auto& measured = engine::mpc_measurement_limit_table();
+  const auto& pit = engine::pit_stop_limit_table();
+  const auto& sc = engine::safety_car_limit_table();
+  const auto& forced = engine::forced_allocation_limit_table();
+  return {
+      // time_limit_s of a lap is bounded in openapi.yaml by the server's configured maximum
+      // (--lap-time-limit-max-s), below the engine's.
+      {"LapRequest",
+       {member("/step_m", step, "step_m"), member("/fuel_mj", lap, "fuel_j", kMjPerJ),
+        member("/battery_mj", lap, "battery_delta_j", kMjPerJ), member("/mass_kg", lap, "mass_kg"),
+        member("/battery_init_mj", lap, "battery_init_j", kMjPerJ), member("/laps", setup, "laps"),
+        member("/compare/fuel_mj", lap, "fuel_j", kMjPerJ),
+        member("/compare/battery_mj", lap, "battery_delta_j", kMjPerJ),
+        member("/compare/mass_kg", lap, "mass_kg")}},
+      {"MapRequest", {member("/step_m", step, "step_m")}},
+      {"MapEvalRequest",
+       {member("/points/*/fuel_mj", lap, "fuel_j", kMjPerJ),
+        member("/points/*/battery_mj", lap, "battery_delta_j", kMjPerJ),
+        member("/points/*/mass_kg", lap, "mass_kg"),
+        member("/points/*/battery_init_mj", lap, "battery_init_j", kMjPerJ)}},
+      {"CarFitRequest",
+       {member("/step_m", step, "step_m"), member("/time_limit_s", budget, "time_limit_s"),
+        member("/laps/*/mass_kg", lap, "mass_kg"),
+        member("/laps/*/battery_mj", lap, "battery_delta_j", kMjPerJ),
+        member("/laps/*/battery_init_mj", lap, "battery_init_j", kMjPerJ)}},
+      // The race definition of plans, sweeps and MPC sessions (allOf RaceBase).
+      {"RaceBase",
+       {member("/step_m", step, "step_m"), member("/laps", setup, "laps"),
+        member("/fuel_kg", setup, "fuel_load_kg"),
+        member("/battery_init_mj", setup, "initial_battery_j", kMjPerJ),
+        member("/final_battery_min_mj", setup, "final_battery_min_j", kMjPerJ),
+        member("/final_fuel_min_kg", setup, "final_fuel_min_kg")}},
+      {"PitLaps", {member("/*", pit, "in_lap")}},
+      {"SweepRequest",
+       {member("/from_kg", sweep, "fuel_min_kg"), member("/to_kg", sweep, "fuel_max_kg"),
+        member("/points", sweep, "points"),
+        member("/refine_tolerance_kg", sweep, "refine_tolerance_kg")}},
+      {"MpcLapRequest",
+       {member("/lap", measured, "lap"), member("/fuel_mj", measured, "fuel_used_j", kMjPerJ),
+        member("/battery_mj", measured, "battery_j", kMjPerJ)}},
+      {"RaceEvents",
+       {member("/pit_stops/*/in_lap", pit, "in_lap"),
+        member("/safety_cars/*/first_lap", sc, "first_lap"),
+        member("/safety_cars/*/last_lap", sc, "last_lap"), member("/forced/*/lap", forced, "lap"),
+        member("/forced/*/fuel_mj", forced, "fuel_j", kMjPerJ),
+        member("/forced/*/battery_mj", forced, "battery_delta_j", kMjPerJ)}},
+  };
+}
+
+}  // namespace pitwall::api
