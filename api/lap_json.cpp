@@ -88,12 +88,6 @@ json to_json(const engine::LapOptions& o) {
          {"control_regularization_s", o.relaxation.control_regularization_s},
          {"ipopt_options", o.ipopt_options},
          {"mumps_pivot_order", o.mumps_pivot_order}};
-  // Written only when on, and absent means off: these options are part of a map's inputs, and
-  // maps built before the search existed (with it off) keep their ids.
-  if (o.relaxation.regime_search_weight_s > 0.0)
-    j["regime_search_weight_s"] = o.relaxation.regime_search_weight_s;
-  if (o.relaxation.regime_search_min_gap_s > 0.0)
-    j["regime_search_min_gap_s"] = o.relaxation.regime_search_min_gap_s;
   return j;
 }
 
@@ -106,10 +100,6 @@ engine::LapOptions lap_options_from_json(const json& doc, const std::string& sou
   const auto read = [&](const char* key, const char* field) {
     return f.engine_number(key, engine::limit_named(table, field), field, paths);
   };
-  const auto optional = [&](const char* key, const char* field, double fallback) {
-    return f.optional_engine_number(key, engine::limit_named(table, field), field, paths)
-        .value_or(fallback);
-  };
   engine::LapOptions o;
   o.tolerance = read("tolerance", "tolerance");
   o.max_iterations = f.engine_whole("max_iterations", engine::limit_named(table, "max_iterations"),
@@ -121,11 +111,10 @@ engine::LapOptions lap_options_from_json(const json& doc, const std::string& sou
       read("mgu_k_split_weight_s", "relaxation.mgu_k_split_weight_s");
   o.relaxation.control_regularization_s =
       read("control_regularization_s", "relaxation.control_regularization_s");
-  // Absent means off (maps built before these existed).
-  o.relaxation.regime_search_weight_s =
-      optional("regime_search_weight_s", "relaxation.regime_search_weight_s", 0.0);
-  o.relaxation.regime_search_min_gap_s =
-      optional("regime_search_min_gap_s", "relaxation.regime_search_min_gap_s", 0.0);
+  // Inputs of maps built while the solver had a far-rising regime search record its weight and
+  // gap; the solver no longer makes it, so they are read (and range-checked) and ignored.
+  (void)f.optional_number("regime_search_weight_s", Range::closed(0.0, 1.0));
+  (void)f.optional_number("regime_search_min_gap_s", Range::closed(0.0, 100.0));
   o.ipopt_options = f.optional_text("ipopt_options").value_or("");
   o.mumps_pivot_order =
       f.engine_whole("mumps_pivot_order", engine::limit_named(table, "mumps_pivot_order"),

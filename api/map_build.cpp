@@ -100,13 +100,10 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
                              "a track with pit_entry_m and pit_exit_m");
   }
   r.grid = resolve_grid(grid_of(in), "grid");
-  // A map point's budget: points converge in 20-60 iterations, those just past the kink of
-  // Fig. 8 in 80-120 (per phase); far up the rising branch a lap solve also makes the regime
-  // search (LapRelaxation::regime_search_weight_s, docs/lap-solver.md "Rising branch: the
-  // regimes decide"): a free run and a second phase 2, ~120-250 iterations each. At 250 per run
-  // 1 984 of the default grid's 2 002 nominal points converge (1 849 at 120 without the search).
-  // The iteration budget binds, not the clock, so that which points converge does not depend on
-  // how busy the machine is; the clock is a safety net.
+  // A map point's budget: points converge in 20-60 iterations, those past the kink of Fig. 8 in
+  // 80-250 (per run; a line stops once fuel costs more than full-power time,
+  // api/rising_branch_stop.hpp). The iteration budget binds, not the clock, so that which points
+  // converge does not depend on how busy the machine is; the clock is a safety net.
   r.options.max_iterations = 250;
   r.options.max_cpu_time_s = 60.0;
   r.inputs = {{"format", "pitwall-map-inputs/1"},
@@ -222,10 +219,6 @@ Report build_map_points(const MapBuildRequest& request,
   };
   report_progress();
 
-  // Points more than this above their line's kink are not fitted, so a line stops after its
-  // first such point (api/rising_branch_stop.hpp).
-  const double far_rising_cap_s = build_fit_options().nominal.branches.far_rising_cap_s;
-
   // Rounds: a chain whose worker died or failed is resumed after the point it was on, which is
   // stored as failed with the reason, so one point that crashes the solver cannot stall a build.
   while (!pending.empty() && !cancelled()) {
@@ -236,8 +229,7 @@ Report build_map_points(const MapBuildRequest& request,
     for (const auto& chain : pending)
       tasks.push_back(lap_chain_task(setup_json, in.options, chain,
                                      {.nominal_answers_inactive_bounds = true,
-                                      .stop_after_rising_failure = true,
-                                      .stop_beyond_far_rising_s = far_rising_cap_s})
+                                      .stop_after_rising_failure = true})
                           .dump());
     std::vector<std::size_t> finished(pending.size(), 0);  // points answered per chain
     std::map<std::size_t, std::string> broken;             // chain -> why it ended early

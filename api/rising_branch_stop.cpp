@@ -13,21 +13,6 @@ void RisingBranchStop::observe(double fuel_j, const engine::LapSolution& solutio
     last_fuel_j_ = fuel_j;
     last_objective_s_ = solution.warm_start.origin.valid ? solution.warm_start.origin.objective_s
                                                          : solution.lap_time_s;
-    if (!best_lap_s_ || solution.lap_time_s < *best_lap_s_) {
-      best_lap_s_ = solution.lap_time_s;
-      best_fuel_j_ = fuel_j;
-    } else if (far_cap_s_ > 0.0 && fuel_j > best_fuel_j_ &&
-               solution.lap_time_s > *best_lap_s_ + far_cap_s_) {
-      char text[360];
-      std::snprintf(text, sizeof text,
-                    "skipped: the lap at %.3f MJ on this line is %.3f s slower than its fastest "
-                    "(%.3f MJ), more than the map fit's far-rising cap of %.3g s; points with "
-                    "more fuel lie further up the rising branch of Fig. 8, where the fit only "
-                    "holds the map above the kink + cap (docs/maps.md)",
-                    fuel_j / 1e6, solution.lap_time_s - *best_lap_s_, best_fuel_j_ / 1e6,
-                    far_cap_s_);
-      reason_ = text;
-    }
     return;
   }
   // Only the solver's own giving up counts: an infeasible allocation says nothing about the
@@ -48,26 +33,27 @@ void RisingBranchStop::observe(double fuel_j, const engine::LapSolution& solutio
 }
 
 std::optional<double> RisingBranchStop::far_bound_s(double fuel_j) {
-  if (!reason_.empty() || far_cap_s_ <= 0.0 || !best_lap_s_ || !last_dt_dfuel_s_per_j_)
+  if (!reason_.empty() || !(fuel_power_max_w_ > 0.0) || !last_dt_dfuel_s_per_j_)
     return std::nullopt;
+  const double full_power_price = 1.0 / fuel_power_max_w_;  // s/J
+  if (!(*last_dt_dfuel_s_per_j_ > full_power_price)) return std::nullopt;
   const auto bound = engine::rising_tangent_s(last_objective_s_, *last_dt_dfuel_s_per_j_,
                                               last_fuel_j_, fuel_j, fuel_power_max_w_);
-  if (!bound || !(*bound > *best_lap_s_ + far_cap_s_)) return std::nullopt;
+  if (!bound) return std::nullopt;
   char text[420];
   std::snprintf(text, sizeof text,
                 "not solved: its lap time is at least %.3f s, the tangent of the lap at %.3f MJ "
-                "(%.3f s, dT/dΔE_f = %+.3f s/MJ, engine/lap/rising_tangent.hpp), more than the "
-                "map fit's far-rising cap of %.3g s above the line's fastest (%.3f s at "
-                "%.3f MJ); the fit holds the map above it (docs/maps.md)",
+                "(%.3f s, dT/dΔE_f = %+.3f s/MJ, engine/lap/rising_tangent.hpp), which prices "
+                "fuel above 1 / P_f,max = %.3f s/MJ, where the lap NLP's local minima lie "
+                "seconds apart; the fit holds the map above it (docs/maps.md)",
                 *bound, last_fuel_j_ / 1e6, last_objective_s_, *last_dt_dfuel_s_per_j_ * 1e6,
-                far_cap_s_, *best_lap_s_, best_fuel_j_ / 1e6);
+                full_power_price * 1e6);
   bound_reason_ = text;
   std::snprintf(text, sizeof text,
-                "skipped: the point at %.3f MJ on this line lies more than the map fit's "
-                "far-rising cap of %.3g s above its fastest (%.3f MJ) by a lower bound; points "
-                "with more fuel lie further up the rising branch of Fig. 8, where the fit only "
-                "holds the map above the kink + cap (docs/maps.md)",
-                fuel_j / 1e6, far_cap_s_, best_fuel_j_ / 1e6);
+                "skipped: the lap at %.3f MJ on this line prices fuel above 1 / P_f,max "
+                "(dT/dΔE_f = %+.3f s/MJ); points with more fuel lie further up the rising branch "
+                "of Fig. 8, where the fit only holds the map above its bounds (docs/maps.md)",
+                last_fuel_j_ / 1e6, *last_dt_dfuel_s_per_j_ * 1e6);
   reason_ = text;
   return bound;
 }

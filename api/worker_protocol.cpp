@@ -71,8 +71,7 @@ void run_lap_chain(const json& task, std::ostream& out) {
   engine::WarmStart warm, warm_nominal;
   NominalCounterpart nominal;
   // Nominal points only (a chain's nominal points are one line).
-  RisingBranchStop rising(task.value("stop_beyond_far_rising_s", 0.0),
-                          engine::fuel_power_max_w(problem.rules, problem.car.h_lhv_j_per_kg));
+  RisingBranchStop rising(engine::fuel_power_max_w(problem.rules, problem.car.h_lhv_j_per_kg));
   std::size_t done = 0;
   for (const auto& point : points) {
     problem.fuel_j = number_at(point, "fuel_j");
@@ -253,8 +252,7 @@ json lap_chain_task(const json& setup, const engine::LapOptions& options,
           {"options", to_json(options)},
           {"points", list},
           {"nominal_answers_inactive_bounds", policy.nominal_answers_inactive_bounds},
-          {"stop_after_rising_failure", policy.stop_after_rising_failure},
-          {"stop_beyond_far_rising_s", policy.stop_beyond_far_rising_s}};
+          {"stop_after_rising_failure", policy.stop_after_rising_failure}};
 }
 
 void handle_worker_task(const std::string& line, std::ostream& out) {

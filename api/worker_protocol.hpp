@@ -57,12 +57,9 @@ engine::LapOptions line_nominal_options(const engine::LapOptions& point_options)
 struct ChainPolicy {
   // See above: battery-limit lines answered by their nominal lap where the bounds stay inactive.
   bool nominal_answers_inactive_bounds = false;
-  // Map builds' nominal lines: after a failure on the rising branch of Fig. 8 the rest of the
-  // line is stored as "skipped" (api/rising_branch_stop.hpp).
+  // Map builds' nominal lines stop up the rising branch of Fig. 8: after a failure there, or
+  // with a tangent bound once a lap prices fuel above 1 / P_f,max (api/rising_branch_stop.hpp).
   bool stop_after_rising_failure = false;
-  // With the above: also after a converged point more than this above the line's fastest
-  // (the map fit's far-rising cap; 0 = off).
-  double stop_beyond_far_rising_s = 0.0;
 };
 
 nlohmann::json lap_chain_task(const nlohmann::json& setup, const engine::LapOptions& options,

@@ -11,13 +11,11 @@
 //     [--max-time-s S] (raise it under valgrind) [--no-reuse-analysis] (Ipopt's own MUMPS
 //     interface, which orders and analyses the KKT matrix at every solve)
 //                                                      [--chain F1,F2,...] (a warm-started line)
-//                                                      [--plain-rising] [--no-convex-hessian]
-//                                                      [--fixed-regime-mu MU]
-//                                                      [--regime-search W] (0: off)
-//                                                      [--search-gap S] (0: always search)
+//                                                      [--plain-rising] (the fixed-regime
+//                                                      Hessian of the energy rows exact)
 //     with --chain: [--trajectory-csv PREFIX] (each point's lap to PREFIX<fuel>.csv);
 //     [--polish-reg W] solves each point with the controls' squares weighted by W and then
-//     without ([--polish-stages W1,W2,...] in between; [--polish-restart-mu MU], default 1e-2;
+//     without ([--polish-stages W1,W2,...] in between;
 //     [--polish-ipopt "name value"]): the experiment of docs/lap-solver.md, "Rising branch"
 #include <algorithm>
 #include <cstdio>
@@ -98,7 +96,6 @@ int main(int argc, char** argv) {
   bool battery_bounds = false;
   bool convergence = false;
   double battery_init_mj = -1.0;
-  double polish_restart_mu = 1e-2;
   std::string polish_ipopt;
   std::vector<double> polish_stages;
   std::string trajectory_prefix;  // --chain: each point's trajectory to PREFIX<fuel>.csv
@@ -156,11 +153,6 @@ int main(int argc, char** argv) {
     else if (a == "--plain-rising") {
       // The rising-branch conditioning off (LapRelaxation, docs/lap-solver.md "Rising branch").
       options.relaxation.fixed_regime_convex_hessian = false;
-      options.relaxation.fixed_regime_mu_init = 0.0;
-    } else if (a == "--no-convex-hessian") {
-      options.relaxation.fixed_regime_convex_hessian = false;
-    } else if (a == "--fixed-regime-mu") {
-      options.relaxation.fixed_regime_mu_init = std::atof(next().c_str());
     } else if (a == "--max-time-s")
       options.max_cpu_time_s = std::atof(next().c_str());
     else if (a == "--max-iter")
@@ -187,10 +179,6 @@ int main(int argc, char** argv) {
       warm_extra += next() + "\n";
     else if (a == "--chain")
       chain = next();
-    else if (a == "--regime-search")
-      options.relaxation.regime_search_weight_s = std::atof(next().c_str());
-    else if (a == "--search-gap")
-      options.relaxation.regime_search_min_gap_s = std::atof(next().c_str());
     else if (a == "--polish-reg")
       polish_reg_s = std::atof(next().c_str());
     else if (a == "--polish-stages") {
@@ -204,8 +192,6 @@ int main(int argc, char** argv) {
       trajectory_prefix = next();
     else if (a == "--polish-ipopt")
       polish_ipopt += next() + "\n";
-    else if (a == "--polish-restart-mu")
-      polish_restart_mu = std::atof(next().c_str());
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -224,8 +210,8 @@ int main(int argc, char** argv) {
     // A map line: the first level cold, each next one warm-started from the previous solution.
     std::printf(
         "| fuel MJ | start | status | iterations | phases | wall s | lap time s | dT/dE_f s/MJ "
-        "| candidates | above tangent s |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+        "|\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
     LapSolution prev;
     bool have_prev = false;
     std::size_t at = 0;
@@ -241,7 +227,6 @@ int main(int argc, char** argv) {
       LapSolution s = pitwall::engine::solve_lap(p, o, have_prev ? &prev.warm_start : nullptr);
       if (polish_reg_s > 0.0 && s.converged()) {
         LapOptions exact = options;
-        exact.relaxation.fixed_regime_mu_init = polish_restart_mu;
         exact.ipopt_options += polish_ipopt;
         LapSolution pol = s;
         int stage_iterations = 0;
@@ -265,11 +250,10 @@ int main(int argc, char** argv) {
                     pol.sensitivities.dt_dfuel_s_per_j * 1e6);
       }
       if (!trajectory_prefix.empty()) write_trajectory(s, trajectory_prefix + item + ".csv");
-      std::printf("| %s | %s | %s | %d | %d | %.2f | %.4f | %.3f | %d | %.3f |\n", item.c_str(),
+      std::printf("| %s | %s | %s | %d | %d | %.2f | %.4f | %.3f |\n", item.c_str(),
                   have_prev ? "warm" : "cold", pitwall::engine::to_string(s.status),
                   s.diagnostics.iterations, s.diagnostics.brake_phases, s.diagnostics.wall_time_s,
-                  s.lap_time_s, s.sensitivities.dt_dfuel_s_per_j * 1e6,
-                  s.diagnostics.regime_candidates, s.diagnostics.rising_tangent_gap_s);
+                  s.lap_time_s, s.sensitivities.dt_dfuel_s_per_j * 1e6);
       std::fflush(stdout);
       have_prev = s.status == pitwall::engine::LapStatus::kOptimal ||
                   s.status == pitwall::engine::LapStatus::kAcceptable;

@@ -63,30 +63,17 @@ struct LapProblem {
 // fixed_regime_convex_hessian, the lap energy rows (31), (37)/(39), whose multipliers grow large
 // there and whose loss terms are indefinite in (speed, control), enter Ipopt's Hessian by their
 // positive semidefinite part until the barrier parameter reaches `tolerance`, exactly after that
-// (same problem, same KKT conditions: only Ipopt's Newton model changes); and with
-// fixed_regime_mu_init > 0 those runs restart the barrier at that value (bound pushes alike)
-// when they start far up the branch (lap_solver.cpp), phase 2 from phase 1's point without its
-// multipliers. 0: the warm-start settings.
+// (same problem, same KKT conditions: only Ipopt's Newton model changes).
 //
-// regime_search_weight_s > 0: far up the rising branch - where the solved lap prices fuel above
-// 1 / P_f,max, i.e. burns it by a costlier means than more time at full power - the solve also
-// tries the brake regimes classified from a lap solved free of (55) with the controls' squares
-// weighted by this (s per (10 kN)^2 per interval), and keeps the faster of the two exact
-// solutions. Which family of local minima phase 2 lands in is fixed by its regimes, and there
-// they differ by seconds (docs/lap-solver.md, "Rising branch: the regimes decide"). 0: off.
-// regime_search_min_gap_s: with a warm start from a lap lower down the same line, the search
-// runs only if the first candidate lies more than this above that lap's tangent, a lower bound
-// on the lap time (engine/lap/rising_tangent.hpp): within it the search can gain at most the
-// gap. Of 59 searches along 30 map lines, none within 0.25 s of the tangent gained more than
-// 2 ms; 14 were (docs/lap-solver.md, "Rising branch: the regimes decide"). 0: always search.
+// free_fuel_refinements: the free-fuel lap's phase 2 (no (36)) is re-run at most this often with
+// its idle braking intervals set to not braking, while that is faster (docs/lap-solver.md, "The
+// free-fuel lap"). 0: phase 2 as classified.
 struct LapRelaxation {
   double brake_balance_tolerance_w = 10.0;
   double mgu_k_split_weight_s = 1e-2;
   double control_regularization_s = 0.0;  // s per (10 kN)^2 per interval
   bool fixed_regime_convex_hessian = true;
-  double fixed_regime_mu_init = 1e-2;
-  double regime_search_weight_s = 1e-3;
-  double regime_search_min_gap_s = 0.25;
+  int free_fuel_refinements = 3;
 };
 
 struct LapOptions {

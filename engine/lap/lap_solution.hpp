@@ -74,14 +74,8 @@ struct LapSensitivities {
 };
 
 struct LapDiagnostics {
-  int iterations = 0;    // all phases
-  int brake_phases = 1;  // 2 when the brake regimes had to be fixed (rising branch)
-  // 2 when a second set of brake regimes was tried (LapRelaxation::regime_search_weight_s).
-  int regime_candidates = 1;
-  // With a warm start from a lap lower down the same line: how far this solve's first candidate
-  // lies above that lap's tangent (engine/lap/rising_tangent.hpp), which decides whether the
-  // regime search runs (LapRelaxation::regime_search_min_gap_s). NaN: no tangent.
-  double rising_tangent_gap_s = std::numeric_limits<double>::quiet_NaN();
+  int iterations = 0;              // all phases
+  int brake_phases = 1;            // 2 when the brake regimes had to be fixed (rising branch)
   double wall_time_s = 0.0;        // whole solve: setup, initial guess, Ipopt, post-processing
   double ipopt_time_s = 0.0;       // inside IpoptApplication::OptimizeTNLP
   double cpu_time_s = 0.0;         // process CPU time of the whole solve

@@ -20,7 +20,6 @@
 #include "engine/lap/lap_nlp.hpp"
 #include "engine/lap/lap_postprocess.hpp"
 #include "engine/lap/lap_setup.hpp"
-#include "engine/lap/rising_tangent.hpp"
 #include "engine/model/cached_mumps.hpp"
 #include "engine/model/ipopt_adapter.hpp"
 #include "engine/model/ipopt_capture.hpp"
@@ -105,19 +104,16 @@ LapStatus map_status(Ipopt::ApplicationReturnStatus s, bool time_stop) {
   }
 }
 
-// How a run starts: from the guess, from a warm start's point and multipliers, or from a point
-// only (phase 2 from phase 1's point, docs/lap-solver.md "Rising branch").
-enum class Start { kCold, kWarm, kPrimal };
+// How a run starts: from the initial guess, or from a warm start's point and multipliers.
+enum class Start { kCold, kWarm };
 
 // Ipopt settings, tuned on the Bahrain lap (docs/lap-solver.md, "Solver settings"). The lap
 // time's multipliers are ~1e-3..1e-1 s per unit, so the objective is scaled up to make them
 // O(1); a cold start sits on many bounds, so it is pushed 1 % inside; a monotone barrier avoids
 // the adaptive rule's extra factorisations and detours. MUMPS's own scalings cost more than they
 // help on this system, which is scaled by construction (lap_pieces.hpp).
-// restart_mu > 0: the barrier starts there (and a warm start is pushed as far inside its bounds),
-// for runs with fixed brake regimes (LapRelaxation::fixed_regime_mu_init).
 void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start start,
-                     double restart_mu, double time_limit_s) {
+                     double time_limit_s) {
   o.SetStringValue("sb", "yes");
   o.SetIntegerValue("print_level", options.print_level);
   o.SetNumericValue("tol", options.tolerance);
@@ -144,18 +140,17 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start sta
   o.SetNumericValue("obj_scaling_factor", 100.0);
   o.SetStringValue("mu_strategy", "monotone");
   if (start == Start::kWarm) {
-    const double push = restart_mu > 0.0 ? restart_mu : 1e-3;
-    o.SetNumericValue("mu_init", push);
+    constexpr double kPush = 1e-3;
+    o.SetNumericValue("mu_init", kPush);
     o.SetStringValue("warm_start_init_point", "yes");
-    o.SetNumericValue("warm_start_bound_push", push);
-    o.SetNumericValue("warm_start_bound_frac", push);
-    o.SetNumericValue("warm_start_slack_bound_push", push);
-    o.SetNumericValue("warm_start_slack_bound_frac", push);
-    o.SetNumericValue("warm_start_mult_bound_push", push);
+    o.SetNumericValue("warm_start_bound_push", kPush);
+    o.SetNumericValue("warm_start_bound_frac", kPush);
+    o.SetNumericValue("warm_start_slack_bound_push", kPush);
+    o.SetNumericValue("warm_start_slack_bound_frac", kPush);
+    o.SetNumericValue("warm_start_mult_bound_push", kPush);
   } else {
-    // A cold start, or a point without its multipliers (Ipopt estimates them).
     o.SetStringValue("warm_start_init_point", "no");
-    o.SetNumericValue("mu_init", start == Start::kPrimal && restart_mu > 0.0 ? restart_mu : 1e-2);
+    o.SetNumericValue("mu_init", 1e-2);
     o.SetNumericValue("bound_push", 1e-2);
     o.SetNumericValue("bound_frac", 1e-2);
   }
@@ -166,16 +161,16 @@ void configure_ipopt(Ipopt::OptionsList& o, const LapOptions& options, Start sta
   }
 }
 
-// The lap's fuel price dT/dE_f in s/MJ: minus the multiplier of (36), whose row is in MJ; 0
-// without that row.
-double fuel_price_s_per_mj(const std::vector<double>& lambda, const lap::NlpLayout& layout) {
-  const int row = layout.row(lap::Family::kFuel);
-  return row >= 0 && static_cast<std::size_t>(row) < lambda.size()
-             ? -lambda[static_cast<std::size_t>(row)]
-             : 0.0;
-}
+// What one Ipopt run solves and from where: the brake regimes it holds fixed (empty: phase 1,
+// without the (55) coupling; docs/lap-solver.md, "Brake balance"), its start (nullptr: cold,
+// from the initial guess) and its share of the solve's wall-clock limit.
+struct PhaseRun {
+  std::vector<signed char> regime;
+  const WarmStart* from = nullptr;
+  double time_limit_s = 0.0;
+};
 
-// One Ipopt run on the NLP with the given brake regimes, from the guess or a warm start.
+// The outcome of one run.
 struct Phase {
   std::unique_ptr<lap::LapNlp> nlp;
   NlpResult result;  // of the solve (finalized = false when Ipopt reported no point)
@@ -185,21 +180,23 @@ struct Phase {
   bool warm = false;
   bool init_failed = false;
   std::string checker_text;
+
+  bool converged() const {
+    return status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  }
 };
 
 Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimits& limits,
-                const lap::ProblemData& data, const LapOptions& options,
-                const std::vector<signed char>& regime, const WarmStart* warm, double time_limit_s,
-                LapSolution& sol, bool primal_only = false, bool restart = false) {
+                const lap::ProblemData& data, const LapOptions& options, const PhaseRun& run,
+                LapSolution& sol) {
   Phase out;
-  NlpSetup setup = lap::build_setup(problem, car, limits, data, options, regime);
+  NlpSetup setup = lap::build_setup(problem, car, limits, data, options, run.regime);
   const NlpLayout& layout = setup.layout;
   // Fixed brake regimes: the rising branch's conditioning (LapRelaxation, docs/lap-solver.md).
-  const bool fixed_regimes = !regime.empty();
-  setup.convex_energy_hessian = fixed_regimes && options.relaxation.fixed_regime_convex_hessian;
+  setup.convex_energy_hessian =
+      !run.regime.empty() && options.relaxation.fixed_regime_convex_hessian;
   setup.exact_hessian_mu = options.tolerance;
-  const double restart_mu =
-      fixed_regimes && restart ? options.relaxation.fixed_regime_mu_init : 0.0;
+  const WarmStart* warm = run.from;
   if (warm != nullptr && !warm->empty()) {
     if (warm->layout_key == layout.key() && warm->x.size() == static_cast<std::size_t>(layout.n) &&
         warm->lambda.size() == static_cast<std::size_t>(layout.m)) {
@@ -211,7 +208,7 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
       setup.z_l0 = warm->z_l;
       setup.z_u0 = warm->z_u;
       setup.lambda0 = warm->lambda;
-      setup.warm_start = !primal_only;
+      setup.warm_start = true;
     } else {
       sol.warnings.push_back(
           "warm start ignored: it belongs to another track sampling, variant or switch set");
@@ -220,11 +217,11 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
 
   out.nlp = std::make_unique<lap::LapNlp>(std::move(setup));
   Ipopt::SmartPtr<IpoptAdapter> adapter =
-      new IpoptAdapter(*out.nlp, {.wall_time_limit_s = time_limit_s});
+      new IpoptAdapter(*out.nlp, {.wall_time_limit_s = run.time_limit_s});
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   Ipopt::SmartPtr<IpoptCaptureJournal> capture;
-  const Start start = !out.warm ? Start::kCold : (primal_only ? Start::kPrimal : Start::kWarm);
-  configure_ipopt(*app->Options(), options, start, restart_mu, time_limit_s);
+  configure_ipopt(*app->Options(), options, out.warm ? Start::kWarm : Start::kCold,
+                  run.time_limit_s);
   if (options.derivative_check) {
     capture = new IpoptCaptureJournal("pitwall-lap-capture");
     capture->SetAllPrintLevels(Ipopt::J_WARNING);
@@ -258,6 +255,23 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
     out.iterations = stats->IterationCount();
   if (Ipopt::IsValid(capture)) out.checker_text = capture->text;
   return out;
+}
+
+// The warm start unless it belongs to another layout (track sampling, variant or switch set,
+// e.g. a lap with the fuel allocation (36) offered to one without it): then it is dropped whole,
+// point and brake regimes, with a warning.
+const WarmStart* usable_warm_start(const LapProblem& problem, const lap::PowerLimits& limits,
+                                   const WarmStart* warm, LapSolution& sol) {
+  if (warm == nullptr || warm->empty()) return nullptr;
+  const bool regimes =
+      problem.model.brake_balance && warm->brake_regime.size() == problem.track.size();
+  const lap::NlpLayout l = lap::make_layout(
+      static_cast<int>(problem.track.size()),
+      lap::layout_rows(problem, limits, regimes ? warm->brake_regime : std::vector<signed char>{}));
+  if (warm->layout_key == l.key()) return warm;
+  sol.warnings.push_back(
+      "warm start ignored: it belongs to another track sampling, variant or switch set");
+  return nullptr;
 }
 
 }  // namespace
@@ -298,57 +312,32 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     return sol;
   }
 
-  // ---- The NLP: phase 1 without the (55) coupling (or with the warm start's regimes), phase 2
-  // with the brake regimes fixed if phase 1 burned fuel against the brakes beyond (55).
+  // ---- The NLP (docs/lap-solver.md, "Brake balance"): phase 1 without the (55) coupling, or
+  // with the brake regimes a warm start inherits; phase 2 with the regimes fixed if phase 1
+  // burned fuel against the brakes beyond (55); for the free-fuel lap, phase 2 refined.
   const lap::ProblemData data = lap::build_problem_data(problem, car, limits);
-  // A warm start of another layout (track sampling, variant or switch set, e.g. a lap with the
-  // fuel allocation (36) offered to one without it) is dropped whole: its point, its brake
-  // regimes and the tangent of its lap belong to another problem.
-  if (warm != nullptr && !warm->empty()) {
-    const bool regimes =
-        problem.model.brake_balance && warm->brake_regime.size() == problem.track.size();
-    const lap::NlpLayout l = lap::make_layout(
-        static_cast<int>(problem.track.size()),
-        lap::layout_rows(problem, limits,
-                         regimes ? warm->brake_regime : std::vector<signed char>{}));
-    if (warm->layout_key != l.key()) {
-      sol.warnings.push_back(
-          "warm start ignored: it belongs to another track sampling, variant or switch set");
-      warm = nullptr;
-    }
-  }
+  warm = usable_warm_start(problem, limits, warm, sol);
   std::vector<signed char> regime;
   if (warm != nullptr && problem.model.brake_balance &&
       warm->brake_regime.size() == problem.track.size())
     regime = warm->brake_regime;
-  // A warm start with regimes restarts the barrier when its lap is far up the rising branch: its
-  // fuel price dT/dE_f (the multiplier of (36)) beyond kRestartFuelPriceSPerMj (measured: from
-  // 98 to 100 MJ, default car, the plain warm start fails in 120 iterations, the restart takes
-  // 82; across the kink, public car 83.8 -> 84.8 MJ, the restart costs 118 against 67).
-  constexpr double kRestartFuelPriceSPerMj = 0.5;
-  bool restart_warm = false;
-  if (!regime.empty() && warm != nullptr) {
-    const lap::NlpLayout l = lap::make_layout(static_cast<int>(problem.track.size()),
-                                              lap::layout_rows(problem, limits, regime));
-    restart_warm = warm->lambda.size() == static_cast<std::size_t>(l.m) &&
-                   fuel_price_s_per_mj(warm->lambda, l) > kRestartFuelPriceSPerMj;
-  }
-  Phase phase = run_phase(problem, car, limits, data, options, regime, warm, options.max_cpu_time_s,
-                          sol, false, restart_warm);
-  int iterations = phase.iterations;
-  double ipopt_s = phase.ipopt_s, eval_s = phase.result.evaluation_seconds;
-  auto add_work = [&](const Phase& ph) {  // a further run's work, into the solve's diagnostics
+
+  int iterations = 0;
+  double ipopt_s = 0.0, eval_s = 0.0;
+  auto time_left = [&] {
+    return std::max(
+        1e-3, options.max_cpu_time_s - std::chrono::duration<double>(Clock::now() - t0).count());
+  };
+  auto solve = [&](PhaseRun run) {  // one run, its work added to the solve's diagnostics
+    run.time_limit_s = time_left();
+    Phase ph = run_phase(problem, car, limits, data, options, run, sol);
     iterations += ph.iterations;
     ipopt_s += ph.ipopt_s;
     eval_s += ph.result.evaluation_seconds;
+    return ph;
   };
-  const bool phase1_converged =
-      phase.status == Ipopt::Solve_Succeeded || phase.status == Ipopt::Solved_To_Acceptable_Level;
-  auto converged = [](const Phase& ph) {
-    return ph.status == Ipopt::Solve_Succeeded || ph.status == Ipopt::Solved_To_Acceptable_Level;
-  };
-  // A phase's solution as the warm start of the next phase, whose layout may differ by the
-  // (55) rows (present only with fixed regimes): their multipliers start at 0.
+  // A run's solution as the warm start of the next, whose layout may differ by the (55) rows
+  // (present only with fixed regimes): their multipliers start at 0.
   auto warm_from = [&](const Phase& ph, const std::vector<signed char>& next_regime) {
     const lap::NlpLayout to = lap::make_layout(static_cast<int>(problem.track.size()),
                                                lap::layout_rows(problem, limits, next_regime));
@@ -360,125 +349,53 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
     w.layout_key = to.key();
     return w;
   };
-  auto time_left = [&] {
-    return std::max(
-        1e-3, options.max_cpu_time_s - std::chrono::duration<double>(Clock::now() - t0).count());
+  auto brake_residual_w = [&](const Phase& ph) {
+    return lap::check_brake_balance(problem, car, data, *ph.nlp, ph.result).residual_w;
   };
+  const double tolerance_w = options.relaxation.brake_balance_tolerance_w;
+
+  Phase phase = solve({.regime = regime, .from = warm});
+  if (phase.init_failed) return sol;
   // Regimes inherited from a warm start hold the solution on its side of the kink of Fig. 8.
-  // If (55) binds nowhere, fuel is not burned against the brakes any more: solve again without
-  // the coupling from here, and keep that solution when it passes the brake check.
-  if (!regime.empty() && converged(phase) &&
+  // If (55) binds nowhere, fuel is not burned against the brakes any more: phase 1 proper, from
+  // here, and that lap is kept when it passes the brake check.
+  if (!regime.empty() && phase.converged() &&
       !lap::brake_balance_binds(car, data, regime, *phase.nlp, phase.result)) {
     const WarmStart from = warm_from(phase, {});
-    Phase free = run_phase(problem, car, limits, data, options, {}, &from, time_left(), sol);
-    add_work(free);
-    if (converged(free) &&
-        lap::check_brake_balance(problem, car, data, *free.nlp, free.result).residual_w <=
-            options.relaxation.brake_balance_tolerance_w) {
+    Phase free = solve({.regime = {}, .from = &from});
+    if (free.converged() && brake_residual_w(free) <= tolerance_w) {
       phase = std::move(free);
       regime.clear();
     }
   }
-  if (problem.model.brake_balance && regime.empty() && phase1_converged) {
+  // Phase 2: the brake regimes from the sign of r = P_p + c_s P_e0 on phase 1's lap, (55) as a
+  // linear row on the braking intervals, warm from phase 1.
+  if (problem.model.brake_balance && regime.empty() && phase.converged()) {
     const lap::BrakeCheck check =
         lap::check_brake_balance(problem, car, data, *phase.nlp, phase.result);
-    if (check.residual_w > options.relaxation.brake_balance_tolerance_w) {
+    if (check.residual_w > tolerance_w) {
       regime = check.regime;
-      const WarmStart from1 = warm_from(phase, regime);
-      // Far from phase 2's feasible set (more than kRestartResidualJ of PU work against the
-      // brakes beyond (55) to move elsewhere: default car 98 MJ 1.1 MJ, 100 MJ 1.8 MJ; public
-      // car at the nominal 83.8 MJ 0.6 MJ), phase 2 restarts the barrier from phase 1's point
-      // without its multipliers, which belong to a problem without (55) and a far lower fuel
-      // price dT/dE_f (docs/lap-solver.md, "Rising branch"). Nearer, the warm start is better.
-      constexpr double kRestartResidualJ = 1e6;
-      const bool restart =
-          options.relaxation.fixed_regime_mu_init > 0.0 && check.residual_j > kRestartResidualJ;
-      phase = run_phase(problem, car, limits, data, options, regime, &from1, time_left(), sol,
-                        restart, restart);
-      add_work(phase);
+      const WarmStart from = warm_from(phase, regime);
+      phase = solve({.regime = regime, .from = &from});
       sol.diagnostics.brake_phases = 2;
     }
   }
-  if (phase.init_failed) return sol;
   // The free-fuel lap (no (36)): phase 1 burns fuel against the brakes wherever the MGU-H gains
   // from it, so its regimes start braking zones an interval early, and phase 2, held to r < 0
   // there, ends slower than the lap at the fuel it burns (public car, Sakhir 5 m: 92.9851 s at
   // 83.65 MJ against 92.9834 s with that allocation). Braking intervals on which phase 2 applies
   // no friction braking are set to not braking and phase 2 runs again, warm, while that is
   // faster (the same lap: 92.9817 s at 83.93 MJ, the fastest of the fixed allocations).
-  if (!problem.model.fuel_energy && !regime.empty() && converged(phase)) {
-    constexpr int kMaxRefinements = 3;
-    for (int round = 0; round < kMaxRefinements; ++round) {
-      std::vector<signed char> refined = lap::without_idle_braking(
-          data, regime, *phase.nlp, phase.result, options.relaxation.brake_balance_tolerance_w);
+  if (!problem.model.fuel_energy && !regime.empty() && phase.converged()) {
+    for (int round = 0; round < options.relaxation.free_fuel_refinements; ++round) {
+      std::vector<signed char> refined =
+          lap::without_idle_braking(data, regime, *phase.nlp, phase.result, tolerance_w);
       if (refined.empty()) break;
       const WarmStart from = warm_from(phase, refined);
-      Phase next = run_phase(problem, car, limits, data, options, refined, &from, time_left(), sol);
-      add_work(next);
-      if (next.init_failed || !converged(next) || next.result.objective >= phase.result.objective)
-        break;
+      Phase next = solve({.regime = refined, .from = &from});
+      if (!next.converged() || next.result.objective >= phase.result.objective) break;
       phase = std::move(next);
       regime = std::move(refined);
-    }
-  }
-  // Far up the rising branch: the regimes of a weighted free lap as a second candidate
-  // (LapRelaxation::regime_search_weight_s). Right of the kink the NLP has families of minima
-  // seconds apart, and which one phase 2 finds is fixed by the regimes it is given: those of
-  // phase 1's lap, or inherited along a line from a point near the kink. The slow families
-  // burn the surplus fuel by costlier means than more time at full power (crawling through a
-  // hairpin at the 1 m/s bound, default car 102 MJ: 115.55 s), so their fuel price dT/dE_f
-  // exceeds 1 / P_f,max; a lap free of (55) with the controls' squares weighted is smooth, and
-  // its regimes lead phase 2 to the fast family (102 MJ: 103.21 s, docs/lap-solver.md).
-  // With a warm start from lower down the line, a lap near that lap's tangent - a lower bound
-  // (engine/lap/rising_tangent.hpp) - is left as it is: the search could gain at most the gap.
-  const double search_weight_s = options.relaxation.regime_search_weight_s;
-  if (warm != nullptr && converged(phase) && !regime.empty()) {
-    if (const auto tangent = rising_tangent_s(*warm, problem, limits.fuel_power_max_w))
-      sol.diagnostics.rising_tangent_gap_s = phase.result.objective - *tangent;
-  }
-  bool search_won = false;  // then its note says what the lap is
-  const bool near_tangent =
-      !std::isnan(sol.diagnostics.rising_tangent_gap_s) &&
-      sol.diagnostics.rising_tangent_gap_s <= options.relaxation.regime_search_min_gap_s;
-  if (!regime.empty() && search_weight_s > 0.0 && !phase.result.x.empty() && !near_tangent &&
-      (!converged(phase) || fuel_price_s_per_mj(phase.result.lambda, phase.nlp->layout()) * 1e-6 >
-                                1.0 / limits.fuel_power_max_w)) {
-    LapOptions weighted = options;
-    weighted.relaxation.control_regularization_s = search_weight_s;
-    // From the current lap if it converged, else from the guess.
-    const WarmStart from = warm_from(phase, {});
-    Phase smooth = run_phase(problem, car, limits, data, weighted, {},
-                             converged(phase) ? &from : nullptr, time_left(), sol);
-    add_work(smooth);
-    if (converged(smooth)) {
-      const lap::BrakeCheck check =
-          lap::check_brake_balance(problem, car, data, *smooth.nlp, smooth.result);
-      const WarmStart from2 = warm_from(smooth, check.regime);
-      const bool restart = options.relaxation.fixed_regime_mu_init > 0.0;
-      Phase other = run_phase(problem, car, limits, data, options, check.regime, &from2,
-                              time_left(), sol, restart, restart);
-      add_work(other);
-      sol.diagnostics.regime_candidates = 2;
-      if (converged(other) &&
-          (!converged(phase) || other.result.objective < phase.result.objective)) {
-        char note[320];
-        if (converged(phase))
-          std::snprintf(
-              note, sizeof note,
-              "far up the rising branch of Fig. 8: the brake regimes of a smooth lap "
-              "gave a lap %.3f s faster than the plain ones; local minima lie seconds apart "
-              "here, so the lap time is the better of two (docs/lap-solver.md)",
-              phase.result.objective - other.result.objective);
-        else
-          std::snprintf(note, sizeof note,
-                        "far up the rising branch of Fig. 8: phase 2 failed with the plain brake "
-                        "regimes and converged with those of a smooth lap (docs/lap-solver.md)");
-        sol.warnings.push_back(note);
-        search_won = true;
-        phase = std::move(other);
-        regime = check.regime;
-        sol.diagnostics.brake_phases = 2;
-      }
     }
   }
 
@@ -502,31 +419,19 @@ LapSolution solve_lap(const LapProblem& problem, const LapOptions& options, cons
   } else {
     lap::postprocess(problem, car, data, *phase.nlp, phase.result, sol);
     sol.warm_start.brake_regime = regime;
-    // Far up the rising branch a converged lap is one of several local minima seconds apart
-    // (docs/lap-solver.md, "Rising branch: the regimes decide"): say which, and what was tried.
+    // Far up the rising branch, where a joule of fuel costs more time than the time at full
+    // fuel power it takes (dT/dΔE_f > 1 / P_f,max), the NLP has local minima seconds apart and
+    // which one phase 2 finds is fixed by its brake regimes (docs/lap-solver.md, "Rising
+    // branch"): the lap is an upper bound on the fastest there. Race plans stay far below.
     const double full_power_price = 1.0 / limits.fuel_power_max_w;  // s/J
-    if (sol.converged() && !regime.empty() && !search_won &&
+    if (sol.converged() && !regime.empty() &&
         sol.sensitivities.dt_dfuel_s_per_j > full_power_price) {
-      char what[200];
-      if (near_tangent)
-        std::snprintf(what, sizeof what,
-                      "it lies %.3f s above the tangent bound of the lap it was warm-started "
-                      "from, so the regime search was not made",
-                      sol.diagnostics.rising_tangent_gap_s);
-      else
-        std::snprintf(what, sizeof what, "%s",
-                      search_weight_s <= 0.0
-                          ? "the regime search is off (relaxation.regime_search_weight_s = 0)"
-                      : sol.diagnostics.regime_candidates == 2
-                          ? "the brake regimes of a smooth lap gave no faster one"
-                          : "the regime search's smooth lap did not converge, so only the plain "
-                            "regimes were tried");
-      char note[480];
+      char note[400];
       std::snprintf(note, sizeof note,
                     "far up the rising branch of Fig. 8 (dT/dΔE_f = %.2f s/MJ, above 1 / P_f,max "
                     "= %.2f s/MJ): the NLP's local minima lie seconds apart here, and this lap is "
-                    "one of them, an upper bound on the fastest; %s (docs/lap-solver.md)",
-                    sol.sensitivities.dt_dfuel_s_per_j * 1e6, full_power_price * 1e6, what);
+                    "one of them, an upper bound on the fastest (docs/lap-solver.md)",
+                    sol.sensitivities.dt_dfuel_s_per_j * 1e6, full_power_price * 1e6);
       sol.warnings.push_back(note);
     }
     if (sol.converged())

@@ -124,15 +124,11 @@ void validate_lap_problem(const LapProblem& problem) {
 std::vector<FieldProblem> LapOptions::problems(const FieldNamer& namer) const {
   std::vector<FieldProblem> out;
   apply_limits(lap_options_limit_table(), *this, namer, "", out);
-  const auto add = [&](const char* field, const char* limit) {
-    if (const auto n = name_field(namer, field))
-      out.push_back({n->field, "is out of range", limit});
-  };
-  // Ranges with a gap, or settings no request sets: not rows of the table.
-  if (!(relaxation.fixed_regime_mu_init == 0.0 ||
-        (relaxation.fixed_regime_mu_init >= 1e-9 && relaxation.fixed_regime_mu_init <= 1.0)))
-    add("relaxation.fixed_regime_mu_init", "0 (off) or [1e-9, 1]");
-  if (print_level < 0 || print_level > 12) add("print_level", "[0, 12]");
+  // A setting no request sets: not a row of the table.
+  if (print_level < 0 || print_level > 12) {
+    if (const auto n = name_field(namer, "print_level"))
+      out.push_back({n->field, "is out of range", "[0, 12]"});
+  }
   return out;
 }
 

@@ -8,13 +8,12 @@
 // (default car: 0.59, 0.94, 4.04 s/MJ at 94, 96, 98 MJ). A convex function lies above its
 // tangent, so T(ΔE_f) >= T_0 + dT/dΔE_f|_0 (ΔE_f - ΔE_f,0) for ΔE_f > ΔE_f,0.
 // The NLP is not convex, so this is a measured property, not a theorem: along 30 map lines every
-// converged lap lay above the tangent of the lap below it (docs/lap-solver.md, "Rising branch:
-// the regimes decide"). The slope is capped at 1 / P_f,max: a price above that (more time at
-// full power would be cheaper) can be a slow family's of local minima, whose tangent need not
-// bound the faster family, so the bound stays lower where the price is suspect.
-// Users: the lap solver's regime search, which a lap within LapRelaxation::regime_search_min_
-// gap_s of the bound cannot improve on by more than that; and map builds, which do not solve a
-// point whose bound already lies beyond the fit's far-rising cap (api/rising_branch_stop.hpp).
+// converged lap lay above the tangent of the lap below it (docs/lap-solver.md, "Far up the rising
+// branch"). The slope is capped at 1 / P_f,max: a price above that (more time at full power would
+// be cheaper) can be a slow family's of local minima, whose tangent need not bound the faster
+// family, so the bound stays lower where the price is suspect.
+// User: map builds, which store the point after a line's first lap priced above 1 / P_f,max as
+// this bound instead of solving it (api/rising_branch_stop.hpp).
 #include <algorithm>
 #include <optional>
 

@@ -227,34 +227,26 @@ engine::LapSolution outcome(engine::LapStatus status, double dt_dfuel_s_per_mj) 
   return s;
 }
 
-// Map points are solved like single laps, with the rising-branch regime search, and their
-// inputs say so (it is part of the map's id); inputs written before the search existed (no
-// "regime_search_weight_s") read back as solved without it.
-TEST_F(MapBuildTest, InputsMakeTheRegimeSearchAndRecordIt) {
+// Map points are solved like single laps; inputs of maps built while the solver had a
+// far-rising regime search (its "regime_search_weight_s" and "regime_search_min_gap_s") still
+// read, the keys ignored, and new inputs do not write them.
+TEST_F(MapBuildTest, InputsOfBuildsWithTheRetiredRegimeSearchStillRead) {
   const auto in = resolve_map_inputs(request("r.db").inputs);
-  const engine::LapOptions single;  // the defaults of single lap solves
-  ASSERT_GT(single.relaxation.regime_search_weight_s, 0.0);
-  EXPECT_EQ(in.options.relaxation.regime_search_weight_s, single.relaxation.regime_search_weight_s);
   EXPECT_EQ(in.options.max_iterations, 250);
-  EXPECT_EQ(in.inputs.at("options").at("regime_search_weight_s").get<double>(),
-            single.relaxation.regime_search_weight_s);
-  auto before = in.inputs.at("options");
-  before.erase("regime_search_weight_s");
-  EXPECT_EQ(lap_options_from_json(before, "t").relaxation.regime_search_weight_s, 0.0);
-  // Likewise the search's skip near the tangent of the lap below (regime_search_min_gap_s):
-  // recorded, and absent in inputs written before it existed, which always searched.
-  ASSERT_GT(single.relaxation.regime_search_min_gap_s, 0.0);
-  EXPECT_EQ(in.inputs.at("options").at("regime_search_min_gap_s").get<double>(),
-            single.relaxation.regime_search_min_gap_s);
-  before.erase("regime_search_min_gap_s");
-  EXPECT_EQ(lap_options_from_json(before, "t").relaxation.regime_search_min_gap_s, 0.0);
+  EXPECT_FALSE(in.inputs.at("options").contains("regime_search_weight_s"));
+  auto old = in.inputs.at("options");
+  old["regime_search_weight_s"] = 1e-3;
+  old["regime_search_min_gap_s"] = 0.25;
+  EXPECT_EQ(to_json(lap_options_from_json(old, "t")), in.inputs.at("options"));
+  old["regime_search_weight_s"] = 2.0;  // still range-checked: [0, 1]
+  EXPECT_THROW(lap_options_from_json(old, "t"), engine::InputError);
 }
 
-// A map build stores a line's first far point as its tangent bound, unsolved, and skips the rest
-// (api/rising_branch_stop.hpp). Default car, 752 kg, ΔE_b = -3.4 MJ (`lap_bench --car f1-2021
-// --mass-kg 752 --battery-mj -3.4 --max-iter 250 --chain 82,84,87,89`): 91.1600 s at 82 MJ (the
-// kink), 92.0771 s at 84 MJ with dT/dΔE_f 2.05 s/MJ, so 87 MJ is at least 92.08 s + 3 MJ x
-// 0.829 s/MJ (the slope capped at 1 / P_f,max) = 94.56 s > 91.16 + 3 s.
+// A map build stores the point after a line's first lap that prices fuel above 1 / P_f,max as
+// its tangent bound, unsolved, and skips the rest (api/rising_branch_stop.hpp). Default car,
+// 752 kg, ΔE_b = -3.4 MJ (`lap_bench --car f1-2021 --mass-kg 752 --battery-mj -3.4 --max-iter
+// 250 --chain 82,84,87,89`): 91.1600 s at 82 MJ (the kink), 92.0771 s at 84 MJ with dT/dΔE_f
+// 2.05 s/MJ, so 87 MJ is at least 92.08 s + 3 MJ x 0.829 s/MJ (the slope capped at 1 / P_f,max).
 TEST_F(MapBuildTest, AFirstFarPointIsStoredAsItsTangentBoundUnsolved) {
   std::ofstream(dir_ / "grid.json") << R"({
       "name": "far",
@@ -308,67 +300,38 @@ TEST(RisingBranchStop, SkipsTheLineOnlyAfterAFailurePastTheKink) {
   EXPECT_EQ(rising.skip_reason(), why);
 }
 
-// With the fit's far-rising cap the line also stops after its first converged point more than
-// the cap above its fastest: the fit only floors such points, and those beyond cost the most.
-TEST(RisingBranchStop, SkipsTheLineAfterAPointBeyondTheFarRisingCap) {
-  using engine::LapStatus;
-  auto lap = [](double t_s) {
-    engine::LapSolution s = outcome(LapStatus::kOptimal, 1.0);
-    s.lap_time_s = t_s;
-    return s;
-  };
-  RisingBranchStop far(3.0);
-  far.observe(58e6, lap(103.7));  // the falling branch: slower, but with less fuel
-  far.observe(90e6, lap(97.0));
-  far.observe(94e6, lap(99.9));  // 2.9 s up: fitted
-  EXPECT_TRUE(far.skip_reason().empty());
-  far.observe(96e6, lap(100.2));  // 3.2 s up: floored by the fit, and the rest is skipped
-  const std::string why = far.skip_reason();
-  EXPECT_NE(why.find("96.000 MJ"), std::string::npos) << why;
-  EXPECT_NE(why.find("3.200 s slower than its fastest (90.000 MJ)"), std::string::npos) << why;
-
-  RisingBranchStop off;  // no cap: only failures stop a line
-  off.observe(90e6, lap(97.0));
-  off.observe(96e6, lap(140.0));
-  EXPECT_TRUE(off.skip_reason().empty());
-}
-
-// A point need not be solved when the tangent of the line's last lap (engine/lap/
-// rising_tangent.hpp) already lies beyond the cap: it is stored with that bound, and the rest of
-// the line is skipped.
-TEST(RisingBranchStop, BoundsAPointWhoseTangentLiesBeyondTheCap) {
+// Once a line's converged lap prices fuel above 1 / P_f,max, the next point is not solved: it is
+// stored with the tangent bound of that lap (slope capped at 1 / P_f,max), and the rest of the
+// line is skipped. Below that price every point is solved, however slow.
+TEST(RisingBranchStop, BoundsThePointAfterALapPricedAboveFullPowerTime) {
   using engine::LapStatus;
   auto lap = [](double t_s, double dt_dfuel_s_per_mj) {
     engine::LapSolution s = outcome(LapStatus::kOptimal, dt_dfuel_s_per_mj);
     s.lap_time_s = t_s;
     return s;
   };
-  const double p_f_max = 1.2e6;  // slopes capped at 0.8333 s/MJ
-  RisingBranchStop stop(3.0, p_f_max);
+  const double p_f_max = 1.2e6;  // 1 / P_f,max = 0.8333 s/MJ
+  RisingBranchStop stop(p_f_max);
   EXPECT_FALSE(stop.far_bound_s(88e6));  // nothing solved yet
   stop.observe(90e6, lap(97.0, 0.0));
-  stop.observe(94e6, lap(99.0, 0.6));
-  EXPECT_FALSE(stop.far_bound_s(95e6));  // 99.6 s: within the cap, solve it
+  stop.observe(94e6, lap(99.0, 0.8));
+  EXPECT_FALSE(stop.far_bound_s(96e6));  // 0.8 s/MJ: solve it
+  stop.observe(96e6, lap(120.0, 5.0));   // a slow minimum, priced above full-power time
   EXPECT_TRUE(stop.skip_reason().empty());
-  const auto bound = stop.far_bound_s(96e6);  // 99.0 + 0.6 x 2 = 100.2 s > 97 + 3 s
+  const auto bound = stop.far_bound_s(98e6);  // 120 + 2 MJ / 1.2 MW
   ASSERT_TRUE(bound);
-  EXPECT_NEAR(*bound, 100.2, 1e-9);
+  EXPECT_NEAR(*bound, 120.0 + 2.0 / 1.2, 1e-9);
   const std::string why = stop.bound_reason();
-  EXPECT_NE(why.find("at least 100.200 s"), std::string::npos) << why;
-  EXPECT_NE(why.find("94.000 MJ"), std::string::npos) << why;
+  EXPECT_NE(why.find("at least 121.667 s"), std::string::npos) << why;
+  EXPECT_NE(why.find("96.000 MJ"), std::string::npos) << why;
   EXPECT_FALSE(stop.skip_reason().empty());  // the rest of the line is skipped
-  EXPECT_FALSE(stop.far_bound_s(98e6));      // and not bounded again
+  EXPECT_FALSE(stop.far_bound_s(100e6));     // and not bounded again
 
-  RisingBranchStop steep(3.0, p_f_max);  // a price above 1 / P_f,max counts as 1 / P_f,max
-  steep.observe(90e6, lap(97.0, 0.0));
-  steep.observe(94e6, lap(99.0, 5.0));
-  EXPECT_FALSE(steep.far_bound_s(95e6));  // 99.83 s, not 104 s
-  EXPECT_NEAR(*steep.far_bound_s(96e6), 99.0 + 2.0 / 1.2, 1e-9);
-
-  RisingBranchStop off(0.0, p_f_max);  // no cap: no bounds
+  RisingBranchStop off;  // no P_f,max: only failures stop a line
   off.observe(90e6, lap(97.0, 0.0));
   off.observe(94e6, lap(99.0, 5.0));
   EXPECT_FALSE(off.far_bound_s(100e6));
+  EXPECT_TRUE(off.skip_reason().empty());
 }
 
 TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {

@@ -40,10 +40,12 @@ const LapSolution& free_solution() {
   return s;
 }
 
+// Fixed allocations on both branches of Fig. 8: fuel-limited, nominal (just left of the kink)
+// and just right of it, where races use laps (docs/lap-solver.md, "Which laps races use").
 TEST(FreeFuel, IsNoSlowerThanTheLapAtAnyFixedAllocation) {
   const LapSolution& f = free_solution();
   ASSERT_TRUE(f.converged()) << f.reason;
-  for (const double extra_j : {0.0, 10e6}) {
+  for (const double extra_j : {-10e6, 0.0, 1e6}) {
     const LapSolution s = engine::solve_lap(fixed(lap_fixtures::kNominalFuelJ + extra_j));
     ASSERT_TRUE(s.converged()) << s.reason;
     EXPECT_LE(f.lap_time_s, s.lap_time_s + 1e-4) << "fixed at +" << extra_j / 1e6 << " MJ";

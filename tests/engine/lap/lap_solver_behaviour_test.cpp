@@ -159,10 +159,11 @@ TEST(InvalidInput, NamesTheFields) {
   EXPECT_TRUE(has_field(s, "variant.pit")) << s.reason;
   EXPECT_TRUE(has_field(s, "options.max_cpu_time_s")) << s.reason;
   EXPECT_THROW(engine::validate_lap_problem(p), engine::InputError);
-  engine::LapOptions bad_mu;
-  bad_mu.relaxation.fixed_regime_mu_init = 2.0;  // 0 (off) or [1e-9, 1]
-  ASSERT_EQ(bad_mu.problems().size(), 1u);
-  EXPECT_EQ(bad_mu.problems().front().field, "relaxation.fixed_regime_mu_init");
+  engine::LapOptions bad_rounds;
+  bad_rounds.relaxation.free_fuel_refinements = -1;  // 0..10
+  ASSERT_EQ(bad_rounds.problems().size(), 1u);
+  EXPECT_EQ(bad_rounds.problems().front().field, "relaxation.free_fuel_refinements");
+  EXPECT_EQ(bad_rounds.problems().front().limit, "0 <= relaxation.free_fuel_refinements <= 10");
   EXPECT_FALSE(o.IsValid());
   EXPECT_THROW(o.validate(), engine::InputError);
 }
@@ -275,12 +276,12 @@ TEST(RisingBranch, BurnsSurplusFuelAgainstTheBrakesWithinTheBalance) {
 // costs dT/dE_f ~ 1.48 s/MJ, beyond 1 / P_f,max = 0.83 s/MJ, where the lap must slow down to
 // burn the fuel. Without the fixed-regime conditioning (LapRelaxation) phase 2 needs ~320
 // iterations and ends at 95.3620 s (`lap_bench --step-m 10 --fuel-mj 87 --cold-only
-// --max-iter 600 --plain-rising`); with it, it fits the map builder's 120 iterations per phase
+// --max-iter 600 --plain-rising`); with it, it fits the map builder's 250 iterations per run
 // and finds a lap at least as fast.
 TEST(RisingBranch, FarEndConvergesWithinTheMapBudget) {
   constexpr double kPlainLapS = 95.3620;  // the plain solve's answer (see above)
   engine::LapOptions o;
-  o.max_iterations = 120;  // api/map_build.cpp, per phase
+  o.max_iterations = 250;  // api/map_build.cpp, per run
   const LapSolution s = engine::solve_lap(bahrain(87e6), o);
   ASSERT_TRUE(s.converged()) << s.reason;
   EXPECT_EQ(s.diagnostics.brake_phases, 2);
@@ -294,8 +295,6 @@ TEST(RisingBranch, FarEndConvergesWithinTheMapBudget) {
   // point of the same problem.
   engine::LapOptions plain = o;
   plain.relaxation.fixed_regime_convex_hessian = false;
-  plain.relaxation.fixed_regime_mu_init = 0.0;
-  plain.relaxation.regime_search_weight_s = 0.0;
   const LapSolution again = engine::solve_lap(bahrain(87e6), plain, &s.warm_start);
   ASSERT_TRUE(again.converged()) << again.reason;
   EXPECT_NEAR(again.lap_time_s, s.lap_time_s, 1e-3);  // the branch is flat: ~0.2 ms apart
@@ -340,89 +339,30 @@ TEST(RisingTangent, IsTheTangentWithItsSlopeCappedAtFullPowerTime) {
   EXPECT_FALSE(engine::rising_tangent_s(unsolved, p, p_f_max));
 }
 
-// Up a line, the lap lies above the tangent of the lap below it (convexity, which the skip
-// relies on), and where it lies within LapRelaxation::regime_search_min_gap_s of it the
-// regime search is not made: it could gain at most the gap. Public car, 10 m, 86 -> 86.5 MJ
-// (`lap_bench --step-m 10 --max-iter 250 --chain 86,86.5 [--search-gap 0]`): 94.7347 s both
-// ways, 0.037 s above the tangent, 60 iterations instead of 204.
-TEST(RisingBranch, SkipsTheRegimeSearchNearTheTangentOfTheLapBelow) {
+// Up a line the lap lies above the tangent of the lap below it (convexity of T(ΔE_f) past the
+// kink, which map builds' bounds rely on, api/rising_branch_stop.hpp). Where a lap prices fuel
+// above 1 / P_f,max it says that it is one local minimum of several; nearer the kink it does not.
+// Public car, 10 m: 86 -> 86.5 MJ warm (`lap_bench --step-m 10 --chain 86,86.5`), 85 MJ cold.
+TEST(RisingBranch, LiesAboveTheTangentOfTheLapBelowAndSaysWhenItIsFarUp) {
   const LapSolution below = engine::solve_lap(bahrain(86e6));
   ASSERT_TRUE(below.converged()) << below.reason;
   ASSERT_TRUE(below.warm_start.origin.valid);
   EXPECT_EQ(below.warm_start.origin.fuel_j, 86e6);
   const double p_f_max = 100.0 / 3600.0 * lap_fixtures::kLhvJPerKg;  // (27)
   const double tangent = *engine::rising_tangent_s(below.warm_start, bahrain(86.5e6), p_f_max);
+  const LapSolution up = engine::solve_lap(bahrain(86.5e6), {}, &below.warm_start);
+  ASSERT_TRUE(up.converged()) << up.reason;
+  EXPECT_GE(up.lap_time_s, tangent - 1e-3);
+  EXPECT_GT(up.lap_time_s, below.lap_time_s);
+  ASSERT_GT(up.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
+  ASSERT_FALSE(up.warnings.empty());
+  EXPECT_NE(up.warnings.back().find("upper bound on the fastest"), std::string::npos)
+      << up.warnings.back();
 
-  const LapSolution near = engine::solve_lap(bahrain(86.5e6), {}, &below.warm_start);
-  engine::LapOptions always;
-  always.relaxation.regime_search_min_gap_s = 0.0;
-  const LapSolution searched = engine::solve_lap(bahrain(86.5e6), always, &below.warm_start);
-  ASSERT_TRUE(near.converged()) << near.reason;
-  ASSERT_TRUE(searched.converged()) << searched.reason;
-  // The search's trigger holds here: the lap prices fuel above full-power time.
-  EXPECT_GT(searched.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
-  EXPECT_EQ(searched.diagnostics.regime_candidates, 2);
-  EXPECT_EQ(near.diagnostics.regime_candidates, 1);
-  const double gap = near.diagnostics.rising_tangent_gap_s;
-  ASSERT_TRUE(std::isfinite(gap));
-  EXPECT_NEAR(gap, near.warm_start.origin.objective_s - tangent, 1e-9);
-  EXPECT_GE(gap, -1e-3);  // above the tangent
-  EXPECT_LE(gap, engine::LapRelaxation{}.regime_search_min_gap_s);
-  // What the search found is no better than the lap kept, by more than the gap.
-  EXPECT_GE(searched.lap_time_s, near.lap_time_s - gap);
-  EXPECT_GE(searched.lap_time_s, tangent - 1e-3);
-  EXPECT_LT(near.diagnostics.iterations, searched.diagnostics.iterations);
-  // Either way the lap says it is one local minimum of several, and why no search was made.
-  ASSERT_EQ(near.warnings.size(), 1u);
-  EXPECT_NE(near.warnings[0].find("upper bound on the fastest"), std::string::npos);
-  EXPECT_NE(near.warnings[0].find("tangent bound"), std::string::npos) << near.warnings[0];
-  ASSERT_FALSE(searched.warnings.empty());
-  EXPECT_NE(searched.warnings.back().find("local minima"), std::string::npos);
-  // Without a warm start from the same line there is no tangent: the search decides alone.
-  const LapSolution cold = engine::solve_lap(bahrain(86.5e6));
-  EXPECT_TRUE(std::isnan(cold.diagnostics.rising_tangent_gap_s));
-}
-
-// Further up, the NLP has families of local minima seconds apart, and the brake regimes phase 2
-// is given decide which one it finds (docs/lap-solver.md, "Rising branch: the regimes decide").
-// Where the solved lap prices fuel above 1 / P_f,max, the solve also tries the regimes of a lap
-// solved free of (55) with the controls' squares weighted, and keeps the faster exact solution.
-// Public car, 10 m, 88 MJ (`lap_bench --step-m 10 --fuel-mj 88 --cold-only --max-iter 500
-// --regime-search 0|1e-3`): 97.8940 s plain, 96.7834 s with the second candidate.
-TEST(RisingBranch, TriesTheRegimesOfASmoothLapWhereFuelCostsMoreThanFullPowerTime) {
-  engine::LapOptions plain_options;
-  plain_options.relaxation.regime_search_weight_s = 0.0;
-  const LapSolution plain = engine::solve_lap(bahrain(88e6), plain_options);
-  const LapSolution s = engine::solve_lap(bahrain(88e6));
-  ASSERT_TRUE(plain.converged()) << plain.reason;
-  ASSERT_TRUE(s.converged()) << s.reason;
-  const double p_f_max = 100.0 / 3600.0 * lap_fixtures::kLhvJPerKg;  // (27)
-  EXPECT_GT(plain.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
-  EXPECT_EQ(plain.diagnostics.regime_candidates, 1);
-  EXPECT_EQ(s.diagnostics.regime_candidates, 2);
-  // Both say the lap is one of several local minima; the plain one that it searched nothing.
-  ASSERT_FALSE(plain.warnings.empty());
-  EXPECT_NE(plain.warnings.back().find("regime search is off"), std::string::npos)
-      << plain.warnings.back();
-  ASSERT_FALSE(s.warnings.empty());
-  EXPECT_NE(s.warnings.back().find("local minima lie seconds apart"), std::string::npos);
-  EXPECT_LT(s.lap_time_s, plain.lap_time_s - 0.5);
-  // The same problem, solved exactly: energy rows closed, (54) and (55) hold.
-  EXPECT_NEAR(s.energy.fuel_j, 88e6, 1e3);
-  EXPECT_NEAR(s.energy.battery_delta_j, 0.0, 1e3);
-  EXPECT_LE(s.diagnostics.complementarity_max_w, 1.0);
-  const auto& t = s.trajectory;
-  const double k_fric = lap_fixtures::f1_2021_car().k_bb_fric;  // the car of bahrain()
-  for (std::size_t i = 0; i < t.s_m.size(); ++i)
-    if (t.p_brake_front_w[i] + t.p_brake_rear_w[i] > 1e3) {
-      EXPECT_GE(t.p_brake_front_w[i], k_fric * t.p_brake_rear_w[i] - 10.0) << "node " << i;
-    }
-  // Below the price of full-power time the plain solve is the answer.
   const LapSolution near_kink = engine::solve_lap(bahrain(85e6));
   ASSERT_TRUE(near_kink.converged()) << near_kink.reason;
   EXPECT_GT(near_kink.sensitivities.dt_dfuel_s_per_j, 0.0);
   EXPECT_LT(near_kink.sensitivities.dt_dfuel_s_per_j, 1.0 / p_f_max);
-  EXPECT_EQ(near_kink.diagnostics.regime_candidates, 1);
   for (const auto& w : near_kink.warnings)
     EXPECT_EQ(w.find("local minima"), std::string::npos) << w;
 }

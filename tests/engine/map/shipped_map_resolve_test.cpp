@@ -143,9 +143,7 @@ std::vector<Answer> run_as_built(const api::ResolvedMapInputs& in, std::size_t t
   // The build's policy (api/map_build.cpp).
   const auto task = api::lap_chain_task(
       api::lap_setup_to_json(in.setup), in.options, points,
-      {.nominal_answers_inactive_bounds = true,
-       .stop_after_rising_failure = true,
-       .stop_beyond_far_rising_s = api::build_fit_options().nominal.branches.far_rising_cap_s});
+      {.nominal_answers_inactive_bounds = true, .stop_after_rising_failure = true});
   std::ostringstream out;
   api::handle_worker_task(task.dump(), out);
   std::istringstream lines(out.str());
