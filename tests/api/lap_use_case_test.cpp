@@ -115,11 +115,11 @@ TEST(LapUseCase, RequestBodiesAreStrict) {
     }
     return false;
   };
-  EXPECT_TRUE(has("body: track"));             // missing
-  EXPECT_TRUE(has("body: step_m"));            // wrong type
-  EXPECT_TRUE(has("body: speed"));             // unknown
-  EXPECT_TRUE(has("body: mass_kg"));           // out of range
-  EXPECT_TRUE(has("body: car: mass_car_kg"));  // inline car, checked as strictly as a file
+  EXPECT_TRUE(has("body: track"));            // missing
+  EXPECT_TRUE(has("body: step_m"));           // wrong type
+  EXPECT_TRUE(has("body: speed"));            // unknown
+  EXPECT_TRUE(has("body: mass_kg"));          // out of range
+  EXPECT_TRUE(has("body: car/mass_car_kg"));  // inline car, checked as strictly as a file
 }
 
 using testing::run_cli;
