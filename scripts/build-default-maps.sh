@@ -3,7 +3,7 @@
 # default car and rules on the default grid (2200 points), and its in-lap and out-lap maps on the
 # sparse pit grid (291 points each). Each build solves in worker processes, stores every point
 # in SQLite as it finishes, and resumes where it stopped (Ctrl-C and run again); a map that
-# exists is not rebuilt. About 10 min on 2 cores with the fits (docs/benchmarks.md, "Map
+# exists is not rebuilt. About 6 min on 2 cores with the fits (docs/benchmarks.md, "Map
 # build"). Arguments go to every `pitwall map build` (e.g. --jobs 4).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
