@@ -20,18 +20,11 @@ namespace pitwall {
 namespace {
 
 using nlohmann::json;
+using test::document_pointer;
 using test::expect_bound;
 using test::member_schema;
 using test::openapi;
 using test::problems_of;
-
-// The document pointer of a member ("*": the first element of an array).
-json::json_pointer document_pointer(std::string pointer) {
-  for (auto at = pointer.find('*'); at != std::string::npos; at = pointer.find('*')) {
-    pointer.replace(at, 1, "0");
-  }
-  return json::json_pointer(pointer);
-}
 
 // A value just outside the member's lower bound, in the member's unit.
 double below(const api::LimitedMember& m) {

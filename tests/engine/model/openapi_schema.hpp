@@ -93,4 +93,12 @@ inline void expect_bound(const json& schema, const char* inclusive, const char* 
       << where << " " << key;
 }
 
+// The document pointer of a member ("*": the first element of an array).
+inline nlohmann::json::json_pointer document_pointer(std::string pointer) {
+  for (auto at = pointer.find('*'); at != std::string::npos; at = pointer.find('*')) {
+    pointer.replace(at, 1, "0");
+  }
+  return nlohmann::json::json_pointer(pointer);
+}
+
 }  // namespace pitwall::test

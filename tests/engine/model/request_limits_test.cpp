@@ -21,15 +21,8 @@ namespace pitwall {
 namespace {
 
 using nlohmann::json;
+using test::document_pointer;
 using test::problems_of;
-
-// The document pointer of a member ("*": the first element of an array).
-json::json_pointer document_pointer(std::string pointer) {
-  for (auto at = pointer.find('*'); at != std::string::npos; at = pointer.find('*')) {
-    pointer.replace(at, 1, "0");
-  }
-  return json::json_pointer(pointer);
-}
 
 // Values just outside a bound, and the bound itself when it is inclusive; in the member's unit.
 std::vector<double> outside(const api::LimitedMember& m) {
