@@ -16,15 +16,8 @@ namespace {
 
 const LapTimeModelPtr& synthetic_model() {
   static const LapTimeModelPtr model = [] {
-    SyntheticGrid g;
-    g.fuel = 13;
-    g.fuel_hi_fraction = 1.10;
-    g.fuel_dense = 13;
-    g.fuel_dense_hi_fraction = 1.10;
-    g.battery_init = 11;
-    g.battery_fuel = 2;
-    g.battery_mass = 2;
-    const MapFit fit = fit_lap_time_map(synthetic_points(SyntheticSurface{}, g), MapFitOptions{});
+    const MapFit fit =
+        fit_lap_time_map(synthetic_points(SyntheticSurface{}, compact_grid()), MapFitOptions{});
     return make_map_model(fit.map);
   }();
   return model;

@@ -45,6 +45,22 @@ struct SyntheticGrid {
   std::uint64_t seed = 7;
 };
 
+// The compact grid the tests, the benchmarks and the service's synthetic maps fit: shaped like
+// the paper's grids, dense in fuel where races live and on the rising branch (13 values over
+// 0.80-1.10 of nominal, 13 more over 0.95-1.10), at a tenth of their size. Callers set the mass
+// range and noise their case needs.
+inline SyntheticGrid compact_grid() {
+  SyntheticGrid g;
+  g.fuel = 13;
+  g.fuel_hi_fraction = 1.10;
+  g.fuel_dense = 13;
+  g.fuel_dense_hi_fraction = 1.10;
+  g.battery_init = 11;
+  g.battery_fuel = 2;
+  g.battery_mass = 2;
+  return g;
+}
+
 // Nominal points first (grid order fuel fastest, then ΔE_b, then m), then battery-limit points.
 std::vector<MapPoint> synthetic_points(const SyntheticSurface& surface, const SyntheticGrid& grid);
 

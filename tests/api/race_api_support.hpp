@@ -35,17 +35,9 @@ inline const engine::LapTimeMap& synthetic_map() {
   static const engine::LapTimeMap map = [] {
     engine::SyntheticSurface s;
     s.nominal_fuel_j = kNominalFuelJ;
-    engine::SyntheticGrid g;
-    g.fuel = 13;
-    g.fuel_lo_fraction = 0.80;
-    g.fuel_hi_fraction = 1.10;
-    g.fuel_dense = 13;
-    g.fuel_dense_hi_fraction = 1.10;
+    engine::SyntheticGrid g = engine::compact_grid();
     g.mass_lo_kg = 752.0;
     g.mass_hi_kg = 862.0;
-    g.battery_init = 11;
-    g.battery_fuel = 2;
-    g.battery_mass = 2;
     g.noise_s = 0.002;
     return engine::fit_lap_time_map(engine::synthetic_points(s, g), engine::MapFitOptions{}).map;
   }();

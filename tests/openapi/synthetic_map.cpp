@@ -25,17 +25,9 @@ constexpr double kNominalFuelJ = 110.0 * 43.44e6 / 57.0;
 pitwall::engine::LapTimeMap fit_synthetic() {
   pitwall::engine::SyntheticSurface s;
   s.nominal_fuel_j = kNominalFuelJ;
-  pitwall::engine::SyntheticGrid g;
-  g.fuel = 13;
-  g.fuel_lo_fraction = 0.80;
-  g.fuel_hi_fraction = 1.10;
-  g.fuel_dense = 13;
-  g.fuel_dense_hi_fraction = 1.10;
+  pitwall::engine::SyntheticGrid g = pitwall::engine::compact_grid();
   g.mass_lo_kg = 752.0;  // car without fuel ... with the full 110 kg
   g.mass_hi_kg = 862.0;
-  g.battery_init = 11;
-  g.battery_fuel = 2;
-  g.battery_mass = 2;
   g.noise_s = 0.002;
   return pitwall::engine::fit_lap_time_map(pitwall::engine::synthetic_points(s, g),
                                            pitwall::engine::MapFitOptions{})

@@ -10,16 +10,7 @@ namespace pitwall::engine::test {
 
 // Shaped like the paper's grids: dense in fuel where races live and on the rising branch.
 inline SyntheticGrid test_grid(double noise_s = 0.01) {
-  SyntheticGrid g;
-  g.fuel = 13;  // 0.80 .. 1.10 of nominal, step 0.025
-  g.fuel_hi_fraction = 1.10;
-  g.fuel_dense = 13;  // 0.95 .. 1.10, step 0.0125
-  g.fuel_dense_hi_fraction = 1.10;
-  g.battery_delta = 7;
-  g.mass = 5;
-  g.battery_init = 11;
-  g.battery_fuel = 2;
-  g.battery_mass = 2;
+  SyntheticGrid g = compact_grid();
   g.noise_s = noise_s;
   return g;
 }
