@@ -2612,6 +2612,10 @@ components:
             battery_init_mj: {$ref: "#/components/schemas/GridAxis"}
     GridAxis:
       type: array
+      description: |
+        Numbers and ranges {from, to, count}: count values from `from` to `to` (> from), both
+        included, so at least 2 (engine/map/grid_limits.hpp); an axis held at one value is that
+        number alone, e.g. [83.83].
       maxItems: 10000
       minItems: 1
       items:
@@ -2622,7 +2626,7 @@ components:
             properties:
               from: {type: number}
               to: {type: number}
-              count: {type: integer, minimum: 1}
+              count: {type: integer, minimum: 2, maximum: 10000}
             additionalProperties: false
     MapRequest:
       type: object

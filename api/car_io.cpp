@@ -366,28 +366,6 @@ std::vector<LimitedMember> regulations_limited_members() {
   };
 }
 
-json input_limits_json() {
-  const auto rows = [](const std::vector<LimitedMember>& members) {
-    json out = json::array();
-    for (const auto& m : members) {
-      const auto bound = [&](double x) { return std::isfinite(x) ? json(x * m.scale) : json(); };
-      out.push_back({{"pointer", m.pointer},
-                     {"field", m.limit.name},
-                     {"si_unit", m.limit.unit},
-                     {"scale", m.scale},
-                     {"min", bound(m.limit.min)},
-                     {"max", bound(m.limit.max)},
-                     {"min_inclusive", m.limit.min_inclusive},
-                     {"max_inclusive", m.limit.max_inclusive},
-                     {"null_is_unlimited", m.limit.unlimited_ok},
-                     {"why", m.limit.why}});
-    }
-    return out;
-  };
-  return {{"Car", rows(car_limited_members())},
-          {"Regulations", rows(regulations_limited_members())}};
-}
-
 std::filesystem::path car_file(const std::string& name_or_path, const std::string& field) {
   return resolve_file("cars", name_or_path, field);
 }

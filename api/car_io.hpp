@@ -46,9 +46,7 @@ struct LimitedMember {
 };
 std::vector<LimitedMember> car_limited_members();
 std::vector<LimitedMember> regulations_limited_members();
-// {"Car": [...], "Regulations": [...]}: each member's pointer, engine field, unit, bounds in the
-// member's unit, inclusiveness, whether null (unlimited) is allowed and why.
-nlohmann::json input_limits_json();
+// All of them listed, with the request bodies': input_limits_json (api/request_limits.hpp).
 
 // A built-in name ("f1-2021") or a path to a JSON file (anything with a '/' or ending in
 // ".json"). `field` names the input in errors (e.g. "--car").

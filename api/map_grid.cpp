@@ -7,6 +7,7 @@
 
 #include "api/data_dir.hpp"
 #include "api/json_fields.hpp"
+#include "engine/map/grid_limits.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -15,7 +16,7 @@ using engine::FieldProblem;
 using nlohmann::json;
 
 constexpr std::size_t kMaxPoints = 200'000;
-constexpr std::size_t kMaxAxisValues = 10'000;
+constexpr std::size_t kMaxAxisValues = engine::kGridAxisValuesMax;
 
 // One axis: numbers and {"from", "to", "count"} ranges, merged, sorted, de-duplicated. Values
 // are in the axis's display unit (MJ, kg); `scale` converts to SI.
@@ -43,27 +44,28 @@ std::vector<double> read_axis(JsonFields& set, const std::string& key, const Ran
       out.push_back(v);
       continue;
     }
-    std::vector<FieldProblem> local;
-    JsonFields r(&item, "", "", local);
-    if (!r.valid()) {
+    if (!item.is_object()) {
       set.problem(where, "must be a number or an object {from, to, count}", "");
       continue;
     }
+    const std::size_t problems_before = set.problems().size();
+    JsonFields r(&item, set.field(where), "", set.problems());
     const double from = r.number("from", range);
     const double to = r.number("to", range);
-    const double count = r.number("count", Range::closed(2, static_cast<double>(kMaxAxisValues)));
+    // The count is the range's row of the engine's table (engine/map/grid_limits.hpp).
+    FieldPaths paths;
+    engine::GridAxisRange count;
+    count.count =
+        r.engine_whole("count", engine::limit_named(engine::grid_axis_range_limit_table(), "count"),
+                       "count", paths);
+    for (auto& p : count.problems(paths.bound_namer())) set.problems().push_back(std::move(p));
     r.finish();
-    for (const auto& p : local) set.problem(where + "/" + p.field, p.message, p.limit);
-    if (!local.empty()) continue;
+    if (set.problems().size() != problems_before) continue;
     if (!(to > from)) {
       set.problem(where + "/to", "must be greater than from", "to > " + std::to_string(from));
       continue;
     }
-    if (count != std::floor(count)) {
-      set.problem(where + "/count", "must be a whole number", "integer >= 2");
-      continue;
-    }
-    const int n = static_cast<int>(count);
+    const int n = count.count;
     for (int k = 0; k < n; ++k) out.push_back(from + (to - from) * k / (n - 1));
   }
   for (auto& v : out) v *= scale;

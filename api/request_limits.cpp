@@ -1,11 +1,16 @@
 #include "api/request_limits.hpp"
 
+#include <cmath>
+
 #include "engine/lap/lap_limits.hpp"
+#include "engine/map/grid_limits.hpp"
 #include "engine/model/track_sampling.hpp"
 #include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
 namespace {
+
+using nlohmann::json;
 
 constexpr double kMjPerJ = 1e-6;
 
@@ -27,6 +32,7 @@ std::map<std::string, std::vector<LimitedMember>> request_limited_members() {
   const auto& pit = engine::pit_stop_limit_table();
   const auto& sc = engine::safety_car_limit_table();
   const auto& forced = engine::forced_allocation_limit_table();
+  const auto& grid_range = engine::grid_axis_range_limit_table();
   return {
       // time_limit_s of a lap is bounded in openapi.yaml by the server's configured maximum
       // (--lap-time-limit-max-s), below the engine's.
@@ -69,6 +75,38 @@ std::map<std::string, std::vector<LimitedMember>> request_limited_members() {
         member("/safety_cars/*/last_lap", sc, "last_lap"), member("/forced/*/lap", forced, "lap"),
         member("/forced/*/fuel_mj", forced, "fuel_j", kMjPerJ),
         member("/forced/*/battery_mj", forced, "battery_delta_j", kMjPerJ)}},
+      // An axis of an inline map grid: its ranges {from, to, count}.
+      {"GridAxis", {member("/*/count", grid_range, "count")}},
+  };
+}
+
+json input_limits_json() {
+  const auto rows = [](const std::vector<LimitedMember>& members) {
+    json out = json::array();
+    for (const auto& m : members) {
+      const auto bound = [&](double x) { return std::isfinite(x) ? json(x * m.scale) : json(); };
+      out.push_back({{"pointer", m.pointer},
+                     {"field", m.limit.name},
+                     {"si_unit", m.limit.unit},
+                     {"scale", m.scale},
+                     {"min", bound(m.limit.min)},
+                     {"max", bound(m.limit.max)},
+                     {"min_inclusive", m.limit.min_inclusive},
+                     {"max_inclusive", m.limit.max_inclusive},
+                     {"null_is_unlimited", m.limit.unlimited_ok},
+                     {"why", m.limit.why}});
+    }
+    return out;
+  };
+  json out = {{"Car", rows(car_limited_members())},
+              {"Regulations", rows(regulations_limited_members())}};
+  for (const auto& [schema, members] : request_limited_members()) out[schema] = rows(members);
+  return out;
+}
+
+engine::FieldNamer member_namer(const std::string& field, const std::string& name, double scale) {
+  return [field, name, scale](const std::string&) {
+    return std::optional<engine::FieldName>(engine::FieldName{field, name, scale});
   };
 }
 

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "api/car_io.hpp"
+#include "api/request_limits.hpp"
 #include "engine/lap/lap_problem.hpp"
 #include "loader_test_util.hpp"
 #include "openapi_schema.hpp"
@@ -113,6 +114,19 @@ TEST(InputLimits, OpenapiStatesTheEngineLimits) {
 TEST(InputLimits, TheListingHasEveryMemberInItsUnit) {
   const json listing = api::input_limits_json();
   ASSERT_EQ(listing.at("Car").size(), api::car_limited_members().size());
+  ASSERT_EQ(listing.at("Regulations").size(), api::regulations_limited_members().size());
+  // The request bodies' members too, each schema with every member.
+  for (const auto& [schema, members] : api::request_limited_members()) {
+    ASSERT_TRUE(listing.contains(schema)) << schema;
+    EXPECT_EQ(listing.at(schema).size(), members.size()) << schema;
+  }
+  const json& lap = listing.at("LapRequest");
+  const auto fuel = std::find_if(lap.begin(), lap.end(),
+                                 [](const json& row) { return row.at("pointer") == "/fuel_mj"; });
+  ASSERT_NE(fuel, lap.end());
+  EXPECT_EQ(fuel->at("field"), "fuel_j");
+  EXPECT_NEAR(fuel->at("max").get<double>(), 500.0, 1e-9);  // in MJ, the member's unit
+  EXPECT_EQ(listing.at("GridAxis").at(0).at("min"), 2.0);
   for (const auto& row : listing.at("Regulations")) {
     if (row.at("pointer") == "/pit_lane_speed_limit_kph") {
       EXPECT_NEAR(row.at("max").get<double>(), 400.0, 1e-9);

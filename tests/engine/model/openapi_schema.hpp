@@ -29,48 +29,56 @@ inline json openapi() {
   return json::parse(text, nullptr, false);
 }
 
-// The schema of the member at `pointer` below `schema`, following $ref, the non-null branch of
-// oneOf and an array's items ("*").
-inline const json* member_schema(const json& spec, const json* schema, const std::string& pointer) {
-  const auto resolve = [&](const json* s) {
-    for (int depth = 0; s != nullptr && depth < 8; ++depth) {
-      if (s->contains("$ref")) {
-        s = &spec.at(json::json_pointer(s->at("$ref").get<std::string>().substr(1)));
-      } else if (s->contains("oneOf")) {
-        // The numeric branch if there is one (fuel_mj: a number or "free"), else the last
-        // that is not null.
-        const json* pick = nullptr;
-        for (const auto& branch : s->at("oneOf")) {
-          const json type = branch.value("type", json());
-          const bool numeric =
-              type == "number" || type == "integer" ||
-              (type.is_array() && (std::find(type.begin(), type.end(), "number") != type.end()));
-          if (numeric) {
-            pick = &branch;
-            break;
-          }
-          if (type != "null") pick = &branch;
-        }
-        s = pick;
-      } else {
-        break;
+// `schema` with $ref followed and oneOf resolved: the branch that has property `next` (the
+// member looked up below it, "count" of a grid axis's {from, to, count}), else the numeric
+// branch if there is one (fuel_mj: a number or "free"), else the last that is not null.
+inline const json* resolve_schema(const json& spec, const json* s, const std::string& next,
+                                  int depth = 0) {
+  for (; s != nullptr && depth < 8; ++depth) {
+    if (s->contains("$ref")) {
+      s = &spec.at(json::json_pointer(s->at("$ref").get<std::string>().substr(1)));
+    } else if (s->contains("oneOf")) {
+      const json* with_next = nullptr;
+      const json* numeric = nullptr;
+      const json* not_null = nullptr;
+      for (const auto& branch : s->at("oneOf")) {
+        const json* b = resolve_schema(spec, &branch, "", depth + 1);
+        if (with_next == nullptr && !next.empty() && next != "*" && b != nullptr &&
+            b->contains("properties") && b->at("properties").contains(next))
+          with_next = &branch;
+        const json type = branch.value("type", json());
+        const bool is_numeric =
+            type == "number" || type == "integer" ||
+            (type.is_array() && (std::find(type.begin(), type.end(), "number") != type.end()));
+        if (is_numeric && numeric == nullptr) numeric = &branch;
+        if (type != "null") not_null = &branch;
       }
+      s = with_next != nullptr ? with_next : (numeric != nullptr ? numeric : not_null);
+    } else {
+      break;
     }
-    return s;
-  };
-  const json* s = resolve(schema);
+  }
+  return s;
+}
+
+// The schema of the member at `pointer` below `schema`, following $ref, oneOf (resolve_schema)
+// and an array's items ("*").
+inline const json* member_schema(const json& spec, const json* schema, const std::string& pointer) {
   std::vector<std::string> tokens;  // the members' pointers have no escaped characters
   for (std::size_t at = 1; at <= pointer.size();) {
     const std::size_t end = std::min(pointer.find('/', at), pointer.size());
     tokens.push_back(pointer.substr(at, end - at));
     at = end + 1;
   }
-  for (const auto& token : tokens) {
+  const auto next = [&](std::size_t k) { return k < tokens.size() ? tokens[k] : std::string(); };
+  const json* s = resolve_schema(spec, schema, next(0));
+  for (std::size_t k = 0; k < tokens.size(); ++k) {
+    const std::string& token = tokens[k];
     if (s == nullptr) return nullptr;
     if (token == "*") {
-      s = s->contains("items") ? resolve(&s->at("items")) : nullptr;
+      s = s->contains("items") ? resolve_schema(spec, &s->at("items"), next(k + 1)) : nullptr;
     } else if (s->contains("properties") && s->at("properties").contains(token)) {
-      s = resolve(&s->at("properties").at(token));
+      s = resolve_schema(spec, &s->at("properties").at(token), next(k + 1));
     } else {
       return nullptr;
     }

@@ -1,6 +1,6 @@
 // The request bodies' limits are the engine's tables too: each limited member of a lap, map,
-// race, sweep, MPC or car-fit request is refused just outside its engine limit at that member
-// and accepted on it, and openapi.yaml states the same bounds for the same members.
+// grid, race, sweep, MPC or car-fit request is refused just outside its engine limit at that
+// member and accepted on it, and openapi.yaml states the same bounds for the same members.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -11,9 +11,11 @@
 
 #include "api/car_fit_use_case.hpp"
 #include "api/lap_use_case.hpp"
+#include "api/map_grid.hpp"
 #include "api/race_use_cases.hpp"
 #include "api/request_limits.hpp"
 #include "api/service_requests.hpp"
+#include "engine/lap/lap_limits.hpp"
 #include "loader_test_util.hpp"
 #include "openapi_schema.hpp"
 
@@ -111,6 +113,30 @@ TEST(RequestLimits, EachCarFitRequestMemberIsRefusedOutsideTheEngineLimit) {
   check_members("CarFitRequest", json::parse(R"({"track": "bahrain", "laps": [{"telemetry_csv":
       "x", "mass_kg": 800, "battery_mj": -1, "battery_init_mj": 2}]})"),
                 "", [](const json& doc) { api::car_fit_request_from_json(doc, "body", false); });
+}
+
+TEST(RequestLimits, EachGridAxisMemberIsRefusedOutsideTheEngineLimit) {
+  check_members("GridAxis", json::parse(R"({"name": "g",
+      "nominal": {"fuel_mj": [{"from": 70, "to": 90, "count": 3}], "battery_delta_mj": [0],
+                  "mass_kg": [800]},
+      "battery": {"fuel_mj": [80], "battery_delta_mj": [0], "mass_kg": [800],
+                  "battery_init_mj": [2]}})"),
+                "/nominal/fuel_mj", [](const json& doc) { api::grid_from_json(doc, "body"); });
+}
+
+TEST(RequestLimits, OpenapiBoundsALapsTimeLimitWithinTheSolveBudget) {
+  // The server bounds a lap's time_limit_s by its configured maximum (below the engine's, so
+  // not a member above): openapi.yaml states the engine's lower bound and a maximum within it.
+  const json spec = test::openapi();
+  ASSERT_TRUE(spec.is_object()) << "openapi.yaml did not load";
+  const json& root = spec.at("components").at("schemas").at("LapRequest");
+  const json* s = test::member_schema(spec, &root, "/time_limit_s");
+  ASSERT_NE(s, nullptr);
+  const auto& budget = engine::limit_named(engine::solve_budget_limit_table(), "time_limit_s");
+  test::expect_bound(*s, "minimum", "exclusiveMinimum", budget.min, budget.min_inclusive,
+                     "LapRequest/time_limit_s");
+  ASSERT_TRUE(s->contains("maximum"));
+  EXPECT_LE(s->at("maximum").get<double>(), budget.max);
 }
 
 TEST(RequestLimits, OpenapiStatesTheEngineLimitsOfTheRequestBodies) {
