@@ -2281,7 +2281,10 @@ components:
       items: {type: number}
     LapTrajectory:
       type: object
-      description: Per node (SI), downsampled to `samples`.
+      description: |
+        Per node (SI), downsampled to `samples`. With "trajectory_table": true also in the
+        trajectory table's units: v_kph, and for the nlp lap p_f_kw, p_e_kw, p_k_kw, p_h_kw,
+        p_b_kw, e_f_mj, e_b_mj, p_brake_front_kw, p_brake_rear_kw.
       required: [s_m, t_s, v_mps]
       properties:
         s_m: {$ref: "#/components/schemas/NumberArray"}
@@ -2393,6 +2396,7 @@ components:
         lap_time_s: {type: number}
         top_speed_mps: {type: number}
         top_speed_kph: {type: number}
+        min_corner_speed_kph: {type: [number, "null"], description: The slowest apex; null on a lap without one.}
         average_speed_kph: {type: number}
         fuel_mj: {type: number}
         fuel_kg: {type: number}

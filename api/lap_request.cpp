@@ -1,8 +1,9 @@
+#include "api/lap_request.hpp"
+
 #include <cmath>
 
 #include "api/car_io.hpp"
 #include "api/json_fields.hpp"
-#include "api/lap_use_case.hpp"
 #include "engine/lap/lap_limits.hpp"
 #include "engine/model/error.hpp"
 #include "engine/model/track_sampling.hpp"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "api/content_hash.hpp"
+#include "api/lap_plot.hpp"
 #include "api/lap_use_case.hpp"
 #include "api/markdown.hpp"
 #include "api/svg_plot.hpp"

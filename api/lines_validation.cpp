@@ -14,8 +14,11 @@
 #include "api/data_dir.hpp"
 #include "api/lap_use_case.hpp"
 #include "api/markdown.hpp"
+#include "api/request_limits.hpp"
 #include "api/track_io.hpp"
+#include "engine/lap/lap_limits.hpp"
 #include "engine/model/error.hpp"
+#include "engine/model/track_sampling.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -366,16 +369,15 @@ Report validate_lines(const LinesValidationRequest& req) {
   const engine::Car car_a = resolve_car(req.car_a, f.car_a);
   const engine::Car car_b = resolve_car(req.car_b, f.car_b);
   const engine::Regulations rules = resolve_regulations(req.regulations, f.regulations);
-  if (!(std::isfinite(req.step_m) && req.step_m >= kStepMinM && req.step_m <= kStepMaxM)) {
-    throw InputError(
-        f.step_m, "is " + finite_or_dash("{:g}", req.step_m) + " m",
-        finite_or_dash("{:g}", kStepMinM) + " <= step_m <= " + finite_or_dash("{:g}", kStepMaxM));
+  // The step and the budget are every lap's: the track sampling's and a solve's rows.
+  auto limit_problems =
+      engine::TrackSampling{req.step_m}.problems(member_namer(f.step_m, "step_m"));
+  if (req.time_limit_s) {
+    for (auto& p : engine::SolveBudget{*req.time_limit_s}.problems(
+             member_namer(f.time_limit_s, "time_limit_s")))
+      limit_problems.push_back(std::move(p));
   }
-  if (req.time_limit_s && !(std::isfinite(*req.time_limit_s) && *req.time_limit_s > 0.0 &&
-                            *req.time_limit_s <= kTimeLimitMaxS)) {
-    throw InputError(f.time_limit_s, "is " + finite_or_dash("{:g}", *req.time_limit_s) + " s",
-                     "0 < time_limit_s <= " + finite_or_dash("{:g}", kTimeLimitMaxS));
-  }
+  if (!limit_problems.empty()) throw InputError(std::move(limit_problems));
   if (!req.out_file.empty()) {
     const fs::path parent = fs::absolute(fs::path(req.out_file)).parent_path();
     fs::create_directories(parent, ec);

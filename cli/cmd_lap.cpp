@@ -1,15 +1,19 @@
-// pitwall lap: one flying lap. Parses the flags into an api::LapRequest; everything else is in
-// api/lap_use_case.cpp, which the server calls too.
+// pitwall lap: one flying lap. Parses the flags into an api::LapRequest, naming each member by
+// its flag; the checks (the engine's limit tables) and everything else are the lap use case's
+// (api/lap_use_case.hpp), which the server calls too.
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 
 #include "api/lap_use_case.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
+#include "engine/lap/lap_limits.hpp"
 #include "engine/model/error.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::cli {
 namespace {
@@ -25,9 +29,10 @@ void parse_fuel(const Args& args, const std::string& flag, std::optional<double>
   char* end = nullptr;
   const double x = std::strtod(value->c_str(), &end);
   if (value->empty() || end != value->c_str() + value->size() || !std::isfinite(x)) {
-    throw engine::InputError("--" + flag, "is '" + *value + "', neither a number nor free",
-                             "0 < F <= " + std::to_string(static_cast<int>(api::kFuelMaxMj)) +
-                                 " MJ, or free (the fuel-flow limit only)");
+    const auto& fuel = engine::limit_named(engine::lap_inputs_limit_table(), "fuel_j");
+    throw engine::InputError(
+        "--" + flag, "is '" + *value + "', neither a number nor free",
+        engine::limit_text(fuel, "F", 1e-6) + " MJ, or free (the fuel-flow limit only)");
   }
   mj = x;
 }
@@ -63,9 +68,12 @@ int run_lap_command(const Args& args, std::ostream& out) {
   req.battery_init_mj = args.number("battery-init-mj");
   req.variant = args.get_or("variant", req.variant);
   if (const auto laps = args.number("laps")) {
-    if (std::floor(*laps) != *laps || *laps < 1 || *laps > api::kLapsMax) {
+    // Parsed here, checked with the other members (api/lap_resolve.cpp): only a value that is
+    // no int at all is refused here, with the race laps' limit.
+    if (std::floor(*laps) != *laps || std::abs(*laps) > std::numeric_limits<int>::max()) {
+      const auto& row = engine::limit_named(engine::race_setup_limit_table(), "laps");
       throw engine::InputError("--laps", "must be a whole number of laps",
-                               "1 <= laps <= " + std::to_string(api::kLapsMax));
+                               engine::limit_text(row, "laps"));
     }
     req.laps = static_cast<int>(*laps);
   }

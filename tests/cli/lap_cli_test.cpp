@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/lap_use_case.hpp"
+#include "api/track_io.hpp"
 #include "engine/model/error.hpp"
 #include "tests/support/run_cli.hpp"
 #include "tests/support/text.hpp"
