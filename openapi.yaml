@@ -2281,7 +2281,10 @@ components:
       items: {type: number}
     LapTrajectory:
       type: object
-      description: Per node (SI), downsampled to `samples`.
+      description: |
+        Per node (SI), downsampled to `samples`. With "trajectory_table": true also in the
+        trajectory table's units: v_kph, and for the nlp lap p_f_kw, p_e_kw, p_k_kw, p_h_kw,
+        p_b_kw, e_f_mj, e_b_mj, p_brake_front_kw, p_brake_rear_kw.
       required: [s_m, t_s, v_mps]
       properties:
         s_m: {$ref: "#/components/schemas/NumberArray"}
@@ -2393,6 +2396,7 @@ components:
         lap_time_s: {type: number}
         top_speed_mps: {type: number}
         top_speed_kph: {type: number}
+        min_corner_speed_kph: {type: [number, "null"], description: The slowest apex; null on a lap without one.}
         average_speed_kph: {type: number}
         fuel_mj: {type: number}
         fuel_kg: {type: number}
@@ -2612,6 +2616,10 @@ components:
             battery_init_mj: {$ref: "#/components/schemas/GridAxis"}
     GridAxis:
       type: array
+      description: |
+        Numbers and ranges {from, to, count}: count values from `from` to `to` (> from), both
+        included, so at least 2 (engine/map/grid_limits.hpp); an axis held at one value is that
+        number alone, e.g. [83.83].
       maxItems: 10000
       minItems: 1
       items:
@@ -2622,7 +2630,7 @@ components:
             properties:
               from: {type: number}
               to: {type: number}
-              count: {type: integer, minimum: 1}
+              count: {type: integer, minimum: 2, maximum: 10000}
             additionalProperties: false
     MapRequest:
       type: object
