@@ -3174,7 +3174,10 @@ components:
         binding_constraint: {type: string}
         binding_lap: {type: integer}
         minimum_fuel_load_kg: {type: [number, "null"]}
-        diagnostics: {type: object}
+        diagnostics:
+          type: object
+          properties:
+            summary: {type: string, description: "The solve in one line, e.g. optimal, 19 iterations, 177.5 ms."}
     PlanDocument:
       description: What `pitwall plan --format json` prints.
       allOf:
@@ -3204,6 +3207,15 @@ components:
                       mass_diff_kg: {type: number}
                       lap_time_diff_s: {type: number}
                       race_time_diff_s: {type: number}
+                totals:
+                  type: object
+                  description: The plans' totals, heuristic - optimal.
+                  properties:
+                    race_time_diff_s: {type: [number, "null"]}
+                    fuel_diff_mj: {type: [number, "null"]}
+                    fuel_left_diff_kg: {type: [number, "null"]}
+                    battery_end_diff_mj: {type: [number, "null"]}
+                    mass_end_diff_kg: {type: [number, "null"]}
             post_evaluation:
               type: object
               description: With post_evaluate, the lap solver's race times of both plans.
@@ -3405,6 +3417,7 @@ components:
             refinement:
               type: array
               items: {$ref: "#/components/schemas/SweepPoint"}
+            solves: {type: integer, description: Points and refinement solves.}
             minimum_fuel_load_kg: {type: [number, "null"], description: The least fuel load that finishes.}
             maximum_fuel_load_kg: {type: [number, "null"]}
             optimal_fuel_load_kg: {type: [number, "null"]}
@@ -3430,6 +3443,8 @@ components:
         fuel_load_kg: {type: number}
         status: {type: string}
         race_time_s: {type: [number, "null"]}
+        vs_optimum_s: {type: [number, "null"], description: Race time over the optimum's.}
+        vs_optimum_pct: {type: [number, "null"]}
         iterations: {type: integer}
         wall_time_s: {type: number}
     SweepObject:

@@ -1,6 +1,10 @@
 #include "api/race_report.hpp"
 
+#include <fmt/format.h>
 #include <cmath>
+
+#include "api/race_use_cases.hpp"
+#include "api/table_view.hpp"
 
 namespace pitwall::api {
 
@@ -62,7 +66,11 @@ json solution_json(const engine::RaceSolution& s) {
                         {"dual_infeasibility", d.dual_infeasibility},
                         {"constraint_violation", d.constraint_violation},
                         {"complementarity", d.complementarity},
-                        {"epigraph_gap_s", d.epigraph_gap_s}};
+                        {"epigraph_gap_s", d.epigraph_gap_s},
+                        // The solve in one line, for a person reading the tables.
+                        {"summary", std::string(engine::race_status_name(s.status)) + ", " +
+                                        std::to_string(d.iterations) + " iterations, " +
+                                        fmt::format("{:.1f}", d.wall_time_s * 1e3) + " ms"}};
   if (!s.ok()) out["race_time_s"] = nullptr;  // never a time for a plan that is not one
   return out;
 }
@@ -81,6 +89,20 @@ json comparison_json(const engine::RacePlan& x, const engine::PlanComparison& c)
   return {{"total_s", c.total_s}, {"laps", laps}};
 }
 
+json events_json(const engine::RaceEvents& e, const char* forced_key) {
+  json pits = json::array(), scs = json::array(), forced = json::array();
+  for (const auto& p : e.pit_stops) pits.push_back({{"in_lap", p.in_lap}});
+  for (const auto& s : e.safety_cars)
+    scs.push_back({{"first_lap", s.first_lap}, {"last_lap", s.last_lap}});
+  for (const auto& f : e.forced) {
+    json item{{"lap", f.lap}};
+    item["fuel_mj"] = f.fuel_j ? json(*f.fuel_j * kMj) : json();
+    item["battery_mj"] = f.battery_delta_j ? json(*f.battery_delta_j * kMj) : json();
+    forced.push_back(item);
+  }
+  return {{"pit_stops", pits}, {"safety_cars", scs}, {forced_key, forced}};
+}
+
 std::string solution_failure(const std::string& what, const engine::RaceSolution& s) {
   if (s.ok()) return {};
   std::string out = what + ": " + engine::race_status_name(s.status);
@@ -89,15 +111,41 @@ std::string solution_failure(const std::string& what, const engine::RaceSolution
   return out;
 }
 
-Table plan_table(const std::string& title, const engine::RacePlan& plan) {
-  Table t{title,
-          {"lap", "kind", "fuel_mj", "battery_mj", "battery_start_mj", "mass_kg", "lap_time_s"},
-          {}};
-  for (const auto& l : plan.laps) {
-    t.rows.push_back({l.lap, engine::lap_kind_name(l.kind), l.fuel_j * kMj, l.battery_delta_j * kMj,
-                      l.battery_j * kMj, l.mass_kg, finite_or_null(l.lap_time_s)});
+Table plan_table(const std::string& title, const json& document, const std::string& plan_pointer) {
+  const std::string lap = plan_pointer + "/laps/{i}/";
+  return array_view(title, document, plan_pointer + "/laps",
+                    {{"lap", at(lap + "lap")},
+                     {"kind", at(lap + "kind")},
+                     {"fuel_mj", at(lap + "fuel_mj")},
+                     {"battery_mj", at(lap + "battery_mj")},
+                     {"battery_start_mj", at(lap + "battery_start_mj")},
+                     {"mass_kg", at(lap + "mass_kg")},
+                     {"lap_time_s", at(lap + "lap_time_s")}});
+}
+
+void add_race_notes(const ResolvedRace& race, Report& report) {
+  for (const auto& m : race.maps) {
+    report.notes.push_back(std::string(engine::lap_kind_name(m.kind)) + " map: " +
+                           (m.stored.path.empty() ? m.stored.id : m.stored.path.string()));
   }
-  return t;
+  for (const auto& n : race.notes) report.notes.push_back(n);
+  report.notes.push_back("fuel load " + fmt::format("{:.2f}", race.setup.fuel_load_kg) + " kg (" +
+                         race.fuel_load_source + ")");
+}
+
+void write_plot(const svg::Chart& chart, const std::string& file, const std::string& field,
+                Report& report) {
+  if (file.empty()) return;
+  svg::write_svg_file(chart, file, field);
+  report.document["plot_file"] = file;
+  report.notes.push_back("wrote " + file);
+}
+
+std::string race_failure(const Report& report) {
+  const auto& d = report.document;
+  if (!d.is_object()) return "no report";
+  if (d.contains("failure") && d["failure"].is_string()) return d["failure"].get<std::string>();
+  return {};
 }
 
 }  // namespace pitwall::api

@@ -1,13 +1,10 @@
 #pragma once
 // What every race use case (plan, sweep, MPC step, simulation) starts from: the car, the rules
-// and the lap-time maps of the race, resolved from a request and checked against each other.
-//
-// Maps are named by a file path or a map id, or looked up by the request's inputs (track, car,
-// rules, grid, step and the lap kind's variant: nominal, in-lap, out-lap). A map must have been
-// built for the requested track, car and rules: its provenance hashes (api/map_use_cases.cpp's
-// fit_map) are compared with those of the request's documents, so a map of another car or track
-// is an error naming the map and the mismatch, never used. A lap kind that the race needs but
-// has no map (pit stops without an in-lap map) is an error saying how to build it.
+// and the lap-time maps of the race, resolved from a request and checked against each other
+// (the maps' lookup and provenance checks: api/race_maps.hpp), the lap solver's setup for
+// post-evaluating a race's laps, and the translation of engine field names in errors to the
+// request's own. A lap kind that the race needs but has no map (pit stops without an in-lap
+// map) is an error saying how to build it.
 #include <map>
 #include <optional>
 #include <set>
@@ -19,6 +16,7 @@
 #include "api/json_fields.hpp"
 #include "api/map_build.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/race_maps.hpp"
 #include "engine/lap/lap_problem.hpp"
 #include "engine/model/car.hpp"
 #include "engine/model/error.hpp"
@@ -128,11 +126,6 @@ int race_laps(const RaceBase& base, std::vector<std::string>* notes = nullptr);
 ResolvedRace resolve_race(const RaceBase& base, const std::set<engine::LapKind>& kinds,
                           const std::map<engine::LapKind, std::string>& why = {});
 
-// The provenance blocks ({"track": {name, hash}, "car": ..., "regulations": ..., "variant",
-// "step_m", "map_id"}) that fit_map writes for these inputs and resolve_race checks: for tests
-// and tools that make maps by other means (synthetic data).
-nlohmann::json race_map_provenance(const MapInputs& inputs);
-
 // The lap solver's setup for post-evaluating laps of `kind` on the map's track, car, rules and
 // variant (battery path bounds on: the laps start from a given E_b,init, as in the map's
 // battery-limit data).
@@ -150,8 +143,5 @@ auto with_race_fields(const RaceFields& fields, F&& f) -> decltype(f()) {
     throw translate_race_error(e, fields);
   }
 }
-
-// "in-lap" etc.: the map variant of a lap kind; "nominal" for normal laps, "safety-car".
-const char* map_variant_of(engine::LapKind kind);
 
 }  // namespace pitwall::api

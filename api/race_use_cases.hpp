@@ -2,38 +2,46 @@
 // The race strategy use cases, called by `pitwall plan | sweep | mpc step |
 // mpc simulate` and by the server: typed requests, their JSON request bodies (strict:
 // unknown fields, wrong types and values out of range are InputErrors naming the field), and
-// functions returning an api::Report. The computation is engine/race (docs/race.md); maps,
-// car and rules come from api/race_setup.hpp; post-evaluation from api/post_evaluation.hpp.
+// two functions each: compute_* returns the typed result (api/race_results.hpp), and the
+// Report function presents it (api/race_presenters.hpp: one document, the tables views of it).
+// The computation is engine/race (docs/race.md); maps, car and rules come from
+// api/race_setup.hpp; post-evaluation from api/post_evaluation.hpp.
 //
 // Report documents (keys carry units; energies in MJ, masses in kg, times in s):
 //   plan:     header (track, car, regulations, laps, fuel_load_kg, battery_init_mj, maps, ...),
-//             pit_laps, optimal {status, race_time_s, laps [plan lap], totals, diagnostics},
-//             heuristic {race_time_s, laps, totals}, gain_s (heuristic - optimal),
-//             comparison {laps [{lap, fuel_diff_mj, battery_diff_mj, battery_start_diff_mj,
-//             mass_diff_kg, lap_time_diff_s, race_time_diff_s}]}  (Δ := heuristic - optimal,
-//             Fig. 12), post_evaluation {optimal, heuristic, gain_s} | absent, plot_file.
+//             pit_laps, optimal {status, race_time_s, laps [plan lap], totals, diagnostics
+//             {..., summary}}, heuristic {race_time_s, laps, totals}, gain_s (heuristic -
+//             optimal), comparison {laps [{lap, fuel_diff_mj, battery_diff_mj,
+//             battery_start_diff_mj, mass_diff_kg, lap_time_diff_s, race_time_diff_s}], total_s,
+//             totals {race_time_diff_s, fuel_diff_mj, fuel_left_diff_kg, battery_end_diff_mj,
+//             mass_end_diff_kg}}  (Δ := heuristic - optimal, Fig. 12), post_evaluation
+//             {optimal, heuristic, gain_s} | absent, plot_file.
 //     A plan lap: {lap, kind, fuel_mj, battery_mj, battery_start_mj, fuel_used_start_mj,
 //             mass_kg, fuel_kg, lap_time_s, nominal_s, battery_correction_s, forced, in_range}.
-//   sweep:    header, points [{fuel_load_kg, status, race_time_s, iterations}], refinement,
-//             minimum_fuel_load_kg, maximum_fuel_load_kg (the exact range that finishes),
-//             optimal_fuel_load_kg, optimal_race_time_s, optimum_at_edge, warnings, plot_file.
+//   sweep:    header, points [{fuel_load_kg, status, race_time_s, vs_optimum_s,
+//             vs_optimum_pct, iterations}], refinement, solves, minimum_fuel_load_kg,
+//             maximum_fuel_load_kg (the exact range that finishes), optimal_fuel_load_kg,
+//             optimal_race_time_s, optimum_at_edge, warnings, plot_file.
 //   mpc step: header, lap, measured {fuel_used_mj, battery_mj}, events, status, targets
-//             {fuel_mj, battery_mj, fuel_kg}, plan {race_time_s, laps [plan lap]}.
+//             {fuel_mj, battery_mj, fuel_kg}, plan {race_time_s, laps [plan lap], diagnostics}.
 //   simulate: header, scenario, completed, failure, mpc {race_time_s, laps}, non_causal
 //             {race_time_s, laps, status}, race_time_difference_s (MPC - non-causal), steps
 //             [{lap, status, mpc_fuel_mj, mpc_battery_mj, applied_fuel_mj, applied_battery_mj,
-//             overridden, iterations, wall_time_s, planned_race_time_s}], comparison (Δ :=
-//             non-causal - MPC, Fig. 14), max_update_s, mean_update_s, post_evaluation, plot_file.
+//             overridden, iterations, wall_time_s, update_ms, planned_race_time_s}], comparison
+//             (Δ := non-causal - MPC, Fig. 14), max_update_s, mean_update_s, max_update_ms,
+//             mean_update_ms, post_evaluation, plot_file.
 // A solve that fails is not an exception: the document holds "ok": false and "failure" (the
 // status and, when infeasible, the binding constraint); race_failure() reads it back (the CLI
 // exits 1). A fuel load too small to finish a plan is bad input (InputError naming the fuel
-// load and the least fuel that finishes); in a sweep it is a point of the curve.
+// load and the least fuel that finishes); in a sweep it is a point of the curve. compute_*
+// throws the same InputErrors, so a caller of a typed result sees what the Report's caller sees.
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "api/race_results.hpp"
 #include "api/race_setup.hpp"
 #include "api/report.hpp"
 #include "engine/race/race_events.hpp"
@@ -54,6 +62,7 @@ struct PlanRequest {
   PostEvalOptions post_evaluation;
   std::string plot_file;  // Fig. 12 (SVG); empty: none (never from a request body)
 };
+PlanResult compute_plan(const PlanRequest& request);
 Report plan_race(const PlanRequest& request);
 
 struct SweepRequest {
@@ -67,6 +76,7 @@ struct SweepRequest {
   std::string plot_file;  // Fig. 13
 };
 inline constexpr int kSweepPointsMax = engine::kSweepPointsMax;
+SweepResult compute_sweep(const SweepRequest& request);
 Report sweep_fuel(const SweepRequest& request);
 
 struct MpcStepRequest {
@@ -76,6 +86,7 @@ struct MpcStepRequest {
   double battery_mj = 0.0;    // E_b,measured
   engine::RaceEvents events;  // known so far (energies in J)
 };
+MpcStepResult compute_mpc_step(const MpcStepRequest& request);
 Report mpc_step(const MpcStepRequest& request);
 
 struct SimulateRequest {
@@ -86,6 +97,7 @@ struct SimulateRequest {
   PostEvalOptions post_evaluation;
   std::string plot_file;  // Fig. 14
 };
+SimulateResult compute_simulation(const SimulateRequest& request);
 Report simulate_mpc(const SimulateRequest& request);
 
 // The paper's Fig. 14 for the race's N laps (engine::overtake_scenario).
