@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "api/json_fields.hpp"
 #include "api/race_use_cases.hpp"
@@ -214,6 +215,33 @@ void finish(JsonFields& top, std::vector<FieldProblem>& problems) {
   if (!problems.empty()) throw InputError(problems);
 }
 
+// An MPC step's measurement: lap k, the fuel used so far (member `fuel_key`: "fuel_used_mj" in
+// a step request, "fuel_mj" in a session's lap measurement) and the battery energy, each named
+// where it was read; `events` (may be null) the events known so far, at "events".
+void read_measurement(JsonFields& m, const char* fuel_key, const json* events,
+                      const std::string& source, std::vector<FieldProblem>& problems,
+                      MpcStepRequest& req) {
+  RaceFields& f = req.race.fields;
+  f.lap = m.field("lap");
+  f.fuel_used_mj = m.field(fuel_key);
+  f.battery_mj = m.field("battery_mj");
+  const auto& table = engine::mpc_measurement_limit_table();
+  FieldPaths paths;
+  req.lap = m.engine_whole("lap", engine::limit_named(table, "lap"), "lap", paths);
+  req.fuel_used_mj = m.engine_number(fuel_key, engine::limit_named(table, "fuel_used_j"),
+                                     "fuel_used_j", paths, kMjPerJ);
+  req.battery_mj = m.engine_number("battery_mj", engine::limit_named(table, "battery_j"),
+                                   "battery_j", paths, kMjPerJ);
+  engine::MpcMeasurement measured{req.lap, req.fuel_used_mj * 1e6, req.battery_mj * 1e6};
+  for (auto& p : measured.problems(paths.bound_namer())) problems.push_back(std::move(p));
+  if (events == nullptr) return;
+  if (!events->is_object()) {
+    m.problem("events", "must be a JSON object", "{pit_stops, safety_cars, forced}");
+  } else {
+    read_events(*events, source, "events", problems, req.events, "forced", f.events);
+  }
+}
+
 }  // namespace
 
 engine::RaceEvents race_events_from_json(const json& doc, const std::string& source,
@@ -285,23 +313,37 @@ MpcStepRequest mpc_step_request_from_json(const json& body, const std::string& s
   JsonFields top = top_of(body, source, problems, "an MPC step request");
   MpcStepRequest req;
   req.race = read_base(top);
-  const auto& table = engine::mpc_measurement_limit_table();
-  FieldPaths paths;
-  req.lap = top.engine_whole("lap", engine::limit_named(table, "lap"), "lap", paths);
-  req.fuel_used_mj = top.engine_number("fuel_used_mj", engine::limit_named(table, "fuel_used_j"),
-                                       "fuel_used_j", paths, kMjPerJ);
-  req.battery_mj = top.engine_number("battery_mj", engine::limit_named(table, "battery_j"),
-                                     "battery_j", paths, kMjPerJ);
-  engine::MpcMeasurement measured{req.lap, req.fuel_used_mj * 1e6, req.battery_mj * 1e6};
-  for (auto& p : measured.problems(paths.bound_namer())) problems.push_back(std::move(p));
-  if (const json* e = top.member("events")) {
-    if (!e->is_object()) {
-      top.problem("events", "must be a JSON object", "{pit_stops, safety_cars, forced}");
-    } else {
-      read_events(*e, source, "events", problems, req.events, "forced", req.race.fields.events);
+  read_measurement(top, "fuel_used_mj", top.member("events"), source, problems, req);
+  finish(top, problems);
+  return req;
+}
+
+MpcStepRequest mpc_lap_request_from_json(const json& definition, const json& measurement,
+                                         const std::string& source) {
+  std::vector<FieldProblem> problems;
+  JsonFields m = top_of(measurement, source, problems, "a lap measurement");
+  // A measurement cannot redefine the race: its other members are refused before anything.
+  for (const char* key : {"lap", "fuel_mj", "battery_mj", "events"}) m.member(key);
+  m.finish();
+  if (!problems.empty()) throw InputError(std::move(problems));
+  JsonFields race = top_of(definition, source, problems, "an MPC session's race");
+  MpcStepRequest req;
+  req.race = read_base(race);
+  // The definition's pit stops are known events of every step, unless the measurement gives
+  // its own; post_evaluate is not for a step.
+  std::optional<json> events;
+  if (measurement.contains("events")) events = measurement["events"];
+  if (const json* pits = race.member("pit_laps"); pits != nullptr && pits->is_array()) {
+    if (!events || !events->is_object()) events = json::object();
+    if (!events->contains("pit_stops")) {
+      (*events)["pit_stops"] = json::array();
+      for (const auto& lap : *pits) (*events)["pit_stops"].push_back({{"in_lap", lap}});
     }
   }
-  finish(top, problems);
+  race.member("post_evaluate");
+  race.finish();
+  read_measurement(m, "fuel_mj", events ? &*events : nullptr, source, problems, req);
+  finish(m, problems);
   return req;
 }
 

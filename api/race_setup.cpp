@@ -9,6 +9,7 @@
 #include "api/lap_use_case.hpp"
 #include "api/race_maps.hpp"
 #include "api/track_io.hpp"
+#include "engine/model/track_sampling.hpp"
 #include "engine/race/lap_time_model.hpp"
 
 namespace pitwall::api {
@@ -53,15 +54,19 @@ int race_laps(const RaceBase& base, std::vector<std::string>* notes) {
     throw InputError(f.laps, "track '" + base.track + "' has no known race distance: give the laps",
                      "1 <= laps <= " + std::to_string(kRaceLapsMax));
   }
-  // The range is the race setup's (engine/race/race_limits.hpp), for flags and bodies alike.
-  engine::RaceSetup setup;
-  setup.laps = laps;
+  // The ranges are the track sampling's and the race setup's (engine/model/track_sampling.hpp,
+  // engine/race/race_limits.hpp), for flags and bodies alike.
   const engine::FieldNamer namer =
       [&](const std::string& field) -> std::optional<engine::FieldName> {
-    if (field != "laps") return std::nullopt;
-    return engine::FieldName{f.laps, "laps", 1.0};
+    if (field == "step_m") return engine::FieldName{f.step_m, "step_m", 1.0};
+    if (field == "laps") return engine::FieldName{f.laps, "laps", 1.0};
+    return std::nullopt;
   };
-  if (auto problems = setup.problems(namer); !problems.empty()) throw InputError(problems);
+  std::vector<FieldProblem> problems = engine::TrackSampling{base.step_m}.problems(namer);
+  engine::RaceSetup setup;
+  setup.laps = laps;
+  for (auto& p : setup.problems(namer)) problems.push_back(std::move(p));
+  if (!problems.empty()) throw InputError(problems);
   return laps;
 }
 

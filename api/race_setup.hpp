@@ -113,7 +113,9 @@ struct ResolvedRace {
 };
 
 // N: the request's laps, else the track's race laps (track data, track_race_laps); InputError
-// naming the laps field outside 1..kRaceLapsMax or for a track of unknown race laps.
+// naming the laps field outside 1..kRaceLapsMax or for a track of unknown race laps, and the
+// step field for a step outside the track sampling's range (the first checks of every race
+// use case, so a flag is checked against the same limits as a body's member).
 int race_laps(const RaceBase& base, std::vector<std::string>* notes = nullptr);
 
 // Resolves car, rules and the maps of `kinds` (normal is always resolved). `why` says which

@@ -128,6 +128,16 @@ engine::SimulationScenario scenario_from_json(const nlohmann::json& doc, const s
 PlanRequest plan_request_from_json(const nlohmann::json& body, const std::string& source);
 SweepRequest sweep_request_from_json(const nlohmann::json& body, const std::string& source);
 MpcStepRequest mpc_step_request_from_json(const nlohmann::json& body, const std::string& source);
+// One lap of an MPC session (the service's POST /v1/mpc/sessions/{id}/laps): the session's race
+// definition (a plan request body, already read once) and the lap's measurement {"lap",
+// "fuel_mj" (fuel energy used since the start: the step's fuel_used_mj), "battery_mj",
+// "events"}. Any other member of the measurement is refused first (it cannot redefine the
+// race); the definition's pit_laps are known pit-stop events unless the measurement gives its
+// own. Every measurement member is named as the client sent it ("<source>: fuel_mj"), in
+// this reader's errors and in the step's.
+MpcStepRequest mpc_lap_request_from_json(const nlohmann::json& definition,
+                                         const nlohmann::json& measurement,
+                                         const std::string& source);
 SimulateRequest simulate_request_from_json(const nlohmann::json& body, const std::string& source);
 
 // "10,35" -> {10, 35}; InputError naming `field` for anything but whole numbers.

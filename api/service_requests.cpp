@@ -4,65 +4,14 @@
 #include <vector>
 
 #include "api/json_fields.hpp"
-#include "api/race_use_cases.hpp"
 #include "engine/lap/lap_limits.hpp"
 #include "engine/model/track_sampling.hpp"
 
 namespace pitwall::api {
-namespace {
 
 using engine::FieldProblem;
 using engine::InputError;
 using nlohmann::json;
-
-// The measurement's name for the fuel used so far and the step request's.
-constexpr const char* kFuelMeasured = "fuel_mj";
-constexpr const char* kFuelUsed = "fuel_used_mj";
-
-}  // namespace
-
-std::string mpc_measurement_names(std::string text) {
-  const std::string from = kFuelUsed;
-  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
-    text.replace(at, from.size(), kFuelMeasured);
-  }
-  return text;
-}
-
-json mpc_step_body(const json& definition, const json& measurement, const std::string& source) {
-  {
-    std::vector<FieldProblem> problems;
-    JsonFields m(&measurement, source, "", problems);
-    if (!m.valid()) throw InputError(source, "must be a JSON object (a lap measurement)");
-    for (const char* key : {"lap", kFuelMeasured, "battery_mj", "events"}) m.member(key);
-    m.finish();  // anything else: "is not a known field", naming it
-    if (!problems.empty()) throw InputError(std::move(problems));
-  }
-  json body = definition;
-  body.erase("pit_laps");
-  body.erase("post_evaluate");
-  for (const auto& [k, v] : measurement.items()) body[k == kFuelMeasured ? kFuelUsed : k] = v;
-  // Pit stops of the definition are known events of every step.
-  if (definition.contains("pit_laps") && definition["pit_laps"].is_array()) {
-    auto& events = body["events"];
-    if (!events.is_object()) events = json::object();
-    if (!events.contains("pit_stops")) {
-      events["pit_stops"] = json::array();
-      for (const auto& lap : definition["pit_laps"])
-        events["pit_stops"].push_back({{"in_lap", lap}});
-    }
-  }
-  try {
-    mpc_step_request_from_json(body, source);
-  } catch (const InputError& e) {
-    std::vector<FieldProblem> problems;
-    for (const auto& p : e.problems())
-      problems.push_back({mpc_measurement_names(p.field), mpc_measurement_names(p.message),
-                          mpc_measurement_names(p.limit)});
-    throw InputError(std::move(problems));
-  }
-  return body;
-}
 
 MapInputs map_inputs_from_json(const json& body, const std::string& source) {
   std::vector<FieldProblem> problems;

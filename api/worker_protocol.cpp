@@ -190,6 +190,9 @@ void run_use_case(const json& task, std::ostream& out) {
     report = sweep_fuel(sweep_request_from_json(body, source));
   } else if (name == "mpc_step") {
     report = mpc_step(mpc_step_request_from_json(body, source));
+  } else if (name == "mpc_lap") {
+    report = mpc_step(mpc_lap_request_from_json(body.value("definition", json()),
+                                                body.value("measurement", json()), source));
   } else if (name == "car_fit") {
     // Long work: each refinement step is a progress line, so the job can show where it is.
     auto req = car_fit_request_from_json(body, source, false);
@@ -208,7 +211,7 @@ void run_use_case(const json& task, std::ostream& out) {
     report = evaluate_map_points(map, map_eval_request_from_json(points, source));
   } else {
     throw engine::InputError("task: use_case", "unknown use case '" + name + "'",
-                             "lap | plan | sweep | mpc_step | map_eval | car_fit");
+                             "lap | plan | sweep | mpc_step | mpc_lap | map_eval | car_fit");
   }
   write_line(out, {{"type", "result"}, {"document", report.document}});
 }

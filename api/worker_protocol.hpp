@@ -8,11 +8,15 @@
 //     -> {"type": "point", "index", "status", "reason", "lap_time_s" | null, "iterations",
 //         "solve_time_s"} per point, in order, each solve warm-started from the last
 //         converged one, then {"type": "result", "points": n}.
-//   {"kind": "use_case", "use_case": "lap" | "plan" | "sweep" | "mpc_step" | "map_eval",
-//    "body": {the request body of that use case}, "workers": n (plan post-evaluation)}
+//   {"kind": "use_case", "use_case": "lap" | "plan" | "sweep" | "mpc_step" | "mpc_lap" |
+//    "map_eval", "body": {the request body of that use case}, "workers": n (plan
+//    post-evaluation)}
 //     -> {"type": "result", "document": {the use case's Report.document}}. The body is read by
 //         the use case's own *_request_from_json with source "request body", so problems name
-//         "request body: <json/path>"; map_eval's body is {"map_id", "points", "derivatives"}.
+//         "request body: <json/path>"; map_eval's body is {"map_id", "points", "derivatives"},
+//         mpc_lap's {"definition", "measurement"} (an MPC session's race and one lap's
+//         measurement, api/race_use_cases.hpp's mpc_lap_request_from_json: an MPC step whose
+//         problems name the measurement's members).
 //         A plan with "post_evaluate": true re-solves its laps in this worker's own children
 //         (`<this binary> worker`), so the caller's worker stays the only Ipopt user here.
 //   {"kind": "use_case", "use_case": "car_fit", "body": {car fit request body}}

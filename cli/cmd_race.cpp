@@ -1,14 +1,17 @@
 // pitwall plan | sweep | mpc step | mpc simulate: race strategy (paper §VI). Flag parsing only;
-// the work is in api/race_use_cases.cpp, which the server calls too.
+// the work and the checks of the values are api/race_use_cases.hpp's, which the server calls
+// too.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "api/json_fields.hpp"
 #include "api/race_use_cases.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
 #include "engine/model/error.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::cli {
 namespace {
@@ -18,6 +21,19 @@ std::string self_path() {
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot find the pitwall binary: " + ec.message());
   return p.string();
+}
+
+// --laps: parsed here; its range is the race setup's (engine/race/race_limits.hpp), which the
+// use case checks, naming the flag, as it checks a request body's member.
+std::optional<int> laps_flag(const Args& args) {
+  const auto v = args.number("laps");
+  if (!v) return std::nullopt;
+  const engine::FieldLimit& limit = engine::limit_named(engine::race_setup_limit_table(), "laps");
+  if (std::floor(*v) != *v || std::abs(*v) > std::numeric_limits<int>::max()) {
+    throw engine::InputError("--laps", "must be a whole number of race laps",
+                             engine::limit_text(limit, "laps"));
+  }
+  return static_cast<int>(*v);
 }
 
 std::optional<int> whole_flag(const Args& args, const std::string& flag, int lo, int hi,
@@ -62,10 +78,10 @@ api::RaceBase race_base(const Args& args) {
   b.car = args.get_or("car", b.car);
   b.regulations = args.get_or("regulations", b.regulations);
   b.grid = args.get_or("grid", b.grid);
+  // The step's and the laps' ranges are checked by the use case (api/race_setup.hpp's
+  // race_laps), against the engine's limits.
   b.step_m = args.number_or("step-m", b.step_m);
-  if (!(b.step_m >= 0.5 && b.step_m <= 50.0))
-    throw engine::InputError("--step-m", "is out of range", "0.5 <= step-m <= 50");
-  b.laps = whole_flag(args, "laps", 1, api::kRaceLapsMax, "race laps");
+  b.laps = laps_flag(args);
   b.fuel_kg = args.number("fuel-kg");
   b.battery_init_mj = args.number("battery-init-mj");
   b.final_battery_min_mj = args.number_or("final-battery-mj", 0.0);

@@ -1,9 +1,9 @@
 // MPC sessions: a race definition (a plan request body) and its initial plan; each POSTed lap
-// measurement runs one shrinking-horizon MPC step (api/race_use_cases.hpp's mpc_step) in a
-// worker and answers the lap's targets and the updated plan. Sessions are stateful, so each
-// POST /v1/mpc/sessions makes a new one (its inputs_hash is that of the definition).
+// measurement runs one shrinking-horizon MPC step in a worker (use case "mpc_lap":
+// api/race_use_cases.hpp's mpc_lap_request_from_json and mpc_step) and answers the lap's
+// targets and the updated plan. Sessions are stateful, so each POST /v1/mpc/sessions makes a
+// new one (its inputs_hash is that of the definition).
 #include "api/race_use_cases.hpp"
-#include "api/service_requests.hpp"
 #include "server/http_util.hpp"
 #include "server/objects.hpp"
 #include "server/references.hpp"
@@ -11,31 +11,8 @@
 #include "server/sync_compute.hpp"
 
 namespace pitwall::server {
-namespace {
 
 using nlohmann::json;
-
-// A problem the worker found after validation (e.g. more fuel used than loaded) names the
-// measurement's fields as the client sent them.
-json run_step(Context& ctx, const UseCaseCall& call) {
-  try {
-    return run_use_case(ctx, call);
-  } catch (const HttpError& e) {
-    Problem p = e.problem();
-    p.detail = api::mpc_measurement_names(p.detail);
-    if (p.errors.is_array()) {
-      for (auto& entry : p.errors) {
-        for (const char* key : {"path", "field", "message", "limit"}) {
-          if (entry.contains(key) && entry[key].is_string())
-            entry[key] = api::mpc_measurement_names(entry[key].get<std::string>());
-        }
-      }
-    }
-    throw HttpError(p);
-  }
-}
-
-}  // namespace
 
 void register_mpc_routes(httplib::Server& http, Context& ctx) {
   add_route(http, ctx, Method::kPost, "/v1/mpc/sessions", "/v1/mpc/sessions",
@@ -98,35 +75,35 @@ void register_mpc_routes(httplib::Server& http, Context& ctx) {
               }
               send_json(res, 200, {{"items", laps}});
             });
-  add_route(
-      http, ctx, Method::kPost, "/v1/mpc/sessions/([0-9a-f]{1,64})/laps",
-      "/v1/mpc/sessions/{id}/laps", [&ctx](const httplib::Request& req, httplib::Response& res) {
-        const std::string id = req.matches[1];
-        const auto measurement = json_body(req);
-        auto o = ctx.store.find_object("mpc_session", id);
-        if (!o) not_found("MPC session", id);
-        auto session = json::parse(o->result_json);
-        // Validated here (unknown members refused, errors naming the measurement's own
-        // fields), so that bad input never takes a worker.
-        const auto body = api::mpc_step_body(session["definition"], measurement, "request body");
-        UseCaseCall call;
-        call.use_case = "mpc_step";
-        call.body = body;
-        call.time_limit_s = ctx.config.sync_time_limit_s;
-        const auto step = run_step(ctx, call);
-        require_solved("mpc_step", step);
-        storage::ChildRecord c;
-        c.parent_id = id;
-        c.n = measurement.value("lap", 0);
-        c.kind = "mpc_lap";
-        c.request_json = measurement.dump();
-        c.result_json = step.dump();
-        ctx.store.put_child("mpc_laps", c);
-        session["plan"] = step.value("plan", json());
-        session["laps"] = ctx.store.children("mpc_laps", id).size();
-        ctx.store.update_object("mpc_session", id, "ready", session.dump());
-        send_json(res, 200, public_document(step));
-      });
+  add_route(http, ctx, Method::kPost, "/v1/mpc/sessions/([0-9a-f]{1,64})/laps",
+            "/v1/mpc/sessions/{id}/laps",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              const std::string id = req.matches[1];
+              const auto measurement = json_body(req);
+              auto o = ctx.store.find_object("mpc_session", id);
+              if (!o) not_found("MPC session", id);
+              auto session = json::parse(o->result_json);
+              // Validated here (unknown members refused, errors naming the measurement's own
+              // members), so that bad input never takes a worker; the worker reads it the same way.
+              api::mpc_lap_request_from_json(session["definition"], measurement, "request body");
+              UseCaseCall call;
+              call.use_case = "mpc_lap";
+              call.body = {{"definition", session["definition"]}, {"measurement", measurement}};
+              call.time_limit_s = ctx.config.sync_time_limit_s;
+              const auto step = run_use_case(ctx, call);
+              require_solved("mpc_step", step);
+              storage::ChildRecord c;
+              c.parent_id = id;
+              c.n = measurement.value("lap", 0);
+              c.kind = "mpc_lap";
+              c.request_json = measurement.dump();
+              c.result_json = step.dump();
+              ctx.store.put_child("mpc_laps", c);
+              session["plan"] = step.value("plan", json());
+              session["laps"] = ctx.store.children("mpc_laps", id).size();
+              ctx.store.update_object("mpc_session", id, "ready", session.dump());
+              send_json(res, 200, public_document(step));
+            });
 }
 
 }  // namespace pitwall::server

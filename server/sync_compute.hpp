@@ -14,7 +14,7 @@
 namespace pitwall::server {
 
 struct UseCaseCall {
-  std::string use_case;  // lap | plan | sweep | mpc_step | map_eval
+  std::string use_case;  // lap | plan | sweep | mpc_step | mpc_lap | map_eval
   nlohmann::json body;
   double time_limit_s = 120.0;  // <= 0: no deadline (jobs)
   std::size_t workers = 1;      // plan post-evaluation workers

@@ -80,6 +80,42 @@ TEST(RaceRequests, MpcStepNeedsItsMeasurements) {
   EXPECT_EQ(req.race.fields.events.member_of("forced[0].fuel_j"), "body: events/forced/0/fuel_mj");
 }
 
+TEST(RaceRequests, AnMpcSessionLapNamesTheMeasurementsMembers) {
+  const json definition = {{"laps", 57}, {"pit_laps", {10, 35}}, {"maps", {{"normal", "n.json"}}}};
+  // Missing or out of range: named as the client sent them, "fuel_mj" with its limit.
+  std::vector<engine::FieldProblem> problems;
+  try {
+    api::mpc_lap_request_from_json(definition, {{"lap", 2}, {"fuel_mj", -1.0}, {"battery_mj", 3}},
+                                   "body");
+  } catch (const engine::InputError& e) {
+    problems = e.problems();
+  }
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].field, "body: fuel_mj");
+  EXPECT_NE(problems[0].limit.find("fuel_mj"), std::string::npos) << problems[0].limit;
+  EXPECT_EQ(fields_of([&] {
+              api::mpc_lap_request_from_json(definition, {{"lap", 2}}, "body");
+            }),
+            (std::vector<std::string>{"body: fuel_mj", "body: battery_mj"}));
+  // A measurement cannot redefine the race.
+  EXPECT_EQ(fields_of([&] {
+              api::mpc_lap_request_from_json(
+                  definition, {{"lap", 2}, {"fuel_mj", 80}, {"battery_mj", 3}, {"laps", 10}},
+                  "body");
+            }),
+            std::vector<std::string>{"body: laps"});
+  // The definition's pit stops are known events; the step's later errors name fuel_mj too.
+  const auto req = api::mpc_lap_request_from_json(
+      definition, {{"lap", 2}, {"fuel_mj", 80}, {"battery_mj", 3}}, "body");
+  EXPECT_EQ(req.race.laps, 57);
+  EXPECT_DOUBLE_EQ(req.fuel_used_mj, 80.0);
+  ASSERT_EQ(req.events.pit_stops.size(), 2u);
+  EXPECT_EQ(req.events.pit_stops[1].in_lap, 35);
+  EXPECT_EQ(req.race.fields.fuel_used_mj, "body: fuel_mj");
+  EXPECT_EQ(req.race.fields.lap, "body: lap");
+  EXPECT_EQ(req.race.fields.laps, "body: laps");
+}
+
 TEST(RaceRequests, EventFilesAreStrict) {
   auto fields = fields_of([] {
     api::race_events_from_json(

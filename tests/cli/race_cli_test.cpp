@@ -53,6 +53,9 @@ TEST(RaceCli, BadInputExitsTwoNamingTheFlagAndLimit) {
   };
   const std::vector<Case> cases = {
       {"plan --laps 0", "--laps", "1 <= laps <= 200"},
+      {"plan --laps 2.5", "--laps", "1 <= laps <= 200"},
+      // The step's limit is the track sampling's, as for a request body's step_m.
+      {"plan --laps 57 --step-m 0.1", "--step-m", "0.5 <= step_m <= 50"},
       {"plan --laps 57 --fuel-kg 111", "--fuel-kg", "<= 110 kg"},
       {"plan --laps 57 --fuel-kg 60", "--fuel-kg", ">= 88"},
       {"plan --laps 57 --battery-init-mj 5", "--battery-init-mj", "4 MJ"},

@@ -288,18 +288,12 @@ void on_mpc_session(const json& definition) {
 }
 
 // One lap's measurement against a session whose race has pit stops (its definition passed
-// mpc_session's checks), then the step as the worker reads it (api/worker_protocol.hpp).
+// mpc_session's checks), read as the route and the worker read it (api/worker_protocol.hpp's
+// mpc_lap).
 void on_mpc_lap(const json& measurement) {
   static const json definition = {{"track", "bahrain"}, {"laps", 57}, {"pit_laps", {10, 35}}};
-  try {
-    const auto body = api::mpc_step_body(definition, measurement, "request body");
-    (void)api::mpc_step_request_from_json(body, "request body");
-    (void)measurement.value("lap", 0);  // the stored lap's number
-  } catch (const engine::InputError& e) {
-    // The route names the measurement's members in its answer (server/routes_mpc.cpp).
-    for (const auto& p : e.problems()) (void)api::mpc_measurement_names(p.field + p.message);
-    throw;
-  }
+  (void)api::mpc_lap_request_from_json(definition, measurement, "request body");
+  (void)measurement.value("lap", 0);  // the stored lap's number
 }
 
 void on_map(const json& body) {
