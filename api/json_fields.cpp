@@ -122,8 +122,7 @@ double JsonFields::checked(const std::string& key, const json& value, const Rang
     return kNaN;
   }
   if (!range.contains(x)) {
-    problem(key, "is " + fmt::format("{:.6g}", x) + ", outside its physical range",
-            range.text(key));
+    problem(key, "is " + fmt::format("{:.6g}", x) + ", outside its allowed range", range.text(key));
     return kNaN;
   }
   return x;

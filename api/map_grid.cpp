@@ -7,6 +7,7 @@
 
 #include "api/data_dir.hpp"
 #include "api/json_fields.hpp"
+#include "engine/lap/lap_limits.hpp"
 #include "engine/map/grid_limits.hpp"
 
 namespace pitwall::api {
@@ -81,10 +82,16 @@ std::vector<double> read_axis(JsonFields& set, const std::string& key, const Ran
   return out;
 }
 
-const Range kFuelMj = Range::positive(1000.0);
-const Range kBatteryDeltaMj = Range::closed(-20.0, 20.0);
-const Range kBatteryInitMj = Range::closed(0.0, 20.0);
-const Range kMassKg = Range::positive(5000.0);
+// A grid point is a lap's inputs, so each axis takes its values' range from the row of the
+// lap-inputs table (engine/lap/lap_limits.hpp) of the field it sets, in the axis's unit.
+Range axis_range(const char* lap_input, double si_per_unit) {
+  const engine::FieldLimit& l = engine::limit_named(engine::lap_inputs_limit_table(), lap_input);
+  return {l.min / si_per_unit, l.max / si_per_unit, !l.min_inclusive, !l.max_inclusive};
+}
+const Range kFuelMj = axis_range("fuel_j", 1e6);
+const Range kBatteryDeltaMj = axis_range("battery_delta_j", 1e6);
+const Range kBatteryInitMj = axis_range("battery_init_j", 1e6);
+const Range kMassKg = axis_range("mass_kg", 1.0);
 
 }  // namespace
 

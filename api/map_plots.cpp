@@ -356,9 +356,8 @@ MapPlotInputs resolve_plot_inputs(const LapTimeMap& map, const std::vector<MapPo
          fmt::format("{:.3g}", r.battery_delta_j.min * kMj) +
              " <= battery_delta_mj <= " + fmt::format("{:.3g}", r.battery_delta_j.max * kMj)});
   }
-  if (options.samples < 20 || options.samples > 2000) {
-    problems.push_back({"samples", "is out of range", "20 <= samples <= 2000"});
-  }
+  if (auto p = engine::limit_problem(kMapPlotSamplesLimit, options.samples, {}, "samples"))
+    problems.push_back(std::move(*p));
   if (!problems.empty()) throw engine::InputError(std::move(problems));
   if (!points.empty()) {
     const bool on_line = std::any_of(nominal.begin(), nominal.end(), [&](const MapPoint* p) {

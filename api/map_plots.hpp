@@ -17,8 +17,14 @@
 #include "api/svg_plot.hpp"
 #include "engine/map/lap_time_map.hpp"
 #include "engine/map/map_point.hpp"
+#include "engine/model/limits.hpp"
 
 namespace pitwall::api {
+
+// Points per fitted line of a cross-section plot.
+inline constexpr engine::FieldLimit kMapPlotSamplesLimit{
+    "samples", "1",  20.0,  2000.0,
+    true,      true, false, "enough to draw the fit's kink; more only grows the SVG"};
 
 struct MapPlotOptions {
   // Mass of Figs. 7, 8; default: the data's mass nearest the middle of the map's mass range
@@ -26,7 +32,7 @@ struct MapPlotOptions {
   std::optional<double> mass_kg;
   // ΔE_b of Figs. 8, 9 (and one of the lines of Fig. 7); default 0. Must lie in the range.
   std::optional<double> battery_delta_j;
-  int samples = 161;  // per fitted line, 20..2000
+  int samples = 161;  // per fitted line, within kMapPlotSamplesLimit
 };
 
 // The inputs the cross-sections are taken at, after defaults.

@@ -11,6 +11,7 @@
 #include "api/track_io.hpp"
 #include "engine/model/track_sampling.hpp"
 #include "engine/race/lap_time_model.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -51,8 +52,9 @@ int race_laps(const RaceBase& base, std::vector<std::string>* notes) {
       notes->push_back("laps: " + std::to_string(laps) + " (the race distance of " + base.track +
                        ")");
   } else {
-    throw InputError(f.laps, "track '" + base.track + "' has no known race distance: give the laps",
-                     "1 <= laps <= " + std::to_string(kRaceLapsMax));
+    throw InputError(
+        f.laps, "track '" + base.track + "' has no known race distance: give the laps",
+        engine::limit_text(engine::limit_named(engine::race_setup_limit_table(), "laps"), "laps"));
   }
   // The ranges are the track sampling's and the race setup's (engine/model/track_sampling.hpp,
   // engine/race/race_limits.hpp), for flags and bodies alike.

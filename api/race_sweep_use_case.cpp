@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "api/race_common.hpp"
@@ -9,6 +10,7 @@
 #include "api/race_use_cases.hpp"
 #include "engine/model/error.hpp"
 #include "engine/race/fuel_sweep.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
 
@@ -22,9 +24,14 @@ SweepResult compute_sweep(const SweepRequest& req) {
     const int n = race_laps(base);
     engine::RaceEvents events;
     events.pit_stops = pit_stops(req.pit_laps, n, f.pit_laps);
-    if (req.points < 2 || req.points > kSweepPointsMax)
-      throw InputError(f.points, "a sweep needs at least two points",
-                       "2 <= points <= " + std::to_string(kSweepPointsMax));
+    // The count first: it is the request's own, and checking it costs nothing.
+    const engine::FieldNamer points_namer = [&](const std::string&) {
+      return std::optional<engine::FieldName>(engine::FieldName{f.points, "points", 1.0});
+    };
+    if (auto p =
+            engine::limit_problem(engine::limit_named(engine::fuel_sweep_limit_table(), "points"),
+                                  req.points, points_namer, "points"))
+      throw InputError(std::vector<engine::FieldProblem>{std::move(*p)});
     // The race is resolved at the top of the range (errors about it name the range's end).
     std::map<LapKind, std::string> why;
     const auto kinds = kinds_of(events, why);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/model/error.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -183,9 +184,10 @@ SegmentDescription segments_from_json(const json& doc, const std::string& source
   }
   if (r.has("race_laps")) {
     const double laps = r.number("race_laps");
-    if (!(laps >= 1.0 && laps <= kTrackRaceLapsMax && std::floor(laps) == laps))
-      r.fail("race_laps", "must be a whole number of laps",
-             "1 <= race_laps <= " + std::to_string(kTrackRaceLapsMax));
+    // A track's race laps are a race's laps: the race setup's row states their range.
+    const auto& row = engine::limit_named(engine::race_setup_limit_table(), "laps");
+    if (!(row.contains(laps) && std::floor(laps) == laps))
+      r.fail("race_laps", "must be a whole number of laps", engine::limit_text(row, "race_laps"));
     d.race_laps = static_cast<int>(laps);
   }
   if (r.has("derived_from")) {

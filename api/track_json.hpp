@@ -10,7 +10,7 @@
 //                   {"kind": "arc", "length_m": 40.0, "radius_m": 95.25, "turn": "right"},
 //                   {"kind": "clothoid", "length_m": 30.0, "curvature_start_per_m": 0,
 //                    "curvature_end_per_m": -0.0105}, ... ] }
-// "race_laps": 57 gives the circuit's race laps (1..kTrackRaceLapsMax), the N of the nominal
+// "race_laps": 57 gives the circuit's race laps (the race setup's laps range), the N of the nominal
 // allocation and of a race; without it a track's race laps are unknown.
 // length_m, the pit fields, race_laps, derived_from and each segment's slope_rad (default 0) are
 // optional.
@@ -23,8 +23,6 @@
 #include "engine/track/segments.hpp"
 
 namespace pitwall::api {
-
-inline constexpr int kTrackRaceLapsMax = 200;
 
 engine::track::SegmentDescription segments_from_json(const nlohmann::json& doc,
                                                      const std::string& source);

@@ -12,7 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "engine/model/limits.hpp"
+
 namespace pitwall::api {
+
+// How many worker processes a front end may ask for (`--jobs`; 0 is not asked: one per core).
+inline constexpr engine::FieldLimit kWorkerCountLimit{
+    "jobs", "1",
+    1.0,    256.0,
+    true,   true,
+    false,  "worker processes, each an Ipopt solve at a time; more than the cores only queue"};
 
 struct WorkerPoolOptions {
   std::vector<std::string> argv;  // the worker command, e.g. {"/path/pitwall", "worker"}

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "engine/model/error.hpp"
@@ -97,6 +98,20 @@ std::optional<double> Args::number(const std::string& flag) const {
 
 double Args::number_or(const std::string& flag, double fallback) const {
   return number(flag).value_or(fallback);
+}
+
+std::optional<int> Args::whole(const std::string& flag, const engine::FieldLimit& limit) const {
+  const auto value = number(flag);
+  if (!value) return std::nullopt;
+  const std::string name = "--" + flag;
+  if (std::floor(*value) != *value || std::abs(*value) > std::numeric_limits<int>::max())
+    throw engine::InputError(name, "must be a whole number", engine::limit_text(limit, limit.name));
+  const engine::FieldNamer namer = [&](const std::string&) {
+    return std::optional<engine::FieldName>(engine::FieldName{name, limit.name, 1.0});
+  };
+  if (auto problem = engine::limit_problem(limit, *value, namer, limit.name))
+    throw engine::InputError(std::vector<engine::FieldProblem>{std::move(*problem)});
+  return static_cast<int>(*value);
 }
 
 std::string help_text(const CommandSpec& spec) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/model/limits.hpp"
+
 namespace pitwall::cli {
 
 struct FlagSpec {
@@ -39,6 +41,10 @@ class Args {
   // Numeric flags: the value must parse completely and be finite, else InputError.
   std::optional<double> number(const std::string& flag) const;
   double number_or(const std::string& flag, double fallback) const;
+  // A whole-number flag within `limit`, a row of the table that states the value's range for
+  // every front end (the engine's or api's), so the CLI refuses what a request body would, in
+  // the same words: else InputError naming the flag and the row's limit.
+  std::optional<int> whole(const std::string& flag, const engine::FieldLimit& limit) const;
   const std::vector<std::string>& positionals() const { return positionals_; }
 
  private:

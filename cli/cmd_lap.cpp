@@ -67,16 +67,7 @@ int run_lap_command(const Args& args, std::ostream& out) {
   req.battery_mj = args.number("battery-mj");
   req.battery_init_mj = args.number("battery-init-mj");
   req.variant = args.get_or("variant", req.variant);
-  if (const auto laps = args.number("laps")) {
-    // Parsed here, checked with the other members (api/lap_resolve.cpp): only a value that is
-    // no int at all is refused here, with the race laps' limit.
-    if (std::floor(*laps) != *laps || std::abs(*laps) > std::numeric_limits<int>::max()) {
-      const auto& row = engine::limit_named(engine::race_setup_limit_table(), "laps");
-      throw engine::InputError("--laps", "must be a whole number of laps",
-                               engine::limit_text(row, "laps"));
-    }
-    req.laps = static_cast<int>(*laps);
-  }
+  req.laps = args.whole("laps", engine::limit_named(engine::race_setup_limit_table(), "laps"));
   req.time_limit_s = args.number("time-limit-s");
   if (args.has("compare-fuel-mj") || args.has("compare-battery-mj") ||
       args.has("compare-mass-kg")) {

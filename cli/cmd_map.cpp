@@ -12,6 +12,7 @@
 #include "api/map_build.hpp"
 #include "api/map_plots.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/worker_pool.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
 #include "cli/self_exe.hpp"
@@ -54,12 +55,8 @@ int run_map_build(const Args& args, std::ostream& out) {
       return 0;
     }
   }
-  if (const auto jobs = args.number("jobs")) {
-    if (*jobs < 1 || *jobs > 256 || *jobs != std::floor(*jobs)) {
-      throw engine::InputError("--jobs", "must be a whole number of worker processes", "1..256");
-    }
+  if (const auto jobs = args.whole("jobs", api::kWorkerCountLimit))
     req.jobs = static_cast<std::size_t>(*jobs);
-  }
   if (const auto shard = args.get("shard")) req.shard = api::parse_shard(*shard, "--shard");
   req.db_path = args.get_or("db", "");
   req.worker_command = {self_exe(), "worker"};
@@ -165,12 +162,7 @@ int run_map_plot(const Args& args, std::ostream& out) {
   api::MapPlotRequest req;
   if (const auto m = args.number("mass-kg")) req.options.mass_kg = *m;
   if (const auto b = args.number("battery-mj")) req.options.battery_delta_j = *b * 1e6;
-  if (const auto n = args.number("samples")) {
-    if (*n != std::floor(*n) || std::abs(*n) > 1e6) {
-      throw engine::InputError("--samples", "must be a whole number", "20..2000");
-    }
-    req.options.samples = static_cast<int>(*n);
-  }
+  if (const auto n = args.whole("samples", api::kMapPlotSamplesLimit)) req.options.samples = *n;
   req.out_dir = args.get_or("out-dir", "");
   print_report(api::plot_map(map, req), args.get_or("format", "table"), out);
   return 0;

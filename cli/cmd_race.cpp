@@ -8,6 +8,7 @@
 
 #include "api/json_fields.hpp"
 #include "api/race_use_cases.hpp"
+#include "api/worker_pool.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
 #include "engine/model/error.hpp"
@@ -21,30 +22,6 @@ std::string self_path() {
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot find the pitwall binary: " + ec.message());
   return p.string();
-}
-
-// --laps: parsed here; its range is the race setup's (engine/race/race_limits.hpp), which the
-// use case checks, naming the flag, as it checks a request body's member.
-std::optional<int> laps_flag(const Args& args) {
-  const auto v = args.number("laps");
-  if (!v) return std::nullopt;
-  const engine::FieldLimit& limit = engine::limit_named(engine::race_setup_limit_table(), "laps");
-  if (std::floor(*v) != *v || std::abs(*v) > std::numeric_limits<int>::max()) {
-    throw engine::InputError("--laps", "must be a whole number of race laps",
-                             engine::limit_text(limit, "laps"));
-  }
-  return static_cast<int>(*v);
-}
-
-std::optional<int> whole_flag(const Args& args, const std::string& flag, int lo, int hi,
-                              const std::string& what) {
-  const auto v = args.number(flag);
-  if (!v) return std::nullopt;
-  if (std::floor(*v) != *v || *v < lo || *v > hi) {
-    throw engine::InputError("--" + flag, "must be a whole number of " + what,
-                             std::to_string(lo) + " <= " + flag + " <= " + std::to_string(hi));
-  }
-  return static_cast<int>(*v);
 }
 
 api::RaceBase race_base(const Args& args) {
@@ -81,7 +58,7 @@ api::RaceBase race_base(const Args& args) {
   // The step's and the laps' ranges are checked by the use case (api/race_setup.hpp's
   // race_laps), against the engine's limits.
   b.step_m = args.number_or("step-m", b.step_m);
-  b.laps = laps_flag(args);
+  b.laps = args.whole("laps", engine::limit_named(engine::race_setup_limit_table(), "laps"));
   b.fuel_kg = args.number("fuel-kg");
   b.battery_init_mj = args.number("battery-init-mj");
   b.final_battery_min_mj = args.number_or("final-battery-mj", 0.0);
@@ -97,7 +74,7 @@ api::PostEvalOptions post_evaluation(const Args& args) {
   api::PostEvalOptions o;
   o.enabled = args.has("post-evaluate");
   if (o.enabled) o.worker_command = {self_path(), "worker"};
-  if (const auto jobs = whole_flag(args, "jobs", 1, 256, "worker processes"))
+  if (const auto jobs = args.whole("jobs", api::kWorkerCountLimit))
     o.workers = static_cast<std::size_t>(*jobs);
   return o;
 }
@@ -129,7 +106,8 @@ int run_sweep(const Args& args, std::ostream& out) {
   if (const auto p = args.get("pit-laps")) req.pit_laps = api::parse_lap_list(*p, "--pit-laps");
   req.from_kg = args.number("from-kg");
   req.to_kg = args.number("to-kg");
-  req.points = whole_flag(args, "points", 2, api::kSweepPointsMax, "points").value_or(req.points);
+  req.points = args.whole("points", engine::limit_named(engine::fuel_sweep_limit_table(), "points"))
+                   .value_or(req.points);
   req.refine = !args.has("no-refine");
   req.plot_file = args.get_or("plot", "");
   return finish("sweep", api::sweep_fuel(req), args, out);
@@ -138,7 +116,8 @@ int run_sweep(const Args& args, std::ostream& out) {
 int run_mpc_step(const Args& args, std::ostream& out) {
   api::MpcStepRequest req;
   req.race = race_base(args);
-  const auto lap = whole_flag(args, "lap", 1, api::kRaceLapsMax, "laps");
+  const auto lap =
+      args.whole("lap", engine::limit_named(engine::mpc_measurement_limit_table(), "lap"));
   const auto fuel = args.number("fuel-used-mj");
   const auto battery = args.number("battery-mj");
   std::vector<engine::FieldProblem> missing;

@@ -85,7 +85,7 @@ inline std::optional<FieldProblem> limit_problem(const FieldLimit& limit, double
   const auto n = name_field(namer, field);
   if (!n) return std::nullopt;
   std::string message = std::isfinite(value) ? "is " + format_limit_number(value * n->scale) +
-                                                   ", outside its physical range"
+                                                   ", outside its allowed range"
                                              : "is not a finite number";
   return FieldProblem{n->field, std::move(message), limit_text(limit, n->name, n->scale)};
 }

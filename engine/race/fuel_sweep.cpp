@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -9,31 +10,29 @@
 #include "engine/model/golden_section.hpp"
 #include "engine/race/race_bounds.hpp"
 #include "engine/race/race_feasibility.hpp"
+#include "engine/race/race_limits.hpp"
 
 namespace pitwall::engine {
 namespace {
 
 void validate_sweep(const RaceProblem& base, const FuelSweepOptions& s) {
-  std::vector<FieldProblem> out;
-  if (!std::isfinite(s.fuel_min_kg) || s.fuel_min_kg < 0.0)
-    out.push_back({"sweep.fuel_min_kg",
-                   "must be a non-negative mass, got " + fmt::format("{:.5g}", s.fuel_min_kg),
-                   ">= 0 kg"});
-  if (!std::isfinite(s.fuel_max_kg) || s.fuel_max_kg <= s.fuel_min_kg)
-    out.push_back({"sweep.fuel_max_kg",
-                   "must exceed fuel_min_kg, got " + fmt::format("{:.5g}", s.fuel_max_kg),
-                   "> " + fmt::format("{:.5g}", s.fuel_min_kg) + " kg"});
-  else if (s.fuel_max_kg > base.fuel_load_max_kg)
-    out.push_back(
-        {"sweep.fuel_max_kg",
-         fmt::format("{:.5g}", s.fuel_max_kg) + " kg exceeds the tank capacity / fuel allowance",
-         "<= " + fmt::format("{:.5g}", base.fuel_load_max_kg) + " kg"});
-  if (s.points < 2 || s.points > 1000)
-    out.push_back({"sweep.points", "got " + std::to_string(s.points), "2..1000"});
-  if (s.refine && (!std::isfinite(s.refine_tolerance_kg) || s.refine_tolerance_kg <= 0.0))
-    out.push_back({"sweep.refine_tolerance_kg",
-                   "must be positive, got " + fmt::format("{:.5g}", s.refine_tolerance_kg),
-                   "> 0 kg"});
+  // Each value against its row of fuel_sweep_limit_table(), named "sweep.<field>"; then the
+  // relations, between values that are valid on their own (one bad value, one problem).
+  std::vector<FieldProblem> out = s.problems([](const std::string& field) {
+    return std::optional<FieldName>(FieldName{"sweep." + field, field, 1.0});
+  });
+  const auto& table = fuel_sweep_limit_table();
+  if (within_limits(table, s, "fuel_min_kg") && within_limits(table, s, "fuel_max_kg")) {
+    if (s.fuel_max_kg <= s.fuel_min_kg)
+      out.push_back({"sweep.fuel_max_kg",
+                     "must exceed fuel_min_kg, got " + fmt::format("{:.5g}", s.fuel_max_kg),
+                     "> " + fmt::format("{:.5g}", s.fuel_min_kg) + " kg"});
+    else if (s.fuel_max_kg > base.fuel_load_max_kg)
+      out.push_back(
+          {"sweep.fuel_max_kg",
+           fmt::format("{:.5g}", s.fuel_max_kg) + " kg exceeds the tank capacity / fuel allowance",
+           "<= " + fmt::format("{:.5g}", base.fuel_load_max_kg) + " kg"});
+  }
   if (!out.empty()) throw InputError(out);
   if (base.laps.empty() || !base.laps.front().model) validate_race_problem(base);
   // Above the first lap's map mass range the map has no data: bad input. Below the least fuel

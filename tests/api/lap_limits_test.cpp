@@ -43,7 +43,7 @@ void expect_refused(const api::LapRequest& req, const std::string& field,
   ASSERT_EQ(problems.size(), 1u) << field;
   EXPECT_EQ(problems[0].field, field);
   EXPECT_EQ(problems[0].limit, limit);
-  EXPECT_NE(problems[0].message.find("outside its physical range"), std::string::npos)
+  EXPECT_NE(problems[0].message.find("outside its allowed range"), std::string::npos)
       << problems[0].message;
 }
 

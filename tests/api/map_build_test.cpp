@@ -348,6 +348,30 @@ TEST(MapGrid, BadAxesAreNamedWithTheirLimits) {
   }
 }
 
+TEST(MapGrid, AxisValuesHaveTheLapInputsLimits) {
+  // 500 MJ is the lap's fuel limit (engine/lap/lap_limits.hpp): a grid point beyond it could
+  // not be solved, so the grid refuses it, with the lap's limit in the grid's unit.
+  const auto grid_with_fuel = [](double fuel_mj) {
+    return nlohmann::json{
+        {"name", "x"},
+        {"nominal", {{"fuel_mj", {fuel_mj}}, {"battery_delta_mj", {0}}, {"mass_kg", {800}}}},
+        {"battery",
+         {{"fuel_mj", {80}},
+          {"battery_delta_mj", {0}},
+          {"mass_kg", {800}},
+          {"battery_init_mj", {2}}}}};
+  };
+  EXPECT_NO_THROW(grid_from_json(grid_with_fuel(500.0), "g.json"));
+  try {
+    grid_from_json(grid_with_fuel(500.5), "g.json");
+    FAIL() << "accepted a grid point the lap refuses";
+  } catch (const engine::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("g.json: nominal/fuel_mj/0"), std::string::npos) << what;
+    EXPECT_NE(what.find("0 < fuel_mj <= 500"), std::string::npos) << what;
+  }
+}
+
 TEST(MapGrid, PaperGridHasThePapersSizeAndStableChains) {
   const auto grid = resolve_grid("paper", "grid");
   EXPECT_EQ(grid.points.size(), 17880u);

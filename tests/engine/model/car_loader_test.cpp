@@ -225,7 +225,7 @@ TEST(CarLoader, AllProblemsAreReportedTogether) {
     EXPECT_EQ(e.problems().size(), 3u);
     const std::string what = e.what();
     EXPECT_NE(
-        what.find("car.json: c_s: is 2, outside its physical range (limit: 0.001 <= c_s <= 1)"),
+        what.find("car.json: c_s: is 2, outside its allowed range (limit: 0.001 <= c_s <= 1)"),
         std::string::npos)
         << what;
     EXPECT_NE(what.find("car.json: cd0_kg_per_m"), std::string::npos);

@@ -6,6 +6,7 @@
 
 #include "engine/model/error.hpp"
 #include "engine/race/fuel_sweep.hpp"
+#include "engine/race/race_limits.hpp"
 #include "race_fixtures.hpp"
 
 namespace pitwall::engine {
@@ -89,6 +90,7 @@ TEST(FuelSweep, BadRangesNameTheField) {
   EXPECT_EQ(field_of({10.0, 5.0, 21, true, 0.1}), "sweep.fuel_max_kg");
   EXPECT_EQ(field_of({-1.0, 5.0, 21, true, 0.1}), "sweep.fuel_min_kg");
   EXPECT_EQ(field_of({5.0, 10.0, 1, true, 0.1}), "sweep.points");
+  EXPECT_EQ(field_of({5.0, 10.0, kSweepPointsMax + 1, true, 0.1}), "sweep.points");
   EXPECT_EQ(field_of({5.0, 10.0, 5, true, 0.0}), "sweep.refine_tolerance_kg");
   EXPECT_EQ(field_of({5.0, 200.0, 5, true, 0.1}), "sweep.fuel_max_kg");  // above the mass range
 }
