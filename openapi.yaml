@@ -1936,6 +1936,18 @@ components:
             k_bb_tot: {type: number, exclusiveMinimum: 0, maximum: 10}
             k_bb_fric: {type: number, exclusiveMinimum: 0, maximum: 10}
           additionalProperties: false
+        straight_mode:
+          description: >-
+            Movable wings (2026 B7.1): Straight Mode's factors on cd0 and on the envelope's v^2
+            terms c1, d1 against Corner Mode. null or absent: a car without movable wings.
+          oneOf:
+            - {type: "null"}
+            - type: object
+              required: [drag_factor, downforce_factor]
+              properties:
+                drag_factor: {type: number, exclusiveMinimum: 0, maximum: 1}
+                downforce_factor: {type: number, minimum: 0, maximum: 1}
+              additionalProperties: false
         provenance:
           type: object
           description: >-
@@ -2055,7 +2067,7 @@ components:
           }
         - {
            "name": "f1-2026",
-           "description": "FIA F1 2026 power-unit rules as publicly reported (shared/reference/regulations-2026.md): fuel energy-flow limit, no MGU-H, 350 kW DC MGU-K with a speed taper, 8.5 MJ recharge per race lap, no per-lap deploy or per-race fuel limit. Not modelled: Overtake, Boost, superclip, active aero. Sources: docs/model.md.",
+           "description": "FIA F1 2026 power-unit rules as publicly reported (shared/reference/regulations-2026.md): fuel energy-flow limit, no MGU-H, 350 kW DC MGU-K with a speed taper, 8.5 MJ recharge per race lap, no per-lap deploy or per-race fuel limit; 250 kW full-throttle harvest (superclip, before the Miami package), the Overtake curve with +0.5 MJ recharge, active aero (Straight Mode in the track's activation zones). Not modelled: Boost, power-limited sectors, ramp rates, rpm-dependent fuel caps, qualifying recharge limits. Sources: docs/model.md.",
            "fuel_mass_flow_max_kg_per_h": null,
            "fuel_energy_flow_max_mj_per_h": 3000.0,
            "mgu_h_allowed": false,
@@ -2075,11 +2087,24 @@ components:
               "v_kph": 345.0,
               "p_max_w": 0.0
              }
-            ]
+            ],
+            "overtake_taper": [
+             {
+              "v_kph": 337.5,
+              "p_max_w": 350000.0
+             },
+             {
+              "v_kph": 355.0,
+              "p_max_w": 0.0
+             }
+            ],
+            "full_throttle_harvest_max_w": 250000.0
            },
            "battery_window_j": 4000000.0,
            "es_to_k_max_per_lap_j": null,
            "k_to_es_max_per_lap_j": 8500000.0,
+           "overtake_recharge_bonus_j": 500000.0,
+           "active_aero": true,
            "race_fuel_max_kg": null,
            "minimum_mass_kg": 768.0,
            "pit_lane_speed_limit_kph": 80.0
@@ -2119,10 +2144,43 @@ components:
                       v_kph: {type: number, exclusiveMinimum: 0, maximum: 500}
                       p_max_w: {type: number, minimum: 0, maximum: 2000000}
                     additionalProperties: false
+            overtake_taper:
+              description: >-
+                The Overtake deploy limit against speed (2026 C5.2.8(ii)), replacing deploy_taper
+                on a lap with Overtake; null or absent: no Overtake.
+              oneOf:
+                - {type: "null"}
+                - type: array
+                  maxItems: 10000
+                  minItems: 1
+                  items:
+                    type: object
+                    required: [v_kph, p_max_w]
+                    properties:
+                      v_kph: {type: number, exclusiveMinimum: 0, maximum: 500}
+                      p_max_w: {type: number, minimum: 0, maximum: 2000000}
+                    additionalProperties: false
+            full_throttle_harvest_max_w:
+              type: [number, "null"]
+              minimum: 0
+              maximum: 2000000
+              description: >-
+                MGU-K harvest limit at full throttle (2026 C5.12.4, "superclip"), measured as
+                power_max_w; null or absent: no such rule.
           additionalProperties: false
         battery_window_j: {type: number, exclusiveMinimum: 0, maximum: 100000000}
         es_to_k_max_per_lap_j: {type: [number, "null"], minimum: 0, maximum: 100000000}
         k_to_es_max_per_lap_j: {type: [number, "null"], minimum: 0, maximum: 100000000}
+        overtake_recharge_bonus_j:
+          type: number
+          minimum: 0
+          maximum: 100000000
+          description: Extra MGU-K -> store energy on a lap with Overtake (2026 C5.2.10); absent 0.
+        active_aero:
+          type: boolean
+          description: >-
+            The wings move between Corner and Straight Mode in the track's activation zones
+            (2026 B7.1); absent false.
         race_fuel_max_kg: {type: [number, "null"], exclusiveMinimum: 0, maximum: 500}
         minimum_mass_kg: {type: number, exclusiveMinimum: 0, maximum: 5000}
         pit_lane_speed_limit_kph: {type: number, exclusiveMinimum: 0, maximum: 400}

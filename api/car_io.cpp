@@ -152,6 +152,22 @@ engine::Car car_from_json(const json& doc, const std::string& source) {
   car.k_bb_fric = car_number(bb, "k_bb_fric", "k_bb_fric", paths);
   bb.finish();
 
+  // Movable wings (2026 B7.1): an object, or null or absent for a car without them.
+  if (const json* sm = top.member("straight_mode"); sm != nullptr && !sm->is_null()) {
+    JsonFields f = top.object("straight_mode");
+    if (!f.valid()) {
+      top.problem("straight_mode", "must be a JSON object or null",
+                  "{drag_factor, downforce_factor}, or null for a car without movable wings");
+    } else {
+      car.has_straight_mode = true;
+      car.straight_mode.drag_factor =
+          car_number(f, "drag_factor", "straight_mode.drag_factor", paths);
+      car.straight_mode.downforce_factor =
+          car_number(f, "downforce_factor", "straight_mode.downforce_factor", paths);
+      f.finish();
+    }
+  }
+
   top.finish();
   // The ranges and relations are the engine's (engine/model/car.hpp), named by member.
   for (auto& p : car.problems(paths.namer(source))) problems.push_back(std::move(p));
@@ -188,6 +204,11 @@ json to_json(const engine::Car& car) {
                                       {"eta_h_wg_open", car.eta_h_wg_open},
                                       {"alpha_per_w", car.alpha_h_per_w}}
                                : json(nullptr);
+  // Only a car with movable wings has the member: the 2014-21 documents stay as they were.
+  if (car.has_straight_mode) {
+    out["straight_mode"] = {{"drag_factor", car.straight_mode.drag_factor},
+                            {"downforce_factor", car.straight_mode.downforce_factor}};
+  }
   return out;
 }
 
@@ -237,37 +258,57 @@ engine::Regulations regulations_from_json(const json& doc, const std::string& so
       k.problem("limit_measured_at", "is '" + at + "'", "\"mechanical\" or \"dc\"");
     }
   }
-  // The deploy taper: null, or points (of increasing speed: the engine checks).
-  if (const json* taper = k.member("deploy_taper"); k.valid() && taper == nullptr) {
-    k.problem("deploy_taper", "is missing", "an array of {v_kph, p_max_w}, or null for none");
-  } else if (taper != nullptr && !taper->is_null()) {
-    if (!taper->is_array() || taper->empty()) {
-      k.problem("deploy_taper", "must be a non-empty array or null",
-                "an array of {v_kph, p_max_w}, or null for none");
-    } else {
-      const auto& point_table = engine::deploy_taper_limit_table();
-      for (std::size_t i = 0; i < taper->size(); ++i) {
-        JsonFields p = k.element("deploy_taper", i);
-        if (!p.valid()) {
-          k.problem("deploy_taper/" + std::to_string(i), "must be a JSON object",
-                    "{v_kph, p_max_w}");
-          continue;
-        }
-        const std::string prefix = engine::deploy_taper_point_field(i);
-        const double v_kph = p.engine_number("v_kph", engine::limit_named(point_table, "v_mps"),
-                                             prefix + "v_mps", paths, 3.6);
-        const double p_max = p.engine_number("p_max_w", engine::limit_named(point_table, "p_max_w"),
-                                             prefix + "p_max_w", paths);
-        p.finish();
-        r.mgu_k_deploy_taper.push_back({v_kph / 3.6, p_max});
-      }
+  // The deploy taper (required) and the Overtake curve (optional): null, or points (of
+  // increasing speed: the engine checks).
+  const auto read_taper = [&](const char* key, const char* engine_name, bool required,
+                              std::vector<engine::SpeedPowerPoint>& out) {
+    const json* taper = k.member(key);
+    if (k.valid() && taper == nullptr) {
+      if (required) k.problem(key, "is missing", "an array of {v_kph, p_max_w}, or null for none");
+      return;
     }
-  }
+    if (taper == nullptr || taper->is_null()) return;
+    if (!taper->is_array() || taper->empty()) {
+      k.problem(key, "must be a non-empty array or null",
+                "an array of {v_kph, p_max_w}, or null for none");
+      return;
+    }
+    const auto& point_table = engine::deploy_taper_limit_table();
+    for (std::size_t i = 0; i < taper->size(); ++i) {
+      JsonFields p = k.element(key, i);
+      if (!p.valid()) {
+        k.problem(std::string(key) + "/" + std::to_string(i), "must be a JSON object",
+                  "{v_kph, p_max_w}");
+        continue;
+      }
+      const std::string prefix = engine::deploy_taper_point_field(i, engine_name);
+      const double v_kph = p.engine_number("v_kph", engine::limit_named(point_table, "v_mps"),
+                                           prefix + "v_mps", paths, 3.6);
+      const double p_max = p.engine_number("p_max_w", engine::limit_named(point_table, "p_max_w"),
+                                           prefix + "p_max_w", paths);
+      p.finish();
+      out.push_back({v_kph / 3.6, p_max});
+    }
+  };
+  read_taper("deploy_taper", "mgu_k_deploy_taper", true, r.mgu_k_deploy_taper);
+  read_taper("overtake_taper", "mgu_k_overtake_taper", false, r.mgu_k_overtake_taper);
+  // The 2026 additions are optional: absent is the 2014-21 rule (none).
+  r.mgu_k_full_throttle_harvest_max_w =
+      k.optional_engine_number("full_throttle_harvest_max_w",
+                               engine::limit_named(table, "mgu_k_full_throttle_harvest_max_w"),
+                               "mgu_k_full_throttle_harvest_max_w", paths)
+          .value_or(engine::kUnlimited);
   k.finish();
 
   r.battery_window_j = read(top, "battery_window_j", "battery_window_j");
   r.es_to_k_max_per_lap_j = read(top, "es_to_k_max_per_lap_j", "es_to_k_max_per_lap_j");
   r.k_to_es_max_per_lap_j = read(top, "k_to_es_max_per_lap_j", "k_to_es_max_per_lap_j");
+  r.overtake_recharge_bonus_j =
+      top.optional_engine_number("overtake_recharge_bonus_j",
+                                 engine::limit_named(table, "overtake_recharge_bonus_j"),
+                                 "overtake_recharge_bonus_j", paths)
+          .value_or(0.0);
+  r.active_aero = top.optional_boolean("active_aero").value_or(false);
   r.race_fuel_max_kg = read(top, "race_fuel_max_kg", "race_fuel_max_kg");
   r.minimum_mass_kg = read(top, "minimum_mass_kg", "minimum_mass_kg");
   r.pit_lane_speed_limit_mps =
@@ -280,14 +321,17 @@ engine::Regulations regulations_from_json(const json& doc, const std::string& so
 }
 
 json to_json(const engine::Regulations& r) {
-  json taper = nullptr;
-  if (!r.mgu_k_deploy_taper.empty()) {
-    taper = json::array();
-    for (const auto& p : r.mgu_k_deploy_taper) {
-      taper.push_back({{"v_kph", p.v_mps * 3.6}, {"p_max_w", p.p_max_w}});
+  const auto taper_json = [](const std::vector<engine::SpeedPowerPoint>& points) {
+    json taper = nullptr;
+    if (!points.empty()) {
+      taper = json::array();
+      for (const auto& p : points)
+        taper.push_back({{"v_kph", p.v_mps * 3.6}, {"p_max_w", p.p_max_w}});
     }
-  }
-  return {
+    return taper;
+  };
+  const json taper = taper_json(r.mgu_k_deploy_taper);
+  json out = {
       {"name", r.name},
       {"fuel_mass_flow_max_kg_per_h", nullable(r.fuel_mass_flow_max_kg_per_s * 3600.0)},
       {"fuel_energy_flow_max_mj_per_h", nullable(r.fuel_energy_flow_max_w * 3600.0 / 1e6)},
@@ -304,6 +348,16 @@ json to_json(const engine::Regulations& r) {
       {"minimum_mass_kg", r.minimum_mass_kg},
       {"pit_lane_speed_limit_kph", r.pit_lane_speed_limit_mps * 3.6},
   };
+  // The 2026 members only where set, so that a 2014-21 set's document (and its hash) stays
+  // as it was.
+  if (!r.mgu_k_overtake_taper.empty())
+    out["mgu_k"]["overtake_taper"] = taper_json(r.mgu_k_overtake_taper);
+  if (std::isfinite(r.mgu_k_full_throttle_harvest_max_w))
+    out["mgu_k"]["full_throttle_harvest_max_w"] = r.mgu_k_full_throttle_harvest_max_w;
+  if (r.overtake_recharge_bonus_j != 0.0)
+    out["overtake_recharge_bonus_j"] = r.overtake_recharge_bonus_j;
+  if (r.active_aero) out["active_aero"] = true;
+  return out;
 }
 
 // ---- Limits of the documents' members.
@@ -340,6 +394,8 @@ std::vector<LimitedMember> car_limited_members() {
       {"/envelope/braking/d3_n", "braking.constant_n"},
       {"/brake_balance/k_bb_tot", "k_bb_tot"},
       {"/brake_balance/k_bb_fric", "k_bb_fric"},
+      {"/straight_mode/drag_factor", "straight_mode.drag_factor"},
+      {"/straight_mode/downforce_factor", "straight_mode.downforce_factor"},
   };
   std::vector<LimitedMember> out;
   for (const auto& [pointer, field] : members) out.push_back({pointer, car_limit(field), 1.0});
@@ -357,6 +413,11 @@ std::vector<LimitedMember> regulations_limited_members() {
       {"/mgu_k/power_max_w", engine::limit_named(table, "mgu_k_power_max_w"), 1.0},
       {"/mgu_k/deploy_taper/*/v_kph", engine::limit_named(point, "v_mps"), 3.6},
       {"/mgu_k/deploy_taper/*/p_max_w", engine::limit_named(point, "p_max_w"), 1.0},
+      {"/mgu_k/overtake_taper/*/v_kph", engine::limit_named(point, "v_mps"), 3.6},
+      {"/mgu_k/overtake_taper/*/p_max_w", engine::limit_named(point, "p_max_w"), 1.0},
+      {"/mgu_k/full_throttle_harvest_max_w",
+       engine::limit_named(table, "mgu_k_full_throttle_harvest_max_w"), 1.0},
+      {"/overtake_recharge_bonus_j", engine::limit_named(table, "overtake_recharge_bonus_j"), 1.0},
       {"/battery_window_j", engine::limit_named(table, "battery_window_j"), 1.0},
       {"/es_to_k_max_per_lap_j", engine::limit_named(table, "es_to_k_max_per_lap_j"), 1.0},
       {"/k_to_es_max_per_lap_j", engine::limit_named(table, "k_to_es_max_per_lap_j"), 1.0},
@@ -417,6 +478,22 @@ void check_car_against_regulations(const engine::Car& car, const std::string& ca
              " kg, below the minimum mass of regulations '" + rules.name + "' (" + rules_source +
              ": minimum_mass_kg = " + fmt::format("{:.6g}", rules.minimum_mass_kg) + " kg)",
          ">= " + fmt::format("{:.6g}", rules.minimum_mass_kg) + " kg"});
+  }
+  if (car.has_mgu_h && !rules.mgu_h_allowed) {
+    // The engine would switch it off (the effective car); racing it is against the rules.
+    problems.push_back({car_source + ": mgu_h",
+                        "is an MGU-H, which regulations '" + rules.name + "' do not allow (" +
+                            rules_source +
+                            ": mgu_h_allowed = false; 2026: no MGU-H in the power unit, C5)",
+                        "null (no MGU-H) under these regulations"});
+  }
+  if (rules.active_aero && !car.has_straight_mode) {
+    problems.push_back(
+        {car_source + ": straight_mode",
+         "is missing: regulations '" + rules.name + "' (" + rules_source +
+             ": active_aero = true) have the wings move between Corner and Straight Mode "
+             "(B7.1, C3.10.10), and the car has no Straight-Mode drag and downforce",
+         "{drag_factor, downforce_factor} under these regulations"});
   }
   const double p_f_max = engine::fuel_power_max_w(rules, car.h_lhv_j_per_kg);
   const double eta = std::max(car.eta_e_wg_closed, car.eta_e_wg_open);

@@ -58,8 +58,9 @@ engine::Car resolve_car(const std::string& name_or_path, const std::string& fiel
 engine::Regulations resolve_regulations(const std::string& name_or_path, const std::string& field);
 
 // Checks that a car may race under a regulation set: its mass (car and driver, no fuel) is at
-// least the regulation's minimum mass and its engine makes power at the regulation's fuel
-// limit. The sources name the two documents in the error.
+// least the regulation's minimum mass, its engine makes power at the regulation's fuel limit,
+// it has no MGU-H where the rules forbid one (2026 C5) and movable wings where the rules have
+// active aero (2026 B7.1). The sources name the two documents in the error.
 void check_car_against_regulations(const engine::Car& car, const std::string& car_source,
                                    const engine::Regulations& rules,
                                    const std::string& rules_source);

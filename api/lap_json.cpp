@@ -56,6 +56,17 @@ engine::Track sampled_track_from_json(const json& doc, const std::string& source
   t.slope_rad = number_array(f, "slope_rad", n);
   t.pit_entry_m = f.number("pit_entry_m", Range::closed(-1, 1e6));
   t.pit_exit_m = f.number("pit_exit_m", Range::closed(-1, 1e6));
+  // Active-aero zones: present only where they change the problem (lap_setup_to_json).
+  if (const json* zones = f.member("straight_mode_zones"); zones != nullptr) {
+    if (!zones->is_array()) f.problem("straight_mode_zones", "must be an array", "");
+    for (std::size_t i = 0; zones->is_array() && i < zones->size(); ++i) {
+      JsonFields z = f.element("straight_mode_zones", i);
+      const double start = z.number("start_m", Range::closed(0, 1e6));
+      const double end = z.number("end_m", Range::closed(0, 1e6));
+      z.finish();
+      t.straight_mode_zones.push_back({start, end});
+    }
+  }
   f.finish();
   if (!problems.empty()) throw engine::InputError(problems);
   if (std::abs(static_cast<double>(n) * t.step_m - t.length_m) > 1e-6 * t.length_m) {
@@ -126,18 +137,30 @@ engine::LapOptions lap_options_from_json(const json& doc, const std::string& sou
 }
 
 json lap_setup_to_json(const engine::LapProblem& p) {
-  return json{{"track", to_json(p.track)},
-              {"car", to_json(p.car)},
-              {"regulations", to_json(p.rules)},
-              {"battery_path_bounds", p.variant.battery_path_bounds},
-              {"pit", p.variant.pit == engine::PitVariant::kInLap    ? "in-lap"
-                      : p.variant.pit == engine::PitVariant::kOutLap ? "out-lap"
-                                                                     : "none"},
-              {"model",
-               {{"fuel_energy", p.model.fuel_energy},
-                {"battery_energy", p.model.battery_energy},
-                {"per_lap_mgu_k_limits", p.model.per_lap_mgu_k_limits},
-                {"brake_balance", p.model.brake_balance}}}};
+  json track = to_json(p.track);
+  // The active-aero zones are track data that change the lap only for a car with a Straight
+  // Mode under rules with active aero: part of the setup (and of what a map's id hashes) exactly
+  // then, so that every other setup keeps its document and id.
+  if (p.rules.active_aero && p.car.has_straight_mode && !p.track.straight_mode_zones.empty()) {
+    json zones = json::array();
+    for (const auto& z : p.track.straight_mode_zones)
+      zones.push_back({{"start_m", z.start_m}, {"end_m", z.end_m}});
+    track["straight_mode_zones"] = zones;
+  }
+  json out{{"track", track},
+           {"car", to_json(p.car)},
+           {"regulations", to_json(p.rules)},
+           {"battery_path_bounds", p.variant.battery_path_bounds},
+           {"pit", p.variant.pit == engine::PitVariant::kInLap    ? "in-lap"
+                   : p.variant.pit == engine::PitVariant::kOutLap ? "out-lap"
+                                                                  : "none"},
+           {"model",
+            {{"fuel_energy", p.model.fuel_energy},
+             {"battery_energy", p.model.battery_energy},
+             {"per_lap_mgu_k_limits", p.model.per_lap_mgu_k_limits},
+             {"brake_balance", p.model.brake_balance}}}};
+  if (p.overtake) out["overtake"] = true;  // absent: a lap without Overtake
+  return out;
 }
 
 engine::LapProblem lap_setup_from_json(const json& doc, const std::string& source) {
@@ -148,6 +171,7 @@ engine::LapProblem lap_setup_from_json(const json& doc, const std::string& sourc
   const json* car = f.member("car");
   const json* rules = f.member("regulations");
   p.variant.battery_path_bounds = f.boolean("battery_path_bounds");
+  p.overtake = f.optional_boolean("overtake").value_or(false);
   const auto pit = f.text("pit");
   if (pit == "in-lap") {
     p.variant.pit = engine::PitVariant::kInLap;

@@ -159,8 +159,8 @@ std::string read_text(const std::filesystem::path& path, const std::string& fiel
 
 SegmentDescription segments_from_json(const json& doc, const std::string& source) {
   const ObjectReader r(doc, "", source);
-  r.allow_only(
-      {"name", "length_m", "pit_entry_m", "pit_exit_m", "race_laps", "derived_from", "segments"});
+  r.allow_only({"name", "length_m", "pit_entry_m", "pit_exit_m", "race_laps", "straight_mode_zones",
+                "derived_from", "segments"});
   SegmentDescription d;
   d.name = r.string("name");
   if (d.name.empty()) r.fail("name", "must not be empty", "a name");
@@ -187,6 +187,17 @@ SegmentDescription segments_from_json(const json& doc, const std::string& source
       r.fail("race_laps", "must be a whole number of laps",
              "1 <= race_laps <= " + std::to_string(kTrackRaceLapsMax));
     d.race_laps = static_cast<int>(laps);
+  }
+  if (r.has("straight_mode_zones")) {
+    // Active-aero activation zones (2026 B7.1): [start_m, end_m) along the line.
+    const json& zones = r.get("straight_mode_zones");
+    if (!zones.is_array())
+      r.fail("straight_mode_zones", "must be an array", "[{start_m, end_m}, ...]");
+    for (std::size_t i = 0; i < zones.size(); ++i) {
+      const ObjectReader z(zones[i], "straight_mode_zones/" + std::to_string(i), source);
+      z.allow_only({"start_m", "end_m"});
+      d.straight_mode_zones.push_back({z.number("start_m"), z.number("end_m")});
+    }
   }
   if (r.has("derived_from")) {
     const ObjectReader o(r.get("derived_from"), "derived_from", source);
@@ -237,6 +248,12 @@ std::string to_json_text(const SegmentDescription& d) {
     head["pit_exit_m"] = d.pit_exit_m;
   }
   if (d.race_laps > 0) head["race_laps"] = d.race_laps;
+  if (!d.straight_mode_zones.empty()) {
+    nlohmann::ordered_json zones = nlohmann::ordered_json::array();
+    for (const auto& z : d.straight_mode_zones)
+      zones.push_back({{"start_m", z.start_m}, {"end_m", z.end_m}});
+    head["straight_mode_zones"] = zones;
+  }
   std::string out = "{\n";
   for (const auto& [key, value] : head.items()) {
     out += "  " + json(key).dump() + ": " + value.dump() + ",\n";

@@ -231,6 +231,7 @@ Derivation derive_description(const TrackDeriveRequest& request) {
   d.pit_entry_m = request.pit_entry_m < 0.0 ? -1.0 : request.pit_entry_m;
   d.pit_exit_m = request.pit_exit_m < 0.0 ? -1.0 : request.pit_exit_m;
   d.race_laps = request.race_laps;
+  d.straight_mode_zones = request.straight_mode_zones;
   d.segments = tr::fit_segments(cells, arc.length_m, request.fit);
   tr::validate(d, d.name + " (derived)");
   out.quality = tr::fit_quality(cells, arc.length_m, d.segments, request.fit.curvature_floor_per_m);
@@ -292,6 +293,7 @@ TrackDeriveRequest rederive_request(const tr::SegmentDescription& d, const std::
   q.pit_entry_m = d.pit_entry_m;
   q.pit_exit_m = d.pit_exit_m;
   q.race_laps = d.race_laps;
+  q.straight_mode_zones = d.straight_mode_zones;
   q.curvature.median_half_width_m = d.derivation.median_half_width_m;
   q.curvature.gaussian_sigma_m = d.derivation.gaussian_sigma_m;
   q.fit.segment_cost_m = d.derivation.segment_cost_m;

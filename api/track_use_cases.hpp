@@ -38,6 +38,8 @@ struct TrackDeriveRequest {
   double pit_entry_m = -1.0;  // < 0: none
   double pit_exit_m = -1.0;
   int race_laps = 0;  // the circuit's race laps, kept in the description; 0: none
+  // Active-aero activation zones (2026 B7.1), kept in the description like race_laps.
+  std::vector<engine::TrackZone> straight_mode_zones;
   engine::track::CurvatureOptions curvature;
   engine::track::FitOptions fit;
   std::string out_json;  // empty: write nothing (the document still carries the description)

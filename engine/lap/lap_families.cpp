@@ -53,11 +53,23 @@ constexpr RowFamilyTable<Family, FamilyContext> kTable = {{
      mgu_k_limits_equal, at_most_zero},
     {Family::kHarvestPower, "harvest_power", "MGU-K harvest power limit", RowExtent::kPerBlock,
      one_row, [](const FamilyContext& c) { return !mgu_k_limits_equal(c); }, at_most_zero},
+    // The lap's curve: the Overtake curve (ii) on a lap with Overtake, the taper (i) otherwise.
     {Family::kDeployTaper, "deploy_taper",
-     "speed-dependent MGU-K deploy limit (regulations.mgu_k.deploy_taper)", RowExtent::kPerBlock,
-     one_row,
+     "speed-dependent MGU-K deploy limit (regulations.mgu_k.deploy_taper, or overtake_taper on "
+     "a lap with Overtake)",
+     RowExtent::kPerBlock, one_row,
      [](const FamilyContext& c) {
-       return !problem(c).rules.mgu_k_deploy_taper.empty() && c.limits->deploy_max_w > 0.0;
+       return !deploy_taper_of_lap(problem(c).rules, problem(c).overtake).empty() &&
+              c.limits->deploy_max_w > 0.0;
+     },
+     at_most_zero},
+    // Only where the rule is below the harvest limit it falls from: otherwise it never binds.
+    {Family::kFullThrottleHarvest, "full_throttle_harvest",
+     "MGU-K harvest limit at full throttle (regulations.mgu_k.full_throttle_harvest_max_w)",
+     RowExtent::kPerBlock, one_row,
+     [](const FamilyContext& c) {
+       return c.limits->harvest_max_w > 0.0 &&
+              c.limits->full_throttle_harvest_w < c.limits->harvest_max_measured_w;
      },
      at_most_zero},
     {Family::kRearBrake, "rear_brake", "rear friction brake (23) under the balance (51)-(52)",
@@ -97,13 +109,15 @@ constexpr RowFamilyTable<Family, FamilyContext> kTable = {{
      [](const FamilyContext& c, int, int) {
        return RowBounds{-kInf, problem(c).rules.es_to_k_max_per_lap_j / c.energy_unit_j};
      }},
+    // C5.2.10: raised by the Overtake bonus on a lap with Overtake.
     {Family::kHarvest, "harvest_energy", "per-lap MGU-K -> store energy limit",
      RowExtent::kPerProblem, one_row,
      [](const FamilyContext& c) {
-       return per_lap_limit(c, problem(c).rules.k_to_es_max_per_lap_j);
+       return per_lap_limit(c, recharge_max_of_lap_j(problem(c).rules, problem(c).overtake));
      },
      [](const FamilyContext& c, int, int) {
-       return RowBounds{-kInf, problem(c).rules.k_to_es_max_per_lap_j / c.energy_unit_j};
+       return RowBounds{
+           -kInf, recharge_max_of_lap_j(problem(c).rules, problem(c).overtake) / c.energy_unit_j};
      }},
     {Family::kBattery, "battery_energy", "battery energy (39)", RowExtent::kPerProblem, one_row,
      [](const FamilyContext& c) {

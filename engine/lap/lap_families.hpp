@@ -22,21 +22,22 @@ namespace pitwall::engine::lap {
 // In row order: the per-interval families in the order of an interval's block, then the lap
 // rows. A family that a problem does not have takes no row.
 enum class Family : int {
-  kPower,         // (20)-(24): longitudinal dynamics per metre
-  kIntervalGrip,  // (43)-(47) on the interval, at its mean speed
-  kNodeGrip,      // (43)-(47) at the interval's start node
-  kFuelPower,     // (27)
-  kDeployPower,   // MGU-K deploy shaft power limit
-  kMguKPower,     // deploy and harvest limits in one row when they are equal
-  kHarvestPower,  // MGU-K harvest shaft power limit
-  kDeployTaper,   // 2026 C5.2.8: speed-dependent MGU-K deploy limit
-  kRearBrake,     // (23) rear friction brake under the balance (51)-(52)
-  kBrakeBalance,  // (55) on braking intervals (fixed brake regimes only)
-  kBatteryState,  // (37) per interval with E_b node states, path bounds (40)-(41)
-  kFuel,          // (36): lap fuel energy
-  kDeploy,        // per-lap store -> MGU-K DC energy
-  kHarvest,       // per-lap MGU-K -> store DC energy
-  kBattery,       // (39): lap battery energy, without node states
+  kPower,                // (20)-(24): longitudinal dynamics per metre
+  kIntervalGrip,         // (43)-(47) on the interval, at its mean speed
+  kNodeGrip,             // (43)-(47) at the interval's start node
+  kFuelPower,            // (27)
+  kDeployPower,          // MGU-K deploy shaft power limit
+  kMguKPower,            // deploy and harvest limits in one row when they are equal
+  kHarvestPower,         // MGU-K harvest shaft power limit
+  kDeployTaper,          // 2026 C5.2.8: speed-dependent MGU-K deploy limit (normal or Overtake)
+  kFullThrottleHarvest,  // 2026 C5.12.4: MGU-K harvest limit falling with the fuel power
+  kRearBrake,            // (23) rear friction brake under the balance (51)-(52)
+  kBrakeBalance,         // (55) on braking intervals (fixed brake regimes only)
+  kBatteryState,         // (37) per interval with E_b node states, path bounds (40)-(41)
+  kFuel,                 // (36): lap fuel energy
+  kDeploy,               // per-lap store -> MGU-K DC energy
+  kHarvest,              // per-lap MGU-K -> store DC energy
+  kBattery,              // (39): lap battery energy, without node states
   kCount,
 };
 inline constexpr int kFamilyCount = static_cast<int>(Family::kCount);
@@ -70,6 +71,12 @@ struct PowerLimits {
   double fuel_power_max_w = 0.0;  // (27)
   double deploy_max_w = 0.0;      // MGU-K shaft deploy limit, min(car, rules)
   double harvest_max_w = 0.0;     // MGU-K shaft harvest limit (magnitude)
+  // The full-throttle harvest rule (C5.12.4, Family::kFullThrottleHarvest), both at the rules'
+  // measuring point: its limit at full throttle (infinite: no rule) and the harvest limit at zero
+  // fuel power, harvest_max_w measured there.
+  double full_throttle_harvest_w = 0.0;
+  double harvest_max_measured_w = 0.0;
+  bool harvest_measured_at_dc = false;
 };
 
 // What a family's presence and bounds depend on.

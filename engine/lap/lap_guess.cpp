@@ -28,9 +28,10 @@ double wheel_power_max_w(const GuessInputs& in) {
 bool grip_ok(const GuessInputs& in, const IntervalGeometry& g, double v0, double v1, double f) {
   const Car& car = *in.car;
   const double m = in.mass_kg;
-  return grip_usage(car, f, v0, g.curvature0_per_m, m) <= kGuessUsage &&
-         grip_usage(car, f, v1, g.curvature1_per_m, m) <= kGuessUsage &&
-         grip_usage(car, f, 0.5 * (v0 + v1), g.mean_curvature_per_m(), m) <= kGuessUsage;
+  return grip_usage(car, f, v0, g.curvature0_per_m, m, g.downforce0_factor) <= kGuessUsage &&
+         grip_usage(car, f, v1, g.curvature1_per_m, m, g.downforce1_factor) <= kGuessUsage &&
+         grip_usage(car, f, 0.5 * (v0 + v1), g.mean_curvature_per_m(), m, g.downforce_factor) <=
+             kGuessUsage;
 }
 
 // Can the car accelerate from v0 to v1 over interval g (grip, power)?
@@ -62,12 +63,12 @@ double largest_feasible(double lo, double hi, Ok ok) {
 
 }  // namespace
 
-double lateral_cap_mps(const Car& car, double curvature_per_m, double mass_kg) {
-  const double v = physics::lateral_speed_limit_mps(car, curvature_per_m, mass_kg);
+double lateral_cap_mps(const Car& car, double curvature_per_m, double mass_kg, double downforce) {
+  const double v = physics::lateral_speed_limit_mps(car, curvature_per_m, mass_kg, downforce);
   if (!std::isfinite(v)) return kMaxSpeedMps;
   // (F_lat / F_lat,max)^2 <= kGuessUsage: bisect below the exact limit.
   auto ok = [&](double u) {
-    return lateral_usage(car, u, curvature_per_m, mass_kg) <= kGuessUsage;
+    return lateral_usage(car, u, curvature_per_m, mass_kg, downforce) <= kGuessUsage;
   };
   return std::min(kMaxSpeedMps, largest_feasible(0.0, v, ok));
 }
@@ -80,7 +81,8 @@ Guess make_initial_guess(const GuessInputs& in) {
 
   std::vector<double> cap(n);
   for (int j = 0; j < n; ++j) {
-    cap[j] = std::min(in.v_cap_mps[j], lateral_cap_mps(car, geo[j].curvature0_per_m, in.mass_kg));
+    cap[j] = std::min(in.v_cap_mps[j], lateral_cap_mps(car, geo[j].curvature0_per_m, in.mass_kg,
+                                                       geo[j].downforce0_factor));
   }
   Guess out;
   std::vector<double>& v = out.v_mps;

@@ -36,8 +36,9 @@ struct Guess {
 };
 
 // The largest speed at node j at which the lateral force alone stays inside both half-ellipses
-// (F_lat <= F_lat,max, from (42) and (48)), slightly inside so that the guess is strict.
-double lateral_cap_mps(const Car& car, double curvature_per_m, double mass_kg);
+// (F_lat <= F_lat,max, from (42) and (48)), slightly inside so that the guess is strict;
+// `downforce` is the node's active-aero factor (IntervalGeometry::downforce0_factor).
+double lateral_cap_mps(const Car& car, double curvature_per_m, double mass_kg, double downforce);
 
 Guess make_initial_guess(const GuessInputs& in);
 

@@ -29,8 +29,21 @@ struct IntervalGeometry {
   // The interval before the start node (for the node's grip, which sees both intervals).
   double prev_drag_curvature_per_m = 0.0;
   double prev_slope_rad = 0.0;
+  // Active aero (2026 B7.1; docs/model.md, "Active aero"): the interval's factors on cd0 and on
+  // the envelope's v^2 terms (Corner Mode: 1 and 1, the car's own coefficients exactly), the
+  // downforce factor at its start and end nodes (the smaller of the two intervals meeting there:
+  // the wings move at a node, and its grip must hold in both modes) and the previous interval's
+  // drag factor.
+  double drag_factor = 1.0;
+  double downforce_factor = 1.0;
+  double downforce0_factor = 1.0;
+  double downforce1_factor = 1.0;
+  double prev_drag_factor = 1.0;
   IntervalGeometry previous() const {
-    return {ds_m, prev_drag_curvature_per_m, prev_slope_rad, 0.0, curvature0_per_m, 0.0, 0.0};
+    IntervalGeometry g{ds_m, prev_drag_curvature_per_m, prev_slope_rad, 0.0, curvature0_per_m, 0.0,
+                       0.0};
+    g.drag_factor = prev_drag_factor;
+    return g;
   }
   double mean_curvature_per_m() const { return 0.5 * (curvature0_per_m + curvature1_per_m); }
 };
@@ -51,32 +64,19 @@ template <typename T, typename M>
 T propulsive_force_n(const Car& car, const IntervalGeometry& g, const T& v0, const T& v1,
                      const M& mass_kg) {
   const T drag =
-      0.5 * (physics::drag_force_n(car, v0, g.drag_curvature_per_m, g.slope_rad, mass_kg) +
-             physics::drag_force_n(car, v1, g.drag_curvature_per_m, g.slope_rad, mass_kg));
+      0.5 *
+      (physics::drag_force_n(car, v0, g.drag_curvature_per_m, g.slope_rad, mass_kg, g.drag_factor) +
+       physics::drag_force_n(car, v1, g.drag_curvature_per_m, g.slope_rad, mass_kg, g.drag_factor));
   return mass_kg * ((v1 * v1 - v0 * v0) * (0.5 / g.ds_m)) + drag;
 }
 
-// (F_lat / F_lat,max)^2 of (46)-(47) at speed v, from (42) and (48).
+// (F_lat / F_lat,max)^2 of (46)-(47) at speed v, from (42) and (48); `downforce` scales the
+// envelope's v^2 term (active aero, IntervalGeometry).
 template <typename T, typename M>
-T lateral_usage(const Car& car, const T& v, double curvature_per_m, const M& mass_kg) {
+T lateral_usage(const Car& car, const T& v, double curvature_per_m, const M& mass_kg,
+                double downforce) {
   return square(physics::lateral_force_n(v, curvature_per_m, mass_kg) /
-                physics::envelope_force_n(car.lateral, v, mass_kg, car.mass_nominal_kg));
-}
-
-// Left-hand side of (46) for the force F_p+ >= 0 at speed v (49).
-template <typename T, typename M>
-T traction_usage(const Car& car, const T& f_plus, const T& v, double curvature_per_m,
-                 const M& mass_kg) {
-  return square(f_plus / physics::envelope_force_n(car.traction, v, mass_kg, car.mass_nominal_kg)) +
-         lateral_usage(car, v, curvature_per_m, mass_kg);
-}
-
-// Left-hand side of (47) for the force F_p- <= 0 at speed v (50).
-template <typename T, typename M>
-T braking_usage(const Car& car, const T& f_minus, const T& v, double curvature_per_m,
-                const M& mass_kg) {
-  return square(f_minus / physics::envelope_force_n(car.braking, v, mass_kg, car.mass_nominal_kg)) +
-         lateral_usage(car, v, curvature_per_m, mass_kg);
+                physics::envelope_force_n(car.lateral, v, mass_kg, car.mass_nominal_kg, downforce));
 }
 
 // (43)-(47) in one function of the interval force: with the split F_p = F_p+ + F_p-, F_p+ >= 0,
@@ -87,10 +87,11 @@ T braking_usage(const Car& car, const T& f_minus, const T& v, double curvature_p
 // function is continuously differentiable (both branches have value and slope 0 at F_p = 0);
 // only its curvature jumps there. docs/lap-solver.md explains why this beats the split.
 template <typename T, typename M>
-T grip_usage(const Car& car, const T& f_p, const T& v, double curvature_per_m, const M& mass_kg) {
+T grip_usage(const Car& car, const T& f_p, const T& v, double curvature_per_m, const M& mass_kg,
+             double downforce) {
   const EnvelopeAxis& axis = value_of(f_p) >= 0.0 ? car.traction : car.braking;
-  return square(f_p / physics::envelope_force_n(axis, v, mass_kg, car.mass_nominal_kg)) +
-         lateral_usage(car, v, curvature_per_m, mass_kg);
+  return square(f_p / physics::envelope_force_n(axis, v, mass_kg, car.mass_nominal_kg, downforce)) +
+         lateral_usage(car, v, curvature_per_m, mass_kg, downforce);
 }
 
 // Brake-by-wire (51)-(55) without the slack eps. Let u = (P_e + P_e0) + P_k be the power unit's

@@ -50,7 +50,12 @@ struct PieceContext {
   double harvest_max_w = 0.0;
   double mgu_k_split_weight = 0.0;          // penalty weight of P_k+ P_k- (0: term absent)
   double control_regularization = 0.0;      // weight of the controls' squares, s per (sc.f_n)^2
-  physics::SmoothDeployTaper deploy_taper;  // empty: the rules have none
+  physics::SmoothDeployTaper deploy_taper;  // the lap's (normal or Overtake); empty: none
+  // C5.12.4 (FullThrottleHarvestPiece): the harvest limits at full throttle and at zero fuel
+  // power, at the rules' measuring point (PowerLimits).
+  double full_throttle_harvest_w = 0.0;
+  double harvest_max_measured_w = 0.0;
+  bool harvest_measured_at_dc = false;
 };
 
 // Node speeds and the interval's mean speed v_mean = (v0 + v1) / 2 = ds / dt.
@@ -141,7 +146,7 @@ struct IntervalGripPiece {
   template <typename T, typename M>
   static T of_force(const T& f_p, const Speeds<T>& s, const PieceContext& c,
                     const IntervalGeometry& g, const M& m) {
-    return grip_usage(*c.car, f_p, s.mean, g.mean_curvature_per_m(), m);
+    return grip_usage(*c.car, f_p, s.mean, g.mean_curvature_per_m(), m, g.downforce_factor);
   }
 };
 // ... and at each node, the mean of the two adjacent intervals' forces at the node's speed and
@@ -163,7 +168,7 @@ struct NodeGripPiece {
   static T of_forces(const T& f_prev, const T& f_here, const T& v0, const PieceContext& c,
                      const IntervalGeometry& g, const M& m) {
     const T f_node = 0.5 * (f_prev + f_here);
-    return grip_usage(*c.car, f_node, v0, g.curvature0_per_m, m);
+    return grip_usage(*c.car, f_node, v0, g.curvature0_per_m, m, g.downforce0_factor);
   }
 };
 
@@ -456,6 +461,38 @@ struct DeployTaperPiece {
   }
 };
 
+// The full-throttle harvest limit (2026 C5.12.4, "superclip"): at full throttle the MGU-K may
+// harvest at most H_ft, measured at the rules' point (DC: the power (31) into the store), while
+// off the throttle the harvest limit H_0 applies. The NLP has no throttle, only the fuel power,
+// and a step at P_f = P_f,max would be no constraint at all (the closure of {P_f < P_f,max} is
+// everything), so the rule is the straight line between its two exact ends:
+//   |P_k-,measured| <= H_0 - (H_0 - H_ft) P_f / P_f,max,
+// exact at full fuel power and at none. It is the tightest bound through both ends whose
+// feasible set in (P_f, |P_k-|) is convex (a concave right-hand side), so it adds no local
+// minima; docs/model.md, "Full-throttle harvest". Per metre, in units of sc.f_n:
+//   (|P_k-,measured| - H_0) / (f_n v_mean) + (H_0 - H_ft) (f_a + f_w) / P_f,max <= 0.
+struct FullThrottleHarvestPiece {
+  static constexpr PieceKind kKind = PieceKind::kThroughMean;
+  static constexpr Family kFamily = Family::kFullThrottleHarvest;
+  static constexpr int K = 5;
+  static constexpr std::array<int, K> locals{kY0, kY1, kFa, kFw, kFkm};
+  template <typename T, typename M>
+  static T eval(const std::array<T, K>& x, const PieceContext& c, const IntervalGeometry& g,
+                const M&) {
+    return of_mean(speeds(x[0], x[1], c).mean, controls_of<FullThrottleHarvestPiece>(x), c, g);
+  }
+  template <typename T>
+  static T of_mean(const T& mean, const std::array<T, K - 2>& u, const PieceContext& c,
+                   const IntervalGeometry&) {
+    const T p = (c.sc.f_n * u[2]) * mean;  // P_k- <= 0
+    const T harvest =
+        c.harvest_measured_at_dc ? -physics::with_quadratic_loss(c.car->alpha_k_per_w, p) : -p;
+    const double drop = c.harvest_max_measured_w - c.full_throttle_harvest_w;
+    return (harvest - c.harvest_max_measured_w) / (c.sc.f_n * mean) +
+           (u[0] + u[1]) * (drop / c.fuel_power_max_w);
+  }
+};
+
 // Every piece of the NLP, in the order their values are summed into a row.
 template <typename... P>
 struct PieceList {};
@@ -464,7 +501,7 @@ using LapPieceList =
               NodeGripPiece, FuelPowerPiece, MguKPowerPiece<1>, MguKPowerPiece<2>,
               MguKPowerPiece<3>, RearBrakePiece, BrakeBalancePiece, FuelPiece, DeployPiece,
               HarvestPiece, BatteryPiece<Family::kBattery>, BatteryPiece<Family::kBatteryState>,
-              BatteryStepPiece, DeployTaperPiece>;
+              BatteryStepPiece, DeployTaperPiece, FullThrottleHarvestPiece>;
 
 // Static checks of the list: every piece names a kind and a family (or the objective); a piece
 // whose locals include kEb1 is linear (the last interval lacks it); every family has a piece.

@@ -67,7 +67,7 @@ std::string describe_violation(const LapProblem& p, const ProblemData& d, const 
     return "per-lap store -> MGU-K energy limit " + mj(p.rules.es_to_k_max_per_lap_j) +
            " cannot be kept: the closest lap deploys " + mj(g[worst] * se);
   if (family == Family::kHarvest)
-    return "per-lap MGU-K -> store energy limit " + mj(p.rules.k_to_es_max_per_lap_j) +
+    return "per-lap MGU-K -> store energy limit " + mj(recharge_max_of_lap_j(p.rules, p.overtake)) +
            " cannot be kept: the closest lap harvests " + mj(g[worst] * se);
   const std::string what =
       family == Family::kCount ? "a constraint" : std::string(descriptor(family).description);
@@ -220,13 +220,15 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
     const double vm = interval_state(nlp, result, sc, (i + n - 1) % n).v0;
     const double f_p = propulsive_force_n(car, g, v0, v1, p.mass_kg);
     const double f_node = 0.5 * (propulsive_force_n(car, gp, vm, v0, p.mass_kg) + f_p);
-    const double node_usage = grip_usage(car, f_node, v0, g.curvature0_per_m, p.mass_kg);
-    const double lateral = lateral_usage(car, v0, g.curvature0_per_m, p.mass_kg);
+    const double node_usage =
+        grip_usage(car, f_node, v0, g.curvature0_per_m, p.mass_kg, g.downforce0_factor);
+    const double lateral =
+        lateral_usage(car, v0, g.curvature0_per_m, p.mass_kg, g.downforce0_factor);
     tr.grip_traction[i] = f_node >= 0.0 ? node_usage : lateral;
     tr.grip_braking[i] = f_node < 0.0 ? node_usage : lateral;
     interval_grip_max =
-        std::max(interval_grip_max,
-                 grip_usage(car, f_p, 0.5 * (v0 + v1), g.mean_curvature_per_m(), p.mass_kg));
+        std::max(interval_grip_max, grip_usage(car, f_p, 0.5 * (v0 + v1), g.mean_curvature_per_m(),
+                                               p.mass_kg, g.downforce_factor));
 
     en.fuel_j += pf * dt;
     en.es_to_k_j += p_kdc_plus * dt;

@@ -44,6 +44,10 @@ struct LapProblem {
   double battery_delta_j = 0.0;  // Delta E_b (39), > 0 charges the store
   double mass_kg = 0.0;          // car mass for the lap (constant over it, as in the paper)
   double battery_init_j = 0.0;   // E_b,init (38); matters only with battery_path_bounds
+  // A lap with Overtake (2026 B7.2): the deploy limit is the rules' Overtake curve
+  // (C5.2.8(ii)) instead of the normal taper, and the MGU-K -> store limit rises by the rules'
+  // Overtake bonus (C5.2.10). The rules must have an Overtake curve.
+  bool overtake = false;
   LapVariant variant;
   LapModelSwitches model;
 };

@@ -19,7 +19,23 @@ PowerLimits power_limits(const Car& car, const Regulations& rules) {
   l.fuel_power_max_w = fuel_power_max_w(rules, car.h_lhv_j_per_kg);
   l.deploy_max_w = physics::mgu_k_deploy_limit_w(car, rules, 0.0);
   l.harvest_max_w = physics::mgu_k_harvest_limit_w(car, rules);
+  // C5.12.4 is measured where the MGU-K limit is: at DC the shaft harvest h puts h - alpha h^2
+  // into the store (31).
+  l.harvest_measured_at_dc = rules.mgu_k_limit_point == PowerMeasurePoint::kDc;
+  l.full_throttle_harvest_w = rules.mgu_k_full_throttle_harvest_max_w;
+  const double h = l.harvest_max_w;
+  l.harvest_max_measured_w = l.harvest_measured_at_dc ? h - car.alpha_k_per_w * h * h : h;
   return l;
+}
+
+std::vector<bool> straight_mode_schedule(const LapProblem& p, const Car& car) {
+  const Track& t = p.track;
+  std::vector<bool> straight(t.size(), false);
+  if (!(p.rules.active_aero && car.has_straight_mode)) return straight;
+  // Interval i = [s_i, s_i + step]: in Straight Mode when its midpoint is in a zone.
+  for (std::size_t i = 0; i < t.size(); ++i)
+    straight[i] = t.in_straight_mode_zone(t.s_m[i] + 0.5 * t.step_m);
+  return straight;
 }
 
 ProblemData build_problem_data(const LapProblem& p, const Car& car, const PowerLimits& limits) {
@@ -37,10 +53,23 @@ ProblemData build_problem_data(const LapProblem& p, const Car& car, const PowerL
         0.5 * (std::abs(t.curvature_per_m[i]) + std::abs(t.curvature_per_m[j]));
     g.slope_rad = 0.5 * (t.slope_rad[i] + t.slope_rad[j]);
   }
+  // Active aero: the car's Straight-Mode factors on the scheduled intervals; Corner Mode (1, 1)
+  // elsewhere and without a schedule, which leaves every aero term the car's own.
+  const std::vector<bool> straight = straight_mode_schedule(p, car);
+  for (int i = 0; i < n; ++i) {
+    if (!straight[i]) continue;
+    d.geometry[i].drag_factor = car.straight_mode.drag_factor;
+    d.geometry[i].downforce_factor = car.straight_mode.downforce_factor;
+  }
   for (int i = 0; i < n; ++i) {
     const IntervalGeometry& prev = d.geometry[(i + n - 1) % n];
-    d.geometry[i].prev_drag_curvature_per_m = prev.drag_curvature_per_m;
-    d.geometry[i].prev_slope_rad = prev.slope_rad;
+    const IntervalGeometry& next = d.geometry[(i + 1) % n];
+    IntervalGeometry& g = d.geometry[i];
+    g.prev_drag_curvature_per_m = prev.drag_curvature_per_m;
+    g.prev_slope_rad = prev.slope_rad;
+    g.prev_drag_factor = prev.drag_factor;
+    g.downforce0_factor = std::min(prev.downforce_factor, g.downforce_factor);
+    g.downforce1_factor = std::min(g.downforce_factor, next.downforce_factor);
   }
   d.v_cap_mps.assign(n, kMaxSpeedMps);
   const double v_pit = p.rules.pit_lane_speed_limit_mps;
@@ -117,7 +146,12 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
   s.ctx.deploy_max_w = limits.deploy_max_w;
   s.ctx.harvest_max_w = limits.harvest_max_w;
   if (l.has(Family::kDeployTaper))
-    s.ctx.deploy_taper = physics::smooth_deploy_taper(r, kDeployTaperSmoothingMps);
+    s.ctx.deploy_taper = physics::smooth_deploy_taper(deploy_taper_of_lap(r, p.overtake),
+                                                      r.mgu_k_limit_point == PowerMeasurePoint::kDc,
+                                                      kDeployTaperSmoothingMps);
+  s.ctx.full_throttle_harvest_w = limits.full_throttle_harvest_w;
+  s.ctx.harvest_max_measured_w = limits.harvest_max_measured_w;
+  s.ctx.harvest_measured_at_dc = limits.harvest_measured_at_dc;
   s.geometry = d.geometry;
   s.mass_kg = p.mass_kg;
 

@@ -11,6 +11,11 @@ namespace pitwall::engine::lap {
 
 PowerLimits power_limits(const Car& effective_car, const Regulations& rules);
 
+// Per interval: whether the car runs Straight Mode there (2026 B7.1): under rules with active
+// aero, for a car with a Straight Mode, on the intervals whose midpoint lies in one of the
+// track's activation zones. All false otherwise (Corner Mode, the car's own aero).
+std::vector<bool> straight_mode_schedule(const LapProblem& problem, const Car& effective_car);
+
 struct ProblemData {
   std::vector<IntervalGeometry> geometry;  // interval i = [s_i, s_{i+1 mod n}]
   std::vector<double> v_cap_mps;           // per node: pit-lane limit of the variant, or none

@@ -66,16 +66,17 @@ std::string precheck(const LapProblem& p, const Car& car, const lap::PowerLimits
   }
   // Without (36) the fuel of the lap is bounded only by the flow limit (27) times a lap time not
   // yet known, so the MGU-H's share has no bound to check against.
+  const double recharge_max_j = recharge_max_of_lap_j(r, p.overtake);
   if (p.model.fuel_energy && p.model.battery_energy && p.battery_delta_j > 0.0 &&
-      p.model.per_lap_mgu_k_limits && std::isfinite(r.k_to_es_max_per_lap_j)) {
+      p.model.per_lap_mgu_k_limits && std::isfinite(recharge_max_j)) {
     // Charge sources: MGU-K DC harvest (per-lap limit) and MGU-H DC harvest, at most
     // |eta_h,closed| of the fuel energy; auxiliaries and losses only take energy away.
     const double h_max = car.has_mgu_h ? -std::min(car.eta_h_wg_closed, car.eta_h_wg_open) : 0.0;
-    const double recoverable = r.k_to_es_max_per_lap_j + h_max * p.fuel_j;
+    const double recoverable = recharge_max_j + h_max * p.fuel_j;
     if (p.battery_delta_j > recoverable)
       return "battery charge Delta E_b = " + mj(p.battery_delta_j) +
              " exceeds what the MGUs can recover in a lap: MGU-K -> store limit " +
-             mj(r.k_to_es_max_per_lap_j) + " + MGU-H at most " + mj(h_max * p.fuel_j) +
+             mj(recharge_max_j) + " + MGU-H at most " + mj(h_max * p.fuel_j) +
              " from the allocated fuel";
   }
   if (p.model.battery_energy && p.battery_delta_j < 0.0 && p.model.per_lap_mgu_k_limits &&

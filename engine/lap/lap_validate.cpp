@@ -108,6 +108,21 @@ std::vector<FieldProblem> lap_problem_problems(const LapProblem& p) {
     c.in_range("battery_init_j", p.battery_init_j, 0.0, p.rules.battery_window_j,
                "[0, rules.battery_window_j] (40)-(41)");
   }
+  if (p.overtake && p.rules.mgu_k_overtake_taper.empty())
+    c.add("rules.mgu_k_overtake_taper",
+          "is empty: regulations '" + p.rules.name +
+              "' have no Overtake (C5.2.8(ii)), so a lap "
+              "with overtake cannot be solved under them",
+          "an Overtake curve, or overtake off");
+  for (std::size_t i = 0; i < p.track.straight_mode_zones.size(); ++i) {
+    const TrackZone& z = p.track.straight_mode_zones[i];
+    const std::string field = indexed("track.straight_mode_zones", i);
+    if (!(std::isfinite(z.start_m) && std::isfinite(z.end_m) && z.start_m >= 0.0 &&
+          z.end_m >= 0.0 && z.start_m < p.track.length_m && z.end_m <= p.track.length_m &&
+          z.start_m != z.end_m))
+      c.add(field, "is not a range of the line",
+            "0 <= start_m < length_m, 0 <= end_m <= length_m, start_m != end_m");
+  }
   if (p.variant.pit != PitVariant::kNone) {
     if (!p.track.has_pit_lane())
       c.add("variant.pit", "the track has no pit lane (pit_entry_m / pit_exit_m)",

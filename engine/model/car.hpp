@@ -20,6 +20,14 @@ struct EnvelopeAxis {
   double constant_n = 0.0;             // c3 / d3, at m = m_nom
 };
 
+// Active aero (2026 B7.1, C3.10.10): the factors by which Straight Mode scales the car's aero
+// coefficients against Corner Mode (the car's own values): drag on cd0 (16), downforce on the
+// v^2 terms of the envelope c1, d1+, d1- (48)-(50).
+struct StraightMode {
+  double drag_factor = 1.0;
+  double downforce_factor = 1.0;
+};
+
 struct Car {
   std::string name;
 
@@ -66,6 +74,10 @@ struct Car {
   // Brake-by-wire, eqs. (51)-(55).
   double k_bb_tot = 1.0;   // rear (friction + PU) to front braking power ratio (51)
   double k_bb_fric = 1.0;  // least front-to-rear friction-brake power ratio (55)
+
+  // Movable wings (2026 rules): present on a car that has a Straight Mode.
+  bool has_straight_mode = false;
+  StraightMode straight_mode;
 
   // Every value outside car_limit_table() and every broken relation between values, named by
   // `namer` (default: the engine's field names, SI values). Empty when the car is valid.
@@ -150,6 +162,14 @@ inline const std::vector<LimitRow<Car>>& car_limit_table() {
        [](const Car& c) { return c.k_bb_tot; }},
       {{"k_bb_fric", "1", 0.0, 10.0, false, true, false, "a ratio of braking powers (55)"},
        [](const Car& c) { return c.k_bb_fric; }},
+      {{"straight_mode.drag_factor", "1", 0.0, 1.0, false, true, false,
+        "Straight Mode sheds drag (B7.1): some, not all, of cd0 remains"},
+       [](const Car& c) { return c.straight_mode.drag_factor; },
+       [](const Car& c) { return c.has_straight_mode; }},
+      {{"straight_mode.downforce_factor", "1", 0.0, 1.0, true, true, false,
+        "Straight Mode sheds downforce (B7.1), at most all of the aero grip terms"},
+       [](const Car& c) { return c.straight_mode.downforce_factor; },
+       [](const Car& c) { return c.has_straight_mode; }},
   };
   return table;
 }

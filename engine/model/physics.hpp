@@ -20,18 +20,22 @@ using std::sin;
 //                                         + c_roll m g cos(theta).
 // The mass has its own scalar type M (double for the solvers; a dual number in the lap NLP's
 // dT/dm), here and in the two functions below.
+// drag_factor scales cd0 (2026 Straight Mode, Car::straight_mode; 1 in Corner Mode, exactly the
+// car's value).
 template <typename T, typename M = double>
 T drag_force_n(const Car& car, const T& v, double curvature_per_m, double slope_rad,
-               const M& mass_kg) {
-  const double aero = car.cd0_kg_per_m + car.cd1_kg * std::abs(curvature_per_m);
+               const M& mass_kg, double drag_factor = 1.0) {
+  const double aero = car.cd0_kg_per_m * drag_factor + car.cd1_kg * std::abs(curvature_per_m);
   const double grade = car.gravity_mps2 * (std::sin(slope_rad) + car.c_roll * std::cos(slope_rad));
   return aero * v * v + mass_kg * grade;
 }
 
-// Eqs. (48)-(50): half-axis of the envelope at speed v for a car of mass m.
+// Eqs. (48)-(50): half-axis of the envelope at speed v for a car of mass m; downforce_factor
+// scales its v^2 (downforce) term (2026 Straight Mode; 1 in Corner Mode).
 template <typename T, typename M = double>
-T envelope_force_n(const EnvelopeAxis& axis, const T& v, const M& mass_kg, double mass_nominal_kg) {
-  return axis.quadratic_n_s2_per_m2 * v * v + axis.linear_n_s_per_m * v +
+T envelope_force_n(const EnvelopeAxis& axis, const T& v, const M& mass_kg, double mass_nominal_kg,
+                   double downforce_factor = 1.0) {
+  return (axis.quadratic_n_s2_per_m2 * downforce_factor) * v * v + axis.linear_n_s_per_m * v +
          (axis.constant_n / mass_nominal_kg) * mass_kg;
 }
 
@@ -154,11 +158,12 @@ struct SmoothDeployTaper {
   bool empty() const { return hinges.empty(); }
 };
 
-inline SmoothDeployTaper smooth_deploy_taper(const Regulations& rules, double width_mps) {
+// Of any speed-power table of the rules (the taper (i), the Overtake curve (ii)).
+inline SmoothDeployTaper smooth_deploy_taper(const std::vector<SpeedPowerPoint>& pts, bool at_dc,
+                                             double width_mps) {
   SmoothDeployTaper t;
   t.width_mps = width_mps;
-  t.at_dc = rules.mgu_k_limit_point == PowerMeasurePoint::kDc;
-  const auto& pts = rules.mgu_k_deploy_taper;
+  t.at_dc = at_dc;
   if (pts.empty()) return t;
   t.p0_w = pts.front().p_max_w;
   double slope = 0.0;  // flat below the first point, as deploy_taper_limit_w
@@ -170,6 +175,11 @@ inline SmoothDeployTaper smooth_deploy_taper(const Regulations& rules, double wi
     slope = next;
   }
   return t;
+}
+
+inline SmoothDeployTaper smooth_deploy_taper(const Regulations& rules, double width_mps) {
+  return smooth_deploy_taper(rules.mgu_k_deploy_taper,
+                             rules.mgu_k_limit_point == PowerMeasurePoint::kDc, width_mps);
 }
 
 template <typename T>
@@ -213,8 +223,10 @@ inline double wastegate_for_max_power(const Car& car) {
 // whole lateral half-axis, m v^2 |gamma| = c1 v^2 + c2 v + c3 m / m_nom, i.e. the positive root
 // of (m |gamma| - c1) v^2 - c2 v - c3 m / m_nom = 0. Infinite where downforce grows faster than
 // the required lateral force (m |gamma| <= c1), e.g. on a straight.
-inline double lateral_speed_limit_mps(const Car& car, double curvature_per_m, double mass_kg) {
-  const double a = mass_kg * std::abs(curvature_per_m) - car.lateral.quadratic_n_s2_per_m2;
+inline double lateral_speed_limit_mps(const Car& car, double curvature_per_m, double mass_kg,
+                                      double downforce_factor = 1.0) {
+  const double a =
+      mass_kg * std::abs(curvature_per_m) - car.lateral.quadratic_n_s2_per_m2 * downforce_factor;
   const double b = car.lateral.linear_n_s_per_m;
   const double c = car.lateral.constant_n * (mass_kg / car.mass_nominal_kg);
   if (a <= 0.0) return std::numeric_limits<double>::infinity();

@@ -38,6 +38,12 @@ struct Regulations {
   PowerMeasurePoint mgu_k_limit_point = PowerMeasurePoint::kMechanical;
   // 2026 C5.2.8(i): deploy tapers to zero near top speed. Empty: no taper (2014-21).
   std::vector<SpeedPowerPoint> mgu_k_deploy_taper;
+  // 2026 C5.2.8(ii): the Overtake curve, which replaces mgu_k_deploy_taper on a lap with Overtake
+  // (LapProblem::overtake). Empty: the rules have no Overtake (2014-21).
+  std::vector<SpeedPowerPoint> mgu_k_overtake_taper;
+  // 2026 C5.12.4 ("superclip"): at full throttle the MGU-K harvests at most this, measured at
+  // mgu_k_limit_point (250 kW; 350 kW from the Miami package). kUnlimited: no such rule.
+  double mgu_k_full_throttle_harvest_max_w = kUnlimited;
 
   // Energy store: usable window, max - min state of energy on track (10)-(11), (40)-(41).
   double battery_window_j = 0.0;
@@ -45,6 +51,12 @@ struct Regulations {
   // Per-lap energy limits (2014-21 Appendix 3), as DC energy through the MGU-K terminal.
   double es_to_k_max_per_lap_j = kUnlimited;  // store -> MGU-K
   double k_to_es_max_per_lap_j = kUnlimited;  // MGU-K -> store
+  // B7.2 / C5.2.10: on a lap with Overtake the MGU-K -> store limit rises by this (0.5 MJ).
+  double overtake_recharge_bonus_j = 0.0;
+
+  // B7.1, C3.10.10: the wings move between Corner Mode and Straight Mode in the FIA's
+  // activation zones (Track::straight_mode_zones), on every lap, for every car.
+  bool active_aero = false;
 
   // Race.
   double race_fuel_max_kg = kUnlimited;  // per-race fuel allowance
@@ -78,6 +90,12 @@ inline const std::vector<LimitRow<Regulations>>& regulations_limit_table() {
       {{"k_to_es_max_per_lap_j", "J", 0.0, 100e6, true, true, true,
         "per-lap DC energy MGU-K -> store"},
        [](const Regulations& r) { return r.k_to_es_max_per_lap_j; }},
+      {{"mgu_k_full_throttle_harvest_max_w", "W", 0.0, 2e6, true, true, true,
+        "MGU-K harvest at full throttle (C5.12.4), as mgu_k_power_max_w"},
+       [](const Regulations& r) { return r.mgu_k_full_throttle_harvest_max_w; }},
+      {{"overtake_recharge_bonus_j", "J", 0.0, 100e6, true, true, false,
+        "extra MGU-K -> store energy on a lap with Overtake (C5.2.10)"},
+       [](const Regulations& r) { return r.overtake_recharge_bonus_j; }},
       {{"race_fuel_max_kg", "kg", 0.0, 500.0, false, true, true, "per-race fuel allowance (5)"},
        [](const Regulations& r) { return r.race_fuel_max_kg; }},
       {{"minimum_mass_kg", "kg", 0.0, 5000.0, false, true, false, "car and driver without fuel"},
@@ -100,12 +118,35 @@ inline const std::vector<LimitRow<SpeedPowerPoint>>& deploy_taper_limit_table() 
   return table;
 }
 
-// "mgu_k_deploy_taper[i]." : the engine's name of the taper's point i, prefix of its fields.
-inline std::string deploy_taper_point_field(std::size_t i) {
-  std::string s = "mgu_k_deploy_taper[";
+// "mgu_k_deploy_taper[i]." : the engine's name of the taper's point i, prefix of its fields;
+// with `taper` = "mgu_k_overtake_taper", of the Overtake curve's.
+inline std::string deploy_taper_point_field(std::size_t i,
+                                            const char* taper = "mgu_k_deploy_taper") {
+  std::string s = taper;
+  s += "[";
   s += std::to_string(i);
   s += "].";
   return s;
+}
+
+// The ranges of a speed-power table's points and its increasing speeds, named as `taper`.
+inline void apply_taper_limits(const std::vector<SpeedPowerPoint>& taper, const char* name,
+                               const FieldNamer& namer, std::vector<FieldProblem>& out) {
+  const auto& points = deploy_taper_limit_table();
+  for (std::size_t i = 0; i < taper.size(); ++i) {
+    const std::string prefix = deploy_taper_point_field(i, name);
+    apply_limits(points, taper[i], namer, prefix, out);
+    // Linear between points of increasing speed (physics::deploy_taper_limit_w).
+    if (i > 0 && within_limits(points, taper[i], "v_mps") &&
+        within_limits(points, taper[i - 1], "v_mps") && !(taper[i].v_mps > taper[i - 1].v_mps)) {
+      if (const auto n = name_field(namer, prefix + "v_mps")) {
+        out.push_back({n->field,
+                       "is " + format_limit_number(taper[i].v_mps * n->scale) +
+                           ", not above the previous point's speed",
+                       "increasing " + n->name});
+      }
+    }
+  }
 }
 
 inline std::vector<FieldProblem> Regulations::problems(const FieldNamer& namer) const {
@@ -121,23 +162,21 @@ inline std::vector<FieldProblem> Regulations::problems(const FieldNamer& namer) 
                      "at least one fuel-flow limit"});
     }
   }
-  for (std::size_t i = 0; i < mgu_k_deploy_taper.size(); ++i) {
-    const std::string prefix = deploy_taper_point_field(i);
-    apply_limits(deploy_taper_limit_table(), mgu_k_deploy_taper[i], namer, prefix, out);
-    // Linear between points of increasing speed (physics::deploy_taper_limit_w).
-    const auto& points = deploy_taper_limit_table();
-    if (i > 0 && within_limits(points, mgu_k_deploy_taper[i], "v_mps") &&
-        within_limits(points, mgu_k_deploy_taper[i - 1], "v_mps") &&
-        !(mgu_k_deploy_taper[i].v_mps > mgu_k_deploy_taper[i - 1].v_mps)) {
-      if (const auto n = name_field(namer, prefix + "v_mps")) {
-        out.push_back({n->field,
-                       "is " + format_limit_number(mgu_k_deploy_taper[i].v_mps * n->scale) +
-                           ", not above the previous point's speed",
-                       "increasing " + n->name});
-      }
-    }
-  }
+  apply_taper_limits(mgu_k_deploy_taper, "mgu_k_deploy_taper", namer, out);
+  apply_taper_limits(mgu_k_overtake_taper, "mgu_k_overtake_taper", namer, out);
   return out;
+}
+
+// The deploy limit of a lap (C5.2.8): the Overtake curve (ii) on a lap with Overtake, the
+// normal taper (i) otherwise.
+inline const std::vector<SpeedPowerPoint>& deploy_taper_of_lap(const Regulations& r,
+                                                               bool overtake) {
+  return overtake ? r.mgu_k_overtake_taper : r.mgu_k_deploy_taper;
+}
+
+// The MGU-K -> store limit of a lap (C5.2.10): raised by the Overtake bonus on an Overtake lap.
+inline double recharge_max_of_lap_j(const Regulations& r, bool overtake) {
+  return overtake ? r.k_to_es_max_per_lap_j + r.overtake_recharge_bonus_j : r.k_to_es_max_per_lap_j;
 }
 
 // Fuel power limit P_f,max (eq. 27) for a car burning fuel of the given heating value.

@@ -77,6 +77,19 @@ void validate(const SegmentDescription& d, const std::string& source) {
   }
   check_pit_positions(d.pit_entry_m, d.pit_exit_m, length, source + ": pit_entry_m",
                       source + ": pit_exit_m");
+  for (std::size_t i = 0; i < d.straight_mode_zones.size(); ++i) {
+    const TrackZone& z = d.straight_mode_zones[i];
+    if (!(z.start_m >= 0.0 && z.start_m < length && z.end_m >= 0.0 && z.end_m <= length &&
+          z.start_m != z.end_m)) {
+      problems.push_back({source + ": straight_mode_zones/" + std::to_string(i),
+                          "[" + fmt::format("{:.6g}", z.start_m) + ", " +
+                              fmt::format("{:.6g}", z.end_m) + ") m is not a range of the line",
+                          "0 <= start_m < " + fmt::format("{:.6g}", length) +
+                              " m, 0 <= end_m <= length, start_m != end_m (start_m > end_m "
+                              "wraps across the line)"});
+    }
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
 }
 
 Track sample_segments(const SegmentDescription& d, double step_m, const std::string& source,
@@ -105,6 +118,7 @@ Track sample_segments(const SegmentDescription& d, double step_m, const std::str
   t.pit_entry_m = d.pit_entry_m < 0.0 ? -1.0 : d.pit_entry_m;
   t.pit_exit_m = d.pit_exit_m < 0.0 ? -1.0 : d.pit_exit_m;
   t.race_laps = d.race_laps;
+  t.straight_mode_zones = d.straight_mode_zones;
   return t;
 }
 

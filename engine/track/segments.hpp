@@ -50,6 +50,8 @@ struct SegmentDescription {
   double pit_entry_m = -1.0;  // < 0: none; else 0 <= exit < entry < length
   double pit_exit_m = -1.0;
   int race_laps = 0;  // the circuit's race laps (Track::race_laps); 0: unknown
+  // Active-aero activation zones (Track::straight_mode_zones), on this description's s.
+  std::vector<TrackZone> straight_mode_zones;
   std::vector<Segment> segments;
 
   double length_m() const;

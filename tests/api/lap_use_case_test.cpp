@@ -87,9 +87,9 @@ TEST(LapUseCase, BadRequestsNameTheirField) {
   EXPECT_EQ(problems[0].limit, "752 <= mass_kg <= 862");
 
   req = sakhir_request();
-  req.regulations = "f1-2026";  // the 2021 car is below the 2026 minimum mass
+  req.regulations = "f1-2026";  // the 2021 car is below the 2026 minimum mass (and more)
   problems = problems_of([&] { api::run_lap(req); });
-  ASSERT_EQ(problems.size(), 1u);
+  ASSERT_GE(problems.size(), 1u);
   EXPECT_NE(problems[0].field.find("f1-2021-public.json: mass_car_kg"), std::string::npos);
   EXPECT_NE(problems[0].message.find("f1-2026"), std::string::npos);
 }

@@ -33,7 +33,8 @@ using engine::lap::NlpSetup;
 // derivatives take its coefficients from the model function, lap_pieces.hpp).
 // With battery states the rules also have a deploy taper (the 2026 rules' kind), its corners
 // placed among the random points' speeds (about 25-60 m/s) so that its smooth hinges are curved
-// there.
+// there, a full-throttle harvest limit below the harvest limit (C5.12.4) and active aero, with
+// Straight Mode on part of each straight (so that some nodes join intervals of both modes).
 LapProblem small_problem(bool battery_states, bool mgu_h = true) {
   LapProblem p = lap_fixtures::nominal_problem(lap_fixtures::oval_track(60.0, 25.0, 10.0));
   p.fuel_j = 2.5e6;
@@ -42,6 +43,11 @@ LapProblem small_problem(bool battery_states, bool mgu_h = true) {
   if (battery_states) {
     p.rules.mgu_k_limit_point = engine::PowerMeasurePoint::kDc;
     p.rules.mgu_k_deploy_taper = {{30.0, 120e3}, {40.0, 60e3}, {45.0, 0.0}};
+    p.rules.mgu_k_full_throttle_harvest_max_w = 60e3;
+    p.rules.active_aero = true;
+    p.car.has_straight_mode = true;
+    p.car.straight_mode = {0.6, 0.7};
+    p.track.straight_mode_zones = {{5.0, 55.0}, {145.0, 185.0}};
   }
   return p;
 }
@@ -57,6 +63,7 @@ TEST(LapLayout, MergesTheMguKPowerRowsOnlyForEqualLimits) {
     EXPECT_EQ(l.has(Family::kDeployPower), states);
     EXPECT_EQ(l.has(Family::kHarvestPower), states);
     EXPECT_EQ(limits.deploy_max_w == limits.harvest_max_w, !states);
+    EXPECT_EQ(l.has(Family::kFullThrottleHarvest), states);
   }
 }
 

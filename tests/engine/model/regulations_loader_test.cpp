@@ -51,6 +51,14 @@ TEST(RegulationsLoader, Set2026) {
   EXPECT_DOUBLE_EQ(r.k_to_es_max_per_lap_j, 8.5e6);
   EXPECT_TRUE(std::isinf(r.race_fuel_max_kg));
   EXPECT_DOUBLE_EQ(r.minimum_mass_kg, 768.0);
+  // C5.12.4 (before the Miami package), C5.2.8(ii), C5.2.10, B7.1.
+  EXPECT_DOUBLE_EQ(r.mgu_k_full_throttle_harvest_max_w, 250e3);
+  ASSERT_EQ(r.mgu_k_overtake_taper.size(), 2u);
+  EXPECT_NEAR(r.mgu_k_overtake_taper[0].v_mps * 3.6, 337.5, 1e-9);
+  EXPECT_NEAR(r.mgu_k_overtake_taper[1].v_mps * 3.6, 355.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.mgu_k_overtake_taper[1].p_max_w, 0.0);
+  EXPECT_DOUBLE_EQ(r.overtake_recharge_bonus_j, 0.5e6);
+  EXPECT_TRUE(r.active_aero);
   // The energy-flow limit binds whatever the fuel's heating value.
   EXPECT_NEAR(engine::fuel_power_max_w(r, 43.44e6), 833333.333, 1e-3);
 }
@@ -125,7 +133,29 @@ INSTANTIATE_TEST_SUITE_P(
         RulesRangeCase{"/mgu_k/deploy_taper/2/v_kph", 300.0, "mgu_k/deploy_taper/2/v_kph",
                        "increasing v_kph"},
         RulesRangeCase{"/mgu_k/deploy_taper/0/p_max_w", -1.0, "mgu_k/deploy_taper/0/p_max_w",
-                       "0 <= p_max_w <= 2e+06"}));
+                       "0 <= p_max_w <= 2e+06"},
+        RulesRangeCase{"/mgu_k/overtake_taper/1/v_kph", 330.0, "mgu_k/overtake_taper/1/v_kph",
+                       "increasing v_kph"},
+        RulesRangeCase{"/mgu_k/overtake_taper/0/p_max_w", 3e6, "mgu_k/overtake_taper/0/p_max_w",
+                       "0 <= p_max_w <= 2e+06"},
+        RulesRangeCase{"/mgu_k/full_throttle_harvest_max_w", -250e3,
+                       "mgu_k/full_throttle_harvest_max_w",
+                       "0 <= full_throttle_harvest_max_w <= 2e+06"},
+        RulesRangeCase{"/overtake_recharge_bonus_j", -0.5e6, "overtake_recharge_bonus_j",
+                       "0 <= overtake_recharge_bonus_j <= 1e+08"},
+        RulesRangeCase{"/active_aero", "yes", "active_aero", "true or false"}));
+
+TEST(RegulationsLoader, The2026AdditionsAreOptional) {
+  // A 2014-21 document has none of them: no superclip, no Overtake, no active aero.
+  const auto r = api::resolve_regulations("f1-2014-2021", "--regulations");
+  EXPECT_TRUE(std::isinf(r.mgu_k_full_throttle_harvest_max_w));
+  EXPECT_TRUE(r.mgu_k_overtake_taper.empty());
+  EXPECT_EQ(r.overtake_recharge_bonus_j, 0.0);
+  EXPECT_FALSE(r.active_aero);
+  const json doc = api::to_json(r);
+  EXPECT_FALSE(doc.contains("active_aero"));
+  EXPECT_FALSE(doc.at("mgu_k").contains("full_throttle_harvest_max_w"));
+}
 
 TEST(RegulationsLoader, CarBelowMinimumMassNamesBoth) {
   const auto car = api::resolve_car("f1-2021-public", "--car");
@@ -134,7 +164,8 @@ TEST(RegulationsLoader, CarBelowMinimumMassNamesBoth) {
     api::check_car_against_regulations(car, "cars/f1-2021-public.json", rules,
                                        "regulations/f1-2026.json");
   });
-  ASSERT_EQ(problems.size(), 1u);
+  // Mass, MGU-H and Straight Mode: the three 2026 rules the 2021 car breaks.
+  ASSERT_EQ(problems.size(), 3u);
   EXPECT_EQ(problems[0].field, "cars/f1-2021-public.json: mass_car_kg");
   EXPECT_NE(problems[0].message.find("regulations/f1-2026.json: minimum_mass_kg = 768 kg"),
             std::string::npos)
@@ -147,6 +178,44 @@ TEST(RegulationsLoader, CarBelowMinimumMassNamesBoth) {
               }).empty());
 }
 
+TEST(RegulationsLoader, A2021CarUnder2026RulesIsToldWhichRulesItBreaks) {
+  auto car = api::resolve_car("f1-2021-public", "--car");
+  car.mass_car_kg = 800.0;
+  const auto rules = api::resolve_regulations("f1-2026", "x");
+  auto problems = problems_of(
+      [&] { api::check_car_against_regulations(car, "car.json", rules, "rules.json"); });
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].field, "car.json: mgu_h");
+  EXPECT_NE(problems[0].message.find("rules.json: mgu_h_allowed = false"), std::string::npos)
+      << problems[0].message;
+  EXPECT_EQ(problems[1].field, "car.json: straight_mode");
+  EXPECT_NE(problems[1].message.find("B7.1"), std::string::npos) << problems[1].message;
+  // With the 2026 fields the car is legal.
+  car.has_mgu_h = false;
+  car.has_straight_mode = true;
+  car.straight_mode = {0.6, 0.8};
+  EXPECT_TRUE(problems_of([&] {
+                api::check_car_against_regulations(car, "car.json", rules, "rules.json");
+              }).empty());
+}
+
+TEST(CarLoader, StraightModeIsOptionalAndRangeChecked) {
+  json doc = test::shipped("cars/f1-2021-public.json");
+  const auto plain = api::car_from_json(doc, "car.json");
+  EXPECT_FALSE(plain.has_straight_mode);
+  EXPECT_FALSE(api::to_json(plain).contains("straight_mode"));
+  doc["straight_mode"] = {{"drag_factor", 0.6}, {"downforce_factor", 0.75}};
+  const auto car = api::car_from_json(doc, "car.json");
+  EXPECT_TRUE(car.has_straight_mode);
+  EXPECT_DOUBLE_EQ(car.straight_mode.drag_factor, 0.6);
+  EXPECT_DOUBLE_EQ(car.straight_mode.downforce_factor, 0.75);
+  EXPECT_EQ(api::to_json(car).at("straight_mode"), doc.at("straight_mode"));
+  doc["straight_mode"]["drag_factor"] = 1.5;
+  const auto problems = problems_of([&] { api::car_from_json(doc, "car.json"); });
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].field, "car.json: straight_mode/drag_factor");
+}
+
 TEST(RegulationsLoader, EngineWithoutPowerAtTheFuelLimitIsRejected) {
   auto car = api::resolve_car("f1-2021-public", "--car");
   car.mass_car_kg = 800.0;
@@ -155,8 +224,9 @@ TEST(RegulationsLoader, EngineWithoutPowerAtTheFuelLimitIsRejected) {
     api::check_car_against_regulations(car, "car", api::resolve_regulations("f1-2026", "x"),
                                        "rules");
   });
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0].field, "car: engine/p_e0_w");
+  // With the MGU-H and Straight-Mode problems of the 2021 car.
+  ASSERT_EQ(problems.size(), 3u);
+  EXPECT_EQ(problems[2].field, "car: engine/p_e0_w");
 }
 
 }  // namespace
