@@ -2297,6 +2297,14 @@ components:
                 battery_mj: {type: [number, "null"], minimum: -100, maximum: 100}
                 mass_kg: {type: [number, "null"], exclusiveMinimum: 0, maximum: 5000}
               additionalProperties: false
+        overtake:
+          type: boolean
+          default: false
+          description: |
+            A lap with Overtake (2026 B7.2, C5.2.8(ii), C5.2.10): the Overtake deploy curve
+            replaces the taper and the per-lap recharge limit rises by the rules'
+            overtake_recharge_bonus_j (0.5 MJ). nlp only; a 400 naming /overtake under rules
+            without an Overtake curve (mgu_k.overtake_taper). A compare lap has the main lap's.
         trajectory_table: {type: boolean, default: false}
         samples:
           type: integer
@@ -2398,6 +2406,7 @@ components:
             battery_mj: {type: number}
             mass_kg: {type: number}
             battery_init_mj: {type: number}
+            overtake: {type: boolean, description: A lap with Overtake (the request's overtake).}
             sources:
               type: object
               additionalProperties: {enum: [nominal, requested, lap]}
@@ -2915,6 +2924,8 @@ components:
               mass_kg: {type: number, exclusiveMinimum: 0, maximum: 5000, description: Car, driver and fuel during the lap; also within the car's mass and tank.}
               battery_mj: {type: number, minimum: -100, maximum: 100, description: Delta E_b of the lap (< 0 discharges); also within ± the rules' battery window.}
               battery_init_mj: {type: number, minimum: 0, maximum: 100, description: E_b at the lap's start; also within the rules' battery window.}
+              overtake: {type: boolean, default: false, description: "A lap with Overtake (2026 C5.2.8(ii), C5.2.10); rules with an Overtake curve only."}
+        straight_mode_zones: {type: string, maxLength: 64, description: "A built-in track whose active-aero zones (2026 B7.1) are mapped onto the line by lap fraction (a racing line has none)."}
         fit:
           type: array
           maxItems: 10000

@@ -37,6 +37,7 @@ json conditions_json(const CarFitInputs& in) {
                    {"mass_kg", c.mass_kg},
                    {"battery_mj", c.battery_delta_j * kMjPerJ},
                    {"battery_init_mj", c.battery_init_j * kMjPerJ}});
+    if (c.overtake) out.back()["overtake"] = true;  // absent: a lap without Overtake
   }
   return out;
 }

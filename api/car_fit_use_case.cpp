@@ -75,6 +75,12 @@ void check_conditions(const CarFitLapInput& lap, const engine::Car& car,
     return v.has_value();
   };
   const double window_mj = rules.battery_window_j / kJPerMj;
+  if (lap.overtake && rules.mgu_k_overtake_taper.empty()) {
+    problems.push_back({lap.overtake_field,
+                        "asks for a lap with Overtake, but regulations '" + rules.name +
+                            "' have no Overtake curve (mgu_k.overtake_taper, 2026 C5.2.8(ii))",
+                        "regulations with mgu_k.overtake_taper (f1-2026), or no Overtake"});
+  }
   if (required(lap.mass_kg, lap.mass_field,
                "the lap's mass incl. driver and fuel, kg (the fuel is not in the telemetry)")) {
     const Range mass = Range::closed(car.mass_car_kg, car.mass_car_kg + car.fuel_tank_capacity_kg);
@@ -243,6 +249,36 @@ CarFitInputs resolve(const CarFitRequest& req, bool fit) {
   in.line = origin(track.name, track_path, is_builtin(req.track));
   in.line["length_m"] = track.length_m;
   in.line["step_m"] = track.step_m;
+  // Active-aero zones from another description of the circuit, mapped by lap fraction.
+  std::vector<engine::TrackZone> zones;
+  if (!req.straight_mode_zones.empty()) {
+    if (ends_with(req.straight_mode_zones, ".csv")) {
+      throw InputError(f.straight_mode_zones,
+                       "'" + req.straight_mode_zones + "' is a racing line, which has no zones",
+                       "a built-in track or a track JSON file with straight_mode_zones");
+    }
+    const engine::Track from =
+        resolve_track(req.straight_mode_zones, req.step_m, f.straight_mode_zones);
+    if (from.straight_mode_zones.empty()) {
+      throw InputError(f.straight_mode_zones,
+                       "track '" + from.name + "' has no straight_mode_zones",
+                       "a built-in track or a track JSON file with straight_mode_zones");
+    }
+    const double scale = track.length_m / from.length_m;
+    json listed = json::array();
+    for (const auto& z : from.straight_mode_zones) {
+      zones.push_back({z.start_m * scale, z.end_m * scale});
+      listed.push_back({{"start_m", zones.back().start_m}, {"end_m", zones.back().end_m}});
+    }
+    const std::filesystem::path zones_path =
+        ends_with(req.straight_mode_zones, ".json")
+            ? std::filesystem::path(req.straight_mode_zones)
+            : builtin_file("tracks", req.straight_mode_zones, f.straight_mode_zones);
+    json source = origin(from.name, zones_path, is_builtin(req.straight_mode_zones));
+    source["length_m"] = from.length_m;
+    in.line["straight_mode_zones"] = {{"from", source}, {"zones", listed}};
+    track.straight_mode_zones = zones;
+  }
   // The fit rescales distances to the line, which is only sound for the same circuit's lap.
   for (std::size_t i = 0; i < in.telemetry.size(); ++i) {
     const auto& t = in.telemetry[i];
@@ -263,8 +299,10 @@ CarFitInputs resolve(const CarFitRequest& req, bool fit) {
   // The refinement's many lap solves run on the line at 10 m (engine/ident/car_fit.hpp,
   // refine_track); the requested step polishes and reports.
   constexpr double kRefineStepM = 10.0;
-  if (track.step_m < 0.75 * kRefineStepM)
+  if (track.step_m < 0.75 * kRefineStepM) {
     p.refine_track = resolve_track(req.track, kRefineStepM, f.track);
+    if (!zones.empty()) p.refine_track.straight_mode_zones = zones;
+  }
   p.track = std::move(track);
   p.start_car = car;
   p.rules = rules;
@@ -275,6 +313,7 @@ CarFitInputs resolve(const CarFitRequest& req, bool fit) {
     m.conditions.mass_kg = *req.laps[i].mass_kg;
     m.conditions.battery_delta_j = *req.laps[i].battery_mj * kJPerMj;
     m.conditions.battery_init_j = *req.laps[i].battery_init_mj * kJPerMj;
+    m.conditions.overtake = req.laps[i].overtake;
     p.laps.push_back(std::move(m));
   }
   in.options.refine_nlp = req.nlp;
@@ -386,11 +425,13 @@ CarFitRequest car_fit_request_from_json(const json& body, const std::string& sou
   f.step_m = top.field("step_m");
   f.name = top.field("name");
   f.time_limit_s = top.field("time_limit_s");
+  f.straight_mode_zones = top.field("straight_mode_zones");
   req.track = top.text("track");
+  if (auto z = top.optional_text("straight_mode_zones")) req.straight_mode_zones = *z;
   if (auto c = top.optional_text("car")) req.car = *c;
   if (auto r = top.optional_text("regulations")) req.regulations = *r;
   // A server's files are not the client's, nor the client's the server's: no file paths here.
-  for (const auto* key : {"car", "regulations", "track"}) {
+  for (const auto* key : {"car", "regulations", "track", "straight_mode_zones"}) {
     const json* m = top.member(key);
     if (m != nullptr && m->is_string() && !is_builtin(m->get<std::string>())) {
       top.problem(key, "'" + m->get<std::string>() + "' is a file path",
@@ -450,7 +491,9 @@ CarFitRequest car_fit_request_from_json(const json& body, const std::string& sou
       lap.mass_field = l.field("mass_kg");
       lap.battery_field = l.field("battery_mj");
       lap.battery_init_field = l.field("battery_init_mj");
+      lap.overtake_field = l.field("overtake");
       if (auto n = l.optional_text("name")) lap.name = *n;
+      if (auto o = l.optional_boolean("overtake")) lap.overtake = *o;
       const json* csv = l.member("telemetry_csv");
       if (csv == nullptr || !csv->is_string() || csv->get<std::string>().empty()) {
         l.problem("telemetry_csv", csv == nullptr ? "is missing" : "must be a non-empty string",

@@ -47,10 +47,12 @@ struct CarFitLapInput {
   std::optional<double> mass_kg;             // car, driver and fuel during the lap
   std::optional<double> battery_mj;          // Delta E_b (39) of the lap, < 0 discharges
   std::optional<double> battery_init_mj;     // E_b,init (38), at the lap's start
+  bool overtake = false;                     // a lap with Overtake (2026 C5.2.8(ii), C5.2.10)
   std::string telemetry_field = "telemetry";
   std::string mass_field = "mass_kg";
   std::string battery_field = "battery_mj";
   std::string battery_init_field = "battery_init_mj";
+  std::string overtake_field = "overtake";
 };
 
 struct CarFitRequestFields {
@@ -64,12 +66,18 @@ struct CarFitRequestFields {
   std::string out = "out";
   std::string plot = "plot";
   std::string time_limit_s = "time_limit_s";
+  std::string straight_mode_zones = "straight_mode_zones";
 };
 
 struct CarFitRequest {
   std::vector<CarFitLapInput> laps;  // 1..kCarFitMaxLaps
   std::string track;                 // built-in name (data/tracks) or a track / racing-line file
-  std::string car = "f1-2021";       // the start car (fit) or the car checked (check)
+  // The active-aero zones (2026 B7.1) of another description of the same circuit: a built-in
+  // track or a track JSON file whose straight_mode_zones are mapped onto the line by lap
+  // fraction (s x line length / its length). Empty: the line's own zones (a racing line has
+  // none).
+  std::string straight_mode_zones;
+  std::string car = "f1-2021";  // the start car (fit) or the car checked (check)
   std::string regulations = "f1-2014-2021";
   // fit only: names as engine::ident::fit_parameter_from_string; empty: the default set.
   std::vector<std::string> parameters;
@@ -100,7 +108,8 @@ void check_car_fit_request(const CarFitRequest& request, bool fit);
 
 // A request body: {"track": "bahrain", "car": "f1-2021", "regulations": "f1-2014-2021",
 //   "laps": [{"name": "lap56", "telemetry_csv": "<CSV text>", "mass_kg": 760,
-//   "battery_mj": -2, "battery_init_mj": 4}, ...], "fit": ["c1", ...] (fit only),
+//   "battery_mj": -2, "battery_init_mj": 4, "overtake": false}, ...],
+//   "straight_mode_zones": "bahrain", "fit": ["c1", ...] (fit only),
 //   "name": "w12-fit" (fit only), "step_m": 5, "nlp": true, "time_limit_s": 30}.
 // `check` refuses the fit-only keys. Unknown fields, wrong types and out-of-range values are
 // InputErrors naming "<source>: <field>".

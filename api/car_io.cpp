@@ -473,6 +473,15 @@ void check_car_against_regulations(const engine::Car& car, const std::string& ca
              "(B7.1, C3.10.10), and the car has no Straight-Mode drag and downforce",
          "{drag_factor, downforce_factor} under these regulations"});
   }
+  if (!rules.active_aero && car.has_straight_mode) {
+    // Without active aero the bodywork is fixed but for DRS (2014-21 Art. 3.18), which the
+    // model does not have: the car's Straight Mode is no part of these rules.
+    problems.push_back({car_source + ": straight_mode",
+                        "is a Straight Mode (movable front and rear wings), which regulations '" +
+                            rules.name + "' do not allow (" + rules_source +
+                            ": active_aero = false; only DRS moves, 2014-21 Art. 3.18)",
+                        "absent or null (no movable wings) under these regulations"});
+  }
   const double p_f_max = engine::fuel_power_max_w(rules, car.h_lhv_j_per_kg);
   const double eta = std::max(car.eta_e_wg_closed, car.eta_e_wg_open);
   if (std::isfinite(p_f_max) && eta * p_f_max <= car.p_e0_w) {

@@ -182,6 +182,7 @@ const std::pair<const char*, const char*> kNlpSummaryRows[] = {
     {"battery_allocation_mj", "/parameters/battery_mj"},
     {"mass_kg", "/parameters/mass_kg"},
     {"battery_init_mj", "/parameters/battery_init_mj"},
+    {"overtake", "/parameters/overtake"},
     {"fuel_used_mj", "/energy/fuel_mj"},
     {"fuel_used_kg", "/energy/fuel_kg"},
     {"es_to_k_mj", "/energy/es_to_k_mj"},

@@ -39,6 +39,7 @@ LapRequest lap_request_from_json(const json& body, const std::string& source) {
   req.fields.compare_fuel_mj = top.field("compare/fuel_mj");
   req.fields.compare_battery_mj = top.field("compare/battery_mj");
   req.fields.compare_mass_kg = top.field("compare/mass_kg");
+  req.fields.overtake = top.field("overtake");
   req.track = top.text("track");
   // A name, a file, or the whole document inline.
   auto named_or_inline = [&](const std::string& key, std::string& name, auto parse) {
@@ -149,6 +150,7 @@ LapRequest lap_request_from_json(const json& body, const std::string& source) {
     for (auto& p : engine::SolveBudget{*req.time_limit_s}.problems(namer)) problems.push_back(p);
   }
   if (auto t = top.optional_boolean("trajectory_table")) req.trajectory_table = *t;
+  if (auto o = top.optional_boolean("overtake")) req.overtake = *o;
   top.finish();
   if (!problems.empty()) throw InputError(std::move(problems));
   return req;

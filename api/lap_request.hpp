@@ -32,6 +32,7 @@ struct LapRequestFields {
   std::string compare_battery_mj = "compare.battery_mj";
   std::string compare_mass_kg = "compare.mass_kg";
   std::string plot = "plot";
+  std::string overtake = "overtake";
 };
 
 // A lap's parameters; each omitted one takes the nominal value (for a compare lap: the main
@@ -61,6 +62,10 @@ struct LapRequest {
   std::string variant = "nominal";     // nominal | bounds | in-lap | out-lap | in-lap-bounds | ...
   std::optional<int> laps;             // race laps for the nominal fuel; default the track's
   std::optional<double> time_limit_s;  // solver wall-clock limit per solve (default 30 s)
+  // 2026 B7.2, C5.2.8(ii), C5.2.10: a lap with Overtake (the Overtake deploy curve and the
+  // recharge bonus); nlp only, and only under rules that have an Overtake curve. A compare lap
+  // has the main lap's.
+  bool overtake = false;
   // A second lap to compare with (Fig. 5's two scenarios): omitted parameters are the main
   // lap's. Adds the "compare" column, document member and the accumulated time difference.
   std::optional<LapParameters> compare;
@@ -82,9 +87,9 @@ inline constexpr const char* kFreeFuelLabel = "free (flow limit only)";
 // "regulations": name | {regulations document}, "method": "nlp" | "qss", "step_m": 5,
 // "fuel_mj": 80 | "free" | null, "battery_mj": 0 | null, "mass_kg": 807 | null,
 // "battery_init_mj": 2 | null, "variant": "nominal", "laps": 57 | null,
-// "time_limit_s": 30 | null, "compare": {"fuel_mj" (also "free"), "battery_mj", "mass_kg"} | null,
-// "trajectory_table": false}; only "track" is required. Unknown fields, wrong types and
-// out-of-range values are InputErrors naming "<source>: <field>".
+// "time_limit_s": 30 | null, "overtake": false, "compare": {"fuel_mj" (also "free"), "battery_mj",
+// "mass_kg"} | null, "trajectory_table": false}; only "track" is required. Unknown fields, wrong
+// types and out-of-range values are InputErrors naming "<source>: <field>".
 LapRequest lap_request_from_json(const nlohmann::json& body, const std::string& source);
 
 }  // namespace pitwall::api

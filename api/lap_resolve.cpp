@@ -56,6 +56,7 @@ json parameters_json(const engine::LapProblem& p, const json& sources) {
           {"battery_mj", p.battery_delta_j * kMjPerJ},
           {"mass_kg", p.mass_kg},
           {"battery_init_mj", p.battery_init_j * kMjPerJ},
+          {"overtake", p.overtake},
           {"sources", sources}};
 }
 
@@ -93,6 +94,7 @@ LapInputFiles load_inputs(const LapRequest& req) {
     nlp_only(req.compare.has_value(), req.fields.compare_fuel_mj);
     nlp_only(!req.plot_file.empty(), req.fields.plot);
     nlp_only(req.time_limit_s.has_value(), req.fields.time_limit_s);
+    nlp_only(req.overtake, req.fields.overtake);
   }
   if (!problems.empty()) throw InputError(std::move(problems));
 
@@ -114,6 +116,15 @@ LapInputFiles load_inputs(const LapRequest& req) {
     in.rules = regulations_from_json(read_json_file(path, req.fields.regulations), in.rules_source);
   }
   check_car_against_regulations(in.car, in.car_source, in.rules, in.rules_source);
+  if (req.overtake && in.rules.mgu_k_overtake_taper.empty()) {
+    // The engine refuses it too, naming the rules' field; here it is the request's member.
+    throw InputError(req.fields.overtake,
+                     "asks for a lap with Overtake, but regulations '" + in.rules.name + "' (" +
+                         in.rules_source +
+                         ") have no Overtake curve (mgu_k.overtake_taper, "
+                         "2026 C5.2.8(ii))",
+                     "regulations with mgu_k.overtake_taper (f1-2026), or no Overtake");
+  }
   return in;
 }
 
@@ -217,6 +228,7 @@ ResolvedLap resolve_lap(const LapRequest& req) {
   p.car = in.car;
   p.rules = in.rules;
   p.variant = variant;
+  p.overtake = req.overtake;
   const json sources = set_parameters(
       p,
       LapParameters{req.fuel_mj, req.battery_mj, req.mass_kg, req.battery_init_mj, req.fuel_free},

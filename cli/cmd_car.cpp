@@ -62,6 +62,7 @@ api::CarFitRequest request_from_flags(const Args& args, bool fit) {
   req.fields.out = "--out";
   req.fields.plot = "--plot";
   req.fields.time_limit_s = "--time-limit-s";
+  req.fields.straight_mode_zones = "--straight-mode-zones";
   const auto files = args.all("telemetry");
   if (files.empty()) {
     throw engine::InputError("--telemetry", "is required",
@@ -84,10 +85,13 @@ api::CarFitRequest request_from_flags(const Args& args, bool fit) {
     lap.mass_field = "--mass-kg" + which;
     lap.battery_field = "--battery-mj" + which;
     lap.battery_init_field = "--battery-init-mj" + which;
+    lap.overtake = args.has("overtake");
+    lap.overtake_field = "--overtake";
     req.laps.push_back(std::move(lap));
   }
   req.car = args.get_or("car", req.car);
   req.regulations = args.get_or("regulations", req.regulations);
+  req.straight_mode_zones = args.get_or("straight-mode-zones", "");
   req.step_m = args.number_or("step-m", req.step_m);
   req.time_limit_s = args.number("time-limit-s");
   req.plot_file = args.get_or("plot", "");
@@ -134,6 +138,13 @@ std::vector<FlagSpec> common_flags() {
       {"battery-init-mj", "E[,E2..]", "battery energy at the lap's start E_b,init, MJ", ""},
       {"regulations", "NAME|FILE", "built-in regulation set (data/regulations) or JSON file",
        "f1-2014-2021"},
+      {"overtake", "",
+       "every lap with Overtake (2026 C5.2.8(ii), C5.2.10); needs rules with an Overtake curve",
+       ""},
+      {"straight-mode-zones", "NAME|FILE.json",
+       "active-aero zones (2026 B7.1) of a built-in track or track JSON file of the same "
+       "circuit, mapped onto the line by lap fraction (a racing line has none)",
+       "the line's own"},
       {"step-m", "DS", "sample spacing along the line, m", "5"},
       {"time-limit-s", "T", "wall-clock limit of each lap solve, s", "30"},
       {"plot", "FILE.svg",
@@ -147,7 +158,8 @@ std::vector<Command> car_commands() {
   CommandSpec fit{
       "car fit", "identify a car's envelope and drag from measured laps (FastF1 telemetry)",
       "pitwall car fit --telemetry FILE [--telemetry FILE2 ...] --track T --mass-kg M "
-      "--battery-mj B --battery-init-mj E [--car START] [--regulations R] [--fit c1,c2,...] "
+      "--battery-mj B --battery-init-mj E [--car START] [--regulations R] [--overtake] "
+      "[--straight-mode-zones TRACK] [--fit c1,c2,...] "
       "[--name NAME] [--out car.json] [--plot fit.svg] [--no-nlp] [--format table|json|csv]",
       common_flags(), 0};
   fit.flags.push_back(
@@ -164,7 +176,8 @@ std::vector<Command> car_commands() {
   CommandSpec check{
       "car check", "compare a car with measured laps (no fit): speed, corners, lap time",
       "pitwall car check --telemetry FILE [--telemetry FILE2 ...] --track T --car CAR "
-      "--mass-kg M --battery-mj B --battery-init-mj E [--regulations R] [--plot check.svg] "
+      "--mass-kg M --battery-mj B --battery-init-mj E [--regulations R] [--overtake] "
+      "[--straight-mode-zones TRACK] [--plot check.svg] "
       "[--format table|json|csv]",
       common_flags(), 0};
   check.flags.push_back(

@@ -54,7 +54,8 @@ int run_lap_command(const Args& args, std::ostream& out) {
                 "--compare-fuel-mj",
                 "--compare-battery-mj",
                 "--compare-mass-kg",
-                "--plot"};
+                "--plot",
+                "--overtake"};
   const auto track = args.get("track");
   if (!track) throw engine::InputError("--track", "is required", "a track name or file");
   req.track = *track;
@@ -78,6 +79,7 @@ int run_lap_command(const Args& args, std::ostream& out) {
     req.laps = static_cast<int>(*laps);
   }
   req.time_limit_s = args.number("time-limit-s");
+  req.overtake = args.has("overtake");
   if (args.has("compare-fuel-mj") || args.has("compare-battery-mj") ||
       args.has("compare-mass-kg")) {
     api::LapParameters c;
@@ -111,7 +113,7 @@ std::vector<Command> lap_commands() {
       "pitwall lap --track NAME|FILE [--fuel-mj F|free] [--battery-mj B] [--mass-kg M] "
       "[--battery-init-mj E] [--variant nominal|bounds|in-lap|out-lap] [--method nlp|qss] "
       "[--compare-fuel-mj F] [--compare-battery-mj B] [--compare-mass-kg M] [--plot FILE.svg] "
-      "[--step-m DS] [--laps N] [--trajectory] [--format table|json|csv]",
+      "[--step-m DS] [--laps N] [--overtake] [--trajectory] [--format table|json|csv]",
       {
           {"track", "NAME|FILE", "built-in track (e.g. bahrain) or track / racing-line file", ""},
           {"method", "nlp|qss",
@@ -136,6 +138,10 @@ std::vector<Command> lap_commands() {
           {"compare-mass-kg", "M", "second lap's mass", "the lap's"},
           {"plot", "FILE.svg",
            "write the lap plot (paper Fig. 5: speed, PU powers, E_b, accumulated time difference)",
+           ""},
+          {"overtake", "",
+           "a lap with Overtake (2026 C5.2.8(ii), C5.2.10): the Overtake deploy curve and the "
+           "recharge bonus; needs rules with an Overtake curve",
            ""},
           {"time-limit-s", "T", "wall-clock limit of each solve, s", "30"},
           {"car", "NAME|FILE", "built-in car (data/cars) or car JSON file", "f1-2021"},

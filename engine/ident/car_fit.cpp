@@ -87,9 +87,11 @@ bool compare_all(const CarFitProblem& problem, const Car& car, const std::vector
 
 // The problem's and the options' problems, and the reason a fit or a check gives for them:
 // true when there are any (nothing is solved then).
+// A check fits nothing: its problem's parameters are not looked at.
 bool invalid_input(const CarFitProblem& problem, const CarFitOptions& options,
-                   std::vector<FieldProblem>& problems, std::string& reason) {
+                   std::vector<FieldProblem>& problems, std::string& reason, bool fit = true) {
   problems = car_fit_problem_problems(problem);
+  if (!fit) std::erase_if(problems, [](const FieldProblem& q) { return q.field == "parameters"; });
   for (auto& q : options.problems()) problems.push_back(std::move(q));
   if (problems.empty()) return false;
   reason = "invalid input";
@@ -213,6 +215,9 @@ std::vector<FieldProblem> car_fit_problem_problems(const CarFitProblem& problem)
       p.push_back({f + ".conditions.battery_delta_j",
                    "ends the lap at " + num((c.battery_init_j + c.battery_delta_j) / 1e6) + " MJ",
                    "E_b,init + Delta E_b in 0 .. " + num(window / 1e6) + " MJ"});
+    if (c.overtake && problem.rules.mgu_k_overtake_taper.empty())
+      p.push_back({f + ".conditions.overtake", "asks for Overtake under rules without it",
+                   "rules with an Overtake curve (C5.2.8(ii)), or overtake off"});
   }
   return p;
 }
@@ -224,7 +229,7 @@ void validate_car_fit_problem(const CarFitProblem& problem) {
 
 CarCheckResult check_car(const CarFitProblem& problem, const CarFitOptions& options) {
   CarCheckResult out;
-  if (invalid_input(problem, options, out.input_problems, out.reason)) return out;
+  if (invalid_input(problem, options, out.input_problems, out.reason, false)) return out;
   try {
     const Prepared prep = prepare(problem, options);
     out.alignment = prep.alignment;

@@ -41,6 +41,7 @@ struct LapConditions {
   double mass_kg = 0.0;
   double battery_delta_j = 0.0;  // Delta E_b (39), < 0 discharges the store
   double battery_init_j = 0.0;   // E_b,init (38)
+  bool overtake = false;         // a lap with Overtake (2026 C5.2.8(ii), C5.2.10)
 };
 
 struct MeasuredLapWithConditions {

@@ -19,6 +19,7 @@ LapProblem free_fuel_problem(const Track& track, const Car& car, const Regulatio
   p.battery_init_j = conditions.battery_init_j;
   p.mass_kg = conditions.mass_kg;
   p.variant.battery_path_bounds = true;
+  p.overtake = conditions.overtake;
   return p;
 }
 
