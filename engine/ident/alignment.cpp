@@ -64,18 +64,23 @@ AlignmentResult align_to_reference(const MeasuredLap& lap, double length_m,
   best.distance_scale = length_m / lap.measured_length_m;
   const int steps = static_cast<int>(std::floor(max_shift_m));
   std::vector<double> corr(static_cast<std::size_t>(2 * steps + 1));
+  // The correlation at the shift of k metres, k in [-steps, steps].
+  const auto corr_at = [&corr, steps](int k) -> double& {
+    const int slot = k + steps;
+    return corr[static_cast<std::size_t>(slot)];
+  };
   int best_k = 0;
   for (int k = -steps; k <= steps; ++k) {
     const double c =
         correlation_at(lap, best.distance_scale, k, length_m, reference_s_m, reference_v_mps);
-    corr[static_cast<std::size_t>(k + steps)] = c;
-    if (k == -steps || c > corr[static_cast<std::size_t>(best_k + steps)]) best_k = k;
+    corr_at(k) = c;
+    if (k == -steps || c > corr_at(best_k)) best_k = k;
   }
   double shift = best_k;
   if (best_k > -steps && best_k < steps) {
-    const double cm = corr[static_cast<std::size_t>(best_k + steps - 1)];
-    const double c0 = corr[static_cast<std::size_t>(best_k + steps)];
-    const double cp = corr[static_cast<std::size_t>(best_k + steps + 1)];
+    const double cm = corr_at(best_k - 1);
+    const double c0 = corr_at(best_k);
+    const double cp = corr_at(best_k + 1);
     const double denom = cm - 2.0 * c0 + cp;
     if (denom < 0.0) shift += std::clamp(0.5 * (cm - cp) / denom, -0.5, 0.5);
   }

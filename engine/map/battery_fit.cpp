@@ -325,7 +325,7 @@ BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
     set_scalings(corr.zeta, Eigen::VectorXd::Constant(1, db_lo),
                  Eigen::VectorXd::Constant(1, db_hi), c_lo, c_hi);
     LmOptions lm = o.zeta_lm;
-    lm.seed = derive_seed(seed, static_cast<std::uint64_t>(10 + side));
+    lm.seed = derive_seed(seed, 10 + static_cast<std::uint64_t>(side));
     rep.zeta = train_network(corr.zeta, zs, TrainingSamples(1), lm);
   }
   return fit;

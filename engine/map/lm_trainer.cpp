@@ -455,7 +455,7 @@ Eigen::VectorXd curvature_residuals(const TanhNetwork& net, const CurvatureSampl
   if (jacobian == nullptr) return curvature_terms(net, cs, nullptr, nullptr);
   Eigen::MatrixXd active_rows;
   std::vector<Eigen::Index> active;
-  const Eigen::VectorXd r = curvature_terms(net, cs, &active_rows, &active);
+  Eigen::VectorXd r = curvature_terms(net, cs, &active_rows, &active);
   jacobian->setZero(r.size(), net.parameter_count());
   for (std::size_t a = 0; a < active.size(); ++a)
     jacobian->row(active[a]) = active_rows.row(static_cast<Eigen::Index>(a));

@@ -70,13 +70,13 @@ class RowLayout {
   RowLayout(int blocks, const Flags& present, const Extents& extent, Count&& count)
       : present_(present), extent_(extent), blocks_(blocks) {
     // Segment (b, f) - family f's rows in block b, b == blocks: the per-problem rows - starts at
-    // start_[b * kFamilies + f] and ends where the next segment starts.
-    start_.resize(static_cast<std::size_t>((blocks + 1) * kFamilies + 1));
+    // start_[b * kFamilies + f] and ends where the next segment starts (the last, at the end).
+    start_.resize(static_cast<std::size_t>(first_segment(blocks + 1)) + 1);
     int row = 0;
     for (int b = 0; b <= blocks; ++b) {
       const RowExtent here = b < blocks ? RowExtent::kPerBlock : RowExtent::kPerProblem;
       for (int f = 0; f < kFamilies; ++f) {
-        start_[b * kFamilies + f] = row;
+        start_[first_segment(b) + f] = row;
         if (present[f] && extent[f] == here)
           row += std::max(0, count(static_cast<Family>(f), b < blocks ? b : -1));
       }
@@ -100,8 +100,8 @@ class RowLayout {
     return has(f) ? start_[segment(f, block)] + k : -1;
   }
   // First row of `block`, and the end of its rows; block == blocks(): the per-problem rows.
-  int block_begin(int block) const { return start_[block * kFamilies]; }
-  int block_end(int block) const { return start_[(block + 1) * kFamilies]; }
+  int block_begin(int block) const { return start_[first_segment(block)]; }
+  int block_end(int block) const { return start_[first_segment(block + 1)]; }
 
   // The family of `row`, its block (-1 for a per-problem row) and its index k in the family's
   // rows of that block; Family::kCount for a row outside the layout.
@@ -156,9 +156,10 @@ class RowLayout {
 
  private:
   static constexpr int index(Family f) { return static_cast<int>(f); }
+  static constexpr int first_segment(int block) { return block * kFamilies; }
   int segment(Family f, int block) const {
     const int b = extent_[index(f)] == RowExtent::kPerProblem ? blocks_ : block;
-    return b * kFamilies + index(f);
+    return first_segment(b) + index(f);
   }
 
   Flags present_{};
