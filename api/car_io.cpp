@@ -28,7 +28,7 @@ std::filesystem::path resolve_file(const std::string& kind, const std::string& n
     throw InputError(field, "is empty", "a built-in " + kind + " name or a .json file");
   }
   if (!looks_like_path(name_or_path)) return builtin_file(kind, name_or_path, field);
-  const std::filesystem::path p = name_or_path;
+  std::filesystem::path p = name_or_path;
   // The error_code form: a name the file system refuses (longer than NAME_MAX) is no such file,
   // not a filesystem_error.
   std::error_code ec;
