@@ -56,12 +56,12 @@ void send_problem(httplib::Response& res, const Problem& p) {
                   "application/problem+json");
 }
 
-void send_static(httplib::Response& res, std::string body, const std::string& type) {
+void send_static(httplib::Response& res, const std::string& body, const std::string& type) {
   const auto& ranges = request_state().ranges;
   const auto size = static_cast<long long>(body.size());
   if (ranges.empty()) {
     res.status = 200;
-    res.set_content(std::move(body), type.c_str());
+    res.set_content(body, type);
     return;
   }
   // httplib's pairs: {first, last}, -1 for an absent bound ("-500": the last 500 bytes).
@@ -87,7 +87,7 @@ void send_static(httplib::Response& res, std::string body, const std::string& ty
                                       "/" + std::to_string(size));
   res.set_content(
       body.substr(static_cast<std::size_t>(first), static_cast<std::size_t>(last - first + 1)),
-      type.c_str());
+      type);
 }
 
 void close_after_answer(const httplib::Request& req, httplib::Response& res) {
@@ -197,8 +197,8 @@ json json_body(const httplib::Request& req) {
 
 std::int64_t query_int(const httplib::Request& req, const std::string& name, std::int64_t fallback,
                        std::int64_t lo, std::int64_t hi) {
-  if (!req.has_param(name.c_str())) return fallback;
-  const auto text = req.get_param_value(name.c_str());
+  if (!req.has_param(name)) return fallback;
+  const auto text = req.get_param_value(name);
   std::int64_t v = 0;
   std::size_t used = 0;
   try {
@@ -219,7 +219,7 @@ std::int64_t query_int(const httplib::Request& req, const std::string& name, std
 }
 
 std::string query_text(const httplib::Request& req, const std::string& name) {
-  return req.has_param(name.c_str()) ? req.get_param_value(name.c_str()) : std::string();
+  return req.has_param(name) ? req.get_param_value(name) : std::string();
 }
 
 std::string random_id() {

@@ -41,8 +41,9 @@ void send_json_text(httplib::Response& res, int status, const std::string& text)
 void send_problem(httplib::Response& res, const Problem& problem);
 // A static file's bytes (openapi.yaml, the dashboard): 200, or 206 with Content-Range for one
 // satisfiable byte range; more than one range, or one past the end, is 416 problem+json (a
-// multipart answer of many overlapping ranges would be a client-chosen amplification).
-void send_static(httplib::Response& res, std::string body, const std::string& type);
+// multipart answer of many overlapping ranges would be a client-chosen amplification). The body
+// is taken by reference: httplib 0.11.4 copies it into the response whatever it is given.
+void send_static(httplib::Response& res, const std::string& body, const std::string& type);
 // Makes the answer already in `res` end its connection once it is written: httplib 0.11.4
 // keeps a connection open unless the request asked otherwise or a write fails, so the body is
 // sent by a content provider that writes it all and then reports failure. For refusals whose

@@ -65,7 +65,7 @@ std::optional<std::string> host_of(const std::string& authority) {
 // A configured host name as Host headers carry it: an IPv6 address in brackets.
 std::optional<std::string> configured_host(const std::string& name) {
   const bool ipv6 = std::count(name.begin(), name.end(), ':') > 1 && name.front() != '[';
-  const auto host = host_of(ipv6 ? "[" + name + "]" : name);
+  auto host = host_of(ipv6 ? "[" + name + "]" : name);
   // A port in the name would be ignored, as in the header: refused so that nobody expects it
   // to count.
   if (!host || (!ipv6 && *host != lower(name))) return std::nullopt;

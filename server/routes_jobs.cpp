@@ -16,7 +16,7 @@ const std::set<std::string> kKinds = {"map_build", "post_evaluation", "batch", "
 
 std::string checked_filter(const httplib::Request& req, const std::string& name,
                            const std::set<std::string>& allowed) {
-  const auto v = query_text(req, name);
+  auto v = query_text(req, name);
   if (!v.empty() && !allowed.count(v)) {
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + a;

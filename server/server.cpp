@@ -208,9 +208,9 @@ int Server::start() {
   ctx.jobs->start();
   http.start_connections();
   if (cfg.port == 0) {
-    port_ = http.bind_to_any_port(cfg.host.c_str());
+    port_ = http.bind_to_any_port(cfg.host);
   } else {
-    port_ = http.bind_to_port(cfg.host.c_str(), cfg.port) ? cfg.port : -1;
+    port_ = http.bind_to_port(cfg.host, cfg.port) ? cfg.port : -1;
   }
   if (port_ < 0) {
     throw std::runtime_error("cannot listen on " + cfg.host + ":" + std::to_string(cfg.port));

@@ -61,8 +61,8 @@ std::optional<fs::path> resolve_inside(const fs::path& root, const std::string& 
   std::error_code ec;
   const fs::path file = fs::canonical(root / rel, ec);
   if (ec || !fs::is_regular_file(file, ec)) return std::nullopt;
-  const auto r = root.native();
-  const auto f = file.native();
+  const auto& r = root.native();
+  const auto& f = file.native();
   if (f.size() <= r.size() || f.compare(0, r.size(), r) != 0 || f[r.size()] != '/') {
     return std::nullopt;
   }
@@ -112,7 +112,7 @@ fs::path default_dashboard_dir() {
     return env;
   }
   std::error_code ec;
-  const auto beside_data = api::data_dir().parent_path() / "server" / "dashboard";
+  auto beside_data = api::data_dir().parent_path() / "server" / "dashboard";
   if (fs::is_regular_file(beside_data / "index.html", ec)) return beside_data;
   return api::resource_dir() / "server" / "dashboard";
 }
