@@ -122,7 +122,7 @@ std::vector<Command> lap_commands() {
            "out-lap-bounds",
            "nominal"},
           {"laps", "N", "race laps for the nominal fuel allocation",
-           "57 bahrain, 44 spa (api/lap_use_case.hpp)"},
+           "the track's race_laps: 57 bahrain, 44 spa"},
           {"compare-fuel-mj", "F|free",
            "solve a second lap at this Delta E_f (or free) and compare", "the lap's"},
           {"compare-battery-mj", "B", "second lap's Delta E_b", "the lap's"},
