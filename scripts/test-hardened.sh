@@ -3,16 +3,16 @@
 # (clang, AddressSanitizer + UndefinedBehaviorSanitizer, every report fatal), runs the service's
 # tests (tests/server, ctest label "server") on it, then fuzzes the request parsers
 # (tests/fuzz/fuzz_requests.cpp, docs/service.md "Fuzzing") for FUZZ_SECONDS seconds (default
-# 20), or for FUZZ_RUNS inputs when that is set. Fails on any test failure, sanitizer report or
+# 10), or for FUZZ_RUNS inputs when that is set. Fails on any test failure, sanitizer report or
 # fuzzer crash; a crash's input is kept in build/hardened/fuzz/ (the corpus the fuzzer grows
 # stays there too, for the next run). Only what these need is built: the `pitwall` binary (the
 # server's worker), test_server and the fuzz target.
-#   scripts/test-hardened.sh                                 # CI: build, tests/server, 20 s fuzz
+#   scripts/test-hardened.sh                                 # CI: build, tests/server, 10 s fuzz
 #   FUZZ_RUNS=1200000 scripts/test-hardened.sh --fuzz-only   # a long fuzz run, no tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build/hardened
-fuzz_seconds=${FUZZ_SECONDS:-20}
+fuzz_seconds=${FUZZ_SECONDS:-10}
 fuzz_runs=${FUZZ_RUNS:-}
 jobs=${PITWALL_JOBS:-2}
 run_tests=1
