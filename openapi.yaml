@@ -2107,7 +2107,8 @@ components:
            "active_aero": true,
            "race_fuel_max_kg": null,
            "minimum_mass_kg": 768.0,
-           "pit_lane_speed_limit_kph": 80.0
+           "pit_lane_speed_limit_kph": 80.0,
+           "map_grids": {"nominal": "f1-2026", "pit": "f1-2026-pit"}
           }
       type: object
       description: A regulation set (data/regulations/*.json; docs/model.md). null = no limit.
@@ -2184,6 +2185,15 @@ components:
         race_fuel_max_kg: {type: [number, "null"], exclusiveMinimum: 0, maximum: 500}
         minimum_mass_kg: {type: number, exclusiveMinimum: 0, maximum: 5000}
         pit_lane_speed_limit_kph: {type: number, exclusiveMinimum: 0, maximum: 400}
+        map_grids:
+          type: object
+          description: >-
+            The lap-time map grids of the rules' era (docs/maps.md), used when a map build or a
+            race request names no grid; absent: "default" and "pit" (2014-21).
+          properties:
+            nominal: {type: string, minLength: 1, description: Grid of normal laps.}
+            pit: {type: string, minLength: 1, description: Grid of in-laps and out-laps.}
+          additionalProperties: false
       additionalProperties: false
     RegulationsObject:
       allOf:
@@ -2427,6 +2437,13 @@ components:
         top_speed_kph: {type: number}
         average_speed_kph: {type: number}
         lift_and_coast_m: {type: number}
+        full_power_m:
+          type: [number, "null"]
+          description: Distance at full fuel power (P_f >= 99 % of the fuel-flow limit).
+        full_power_harvest_m:
+          type: [number, "null"]
+          description: >-
+            Of full_power_m, the distance with the MGU-K harvesting (2026: "superclipping").
         energy: {$ref: "#/components/schemas/LapEnergy"}
         sensitivities:
           oneOf:
@@ -2745,6 +2762,12 @@ components:
                 Least T_nom - floor over the far rising points, which the fit holds at or above
                 their floor (kink lap time + far_rising_cap_s, or a map build's lower bound if
                 lower) instead of fitting them; 0 when there are none (docs/maps.md).
+        battery_correction:
+          enum: [paper, network, none]
+          description: >-
+            The form of the battery-limit correction's zeta (docs/maps.md, "Battery
+            correction"): the paper's zeta(dE_b) (eq. 61), a network zeta(dE_f, dE_b, E_b,init),
+            or none (no correction enabled).
         ranges:
           type: object
           required: [fuel_mj, battery_delta_mj, mass_kg, battery_init_mj]
@@ -3101,6 +3124,11 @@ components:
       properties:
         pit_laps: {$ref: "#/components/schemas/PitLaps"}
         post_evaluate: {type: boolean, default: false, description: Re-solve the planned laps with the lap solver (a job).}
+        heuristic:
+          enum: [equal-split, hold-mid-window]
+          description: >-
+            The heuristic's battery rule (docs/strategy.md); absent: the rules' (equal-split,
+            eq. (69), under rules with a per-lap deploy limit; hold-mid-window without one).
       unevaluatedProperties: false
     SweepRequest:
       allOf:
@@ -3265,6 +3293,13 @@ components:
             pit_laps: {type: array, items: {type: integer}}
             optimal: {$ref: "#/components/schemas/RacePlanDoc"}
             heuristic: {$ref: "#/components/schemas/RacePlanDoc"}
+            heuristic_rule:
+              enum: [equal-split, hold-mid-window]
+              description: >-
+                The heuristic's battery rule, from the rules (docs/strategy.md): equal-split is
+                eq. (69), the 2014-21 comparison; hold-mid-window brings the store to the
+                middle of its window, holds it and empties it on the last lap (rules without a
+                per-lap deploy limit, 2026).
             gain_s: {type: [number, "null"], description: Heuristic minus optimal race time.}
             comparison:
               type: object

@@ -313,11 +313,40 @@ engine::Regulations regulations_from_json(const json& doc, const std::string& so
   r.minimum_mass_kg = read(top, "minimum_mass_kg", "minimum_mass_kg");
   r.pit_lane_speed_limit_mps =
       read(top, "pit_lane_speed_limit_kph", "pit_lane_speed_limit_mps", 3.6) / 3.6;
+  // The lap-time map grids of the rules' era (map_grids_of): a product default, not a rule, so
+  // engine::Regulations has no place for it and it is not part of a map's identity.
+  if (const json* g = top.member("map_grids"); g != nullptr) {
+    JsonFields grids = top.object("map_grids");
+    if (grids.valid()) {
+      for (const char* key : {"nominal", "pit"}) {
+        if (const auto name = grids.optional_text(key); name && name->empty()) {
+          grids.problem(key, "is empty", "a built-in grid name (data/grids) or a grid file");
+        }
+      }
+      grids.finish();
+    }
+  }
   top.finish();
   // The ranges and relations are the engine's (engine/model/regulations.hpp), named by member.
   for (auto& p : r.problems(paths.namer(source))) problems.push_back(std::move(p));
   if (!problems.empty()) throw InputError(std::move(problems));
   return r;
+}
+
+MapGridNames map_grids_of(const json& regulations_document) {
+  MapGridNames names;
+  const auto it = regulations_document.find("map_grids");
+  if (it == regulations_document.end() || !it->is_object()) return names;
+  if (const auto n = it->find("nominal"); n != it->end() && n->is_string()) names.nominal = *n;
+  if (const auto n = it->find("pit"); n != it->end() && n->is_string()) names.pit = *n;
+  return names;
+}
+
+MapGridNames map_grids_of(const std::string& name_or_path, const std::string& field) {
+  const auto path = regulations_file(name_or_path, field);
+  const json doc = read_json_file(path, field);
+  regulations_from_json(doc, path.string());
+  return map_grids_of(doc);
 }
 
 json to_json(const engine::Regulations& r) {

@@ -48,6 +48,17 @@ std::vector<LimitedMember> car_limited_members();
 std::vector<LimitedMember> regulations_limited_members();
 // All of them listed, with the request bodies': input_limits_json (api/request_limits.hpp).
 
+// The lap-time map grids a regulation document names for its era (member `map_grids`,
+// docs/maps.md): the grid of normal laps and the grid of in-laps and out-laps. A rules file
+// without them uses the 2014-21 grids, "default" and "pit".
+struct MapGridNames {
+  std::string nominal = "default";
+  std::string pit = "pit";
+};
+MapGridNames map_grids_of(const nlohmann::json& regulations_document);
+// The same from a built-in name or file, read and checked like resolve_regulations.
+MapGridNames map_grids_of(const std::string& name_or_path, const std::string& field);
+
 // A built-in name ("f1-2021") or a path to a JSON file (anything with a '/' or ending in
 // ".json"). `field` names the input in errors (e.g. "--car").
 std::filesystem::path car_file(const std::string& name_or_path, const std::string& field);

@@ -85,6 +85,8 @@ json summary_json(const SolvedLap& lap) {
   out["top_speed_kph"] = number_or_null(lap.top_speed_kph);
   out["average_speed_kph"] = number_or_null(lap.average_speed_kph);
   out["lift_and_coast_m"] = number_or_null(lap.lift_and_coast_m);
+  out["full_power_m"] = number_or_null(lap.full_power_m);
+  out["full_power_harvest_m"] = number_or_null(lap.full_power_harvest_m);
   return out;
 }
 
@@ -194,6 +196,8 @@ const std::pair<const char*, const char*> kNlpSummaryRows[] = {
     {"dt_dmass_s_per_kg", "/sensitivities/dt_dmass_s_per_kg"},
     {"top_speed_kph", "/top_speed_kph"},
     {"lift_and_coast_m", "/lift_and_coast_m"},
+    {"full_power_m", "/full_power_m"},
+    {"full_power_harvest_m", "/full_power_harvest_m"},
     {"fuel_residual_j", "/diagnostics/fuel_residual_j"},
     {"battery_residual_j", "/diagnostics/battery_residual_j"},
     {"max_constraint_violation", "/diagnostics/max_constraint_violation"},

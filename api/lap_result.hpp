@@ -37,6 +37,9 @@ struct SolvedLap {
   std::optional<double> top_speed_kph;
   std::optional<double> average_speed_kph;
   std::optional<double> lift_and_coast_m;  // engine::lift_and_coast_m
+  // engine::full_power_distances: at full fuel power, and at full power while harvesting.
+  std::optional<double> full_power_m;
+  std::optional<double> full_power_harvest_m;
 };
 
 // The nlp lap: the request resolved into problems (api/lap_resolve.hpp), the lap and the

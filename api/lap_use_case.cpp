@@ -104,6 +104,10 @@ SolvedLap solve(const engine::LapProblem& p, const engine::LapOptions& o,
     out.top_speed_kph = *std::max_element(v.begin(), v.end()) * kKphPerMps;
     out.average_speed_kph = p.track.length_m / s.lap_time_s * kKphPerMps;
     out.lift_and_coast_m = lift_and_coast_m(p.track, s.trajectory);
+    const auto full = engine::full_power_distances(
+        p.track, s.trajectory, engine::fuel_power_max_w(p.rules, p.car.h_lhv_j_per_kg));
+    out.full_power_m = full.full_power_m;
+    out.full_power_harvest_m = full.full_power_harvest_m;
   }
   return out;
 }

@@ -76,12 +76,13 @@ Shard parse_shard(const std::string& text, const std::string& field) {
   return s;
 }
 
-std::string default_grid_of(const std::string& variant) {
-  return variant == "in-lap" || variant == "out-lap" ? "pit" : "default";
+std::string default_grid_of(const std::string& variant, const std::string& regulations) {
+  const MapGridNames grids = map_grids_of(regulations, "regulations");
+  return variant == "in-lap" || variant == "out-lap" ? grids.pit : grids.nominal;
 }
 
 std::string grid_of(const MapInputs& inputs) {
-  return inputs.grid.empty() ? default_grid_of(inputs.variant) : inputs.grid;
+  return inputs.grid.empty() ? default_grid_of(inputs.variant, inputs.regulations) : inputs.grid;
 }
 
 ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {

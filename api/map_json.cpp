@@ -92,7 +92,9 @@ json fit_options_to_json(const engine::MapFitOptions& o) {
             {"min_affected_points", b.min_affected_points},
             {"max_slices", b.max_slices},
             {"zeta_hidden", b.zeta_hidden},
-            {"zeta_lm", lm_json(b.zeta_lm)}}}};
+            {"zeta_lm", lm_json(b.zeta_lm)},
+            {"zeta_form", engine::battery_zeta_form_name(b.zeta_form)},
+            {"network_hidden", b.network_hidden}}}};
 }
 
 namespace {
@@ -136,6 +138,11 @@ class Reader {
     const json& v = at(key);
     if (!v.is_boolean()) throw InputError(field(key), "must be true or false");
     return v.get<bool>();
+  }
+  std::string text(const std::string& key) {
+    const json& v = at(key);
+    if (!v.is_string()) throw InputError(field(key), "must be a string");
+    return v.get<std::string>();
   }
   Reader object(const std::string& key) { return Reader(at(key), field(key)); }
   bool has(const std::string& key) const { return j_.contains(key); }
@@ -209,7 +216,10 @@ engine::BatteryCorrection read_correction(Reader r) {
   const json& z = r.at("zeta");
   if (c.enabled) {
     c.zeta = read_network(Reader(z, r.field("zeta")));
-    if (c.zeta.inputs() != 1) throw InputError(r.field("zeta.inputs"), "must be 1 (ΔE_b)", "1");
+    if (c.zeta.inputs() != engine::kZetaPaperInputs &&
+        c.zeta.inputs() != engine::kZetaNetworkInputs)
+      throw InputError(r.field("zeta.inputs"),
+                       "must be 1 (ΔE_b, eq. 61) or 3 (ΔE_f, ΔE_b, E_b,init)", "1 or 3");
   } else if (!z.is_null()) {
     throw InputError(r.field("zeta"), "must be null for a disabled correction");
   }
@@ -281,6 +291,21 @@ engine::MapFitOptions read_options(Reader r) {
     o.battery.max_slices = b.integer("max_slices");
     o.battery.zeta_hidden = b.integer("zeta_hidden");
     o.battery.zeta_lm = read_lm(b.object("zeta_lm"));
+    // A map without "zeta_form" was fitted with the paper's form only.
+    o.battery.zeta_form = engine::BatteryZetaForm::kPaper;
+    if (b.has("zeta_form")) {
+      const std::string form = b.text("zeta_form");
+      if (form == "paper") {
+        o.battery.zeta_form = engine::BatteryZetaForm::kPaper;
+      } else if (form == "network") {
+        o.battery.zeta_form = engine::BatteryZetaForm::kNetwork;
+      } else if (form == "auto") {
+        o.battery.zeta_form = engine::BatteryZetaForm::kAuto;
+      } else {
+        throw InputError(b.field("zeta_form"), "is '" + form + "'", "paper | network | auto");
+      }
+      o.battery.network_hidden = b.integer("network_hidden");
+    }
     b.finish();
   }
   r.finish();

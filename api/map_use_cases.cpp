@@ -1,6 +1,7 @@
 #include "api/map_use_cases.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -69,6 +70,29 @@ json metrics_json(const engine::MapMetrics& m) {
           {"mean_lap_time_s", m.mean_lap_time_s},
           {"battery_conservative_fraction", m.battery_conservative_fraction},
           {"far_rising_min_margin_s", m.far_rising_min_margin_s}};
+}
+
+// The form of ζ_x the fit kept (BatteryFitOptions::zeta_form) and, when it chose, what each
+// form scored on the battery-limit validation points.
+json battery_correction_json(const engine::BatteryFitReport& r) {
+  json out{{"zeta_form", engine::battery_zeta_form_name(r.zeta_form)}};
+  if (!std::isnan(r.paper_validation_rmse_s)) {
+    out["validation_rmse_s"] = {{"paper", r.paper_validation_rmse_s},
+                                {"network", r.network_validation_rmse_s}};
+  }
+  return out;
+}
+
+// "paper" when every enabled correction has the paper's ζ_x(ΔE_b), "network" when one has the
+// network form, "none" without an enabled correction.
+std::string zeta_form_of(const engine::LapTimeMap& map) {
+  std::string form = "none";
+  for (const auto* c : {&map.lower, &map.upper}) {
+    if (!c->enabled) continue;
+    if (c->zeta.inputs() == engine::kZetaNetworkInputs) return "network";
+    form = "paper";
+  }
+  return form;
 }
 
 json range_json(const engine::InputRange& r, double scale) {
@@ -284,6 +308,7 @@ Report fit_map(const MapFitRequest& request) {
         {"file", "points.csv beside this file"}}},
       {"ripple_check", ripple},
       {"battery_curvature", curvature},
+      {"battery_correction", battery_correction_json(fit.report.battery)},
       // The map id names the build inputs (the data); the fit's options change the map as well.
       {"fit_options_hash", content_hash(fit_options_to_json(fit.map.fit_options))},
       {"fit_warnings", fit.report.warnings}};
@@ -330,6 +355,7 @@ Report show_map(const StoredMap& m) {
   r.document = {{"map_id", m.id},
                 {"file", m.path.string()},
                 {"metrics", metrics_json(map.metrics)},
+                {"battery_correction", zeta_form_of(map)},
                 {"ranges",
                  {{"fuel_mj", range_json(map.ranges.fuel_j, 1e6)},
                   {"battery_delta_mj", range_json(map.ranges.battery_delta_j, 1e6)},
@@ -352,6 +378,8 @@ Report show_map(const StoredMap& m) {
   row("rmse_nominal_s", map.metrics.rmse_nominal_s);
   row("rmse_full_s", map.metrics.rmse_full_s);
   row("max_abs_nominal_s", map.metrics.max_abs_nominal_s);
+  row("rmse_battery_s", map.metrics.rmse_battery_s);
+  row("battery_correction", zeta_form_of(map));
   row("points_nominal", map.counts.nominal_total);
   row("points_battery", map.counts.battery_total);
   row("points_excluded", map.counts.excluded);

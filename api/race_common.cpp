@@ -83,6 +83,18 @@ void check_fuel_lasts(const engine::RaceProblem& p, const std::string& field) {
                    ">= " + fmt::format("{:.2f}", ceil_centi(r.min_kg)) + " kg");
 }
 
+engine::HeuristicRule heuristic_rule_of(const engine::Regulations& rules) {
+  return std::isinf(rules.es_to_k_max_per_lap_j) ? engine::HeuristicRule::kHoldMidWindow
+                                                 : engine::HeuristicRule::kEqualSplit;
+}
+
+engine::HeuristicRule parse_heuristic_rule(const std::string& text, const std::string& field) {
+  for (const auto rule :
+       {engine::HeuristicRule::kEqualSplit, engine::HeuristicRule::kHoldMidWindow})
+    if (text == engine::heuristic_rule_name(rule)) return rule;
+  throw engine::InputError(field, "is '" + text + "'", "equal-split | hold-mid-window");
+}
+
 void check_fuel_remains(const engine::RaceProblem& p, const std::string& field) {
   const engine::FuelLoadRange r = engine::finishing_fuel_load_range(p);
   if (r.empty() || r.contains(p.fuel_load_kg) || p.fuel_load_kg > r.max_kg) return;

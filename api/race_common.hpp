@@ -9,7 +9,9 @@
 
 #include "api/race_results.hpp"
 #include "api/race_use_cases.hpp"
+#include "engine/model/regulations.hpp"
 #include "engine/race/race_events.hpp"
+#include "engine/race/race_plan.hpp"
 #include "engine/race/race_problem.hpp"
 
 namespace pitwall::api {
@@ -32,6 +34,11 @@ void check_fuel_lasts(const engine::RaceProblem& problem, const std::string& fie
 // The same for a measurement (an MPC step's problem): the fuel used so far leaves too little
 // for laps k..N.
 void check_fuel_remains(const engine::RaceProblem& problem, const std::string& field);
+
+// The heuristic a plan is compared with under `rules` (engine::HeuristicRule): eq. (69)'s equal
+// split where the rules cap a lap's use of the store (2014-21: 4 MJ out a lap), holding the
+// store mid-window where only the window limits it (2026: no per-lap deploy limit).
+engine::HeuristicRule heuristic_rule_of(const engine::Regulations& rules);
 
 // Every lap of `plans` (tags 0, 1, ...) re-solved with the lap solver in worker processes.
 PostEvalRun run_post_evaluation(const ResolvedRace& race, const PostEvalOptions& options,

@@ -109,8 +109,13 @@ void check_provenance(const StoredMap& m, LapKind kind, const RaceBase& base,
   double step_m = base.step_m;
   if (prov.contains("step_m") && prov["step_m"].is_number()) step_m = prov["step_m"].get<double>();
   if (!track_hashes.count(step_m)) {
-    track_hashes[step_m] =
-        content_hash(to_json(resolve_track(base.track, step_m, base.fields.track)));
+    // The track as a map build records it (lap_setup_to_json: with the active-aero zones
+    // exactly where they change the lap).
+    engine::LapProblem setup;
+    setup.track = resolve_track(base.track, step_m, base.fields.track);
+    setup.car = car;
+    setup.rules = rules;
+    track_hashes[step_m] = content_hash(lap_setup_to_json(setup).at("track"));
   }
   const Expected want{track_hashes[step_m], content_hash(to_json(car)),
                       content_hash(to_json(rules))};

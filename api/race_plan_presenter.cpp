@@ -86,7 +86,7 @@ Table summary_table(const json& d, bool post) {
                     at("/post_evaluation/heuristic/max_abs_error_s"), text(nullptr)});
   }
   rows.push_back(
-      {text("solver"), at("/optimal/diagnostics/summary"), text("eq. (69)"), text(nullptr)});
+      {text("solver"), at("/optimal/diagnostics/summary"), at("/heuristic_rule"), text(nullptr)});
   return rows_view("race summary", d,
                    {"quantity", "optimal", "heuristic", "heuristic_minus_optimal"}, rows);
 }
@@ -102,13 +102,14 @@ Report plan_report(const PlanResult& r) {
   d["pit_laps"] = pits;
   d["optimal"] = solution_json(r.optimal);
   d["heuristic"] = plan_json(r.heuristic);
+  d["heuristic_rule"] = engine::heuristic_rule_name(r.heuristic_rule);
   const std::string failure = solution_failure("optimal plan (Problem 1)", r.optimal);
   d["ok"] = failure.empty();
   d["failure"] = failure;
   add_race_notes(r.race, report);
   if (!r.comparison) {
     d["gain_s"] = nullptr;
-    report.tables.push_back(plan_table("heuristic plan (69), map lap times", d, "/heuristic"));
+    report.tables.push_back(plan_table("heuristic plan, map lap times", d, "/heuristic"));
     return report;
   }
   const engine::PlanComparison& diff = *r.comparison;

@@ -1,4 +1,5 @@
-// pitwall plan: the optimal race plan (Problem 1) against the heuristic (69), Fig. 12.
+// pitwall plan: the optimal race plan (Problem 1) against the heuristic (69, or its 2026
+// form: heuristic_rule_of), Fig. 12.
 #include <map>
 #include <string>
 
@@ -24,7 +25,8 @@ PlanResult compute_plan(const PlanRequest& req) {
     check_fuel_lasts(problem, f.fuel_kg);
 
     r.optimal = engine::solve_race(problem);
-    r.heuristic = engine::heuristic_plan(problem);
+    r.heuristic_rule = req.heuristic.value_or(heuristic_rule_of(r.race.rules));
+    r.heuristic = engine::heuristic_plan(problem, r.heuristic_rule);
     if (!r.optimal.ok()) return r;
     // Δ := heuristic - optimal, as in Fig. 12.
     r.comparison = engine::compare_plans(r.optimal.plan, r.heuristic);

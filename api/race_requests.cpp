@@ -273,6 +273,13 @@ PlanRequest plan_request_from_json(const json& body, const std::string& source) 
   req.race = read_base(top);
   req.pit_laps = read_pit_laps(top);
   if (auto v = top.optional_boolean("post_evaluate")) req.post_evaluation.enabled = *v;
+  if (auto v = top.optional_text("heuristic")) {
+    try {
+      req.heuristic = parse_heuristic_rule(*v, "heuristic");
+    } catch (const InputError&) {
+      top.problem("heuristic", "is '" + *v + "'", "equal-split | hold-mid-window");
+    }
+  }
   finish(top, problems);
   return req;
 }

@@ -30,6 +30,7 @@ struct PlanResult {
   engine::RaceEvents events;  // the pit stops, in race order
   std::vector<int> pit_laps;  // the in-laps as requested (the plot marks them)
   engine::RaceSolution optimal;
+  engine::HeuristicRule heuristic_rule = engine::HeuristicRule::kEqualSplit;  // heuristic_rule_of
   engine::RacePlan heuristic;
   // Δ := heuristic - optimal; only when the optimal plan was found.
   std::optional<engine::PlanComparison> comparison;

@@ -60,8 +60,12 @@ struct PlanRequest {
   RaceBase race;
   std::vector<int> pit_laps;  // in-laps: a stop at the end of each (in-lap / out-lap maps)
   PostEvalOptions post_evaluation;
+  // The heuristic's battery rule; none: the rules' (heuristic_rule_of, api/race_common.hpp).
+  std::optional<engine::HeuristicRule> heuristic;
   std::string plot_file;  // Fig. 12 (SVG); empty: none (never from a request body)
 };
+// "equal-split" or "hold-mid-window" (engine::heuristic_rule_name); InputError naming `field`.
+engine::HeuristicRule parse_heuristic_rule(const std::string& text, const std::string& field);
 PlanResult compute_plan(const PlanRequest& request);
 Report plan_race(const PlanRequest& request);
 

@@ -7,6 +7,9 @@
 //   OPENBLAS_NUM_THREADS=1 build/<dir>/bench/lap_bench [--shared DIR] [--runs N] [--step-m S]
 //                                                      [--print-level L] [--timing]
 //                                                      [--car NAME|FILE] (default: the public car)
+//                                                      [--regulations NAME|FILE] [--track
+//                                                      NAME|FILE] (defaults: 2014-21 rules, the
+//                                                      public line)
 //     warm step: [--fuel-delta-mj D] [--battery-delta-mj D] [--mass-delta-kg D]
 //     [--max-time-s S] (raise it under valgrind) [--no-reuse-analysis] (Ipopt's own MUMPS
 //     interface, which orders and analyses the KKT matrix at every solve)
@@ -25,6 +28,7 @@
 
 #include "api/car_io.hpp"
 #include "api/data_dir.hpp"
+#include "api/track_io.hpp"
 #include "engine/lap/lap_solver.hpp"
 #include "engine/model/cached_mumps.hpp"
 // The fixtures' default shared folder: the one every binary finds at run time, not a path
@@ -90,7 +94,9 @@ int main(int argc, char** argv) {
   double mass_delta_kg = 0.0;
   double battery_step_j = 0.0;
   double fuel_mj = -1.0, battery_mj = 0.0, mass_kg = -1.0;
-  std::string car_name;  // empty: the public car of tests/engine/lap/lap_fixtures.hpp
+  std::string car_name;    // empty: the public car of tests/engine/lap/lap_fixtures.hpp
+  std::string rules_name;  // empty: the 2014-21 rules of the fixtures
+  std::string track_name;  // empty: the public Sakhir line of the fixtures
   pitwall::engine::LapModelSwitches model;
   bool warm_runs_on = true;
   bool battery_bounds = false;
@@ -112,6 +118,10 @@ int main(int argc, char** argv) {
     };
     if (a == "--shared")
       shared = next();
+    else if (a == "--regulations")
+      rules_name = next();
+    else if (a == "--track")
+      track_name = next();
     else if (a == "--car")
       car_name = next();
     else if (a == "--runs")
@@ -200,6 +210,10 @@ int main(int argc, char** argv) {
   LapProblem cold =
       pitwall::lap_fixtures::nominal_problem(pitwall::lap_fixtures::sakhir_track(step, shared));
   if (!car_name.empty()) cold.car = pitwall::api::resolve_car(car_name, "--car");
+  if (!rules_name.empty())
+    cold.rules = pitwall::api::resolve_regulations(rules_name, "--regulations");
+  // A built-in track (e.g. bahrain) brings its active-aero zones, as `pitwall lap` uses it.
+  if (!track_name.empty()) cold.track = pitwall::api::resolve_track(track_name, step, "--track");
   if (fuel_mj >= 0.0) cold.fuel_j = fuel_mj * 1e6;
   if (mass_kg > 0.0) cold.mass_kg = mass_kg;
   cold.battery_delta_j = battery_mj * 1e6;

@@ -93,6 +93,8 @@ int run_plan(const Args& args, std::ostream& out) {
   req.race = race_base(args);
   if (const auto p = args.get("pit-laps")) req.pit_laps = api::parse_lap_list(*p, "--pit-laps");
   req.post_evaluation = post_evaluation(args);
+  if (const auto h = args.get("heuristic"))
+    req.heuristic = api::parse_heuristic_rule(*h, "--heuristic");
   req.plot_file = args.get_or("plot", "");
   return finish("plan", api::plan_race(req), args, out);
 }
@@ -163,7 +165,8 @@ std::vector<FlagSpec> race_flags() {
       {"out-lap-map", "FILE|ID", "map of out-laps (pit stops)", "the stored out-lap map"},
       {"safety-car-map", "FILE|ID", "map of safety-car laps", "none"},
       {"grid", "NAME|FILE", "map grid, for finding stored maps by their inputs",
-       "default; pit for in-/out-lap maps"},
+       "the regulations' map_grids: default and pit (in-/out-laps) for f1-2014-2021, f1-2026 and "
+       "f1-2026-pit for f1-2026"},
       {"step-m", "DS", "map discretisation step, for finding stored maps", "5"},
   };
 }
@@ -178,6 +181,10 @@ std::vector<Command> race_commands() {
                         "re-solve every lap of both plans with the lap solver (worker processes)",
                         ""});
   plan_flags.push_back({"jobs", "N", "worker processes for --post-evaluate", "one per core"});
+  plan_flags.push_back({"heuristic", "equal-split|hold-mid-window",
+                        "the heuristic's battery rule: eq. (69)'s equal split, or the store held "
+                        "mid-window",
+                        "the rules': equal-split for f1-2014-2021, hold-mid-window for f1-2026"});
   plan_flags.push_back(
       {"plot", "FILE.svg", "write the paper's Fig. 12 (optimal vs heuristic)", ""});
 

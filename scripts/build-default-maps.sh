@@ -1,25 +1,31 @@
 #!/usr/bin/env bash
-# Builds and fits the lap-time maps shipped in data/maps/: the Bahrain map of the
-# default car and rules on the default grid (2200 points), and its in-lap and out-lap maps on the
-# sparse pit grid (291 points each). Each build solves in worker processes, stores every point
+# Builds and fits the lap-time maps shipped in data/maps/: for the Bahrain track, the maps of the
+# default car and rules (f1-2021 under f1-2014-2021) and of the 2026 car and rules (f1-2026
+# under f1-2026), each on its rules' grids (data/regulations/*.json "map_grids"): a normal-lap
+# map on the era's dense grid (2200 and 2643 points) and in-lap and out-lap maps on its sparse
+# pit grid (291 and 421 points each). Each build solves in worker processes, stores every point
 # in SQLite as it finishes, and resumes where it stopped (Ctrl-C and run again); a map that
-# exists is not rebuilt. About 6 min on 2 cores with the fits (docs/benchmarks.md, "Map
+# exists is not rebuilt. About 12 min on 2 cores with the fits (docs/benchmarks.md, "Map
 # build"). Arguments go to every `pitwall map build` (e.g. --jobs 4).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 pitwall="${PITWALL:-$root/build/release/cli/pitwall}"
 export OPENBLAS_NUM_THREADS=1  # MUMPS with a threaded BLAS is slower here (docs/lap-solver.md)
 
-build_and_fit() {  # variant, file name, build flags...
-  local variant="$1" name="$2"
-  if "$pitwall" map show --track bahrain --variant "$variant" >/dev/null 2>&1; then
-    echo "build-default-maps: the $variant map exists (pitwall map show --track bahrain --variant $variant)"
+build_and_fit() {  # car, regulations, variant, file name, build flags...
+  local car="$1" rules="$2" variant="$3" name="$4"
+  local inputs=(--track bahrain --car "$car" --regulations "$rules" --variant "$variant")
+  if "$pitwall" map show "${inputs[@]}" >/dev/null 2>&1; then
+    echo "build-default-maps: the $car $variant map exists (pitwall map show ${inputs[*]})"
     return
   fi
-  "$pitwall" map build --track bahrain --variant "$variant" "${@:3}"
-  "$pitwall" map fit --track bahrain --variant "$variant" --out-dir "$root/data/maps" --name "$name"
+  "$pitwall" map build "${inputs[@]}" "${@:5}"
+  "$pitwall" map fit "${inputs[@]}" --out-dir "$root/data/maps" --name "$name"
 }
-build_and_fit nominal bahrain-default "$@"
-build_and_fit in-lap bahrain-in-lap "$@"
-build_and_fit out-lap bahrain-out-lap "$@"
+for variant in nominal in-lap out-lap; do
+  suffix="${variant/nominal/default}"
+  build_and_fit f1-2021 f1-2014-2021 "$variant" "bahrain-$suffix" "$@"
+  build_and_fit f1-2026 f1-2026 "$variant" "bahrain-2026-$suffix" "$@"
+done
 "$pitwall" map show --track bahrain
+"$pitwall" map show --track bahrain --car f1-2026 --regulations f1-2026

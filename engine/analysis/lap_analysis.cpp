@@ -62,6 +62,19 @@ double lift_and_coast_m(const Track& track, const LapTrajectory& tr) {
   return m;
 }
 
+FullPowerDistances full_power_distances(const Track& track, const LapTrajectory& tr,
+                                        double fuel_power_max_w) {
+  FullPowerDistances out;
+  const std::size_t n = tr.s_m.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(tr.p_f_w[i] >= kFullPowerFraction * fuel_power_max_w)) continue;
+    const double ds = (i + 1 < n ? tr.s_m[i + 1] : track.length_m) - tr.s_m[i];
+    out.full_power_m += ds;
+    if (tr.p_k_w[i] < kHarvestPowerW) out.full_power_harvest_m += ds;
+  }
+  return out;
+}
+
 std::vector<LapCorner> lap_corners(const LapTrajectory& tr) {
   std::vector<LapCorner> out;
   // Fewer than three nodes, or a lap at constant speed (a circle), have no corner to speak of.

@@ -37,6 +37,22 @@ std::vector<bool> lift_and_coast_mask(const Track& track, const LapTrajectory& t
 // to s = S).
 double lift_and_coast_m(const Track& track, const LapTrajectory& trajectory);
 
+// Full power at node i: fuel power within kFullPowerFraction of the fuel-flow limit (27),
+// P_f >= kFullPowerFraction P_f,max. The solver's full-throttle nodes sit within 1e-6 of it.
+inline constexpr double kFullPowerFraction = 0.99;
+// The MGU-K counts as harvesting below this mechanical power (-1 kW).
+inline constexpr double kHarvestPowerW = -1e3;
+
+// The distance driven at full power, and of it the distance at full power while the MGU-K
+// harvests (2026 C5.12.4: "superclipping", the engine's power partly turned into stored
+// energy at the end of a straight). Each node stands for the path to the next.
+struct FullPowerDistances {
+  double full_power_m = 0.0;
+  double full_power_harvest_m = 0.0;
+};
+FullPowerDistances full_power_distances(const Track& track, const LapTrajectory& trajectory,
+                                        double fuel_power_max_w);
+
 struct LapCorner {
   double s_m = 0.0;
   double v_mps = 0.0;

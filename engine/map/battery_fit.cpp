@@ -198,7 +198,71 @@ Eigen::VectorXd solve_side(const SideProblem& prob, int& iterations) {
   return theta;
 }
 
+// Far beyond any energy or mass a map covers (J, kg): an input scaled by it is ~0 everywhere.
+constexpr double kConstantInputScale = 1e15;
+
+// Steps 3-4 in the network form: ζ_x(ΔE_f, ΔE_b, E_b,init) takes the place of the slices'
+// offsets, trained on the points themselves with the loss of step 2: an affected point is a
+// target κ E + ζ = r (underestimating it costs underestimate_factor times more), an unaffected
+// one bounds the correction from above, κ E + ζ <= 0. Points affected by the other bound, and
+// noise (kIgnored), do not take part.
+LmReport fit_zeta_network(const std::vector<MapPoint>& points,
+                          const std::vector<double>& residual_s, const std::vector<Affect>& affect,
+                          Affect kind, BatteryCorrection& corr, const BatteryFitOptions& o,
+                          std::uint64_t seed) {
+  TrainingSamples zs(kZetaNetworkInputs);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY);
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-INFINITY);
+  double t_lo = INFINITY;
+  double t_hi = -INFINITY;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (affect[i] != kind && affect[i] != Affect::kNone) continue;
+    const MapPoint& p = points[i];
+    const Eigen::Vector3d x(p.fuel_j, p.battery_delta_j, p.battery_init_j);
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+    const double linear = corr.kappa_s_per_j * p.battery_init_j;
+    if (affect[i] == kind) {
+      const double t = residual_s[i] - linear;
+      zs.add(x.data(), t, o.affected_weight, SampleKind::kEquality);
+      if (o.underestimate_factor > 1.0)
+        zs.add(x.data(), t, o.affected_weight * (o.underestimate_factor - 1.0),
+               SampleKind::kLowerBound);
+      t_lo = std::min(t_lo, t);
+      t_hi = std::max(t_hi, t);
+    } else {
+      zs.add(x.data(), -linear, std::max(o.unaffected_weight, 1e-3), SampleKind::kUpperBound);
+    }
+  }
+  corr.zeta = make_tanh_network(kZetaNetworkInputs, o.network_hidden);
+  set_scalings(corr.zeta, lo, hi, t_lo, t_hi);
+  // An input the data hold at one value (a grid's battery-limit points at one ΔE_f) says
+  // nothing about how the cost changes with it: the network is made constant in it, by a scale
+  // that maps every value the map covers to ~0, instead of set_scalings' unit scale, which
+  // would make a joule off the data's value a whole normalised unit.
+  for (Eigen::Index a = 0; a < kZetaNetworkInputs; ++a) {
+    if (hi(a) > lo(a)) continue;
+    corr.zeta.input_center(a) = lo(a);
+    corr.zeta.input_scale(a) = kConstantInputScale;
+  }
+  LmOptions lm = o.zeta_lm;
+  lm.seed = seed;
+  return train_network(corr.zeta, zs, TrainingSamples(kZetaNetworkInputs), lm);
+}
+
 }  // namespace
+
+const char* battery_zeta_form_name(BatteryZetaForm form) {
+  switch (form) {
+    case BatteryZetaForm::kPaper:
+      return "paper";
+    case BatteryZetaForm::kNetwork:
+      return "network";
+    case BatteryZetaForm::kAuto:
+      break;
+  }
+  return "auto";
+}
 
 BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
                                   const std::vector<double>& residual_s, double threshold_s,
@@ -218,7 +282,12 @@ BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
   if (o.underestimate_factor < 1.0 || o.affected_weight <= 0.0 || o.unaffected_weight < 0.0)
     throw InputError("battery fit options",
                      "weights must be positive and underestimate_factor >= 1");
+  if (o.zeta_form == BatteryZetaForm::kAuto || o.network_hidden < 1)
+    throw InputError("battery fit options",
+                     "zeta_form must be paper or network (map_fit.cpp chooses for auto) and "
+                     "network_hidden >= 1");
   BatteryFit fit;
+  fit.report.zeta_form = o.zeta_form;
   fit.report.threshold_s = threshold_s;
   if (points.empty()) {
     fit.report.warnings.push_back("no battery-limit points: corrections disabled");
@@ -286,6 +355,11 @@ BatteryFit fit_battery_correction(const std::vector<MapPoint>& points,
     if ((side == 0 && corr.kappa_s_per_j >= 0.0) || (side == 1 && corr.kappa_s_per_j <= 0.0))
       fit.report.warnings.push_back(std::string(name) +
                                     "-bound slope kappa has the unexpected sign");
+    if (o.zeta_form == BatteryZetaForm::kNetwork) {
+      rep.zeta = fit_zeta_network(points, residual_s, affect, kind, corr, o,
+                                  derive_seed(seed, 10 + static_cast<std::uint64_t>(side)));
+      continue;
+    }
 
     // Steps 3 and 4: ζ_x through the offsets, below the bounds of slices without affected points.
     TrainingSamples zs(1);

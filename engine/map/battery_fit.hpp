@@ -22,6 +22,7 @@
 //     (the correction must stay inactive on all of them).
 //  4. ζ_x(ΔE_b) is a small tanh network through the offsets (least squares with the same
 //     under-prediction penalty) and below the bounds of step 3, trained by LM.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -49,6 +50,11 @@ struct BatterySideReport {
 };
 
 struct BatteryFitReport {
+  BatteryZetaForm zeta_form = BatteryZetaForm::kPaper;  // the form fitted (kept, under auto)
+  // Under auto (map_fit.cpp): each form's RMSE on the battery-limit validation points; NaN
+  // when the form was not fitted.
+  double paper_validation_rmse_s = NAN;
+  double network_validation_rmse_s = NAN;
   double threshold_s = 0.0;
   std::size_t slices = 0;
   std::size_t ignored = 0;  // residual above the threshold but outside both bound regions

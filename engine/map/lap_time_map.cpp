@@ -23,24 +23,40 @@ const InputRange& MapRanges::operator[](int i) const {
   }
 }
 
-PieceEval BatteryCorrection::eval(double battery_delta_j, double battery_init_j) const {
+PieceEval BatteryCorrection::eval(const MapInput& in) const {
   PieceEval out;
   if (!enabled) {
     out.value = kDisabledCorrection_s;
     return out;
   }
-  const NetworkDerivatives<1> z =
-      eval_network<1>(zeta, Eigen::Matrix<double, 1, 1>(battery_delta_j));
-  out.value = kappa_s_per_j * battery_init_j + z.value;
-  out.gradient(1) = z.gradient(0);
+  out.value = kappa_s_per_j * in.battery_init_j;
   out.gradient(3) = kappa_s_per_j;
-  out.hessian(1, 1) = z.hessian(0, 0);
+  if (zeta.inputs() == kZetaPaperInputs) {
+    const NetworkDerivatives<1> z =
+        eval_network<1>(zeta, Eigen::Matrix<double, 1, 1>(in.battery_delta_j));
+    out.value += z.value;
+    out.gradient(1) = z.gradient(0);
+    out.hessian(1, 1) = z.hessian(0, 0);
+    return out;
+  }
+  // ζ_x(ΔE_f, ΔE_b, E_b,init): the map's inputs 0, 1 and 3.
+  const NetworkDerivatives<3> z =
+      eval_network<3>(zeta, Eigen::Vector3d(in.fuel_j, in.battery_delta_j, in.battery_init_j));
+  constexpr int kAt[3] = {0, 1, 3};
+  out.value += z.value;
+  for (int a = 0; a < 3; ++a) {
+    out.gradient(kAt[a]) += z.gradient(a);
+    for (int b = 0; b < 3; ++b) out.hessian(kAt[a], kAt[b]) = z.hessian(a, b);
+  }
   return out;
 }
 
-double BatteryCorrection::value(double battery_delta_j, double battery_init_j) const {
+double BatteryCorrection::value(const MapInput& in) const {
   if (!enabled) return kDisabledCorrection_s;
-  return kappa_s_per_j * battery_init_j + zeta.value(Eigen::VectorXd::Constant(1, battery_delta_j));
+  const double linear = kappa_s_per_j * in.battery_init_j;
+  if (zeta.inputs() == kZetaPaperInputs)
+    return linear + zeta.value(Eigen::VectorXd::Constant(1, in.battery_delta_j));
+  return linear + zeta.value(Eigen::Vector3d(in.fuel_j, in.battery_delta_j, in.battery_init_j));
 }
 
 PieceEval nominal_piece(const TanhNetwork& net, const MapInput& in) {
@@ -65,8 +81,8 @@ MapEval evaluate_map(const LapTimeMap& map, const MapInput& in) {
   MapEval out;
   out.n1 = nominal_piece(map.n1, in);
   out.n2 = nominal_piece(map.n2, in);
-  out.lower = map.lower.eval(in.battery_delta_j, in.battery_init_j);
-  out.upper = map.upper.eval(in.battery_delta_j, in.battery_init_j);
+  out.lower = map.lower.eval(in);
+  out.upper = map.upper.eval(in);
   out.nominal = out.n1.value >= out.n2.value ? out.n1 : out.n2;
   // ΔT_b = max{0, lower, upper}: the zero piece has zero derivatives.
   PieceEval correction;
@@ -89,8 +105,7 @@ double nominal_lap_time_s(const LapTimeMap& map, double fuel_j, double battery_d
 }
 
 double map_lap_time_s(const LapTimeMap& map, const MapInput& in) {
-  const double correction = std::max({0.0, map.lower.value(in.battery_delta_j, in.battery_init_j),
-                                      map.upper.value(in.battery_delta_j, in.battery_init_j)});
+  const double correction = std::max({0.0, map.lower.value(in), map.upper.value(in)});
   return nominal_lap_time_s(map, in.fuel_j, in.battery_delta_j, in.mass_kg) + correction;
 }
 

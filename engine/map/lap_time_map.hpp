@@ -4,6 +4,7 @@
 //   T_nom = max{N1, N2}                                        (58)
 //   ΔT_b  = max{0, ΔT_lower, ΔT_upper}                         (62)
 //   ΔT_x  = κ_x E_b,init + ζ_x(ΔE_b),   ζ_x = N_x(ΔE_b)        (59)-(61)
+// (or ζ_x = N_x(ΔE_f, ΔE_b, E_b,init) where the data need it: BatteryCorrection).
 // Each piece is smooth; the race NLP uses them separately in the epigraph form (63)-(65), so
 // evaluation returns every piece with its gradient and Hessian in all four inputs.
 #include <cstddef>
@@ -35,18 +36,28 @@ struct MapRanges {
   const InputRange& operator[](int i) const;
 };
 
-// A battery-limit correction ΔT_x = κ_x E_b,init + ζ_x(ΔE_b) (eqs. 59-61). A disabled one (no
+// A battery-limit correction ΔT_x = κ_x E_b,init + ζ_x (eqs. 59-61). A disabled one (no
 // affected points of its kind in the data) is the constant kDisabledCorrection_s, which never
 // wins the max in (62) and keeps the epigraph constraint (64) harmless.
+//
+// ζ_x has one of two forms, told apart by the network's inputs:
+//  - the paper's ζ_x = N_x(ΔE_b) (kZetaPaperInputs): the bound's cost is linear in E_b,init and
+//    does not depend on the fuel allocation. It fits the 2014-21 maps.
+//  - ζ_x = N_x(ΔE_f, ΔE_b, E_b,init) (kZetaNetworkInputs): under the 2026 rules a store that is
+//    full at the start stops the lap harvesting before it deploys, and the cost grows
+//    nonlinearly in E_b,init and with the fuel the lap burns (the more fuel, the more energy
+//    the lap cycles through the store). docs/maps.md, "Battery correction".
 inline constexpr double kDisabledCorrection_s = -1.0;
+inline constexpr int kZetaPaperInputs = 1;
+inline constexpr int kZetaNetworkInputs = 3;
 
 struct BatteryCorrection {
   bool enabled = false;
   double kappa_s_per_j = 0.0;  // κ_x: < 0 for the lower bound, > 0 for the upper bound
-  TanhNetwork zeta;            // ζ_x(ΔE_b) in s, one input (ΔE_b in J)
+  TanhNetwork zeta;            // ζ_x in s: inputs ΔE_b, or ΔE_f, ΔE_b, E_b,init (J)
 
-  PieceEval eval(double battery_delta_j, double battery_init_j) const;
-  double value(double battery_delta_j, double battery_init_j) const;
+  PieceEval eval(const MapInput& in) const;
+  double value(const MapInput& in) const;
 };
 
 // Quality on the validation split (25 % of the points, never used to fit).

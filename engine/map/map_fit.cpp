@@ -38,6 +38,8 @@ void validate_options(const MapFitOptions& o) {
   for (const LmOptions* lm : lms)
     if (lm->restarts < 1 || lm->patience < 1 || lm->max_epochs < 1)
       throw InputError("lm", "restarts, patience and max_epochs must be >= 1", ">= 1");
+  if (o.battery.network_hidden < 1)
+    throw InputError("battery.network_hidden", "must be at least 1", ">= 1");
   const double cap = o.nominal.branches.far_rising_cap_s;
   if (!(cap >= 0.0 && std::isfinite(cap)))
     throw InputError("nominal.branches.far_rising_cap_s", "must be finite and >= 0 (0 = no cap)",
@@ -320,8 +322,31 @@ MapFit fit_map(const std::vector<MapPoint>& points, const MapFitOptions& options
   std::vector<double> thresholds;
   for (const bool plateau : effect.on_plateau)
     thresholds.push_back(plateau ? options.battery.affected_min_s : threshold);
-  BatteryFit bat = fit_battery_correction(battery_train, effect.residual_s, thresholds,
-                                          options.battery, options.seed);
+  const auto fit_form = [&](BatteryZetaForm form) {
+    BatteryFitOptions o = options.battery;
+    o.zeta_form = form;
+    return fit_battery_correction(battery_train, effect.residual_s, thresholds, o, options.seed);
+  };
+  BatteryFit bat;
+  if (options.battery.zeta_form == BatteryZetaForm::kAuto) {
+    // Both forms of ζ_x on the training points; the one that predicts the battery-limit
+    // validation points better is kept (the paper's on a tie, e.g. without validation points).
+    BatteryFit paper = fit_form(BatteryZetaForm::kPaper);
+    BatteryFit network = fit_form(BatteryZetaForm::kNetwork);
+    const auto validation_rmse = [&](const BatteryFit& b) {
+      LapTimeMap trial = map;
+      trial.lower = b.lower;
+      trial.upper = b.upper;
+      return map_metrics(trial, points, is_val).rmse_battery_s;
+    };
+    const double rmse_paper = validation_rmse(paper);
+    const double rmse_network = validation_rmse(network);
+    bat = rmse_network < rmse_paper ? std::move(network) : std::move(paper);
+    bat.report.paper_validation_rmse_s = rmse_paper;
+    bat.report.network_validation_rmse_s = rmse_network;
+  } else {
+    bat = fit_form(options.battery.zeta_form);
+  }
   map.lower = std::move(bat.lower);
   map.upper = std::move(bat.upper);
   c.battery_affected_lower = bat.report.lower.affected;

@@ -57,6 +57,9 @@ struct NominalFitOptions {
   LmOptions lm;
 };
 
+enum class BatteryZetaForm : std::uint8_t { kPaper, kNetwork, kAuto };
+const char* battery_zeta_form_name(BatteryZetaForm form);  // "paper", "network", "auto"
+
 struct BatteryFitOptions {
   // A battery-limit point is "affected" by a bound when the bound slows it by more than
   // affected_min_s against its line's plateau (map_fit.cpp, battery_effect), or, if some line
@@ -85,6 +88,11 @@ struct BatteryFitOptions {
   int max_slices = 64;          // more distinct ΔE_b values than this: equal-count bins
   int zeta_hidden = 5;          // neurons of ζ_x(ΔE_b), eq. (61)
   LmOptions zeta_lm{.max_epochs = 300, .patience = 20, .restarts = 4, .weight_decay = 1e-6};
+  // The form of ζ_x (BatteryCorrection, lap_time_map.hpp): the paper's N_x(ΔE_b), a network
+  // N_x(ΔE_f, ΔE_b, E_b,init), or whichever of the two predicts the battery-limit validation
+  // points better (map_fit.cpp). The paper's form is kept on a tie.
+  BatteryZetaForm zeta_form = BatteryZetaForm::kAuto;
+  int network_hidden = 6;  // neurons of the network form
 };
 
 struct MapFitOptions {

@@ -45,7 +45,10 @@ MapLapTimeModel::MapLapTimeModel(LapTimeMap map) : map_(std::move(map)) {
   const char* names[2] = {"map.lower.zeta", "map.upper.zeta"};
   for (int c = 0; c < 2; ++c) {
     if (!corr[c]->enabled) continue;
-    check_network(corr[c]->zeta, 1, names[c]);
+    check_network(
+        corr[c]->zeta,
+        corr[c]->zeta.inputs() == kZetaNetworkInputs ? kZetaNetworkInputs : kZetaPaperInputs,
+        names[c]);
     if (!std::isfinite(corr[c]->kappa_s_per_j))
       throw InputError(c == 0 ? "map.lower.kappa_s_per_j" : "map.upper.kappa_s_per_j",
                        "not finite");
@@ -68,8 +71,8 @@ void MapLapTimeModel::evaluate(const MapInput& in, LapPieces& out) const {
   out.nominal[1] = nominal_piece(map_.n2, in);
   const BatteryCorrection* corr[2] = {&map_.lower, &map_.upper};
   for (int j = 0; j < corrections_; ++j) {
-    // κ_x E_b,init + ζ_x(ΔE_b) (59)-(61)
-    out.correction[j] = corr[enabled_[j]]->eval(in.battery_delta_j, in.battery_init_j);
+    // κ_x E_b,init + ζ_x (59)-(61)
+    out.correction[j] = corr[enabled_[j]]->eval(in);
   }
 }
 

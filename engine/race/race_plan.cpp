@@ -96,34 +96,53 @@ RacePlan evaluate_plan(const RaceProblem& p, const std::vector<Allocation>& allo
   return plan;
 }
 
-std::vector<Allocation> heuristic_allocations(const RaceProblem& p) {
+const char* heuristic_rule_name(HeuristicRule rule) {
+  return rule == HeuristicRule::kHoldMidWindow ? "hold-mid-window" : "equal-split";
+}
+
+std::vector<Allocation> heuristic_allocations(const RaceProblem& p, HeuristicRule rule) {
   validate_race_problem(p);
   const int n = p.lap_count();
-  int free_fuel = 0, free_battery = 0;
+  int free_fuel = 0, free_battery = 0, last_free_battery = -1;
   double fuel = p.fuel_budget_j();
-  double battery = std::max(0.0, p.final_battery_min_j) - p.initial_battery_or_full_j();
-  for (const RaceLap& lap : p.laps) {
+  const double final_j = std::max(0.0, p.final_battery_min_j);
+  double battery = final_j - p.initial_battery_or_full_j();
+  for (int i = 0; i < n; ++i) {
+    const RaceLap& lap = p.laps[i];
     if (lap.fixed_fuel_j)
       fuel -= *lap.fixed_fuel_j;
     else
       ++free_fuel;
-    if (lap.fixed_battery_delta_j)
+    if (lap.fixed_battery_delta_j) {
       battery -= *lap.fixed_battery_delta_j;
-    else
+    } else {
       ++free_battery;
+      last_free_battery = i;
+    }
   }
   std::vector<Allocation> out(n);
+  double stored_j = p.initial_battery_or_full_j();  // E_b at the lap's start (7)
   for (int i = 0; i < n; ++i) {
     const RaceLap& lap = p.laps[i];
     out[i].fuel_j = lap.fixed_fuel_j ? *lap.fixed_fuel_j : fuel / free_fuel;  // (69)
-    out[i].battery_delta_j =
-        lap.fixed_battery_delta_j ? *lap.fixed_battery_delta_j : battery / free_battery;
+    if (lap.fixed_battery_delta_j) {
+      out[i].battery_delta_j = *lap.fixed_battery_delta_j;
+    } else if (rule == HeuristicRule::kEqualSplit) {
+      out[i].battery_delta_j = battery / free_battery;  // (69)
+    } else {
+      // Hold mid-window: the store's energy at the end of this lap is the middle of the window,
+      // or the final requirement after the last free lap. Laps with a forced ΔE_b between them
+      // move the store and the next free lap brings it back.
+      const double target = i == last_free_battery ? final_j : 0.5 * p.battery_window_j;
+      out[i].battery_delta_j = target - stored_j;
+    }
+    stored_j += out[i].battery_delta_j;
   }
   return out;
 }
 
-RacePlan heuristic_plan(const RaceProblem& p) {
-  return evaluate_plan(p, heuristic_allocations(p));
+RacePlan heuristic_plan(const RaceProblem& p, HeuristicRule rule) {
+  return evaluate_plan(p, heuristic_allocations(p, rule));
 }
 
 PlanComparison compare_plans(const RacePlan& x, const RacePlan& y) {

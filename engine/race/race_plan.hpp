@@ -2,6 +2,7 @@
 // Plans that are not Problem 1's solution: any per-lap allocation evaluated on the lap models
 // (states by (3), (7), (12)), the heuristic of eq. (69), and the comparison quantities
 // (66)-(68) between two plans.
+#include <cstdint>
 #include <vector>
 
 #include "engine/race/race_problem.hpp"
@@ -20,12 +21,24 @@ struct Allocation {
 // InputError for an invalid problem or a number of allocations other than the lap count.
 RacePlan evaluate_plan(const RaceProblem& problem, const std::vector<Allocation>& allocations);
 
-// Eq. (69): the fuel budget and the battery energy down to the final requirement spread evenly
-// over the laps, ΔE_f = (m_f H_lhv - E_f[first] - reserve) / N, ΔE_b = (E_b,final - E_b[first]) / N
-// (the paper's 4 MJ / N of discharge for a full start and an empty end). Forced allocations are
-// kept and the rest is spread over the other laps.
-std::vector<Allocation> heuristic_allocations(const RaceProblem& problem);
-RacePlan heuristic_plan(const RaceProblem& problem);
+// The rule-of-thumb plans an optimal plan is compared with. Both spread the fuel budget evenly
+// over the laps, ΔE_f = (m_f H_lhv - E_f[first] - reserve) / N (69); they differ in the battery:
+//  - kEqualSplit, eq. (69): the battery energy down to the final requirement spread evenly,
+//    ΔE_b = (E_b,final - E_b[first]) / N (the paper's 4 MJ / N of discharge for a full start
+//    and an empty end). Right for the 2014-21 rules, where a lap's use of the store is capped
+//    per lap (4 MJ out, 2 MJ in) and the window rarely binds within a lap.
+//  - kHoldMidWindow: the store brought to the middle of its window on the first lap, held there
+//    (ΔE_b = 0) and emptied to the final requirement on the last. Under the 2026 rules a lap may
+//    move the whole window (no per-lap deploy limit, 8.5 MJ recharge), and a store full at a
+//    lap's start cannot harvest before it deploys: the equal split keeps it nearly full for the
+//    first half of the race, which costs up to 0.3 s a lap (docs/strategy-2026.md).
+// Forced allocations are kept and the rest is spread over (or held on) the other laps.
+enum class HeuristicRule : std::uint8_t { kEqualSplit, kHoldMidWindow };
+const char* heuristic_rule_name(HeuristicRule rule);  // "equal-split", "hold-mid-window"
+std::vector<Allocation> heuristic_allocations(const RaceProblem& problem,
+                                              HeuristicRule rule = HeuristicRule::kEqualSplit);
+RacePlan heuristic_plan(const RaceProblem& problem,
+                        HeuristicRule rule = HeuristicRule::kEqualSplit);
 
 // Strategy y against strategy x, lap by lap (same number of laps).
 struct PlanComparison {

@@ -283,6 +283,8 @@ try {
     check(`plan total ${key} on the page equals the API's`, Math.abs(num(shown) - want) <= 0.6 * 10 ** -digits, `page ${shown}, API ${want}`);
   }
   check('the optimal plan is not slower than the heuristic one (eq. 69)', pr.optimal.race_time_s <= pr.heuristic.race_time_s + 1e-6);
+  check('the page names the heuristic of the 2014-21 rules', pr.heuristic_rule === 'equal-split' &&
+    (await total('plan', 'heuristic_rule')).includes('eq. (69)'), `${pr.heuristic_rule}`);
   check('Fig. 12 has its six panels', (await page.locator('#plan-charts figure.panel').count()) === 6);
   check('the lap table has one row per lap', (await page.locator('#plan-table tbody tr').count()) === 20);
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#plan-export-csv')]);

@@ -43,6 +43,8 @@ function render() {
   renderTotals($('#plan-totals'), [
     ['optimal_race_time_s', 'Optimal race time', `${fmt(o.race_time_s, 3)} s (${fmtTime(o.race_time_s)})`],
     ['heuristic_race_time_s', 'Heuristic race time', `${fmt(he.race_time_s, 3)} s (${fmtTime(he.race_time_s)})`],
+    ['heuristic_rule', 'Heuristic', r.heuristic_rule === 'hold-mid-window' ? 'store held mid-window (2026)' : 'equal split, eq. (69)',
+      'the battery rule of the heuristic the plan is compared with'],
     ['gain_s', 'Gain of the optimal plan', `${fmt(r.gain_s, 3)} s`, 'heuristic − optimal race time'],
     ['fuel_load_kg', 'Fuel load', `${fmt(r.fuel_load_kg, 2)} kg (${r.fuel_load_source})`],
     ['minimum_fuel_load_kg', 'Least fuel that finishes', `${fmt(o.minimum_fuel_load_kg, 2)} kg`],

@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "engine/map/battery_fit.hpp"
 #include "engine/map/rng.hpp"
+#include "engine/model/error.hpp"
 #include "fit_support.hpp"
 
 namespace pitwall::engine {
@@ -43,7 +46,8 @@ TEST(BatteryFit, CorrectionIsConservative) {
     if (!surface().feasible(db, e)) continue;
     const double truth = true_penalty(db, e);
     if (truth < 0.05) continue;
-    const double fit = std::max({0.0, map.lower.value(db, e), map.upper.value(db, e)});
+    const MapInput at{75e6, db, 750.0, e};
+    const double fit = std::max({0.0, map.lower.value(at), map.upper.value(at)});
     ++affected;
     under += fit < truth - 2.0 * noise;
     bias += fit - truth;
@@ -61,8 +65,8 @@ TEST(BatteryFit, InactiveWhereTheBoundsDoNotBite) {
   for (double db : {-1e6, 0.0, 1e6})
     for (double e = 1.6e6; e <= 2.4e6; e += 0.1e6) {
       if (true_penalty(db, e) > 0.0) continue;
-      EXPECT_LE(map.lower.value(db, e), 0.0) << db << " " << e;
-      EXPECT_LE(map.upper.value(db, e), 1e-3) << db << " " << e;
+      EXPECT_LE(map.lower.value({75e6, db, 750.0, e}), 0.0) << db << " " << e;
+      EXPECT_LE(map.upper.value({75e6, db, 750.0, e}), 1e-3) << db << " " << e;
     }
 }
 
@@ -84,7 +88,9 @@ TEST(BatteryFit, IsolatedNoisyResidualIsIgnored) {
       pts.push_back({75e6, db, 750.0, e, 90.0, false, true});
       r.push_back(e > 3.3e6 ? 0.3 * (e - 3.3e6) / 1e6 : 0.0);
     }
-  const BatteryFit fit = fit_battery_correction(pts, r, 0.02, BatteryFitOptions{}, 1);
+  BatteryFitOptions paper;
+  paper.zeta_form = BatteryZetaForm::kPaper;
+  const BatteryFit fit = fit_battery_correction(pts, r, 0.02, paper, 1);
   EXPECT_EQ(fit.report.ignored, 1u);
   EXPECT_FALSE(fit.lower.enabled);
   ASSERT_TRUE(fit.upper.enabled);
@@ -137,6 +143,102 @@ TEST(BatteryFit, ExactLinesAreMeasuredAgainstTheirPlateau) {
   EXPECT_GT(
       on_plateaus.map.counts.battery_affected_lower + on_plateaus.map.counts.battery_affected_upper,
       noisy.counts.battery_affected_lower + noisy.counts.battery_affected_upper);
+}
+
+// Under the 2026 rules a full store at the start costs a lap more the more fuel it burns, and
+// the cost grows quadratically past an onset (the shipped f1-2026 map's data: 67, 275 and 538 ms
+// at 48, 55 and 62 MJ with the store full and ΔE_b = 0). The paper's ζ_x(ΔE_b) with a slope
+// linear in E_b,init cannot follow that; the network form ζ_x(ΔE_f, ΔE_b, E_b,init) does.
+TEST(BatteryFit, NetworkFormFollowsAFuelDependentPenaltyThePaperFormCannot) {
+  std::vector<MapPoint> pts;
+  std::vector<double> r;
+  for (double f : {48e6, 55e6, 62e6})
+    for (double db = -2e6; db <= 2e6; db += 1e6)
+      for (double e = 0.0; e <= 4e6 + 1.0; e += 0.25e6) {
+        if (e + db < 0.0 || e + db > 4e6) continue;
+        const double onset = 2e6 - 0.5 * db;
+        const double a = 0.02 + 0.05 * (f - 48e6) / 14e6;  // s/MJ^2
+        const double over = std::max(0.0, e - onset) / 1e6;
+        pts.push_back({f, db, 800.0, e, 100.0, false, true});
+        r.push_back(a * over * over);
+      }
+  const auto rmse = [&](const BatteryFit& fit) {
+    double sq = 0.0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const MapInput in{pts[i].fuel_j, pts[i].battery_delta_j, pts[i].mass_kg,
+                        pts[i].battery_init_j};
+      const double c = std::max({0.0, fit.lower.value(in), fit.upper.value(in)});
+      sq += (c - r[i]) * (c - r[i]);
+    }
+    return std::sqrt(sq / static_cast<double>(pts.size()));
+  };
+  BatteryFitOptions paper;
+  paper.zeta_form = BatteryZetaForm::kPaper;
+  BatteryFitOptions network;
+  network.zeta_form = BatteryZetaForm::kNetwork;
+  const BatteryFit a = fit_battery_correction(pts, r, 0.005, paper, 1);
+  const BatteryFit b = fit_battery_correction(pts, r, 0.005, network, 1);
+  ASSERT_TRUE(b.upper.enabled);
+  EXPECT_EQ(b.upper.zeta.inputs(), kZetaNetworkInputs);
+  EXPECT_EQ(a.upper.zeta.inputs(), kZetaPaperInputs);
+  EXPECT_EQ(b.report.zeta_form, BatteryZetaForm::kNetwork);
+  const double rmse_paper = rmse(a);
+  const double rmse_network = rmse(b);
+  std::printf("[ metrics  ] RMSE paper form %.4f s, network form %.4f s\n", rmse_paper,
+              rmse_network);
+  EXPECT_GT(rmse_paper, 0.02);
+  EXPECT_LT(rmse_network, 0.01);
+  // The auto form needs a validation split, which the map fit has: fit_battery_correction
+  // refuses it rather than guess.
+  BatteryFitOptions automatic;
+  automatic.zeta_form = BatteryZetaForm::kAuto;
+  EXPECT_THROW(fit_battery_correction(pts, r, 0.005, automatic, 1), InputError);
+}
+
+// A pit grid has its battery-limit points at one ΔE_f: the network form then cannot know how the
+// cost changes with ΔE_f and must not invent it (a unit input scale made a lap 3 kJ off that
+// ΔE_f cost 0.8 s more).
+TEST(BatteryFit, NetworkFormIsConstantInAnInputTheDataHoldFixed) {
+  std::vector<MapPoint> pts;
+  std::vector<double> r;
+  for (double db = -2e6; db <= 2e6; db += 1e6)
+    for (double e = 0.0; e <= 4e6 + 1.0; e += 0.25e6) {
+      if (e + db < 0.0 || e + db > 4e6) continue;
+      const double over = std::max(0.0, 1e6 - e) / 1e6;
+      pts.push_back({55.26e6, db, 805.0, e, 110.0, false, true});
+      r.push_back(0.3 * over * over);
+    }
+  BatteryFitOptions network;
+  network.zeta_form = BatteryZetaForm::kNetwork;
+  const BatteryFit fit = fit_battery_correction(pts, r, 0.005, network, 1);
+  ASSERT_TRUE(fit.lower.enabled);
+  for (double db : {-1e6, 0.0, 1e6})
+    for (double e : {0.25e6, 2e6}) {
+      const double at = fit.lower.value({55.26e6, db, 805.0, e});
+      for (double f : {36e6, 55.263e6, 76e6})
+        EXPECT_NEAR(fit.lower.value({f, db, 805.0, e}), at, 1e-9) << f << " " << db << " " << e;
+    }
+  EXPECT_LE(fit.lower.value({55.263e6, 0.0, 805.0, 2e6}), 0.005);
+}
+
+// Under auto the map fit keeps the form that predicts the battery-limit validation points
+// better, and records both scores.
+TEST(BatteryFit, AutoKeepsTheFormWithTheLowerValidationRmse) {
+  const MapFit& fit = test::noisy_fit();
+  const BatteryFitReport& r = fit.report.battery;
+  ASSERT_TRUE(std::isfinite(r.paper_validation_rmse_s));
+  ASSERT_TRUE(std::isfinite(r.network_validation_rmse_s));
+  const bool network = r.network_validation_rmse_s < r.paper_validation_rmse_s;
+  EXPECT_EQ(r.zeta_form, network ? BatteryZetaForm::kNetwork : BatteryZetaForm::kPaper);
+  EXPECT_NEAR(fit.map.metrics.rmse_battery_s,
+              network ? r.network_validation_rmse_s : r.paper_validation_rmse_s, 1e-12);
+  const int inputs = network ? kZetaNetworkInputs : kZetaPaperInputs;
+  if (fit.map.upper.enabled) {
+    EXPECT_EQ(fit.map.upper.zeta.inputs(), inputs);
+  }
+  if (fit.map.lower.enabled) {
+    EXPECT_EQ(fit.map.lower.zeta.inputs(), inputs);
+  }
 }
 
 }  // namespace

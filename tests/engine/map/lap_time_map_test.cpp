@@ -52,6 +52,31 @@ TEST(LapTimeMap, PiecesMatchFiniteDifferencesInAllInputs) {
   }
 }
 
+// The network form of ζ_x (ΔE_f, ΔE_b, E_b,init: the map's inputs 0, 1 and 3) carries its
+// derivatives into the right rows and columns of the four-input piece.
+TEST(LapTimeMap, NetworkFormCorrectionMatchesFiniteDifferences) {
+  LapTimeMap map = test::noisy_fit().map;
+  map.upper.enabled = true;
+  map.upper.kappa_s_per_j = 2e-8;
+  map.upper.zeta = make_tanh_network(kZetaNetworkInputs, 4);
+  set_scalings(map.upper.zeta, Eigen::Vector3d(60e6, -2e6, 0.0), Eigen::Vector3d(85e6, 2e6, 4e6),
+               0.0, 0.3);
+  FitRng rng(23);
+  Eigen::VectorXd p(map.upper.zeta.parameter_count());
+  for (Eigen::Index i = 0; i < p.size(); ++i) p(i) = rng.uniform(-1.0, 1.0);
+  map.upper.zeta.set_parameters(p);
+  for (int k = 0; k < 8; ++k) {
+    const MapInput in{rng.uniform(0.85, 1.08) * 75e6, rng.uniform(-1.8e6, 1.8e6),
+                      rng.uniform(710, 790), rng.uniform(0.2e6, 3.8e6)};
+    const PieceEval e = evaluate_map(map, in).upper;
+    EXPECT_NE(e.gradient(0), 0.0);  // it depends on the fuel allocation,
+    EXPECT_EQ(e.gradient(2), 0.0);  // not on the mass
+    EXPECT_NEAR(e.value, map.upper.value(in), 1e-12);
+    expect_piece_matches_fd(
+        map, in, [](const MapEval& m) { return m.upper; }, "upper (network form)");
+  }
+}
+
 TEST(LapTimeMap, TotalIsTheMaxStructureAndMatchesFiniteDifferences) {
   const LapTimeMap& map = test::noisy_fit().map;
   FitRng rng(22);

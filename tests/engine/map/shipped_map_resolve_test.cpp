@@ -67,6 +67,8 @@ struct Sample {
 struct ShippedMap {
   const char* variant;
   std::vector<Sample> samples;
+  const char* car = "f1-2021";
+  const char* regulations = "f1-2014-2021";
 };
 
 // The sample, per map. The default grid's nominal lines run 58-100 MJ in 26 points, the pit
@@ -90,6 +92,16 @@ const ShippedMap kOutLap{
       862},
      {"a chain's first point, deploying, light", false, 60, -4, 752},
      {"battery bounds (40)-(41) binding", true, 78, 0, 807, 0}}};
+
+// The 2026 map's grid (data/grids/f1-2026.json) runs 36-76 MJ; its lines' kinks lie near the
+// fuel-free burn, 68-69 MJ, too far up a chain to sample cheaply, so it samples a chain's cold
+// start and the upper battery bound binding (a store filling towards full, ΔE_b = +3 MJ).
+const ShippedMap kDefault2026{
+    "nominal",
+    {{"a chain's first points, charging fully, heavy", false, 40, 4, 843},
+     {"battery bound (41) binding: +3 MJ from 0-0.5 MJ at 62 MJ", true, 62, 3, 805, 0.5}},
+    "f1-2026",
+    "f1-2026"};
 
 bool same_point(const api::GridPoint& g, const Sample& s) {
   return g.battery_bounds == s.battery_bounds && std::abs(g.fuel_j - s.fuel_mj * 1e6) < 1.0 &&
@@ -180,6 +192,8 @@ void expect_points_reproduce(const ShippedMap& shipped) {
   api::MapInputs inputs;
   inputs.track = "bahrain";
   inputs.variant = shipped.variant;
+  inputs.car = shipped.car;
+  inputs.regulations = shipped.regulations;
   api::StoredMap map;
   try {
     map = api::map_for_inputs(inputs);
@@ -239,6 +253,10 @@ TEST(ShippedMapResolve, BahrainInLapPointsAreWhatTheSolverAnswers) {
 
 TEST(ShippedMapResolve, BahrainOutLapPointsAreWhatTheSolverAnswers) {
   expect_points_reproduce(kOutLap);
+}
+
+TEST(ShippedMapResolve, Bahrain2026PointsAreWhatTheSolverAnswers) {
+  expect_points_reproduce(kDefault2026);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "api/map_build.hpp"
 #include "api/map_grid.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/race_use_cases.hpp"
 #include "engine/map/map_fit.hpp"
 #include "engine/map/ripple.hpp"
 #include "engine/map/synthetic.hpp"
@@ -234,6 +235,66 @@ TEST(ShippedMap, ProvenanceIsTheBuiltInTrackCarAndRegulations) {
   ASSERT_NO_FATAL_FAILURE(find_shipped_map(m));
   const auto bad = provenance_mismatches(m, shipped_inputs());
   EXPECT_TRUE(bad.empty()) << m.path << joined(bad);
+}
+
+// The 2026 map (f1-2026 car and rules, their grid f1-2026): found by its inputs, its metrics
+// reproduce on its points, its provenance is the built-in inputs. Its battery correction needed
+// the network form (the paper's form misses the data by 0.063 s rms, docs/maps.md), and with it
+// both RMSEs lie within twice the 2021 map's.
+TEST(ShippedMap, Bahrain2026IsConsistentAndWithinTwiceThe2021Errors) {
+  api::MapInputs inputs = shipped_inputs();
+  inputs.car = "f1-2026";
+  inputs.regulations = "f1-2026";
+  map_test::scratch_dir();
+  api::StoredMap m;
+  try {
+    m = api::map_for_inputs(inputs);
+  } catch (const engine::InputError& e) {
+    FAIL() << "no shipped 2026 map for Bahrain: " << e.what();
+  }
+  EXPECT_EQ(api::grid_of(inputs), "f1-2026");
+  const auto bad = metric_mismatches(m);
+  EXPECT_TRUE(bad.empty()) << m.path << joined(bad);
+  const auto wrong = provenance_mismatches(m, inputs);
+  EXPECT_TRUE(wrong.empty()) << m.path << joined(wrong);
+  const auto& map = m.document.map;
+  ASSERT_TRUE(map.upper.enabled);
+  EXPECT_EQ(map.upper.zeta.inputs(), engine::kZetaNetworkInputs);
+  api::StoredMap m2021;
+  ASSERT_NO_FATAL_FAILURE(find_shipped_map(m2021));
+  EXPECT_LE(map.metrics.rmse_nominal_s, 2.0 * m2021.document.map.metrics.rmse_nominal_s);
+  EXPECT_LE(map.metrics.rmse_battery_s, 2.0 * m2021.document.map.metrics.rmse_battery_s);
+  EXPECT_LE(map.metrics.rmse_full_s, 2.0 * m2021.document.map.metrics.rmse_full_s);
+}
+
+// A 2026 race plan on the shipped 2026 maps (found by the inputs alone, with a pit stop): the
+// store stays within its 4 MJ window at every lap's start and end, no lap moves more than the
+// window, the heuristic is the 2026 one, and the optimal plan is not slower than it.
+TEST(ShippedMap, A2026PlanKeepsTheStoreInItsWindowEveryLap) {
+  map_test::scratch_dir();
+  api::PlanRequest req;
+  req.race.car = "f1-2026";
+  req.race.regulations = "f1-2026";
+  req.pit_laps = {20};
+  const api::PlanResult r = api::compute_plan(req);
+  ASSERT_TRUE(r.optimal.ok());
+  EXPECT_EQ(r.heuristic_rule, engine::HeuristicRule::kHoldMidWindow);
+  const double window_j = r.race.rules.battery_window_j;
+  EXPECT_EQ(window_j, 4e6);
+  for (const engine::RacePlan* plan : {&r.optimal.plan, &r.heuristic}) {
+    ASSERT_EQ(plan->laps.size(), 57u);
+    for (const auto& lap : plan->laps) {
+      const double end_j = lap.battery_j + lap.battery_delta_j;
+      EXPECT_GE(lap.battery_j, -1e-3) << "lap " << lap.lap;
+      EXPECT_LE(lap.battery_j, window_j + 1e-3) << "lap " << lap.lap;
+      EXPECT_GE(end_j, -1e-3) << "lap " << lap.lap;
+      EXPECT_LE(end_j, window_j + 1e-3) << "lap " << lap.lap;
+      EXPECT_LE(std::abs(lap.battery_delta_j), window_j + 1e-3) << "lap " << lap.lap;
+      EXPECT_TRUE(lap.in_range) << "lap " << lap.lap;
+    }
+  }
+  ASSERT_TRUE(r.comparison.has_value());
+  EXPECT_GE(r.comparison->total_s, 0.0);
 }
 
 // The checks above on a genuine artifact of api::fit_map (synthetic lap times on a small grid

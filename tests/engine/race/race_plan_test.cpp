@@ -45,6 +45,30 @@ TEST(Heuristic, KeepsForcedAllocationsAndSpreadsTheRest) {
   EXPECT_NEAR(h.final_battery_j, 0.5e6, 1e-6);
 }
 
+// The 2026 form: the store to mid-window on the first lap, held, emptied on the last; the fuel
+// as (69). A forced ΔE_b moves the store, and the next free lap brings it back.
+TEST(Heuristic, HoldMidWindowHoldsTheStoreAndEndsAtTheRequirement) {
+  auto q = std::make_shared<test::QuadraticModel>();
+  RaceProblem p = test::quadratic_problem(q, 10, 18.0);
+  p.initial_battery_j = 4e6;
+  p.final_battery_min_j = 0.5e6;
+  p.laps[3].fixed_battery_delta_j = 1e6;
+  const RacePlan h = heuristic_plan(p, HeuristicRule::kHoldMidWindow);
+  ASSERT_EQ(h.laps.size(), 10u);
+  EXPECT_DOUBLE_EQ(h.laps[0].battery_delta_j, -2e6);  // 4 MJ -> the middle of the 4 MJ window
+  EXPECT_DOUBLE_EQ(h.laps[1].battery_delta_j, 0.0);
+  EXPECT_DOUBLE_EQ(h.laps[3].battery_delta_j, 1e6);   // forced: 2 -> 3 MJ
+  EXPECT_DOUBLE_EQ(h.laps[4].battery_delta_j, -1e6);  // back to 2 MJ
+  EXPECT_DOUBLE_EQ(h.laps[4].battery_j, 3e6);
+  for (int i = 5; i < 9; ++i) EXPECT_DOUBLE_EQ(h.laps[i].battery_j, 2e6) << i;
+  EXPECT_DOUBLE_EQ(h.laps[9].battery_delta_j, 0.5e6 - 2e6);
+  EXPECT_NEAR(h.final_battery_j, 0.5e6, 1e-6);
+  for (const PlanLap& l : h.laps) EXPECT_DOUBLE_EQ(l.fuel_j, 18.0 * test::kH / 10);  // (69)
+  EXPECT_TRUE(h.warnings.empty()) << h.warnings.front();
+  EXPECT_STREQ(heuristic_rule_name(HeuristicRule::kHoldMidWindow), "hold-mid-window");
+  EXPECT_STREQ(heuristic_rule_name(HeuristicRule::kEqualSplit), "equal-split");
+}
+
 TEST(Heuristic, OptimalPlanIsNotSlowerAndComparisonAddsUp) {
   auto q = std::make_shared<test::QuadraticModel>();
   q->lower_correction = true;
