@@ -2728,7 +2728,7 @@ components:
           oneOf:
             - {$ref: "#/components/schemas/NameOrId"}
             - {$ref: "#/components/schemas/Grid"}
-        variant: {enum: [nominal, in-lap, out-lap], default: nominal}
+        variant: {enum: [nominal, in-lap, out-lap, overtake], default: nominal}
         step_m: {type: number, minimum: 0.5, maximum: 50, default: 5}
       additionalProperties: false
     Range2:
@@ -3093,6 +3093,9 @@ components:
         in_lap: {$ref: "#/components/schemas/NameOrId"}
         out_lap: {$ref: "#/components/schemas/NameOrId"}
         safety_car: {$ref: "#/components/schemas/NameOrId"}
+        overtake:
+          $ref: "#/components/schemas/NameOrId"
+          description: The map of laps with Overtake (2026; map variant overtake).
       additionalProperties: false
     RaceBase:
       type: object
@@ -3164,6 +3167,19 @@ components:
               first_lap: {type: integer, minimum: 1, maximum: 200}
               last_lap: {type: integer, minimum: 1, maximum: 200}
             additionalProperties: false
+        overtakes:
+          type: array
+          maxItems: 10000
+          description: >-
+            Laps with Overtake (2026 C5.2.8(ii), C5.2.10: the Overtake curve and the recharge
+            bonus), on the overtake map.
+          items:
+            type: object
+            required: [first_lap, last_lap]
+            properties:
+              first_lap: {type: integer, minimum: 1, maximum: 200}
+              last_lap: {type: integer, minimum: 1, maximum: 200}
+            additionalProperties: false
         forced:
           type: array
           maxItems: 10000
@@ -3193,6 +3209,14 @@ components:
             properties:
               in_lap: {type: integer}
         safety_cars:
+          type: array
+          items:
+            type: object
+            required: [first_lap, last_lap]
+            properties:
+              first_lap: {type: integer}
+              last_lap: {type: integer}
+        overtakes:
           type: array
           items:
             type: object
@@ -3231,7 +3255,7 @@ components:
         final_fuel_min_kg: {type: number}
         maps:
           type: object
-          description: Per lap kind (normal, in-lap, out-lap, safety-car).
+          description: Per lap kind (normal, in_lap, out_lap, safety_car, overtake).
           additionalProperties:
             type: object
             required: [map_id, variant, found_by]
@@ -3247,7 +3271,7 @@ components:
       required: [lap, kind, fuel_mj, battery_mj, battery_start_mj, mass_kg, lap_time_s]
       properties:
         lap: {type: integer, minimum: 1}
-        kind: {type: string, description: normal, in-lap, out-lap or safety-car.}
+        kind: {type: string, description: "normal, in_lap, out_lap, safety_car or overtake."}
         fuel_mj: {type: number}
         battery_mj: {type: number}
         battery_start_mj: {type: number}

@@ -33,11 +33,12 @@ using nlohmann::json;
 constexpr const char* kMapIdSolverKey = "lap-nlp-1";
 
 engine::PitVariant pit_variant(const std::string& name) {
-  if (name == "nominal") return engine::PitVariant::kNone;
+  if (name == "nominal" || name == "overtake") return engine::PitVariant::kNone;
   if (name == "in-lap") return engine::PitVariant::kInLap;
   if (name == "out-lap") return engine::PitVariant::kOutLap;
-  throw engine::InputError("variant", "must be nominal, in-lap or out-lap, not '" + name + "'",
-                           "nominal | in-lap | out-lap");
+  throw engine::InputError("variant",
+                           "must be nominal, in-lap, out-lap or overtake, not '" + name + "'",
+                           "nominal | in-lap | out-lap | overtake");
 }
 
 storage::MapPointRecord record_of(const GridPoint& p) {
@@ -78,6 +79,9 @@ Shard parse_shard(const std::string& text, const std::string& field) {
 
 std::string default_grid_of(const std::string& variant, const std::string& regulations) {
   const MapGridNames grids = map_grids_of(regulations, "regulations");
+  // In-laps and out-laps are one or two laps of a race: the range, not the density. An Overtake
+  // lap differs from a normal one by tenths at most (only above the taper's 290 km/h and where
+  // the recharge cap binds), less than a sparse grid's fit error: the normal laps' grid.
   return variant == "in-lap" || variant == "out-lap" ? grids.pit : grids.nominal;
 }
 
@@ -96,6 +100,14 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
   r.setup.rules = resolve_regulations(in.regulations, "regulations");
   check_car_against_regulations(r.setup.car, in.car, r.setup.rules, in.regulations);
   r.setup.variant.pit = pit;
+  // An Overtake lap (2026 C5.2.8(ii), C5.2.10): the Overtake curve and the recharge bonus.
+  r.setup.overtake = in.variant == "overtake";
+  if (r.setup.overtake && r.setup.rules.mgu_k_overtake_taper.empty()) {
+    throw engine::InputError(
+        "variant",
+        "an overtake map needs rules with an Overtake curve; " + in.regulations + " has none",
+        "rules with mgu_k.overtake_taper (f1-2026)");
+  }
   if (pit != engine::PitVariant::kNone && !r.setup.track.has_pit_lane()) {
     throw engine::InputError("variant", "track '" + in.track + "' has no pit lane",
                              "a track with pit_entry_m and pit_exit_m");

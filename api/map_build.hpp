@@ -31,15 +31,17 @@ struct MapInputs {
   std::string car = "f1-2021";
   std::string regulations = "f1-2014-2021";
   std::string grid;                 // empty: the variant's default grid (default_grid_of)
-  std::string variant = "nominal";  // nominal | in-lap | out-lap
+  std::string variant = "nominal";  // nominal | in-lap | out-lap | overtake
   double step_m = 5.0;
 };
 
 // The grid a map of `variant` is built on unless one is named: the regulations' `map_grids`
 // (map_grids_of), by default "default" for normal laps and "pit" (data/grids/pit.json) for
 // in-laps and out-laps, which are one or two laps of a race and so need the range, not the
-// density, of the normal laps' grid. Each era has its own, since race fuel, car mass and the
-// battery rules set the ranges a race uses (f1-2026: "f1-2026" and "f1-2026-pit").
+// density, of the normal laps' grid; Overtake laps take the normal laps' grid (they differ from
+// normal laps by less than a sparse grid's fit error). Each era has its own, since race fuel,
+// car mass and the battery rules set the ranges a race uses (f1-2026: "f1-2026" and
+// "f1-2026-pit").
 std::string default_grid_of(const std::string& variant, const std::string& regulations);
 // inputs.grid, or the variant's default grid when it is empty.
 std::string grid_of(const MapInputs& inputs);

@@ -68,6 +68,11 @@ std::set<LapKind> kinds_of(const engine::RaceEvents& e, std::map<LapKind, std::s
     if (!why.count(LapKind::kSafetyCar))
       why[LapKind::kSafetyCar] = "the safety car from lap " + std::to_string(s.first_lap);
   }
+  for (const auto& o : e.overtakes) {
+    kinds.insert(LapKind::kOvertake);
+    if (!why.count(LapKind::kOvertake))
+      why[LapKind::kOvertake] = "the Overtake from lap " + std::to_string(o.first_lap);
+  }
   return kinds;
 }
 

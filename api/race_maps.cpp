@@ -24,6 +24,8 @@ const char* kind_label(LapKind kind) {
       return "out-lap";
     case LapKind::kSafetyCar:
       return "safety-car";
+    case LapKind::kOvertake:
+      return "Overtake";
     case LapKind::kNormal:
       break;
   }
@@ -38,6 +40,8 @@ const RaceMapRef& ref_of(const RaceMapRefs& refs, LapKind kind) {
       return refs.out_lap;
     case LapKind::kSafetyCar:
       return refs.safety_car;
+    case LapKind::kOvertake:
+      return refs.overtake;
     case LapKind::kNormal:
       break;
   }
@@ -73,6 +77,8 @@ const char* map_variant_of(LapKind kind) {
       return "out-lap";
     case LapKind::kSafetyCar:
       return "safety-car";
+    case LapKind::kOvertake:
+      return "overtake";
     case LapKind::kNormal:
       break;
   }
@@ -87,6 +93,8 @@ const std::string& map_field_of(const RaceFields& f, LapKind kind) {
       return f.out_lap_map;
     case LapKind::kSafetyCar:
       return f.safety_car_map;
+    case LapKind::kOvertake:
+      return f.overtake_map;
     case LapKind::kNormal:
       break;
   }

@@ -93,8 +93,9 @@ Report simulate_report(const SimulateResult& r) {
   Report report;
   json& d = report.document;
   d = r.race.header;
-  json sc = events_json({r.scenario.pit_stops, r.scenario.safety_cars, r.scenario.overrides},
-                        "overrides");
+  json sc = events_json(
+      {r.scenario.pit_stops, r.scenario.safety_cars, r.scenario.overrides, r.scenario.overtakes},
+      "overrides");
   sc["source"] = r.default_scenario ? "default (paper Fig. 14)" : "request";
   d["scenario"] = sc;
   d["completed"] = run.completed;

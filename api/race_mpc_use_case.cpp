@@ -63,8 +63,9 @@ SimulateResult compute_simulation(const SimulateRequest& req) {
       r.scenario = *req.scenario;
     }
     std::map<LapKind, std::string> why;
-    const auto kinds =
-        kinds_of(engine::RaceEvents{r.scenario.pit_stops, r.scenario.safety_cars, {}}, why);
+    const auto kinds = kinds_of(
+        engine::RaceEvents{r.scenario.pit_stops, r.scenario.safety_cars, {}, r.scenario.overtakes},
+        why);
     r.race = resolve_race(req.race, kinds, why);
     if (r.default_scenario) r.scenario = default_scenario(r.race);
     r.run = engine::simulate_race(r.race.setup, r.scenario);

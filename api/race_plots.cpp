@@ -190,7 +190,11 @@ svg::Chart simulation_chart(const std::string& title, const engine::SimulationRe
   for (const auto& p : scenario.pit_stops) c.bands.push_back(pit_band(p.in_lap));
   for (const auto& s : scenario.safety_cars)
     c.bands.push_back({s.first_lap - 0.5, s.last_lap + 0.5, "#f3e3b0"});
-  if (!c.bands.empty()) c.band_label = "driver override (grey), pit stop (line)";
+  for (const auto& o : scenario.overtakes)
+    c.bands.push_back({o.first_lap - 0.5, o.last_lap + 0.5, "#d8c8f0"});
+  if (!c.bands.empty())
+    c.band_label =
+        "driver override (grey), pit stop (line), safety car (yellow), Overtake (violet)";
   return c;
 }
 

@@ -90,17 +90,20 @@ json comparison_json(const engine::RacePlan& x, const engine::PlanComparison& c)
 }
 
 json events_json(const engine::RaceEvents& e, const char* forced_key) {
-  json pits = json::array(), scs = json::array(), forced = json::array();
+  json pits = json::array(), scs = json::array(), overtakes = json::array(), forced = json::array();
   for (const auto& p : e.pit_stops) pits.push_back({{"in_lap", p.in_lap}});
   for (const auto& s : e.safety_cars)
     scs.push_back({{"first_lap", s.first_lap}, {"last_lap", s.last_lap}});
+  for (const auto& o : e.overtakes)
+    overtakes.push_back({{"first_lap", o.first_lap}, {"last_lap", o.last_lap}});
   for (const auto& f : e.forced) {
     json item{{"lap", f.lap}};
     item["fuel_mj"] = f.fuel_j ? json(*f.fuel_j * kMj) : json();
     item["battery_mj"] = f.battery_delta_j ? json(*f.battery_delta_j * kMj) : json();
     forced.push_back(item);
   }
-  return {{"pit_stops", pits}, {"safety_cars", scs}, {forced_key, forced}};
+  return {
+      {"pit_stops", pits}, {"safety_cars", scs}, {"overtakes", overtakes}, {forced_key, forced}};
 }
 
 std::string solution_failure(const std::string& what, const engine::RaceSolution& s) {

@@ -75,6 +75,14 @@ void read_events(const json& doc, const std::string& source, const std::string& 
         f.engine_whole("last_lap", engine::limit_named(sc, "last_lap"), at + "last_lap", paths);
     events.safety_cars.push_back({first, last});
   });
+  // Overtake periods (2026) read like safety-car periods: a LapPeriod, the same limit rows.
+  array("overtakes", "overtakes", [&](JsonFields& f, const std::string& at) {
+    const int first =
+        f.engine_whole("first_lap", engine::limit_named(sc, "first_lap"), at + "first_lap", paths);
+    const int last =
+        f.engine_whole("last_lap", engine::limit_named(sc, "last_lap"), at + "last_lap", paths);
+    events.overtakes.push_back({first, last});
+  });
   array(forced_key, "forced", [&](JsonFields& f, const std::string& at) {
     engine::ForcedAllocation a;
     a.lap = f.engine_whole("lap", engine::limit_named(forced, "lap"), at + "lap", paths);
@@ -109,6 +117,7 @@ RaceFields body_fields(const JsonFields& top) {
   f.in_lap_map = top.field("maps/in_lap");
   f.out_lap_map = top.field("maps/out_lap");
   f.safety_car_map = top.field("maps/safety_car");
+  f.overtake_map = top.field("maps/overtake");
   f.pit_laps = top.field("pit_laps");
   f.from_kg = top.field("from_kg");
   f.to_kg = top.field("to_kg");
@@ -150,6 +159,7 @@ RaceBase read_base(JsonFields& top) {
     if (auto v = maps.optional_text("normal")) b.maps.normal.file_or_id = *v;
     if (auto v = maps.optional_text("in_lap")) b.maps.in_lap.file_or_id = *v;
     if (auto v = maps.optional_text("out_lap")) b.maps.out_lap.file_or_id = *v;
+    if (auto v = maps.optional_text("overtake")) b.maps.overtake.file_or_id = *v;
     if (auto v = maps.optional_text("safety_car")) b.maps.safety_car.file_or_id = *v;
     maps.finish();
   }
@@ -236,7 +246,7 @@ void read_measurement(JsonFields& m, const char* fuel_key, const json* events,
   for (auto& p : measured.problems(paths.bound_namer())) problems.push_back(std::move(p));
   if (events == nullptr) return;
   if (!events->is_object()) {
-    m.problem("events", "must be a JSON object", "{pit_stops, safety_cars, forced}");
+    m.problem("events", "must be a JSON object", "{pit_stops, safety_cars, overtakes, forced}");
   } else {
     read_events(*events, source, "events", problems, req.events, "forced", f.events);
   }
@@ -263,7 +273,7 @@ engine::SimulationScenario scenario_from_json(const json& doc, const std::string
   FieldPaths local;
   read_events(doc, source, "", problems, e, "overrides", paths != nullptr ? *paths : local);
   if (!problems.empty()) throw InputError(problems);
-  return {e.pit_stops, e.safety_cars, e.forced};
+  return {e.pit_stops, e.safety_cars, e.forced, e.overtakes};
 }
 
 PlanRequest plan_request_from_json(const json& body, const std::string& source) {
@@ -361,11 +371,12 @@ SimulateRequest simulate_request_from_json(const json& body, const std::string& 
   req.race = read_base(top);
   if (const json* s = top.member("scenario")) {
     if (!s->is_object()) {
-      top.problem("scenario", "must be a JSON object", "{pit_stops, safety_cars, overrides}");
+      top.problem("scenario", "must be a JSON object",
+                  "{pit_stops, safety_cars, overtakes, overrides}");
     } else {
       engine::RaceEvents e;
       read_events(*s, source, "scenario", problems, e, "overrides", req.race.fields.scenario);
-      req.scenario = engine::SimulationScenario{e.pit_stops, e.safety_cars, e.forced};
+      req.scenario = engine::SimulationScenario{e.pit_stops, e.safety_cars, e.forced, e.overtakes};
     }
   }
   if (auto v = top.optional_boolean("post_evaluate")) req.post_evaluation.enabled = *v;

@@ -120,8 +120,8 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
   wanted.insert(LapKind::kNormal);
   std::vector<FieldProblem> problems;
   std::map<double, std::string> track_hashes;
-  for (const LapKind kind :
-       {LapKind::kNormal, LapKind::kInLap, LapKind::kOutLap, LapKind::kSafetyCar}) {
+  for (const LapKind kind : {LapKind::kNormal, LapKind::kInLap, LapKind::kOutLap,
+                             LapKind::kSafetyCar, LapKind::kOvertake}) {
     if (!wanted.count(kind)) continue;
     RaceMap m;
     m.kind = kind;
@@ -182,6 +182,9 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
       case LapKind::kSafetyCar:
         s.maps.safety_car = m.model;
         break;
+      case LapKind::kOvertake:
+        s.maps.overtake = m.model;
+        break;
     }
   }
   s.fuel_load_kg = fuel_kg;
@@ -237,6 +240,7 @@ engine::LapProblem lap_setup_for(const ResolvedRace& race, LapKind kind) {
   p.variant.pit = kind == LapKind::kInLap    ? engine::PitVariant::kInLap
                   : kind == LapKind::kOutLap ? engine::PitVariant::kOutLap
                                              : engine::PitVariant::kNone;
+  p.overtake = kind == LapKind::kOvertake;
   return p;
 }
 
@@ -252,6 +256,7 @@ InputError translate_race_error(const InputError& e, const RaceFields& f) {
       {"maps.in_lap", &RaceFields::in_lap_map},
       {"maps.out_lap", &RaceFields::out_lap_map},
       {"maps.safety_car", &RaceFields::safety_car_map},
+      {"maps.overtake", &RaceFields::overtake_map},
       {"measured.lap", &RaceFields::lap},
       {"measured.fuel_used_j", &RaceFields::fuel_used_mj},
       {"measured.battery_j", &RaceFields::battery_mj},

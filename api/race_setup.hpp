@@ -45,6 +45,7 @@ struct RaceFields {
   std::string in_lap_map = "maps/in_lap";
   std::string out_lap_map = "maps/out_lap";
   std::string safety_car_map = "maps/safety_car";
+  std::string overtake_map = "maps/overtake";
   std::string pit_laps = "pit_laps";
   // The members the events and the scenario were read from, by engine field
   // ("pit_stops[0].in_lap" -> "<source>: events/pit_stops/0/in_lap").
@@ -68,7 +69,7 @@ struct RaceMapRef {
 };
 
 struct RaceMapRefs {
-  RaceMapRef normal, in_lap, out_lap, safety_car;
+  RaceMapRef normal, in_lap, out_lap, safety_car, overtake;
 };
 
 // The inputs shared by every race request.

@@ -72,7 +72,9 @@ std::map<std::string, std::vector<LimitedMember>> request_limited_members() {
       {"RaceEvents",
        {member("/pit_stops/*/in_lap", pit, "in_lap"),
         member("/safety_cars/*/first_lap", sc, "first_lap"),
-        member("/safety_cars/*/last_lap", sc, "last_lap"), member("/forced/*/lap", forced, "lap"),
+        member("/safety_cars/*/last_lap", sc, "last_lap"),
+        member("/overtakes/*/first_lap", sc, "first_lap"),
+        member("/overtakes/*/last_lap", sc, "last_lap"), member("/forced/*/lap", forced, "lap"),
         member("/forced/*/fuel_mj", forced, "fuel_j", kMjPerJ),
         member("/forced/*/battery_mj", forced, "battery_delta_j", kMjPerJ)}},
       // An axis of an inline map grid: its ranges {from, to, count}.

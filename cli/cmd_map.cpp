@@ -177,7 +177,8 @@ std::vector<FlagSpec> input_flags() {
        "built-in grid (data/grids: default, paper, pit, f1-2026, f1-2026-pit) or grid file",
        "the regulations' map_grids: default and pit (in-/out-laps) for f1-2014-2021, f1-2026 and "
        "f1-2026-pit for f1-2026"},
-      {"variant", "nominal|in-lap|out-lap", "lap variant", "nominal"},
+      {"variant", "nominal|in-lap|out-lap|overtake",
+       "lap variant (overtake: a lap with Overtake, 2026)", "nominal"},
       {"step-m", "DS", "discretisation step along the line, m", "5"},
   };
 }

@@ -41,6 +41,7 @@ api::RaceBase race_base(const Args& args) {
        "--in-lap-map",
        "--out-lap-map",
        "--safety-car-map",
+       "--overtake-map",
        "--pit-laps",
        {},  // events: bound when the --events file is read
        {},  // scenario: likewise, --scenario
@@ -67,6 +68,7 @@ api::RaceBase race_base(const Args& args) {
   b.maps.in_lap.file_or_id = args.get_or("in-lap-map", "");
   b.maps.out_lap.file_or_id = args.get_or("out-lap-map", "");
   b.maps.safety_car.file_or_id = args.get_or("safety-car-map", "");
+  b.maps.overtake.file_or_id = args.get_or("overtake-map", "");
   return b;
 }
 
@@ -164,6 +166,7 @@ std::vector<FlagSpec> race_flags() {
       {"in-lap-map", "FILE|ID", "map of in-laps (pit stops)", "the stored in-lap map"},
       {"out-lap-map", "FILE|ID", "map of out-laps (pit stops)", "the stored out-lap map"},
       {"safety-car-map", "FILE|ID", "map of safety-car laps", "none"},
+      {"overtake-map", "FILE|ID", "map of laps with Overtake (2026)", "the stored overtake map"},
       {"grid", "NAME|FILE", "map grid, for finding stored maps by their inputs",
        "the regulations' map_grids: default and pit (in-/out-laps) for f1-2014-2021, f1-2026 and "
        "f1-2026-pit for f1-2026"},
@@ -204,13 +207,14 @@ std::vector<Command> race_commands() {
   step_flags.push_back({"battery-mj", "E", "measured battery energy now, MJ (required)", ""});
   step_flags.push_back({"events", "FILE.json",
                         "known events: {pit_stops: [{in_lap}], safety_cars: [{first_lap, "
-                        "last_lap}], forced: [{lap, fuel_mj, battery_mj}]}",
+                        "last_lap}], overtakes: [{first_lap, last_lap}], forced: [{lap, fuel_mj, "
+                        "battery_mj}]}",
                         "none"});
 
   auto sim_flags = race_flags();
   sim_flags.push_back({"scenario", "FILE.json",
-                       "events unknown in advance: {pit_stops, safety_cars, overrides: [{lap, "
-                       "fuel_mj, battery_mj}]}",
+                       "events unknown in advance: {pit_stops, safety_cars, overtakes, "
+                       "overrides: [{lap, fuel_mj, battery_mj}]}",
                        "Fig. 14: stops after laps 10 and 35, overtake in laps 45-46"});
   sim_flags.push_back({"post-evaluate", "",
                        "re-solve every lap of both races with the lap solver (worker processes)",

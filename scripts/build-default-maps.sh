@@ -2,11 +2,11 @@
 # Builds and fits the lap-time maps shipped in data/maps/: for the Bahrain track, the maps of the
 # default car and rules (f1-2021 under f1-2014-2021) and of the 2026 car and rules (f1-2026
 # under f1-2026), each on its rules' grids (data/regulations/*.json "map_grids"): a normal-lap
-# map on the era's dense grid (2200 and 2643 points) and in-lap and out-lap maps on its sparse
-# pit grid (291 and 421 points each). Each build solves in worker processes, stores every point
-# in SQLite as it finishes, and resumes where it stopped (Ctrl-C and run again); a map that
-# exists is not rebuilt. About 12 min on 2 cores with the fits (docs/benchmarks.md, "Map
-# build"). Arguments go to every `pitwall map build` (e.g. --jobs 4).
+# map on the era's dense grid (2200 and 2643 points), in-lap and out-lap maps on its sparse pit
+# grid (291 and 421 points each) and, for 2026, a map of laps with Overtake on the dense grid.
+# Each build solves in worker processes, stores every point in SQLite as it finishes, and resumes
+# where it stopped (Ctrl-C and run again); a map that exists is not rebuilt. About 16 min on 2
+# cores with the fits (docs/benchmarks.md, "Map build"). Arguments go to every `pitwall map build` (e.g. --jobs 4).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 pitwall="${PITWALL:-$root/build/release/cli/pitwall}"
@@ -27,5 +27,7 @@ for variant in nominal in-lap out-lap; do
   build_and_fit f1-2021 f1-2014-2021 "$variant" "bahrain-$suffix" "$@"
   build_and_fit f1-2026 f1-2026 "$variant" "bahrain-2026-$suffix" "$@"
 done
+# Laps with Overtake (2026 only: the 2014-21 rules have no Overtake curve).
+build_and_fit f1-2026 f1-2026 overtake bahrain-2026-overtake "$@"
 "$pitwall" map show --track bahrain
 "$pitwall" map show --track bahrain --car f1-2026 --regulations f1-2026

@@ -25,7 +25,7 @@ SimulationScenario overtake_scenario(const RaceSetup& setup) {
   // its start, per lap, at most 1 MJ per lap.
   const int overtake = scaled_lap(45, n);
   double battery_start_j = setup.battery_window_j;
-  const RaceSolution plan = solve_race(race_problem(setup, {s.pit_stops, {}, {}}));
+  const RaceSolution plan = solve_race(race_problem(setup, {s.pit_stops, {}, {}, {}}));
   if (plan.ok() && overtake <= static_cast<int>(plan.plan.laps.size()))
     battery_start_j = plan.plan.laps[overtake - 1].battery_j;
   const double even_j = setup.fuel_load_kg * setup.h_lhv_j_per_kg / n;

@@ -21,6 +21,8 @@ const LapTimeModelPtr& RaceMaps::for_kind(LapKind kind) const {
       return out_lap;
     case LapKind::kSafetyCar:
       return safety_car;
+    case LapKind::kOvertake:
+      return overtake;
     case LapKind::kNormal:
       break;
   }
@@ -37,6 +39,8 @@ const char* map_field(LapKind kind) {
       return "maps.out_lap";
     case LapKind::kSafetyCar:
       return "maps.safety_car";
+    case LapKind::kOvertake:
+      return "maps.overtake";
     case LapKind::kNormal:
       break;
   }
@@ -53,7 +57,7 @@ void validate_events(const RaceSetup& s, const RaceEvents& e, const std::string&
   std::vector<FieldProblem> out;
   if (s.laps < 1) throw InputError("laps", "the race needs at least one lap", "N >= 1");
   const int n = s.laps;
-  // Who claims each lap's map (pit stops and safety cars), for the overlap check.
+  // Who claims each lap's map (pit stops, safety cars, Overtake), for the overlap check.
   std::vector<std::string> owner(n + 2);
   // `field` names the event, `what` the claim (an in-lap's out-lap is the stop's claim too).
   auto claim = [&](int lap, const std::string& field, const std::string& what) {
@@ -75,23 +79,28 @@ void validate_events(const RaceSetup& s, const RaceEvents& e, const std::string&
     claim(in, f, f);
     claim(in + 1, f, f + " (its out-lap)");
   }
-  for (std::size_t j = 0; j < e.safety_cars.size(); ++j) {
-    const std::string f = prefix + event_field("safety_cars", j);
-    const SafetyCar& sc = e.safety_cars[j];
-    if (sc.first_lap < 1 || sc.first_lap > n) {
-      out.push_back({f + ".first_lap", "lap " + std::to_string(sc.first_lap) + " does not exist",
-                     lap_range(n)});
-      continue;
+  // A period of laps (safety car, Overtake) claims each of its laps.
+  const auto periods = [&](const std::vector<LapPeriod>& list, const char* name) {
+    for (std::size_t j = 0; j < list.size(); ++j) {
+      const std::string f = prefix + event_field(name, j);
+      const LapPeriod& sc = list[j];
+      if (sc.first_lap < 1 || sc.first_lap > n) {
+        out.push_back({f + ".first_lap", "lap " + std::to_string(sc.first_lap) + " does not exist",
+                       lap_range(n)});
+        continue;
+      }
+      if (sc.last_lap < sc.first_lap || sc.last_lap > n) {
+        out.push_back(
+            {f + ".last_lap",
+             "lap " + std::to_string(sc.last_lap) + " is before the first lap or does not exist",
+             std::to_string(sc.first_lap) + ".." + std::to_string(n)});
+        continue;
+      }
+      for (int lap = sc.first_lap; lap <= sc.last_lap; ++lap) claim(lap, f, f);
     }
-    if (sc.last_lap < sc.first_lap || sc.last_lap > n) {
-      out.push_back(
-          {f + ".last_lap",
-           "lap " + std::to_string(sc.last_lap) + " is before the first lap or does not exist",
-           std::to_string(sc.first_lap) + ".." + std::to_string(n)});
-      continue;
-    }
-    for (int lap = sc.first_lap; lap <= sc.last_lap; ++lap) claim(lap, f, f);
-  }
+  };
+  periods(e.safety_cars, "safety_cars");
+  periods(e.overtakes, "overtakes");
   std::vector<int> forced_at(n + 1, -1);
   for (std::size_t j = 0; j < e.forced.size(); ++j) {
     const std::string f = prefix + event_field("forced", j);
@@ -113,7 +122,7 @@ void validate_events(const RaceSetup& s, const RaceEvents& e, const std::string&
 
   // Maps: every kind the events need must be there.
   const std::vector<LapKind> kinds = lap_kinds(s, e);
-  std::vector<bool> reported(4, false);
+  std::vector<bool> reported(kLapKinds, false);
   for (int i = 0; i < n; ++i) {
     const LapKind k = kinds[i];
     if (!s.maps.for_kind(k) && !reported[static_cast<int>(k)]) {
@@ -149,9 +158,13 @@ std::vector<LapKind> lap_kinds(const RaceSetup& s, const RaceEvents& e) {
     if (p.in_lap >= 1 && p.in_lap <= s.laps) kinds[p.in_lap - 1] = LapKind::kInLap;
     if (p.in_lap >= 1 && p.in_lap + 1 <= s.laps) kinds[p.in_lap] = LapKind::kOutLap;
   }
-  for (const SafetyCar& sc : e.safety_cars)
-    for (int lap = std::max(1, sc.first_lap); lap <= std::min(s.laps, sc.last_lap); ++lap)
-      kinds[lap - 1] = LapKind::kSafetyCar;
+  const auto periods = [&](const std::vector<LapPeriod>& list, LapKind kind) {
+    for (const LapPeriod& sc : list)
+      for (int lap = std::max(1, sc.first_lap); lap <= std::min(s.laps, sc.last_lap); ++lap)
+        kinds[lap - 1] = kind;
+  };
+  periods(e.safety_cars, LapKind::kSafetyCar);
+  periods(e.overtakes, LapKind::kOvertake);
   return kinds;
 }
 

@@ -17,6 +17,7 @@ struct RaceMaps {
   LapTimeModelPtr in_lap;      // M_in-lap (70): needed only with pit stops
   LapTimeModelPtr out_lap;     // M_out-lap (71): needed only with pit stops
   LapTimeModelPtr safety_car;  // needed only with safety-car laps
+  LapTimeModelPtr overtake;    // needed only with Overtake laps
 
   const LapTimeModelPtr& for_kind(LapKind kind) const;
 };
@@ -26,11 +27,16 @@ struct PitStop {
   int in_lap = 0;
 };
 
-// Laps first_lap..last_lap behind the safety car use the safety-car map.
-struct SafetyCar {
+// Laps first_lap..last_lap of one event, each on the event's map.
+struct LapPeriod {
   int first_lap = 0;
   int last_lap = 0;
 };
+// Laps behind the safety car: the safety-car map.
+using SafetyCar = LapPeriod;
+// Laps with Overtake (2026): the overtake map. Under the 2026 rules a driver within a second of
+// the car ahead gets it at the detection point, so a strategist learns of it lap by lap.
+using Overtake = LapPeriod;
 
 // A forced allocation (e.g. an overtake: more fuel, heavy battery use): the given energies of
 // that lap are fixed. At least one of them is set.
@@ -44,6 +50,7 @@ struct RaceEvents {
   std::vector<PitStop> pit_stops;
   std::vector<SafetyCar> safety_cars;
   std::vector<ForcedAllocation> forced;
+  std::vector<Overtake> overtakes;
 
   // Each event against its table (engine/race/race_limits.hpp), named "pit_stops[j].in_lap",
   // "forced[j].fuel_j", ... (event_field); the race's own laps are validate_events' check.

@@ -119,6 +119,9 @@ std::vector<FieldProblem> RaceEvents::problems(const FieldNamer& namer) const {
   for (std::size_t j = 0; j < safety_cars.size(); ++j)
     apply_limits(safety_car_limit_table(), safety_cars[j], namer,
                  event_field("safety_cars", j) + ".", out);
+  for (std::size_t j = 0; j < overtakes.size(); ++j)
+    apply_limits(safety_car_limit_table(), overtakes[j], namer, event_field("overtakes", j) + ".",
+                 out);
   for (std::size_t j = 0; j < forced.size(); ++j)
     apply_limits(forced_allocation_limit_table(), forced[j], namer, event_field("forced", j) + ".",
                  out);

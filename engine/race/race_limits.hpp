@@ -19,6 +19,7 @@ inline constexpr int kSweepPointsMax = 201;
 
 const std::vector<LimitRow<RaceSetup>>& race_setup_limit_table();
 const std::vector<LimitRow<PitStop>>& pit_stop_limit_table();
+// A period of laps: safety cars and Overtake periods alike (LapPeriod).
 const std::vector<LimitRow<SafetyCar>>& safety_car_limit_table();
 const std::vector<LimitRow<ForcedAllocation>>& forced_allocation_limit_table();
 const std::vector<LimitRow<MpcMeasurement>>& mpc_measurement_limit_table();

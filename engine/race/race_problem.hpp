@@ -12,8 +12,12 @@
 namespace pitwall::engine {
 
 // Which map a lap uses (§VI-E, Appendix A): pit stops need an in-lap and an out-lap map.
-enum class LapKind { kNormal, kInLap, kOutLap, kSafetyCar };
-const char* lap_kind_name(LapKind kind);  // "normal", "in_lap", "out_lap", "safety_car"
+// kOvertake: a lap with Overtake (2026 C5.2.8(ii), C5.2.10: the Overtake deploy curve and the
+// recharge bonus), on its own map (variant "overtake").
+enum class LapKind { kNormal, kInLap, kOutLap, kSafetyCar, kOvertake };
+inline constexpr int kLapKinds = 5;
+// "normal", "in_lap", "out_lap", "safety_car", "overtake"
+const char* lap_kind_name(LapKind kind);
 
 struct RaceLap {
   LapTimeModelPtr model;  // M_i of (2); required (a missing map is an InputError)

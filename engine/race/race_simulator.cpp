@@ -21,7 +21,7 @@ double snap(double v, double lo, double hi) {
 }
 
 RaceEvents all_events(const SimulationScenario& sc) {
-  return {sc.pit_stops, sc.safety_cars, sc.overrides};
+  return {sc.pit_stops, sc.safety_cars, sc.overrides, sc.overtakes};
 }
 
 // The events the controller knows at the start of lap k.
@@ -31,6 +31,8 @@ RaceEvents known_at(const SimulationScenario& sc, int k) {
     if (p.in_lap <= k) e.pit_stops.push_back(p);
   for (const SafetyCar& s : sc.safety_cars)
     if (s.first_lap <= k) e.safety_cars.push_back(s);
+  for (const Overtake& o : sc.overtakes)
+    if (o.first_lap <= k) e.overtakes.push_back(o);
   return e;
 }
 
@@ -72,8 +74,8 @@ SimulationResult simulate_race(const RaceSetup& setup, const SimulationScenario&
   const RaceEvents everything = all_events(scenario);
   validate_events(setup, everything, "scenario.");
   const RaceProblem full = race_problem(setup, everything);
-  const RaceProblem driven_problem =
-      race_problem(setup, RaceEvents{scenario.pit_stops, scenario.safety_cars, {}});
+  const RaceProblem driven_problem = race_problem(
+      setup, RaceEvents{scenario.pit_stops, scenario.safety_cars, {}, scenario.overtakes});
   const int n = setup.laps;
   const Plant& p = plant ? plant : Plant(map_plant);
 

@@ -18,6 +18,8 @@ struct SimulationScenario {
   // The driver's overrides (e.g. an overtake): applied instead of the MPC's output; the MPC
   // only sees them afterwards, through the measured states.
   std::vector<ForcedAllocation> overrides;
+  // Laps with Overtake (2026), announced at the start of their first lap, on the overtake map.
+  std::vector<Overtake> overtakes;
 };
 
 // The plant: drives one lap with an allocation. The default (map_plant) is the lap's map with

@@ -24,6 +24,8 @@ const char* lap_kind_name(LapKind kind) {
       return "out_lap";
     case LapKind::kSafetyCar:
       return "safety_car";
+    case LapKind::kOvertake:
+      return "overtake";
   }
   return "normal";
 }

@@ -135,6 +135,17 @@ TEST(RaceRequests, EventFilesAreStrict) {
       json::parse(R"({"overrides": [{"lap": 45, "fuel_mj": 88, "battery_mj": -1}]})"), "sc.json");
   ASSERT_EQ(sc.overrides.size(), 1u);
   EXPECT_DOUBLE_EQ(*sc.overrides[0].battery_delta_j, -1e6);
+  // Overtake laps (2026) are periods like safety cars, named where they were read.
+  const auto ot = api::scenario_from_json(
+      json::parse(R"({"overtakes": [{"first_lap": 45, "last_lap": 46}]})"), "sc.json");
+  ASSERT_EQ(ot.overtakes.size(), 1u);
+  EXPECT_EQ(ot.overtakes[0].first_lap, 45);
+  EXPECT_EQ(ot.overtakes[0].last_lap, 46);
+  fields = fields_of([] {
+    api::race_events_from_json(json::parse(R"({"overtakes": [{"first_lap": 0, "last_lap": 2}]})"),
+                               "ev.json");
+  });
+  EXPECT_TRUE(has(fields, "ev.json: overtakes/0/first_lap")) << ::testing::PrintToString(fields);
 }
 
 TEST(RaceRequests, SweepAndSimulateBodies) {

@@ -8,7 +8,7 @@ import { raceInputs } from './state.js';
 
 let session = null; // { id, laps, original: [...laps], battery_init_mj }
 let steps = []; // { lap, measured, events, targets, plan: [...laps] }
-let events = { pit_stops: [], safety_cars: [], forced: [] };
+let events = { pit_stops: [], safety_cars: [], overtakes: [], forced: [] };
 
 const lapFields = ['#live-lap', '#live-fuel-used', '#live-battery', '#live-event-kind', '#live-event-a', '#live-event-b', '#live-event-c', '#live-event-add', '#live-send'];
 
@@ -50,6 +50,7 @@ function renderEvents() {
   const items = [
     ...events.pit_stops.map((e, i) => ['pit_stops', i, `Pit stop: in-lap ${e.in_lap}`]),
     ...events.safety_cars.map((e, i) => ['safety_cars', i, `Safety car: laps ${e.first_lap}–${e.last_lap}`]),
+    ...events.overtakes.map((e, i) => ['overtakes', i, `Overtake: laps ${e.first_lap}–${e.last_lap}`]),
     ...events.forced.map((e, i) => ['forced', i, `Forced allocation on lap ${e.lap}: ${e.fuel_mj ?? '–'} MJ fuel, ${e.battery_mj ?? '–'} MJ battery`]),
   ];
   $('#live-events').replaceChildren(
@@ -62,7 +63,7 @@ function renderEvents() {
 
 function eventKindChanged() {
   const kind = $('#live-event-kind').value;
-  const labels = { pit: ['In-lap'], forced: ['Lap', 'Fuel ΔE_f (MJ)', 'Battery ΔE_b (MJ)'], sc: ['First lap', 'Last lap'] }[kind];
+  const labels = { pit: ['In-lap'], forced: ['Lap', 'Fuel ΔE_f (MJ)', 'Battery ΔE_b (MJ)'], sc: ['First lap', 'Last lap'], ot: ['First lap', 'Last lap'] }[kind];
   ['a', 'b', 'c'].forEach((x, i) => {
     const label = $(`#live-event-${x}-label`);
     const input = $(`#live-event-${x}`);
@@ -79,6 +80,7 @@ function addEvent() {
   const c = numberOf($('#live-event-c'));
   if (kind === 'pit') events.pit_stops.push({ in_lap: a });
   else if (kind === 'sc') events.safety_cars.push({ first_lap: a, last_lap: b ?? a });
+  else if (kind === 'ot') events.overtakes.push({ first_lap: a, last_lap: b ?? a });
   else {
     const f = { lap: a };
     if (b !== undefined) f.fuel_mj = b;
@@ -150,6 +152,7 @@ function render() {
   const lines = events.pit_stops.map((p) => p.in_lap + 0.5);
   const bands = [
     ...events.safety_cars.map((s) => [s.first_lap - 0.5, s.last_lap + 0.5]),
+    ...events.overtakes.map((s) => [s.first_lap - 0.5, s.last_lap + 0.5]),
     ...events.forced.map((f) => [f.lap - 0.5, f.lap + 0.5]),
   ];
   // Where the latest update's plan starts: laps before it were driven.
@@ -188,7 +191,7 @@ async function start(ev) {
     const plan = r.body.result.plan;
     session = { id: r.body.id, laps: plan.laps, original: plan.optimal.laps, battery_init_mj: plan.battery_init_mj };
     steps = [];
-    events = { pit_stops: (plan.pit_laps || []).map((p) => ({ in_lap: p })), safety_cars: [], forced: [] };
+    events = { pit_stops: (plan.pit_laps || []).map((p) => ({ in_lap: p })), safety_cars: [], overtakes: [], forced: [] };
     $('#live-session').textContent = `Session ${session.id} · ${session.laps} laps · original plan ${fmt(plan.optimal.race_time_s)} s.`;
     lapFields.forEach((id) => ($(id).disabled = false));
     $('#live-lap').readOnly = true;

@@ -102,6 +102,12 @@ const ShippedMap kDefault2026{
      {"battery bound (41) binding: +3 MJ from 0-0.5 MJ at 62 MJ", true, 62, 3, 805, 0.5}},
     "f1-2026",
     "f1-2026"};
+// The 2026 overtake map (variant overtake, the same grid): a chain's cold start.
+const ShippedMap kOvertake2026{
+    "overtake",
+    {{"a chain's first points, deploying fully, heavy: the Overtake curve", false, 38, -4, 843}},
+    "f1-2026",
+    "f1-2026"};
 
 bool same_point(const api::GridPoint& g, const Sample& s) {
   return g.battery_bounds == s.battery_bounds && std::abs(g.fuel_j - s.fuel_mj * 1e6) < 1.0 &&
@@ -257,6 +263,10 @@ TEST(ShippedMapResolve, BahrainOutLapPointsAreWhatTheSolverAnswers) {
 
 TEST(ShippedMapResolve, Bahrain2026PointsAreWhatTheSolverAnswers) {
   expect_points_reproduce(kDefault2026);
+}
+
+TEST(ShippedMapResolve, Bahrain2026OvertakePointsAreWhatTheSolverAnswers) {
+  expect_points_reproduce(kOvertake2026);
 }
 
 }  // namespace

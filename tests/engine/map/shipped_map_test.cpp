@@ -297,6 +297,38 @@ TEST(ShippedMap, A2026PlanKeepsTheStoreInItsWindowEveryLap) {
   EXPECT_GE(r.comparison->total_s, 0.0);
 }
 
+// Overtake laps in a 2026 race (an MPC simulation, announced at their first lap): they use the
+// shipped overtake map, and the MPC finishes close to the non-causal plan that knew of them.
+TEST(ShippedMap, A2026RaceWithOvertakeLapsUsesTheOvertakeMap) {
+  map_test::scratch_dir();
+  api::SimulateRequest req;
+  req.race.car = "f1-2026";
+  req.race.regulations = "f1-2026";
+  engine::SimulationScenario sc;
+  sc.pit_stops = {{10}, {35}};
+  sc.overtakes = {{45, 46}};
+  req.scenario = sc;
+  const json d = api::simulate_mpc(req).document;
+  ASSERT_TRUE(d["ok"].get<bool>()) << d["failure"];
+  EXPECT_TRUE(d["completed"].get<bool>());
+  EXPECT_EQ(d["scenario"]["overtakes"], json::parse(R"([{"first_lap": 45, "last_lap": 46}])"));
+  EXPECT_EQ(d["maps"]["overtake"]["variant"], "overtake");
+  for (const char* plan : {"mpc", "non_causal"}) {
+    const json& laps = d[plan]["laps"];
+    ASSERT_EQ(laps.size(), 57u) << plan;
+    for (int lap = 1; lap <= 57; ++lap) {
+      const char* want = lap == 45 || lap == 46   ? "overtake"
+                         : lap == 10 || lap == 35 ? "in_lap"
+                         : lap == 11 || lap == 36 ? "out_lap"
+                                                  : "normal";
+      EXPECT_EQ(laps[lap - 1]["kind"], want) << plan << " lap " << lap;
+    }
+  }
+  const double gap_s = d["race_time_difference_s"].get<double>();
+  EXPECT_GE(gap_s, -1e-6);
+  EXPECT_LT(gap_s, 0.5);
+}
+
 // The checks above on a genuine artifact of api::fit_map (synthetic lap times on a small grid
 // for the built-in Bahrain inputs, stored in a build database as `map build` stores them), and
 // on tampered copies of it.

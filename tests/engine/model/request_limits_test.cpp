@@ -95,6 +95,7 @@ TEST(RequestLimits, EachRaceRequestMemberIsRefusedOutsideTheEngineLimit) {
                 [](const json& doc) { api::sweep_request_from_json(doc, "body"); });
   check_members("RaceEvents", json::parse(R"({"pit_stops": [{"in_lap": 10}],
       "safety_cars": [{"first_lap": 20, "last_lap": 22}],
+      "overtakes": [{"first_lap": 40, "last_lap": 41}],
       "forced": [{"lap": 30, "fuel_mj": 90, "battery_mj": -1}]})"),
                 "", [](const json& doc) { api::race_events_from_json(doc, "body"); });
 }

@@ -128,32 +128,70 @@ TEST(Mpc, UpdateAppliesKnownEventsFromLapK) {
   EXPECT_NEAR(u.solution.plan.laps.front().mass_kg, 752.0 + 100.0 - 9 * 77e6 / kH, 1e-9);
 }
 
+// Overtake laps (2026) are a lap kind of their own: on the overtake map, announced at the start
+// of their first lap. The MPC learns of them then and re-plans; the non-causal plan knew.
+TEST(Mpc, OvertakeLapsUseTheOvertakeMapFromTheirAnnouncement) {
+  RaceSetup s = setup();
+  // Faster for its battery energy (the Overtake curve lets the lap deploy where it pays most)
+  // and charging more cheaply (the recharge bonus): a map whose optimum sits at more discharge.
+  auto ot = std::make_shared<QuadraticModel>();
+  ot->t0 = 91.7;
+  ot->c_b = -3.5e6;
+  s.maps.overtake = ot;
+  SimulationScenario sc;
+  sc.overtakes = {{40, 41}};
+  const SimulationResult r = simulate_race(s, sc);
+  ASSERT_TRUE(r.completed) << r.failure;
+  for (int lap = 1; lap <= 57; ++lap) {
+    const LapKind want = lap == 40 || lap == 41 ? LapKind::kOvertake : LapKind::kNormal;
+    EXPECT_EQ(r.non_causal.laps[lap - 1].kind, want) << "lap " << lap;
+    EXPECT_EQ(r.mpc.laps[lap - 1].kind, want) << "lap " << lap;
+  }
+  // The overtake laps' times are the overtake map's.
+  const PlanLap& l = r.mpc.laps[39];
+  EXPECT_DOUBLE_EQ(l.lap_time_s,
+                   ot->lap_time_s({l.fuel_j, l.battery_delta_j, l.mass_kg, l.battery_j}));
+  // Before lap 40 the MPC did not know: its plans up to lap 39 had no Overtake lap, the update
+  // at lap 40 has.
+  const RaceEvents before{{}, {}, {}, {}};
+  const MpcUpdate u39 =
+      mpc_update(s, before, {39, r.mpc.laps[38].fuel_used_j, r.mpc.laps[38].battery_j});
+  ASSERT_TRUE(u39.solution.ok());
+  EXPECT_EQ(u39.solution.plan.laps[1].kind, LapKind::kNormal);
+  // The non-causal plan, knowing, saves battery energy for them: it is not slower.
+  EXPECT_GE(r.race_time_difference_s, -1e-6);
+  EXPECT_LT(r.non_causal.laps[39].battery_delta_j, r.non_causal.laps[30].battery_delta_j);
+}
+
 TEST(Mpc, BadEventsAndMeasurementsNameTheField) {
   const RaceSetup s = setup();
   auto update = [&](RaceEvents e, MpcMeasurement m = {1, 0.0, 4e6}) {
     return field_of([&] { mpc_update(s, e, m); });
   };
-  EXPECT_EQ(update({{{57}}, {}, {}}), "events.pit_stops[0].in_lap");  // no out-lap
-  EXPECT_EQ(update({{{0}}, {}, {}}), "events.pit_stops[0].in_lap");
-  EXPECT_EQ(update({{{10}, {11}}, {}, {}}), "events.pit_stops[1].in_lap");  // overlap
-  EXPECT_EQ(update({{{10}}, {{11, 12}}, {}}), "events.safety_cars[0]");     // overlap
-  EXPECT_EQ(update({{}, {{20, 19}}, {}}), "events.safety_cars[0].last_lap");
-  EXPECT_EQ(update({{}, {}, {{58, {}, -1e6}}}), "events.forced[0].lap");
-  EXPECT_EQ(update({{}, {}, {{3, {}, -1e6}, {3, 70e6, {}}}}), "events.forced[1].lap");
-  EXPECT_EQ(update({{}, {}, {{3, {}, {}}}}), "events.forced[0]");
-  EXPECT_EQ(update({{}, {}, {{3, {}, -5e6}}}), "events.forced[0].battery_delta_j");
-  EXPECT_EQ(update({{}, {{5, 6}}, {}}), "maps.safety_car");  // no safety-car map
+  EXPECT_EQ(update({{{57}}, {}, {}, {}}), "events.pit_stops[0].in_lap");  // no out-lap
+  EXPECT_EQ(update({{{0}}, {}, {}, {}}), "events.pit_stops[0].in_lap");
+  EXPECT_EQ(update({{{10}, {11}}, {}, {}, {}}), "events.pit_stops[1].in_lap");  // overlap
+  EXPECT_EQ(update({{{10}}, {{11, 12}}, {}, {}}), "events.safety_cars[0]");     // overlap
+  EXPECT_EQ(update({{}, {{20, 19}}, {}, {}}), "events.safety_cars[0].last_lap");
+  EXPECT_EQ(update({{}, {}, {{58, {}, -1e6}}, {}}), "events.forced[0].lap");
+  EXPECT_EQ(update({{}, {}, {{3, {}, -1e6}, {3, 70e6, {}}}, {}}), "events.forced[1].lap");
+  EXPECT_EQ(update({{}, {}, {{3, {}, {}}}, {}}), "events.forced[0]");
+  EXPECT_EQ(update({{}, {}, {{3, {}, -5e6}}, {}}), "events.forced[0].battery_delta_j");
+  EXPECT_EQ(update({{}, {{5, 6}}, {}, {}}), "maps.safety_car");            // no safety-car map
+  EXPECT_EQ(update({{}, {}, {}, {{5, 6}}}), "maps.overtake");              // no overtake map
+  EXPECT_EQ(update({{{10}}, {}, {}, {{11, 11}}}), "events.overtakes[0]");  // the out-lap
+  EXPECT_EQ(update({{}, {}, {}, {{9, 8}}}), "events.overtakes[0].last_lap");
   EXPECT_EQ(update({}, {1, 0.0, 4.2e6}), "measured.battery_j");
   EXPECT_EQ(update({}, {1, 0.0, -1.0}), "measured.battery_j");
   EXPECT_EQ(update({}, {0, 0.0, 4e6}), "measured.lap");
   EXPECT_EQ(update({}, {3, 101 * kH, 4e6}), "measured.fuel_used_j");
   const RaceSetup no_pit_maps = setup(false);
   EXPECT_EQ(field_of([&] {
-              mpc_update(no_pit_maps, {{{10}}, {}, {}}, {1, 0.0, 4e6});
+              mpc_update(no_pit_maps, {{{10}}, {}, {}, {}}, {1, 0.0, 4e6});
             }),
             "maps.in_lap");
   EXPECT_EQ(field_of([&] {
-              simulate_race(s, {{{56}, {57}}, {}, {}});
+              simulate_race(s, {{{56}, {57}}, {}, {}, {}});
             }),
             "scenario.pit_stops[1].in_lap");
 }
