@@ -1,4 +1,5 @@
 #include "engine/lap/lap_setup.hpp"
+#include "engine/model/active_aero.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,13 +30,7 @@ PowerLimits power_limits(const Car& car, const Regulations& rules) {
 }
 
 std::vector<bool> straight_mode_schedule(const LapProblem& p, const Car& car) {
-  const Track& t = p.track;
-  std::vector<bool> straight(t.size(), false);
-  if (!(p.rules.active_aero && car.has_straight_mode)) return straight;
-  // Interval i = [s_i, s_i + step]: in Straight Mode when its midpoint is in a zone.
-  for (std::size_t i = 0; i < t.size(); ++i)
-    straight[i] = t.in_straight_mode_zone(t.s_m[i] + 0.5 * t.step_m);
-  return straight;
+  return straight_mode_intervals(p.track, car, p.rules);
 }
 
 ProblemData build_problem_data(const LapProblem& p, const Car& car, const PowerLimits& limits) {

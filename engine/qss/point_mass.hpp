@@ -13,6 +13,10 @@ struct StepGeometry {
   double ds_m = 0.0;
   double curvature_per_m = 0.0;
   double slope_rad = 0.0;
+  // Active aero (engine/model/active_aero.hpp): the car's Straight-Mode factors on cd0 and on
+  // the envelope's downforce terms; 1 in Corner Mode.
+  double drag_factor = 1.0;
+  double downforce_factor = 1.0;
 };
 
 class PointMass {
@@ -32,14 +36,18 @@ class PointMass {
   double pu_power_max_w(double v_mps) const;
   // Fraction of a longitudinal half-axis left by the lateral force, sqrt(1 - (F_lat /
   // F_lat,max)^2) from (46)/(47); zero beyond the lateral limit.
-  double ellipse_factor(double v_mps, double curvature_per_m) const;
+  // The downforce and drag factors are active aero's (StepGeometry); 1: the car's own aero.
+  double ellipse_factor(double v_mps, double curvature_per_m, double downforce_factor = 1.0) const;
   // Largest propulsive force F_p >= 0: wheel power c_s P_u / v (20), (22), within the
   // traction half-ellipse (46), (49).
-  double drive_force_max_n(double v_mps, double curvature_per_m) const;
+  double drive_force_max_n(double v_mps, double curvature_per_m,
+                           double downforce_factor = 1.0) const;
   // Largest braking force -F_p >= 0 within the braking half-ellipse (47), (50).
-  double brake_force_max_n(double v_mps, double curvature_per_m) const;
+  double brake_force_max_n(double v_mps, double curvature_per_m,
+                           double downforce_factor = 1.0) const;
   // Total resistance F_d (16)-(19).
-  double drag_force_n(double v_mps, double curvature_per_m, double slope_rad) const;
+  double drag_force_n(double v_mps, double curvature_per_m, double slope_rad,
+                      double drag_factor = 1.0) const;
 
   // Speed at the end of a step driven at full propulsive force from v0 (RK4 in v^2 on (15)).
   double accelerate(double v0_mps, const StepGeometry& g) const;

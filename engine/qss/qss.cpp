@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/model/active_aero.hpp"
 #include "engine/model/error.hpp"
 #include "engine/model/physics.hpp"
 #include "engine/qss/apexes.hpp"
@@ -97,18 +98,26 @@ QssResult simulate_qss(const Track& track, const Car& car_in, const Regulations&
   const qss::PointMass model(car, rules, options.mass_kg);
   const std::size_t n = track.size();
 
+  // Active aero: the car's Straight-Mode factors on the scheduled steps, as the lap NLP has them.
+  const std::vector<bool> straight = straight_mode_intervals(track, car, rules);
   std::vector<qss::StepGeometry> steps(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double next = i + 1 < n ? track.s_m[i + 1] : track.length_m;
     steps[i] = {next - track.s_m[i], track.curvature_per_m[i],
                 track.slope_rad.empty() ? 0.0 : track.slope_rad[i]};
+    if (straight[i]) {
+      steps[i].drag_factor = car.straight_mode.drag_factor;
+      steps[i].downforce_factor = car.straight_mode.downforce_factor;
+    }
   }
 
-  // Speed limit per sample: the lateral half-axis (42) = (48) and the caller's cap; where
-  // neither limits the speed, a global bound so that the sweeps start from finite speeds.
+  // Speed limit per sample: the lateral half-axis (42) = (48) at the sample's aero and the
+  // caller's cap; where neither limits the speed, a global bound so that the sweeps start from
+  // finite speeds.
   std::vector<double> cap(n);
   for (std::size_t i = 0; i < n; ++i) {
-    cap[i] = physics::lateral_speed_limit_mps(car, track.curvature_per_m[i], options.mass_kg);
+    cap[i] = physics::lateral_speed_limit_mps(car, track.curvature_per_m[i], options.mass_kg,
+                                              steps[i].downforce_factor);
     if (!options.speed_cap_mps.empty()) cap[i] = std::min(cap[i], options.speed_cap_mps[i]);
   }
   if (std::any_of(cap.begin(), cap.end(), [](double c) { return !std::isfinite(c); })) {
@@ -153,8 +162,9 @@ QssResult simulate_qss(const Track& track, const Car& car_in, const Regulations&
     const std::size_t j = (i + 1) % n;
     const auto& g = steps[i];
     const double v_rms = std::sqrt(0.5 * (v[i] * v[i] + v[j] * v[j]));
-    const double work_j = 0.5 * options.mass_kg * (v[j] * v[j] - v[i] * v[i]) +
-                          model.drag_force_n(v_rms, g.curvature_per_m, g.slope_rad) * g.ds_m;
+    const double work_j =
+        0.5 * options.mass_kg * (v[j] * v[j] - v[i] * v[i]) +
+        model.drag_force_n(v_rms, g.curvature_per_m, g.slope_rad, g.drag_factor) * g.ds_m;
     const auto split = qss::split_power(model, work_j / dt[i], g.ds_m / dt[i]);
     r.p_f_w[i] = split.p_f_w;
     r.p_k_w[i] = split.p_k_w;

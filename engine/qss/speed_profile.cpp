@@ -16,10 +16,14 @@ constexpr int kMaxSweeps = 500;
 
 double speed_bound_mps(const PointMass& car, const std::vector<StepGeometry>& steps) {
   double slope = 0.0;
-  for (const auto& g : steps) slope = std::min(slope, g.slope_rad);
+  double drag = 1.0;  // the least drag of the lap (Straight Mode), for an upper bound
+  for (const auto& g : steps) {
+    slope = std::min(slope, g.slope_rad);
+    drag = std::min(drag, g.drag_factor);
+  }
   // Net force at full power on a straight with that slope; negative past the equilibrium.
   auto net = [&](double v) {
-    return car.drive_force_max_n(v, 0.0) - car.drag_force_n(v, 0.0, slope);
+    return car.drive_force_max_n(v, 0.0) - car.drag_force_n(v, 0.0, slope, drag);
   };
   double hi = 10.0;
   while (net(hi) > 0.0) {

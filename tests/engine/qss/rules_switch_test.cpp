@@ -59,6 +59,40 @@ TEST(QssRules2026, TopSpeedFollowsTheDeployTaper) {
   EXPECT_EQ(r.mgu_h_j, 0.0);
 }
 
+// Active aero (B7.1) in the QSS lap, as in the lap NLP: on a straight that is one activation
+// zone the top speed is the force balance with the Straight-Mode drag; without the zone, or for
+// a car without a Straight Mode, with the car's own drag.
+TEST(QssRules2026, StraightModeLowersTheDragInItsZones) {
+  engine::Car car = car_2026();
+  car.has_straight_mode = true;
+  car.straight_mode.drag_factor = 0.6;
+  car.straight_mode.downforce_factor = 0.7;
+  const auto rules = api::resolve_regulations("f1-2026", "regulations");
+  const double p_e = car.eta_e_wg_open * 3000e6 / 3600.0 - car.p_e0_w;
+  auto top_speed = [&](double drag_factor) {
+    auto surplus = [&](double v) {
+      const double p = car.c_s * (p_e + shaft_w(car.alpha_k_per_w, taper_dc_w(v)));
+      return p / v - drag_factor * car.cd0_kg_per_m * v * v - car.c_roll * kMass * car.gravity_mps2;
+    };
+    double lo = 50.0, hi = 120.0;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (surplus(mid) > 0.0 ? lo : hi) = mid;
+    }
+    return lo;
+  };
+  auto track = test::uniform_track("straight", 5000.0, 0.0);
+  const auto corner_mode = engine::simulate_qss(track, car, rules, {kMass, {}, 2.0});
+  EXPECT_NEAR(corner_mode.top_speed_mps, top_speed(1.0), 1e-6 * top_speed(1.0));
+  track.straight_mode_zones = {{0.0, 5000.0}};
+  const auto straight_mode = engine::simulate_qss(track, car, rules, {kMass, {}, 2.0});
+  EXPECT_NEAR(straight_mode.top_speed_mps, top_speed(0.6), 1e-6 * top_speed(0.6));
+  EXPECT_GT(straight_mode.top_speed_mps, corner_mode.top_speed_mps + 1.0);
+  car.has_straight_mode = false;  // a car without movable wings runs its own aero everywhere
+  const auto fixed_wings = engine::simulate_qss(track, car, rules, {kMass, {}, 2.0});
+  EXPECT_EQ(fixed_wings.top_speed_mps, corner_mode.top_speed_mps);
+}
+
 TEST(QssRules2026, DeployAndHarvestLimitsAreMeasuredAtDc) {
   engine::Car car = car_2026();
   car.mgu_k_power_max_w = 500e3;  // hardware above the rule, so the rule binds
