@@ -189,6 +189,13 @@ StoredMap find_race_map(const RaceBase& base, LapKind kind, const std::string& w
                          "; the map build has no safety-car variant, so name a map file or id",
                      "a map for every lap kind used");
   }
+  if (kind == LapKind::kOvertake &&
+      resolve_regulations(base.regulations, base.fields.regulations).mgu_k_overtake_taper.empty()) {
+    throw InputError(field,
+                     "Overtake laps" + needed + " need rules with an Overtake curve; " +
+                         base.regulations + " has none",
+                     "rules with mgu_k.overtake_taper (f1-2026)");
+  }
   MapInputs in;
   in.track = base.track;
   in.car = base.car;

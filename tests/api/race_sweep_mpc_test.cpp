@@ -145,6 +145,11 @@ TEST(MpcStepUseCase, BadMeasurementsAndEventsAreNamed) {
   EXPECT_EQ(p.field, "events.json: forced/0/fuel_mj");
   p = step([](api::MpcStepRequest& r) { r.events.safety_cars = {{30, 32}}; });
   EXPECT_EQ(p.field, "maps/safety_car");
+  // Overtake laps under rules without an Overtake curve (the 2014-21 rules of these maps).
+  p = step([](api::MpcStepRequest& r) { r.events.overtakes = {{30, 31}}; });
+  EXPECT_EQ(p.field, "maps/overtake");
+  EXPECT_NE(p.message.find("Overtake curve"), std::string::npos) << p.message;
+  EXPECT_NE(p.message.find("lap 30"), std::string::npos) << p.message;
 }
 
 TEST(SimulateUseCase, Figure14ScenarioMpcStaysCloseToTheNonCausalOptimum) {
