@@ -68,21 +68,18 @@ void read_events(const json& doc, const std::string& source, const std::string& 
     events.pit_stops.push_back(
         {f.engine_whole("in_lap", engine::limit_named(pit, "in_lap"), at + "in_lap", paths)});
   });
-  array("safety_cars", "safety_cars", [&](JsonFields& f, const std::string& at) {
-    const int first =
-        f.engine_whole("first_lap", engine::limit_named(sc, "first_lap"), at + "first_lap", paths);
-    const int last =
-        f.engine_whole("last_lap", engine::limit_named(sc, "last_lap"), at + "last_lap", paths);
-    events.safety_cars.push_back({first, last});
-  });
-  // Overtake periods (2026) read like safety-car periods: a LapPeriod, the same limit rows.
-  array("overtakes", "overtakes", [&](JsonFields& f, const std::string& at) {
-    const int first =
-        f.engine_whole("first_lap", engine::limit_named(sc, "first_lap"), at + "first_lap", paths);
-    const int last =
-        f.engine_whole("last_lap", engine::limit_named(sc, "last_lap"), at + "last_lap", paths);
-    events.overtakes.push_back({first, last});
-  });
+  // Safety-car and Overtake periods (2026) alike: a LapPeriod, the same limit rows.
+  const auto period = [&](const char* key, std::vector<engine::LapPeriod>& out) {
+    array(key, key, [&](JsonFields& f, const std::string& at) {
+      const int first = f.engine_whole("first_lap", engine::limit_named(sc, "first_lap"),
+                                       at + "first_lap", paths);
+      const int last =
+          f.engine_whole("last_lap", engine::limit_named(sc, "last_lap"), at + "last_lap", paths);
+      out.push_back({first, last});
+    });
+  };
+  period("safety_cars", events.safety_cars);
+  period("overtakes", events.overtakes);
   array(forced_key, "forced", [&](JsonFields& f, const std::string& at) {
     engine::ForcedAllocation a;
     a.lap = f.engine_whole("lap", engine::limit_named(forced, "lap"), at + "lap", paths);
