@@ -150,9 +150,12 @@ bool SlackElimination::reduce(const double* values, std::vector<double>& reduced
       partner_value_[at(sl.partners_begin + cp.partner)] += values[cp.triplet];
     }
     const double d = sl.d, b = sl.b, c = reduced[at(sl.t_diagonal)];
-    if (!std::isfinite(d) || !std::isfinite(b) || !std::isfinite(c) || !(d > 0.0)) return false;
+    // d = 0 is a row with no bound and no curvature (the race NLP's epigraph variable of a
+    // one-piece map, until Ipopt perturbs it): the 2×2 pivot [0 b; b c] is still indefinite.
+    if (!std::isfinite(d) || !std::isfinite(b) || !std::isfinite(c) || !(d >= 0.0)) return false;
     sl.two_by_two = d < std::abs(b);
-    if (!sl.two_by_two) {  // 1×1 pivot d: K_tt − b²/d
+    if (!sl.two_by_two) {            // 1×1 pivot d: K_tt − b²/d
+      if (!(d > 0.0)) return false;  // d = b = 0: a zero row, singular
       reduced[at(sl.t_diagonal)] = c - b * b / d;
       continue;
     }

@@ -27,8 +27,11 @@
 // The rows are found from the pattern alone (an index with a diagonal whose only off-diagonal
 // entries go to one other row t, t not such an index itself, t with no other such index and at
 // most kMaxCondensedDegree other neighbours — the per-lap energy rows are dense and stay), not
-// from Ipopt's block layout, so this is a plain sparse-matrix operation. Values that make
-// neither pivot valid (d ≤ 0, M not indefinite, non-finite) make `reduce` return false: the
+// from Ipopt's block layout, so this is a plain sparse-matrix operation. Such an index need not
+// be a slack: a variable with one row and no curvature (the race NLP's T_nom of a one-piece
+// map) has the same pattern, and d = 0 until Ipopt perturbs it, which the 2×2 pivot takes
+// (det = −b² < 0). Values that make neither pivot valid (d < 0, d = b = 0, M not
+// indefinite, non-finite) make `reduce` return false: the
 // caller factorises the full system instead. Measured on the Bahrain lap (docs/lap-solver.md):
 // 12 856 rows left, half the factorisation's flops and time.
 #include <cstddef>

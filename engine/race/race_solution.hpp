@@ -102,6 +102,13 @@ struct RaceSolution {
   bool ok() const { return status == RaceStatus::kOptimal || status == RaceStatus::kAcceptable; }
 };
 
+// How Ipopt solves the race NLP's KKT systems. A plan is a chain of laps, each coupled to the
+// next only through its end states, so the KKT matrix is banded: kFrontal eliminates its slack
+// rows and factorises the rest in one front sliding along the band (the lap solver's
+// engine/model/cached_mumps.hpp and frontal_ldlt.hpp, analysis kept per pattern); kMumps is
+// Ipopt's own MUMPS interface, whose per-front overhead dominates on a system this small.
+enum class RaceLinearSolver { kFrontal, kMumps };
+
 struct RaceOptions {
   double tolerance = 1e-8;  // Ipopt tol on the internal units
   int max_iterations = 300;
@@ -109,6 +116,7 @@ struct RaceOptions {
   int print_level = 0;
   bool derivative_check = false;  // Ipopt's second-order derivative test (slow; tests only)
   std::string ipopt_options;      // extra Ipopt options, "name value" per line (tuning)
+  RaceLinearSolver linear_solver = RaceLinearSolver::kFrontal;
 };
 
 }  // namespace pitwall::engine

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "engine/model/cached_mumps.hpp"
 #include "engine/model/error.hpp"
 #include "engine/model/ipopt_adapter.hpp"
 #include "engine/model/ipopt_capture.hpp"
@@ -85,14 +86,18 @@ void set_options(Ipopt::OptionsList& o, const RaceOptions& opt, bool warm) {
   o.SetNumericValue("acceptable_constr_viol_tol", 1e-6);
   o.SetIntegerValue("max_iter", opt.max_iterations);
   o.SetNumericValue("max_cpu_time", opt.max_cpu_time_s);
-  o.SetStringValue("linear_solver", "mumps");
+  if (opt.linear_solver == RaceLinearSolver::kFrontal) {
+    cached_mumps::select(o);
+  } else {
+    o.SetStringValue("linear_solver", "mumps");
+    // MUMPS' default 1000 % workspace margin costs more to allocate than the factorization of
+    // this small banded system; Ipopt doubles it on demand.
+    o.SetIntegerValue("mumps_mem_percent", 50);
+  }
   // Monotone barrier from a small mu: on the fitted maps (nonconvex networks) the adaptive
   // strategy drops mu too early and crawls along the bounds (2x the iterations, measured).
   o.SetStringValue("mu_strategy", "monotone");
   o.SetNumericValue("mu_init", warm ? 1e-5 : 1e-3);
-  // MUMPS' default 1000 % workspace margin costs more to allocate than the factorization of
-  // this small banded system; Ipopt doubles it on demand.
-  o.SetIntegerValue("mumps_mem_percent", 50);
   o.SetStringValue("nlp_scaling_method", "none");  // the internal units are the scaling
   // No bound relaxation: the returned point satisfies the map ranges and (6), (9)-(11) exactly
   // without a projection that would break the dynamics (3), (7), (12).

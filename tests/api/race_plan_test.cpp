@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "api/race_setup.hpp"
 #include "api/race_use_cases.hpp"
+#include "engine/race/race_solver.hpp"
 #include "race_api_support.hpp"
 
 namespace pitwall::race_api_test {
@@ -211,6 +213,70 @@ TEST(PlanUseCaseBadInput, AMapOfAnotherTrackCarOrVariantIsRefused) {
 
   p = plan_with(map_files().no_provenance);
   EXPECT_NE(p.message.find("no provenance"), std::string::npos) << p.message;
+}
+
+// The race NLP's KKT systems are factorised by the frontal LDLᵀ after the slack rows are
+// eliminated (engine::RaceLinearSolver::kFrontal, the default); Ipopt's own MUMPS interface
+// solves the same Newton systems, so both must find the same plan. On the shipped Bahrain maps
+// of both eras, with and without two stops, and on the synthetic map.
+engine::RaceProblem shipped_problem(const std::string& maps, const std::string& car,
+                                    const std::string& rules, bool stops) {
+  api::RaceBase base;
+  base.car = car;
+  base.regulations = rules;
+  const std::string dir = std::string(PITWALL_SOURCE_DIR) + "/data/maps/" + maps;
+  base.maps.normal.file_or_id = dir + "-default.json";
+  base.maps.in_lap.file_or_id = dir + "-in-lap.json";
+  base.maps.out_lap.file_or_id = dir + "-out-lap.json";
+  const api::ResolvedRace race = api::resolve_race(
+      base, {engine::LapKind::kNormal, engine::LapKind::kInLap, engine::LapKind::kOutLap});
+  std::vector<engine::PitStop> pit_stops;
+  if (stops) pit_stops = {{18}, {38}};
+  return engine::race_problem(race.setup, engine::RaceEvents{pit_stops, {}, {}, {}});
+}
+
+void expect_same_plan_with_both_linear_solvers(const engine::RaceProblem& problem) {
+  engine::RaceOptions mumps;
+  mumps.linear_solver = engine::RaceLinearSolver::kMumps;
+  const engine::RaceSolution frontal = engine::solve_race(problem);
+  const engine::RaceSolution reference = engine::solve_race(problem, mumps);
+  ASSERT_TRUE(frontal.ok()) << frontal.reason;
+  ASSERT_TRUE(reference.ok()) << reference.reason;
+  EXPECT_NEAR(frontal.plan.race_time_s, reference.plan.race_time_s, 1e-6);
+  ASSERT_EQ(frontal.plan.laps.size(), reference.plan.laps.size());
+  for (std::size_t i = 0; i < frontal.plan.laps.size(); ++i) {
+    EXPECT_NEAR(frontal.plan.laps[i].fuel_j, reference.plan.laps[i].fuel_j, 1e3) << "lap " << i + 1;
+    EXPECT_NEAR(frontal.plan.laps[i].battery_delta_j, reference.plan.laps[i].battery_delta_j, 1e3)
+        << "lap " << i + 1;
+  }
+}
+
+TEST(RaceLinearSolver, FrontalAndMumpsFindTheSamePlanOnTheShippedMaps) {
+  for (const bool stops : {false, true}) {
+    SCOPED_TRACE(stops ? "two stops" : "no stop");
+    {
+      SCOPED_TRACE("2014-2021 rules");
+      expect_same_plan_with_both_linear_solvers(
+          shipped_problem("bahrain", "f1-2021", "f1-2014-2021", stops));
+    }
+    {
+      SCOPED_TRACE("2026 rules");
+      expect_same_plan_with_both_linear_solvers(
+          shipped_problem("bahrain-2026", "f1-2026", "f1-2026", stops));
+    }
+  }
+}
+
+TEST(RaceLinearSolver, FrontalAndMumpsFindTheSamePlanOnTheSyntheticMap) {
+  api::RaceBase base = bahrain_with_pit_maps();
+  const api::ResolvedRace race = api::resolve_race(
+      base, {engine::LapKind::kNormal, engine::LapKind::kInLap, engine::LapKind::kOutLap});
+  for (const std::vector<engine::PitStop>& stops :
+       {std::vector<engine::PitStop>{}, std::vector<engine::PitStop>{{25}}}) {
+    SCOPED_TRACE(stops.size());
+    expect_same_plan_with_both_linear_solvers(
+        engine::race_problem(race.setup, engine::RaceEvents{stops, {}, {}, {}}));
+  }
 }
 
 }  // namespace

@@ -127,6 +127,15 @@ TEST(SlackElimination, SolvesTheFullSystemWithEitherPivot) {
   expect_same_solution_and_inertia(make_system(pivots, 1e-8), 5);  // Ipopt's δd > 0
 }
 
+// d = 0: a variable with one row, no bound and no curvature (the race NLP's T_nom of a
+// one-piece map before Ipopt perturbs it) has a slack's pattern; the 2×2 pivot [0 b; b c] is
+// indefinite (det = −b²) and takes it.
+TEST(SlackElimination, AZeroPivotRowTakesTheTwoByTwoPivot) {
+  const std::vector<double> pivots = {1e8, 0.0, 1.0, 0.0, 1e-3};
+  expect_same_solution_and_inertia(make_system(pivots, 0.0), 3);
+  expect_same_solution_and_inertia(make_system(pivots, 1e-8), 3);
+}
+
 TEST(SlackElimination, RefusesValuesWithoutAValidPivot) {
   Augmented a = make_system({1.0, 2.0, 1e-4}, 0.0);
   SlackElimination e(a.n(), a.irn.data(), a.jcn.data(), a.values.size());
@@ -135,6 +144,13 @@ TEST(SlackElimination, RefusesValuesWithoutAValidPivot) {
   for (std::size_t t = 0; t < a.values.size(); ++t)
     if (a.irn[t] == a.s(1) + 1 && a.jcn[t] == a.s(1) + 1) a.values[t] = -1.0;  // Σs < 0
   EXPECT_FALSE(e.reduce(a.values.data(), reduced));
+
+  // d = 0 and b = 0: a zero row, singular whatever the pivot.
+  a = make_system({1.0, 0.0, 1e-4}, 0.0);
+  for (std::size_t t = 0; t < a.values.size(); ++t)
+    if (a.irn[t] == a.yd(1) + 1 && a.jcn[t] == a.s(1) + 1) a.values[t] = 0.0;
+  SlackElimination zero(a.n(), a.irn.data(), a.jcn.data(), a.values.size());
+  EXPECT_FALSE(zero.reduce(a.values.data(), reduced));
 }
 
 TEST(SlackElimination, LeavesMatricesWithoutSlackRowsAlone) {
