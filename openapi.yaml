@@ -687,6 +687,69 @@ paths:
         "504": {$ref: "#/components/responses/Timeout"}
 
   # ---------------------------------------------------------------------------------------
+  /v1/races/direct:
+    post:
+      operationId: requestDirectRace
+      tags: [race]
+      summary: The whole race as one minimum-time problem, against Problem 1 (a durable race_direct job)
+      description: |
+        Solves every lap of the race in one NLP on the lap solver's model and grid
+        (docs/race-direct.md): speed continuous from lap to lap, the race's fuel budget (6) and
+        final battery (9) as bounds, the battery's path bounds (40)-(41) everywhere, the per-lap
+        MGU-K limits lap by lap, and the mass falling with the fuel burned. Next to it, Problem 1
+        on the maps of the same race (its race time on the maps and, with `post_evaluate`, its
+        plan re-solved lap by lap with the lap solver), with the per-lap differences (the
+        paper's §VI-B and Fig. 11). The request is checked at once (400); the solve runs in a
+        worker process as a `race_direct` job (202), whose progress is the outer iterations of
+        the mass profile (GET on the solve shows the latest race time while pending). An equal
+        request finds the stored solve (200 when ready, 202 while it runs). Pit stops are not
+        part of the full-race problem.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/DirectRaceRequest"}
+            example: {track: bahrain, laps: 3, fuel_kg: 6, post_evaluate: true}
+      responses:
+        "200":
+          description: The solve exists (ready).
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/DirectRaceObject"}
+        "202":
+          description: The solve is running; follow the job.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobAccepted"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "411": {$ref: "#/components/responses/LengthRequired"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "429": {$ref: "#/components/responses/TooManyRequests"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
+  /v1/races/direct/{id}:
+    parameters:
+      - {$ref: "#/components/parameters/Id"}
+    get:
+      operationId: getDirectRace
+      tags: [race]
+      summary: A full-race solve's status, progress, or report
+      responses:
+        "200":
+          description: |
+            The solve: pending (result {job_id, progress {iteration, race_time_s,
+            mass_change_kg, nlp_iterations, wall_time_s}}), ready (the report) or failed
+            (result {job_id, error, report}).
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/DirectRaceObject"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
   /v1/plans:
     post:
       operationId: createPlan
@@ -1384,7 +1447,8 @@ components:
       type: string
       pattern: "^[0-9a-f]{16,64}$"
     ObjectKind:
-      enum: [track, car, regulations, lap, map, plan, sweep, mpc_session, batch, car_fit]
+      enum: [track, car, regulations, lap, map, plan, sweep, mpc_session, batch, car_fit,
+             race_direct]
     ObjectStatus:
       enum: [ready, pending, failed]
       description: "`pending`: a map being built or a plan being post-evaluated."
@@ -1468,7 +1532,7 @@ components:
         limit: {type: integer, minimum: 1, maximum: 1000}
         offset: {type: integer, minimum: 0}
 
-    JobKind: {enum: [map_build, post_evaluation, batch, car_fit]}
+    JobKind: {enum: [map_build, post_evaluation, batch, car_fit, race_direct]}
     JobState: {enum: [queued, running, succeeded, failed, cancelled]}
     Job:
       type: object
@@ -3121,6 +3185,43 @@ components:
       maxItems: 10000
       description: In-laps (a stop at the end of each); needs in-lap and out-lap maps.
       items: {type: integer, minimum: 1, maximum: 200}
+    DirectRaceRequest:
+      allOf:
+        - {$ref: "#/components/schemas/RaceBase"}
+      properties:
+        direct_step_m: {type: number, exclusiveMinimum: 0.5, maximum: 50, description: "The full-race NLP's grid step; default the map's (on which Problem 1's laps are re-solved)."}
+        time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 86400, default: 3600, description: Wall-clock limit of each of the full-race NLP's solves.}
+        post_evaluate: {type: boolean, default: false, description: "Re-solve Problem 1's plan lap by lap with the lap solver."}
+        mass_model: {enum: [continuous, lap-start], default: continuous, description: "The mass burning off as the car goes, or held at each lap's start mass as the maps take it."}
+      unevaluatedProperties: false
+    DirectRaceResult:
+      type: object
+      description: |
+        The report (api/race_direct_use_case.hpp): the race (track, car, regulations, laps,
+        fuel load, maps), `direct` (status, race_time_s, step_m, nodes, variables, constraints,
+        nlp_iterations, mass_iterations, mass_residual_kg, wall_time_s, laps [{lap, lap_time_s,
+        fuel_mj, battery_mj, battery_start_mj, mass_kg, es_to_k_mj, k_to_es_mj}]), `problem1`
+        (the plan on the maps), `problem1_resolved` (its laps re-solved, or null) and
+        `comparison` (race times and per-lap differences). Pending: {job_id, progress}; failed:
+        {job_id, error, report}.
+      properties:
+        direct: {type: object}
+        problem1: {type: object}
+        problem1_resolved: {type: [object, "null"]}
+        comparison: {type: object}
+        ok: {type: boolean}
+        failure: {type: string}
+        job_id: {type: string}
+        progress: {type: object}
+        error: {}
+        report: {type: object}
+    DirectRaceObject:
+      allOf:
+        - {$ref: "#/components/schemas/StoredObject"}
+        - properties:
+            kind: {const: race_direct}
+            request: {$ref: "#/components/schemas/DirectRaceRequest"}
+            result: {$ref: "#/components/schemas/DirectRaceResult"}
     PlanRequest:
       allOf:
         - {$ref: "#/components/schemas/RaceBase"}

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "api/json_fields.hpp"
+#include "api/race_direct_use_case.hpp"
 #include "api/race_use_cases.hpp"
 #include "engine/model/track_sampling.hpp"
 #include "engine/race/race_limits.hpp"
@@ -285,6 +286,28 @@ PlanRequest plan_request_from_json(const json& body, const std::string& source) 
       req.heuristic = parse_heuristic_rule(*v, "heuristic");
     } catch (const InputError&) {
       top.problem("heuristic", "is '" + *v + "'", "equal-split | hold-mid-window");
+    }
+  }
+  finish(top, problems);
+  return req;
+}
+
+DirectRaceRequest direct_race_request_from_json(const json& body, const std::string& source) {
+  std::vector<FieldProblem> problems;
+  JsonFields top = top_of(body, source, problems, "a direct race request");
+  DirectRaceRequest req;
+  req.race = read_base(top);
+  // The track sampling's step range (engine/model/track_sampling.hpp).
+  if (auto v = top.optional_number("direct_step_m", Range{0.5, 50.0, true, false}))
+    req.direct_step_m = *v;
+  if (auto v = top.optional_number("time_limit_s", Range{0.0, 86400.0, true, false}))
+    req.time_limit_s = *v;
+  if (auto v = top.optional_boolean("post_evaluate")) req.post_evaluation.enabled = *v;
+  if (auto v = top.optional_text("mass_model")) {
+    try {
+      req.mass_model = parse_mass_model(*v, "mass_model");
+    } catch (const InputError&) {
+      top.problem("mass_model", "is '" + *v + "'", "continuous | lap-start");
     }
   }
   finish(top, problems);

@@ -10,6 +10,7 @@
 #include "api/lap_json.hpp"
 #include "api/lap_use_case.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/race_direct_use_case.hpp"
 #include "api/race_use_cases.hpp"
 #include "api/rising_branch_stop.hpp"
 #include "api/service_requests.hpp"
@@ -203,6 +204,21 @@ void run_use_case(const json& task, std::ostream& out) {
                        {"cost", std::isfinite(cost) ? json(cost) : json()}});
     };
     report = run_car_fit(req);
+  } else if (name == "race_direct") {
+    // Long work: each outer iteration of the mass profile is a progress line.
+    auto req = direct_race_request_from_json(body, source);
+    if (req.post_evaluation.enabled) {
+      req.post_evaluation.worker_command = {self_binary(), "worker"};
+      req.post_evaluation.workers = task.value("workers", std::size_t{1});
+    }
+    report = race_direct(req, [&out](const engine::DirectRaceProgress& p) {
+      write_line(out, {{"type", "progress"},
+                       {"iteration", p.iteration},
+                       {"race_time_s", p.race_time_s},
+                       {"mass_change_kg", p.mass_change_kg},
+                       {"nlp_iterations", p.nlp_iterations},
+                       {"wall_time_s", p.wall_time_s}});
+    });
   } else if (name == "map_eval") {
     json points = body;
     const auto id = points.value("map_id", std::string());
@@ -210,8 +226,9 @@ void run_use_case(const json& task, std::ostream& out) {
     const auto map = resolve_map(id, source + ": map_id");
     report = evaluate_map_points(map, map_eval_request_from_json(points, source));
   } else {
-    throw engine::InputError("task: use_case", "unknown use case '" + name + "'",
-                             "lap | plan | sweep | mpc_step | mpc_lap | map_eval | car_fit");
+    throw engine::InputError(
+        "task: use_case", "unknown use case '" + name + "'",
+        "lap | plan | sweep | mpc_step | mpc_lap | map_eval | car_fit | race_direct");
   }
   write_line(out, {{"type", "result"}, {"document", report.document}});
 }

@@ -1,12 +1,15 @@
-// pitwall plan | sweep | mpc step | mpc simulate: race strategy (paper §VI). Flag parsing only;
-// the work and the checks of the values are api/race_use_cases.hpp's, which the server calls
-// too.
+// pitwall plan | sweep | mpc step | mpc simulate | race direct: race strategy (paper §VI). Flag
+// parsing only; the work and the checks of the values are api/race_use_cases.hpp's, which the
+// server calls too.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "api/json_fields.hpp"
+#include "api/race_direct_use_case.hpp"
 #include "api/race_use_cases.hpp"
 #include "api/worker_pool.hpp"
 #include "cli/command.hpp"
@@ -117,6 +120,27 @@ int run_sweep(const Args& args, std::ostream& out) {
   return finish("sweep", api::sweep_fuel(req), args, out);
 }
 
+int run_race_direct(const Args& args, std::ostream& out) {
+  api::DirectRaceRequest req;
+  req.race = race_base(args);
+  req.direct_step_m = args.number("direct-step-m");
+  req.time_limit_s = args.number_or("time-limit-s", req.time_limit_s);
+  req.direct_step_field = "--direct-step-m";
+  req.time_limit_field = "--time-limit-s";
+  req.post_evaluation = post_evaluation(args);
+  if (const auto m = args.get("mass-model"))
+    req.mass_model = api::parse_mass_model(*m, "--mass-model");
+  req.plot_file = args.get_or("plot", "");
+  // Long work: a line per outer iteration of the mass profile on stderr.
+  const auto progress = [](const engine::DirectRaceProgress& p) {
+    std::cerr << "pitwall race direct: mass iteration " << p.iteration << ": race "
+              << fmt::format("{:.3f}", p.race_time_s) << " s, profile moved "
+              << fmt::format("{:.2g}", p.mass_change_kg) << " kg, " << p.nlp_iterations
+              << " Ipopt iterations, " << fmt::format("{:.1f}", p.wall_time_s) << " s\n";
+  };
+  return finish("race direct", api::race_direct(req, progress), args, out);
+}
+
 int run_mpc_step(const Args& args, std::ostream& out) {
   api::MpcStepRequest req;
   req.race = race_base(args);
@@ -222,7 +246,30 @@ std::vector<Command> race_commands() {
   sim_flags.push_back({"jobs", "N", "worker processes for --post-evaluate", "one per core"});
   sim_flags.push_back({"plot", "FILE.svg", "write the paper's Fig. 14 (MPC vs non-causal)", ""});
 
+  auto direct_flags = race_flags();
+  direct_flags.push_back(
+      {"direct-step-m", "DS", "the full-race NLP's grid step, m", "the map's (5)"});
+  direct_flags.push_back(
+      {"time-limit-s", "S", "wall-clock limit of each of the full-race NLP's solves", "3600"});
+  direct_flags.push_back({"post-evaluate", "",
+                          "re-solve Problem 1's plan lap by lap with the lap solver (worker "
+                          "processes): the comparison the full race is for",
+                          ""});
+  direct_flags.push_back({"mass-model", "continuous|lap-start",
+                          "the car's mass burning off as it goes, or held at each lap's start "
+                          "mass as the maps take it",
+                          "continuous"});
+  direct_flags.push_back({"jobs", "N", "worker processes for --post-evaluate", "one per core"});
+  direct_flags.push_back(
+      {"plot", "FILE.svg", "write the paper's Fig. 11 (Problem 1 against the full race)", ""});
+
   return {
+      Command{{"race direct",
+               "the whole race as one minimum-time problem, against Problem 1 on the maps",
+               "pitwall race direct --track bahrain --laps 57 [--direct-step-m 5] "
+               "[--post-evaluate] [--plot fig11.svg] [--format table|json|csv]",
+               direct_flags, 0},
+              run_race_direct},
       Command{{"plan", "optimal race plan (Problem 1) against the heuristic (69), per lap",
                "pitwall plan --track bahrain --laps 57 [--fuel-kg M] [--battery-init-mj E] "
                "[--pit-laps 10,35] [--post-evaluate] [--plot plan.svg] [--format table|json|csv]",

@@ -40,7 +40,8 @@ add_subdirectory(race)
 add_subdirectory(ident)
 add_subdirectory(revision)
 add_subdirectory(analysis)
+add_subdirectory(race_direct)
 
 add_library(pitwall_engine INTERFACE)
 target_link_libraries(pitwall_engine INTERFACE pitwall_track pitwall_qss pitwall_lap pitwall_map pitwall_race pitwall_ident
-                      pitwall_analysis pitwall_lap_revision)
+                      pitwall_analysis pitwall_lap_revision pitwall_race_direct)

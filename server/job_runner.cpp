@@ -5,6 +5,7 @@
 #include "api/car_fit_use_case.hpp"
 #include "api/map_build.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/race_direct_use_case.hpp"
 #include "api/service_requests.hpp"
 #include "api/worker_pool.hpp"
 #include "engine/ident/car_fit.hpp"
@@ -109,9 +110,10 @@ bool JobRunner::cancel(const std::string& id) {
 
 void JobRunner::fail_object(const storage::JobRecord& job, const json& error) {
   if (job.kind == "batch") return;
-  const std::string kind = job.kind == "map_build" ? "map"
-                           : job.kind == "car_fit" ? "car_fit"
-                                                   : "plan";
+  const std::string kind = job.kind == "map_build"     ? "map"
+                           : job.kind == "car_fit"     ? "car_fit"
+                           : job.kind == "race_direct" ? "race_direct"
+                                                       : "plan";
   json result{{"job_id", job.id}, {"error", error}};
   // A car fit that did not converge left its report beside the error: keep it.
   if (const auto o = ctx_.store.find_object(kind, job.object_id); o && kind == "car_fit") {
@@ -167,6 +169,8 @@ void JobRunner::run(const storage::JobRecord& job) {
       result_url = run_post_evaluation(job, stop);
     } else if (job.kind == "car_fit") {
       result_url = run_car_fit(job, stop);
+    } else if (job.kind == "race_direct") {
+      result_url = run_race_direct(job, stop);
     } else {
       result_url = run_batch(job, stop);
     }
@@ -419,6 +423,91 @@ json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<b
   ctx_.store.update_job_progress(job.id, total, total, 100.0, std::nullopt);
   ctx_.store.update_object("car_fit", job.object_id, "ready", document.dump());
   return "/v1/cars/fits/" + job.object_id;
+}
+
+json JobRunner::run_race_direct(const storage::JobRecord& job, const std::function<bool()>& stop) {
+  const auto request = json::parse(job.request_json);
+  const json& body = request.at("body");
+  // Progress: the outer iterations of the mass profile (engine/race_direct), each one solve of
+  // the whole race; done counts them against the options' most.
+  const std::int64_t total = engine::DirectRaceOptions{}.max_mass_iterations;
+  ctx_.store.update_job_progress(job.id, 0, total, 0.0, std::nullopt);
+  json document;
+  json worker_error;
+  ComputeTask task;
+  // One worker process (Ipopt is not thread-safe, and the server never solves), holding one
+  // compute slot; its progress lines update the job and the pending object as they come.
+  task.function = [&](const std::function<bool()>& slot_stop) {
+    auto stopped = [&] { return stop() || slot_stop(); };
+    api::WorkerPoolOptions options;
+    options.argv = ctx_.config.worker_argv;
+    options.workers = 1;
+    options.task_timeout = std::chrono::hours(24);  // stopped by cancel or shutdown, not a clock
+    options.own_process_group = true;
+    api::WorkerPool pool(options);
+    ComputeOutcome out;
+    out.kind = ComputeOutcome::Kind::kCancelled;
+    const std::string line =
+        json{{"kind", "use_case"}, {"use_case", "race_direct"}, {"body", body}}.dump();
+    pool.run(
+        {line},
+        [&](const api::WorkerLine& l) {
+          const auto m = json::parse(l.json, nullptr, false);
+          if (m.is_discarded()) return;
+          if (!l.final) {
+            if (m.value("type", "") != "progress") return;
+            const std::int64_t done = std::min<std::int64_t>(total, m.value("iteration", 0));
+            ctx_.store.update_job_progress(
+                job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
+                std::nullopt);
+            json progress = m;
+            progress.erase("type");
+            ctx_.store.update_object("race_direct", job.object_id, "pending",
+                                     json{{"job_id", job.id}, {"progress", progress}}.dump());
+            return;
+          }
+          if (m.value("type", "") == "result") {
+            document = m.value("document", json());
+            out.kind = ComputeOutcome::Kind::kResult;
+          } else {
+            worker_error = m;
+            out.kind = ComputeOutcome::Kind::kError;
+          }
+        },
+        [&](const api::WorkerFailure& f) {
+          out.kind = ComputeOutcome::Kind::kFailure;
+          out.reason = f.reason;
+        },
+        stopped);
+    return out;
+  };
+  ComputeOutcome out = run_in_compute_slot(ctx_.compute, task, stop);
+  if (out.kind == ComputeOutcome::Kind::kError) {
+    auto p = problem_from_worker_error(worker_error);
+    if (p.status >= 500) {
+      ctx_.log({{"level", "error"},
+                {"event", "race_direct_failed"},
+                {"job_id", job.id},
+                {"error", worker_error.value("message", std::string())}});
+    }
+    throw HttpError(p);
+  }
+  if (out.kind == ComputeOutcome::Kind::kFailure)
+    fail(422, "solver-failed", "The full-race solve failed",
+         "the solver worker ended: " + out.reason);
+  if (out.kind != ComputeOutcome::Kind::kResult) throw Stopped{};
+  api::Report report;
+  report.document = document;
+  if (const auto failure = api::race_direct_failure(report); !failure.empty()) {
+    auto p = make_problem(422, "solver-failed", "The full-race solve did not converge", failure);
+    ctx_.store.update_object(
+        "race_direct", job.object_id, "failed",
+        json{{"job_id", job.id}, {"error", p.to_json()}, {"report", document}}.dump());
+    throw HttpError(p);
+  }
+  ctx_.store.update_job_progress(job.id, total, total, 100.0, std::nullopt);
+  ctx_.store.update_object("race_direct", job.object_id, "ready", document.dump());
+  return "/v1/races/direct/" + job.object_id;
 }
 
 }  // namespace pitwall::server

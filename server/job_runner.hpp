@@ -46,6 +46,7 @@ class JobRunner {
                                      const std::function<bool()>& stop);
   nlohmann::json run_batch(const storage::JobRecord& job, const std::function<bool()>& stop);
   nlohmann::json run_car_fit(const storage::JobRecord& job, const std::function<bool()>& stop);
+  nlohmann::json run_race_direct(const storage::JobRecord& job, const std::function<bool()>& stop);
   bool cancel_requested(const std::string& id);
   // A job that ends without a result: its map, plan or car fit object becomes failed (batches
   // have none).

@@ -13,7 +13,8 @@ void register_map_routes(httplib::Server& http, Context& ctx);
 void register_race_routes(httplib::Server& http, Context& ctx);  // plans, sweeps
 void register_mpc_routes(httplib::Server& http, Context& ctx);
 void register_batch_routes(httplib::Server& http, Context& ctx);
-void register_job_routes(httplib::Server& http, Context& ctx);      // jobs, SSE
-void register_car_fit_routes(httplib::Server& http, Context& ctx);  // car fits (jobs)
+void register_job_routes(httplib::Server& http, Context& ctx);          // jobs, SSE
+void register_car_fit_routes(httplib::Server& http, Context& ctx);      // car fits (jobs)
+void register_race_direct_routes(httplib::Server& http, Context& ctx);  // full-race solves (jobs)
 
 }  // namespace pitwall::server

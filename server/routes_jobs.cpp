@@ -12,7 +12,8 @@ namespace {
 using nlohmann::json;
 
 const std::set<std::string> kStates = {"queued", "running", "succeeded", "failed", "cancelled"};
-const std::set<std::string> kKinds = {"map_build", "post_evaluation", "batch", "car_fit"};
+const std::set<std::string> kKinds = {"map_build", "post_evaluation", "batch", "car_fit",
+                                      "race_direct"};
 
 std::string checked_filter(const httplib::Request& req, const std::string& name,
                            const std::set<std::string>& allowed) {

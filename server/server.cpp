@@ -193,6 +193,7 @@ int Server::start() {
   register_batch_routes(http, ctx);
   register_job_routes(http, ctx);
   register_car_fit_routes(http, ctx);
+  register_race_direct_routes(http, ctx);
   // $PITWALL_DASHBOARD_DIR, the installed copy (the docker image's) or the source tree's.
   mount_dashboard(http, default_dashboard_dir(), &ctx.routes);
 

@@ -106,6 +106,53 @@ DROP TABLE jobs;
 ALTER TABLE jobs_v2 RENAME TO jobs;
 CREATE INDEX jobs_by_state ON jobs (state, created_at);
 )sql"},
+    // Full-race solves (POST /v1/races/direct): an object kind and a job kind, as for car fits.
+    {3, R"sql(
+CREATE TABLE objects_v2 (
+  id TEXT NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('track', 'car', 'regulations', 'lap', 'map', 'plan',
+                                     'sweep', 'mpc_session', 'batch', 'car_fit',
+                                     'race_direct')),
+  inputs_hash TEXT NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('ready', 'pending', 'failed')),
+  request_json TEXT NOT NULL,
+  result_json TEXT NOT NULL,
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  PRIMARY KEY (kind, id),
+  UNIQUE (kind, inputs_hash)
+);
+INSERT INTO objects_v2 (id, kind, inputs_hash, status, request_json, result_json, created_at,
+                        updated_at)
+  SELECT id, kind, inputs_hash, status, request_json, result_json, created_at, updated_at
+  FROM objects;
+DROP TABLE objects;
+ALTER TABLE objects_v2 RENAME TO objects;
+CREATE TABLE jobs_v2 (
+  id TEXT PRIMARY KEY,
+  kind TEXT NOT NULL CHECK (kind IN ('map_build', 'post_evaluation', 'batch', 'car_fit',
+                                   'race_direct')),
+  state TEXT NOT NULL CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  progress_pct REAL NOT NULL DEFAULT 0,
+  done INTEGER NOT NULL DEFAULT 0,
+  total INTEGER NOT NULL DEFAULT 0,
+  eta_s REAL,
+  error_json TEXT NOT NULL DEFAULT 'null',
+  request_json TEXT NOT NULL,
+  object_id TEXT NOT NULL,
+  result_url TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  updated_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+INSERT INTO jobs_v2 (id, kind, state, progress_pct, done, total, eta_s, error_json,
+                     request_json, object_id, result_url, created_at, updated_at)
+  SELECT id, kind, state, progress_pct, done, total, eta_s, error_json, request_json,
+         object_id, result_url, created_at, updated_at
+  FROM jobs;
+DROP TABLE jobs;
+ALTER TABLE jobs_v2 RENAME TO jobs;
+CREATE INDEX jobs_by_state ON jobs (state, created_at);
+)sql"},
 };
 
 constexpr const char* kObjectColumns =

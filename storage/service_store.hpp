@@ -20,7 +20,8 @@ namespace pitwall::storage {
 
 struct ObjectRecord {
   std::string id;
-  // track | car | regulations | lap | map | plan | sweep | mpc_session | batch | car_fit
+  // track | car | regulations | lap | map | plan | sweep | mpc_session | batch | car_fit |
+  // race_direct
   std::string kind;
   std::string inputs_hash;
   std::string status = "ready";  // ready | pending (a map being built, a plan being evaluated)
@@ -32,7 +33,7 @@ struct ObjectRecord {
 
 struct JobRecord {
   std::string id;
-  std::string kind;              // map_build | post_evaluation | batch | car_fit
+  std::string kind;              // map_build | post_evaluation | batch | car_fit | race_direct
   std::string state = "queued";  // queued | running | succeeded | failed | cancelled
   double progress_pct = 0.0;
   std::int64_t done = 0;

@@ -53,7 +53,7 @@ pitwall_test_group(track RUNS_CLI FILES engine/track/*.cpp)
 pitwall_test_group(qss RUNS_CLI FILES engine/qss/*.cpp api/lap_use_case_test.cpp)
 pitwall_test_group(lap FILES engine/lap/*.cpp)
 pitwall_test_group(map RUNS_CLI FILES engine/map/*.cpp)
-pitwall_test_group(race FILES engine/race/*.cpp)
+pitwall_test_group(race FILES engine/race/*.cpp engine/race_direct/*.cpp)
 pitwall_test_group(ident FILES engine/ident/*.cpp)
 pitwall_test_group(mapbuild FILES api/map_build_test.cpp)
 pitwall_test_group(lap_cli RUNS_CLI FILES cli/lap_cli_test.cpp cli/lines_cli_test.cpp

@@ -16,6 +16,10 @@ bool always(const FamilyContext&) {
 int one_row(const FamilyContext&, int) {
   return 1;
 }
+// The per-lap limits of a run of several laps hold lap by lap: a row per lap.
+int row_per_lap(const FamilyContext& c, int) {
+  return c.laps;
+}
 // Equal MGU-K deploy and harvest limits: one row f_k+ - f_k- <= P_max / v_mean bounds both (the
 // same set wherever one of them is 0, which the split penalty makes so).
 bool mgu_k_limits_equal(const FamilyContext& c) {
@@ -93,16 +97,19 @@ constexpr RowFamilyTable<Family, FamilyContext> kTable = {{
        if (i + 1 < c.nodes) return RowBounds{0.0, 0.0};
        if (!p.model.battery_energy) return RowBounds{-kInf, kInf};
        const double e_end = -(p.battery_init_j + p.battery_delta_j) / c.energy_unit_j;
+       // The row is -E_b(S); as a bound, E_b(S) >= E_b,init + Delta E_b within the window.
+       if (p.budgets_as_bounds)
+         return RowBounds{-p.rules.battery_window_j / c.energy_unit_j, e_end};
        return RowBounds{e_end, e_end};
      }},
     {Family::kFuel, "fuel_energy", "fuel energy (36)", RowExtent::kPerProblem, one_row,
      [](const FamilyContext& c) { return problem(c).model.fuel_energy; },
      [](const FamilyContext& c, int, int) {
        const double e = problem(c).fuel_j / c.energy_unit_j;
-       return RowBounds{e, e};
+       return problem(c).budgets_as_bounds ? RowBounds{-kInf, e} : RowBounds{e, e};
      }},
     {Family::kDeploy, "deploy_energy", "per-lap store -> MGU-K energy limit",
-     RowExtent::kPerProblem, one_row,
+     RowExtent::kPerProblem, row_per_lap,
      [](const FamilyContext& c) {
        return per_lap_limit(c, problem(c).rules.es_to_k_max_per_lap_j);
      },
@@ -111,7 +118,7 @@ constexpr RowFamilyTable<Family, FamilyContext> kTable = {{
      }},
     // C5.2.10: raised by the Overtake bonus on a lap with Overtake.
     {Family::kHarvest, "harvest_energy", "per-lap MGU-K -> store energy limit",
-     RowExtent::kPerProblem, one_row,
+     RowExtent::kPerProblem, row_per_lap,
      [](const FamilyContext& c) {
        return per_lap_limit(c, recharge_max_of_lap_j(problem(c).rules, problem(c).overtake));
      },
@@ -124,8 +131,9 @@ constexpr RowFamilyTable<Family, FamilyContext> kTable = {{
        return problem(c).model.battery_energy && !problem(c).variant.battery_path_bounds;
      },
      [](const FamilyContext& c, int, int) {
+       // The row is -(E_b(S) - E_b,init); as a bound, E_b(S) >= E_b,init + Delta E_b.
        const double e = -problem(c).battery_delta_j / c.energy_unit_j;
-       return RowBounds{e, e};
+       return problem(c).budgets_as_bounds ? RowBounds{-kInf, e} : RowBounds{e, e};
      }},
 }};
 
@@ -151,6 +159,7 @@ LayoutRows present_families(const FamilyContext& context) {
   LayoutRows rows;
   for (const FamilyDescriptor& d : family_descriptors()) rows[d.family] = d.present(context);
   rows.battery_states = context.problem->variant.battery_path_bounds;
+  rows.laps = context.laps;
   return rows;
 }
 

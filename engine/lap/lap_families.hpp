@@ -50,6 +50,8 @@ constexpr int index_of(Family f) {
 struct LayoutRows {
   std::array<bool, kFamilyCount> has{};
   bool battery_states = false;
+  // Laps of the run (LapProblem::laps): the per-lap energy limits have a row for each.
+  int laps = 1;
   bool operator[](Family f) const { return has[index_of(f)]; }
   bool& operator[](Family f) { return has[index_of(f)]; }
 };
@@ -86,6 +88,7 @@ struct FamilyContext {
   const std::vector<signed char>* regime = nullptr;  // per interval; empty: phase 1
   double energy_unit_j = 1e6;                        // the NLP's energy scale (Scales::e_j)
   int nodes = 0;
+  int laps = 1;  // LapProblem::laps
 };
 
 // Blocks are intervals: a per-block family has one row per interval, a per-problem family one

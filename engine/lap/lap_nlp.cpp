@@ -100,8 +100,15 @@ NlpLayout make_layout(int nodes, const LayoutRows& rows) {
   NlpLayout l;
   RowLayout<Family>::Extents extent{};
   for (const FamilyDescriptor& d : family_descriptors()) extent[index_of(d.family)] = d.extent;
-  l.families = RowLayout<Family>(nodes, rows.has, extent, [](Family, int) { return 1; });
+  // Row counts from the descriptors, which read only the run's laps here.
+  FamilyContext counts;
+  counts.laps = rows.laps;
+  l.families = RowLayout<Family>(nodes, rows.has, extent, [&](Family f, int block) {
+    const FamilyDescriptor& d = descriptor(f);
+    return d.rows != nullptr ? d.rows(counts, block) : 1;
+  });
   l.nodes = nodes;
+  l.laps = rows.laps;
   l.battery_states = rows.battery_states;
   l.vars_per_node = rows.battery_states ? 7 : 6;
   l.rows_per_interval = nodes > 0 ? l.families.block_end(0) - l.families.block_begin(0) : 0;
@@ -159,8 +166,12 @@ void LapNlp::configure_pieces() {
     constexpr int K = P::K;
     constexpr int KK = K * (K + 1) / 2;
     if (!d.objective) {
+      // A family with a row per lap (the per-lap energy limits of a run): the interval's lap's.
+      const bool per_lap = l.families.extent(P::kFamily) == RowExtent::kPerProblem &&
+                           l.families.count(P::kFamily) == l.laps && l.laps > 1;
       d.rows.resize(static_cast<std::size_t>(nodes));
-      for (int i = 0; i < nodes; ++i) d.rows[i] = l.row(P::kFamily, i);
+      for (int i = 0; i < nodes; ++i)
+        d.rows[i] = l.families.row(P::kFamily, i, per_lap ? l.lap_of_interval(i) : 0);
     }
     d.vars.resize(static_cast<std::size_t>(nodes) * K);
     for (int i = 0; i < nodes; ++i)
@@ -256,7 +267,7 @@ void LapNlp::build_structure() {
   for (int i = 0; i < nodes; ++i) {
     const auto s = speeds(x[l.local_var(i, kY0)], x[l.local_var(i, kY1)], c);
     speeds_value_[i] = s;
-    force_value_[i] = propulsive_force_n(*c.car, setup_.geometry[i], s.v0, s.v1, setup_.mass_kg);
+    force_value_[i] = propulsive_force_n(*c.car, setup_.geometry[i], s.v0, s.v1, mass_at(i));
   }
   for_each_piece([&](auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
@@ -269,12 +280,12 @@ void LapNlp::build_structure() {
       } else if constexpr (P::kKind == PieceKind::kOfSpeeds) {
         d.val[i] = P::of_speeds(speeds_value_[i], g);
       } else if constexpr (P::kKind == PieceKind::kOfForce) {
-        d.val[i] = P::of_force(force_value_[i], speeds_value_[i], c, g, setup_.mass_kg);
+        d.val[i] = P::of_force(force_value_[i], speeds_value_[i], c, g, mass_at(i));
       } else if constexpr (P::kKind == PieceKind::kOfForces) {
         const double v0 = speeds_value_[i].v0;
         const double vm = sqrt(c.sc.v2 * x[d.vars[i * K]]);
-        const double f_prev = propulsive_force_n(*c.car, g.previous(), vm, v0, setup_.mass_kg);
-        d.val[i] = P::of_forces(f_prev, force_value_[i], v0, c, g, setup_.mass_kg);
+        const double f_prev = propulsive_force_n(*c.car, g.previous(), vm, v0, mass_at(i));
+        d.val[i] = P::of_forces(f_prev, force_value_[i], v0, c, g, mass_at(i));
       } else if constexpr (P::kKind == PieceKind::kThroughMean) {
         std::array<double, K - 2> u;
         for (int k = 0; k < K - 2; ++k) u[k] = x[d.vars[i * K + k + 2]];
@@ -282,7 +293,7 @@ void LapNlp::build_structure() {
       } else {
         static_assert(P::kKind == PieceKind::kQuadratic);
         const auto a = gather<P, double>(d.vars, i, x);
-        d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
+        d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], mass_at(i));
       }
     }
   });
@@ -306,7 +317,7 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
     const auto s = speeds(Dual2<2>::input(x[l.local_var(i, kY0)], 0),
                           Dual2<2>::input(x[l.local_var(i, kY1)], 1), c);
     speeds_[i] = s;
-    force_[i] = propulsive_force_n(*c.car, setup_.geometry[i], s.v0, s.v1, setup_.mass_kg);
+    force_[i] = propulsive_force_n(*c.car, setup_.geometry[i], s.v0, s.v1, mass_at(i));
   }
   for_each_piece([&](auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
@@ -319,7 +330,7 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
       } else if constexpr (P::kKind == PieceKind::kQuadratic) {
         // Gradient coef + H x of the exact quadratic (coef and H from configure_pieces).
         const auto a = gather<P, double>(d.vars, i, x);
-        d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], setup_.mass_kg);
+        d.val[i] = P::eval(a, setup_.ctx, setup_.geometry[i], mass_at(i));
         double* grad = d.grad.data() + i * K;
         for (int r = 0; r < K; ++r) {
           double s = d.coef[r];
@@ -330,17 +341,17 @@ void LapNlp::store(D& d, int i, const Dual2<K>& r) {
       } else if constexpr (P::kKind == PieceKind::kOfSpeeds) {
         store(d, i, P::of_speeds(speeds_[i], setup_.geometry[i]));
       } else if constexpr (P::kKind == PieceKind::kOfForce) {
-        store(d, i, P::of_force(force_[i], speeds_[i], c, setup_.geometry[i], setup_.mass_kg));
+        store(d, i, P::of_force(force_[i], speeds_[i], c, setup_.geometry[i], mass_at(i)));
       } else if constexpr (P::kKind == PieceKind::kOfForces) {
         // Locals (y_m, y0, y1): this interval's force and v0 are shared (in (y0, y1)); the
         // previous interval's force law at (v_m, v0) is evaluated here in (y_m, y0).
         const Dual2<2> vm = sqrt(c.sc.v2 * Dual2<2>::input(x[d.vars[i * K]], 0));
         const Dual2<2> v0 = sqrt(c.sc.v2 * Dual2<2>::input(x[d.vars[i * K + 1]], 1));
         const Dual2<2> f_prev =
-            propulsive_force_n(*c.car, setup_.geometry[i].previous(), vm, v0, setup_.mass_kg);
+            propulsive_force_n(*c.car, setup_.geometry[i].previous(), vm, v0, mass_at(i));
         store(d, i,
               P::of_forces(embed<3>(f_prev, {0, 1}), embed<3>(force_[i], {1, 2}),
-                           embed<3>(speeds_[i].v0, {1, 2}), c, setup_.geometry[i], setup_.mass_kg));
+                           embed<3>(speeds_[i].v0, {1, 2}), c, setup_.geometry[i], mass_at(i)));
       } else {
         static_assert(P::kKind == PieceKind::kThroughMean);
         constexpr int N = K - 1;  // v_mean and the controls
@@ -405,8 +416,29 @@ bool LapNlp::objective(const double* x, bool new_x, double& obj_value) {
     if (!d.active || !d.objective) return;
     for (double v : d.val) f += v;
   });
-  obj_value = f;
+  obj_value = f + fuel_price_term(x, nullptr);
   return true;
+}
+
+// sum_i price_i E_f,i: each interval's fuel energy (f_a + f_w) ds (FuelPiece, in MJ) at its
+// price (s per MJ); linear, so it adds to the gradient and nothing to the Hessian.
+double LapNlp::fuel_price_term(const double* x, double* grad_f) const {
+  const std::vector<double>& price = setup_.fuel_price_s_per_mj;
+  if (price.empty()) return 0.0;
+  const NlpLayout& l = setup_.layout;
+  const Scales& sc = setup_.ctx.sc;
+  double total = 0.0;
+  for (int i = 0; i < l.nodes; ++i) {
+    const double per_unit = price[static_cast<std::size_t>(i)] * sc.f_n *
+                            setup_.geometry[static_cast<std::size_t>(i)].ds_m / sc.e_j;
+    const int fa = l.var(i, kSlotFa), fw = l.var(i, kSlotFw);
+    total += per_unit * (x[fa] + x[fw]);
+    if (grad_f != nullptr) {
+      grad_f[fa] += per_unit;
+      grad_f[fw] += per_unit;
+    }
+  }
+  return total;
 }
 
 bool LapNlp::objective_gradient(const double* x, bool new_x, double* grad_f) {
@@ -420,6 +452,7 @@ bool LapNlp::objective_gradient(const double* x, bool new_x, double* grad_f) {
       for (std::size_t k = 0; k < d.vars.size(); ++k) grad_f[d.vars[k]] += d.grad[k];
     }
   });
+  fuel_price_term(x, grad_f);
   return true;
 }
 
@@ -503,23 +536,30 @@ void LapNlp::on_iteration(int, double mu, double, double) {
 }
 
 double LapNlp::mass_derivative(const double* x, const double* lambda, double obj_factor) const {
-  using D = Dual2<1>;
-  const D mass = D::input(setup_.mass_kg, 0);
+  const std::vector<double> each = interval_mass_derivatives(x, lambda, obj_factor);
   double total = 0.0;
+  for (double d : each) total += d;
+  return total;
+}
+
+std::vector<double> LapNlp::interval_mass_derivatives(const double* x, const double* lambda,
+                                                      double obj_factor) const {
+  using D = Dual2<1>;
   const int nodes = setup_.layout.nodes;
+  std::vector<double> out(static_cast<std::size_t>(nodes), 0.0);
   for_each_piece([&](const auto& d) {
     using P = typename std::remove_reference_t<decltype(d)>::PieceType;
     if (!d.active) return;
     if constexpr (P::kKind != PieceKind::kLinear) {
       for (int i = 0; i < nodes; ++i) {
         const auto a = gather<P, D>(d.vars, i, x);
-        const D r = P::eval(a, setup_.ctx, setup_.geometry[i], mass);
+        const D r = P::eval(a, setup_.ctx, setup_.geometry[i], D::input(mass_at(i), 0));
         const double w = d.objective ? obj_factor : lambda[piece_row(d, i)];
-        total += w * r.g[0];
+        out[static_cast<std::size_t>(i)] += w * r.g[0];
       }
     }
   });
-  return total;
+  return out;
 }
 
 double LapNlp::lap_time(const double* x) const {
@@ -527,7 +567,7 @@ double LapNlp::lap_time(const double* x) const {
   double t = 0.0;
   for (int i = 0; i < setup_.layout.nodes; ++i)
     t += TimePiece::eval(gather<TimePiece, double>(d.vars, i, x), setup_.ctx, setup_.geometry[i],
-                         setup_.mass_kg);
+                         mass_at(i));
   return t;
 }
 
@@ -537,7 +577,7 @@ double LapNlp::penalty(const double* x) const {
   double t = 0.0;
   for (int i = 0; i < setup_.layout.nodes; ++i)
     t += PenaltyPiece::eval(gather<PenaltyPiece, double>(d.vars, i, x), setup_.ctx,
-                            setup_.geometry[i], setup_.mass_kg);
+                            setup_.geometry[i], mass_at(i));
   return t;
 }
 

@@ -29,6 +29,9 @@ struct NlpLayout {
   bool battery_states = false;
   int rows_per_interval = 0;
   int n = 0, m = 0;
+  int laps = 1;  // a run of several laps: nodes / laps per lap (LapProblem::laps)
+
+  int lap_of_interval(int interval) const { return interval / (nodes / laps); }
 
   bool has(Family f) const { return families.has(f); }
   // The row of family f for `interval` (a per-lap family's one row whatever the interval); -1
@@ -71,6 +74,8 @@ struct NlpSetup {
   PieceContext ctx;
   std::vector<IntervalGeometry> geometry;  // one per interval
   double mass_kg = 0.0;
+  std::vector<double> interval_mass_kg;     // per interval (LapProblem's); empty: mass_kg
+  std::vector<double> fuel_price_s_per_mj;  // per interval (LapProblem's, per MJ); empty: none
   std::vector<double> x_l, x_u, g_l, g_u;
   std::vector<double> x0;
   bool warm_start = false;
@@ -116,8 +121,17 @@ class LapNlp : public SmoothNlp {
   int hessian_nonzeros() const { return static_cast<int>(hess_rows_.size()); }
 
   // d/dm of the Lagrangian obj_factor * f + lambda^T g at x (f and g do not depend on m
-  // elsewhere): the multiplier of the equality m = m0 if m were a variable.
+  // elsewhere): the multiplier of the equality m = m0 if m were a variable. With a mass per
+  // interval, for all of them moving together.
   double mass_derivative(const double* x, const double* lambda, double obj_factor) const;
+  // The same for the mass of each interval alone (they sum to mass_derivative).
+  std::vector<double> interval_mass_derivatives(const double* x, const double* lambda,
+                                                double obj_factor) const;
+  double mass_at(int interval) const {
+    return setup_.interval_mass_kg.empty()
+               ? setup_.mass_kg
+               : setup_.interval_mass_kg[static_cast<std::size_t>(interval)];
+  }
   // The objective's parts at x: the lap time and the penalty.
   double lap_time(const double* x) const;
   double penalty(const double* x) const;
@@ -151,6 +165,8 @@ class LapNlp : public SmoothNlp {
   static int piece_row(const PieceData<P>& d, int interval) {
     return d.objective ? -1 : d.rows[interval];
   }
+  // The fuel prices' part of the objective at x, added to grad_f when it is not null.
+  double fuel_price_term(const double* x, double* grad_f) const;
   void compute_values(const double* x);
   void compute_derivatives(const double* x);
   // Stores piece d's value, gradient and Hessian block at interval i.

@@ -117,7 +117,7 @@ BrakeCheck check_brake_balance(const LapProblem& p, const Car& car, const Proble
     out.residual_w = std::max(out.residual_w, r);
     if (r > 0.0) out.residual_j += r * 2.0 * d.geometry[i].ds_m / (s.v0 + s.v1);
   }
-  out.regime = regime_of_profile(car, d, v, p.mass_kg);
+  out.regime = regime_of_profile(car, d, v, p);
   return out;
 }
 
@@ -167,6 +167,7 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
     v->assign(n, 0.0);
   LapEnergy& en = sol.energy;
   en = LapEnergy{};
+  sol.lap_energy.assign(p.laps > 1 ? static_cast<std::size_t>(p.laps) : 0, LapEnergy{});
   LapDiagnostics& dg = sol.diagnostics;
   double t = 0.0, e_f = 0.0, e_b = p.battery_init_j;
   double comp = 0.0, split = 0.0, interval_grip_max = 0.0;
@@ -218,24 +219,27 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
     // speed enters the maximum.
     const IntervalGeometry& gp = d.geometry[(i + n - 1) % n];
     const double vm = interval_state(nlp, result, sc, (i + n - 1) % n).v0;
-    const double f_p = propulsive_force_n(car, g, v0, v1, p.mass_kg);
-    const double f_node = 0.5 * (propulsive_force_n(car, gp, vm, v0, p.mass_kg) + f_p);
+    const double m = p.mass_of_interval_kg(i);
+    const double f_p = propulsive_force_n(car, g, v0, v1, m);
+    const double f_node = 0.5 * (propulsive_force_n(car, gp, vm, v0, m) + f_p);
     const double node_usage =
-        grip_usage(car, f_node, v0, g.curvature0_per_m, p.mass_kg, g.downforce0_factor);
-    const double lateral =
-        lateral_usage(car, v0, g.curvature0_per_m, p.mass_kg, g.downforce0_factor);
+        grip_usage(car, f_node, v0, g.curvature0_per_m, m, g.downforce0_factor);
+    const double lateral = lateral_usage(car, v0, g.curvature0_per_m, m, g.downforce0_factor);
     tr.grip_traction[i] = f_node >= 0.0 ? node_usage : lateral;
     tr.grip_braking[i] = f_node < 0.0 ? node_usage : lateral;
-    interval_grip_max =
-        std::max(interval_grip_max, grip_usage(car, f_p, 0.5 * (v0 + v1), g.mean_curvature_per_m(),
-                                               p.mass_kg, g.downforce_factor));
+    interval_grip_max = std::max(
+        interval_grip_max,
+        grip_usage(car, f_p, 0.5 * (v0 + v1), g.mean_curvature_per_m(), m, g.downforce_factor));
 
-    en.fuel_j += pf * dt;
-    en.es_to_k_j += p_kdc_plus * dt;
-    en.k_to_es_j -= p_kdc_minus * dt;
-    en.mgu_h_j -= p_hdc * dt;
-    en.aux_j += car.p_aux_w * dt;
-    en.battery_delta_j -= p_i * dt;
+    for (LapEnergy* e : {&en, p.laps > 1 ? &sol.lap_energy[i / (n / p.laps)] : nullptr}) {
+      if (e == nullptr) continue;
+      e->fuel_j += pf * dt;
+      e->es_to_k_j += p_kdc_plus * dt;
+      e->k_to_es_j -= p_kdc_minus * dt;
+      e->mgu_h_j -= p_hdc * dt;
+      e->aux_j += car.p_aux_w * dt;
+      e->battery_delta_j -= p_i * dt;
+    }
     if (p.model.brake_balance) {
       comp = std::max(comp, std::min(brakes, eps));  // (54)
       comp =
@@ -280,6 +284,8 @@ void postprocess(const LapProblem& p, const Car& car, const ProblemData& d, cons
       s.dt_dbattery_s_per_j = lambda[l.row(Family::kBatteryState, n - 1)] / sc.e_j;
     }
     s.dt_dmass_s_per_kg = nlp.mass_derivative(x.data(), lambda.data(), 1.0);
+    if (!p.interval_mass_kg.empty())
+      s.dt_dinterval_mass_s_per_kg = nlp.interval_mass_derivatives(x.data(), lambda.data(), 1.0);
   }
 
   sol.warm_start.x = x;

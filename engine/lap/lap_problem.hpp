@@ -35,6 +35,9 @@ struct LapModelSwitches {
   bool brake_balance = true;         // (51)-(55); off: friction brakes free, no coupling
 };
 
+// The most laps one NLP holds (a run of laps, LapProblem::laps): a race's.
+inline constexpr int kLapsPerRunMax = 100;
+
 struct LapProblem {
   Track track;  // sampled at the step of the discretisation (docs/lap-solver.md)
   Car car;
@@ -50,6 +53,30 @@ struct LapProblem {
   bool overtake = false;
   LapVariant variant;
   LapModelSwitches model;
+
+  // Several laps as one NLP (the full-race problem, engine/race_direct/): `track` is then the
+  // run, the lap driven `laps` times in a row on one grid (engine/track/repeat_laps.hpp), so the
+  // speed is continuous from lap to lap, and periodic over the whole run as a single lap is over
+  // itself. fuel_j and battery_delta_j are the run's (36), (39); the per-lap MGU-K energy limits
+  // hold lap by lap. 1: the lap.
+  int laps = 1;
+  // Per interval of the track: the car's mass there (a run burns its fuel as it goes); empty:
+  // mass_kg everywhere.
+  std::vector<double> interval_mass_kg;
+  // Per interval: a price on its fuel energy, s per J, added to the objective: how the fuel
+  // burned there makes every later interval heavier, to first order (race_direct.cpp); empty:
+  // none, the objective is the lap time.
+  std::vector<double> fuel_price_s_per_j;
+
+  // fuel_j and battery_delta_j as budgets rather than allocations (a race's: the fuel the car
+  // may burn, the battery energy it must keep): (36) E_f(S) <= fuel_j and (39)
+  // E_b(S) >= E_b,init + battery_delta_j. false: both are equalities, as a lap's allocation.
+  bool budgets_as_bounds = false;
+
+  // The mass on interval i.
+  double mass_of_interval_kg(int i) const {
+    return interval_mass_kg.empty() ? mass_kg : interval_mass_kg[static_cast<std::size_t>(i)];
+  }
 };
 
 // Brake balance and MGU-K split (docs/lap-solver.md, "Brake balance", "MGU-K split").

@@ -98,13 +98,14 @@ ProblemData build_problem_data(const LapProblem& p, const Car& car, const PowerL
 }
 
 std::vector<signed char> regime_of_profile(const Car& car, const ProblemData& d,
-                                           const std::vector<double>& v, double mass_kg) {
+                                           const std::vector<double>& v, const LapProblem& p) {
   constexpr double kCoastingW = 100.0;  // |r| below this counts as coasting, not braking
   const int n = static_cast<int>(v.size());
   std::vector<signed char> regime(n, kRegimeNotBraking);
   for (int i = 0; i < n; ++i) {
     const double v0 = v[i], v1 = v[(i + 1) % n];
-    const double p_p = propulsive_force_n(car, d.geometry[i], v0, v1, mass_kg) * 0.5 * (v0 + v1);
+    const double p_p =
+        propulsive_force_n(car, d.geometry[i], v0, v1, p.mass_of_interval_kg(i)) * 0.5 * (v0 + v1);
     if (p_p + car.c_s * car.p_e0_w < -kCoastingW) regime[i] = kRegimeBraking;
   }
   return regime;
@@ -116,7 +117,8 @@ FamilyContext family_context(const LapProblem& p, const PowerLimits& limits,
           .limits = &limits,
           .regime = &regime,
           .energy_unit_j = sc.e_j,
-          .nodes = static_cast<int>(p.track.size())};
+          .nodes = static_cast<int>(p.track.size()),
+          .laps = p.laps};
 }
 
 LayoutRows layout_rows(const LapProblem& p, const PowerLimits& limits,
@@ -149,6 +151,9 @@ NlpSetup build_setup(const LapProblem& p, const Car& car, const PowerLimits& lim
   s.ctx.harvest_measured_at_dc = limits.harvest_measured_at_dc;
   s.geometry = d.geometry;
   s.mass_kg = p.mass_kg;
+  s.interval_mass_kg = p.interval_mass_kg;
+  s.fuel_price_s_per_mj = p.fuel_price_s_per_j;
+  for (double& price : s.fuel_price_s_per_mj) price *= d.sc.e_j;
 
   const Scales& sc = d.sc;
   s.x_l.assign(l.n, 0.0);

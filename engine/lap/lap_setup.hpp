@@ -29,10 +29,12 @@ ProblemData build_problem_data(const LapProblem& problem, const Car& effective_c
                                const PowerLimits& limits);
 
 // The regime each interval of a speed profile (node speeds) must have: braking where
-// r = P_p + c_s P_e0 < 0, i.e. where the car decelerates faster than coasting against the
-// engine drag, which (22)-(23) and (51)-(55) allow only with the friction brakes on.
+// r = P_p + c_s P_e0 < 0 (at the problem's mass on each interval), i.e. where the car
+// decelerates faster than coasting against the engine drag, which (22)-(23) and (51)-(55) allow
+// only with the friction brakes on.
 std::vector<signed char> regime_of_profile(const Car& effective_car, const ProblemData& data,
-                                           const std::vector<double>& v_mps, double mass_kg);
+                                           const std::vector<double>& v_mps,
+                                           const LapProblem& problem);
 
 // The rows of the NLP for a problem and brake regimes (empty: phase 1, no (55) rows).
 LayoutRows layout_rows(const LapProblem& problem, const PowerLimits& limits,

@@ -71,6 +71,9 @@ struct LapSensitivities {
   double dt_dfuel_s_per_j = 0.0;     // dT / d Delta E_f
   double dt_dbattery_s_per_j = 0.0;  // dT / d Delta E_b
   double dt_dmass_s_per_kg = 0.0;    // dT / dm
+  // With LapProblem::interval_mass_kg: dT / dm_i for the mass on each interval (they sum to
+  // dt_dmass_s_per_kg); empty otherwise.
+  std::vector<double> dt_dinterval_mass_s_per_kg;
 };
 
 struct LapDiagnostics {
@@ -126,6 +129,7 @@ struct LapSolution {
   double lap_time_s = 0.0;
   LapTrajectory trajectory;
   LapEnergy energy;
+  std::vector<LapEnergy> lap_energy;  // a run of several laps (LapProblem::laps): each lap's
   LapSensitivities sensitivities;
   LapDiagnostics diagnostics;
   WarmStart warm_start;

@@ -72,12 +72,13 @@ std::string precheck(const LapProblem& p, const Car& car, const lap::PowerLimits
     // Charge sources: MGU-K DC harvest (per-lap limit) and MGU-H DC harvest, at most
     // |eta_h,closed| of the fuel energy; auxiliaries and losses only take energy away.
     const double h_max = car.has_mgu_h ? -std::min(car.eta_h_wg_closed, car.eta_h_wg_open) : 0.0;
-    const double recoverable = recharge_max_j + h_max * p.fuel_j;
+    const double recoverable = recharge_max_j * p.laps + h_max * p.fuel_j;
     if (p.battery_delta_j > recoverable)
       return "battery charge Delta E_b = " + mj(p.battery_delta_j) +
-             " exceeds what the MGUs can recover in a lap: MGU-K -> store limit " +
-             mj(recharge_max_j) + " + MGU-H at most " + mj(h_max * p.fuel_j) +
-             " from the allocated fuel";
+             " exceeds what the MGUs can recover in " +
+             (p.laps > 1 ? std::to_string(p.laps) + " laps" : std::string("a lap")) +
+             ": MGU-K -> store limit " + mj(recharge_max_j * p.laps) + " + MGU-H at most " +
+             mj(h_max * p.fuel_j) + " from the allocated fuel";
   }
   if (p.model.battery_energy && p.battery_delta_j < 0.0 && p.model.per_lap_mgu_k_limits &&
       std::isfinite(r.es_to_k_max_per_lap_j) && limits.deploy_max_w <= 0.0 && car.p_aux_w <= 0.0)

@@ -123,6 +123,28 @@ std::vector<FieldProblem> lap_problem_problems(const LapProblem& p) {
       c.add(field, "is not a range of the line",
             "0 <= start_m < length_m, 0 <= end_m <= length_m, start_m != end_m");
   }
+  // A run of several laps (engine/race_direct/): the track holds them, one grid each.
+  const std::size_t n = p.track.size();
+  if (p.laps < 1 || p.laps > kLapsPerRunMax || (n > 0 && n % static_cast<std::size_t>(p.laps) != 0))
+    c.add("laps",
+          "is " + std::to_string(p.laps) + " for a track of " + std::to_string(n) + " samples",
+          "1.." + std::to_string(kLapsPerRunMax) + ", dividing the track's samples");
+  auto per_interval = [&](const char* field, const std::vector<double>& values, bool positive) {
+    if (values.empty()) return;
+    if (values.size() != n) {
+      c.add(field, "has " + std::to_string(values.size()) + " values",
+            "one per track sample (" + std::to_string(n) + "), or none");
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(values[i]) || (positive && !(values[i] > 0.0))) {
+        c.add(indexed(field, i), "is not " + std::string(positive ? "positive" : "finite"),
+              positive ? "> 0" : "finite");
+        return;
+      }
+  };
+  per_interval("interval_mass_kg", p.interval_mass_kg, true);
+  per_interval("fuel_price_s_per_j", p.fuel_price_s_per_j, false);
   if (p.variant.pit != PitVariant::kNone) {
     if (!p.track.has_pit_lane())
       c.add("variant.pit", "the track has no pit lane (pit_entry_m / pit_exit_m)",

@@ -19,11 +19,11 @@ std::size_t at(int i) {
   return static_cast<std::size_t>(i);
 }
 
-// Rows with more neighbours than this go last (the lap sums: fuel, energy limits): inside the
-// order they would widen the band for every row they touch.
-int dense_degree(int n) {
-  return std::max(64, static_cast<int>(4.0 * std::sqrt(static_cast<double>(n))));
-}
+// Rows with more neighbours than this are dense (the lap sums: fuel, energy limits; a run of
+// laps' per-lap limits): inside the band order they would widen it for every row they touch.
+// A band row has a few dozen neighbours at most; a fixed bound, not one growing with n, so
+// that a lap's sums stay dense in a run of many laps.
+constexpr int kDenseDegree = 64;
 
 // Breadth-first levels from `start` among the vertices with `in_play`; returns the visit order.
 std::vector<int> breadth_first(int start, const std::vector<std::vector<int>>& adjacent,
@@ -82,7 +82,7 @@ FrontalLdlt::FrontalLdlt(int n, const int* irn, const int* jcn, std::size_t nnz)
     const int e = fill[at(std::min(a, b))]++;
     entry_col_[at(e)] = std::max(a, b);
     entry_triplet_[at(e)] = static_cast<int>(k);
-    if (a < n - dense_rows_ && b < n - dense_rows_)
+    if (!dense_[at(irn[k] - 1)] && !dense_[at(jcn[k] - 1)])
       bandwidth_ = std::max(bandwidth_, std::abs(a - b));
   }
   capacity_ = 64;
@@ -90,9 +90,10 @@ FrontalLdlt::FrontalLdlt(int n, const int* irn, const int* jcn, std::size_t nnz)
   slot_var_.assign(capacity_, -1);
 }
 
-// Reverse Cuthill-McKee from a pseudo-peripheral vertex of each component, dense rows last.
+// Reverse Cuthill-McKee from a pseudo-peripheral vertex of each component, each dense row after
+// its last neighbour.
 void FrontalLdlt::order(const std::vector<std::vector<int>>& adjacent) {
-  const int limit = dense_degree(n_);
+  const int limit = kDenseDegree;
   std::vector<char> in_play(at(n_), 1);
   for (int v = 0; v < n_; ++v)
     if (static_cast<int>(adjacent[at(v)].size()) > limit) in_play[at(v)] = 0;
@@ -100,9 +101,18 @@ void FrontalLdlt::order(const std::vector<std::vector<int>>& adjacent) {
   for (int v = 0; v < n_; ++v)
     for (int w : adjacent[at(v)]) degree[at(v)] += in_play[at(w)];
 
+  // A vertex whose only neighbours are dense rows (the slack of a dense inequality row) goes
+  // with its row: in a component of its own it would come first and bring the row into the
+  // front from the start.
+  std::vector<std::vector<int>> attached(at(n_));
+  std::vector<char> placed(at(n_), 0);
+  for (int v = 0; v < n_; ++v) {
+    if (!in_play[at(v)] || degree[at(v)] > 0 || adjacent[at(v)].empty()) continue;
+    attached[at(adjacent[at(v)].front())].push_back(v);
+    placed[at(v)] = 1;
+  }
   std::vector<int> sequence;
   sequence.reserve(at(n_));
-  std::vector<char> placed(at(n_), 0);
   for (int v0 = 0; v0 < n_; ++v0) {
     if (!in_play[at(v0)] || placed[at(v0)]) continue;
     // Pseudo-peripheral start: twice, the lowest-degree vertex of the last level.
@@ -118,15 +128,37 @@ void FrontalLdlt::order(const std::vector<std::vector<int>>& adjacent) {
     sequence.insert(sequence.end(), visit.begin(), visit.end());
   }
   std::reverse(sequence.begin(), sequence.end());
-  for (int v = 0; v < n_; ++v)
-    if (!in_play[at(v)]) {
-      sequence.push_back(v);
-      ++dense_rows_;
-    }
-  for (int k = 0; k < n_; ++k) {
-    old_of_new_[at(k)] = sequence[at(k)];
-    new_of_old_[at(sequence[at(k)])] = k;
+  // Each dense row right after its last neighbour in the band: from there it is fully summed
+  // and leaves the front, which a row kept to the end would widen from its first neighbour on.
+  // A run of laps has a row per lap for each per-lap energy limit: at the end they would make
+  // the front grow by two rows a lap; here each leaves with its lap. The sums over the whole
+  // problem (a lap's, or a race's fuel) have their last neighbour at the band's end either way.
+  std::vector<int> position(at(n_), -1);
+  for (std::size_t k = 0; k < sequence.size(); ++k) position[at(sequence[k])] = static_cast<int>(k);
+  std::vector<std::vector<int>> after(sequence.size() + 1);
+  for (int v = 0; v < n_; ++v) {
+    if (in_play[at(v)]) continue;
+    int last = -1;
+    for (int w : adjacent[at(v)])
+      if (in_play[at(w)]) last = std::max(last, position[at(w)]);
+    after[last < 0 ? sequence.size() : at(last)].push_back(v);
+    ++dense_rows_;
   }
+  std::vector<int> placed_order;
+  placed_order.reserve(at(n_));
+  for (std::size_t k = 0; k <= sequence.size(); ++k) {
+    if (k < sequence.size()) placed_order.push_back(sequence[k]);
+    for (int d : after[k]) {
+      placed_order.insert(placed_order.end(), attached[at(d)].begin(), attached[at(d)].end());
+      placed_order.push_back(d);
+    }
+  }
+  for (int k = 0; k < n_; ++k) {
+    old_of_new_[at(k)] = placed_order[at(k)];
+    new_of_old_[at(placed_order[at(k)])] = k;
+  }
+  dense_.assign(at(n_), 0);
+  for (int v = 0; v < n_; ++v) dense_[at(v)] = in_play[at(v)] ? 0 : 1;
 }
 
 void FrontalLdlt::grow_front() {

@@ -10,13 +10,13 @@
 // needs 1.3 M flops, and MUMPS on that order is slower still (4 284 fronts). HSL's MA27/MA57,
 // which Ipopt would take through the same hook, are not packaged. A banded matrix wants one
 // front that slides along the band (Irons' frontal method, as in HSL MA42), which is what
-// this is: rows in reverse Cuthill-McKee order with the dense rows last, assembled one by one
-// into a small dense front; each variable is eliminated as soon as it is fully summed and passes
-// the pivot test — a 1×1 pivot if |a_cc| ≥ u·max|a_ic|, else a 2×2 pivot with its largest
-// fully summed neighbour if it passes MA57's test — otherwise it waits in the front
-// (a delayed pivot) for later updates. Whatever is left at the end is one dense block,
-// factorised by LAPACK's Bunch-Kaufman (dsytrf). The inertia is counted from the pivots
-// (Sylvester's law), as Ipopt's inertia correction needs it.
+// this is: rows in reverse Cuthill-McKee order, each dense row after its last neighbour, assembled
+// one by one into a small dense front; each variable is eliminated as soon as it is fully summed
+// and passes the pivot test — a 1×1 pivot if |a_cc| ≥ u·max|a_ic|, else a 2×2 pivot with its
+// largest fully summed neighbour if it passes MA57's test — otherwise it waits in the front (a
+// delayed pivot) for later updates. Whatever is left at the end is one dense block, factorised by
+// LAPACK's Bunch-Kaufman (dsytrf). The inertia is counted from the pivots (Sylvester's law), as
+// Ipopt's inertia correction needs it.
 #include <cstddef>
 #include <vector>
 
@@ -30,7 +30,8 @@ class FrontalLdlt {
   FrontalLdlt(int n, const int* irn, const int* jcn, std::size_t nnz);
 
   int n() const { return n_; }
-  // Half-bandwidth of the order (dense rows excluded) and the number of dense rows put last.
+  // Half-bandwidth of the order (dense rows excluded) and the number of dense rows, each put
+  // right after its last neighbour in the band.
   int bandwidth() const { return bandwidth_; }
   int dense_rows() const { return dense_rows_; }
 
@@ -74,6 +75,7 @@ class FrontalLdlt {
   int bandwidth_ = 0;
   int dense_rows_ = 0;
   std::vector<int> new_of_old_, old_of_new_;
+  std::vector<char> dense_;  // per variable (old order): a dense row
   // Entries of row k (new order) with column ≥ k, and the triplet each comes from.
   std::vector<int> row_start_, entry_col_, entry_triplet_;
 

@@ -69,6 +69,9 @@ TEST(RaceCli, BadInputExitsTwoNamingTheFlagAndLimit) {
       {"mpc step --laps 57 --lap 3 --fuel-used-mj 160 --battery-mj 4.5", "--battery-mj", "4 MJ"},
       {"mpc step --laps 57 --lap 60 --fuel-used-mj 160 --battery-mj 3", "--lap", "1..57"},
       {"mpc step --laps 57", "--fuel-used-mj", "is required"},
+      {"race direct --laps 2 --direct-step-m 0.1", "--direct-step-m", "0.5 < step <= 50 m"},
+      {"race direct --laps 2 --time-limit-s 0", "--time-limit-s", "0 < time limit"},
+      {"race direct --laps 0", "--laps", "1 <= laps <= 200"},
   };
   for (const auto& c : cases) {
     const CliRun r = pitwall(c.args + maps());
@@ -87,6 +90,30 @@ TEST(RaceCli, BadInputExitsTwoNamingTheFlagAndLimit) {
   EXPECT_NE(m.err.find("--in-lap-map: "), std::string::npos) << m.err;
   EXPECT_NE(m.err.find("pitwall map build --track bahrain --variant in-lap"), std::string::npos)
       << m.err;
+}
+
+// The full-race NLP on two laps at 10 m against Problem 1 on the synthetic maps: JSON, the
+// per-lap table and Fig. 11.
+TEST(RaceCli, RaceDirectAgainstProblem1) {
+  const auto svg = map_files().dir / "fig11.svg";
+  const CliRun r = pitwall(
+      "race direct --track bahrain --laps 2 --direct-step-m 10 --format json "
+      "--plot " +
+      svg.string() + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("mass iteration 1"), std::string::npos) << r.err;  // progress
+  const json d = json::parse(r.out);
+  EXPECT_TRUE(d["ok"].get<bool>()) << d["failure"];
+  EXPECT_EQ(d["direct"]["status"], "optimal");
+  ASSERT_EQ(d["direct"]["laps"].size(), 2u);
+  EXPECT_EQ(d["direct"]["step_m"], 10.0);
+  EXPECT_TRUE(d["problem1"]["race_time_s"].is_number());
+  EXPECT_EQ(d["comparison"]["laps"].size(), 2u);
+  EXPECT_NEAR(d["comparison"]["direct_race_time_s"].get<double>(),
+              d["direct"]["laps"][0]["lap_time_s"].get<double>() +
+                  d["direct"]["laps"][1]["lap_time_s"].get<double>(),
+              1e-6);
+  EXPECT_TRUE(std::filesystem::exists(svg));
 }
 
 TEST(RaceCli, SweepMpcStepAndSimulate) {

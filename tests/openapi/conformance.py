@@ -812,6 +812,18 @@ def exercise(c, spec_bytes, timing):
         c.call("GET", fit_url, template="/v1/cars/fits/{id}", expect={200})
     c.call("GET", "/v1/cars/fits/0123456789abcdef", expect={404})
 
+    # ---- Full-race solves (a job): two laps of the synthetic race at 10 m, against Problem 1.
+    direct_body = {"track": "bahrain", "laps": 2, "direct_step_m": 10}
+    c.call("POST", "/v1/races/direct", dict(direct_body, direct_step_m=0.1), expect={400})
+    r = c.call("POST", "/v1/races/direct", direct_body, expect={202, 200})
+    if r is not None and r.status == 202:
+        direct_url = r.json().get("url", "")
+        job = wait_job(c, (r.json().get("job") or {}).get("id"), 120)
+        if job is None or job.get("state") != "succeeded":
+            c.fail(f"full-race job: {job}")
+        c.call("GET", direct_url, template="/v1/races/direct/{id}", expect={200})
+    c.call("GET", "/v1/races/direct/0123456789abcdef", expect={404})
+
     # ---- Plans, sweeps, MPC sessions (on the synthetic maps).
     plan_body = {"track": "bahrain", "laps": 57}
     r = c.call("POST", "/v1/plans", plan_body, expect={201, 200}, timeout=60)

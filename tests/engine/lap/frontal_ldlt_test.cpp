@@ -39,13 +39,15 @@ struct Triplets {
 // Per node: 3 "variables" (Hessian block coupled to the next node, indefinite in places, one
 // of them with no diagonal at all) and 2 "constraint rows" with a zero diagonal coupling both
 // nodes' variables; the last node wraps to the first; two dense rows touch every variable.
-// Rows are shuffled so that the order is the solver's job.
-Triplets kkt_like(int nodes, unsigned seed) {
+// With `segment_rows`, as many more dense rows, each touching the variables of its own stretch
+// of nodes (a run of laps' per-lap limits). Rows are shuffled so that the order is the solver's
+// job.
+Triplets kkt_like(int nodes, unsigned seed, int segment_rows = 0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Triplets t;
   const int per = 5;
-  t.n = nodes * per + 2;
+  t.n = nodes * per + 2 + segment_rows;
   std::vector<int> place(static_cast<std::size_t>(t.n));
   for (int i = 0; i < t.n; ++i) place[static_cast<std::size_t>(i)] = i;
   std::shuffle(place.begin(), place.end(), rng);
@@ -68,6 +70,11 @@ Triplets kkt_like(int nodes, unsigned seed) {
     for (int i = 0; i < nodes; ++i)
       for (int v : {0, 1, 2}) t.add(row, id(i, v), (d == 0 ? 1.0 : 0.5 * v) + 0.1 * u(rng));
     t.add(row, row, d == 0 ? 0.0 : -1e-3);
+  }
+  for (int g = 0; g < segment_rows; ++g) {
+    const int row = place[static_cast<std::size_t>(nodes * per + 2 + g)];
+    for (int i = g * nodes / segment_rows; i < (g + 1) * nodes / segment_rows; ++i)
+      for (int v : {0, 1, 2}) t.add(row, id(i, v), u(rng));
   }
   return t;
 }
@@ -105,6 +112,25 @@ TEST(FrontalLdlt, SolvesBandedIndefiniteSystemsWithTheirInertia) {
       EXPECT_LE(f.bandwidth(), 40);  // the shuffle undone: a band, not the whole matrix
       expect_solves(t, u);
     }
+}
+
+// Dense rows of stretches of the band (a run of laps' per-lap limits) leave the front when
+// their stretch is done: the front does not grow with their number, as it would if they all
+// waited to the end.
+TEST(FrontalLdlt, DenseRowsOfStretchesLeaveTheFrontWithTheirStretch) {
+  // 50 nodes a stretch: 150 neighbours, dense (more than 64).
+  const int nodes = 200, stretches = 4;
+  const Triplets plain = kkt_like(nodes, 4);
+  const Triplets with = kkt_like(nodes, 4, stretches);
+  FrontalLdlt a(plain.n, plain.irn.data(), plain.jcn.data(), plain.values.size());
+  FrontalLdlt b(with.n, with.irn.data(), with.jcn.data(), with.values.size());
+  EXPECT_EQ(b.dense_rows(), 2 + stretches);
+  ASSERT_EQ(a.factorise(plain.values.data(), 1e-6), FrontalLdlt::Status::kOk);
+  FrontalLdlt solved = b;
+  expect_solves(with, 1e-6, &solved);
+  EXPECT_LE(solved.largest_front(), a.largest_front() + 2)
+      << "plain " << a.largest_front() << ", with " << stretches << " stretch rows "
+      << solved.largest_front();
 }
 
 TEST(FrontalLdlt, RefactorisesNewValuesOnTheSamePattern) {
