@@ -702,8 +702,8 @@ paths:
         paper's §VI-B and Fig. 11). The request is checked at once (400); the solve runs in a
         worker process as a `race_direct` job (202), whose progress is the outer iterations of
         the mass profile (GET on the solve shows the latest race time while pending). An equal
-        request finds the stored solve (200 when ready, 202 while it runs). Pit stops are not
-        part of the full-race problem.
+        request finds the stored solve (200 when ready, 202 while it runs). With `pit_laps`, each
+        in-lap and out-lap has the pit-lane speed limit (70)-(71) on its stretch.
       requestBody:
         required: true
         content:
@@ -3193,6 +3193,7 @@ components:
         time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 86400, default: 3600, description: Wall-clock limit of each of the full-race NLP's solves.}
         post_evaluate: {type: boolean, default: false, description: "Re-solve Problem 1's plan lap by lap with the lap solver."}
         mass_model: {enum: [continuous, lap-start], default: continuous, description: "The mass burning off as the car goes, or held at each lap's start mass as the maps take it."}
+        pit_laps: {$ref: "#/components/schemas/PitLaps"}
       unevaluatedProperties: false
     DirectRaceResult:
       type: object

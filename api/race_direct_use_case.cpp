@@ -20,7 +20,8 @@ namespace {
 using nlohmann::json;
 constexpr double kMj = 1e-6;
 
-engine::DirectRaceProblem direct_problem(const ResolvedRace& race, double step_m) {
+engine::DirectRaceProblem direct_problem(const ResolvedRace& race, const engine::RaceEvents& events,
+                                         double step_m) {
   engine::DirectRaceProblem p;
   p.track = resolve_track(race.base.track, step_m, race.base.fields.track);
   p.car = race.car;
@@ -31,6 +32,7 @@ engine::DirectRaceProblem direct_problem(const ResolvedRace& race, double step_m
   p.final_fuel_min_kg = race.setup.final_fuel_min_kg;
   p.initial_battery_j = race.setup.initial_battery_j;
   p.final_battery_min_j = race.setup.final_battery_min_j;
+  for (const engine::PitStop& stop : events.pit_stops) p.pit_in_laps.push_back(stop.in_lap);
   return p;
 }
 
@@ -39,6 +41,9 @@ json direct_json(const engine::DirectRaceSolution& s, double step_m,
   json laps = json::array();
   for (const engine::DirectRaceLap& l : s.laps)
     laps.push_back({{"lap", l.lap},
+                    {"kind", l.pit == engine::PitVariant::kInLap    ? "in_lap"
+                             : l.pit == engine::PitVariant::kOutLap ? "out_lap"
+                                                                    : "normal"},
                     {"lap_time_s", l.lap_time_s},
                     {"fuel_mj", l.fuel_j * kMj},
                     {"battery_mj", l.battery_delta_j * kMj},
@@ -112,6 +117,7 @@ Report race_direct(const DirectRaceRequest& req,
     // Problem 1 on the maps resolves the race (and is the comparison).
     PlanRequest plan_req;
     plan_req.race = req.race;
+    plan_req.pit_laps = req.pit_laps;
     const PlanResult plan = compute_plan(plan_req);
     const ResolvedRace& race = plan.race;
 
@@ -122,7 +128,7 @@ Report race_direct(const DirectRaceRequest& req,
     options.lap.max_iterations = 3000;
     options.mass_model = req.mass_model;
     const engine::DirectRaceSolution direct =
-        engine::solve_race_direct(direct_problem(race, step_m), options, progress);
+        engine::solve_race_direct(direct_problem(race, plan.events, step_m), options, progress);
 
     std::optional<PostEvalRun> post;
     if (req.post_evaluation.enabled && plan.optimal.ok())

@@ -15,7 +15,8 @@
 namespace pitwall::api {
 
 struct DirectRaceRequest {
-  RaceBase race;  // track, car, rules, laps, fuel, battery, maps of the comparison
+  RaceBase race;              // track, car, rules, laps, fuel, battery, maps of the comparison
+  std::vector<int> pit_laps;  // in-laps: a stop at the end of each (in-lap / out-lap maps)
   // The full-race NLP's grid; default: the map's, on which Problem 1's laps are re-solved (a
   // coarser grid is faster and its laps are not the map's laps).
   std::optional<double> direct_step_m;

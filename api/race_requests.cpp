@@ -297,6 +297,7 @@ DirectRaceRequest direct_race_request_from_json(const json& body, const std::str
   JsonFields top = top_of(body, source, problems, "a direct race request");
   DirectRaceRequest req;
   req.race = read_base(top);
+  req.pit_laps = read_pit_laps(top);
   // The track sampling's step range (engine/model/track_sampling.hpp).
   if (auto v = top.optional_number("direct_step_m", Range{0.5, 50.0, true, false}))
     req.direct_step_m = *v;

@@ -127,6 +127,7 @@ int run_race_direct(const Args& args, std::ostream& out) {
   req.time_limit_s = args.number_or("time-limit-s", req.time_limit_s);
   req.direct_step_field = "--direct-step-m";
   req.time_limit_field = "--time-limit-s";
+  if (const auto p = args.get("pit-laps")) req.pit_laps = api::parse_lap_list(*p, "--pit-laps");
   req.post_evaluation = post_evaluation(args);
   if (const auto m = args.get("mass-model"))
     req.mass_model = api::parse_mass_model(*m, "--mass-model");
@@ -248,6 +249,8 @@ std::vector<Command> race_commands() {
 
   auto direct_flags = race_flags();
   direct_flags.push_back(
+      {"pit-laps", "L1,L2", "in-laps of pit stops (a stop at the end of each lap)", "none"});
+  direct_flags.push_back(
       {"direct-step-m", "DS", "the full-race NLP's grid step, m", "the map's (5)"});
   direct_flags.push_back(
       {"time-limit-s", "S", "wall-clock limit of each of the full-race NLP's solves", "3600"});
@@ -264,12 +267,13 @@ std::vector<Command> race_commands() {
       {"plot", "FILE.svg", "write the paper's Fig. 11 (Problem 1 against the full race)", ""});
 
   return {
-      Command{{"race direct",
-               "the whole race as one minimum-time problem, against Problem 1 on the maps",
-               "pitwall race direct --track bahrain --laps 57 [--direct-step-m 5] "
-               "[--post-evaluate] [--plot fig11.svg] [--format table|json|csv]",
-               direct_flags, 0},
-              run_race_direct},
+      Command{
+          {"race direct",
+           "the whole race as one minimum-time problem, against Problem 1 on the maps",
+           "pitwall race direct --track bahrain --laps 57 [--pit-laps 18,38] [--direct-step-m 5] "
+           "[--post-evaluate] [--plot fig11.svg] [--format table|json|csv]",
+           direct_flags, 0},
+          run_race_direct},
       Command{{"plan", "optimal race plan (Problem 1) against the heuristic (69), per lap",
                "pitwall plan --track bahrain --laps 57 [--fuel-kg M] [--battery-init-mj E] "
                "[--pit-laps 10,35] [--post-evaluate] [--plot plan.svg] [--format table|json|csv]",

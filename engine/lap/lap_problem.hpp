@@ -60,6 +60,10 @@ struct LapProblem {
   // itself. fuel_j and battery_delta_j are the run's (36), (39); the per-lap MGU-K energy limits
   // hold lap by lap. 1: the lap.
   int laps = 1;
+  // A run's pit stops: each lap's pit variant (in-lap: the pit-lane limit from the pit entry to
+  // the lap's end, eq. 70; out-lap: from its start to the pit exit, eq. 71), in the lap's own
+  // coordinates; empty: none. A single lap takes variant.pit.
+  std::vector<PitVariant> lap_pit;
   // Per interval of the track: the car's mass there (a run burns its fuel as it goes); empty:
   // mass_kg everywhere.
   std::vector<double> interval_mass_kg;

@@ -68,7 +68,20 @@ ProblemData build_problem_data(const LapProblem& p, const Car& car, const PowerL
   }
   d.v_cap_mps.assign(n, kMaxSpeedMps);
   const double v_pit = p.rules.pit_lane_speed_limit_mps;
-  if (p.variant.pit == PitVariant::kInLap) {
+  if (!p.lap_pit.empty()) {
+    // A run of laps: each lap's variant on its own stretch, in the lap's coordinates; an
+    // in-lap's end is the next lap's start node, which its out-lap caps.
+    const int per_lap = n / p.laps;
+    const double lap_m = t.length_m / p.laps;
+    for (int j = 0; j < n; ++j) {
+      const int lap = j / per_lap;
+      const double s = t.s_m[j] - lap * lap_m;
+      const PitVariant v = p.lap_pit[static_cast<std::size_t>(lap)];
+      if ((v == PitVariant::kInLap && s >= t.pit_entry_m) ||
+          (v == PitVariant::kOutLap && s <= t.pit_exit_m))
+        d.v_cap_mps[j] = v_pit;
+    }
+  } else if (p.variant.pit == PitVariant::kInLap) {
     // (70): v <= v_pit on [s_pit_entry, S]; s = S is node 0 (periodic lap).
     for (int j = 0; j < n; ++j)
       if (t.s_m[j] >= t.pit_entry_m) d.v_cap_mps[j] = v_pit;

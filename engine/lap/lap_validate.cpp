@@ -1,5 +1,6 @@
 // Validation of LapProblem and LapOptions: every value the NLP relies on, each problem naming
 // its field and the limit it broke.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -143,6 +144,16 @@ std::vector<FieldProblem> lap_problem_problems(const LapProblem& p) {
         return;
       }
   };
+  if (!p.lap_pit.empty()) {
+    if (static_cast<int>(p.lap_pit.size()) != p.laps)
+      c.add("lap_pit", "has " + std::to_string(p.lap_pit.size()) + " laps",
+            "one per lap of the run (" + std::to_string(p.laps) + "), or none");
+    const bool stops = std::any_of(p.lap_pit.begin(), p.lap_pit.end(),
+                                   [](PitVariant v) { return v != PitVariant::kNone; });
+    if (stops && !p.track.has_pit_lane())
+      c.add("lap_pit", "the track has no pit lane (pit_entry_m / pit_exit_m)",
+            "track with a pit lane");
+  }
   per_interval("interval_mass_kg", p.interval_mass_kg, true);
   per_interval("fuel_price_s_per_j", p.fuel_price_s_per_j, false);
   if (p.variant.pit != PitVariant::kNone) {

@@ -34,6 +34,17 @@ std::vector<FieldProblem> problems_of(const DirectRaceProblem& p) {
   if (!(std::isfinite(p.final_battery_min_j) && p.final_battery_min_j >= 0.0 &&
         p.final_battery_min_j <= window))
     add("final_battery_min_j", "is outside the store's window", "[0, rules.battery_window_j]");
+  for (std::size_t k = 0; k < p.pit_in_laps.size(); ++k) {
+    const int l = p.pit_in_laps[k];
+    const std::string field = "pit_in_laps[" + std::to_string(k) + "]";
+    if (l < 1 || l >= p.laps)
+      out.push_back({field, "is lap " + std::to_string(l), "1.." + std::to_string(p.laps - 1)});
+    else if (k > 0 && l <= p.pit_in_laps[k - 1] + 1)
+      out.push_back({field, "is lap " + std::to_string(l) + ", not after the last stop's out-lap",
+                     "ascending, one lap at least between stops"});
+  }
+  if (!p.pit_in_laps.empty() && !p.track.has_pit_lane())
+    out.push_back({"pit_in_laps", "the track has no pit lane", "a track with a pit lane"});
   if (!(p.car.h_lhv_j_per_kg > 0.0)) add("car.h_lhv_j_per_kg", "must be positive", "> 0");
   return out;
 }
@@ -106,6 +117,13 @@ DirectRaceSolution solve_race_direct(
   run.mass_kg = m0;
   run.variant.battery_path_bounds = true;
   run.budgets_as_bounds = true;  // (6): at most the fuel load; (9): at least the final energy
+  if (!problem.pit_in_laps.empty()) {
+    run.lap_pit.assign(static_cast<std::size_t>(problem.laps), PitVariant::kNone);
+    for (int l : problem.pit_in_laps) {
+      run.lap_pit[static_cast<std::size_t>(l - 1)] = PitVariant::kInLap;
+      run.lap_pit[static_cast<std::size_t>(l)] = PitVariant::kOutLap;
+    }
+  }
   const std::size_t n = run.track.size();
   out.nodes = static_cast<int>(n);
 
@@ -180,6 +198,7 @@ DirectRaceSolution solve_race_direct(
     const std::size_t a = static_cast<std::size_t>(l) * per_lap, b = a + per_lap;
     DirectRaceLap lap;
     lap.lap = l + 1;
+    if (!run.lap_pit.empty()) lap.pit = run.lap_pit[static_cast<std::size_t>(l)];
     lap.lap_time_s = at(s.trajectory.t_s, b, s.lap_time_s) - s.trajectory.t_s[a];
     lap.fuel_j = at(s.trajectory.e_f_j, b, s.energy.fuel_j) - s.trajectory.e_f_j[a];
     lap.battery_init_j = s.trajectory.e_b_j[a];

@@ -31,6 +31,9 @@ struct DirectRaceProblem {
   double final_fuel_min_kg = 0.0;           // fuel left at the flag: the race burns the rest (6)
   std::optional<double> initial_battery_j;  // E_b at the start; default: the full window (8)
   double final_battery_min_j = 0.0;         // E_b at the flag (9)
+  // Pit stops: a stop at the end of each of these laps (1-based, ascending): the lap is an
+  // in-lap, the next an out-lap (paper, Appendix A, eqs. 70-71). The track needs a pit lane.
+  std::vector<int> pit_in_laps;
 
   double initial_battery_or_full_j() const {
     return initial_battery_j.value_or(rules.battery_window_j);
@@ -56,7 +59,8 @@ struct DirectRaceOptions {
 };
 
 struct DirectRaceLap {
-  int lap = 0;  // 1-based
+  int lap = 0;                         // 1-based
+  PitVariant pit = PitVariant::kNone;  // an in-lap, an out-lap, or neither
   double lap_time_s = 0.0;
   double fuel_j = 0.0;  // ΔE_f of the lap
   double battery_delta_j = 0.0;

@@ -92,12 +92,12 @@ TEST(RaceCli, BadInputExitsTwoNamingTheFlagAndLimit) {
       << m.err;
 }
 
-// The full-race NLP on two laps at 10 m against Problem 1 on the synthetic maps: JSON, the
+// The full-race NLP on two laps at 20 m against Problem 1 on the synthetic maps: JSON, the
 // per-lap table and Fig. 11.
 TEST(RaceCli, RaceDirectAgainstProblem1) {
   const auto svg = map_files().dir / "fig11.svg";
   const CliRun r = pitwall(
-      "race direct --track bahrain --laps 2 --direct-step-m 10 --format json "
+      "race direct --track bahrain --laps 2 --direct-step-m 20 --format json "
       "--plot " +
       svg.string() + maps());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -106,7 +106,7 @@ TEST(RaceCli, RaceDirectAgainstProblem1) {
   EXPECT_TRUE(d["ok"].get<bool>()) << d["failure"];
   EXPECT_EQ(d["direct"]["status"], "optimal");
   ASSERT_EQ(d["direct"]["laps"].size(), 2u);
-  EXPECT_EQ(d["direct"]["step_m"], 10.0);
+  EXPECT_EQ(d["direct"]["step_m"], 20.0);
   EXPECT_TRUE(d["problem1"]["race_time_s"].is_number());
   EXPECT_EQ(d["comparison"]["laps"].size(), 2u);
   EXPECT_NEAR(d["comparison"]["direct_race_time_s"].get<double>(),

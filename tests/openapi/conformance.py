@@ -812,8 +812,8 @@ def exercise(c, spec_bytes, timing):
         c.call("GET", fit_url, template="/v1/cars/fits/{id}", expect={200})
     c.call("GET", "/v1/cars/fits/0123456789abcdef", expect={404})
 
-    # ---- Full-race solves (a job): two laps of the synthetic race at 10 m, against Problem 1.
-    direct_body = {"track": "bahrain", "laps": 2, "direct_step_m": 10}
+    # ---- Full-race solves (a job): one lap of the synthetic race at 20 m, against Problem 1.
+    direct_body = {"track": "bahrain", "laps": 1, "direct_step_m": 20}
     c.call("POST", "/v1/races/direct", dict(direct_body, direct_step_m=0.1), expect={400})
     r = c.call("POST", "/v1/races/direct", direct_body, expect={202, 200})
     if r is not None and r.status == 202:

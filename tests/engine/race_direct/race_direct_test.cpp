@@ -186,16 +186,43 @@ TEST(DirectRace, ThePerLapDeployLimitHoldsInEveryLap) {
   for (const DirectRaceLap& lap : s.laps) EXPECT_NEAR(lap.es_to_k_j, 1.0e6, 0.02e6);
 }
 
+TEST(DirectRace, APitStopHoldsTheInLapsEndAndTheOutLapsStartToThePitLaneLimit) {
+  DirectRaceProblem r = race(3);
+  const DirectRaceSolution no_stop = solve_race_direct(r, options());
+  r.pit_in_laps = {1};
+  const DirectRaceSolution s = solve_race_direct(r, options());
+  expect_closed_and_consistent(r, s);
+  ASSERT_TRUE(no_stop.converged()) << no_stop.reason;
+  EXPECT_EQ(s.laps[0].pit, PitVariant::kInLap);
+  EXPECT_EQ(s.laps[1].pit, PitVariant::kOutLap);
+  EXPECT_EQ(s.laps[2].pit, PitVariant::kNone);
+  const double v_pit = r.rules.pit_lane_speed_limit_mps;
+  const std::size_t per_lap = r.track.size();
+  double fastest_in_pit_lane = 0.0;
+  for (std::size_t i = 0; i < s.run.trajectory.v_mps.size(); ++i) {
+    const std::size_t lap = i / per_lap;
+    const double at = r.track.s_m[i % per_lap];
+    if ((lap == 0 && at >= r.track.pit_entry_m) || (lap == 1 && at <= r.track.pit_exit_m))
+      fastest_in_pit_lane = std::max(fastest_in_pit_lane, s.run.trajectory.v_mps[i]);
+  }
+  EXPECT_LE(fastest_in_pit_lane, v_pit + 1e-6);
+  EXPECT_GT(fastest_in_pit_lane, 0.9 * v_pit);  // the limit binds: the car runs at it
+  // A stop costs seconds (the pit lane at 80 km/h), and the other lap is no slower for it.
+  EXPECT_GT(s.race_time_s, no_stop.race_time_s + 5.0);
+  EXPECT_LE(s.laps[2].lap_time_s, no_stop.laps[2].lap_time_s + 0.05);
+}
+
 TEST(DirectRace, BadInputNamesTheFieldAndTheLimit) {
   DirectRaceProblem r = race(2);
   r.laps = 0;
   r.fuel_load_kg = -1.0;
   r.final_battery_min_j = 9e6;
+  r.pit_in_laps = {2};
   const DirectRaceSolution s = solve_race_direct(r);
   EXPECT_EQ(s.status, LapStatus::kInvalidInput);
   std::vector<std::string> fields;
   for (const FieldProblem& p : s.input_problems) fields.push_back(p.field);
-  for (const char* f : {"laps", "fuel_load_kg", "final_battery_min_j"})
+  for (const char* f : {"laps", "fuel_load_kg", "final_battery_min_j", "pit_in_laps[0]"})
     EXPECT_NE(std::find(fields.begin(), fields.end(), f), fields.end()) << f;
 }
 
