@@ -128,6 +128,19 @@ RaceFields body_fields(const JsonFields& top) {
 
 // The members every race request has; their ranges are the track sampling's and the race
 // setup's (engine/race/race_limits.hpp).
+// A member naming one of a few choices: `set` parses it (throwing InputError for any other),
+// and a bad one is the member's problem with the choices as its limit.
+template <typename Set>
+void read_choice(JsonFields& top, const std::string& key, const std::string& choices, Set&& set) {
+  if (auto v = top.optional_text(key)) {
+    try {
+      set(*v);
+    } catch (const InputError&) {
+      top.problem(key, "is '" + *v + "'", choices);
+    }
+  }
+}
+
 RaceBase read_base(JsonFields& top) {
   RaceBase b;
   b.fields = body_fields(top);
@@ -281,13 +294,8 @@ PlanRequest plan_request_from_json(const json& body, const std::string& source) 
   req.race = read_base(top);
   req.pit_laps = read_pit_laps(top);
   if (auto v = top.optional_boolean("post_evaluate")) req.post_evaluation.enabled = *v;
-  if (auto v = top.optional_text("heuristic")) {
-    try {
-      req.heuristic = parse_heuristic_rule(*v, "heuristic");
-    } catch (const InputError&) {
-      top.problem("heuristic", "is '" + *v + "'", "equal-split | hold-mid-window");
-    }
-  }
+  read_choice(top, "heuristic", "equal-split | hold-mid-window",
+              [&](const std::string& v) { req.heuristic = parse_heuristic_rule(v, "heuristic"); });
   finish(top, problems);
   return req;
 }
@@ -304,13 +312,8 @@ DirectRaceRequest direct_race_request_from_json(const json& body, const std::str
   if (auto v = top.optional_number("time_limit_s", Range{0.0, 86400.0, true, false}))
     req.time_limit_s = *v;
   if (auto v = top.optional_boolean("post_evaluate")) req.post_evaluation.enabled = *v;
-  if (auto v = top.optional_text("mass_model")) {
-    try {
-      req.mass_model = parse_mass_model(*v, "mass_model");
-    } catch (const InputError&) {
-      top.problem("mass_model", "is '" + *v + "'", "continuous | lap-start");
-    }
-  }
+  read_choice(top, "mass_model", "continuous | lap-start",
+              [&](const std::string& v) { req.mass_model = parse_mass_model(v, "mass_model"); });
   finish(top, problems);
   return req;
 }

@@ -328,21 +328,15 @@ json JobRunner::run_batch(const storage::JobRecord& job, const std::function<boo
   return "/v1/batches/" + job.object_id;
 }
 
-json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<bool()>& stop) {
-  const auto request = json::parse(job.request_json);
-  const json& body = request.at("body");
-  // Progress: the iteration budgets of the refinement's stages (QSS; then, unless "nlp": false,
-  // the lap NLP on the coarse line and its polish on the fine one; engine/ident/car_fit.hpp).
-  const engine::ident::CarFitOptions fit_options;
-  const std::int64_t per_stage = fit_options.max_iterations;
-  const bool nlp = body.value("nlp", true);
-  const std::int64_t total = per_stage + (nlp ? per_stage + fit_options.polish_iterations : 0);
-  ctx_.store.update_job_progress(job.id, 0, total, 0.0, std::nullopt);
+json JobRunner::run_worker_use_case(const storage::JobRecord& job, const std::string& use_case,
+                                    const json& body, const std::string& what,
+                                    const std::function<void(const json&)>& on_progress,
+                                    const std::function<bool()>& stop) {
   json document;
   json worker_error;
   ComputeTask task;
-  // The fit runs in a worker process of its own (Ipopt is not thread-safe, and the server
-  // never solves), holding one compute slot; its progress lines update the job as they come.
+  // The use case runs in a worker process of its own (Ipopt is not thread-safe, and the server
+  // never solves), holding one compute slot; its progress lines go to on_progress as they come.
   task.function = [&](const std::function<bool()>& slot_stop) {
     auto stopped = [&] { return stop() || slot_stop(); };
     api::WorkerPoolOptions options;
@@ -354,29 +348,14 @@ json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<b
     ComputeOutcome out;
     out.kind = ComputeOutcome::Kind::kCancelled;
     const std::string line =
-        json{{"kind", "use_case"}, {"use_case", "car_fit"}, {"body", body}}.dump();
+        json{{"kind", "use_case"}, {"use_case", use_case}, {"body", body}}.dump();
     pool.run(
         {line},
         [&](const api::WorkerLine& l) {
           const auto m = json::parse(l.json, nullptr, false);
           if (m.is_discarded()) return;
           if (!l.final) {
-            if (m.value("type", "") != "progress") return;
-            const auto stage = m.value("stage", std::string());
-            const std::int64_t before = stage == "nlp"        ? per_stage
-                                        : stage == "nlp-fine" ? 2 * per_stage
-                                                              : 0;
-            const std::int64_t done = std::min(total, before + m.value("iteration", 0));
-            ctx_.store.update_job_progress(
-                job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
-                std::nullopt);
-            ctx_.store.update_object("car_fit", job.object_id, "pending",
-                                     json{{"job_id", job.id},
-                                          {"progress",
-                                           {{"stage", stage},
-                                            {"iteration", m.value("iteration", 0)},
-                                            {"cost", m.contains("cost") ? m["cost"] : json()}}}}
-                                         .dump());
+            if (m.value("type", "") == "progress") on_progress(m);
             return;
           }
           if (m.value("type", "") == "result") {
@@ -399,16 +378,48 @@ json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<b
     auto p = problem_from_worker_error(worker_error);
     if (p.status >= 500) {
       ctx_.log({{"level", "error"},
-                {"event", "car_fit_failed"},
+                {"event", use_case + "_failed"},
                 {"job_id", job.id},
                 {"error", worker_error.value("message", std::string())}});
     }
     throw HttpError(p);
   }
-  if (out.kind == ComputeOutcome::Kind::kFailure) {
-    fail(422, "solver-failed", "The car fit failed", "the solver worker ended: " + out.reason);
-  }
+  if (out.kind == ComputeOutcome::Kind::kFailure)
+    fail(422, "solver-failed", what + " failed", "the solver worker ended: " + out.reason);
   if (out.kind != ComputeOutcome::Kind::kResult) throw Stopped{};
+  return document;
+}
+
+json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<bool()>& stop) {
+  const auto request = json::parse(job.request_json);
+  const json& body = request.at("body");
+  // Progress: the iteration budgets of the refinement's stages (QSS; then, unless "nlp": false,
+  // the lap NLP on the coarse line and its polish on the fine one; engine/ident/car_fit.hpp).
+  const engine::ident::CarFitOptions fit_options;
+  const std::int64_t per_stage = fit_options.max_iterations;
+  const bool nlp = body.value("nlp", true);
+  const std::int64_t total = per_stage + (nlp ? per_stage + fit_options.polish_iterations : 0);
+  ctx_.store.update_job_progress(job.id, 0, total, 0.0, std::nullopt);
+  const json document = run_worker_use_case(
+      job, "car_fit", body, "The car fit",
+      [&](const json& m) {
+        const auto stage = m.value("stage", std::string());
+        const std::int64_t before = stage == "nlp"        ? per_stage
+                                    : stage == "nlp-fine" ? 2 * per_stage
+                                                          : 0;
+        const std::int64_t done = std::min(total, before + m.value("iteration", 0));
+        ctx_.store.update_job_progress(
+            job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
+            std::nullopt);
+        ctx_.store.update_object("car_fit", job.object_id, "pending",
+                                 json{{"job_id", job.id},
+                                      {"progress",
+                                       {{"stage", stage},
+                                        {"iteration", m.value("iteration", 0)},
+                                        {"cost", m.contains("cost") ? m["cost"] : json()}}}}
+                                     .dump());
+      },
+      stop);
   api::Report report;
   report.document = document;
   if (const auto failure = api::car_fit_failure(report); !failure.empty()) {
@@ -432,70 +443,19 @@ json JobRunner::run_race_direct(const storage::JobRecord& job, const std::functi
   // the whole race; done counts them against the options' most.
   const std::int64_t total = engine::DirectRaceOptions{}.max_mass_iterations;
   ctx_.store.update_job_progress(job.id, 0, total, 0.0, std::nullopt);
-  json document;
-  json worker_error;
-  ComputeTask task;
-  // One worker process (Ipopt is not thread-safe, and the server never solves), holding one
-  // compute slot; its progress lines update the job and the pending object as they come.
-  task.function = [&](const std::function<bool()>& slot_stop) {
-    auto stopped = [&] { return stop() || slot_stop(); };
-    api::WorkerPoolOptions options;
-    options.argv = ctx_.config.worker_argv;
-    options.workers = 1;
-    options.task_timeout = std::chrono::hours(24);  // stopped by cancel or shutdown, not a clock
-    options.own_process_group = true;
-    api::WorkerPool pool(options);
-    ComputeOutcome out;
-    out.kind = ComputeOutcome::Kind::kCancelled;
-    const std::string line =
-        json{{"kind", "use_case"}, {"use_case", "race_direct"}, {"body", body}}.dump();
-    pool.run(
-        {line},
-        [&](const api::WorkerLine& l) {
-          const auto m = json::parse(l.json, nullptr, false);
-          if (m.is_discarded()) return;
-          if (!l.final) {
-            if (m.value("type", "") != "progress") return;
-            const std::int64_t done = std::min<std::int64_t>(total, m.value("iteration", 0));
-            ctx_.store.update_job_progress(
-                job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
-                std::nullopt);
-            json progress = m;
-            progress.erase("type");
-            ctx_.store.update_object("race_direct", job.object_id, "pending",
-                                     json{{"job_id", job.id}, {"progress", progress}}.dump());
-            return;
-          }
-          if (m.value("type", "") == "result") {
-            document = m.value("document", json());
-            out.kind = ComputeOutcome::Kind::kResult;
-          } else {
-            worker_error = m;
-            out.kind = ComputeOutcome::Kind::kError;
-          }
-        },
-        [&](const api::WorkerFailure& f) {
-          out.kind = ComputeOutcome::Kind::kFailure;
-          out.reason = f.reason;
-        },
-        stopped);
-    return out;
-  };
-  ComputeOutcome out = run_in_compute_slot(ctx_.compute, task, stop);
-  if (out.kind == ComputeOutcome::Kind::kError) {
-    auto p = problem_from_worker_error(worker_error);
-    if (p.status >= 500) {
-      ctx_.log({{"level", "error"},
-                {"event", "race_direct_failed"},
-                {"job_id", job.id},
-                {"error", worker_error.value("message", std::string())}});
-    }
-    throw HttpError(p);
-  }
-  if (out.kind == ComputeOutcome::Kind::kFailure)
-    fail(422, "solver-failed", "The full-race solve failed",
-         "the solver worker ended: " + out.reason);
-  if (out.kind != ComputeOutcome::Kind::kResult) throw Stopped{};
+  const json document = run_worker_use_case(
+      job, "race_direct", body, "The full-race solve",
+      [&](const json& m) {
+        const std::int64_t done = std::min<std::int64_t>(total, m.value("iteration", 0));
+        ctx_.store.update_job_progress(
+            job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
+            std::nullopt);
+        json progress = m;
+        progress.erase("type");
+        ctx_.store.update_object("race_direct", job.object_id, "pending",
+                                 json{{"job_id", job.id}, {"progress", progress}}.dump());
+      },
+      stop);
   api::Report report;
   report.document = document;
   if (const auto failure = api::race_direct_failure(report); !failure.empty()) {
