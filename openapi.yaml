@@ -1553,6 +1553,30 @@ components:
             - {type: "null"}
             - {$ref: "#/components/schemas/Problem"}
         object_id: {type: string, description: The object the job computes.}
+        detail:
+          type: [object, "null"]
+          description: >-
+            What the job is doing now, for the kinds that say: a full-race solve (race_direct)
+            reports its mass-profile iteration (iteration, 1-based) and either the Ipopt iterate
+            of the solve running (iteration_done false; nlp_iteration, objective_s, inf_pr,
+            inf_du, mu, which falls towards the tolerance as the solve nears its end) or that
+            iteration's end (iteration_done true; race_time_s, mass_change_kg), with
+            nlp_iterations and wall_time_s in both, a few times a second at most; a car fit its
+            stage, iteration and cost. Null for the other kinds.
+          properties:
+            iteration: {type: integer, minimum: 0}
+            iteration_done: {type: boolean}
+            nlp_iteration: {type: integer, minimum: 0}
+            objective_s: {type: number}
+            inf_pr: {type: number, minimum: 0}
+            inf_du: {type: number, minimum: 0}
+            mu: {type: number, minimum: 0}
+            race_time_s: {type: number}
+            mass_change_kg: {type: number, minimum: 0}
+            nlp_iterations: {type: integer, minimum: 0}
+            wall_time_s: {type: number, minimum: 0}
+            stage: {type: string}
+            cost: {type: [number, "null"]}
         created_at: {$ref: "#/components/schemas/Timestamp"}
         updated_at: {$ref: "#/components/schemas/Timestamp"}
       example:
@@ -1566,6 +1590,7 @@ components:
         result_url: null
         error: null
         object_id: 6c0d1e2f3a4b5c6d7e8f9a0b1c2d3e4f5a6b7c8d9e0f1a2b3c4d5e6f7a8b9c0d
+        detail: null
         created_at: "2025-05-01T12:00:00Z"
         updated_at: "2025-05-01T13:10:21Z"
     JobList:

@@ -237,6 +237,24 @@ const char* mass_model_name(engine::DirectRaceOptions::MassModel model) {
   return model == engine::DirectRaceOptions::MassModel::kLapStart ? "lap-start" : "continuous";
 }
 
+json direct_race_progress_json(const engine::DirectRaceProgress& p) {
+  json j = {{"iteration", p.iteration},
+            {"iteration_done", p.iteration_done},
+            {"nlp_iterations", p.nlp_iterations},
+            {"wall_time_s", p.wall_time_s}};
+  if (p.iteration_done) {
+    j["race_time_s"] = p.race_time_s;
+    j["mass_change_kg"] = p.mass_change_kg;
+  } else {
+    j["nlp_iteration"] = p.nlp_iteration;
+    j["objective_s"] = p.objective_s;
+    j["inf_pr"] = p.inf_pr;
+    j["inf_du"] = p.inf_du;
+    j["mu"] = p.mu;
+  }
+  return j;
+}
+
 std::string race_direct_failure(const Report& report) {
   return race_failure(report);
 }

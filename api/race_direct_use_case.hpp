@@ -36,6 +36,10 @@ struct DirectRaceRequest {
 // Throws InputError naming the request's fields (the race's, "direct_step_m", "time_limit_s").
 Report race_direct(const DirectRaceRequest& request,
                    const std::function<void(const engine::DirectRaceProgress&)>& progress = {});
+// A progress report as JSON (the job's detail, the worker's progress line): the outer iteration,
+// and either the Ipopt iterate (nlp_iteration, objective_s, inf_pr, inf_du, mu) or the outer
+// iteration's end (race_time_s, mass_change_kg); nlp_iterations and wall_time_s in both.
+nlohmann::json direct_race_progress_json(const engine::DirectRaceProgress& progress);
 // The fields a request's JSON body names (service): "track", "laps", ..., "step_m" for the
 // direct grid, "time_limit_s".
 DirectRaceRequest direct_race_request_from_json(const nlohmann::json& body,

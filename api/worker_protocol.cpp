@@ -10,6 +10,7 @@
 #include "api/lap_json.hpp"
 #include "api/lap_use_case.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/progress_pacer.hpp"
 #include "api/race_direct_use_case.hpp"
 #include "api/race_use_cases.hpp"
 #include "api/rising_branch_stop.hpp"
@@ -205,19 +206,19 @@ void run_use_case(const json& task, std::ostream& out) {
     };
     report = run_car_fit(req);
   } else if (name == "race_direct") {
-    // Long work: each outer iteration of the mass profile is a progress line.
+    // Long work: a progress line at the end of each outer iteration of the mass profile, and
+    // for the Ipopt iterations within it, a few a second at most.
     auto req = direct_race_request_from_json(body, source);
     if (req.post_evaluation.enabled) {
       req.post_evaluation.worker_command = {self_binary(), "worker"};
       req.post_evaluation.workers = task.value("workers", std::size_t{1});
     }
-    report = race_direct(req, [&out](const engine::DirectRaceProgress& p) {
-      write_line(out, {{"type", "progress"},
-                       {"iteration", p.iteration},
-                       {"race_time_s", p.race_time_s},
-                       {"mass_change_kg", p.mass_change_kg},
-                       {"nlp_iterations", p.nlp_iterations},
-                       {"wall_time_s", p.wall_time_s}});
+    ProgressPacer pacer(0.25);
+    report = race_direct(req, [&out, &pacer](const engine::DirectRaceProgress& p) {
+      if (!pacer.due(p.iteration_done)) return;
+      json line = direct_race_progress_json(p);
+      line["type"] = "progress";
+      write_line(out, line);
     });
   } else if (name == "map_eval") {
     json points = body;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "api/json_fields.hpp"
+#include "api/progress_pacer.hpp"
 #include "api/race_direct_use_case.hpp"
 #include "api/race_use_cases.hpp"
 #include "api/worker_pool.hpp"
@@ -132,12 +133,23 @@ int run_race_direct(const Args& args, std::ostream& out) {
   if (const auto m = args.get("mass-model"))
     req.mass_model = api::parse_mass_model(*m, "--mass-model");
   req.plot_file = args.get_or("plot", "");
-  // Long work: a line per outer iteration of the mass profile on stderr.
-  const auto progress = [](const engine::DirectRaceProgress& p) {
-    std::cerr << "pitwall race direct: mass iteration " << p.iteration << ": race "
-              << fmt::format("{:.3f}", p.race_time_s) << " s, profile moved "
-              << fmt::format("{:.2g}", p.mass_change_kg) << " kg, " << p.nlp_iterations
-              << " Ipopt iterations, " << fmt::format("{:.1f}", p.wall_time_s) << " s\n";
+  // Long work, on stderr: a line per outer iteration of the mass profile, and one every few
+  // seconds for the Ipopt iterations within it (the barrier parameter mu falls towards the
+  // tolerance as a solve nears its end).
+  api::ProgressPacer pacer(5.0);
+  const auto progress = [&pacer](const engine::DirectRaceProgress& p) {
+    if (!pacer.due(p.iteration_done)) return;
+    if (p.iteration_done) {
+      std::cerr << "pitwall race direct: mass iteration " << p.iteration << ": race "
+                << fmt::format("{:.3f}", p.race_time_s) << " s, profile moved "
+                << fmt::format("{:.2g}", p.mass_change_kg) << " kg, " << p.nlp_iterations
+                << " Ipopt iterations, " << fmt::format("{:.1f}", p.wall_time_s) << " s\n";
+    } else {
+      std::cerr << fmt::format(
+          "pitwall race direct: mass iteration {}, Ipopt iteration {}: objective {:.3f} s, "
+          "inf_pr {:.1e}, inf_du {:.1e}, mu {:.1e}, {:.1f} s\n",
+          p.iteration, p.nlp_iteration, p.objective_s, p.inf_pr, p.inf_du, p.mu, p.wall_time_s);
+    }
   };
   return finish("race direct", api::race_direct(req, progress), args, out);
 }

@@ -1,5 +1,6 @@
 #include "server/job_runner.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "api/car_fit_use_case.hpp"
@@ -408,16 +409,14 @@ json JobRunner::run_car_fit(const storage::JobRecord& job, const std::function<b
                                     : stage == "nlp-fine" ? 2 * per_stage
                                                           : 0;
         const std::int64_t done = std::min(total, before + m.value("iteration", 0));
+        const json progress = {{"stage", stage},
+                               {"iteration", m.value("iteration", 0)},
+                               {"cost", m.contains("cost") ? m["cost"] : json()}};
         ctx_.store.update_job_progress(
             job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
-            std::nullopt);
+            std::nullopt, progress.dump());
         ctx_.store.update_object("car_fit", job.object_id, "pending",
-                                 json{{"job_id", job.id},
-                                      {"progress",
-                                       {{"stage", stage},
-                                        {"iteration", m.value("iteration", 0)},
-                                        {"cost", m.contains("cost") ? m["cost"] : json()}}}}
-                                     .dump());
+                                 json{{"job_id", job.id}, {"progress", progress}}.dump());
       },
       stop);
   api::Report report;
@@ -440,18 +439,21 @@ json JobRunner::run_race_direct(const storage::JobRecord& job, const std::functi
   const auto request = json::parse(job.request_json);
   const json& body = request.at("body");
   // Progress: the outer iterations of the mass profile (engine/race_direct), each one solve of
-  // the whole race; done counts them against the options' most.
+  // the whole race; done counts the ended ones against the options' most, and the detail is the
+  // last report (the Ipopt iterate of the solve running, or the end of an outer iteration).
   const std::int64_t total = engine::DirectRaceOptions{}.max_mass_iterations;
   ctx_.store.update_job_progress(job.id, 0, total, 0.0, std::nullopt);
   const json document = run_worker_use_case(
       job, "race_direct", body, "The full-race solve",
       [&](const json& m) {
-        const std::int64_t done = std::min<std::int64_t>(total, m.value("iteration", 0));
-        ctx_.store.update_job_progress(
-            job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
-            std::nullopt);
         json progress = m;
         progress.erase("type");
+        const int iteration = m.value("iteration", 0);
+        const std::int64_t done = std::clamp<std::int64_t>(
+            m.value("iteration_done", false) ? iteration : iteration - 1, 0, total);
+        ctx_.store.update_job_progress(
+            job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
+            std::nullopt, progress.dump());
         ctx_.store.update_object("race_direct", job.object_id, "pending",
                                  json{{"job_id", job.id}, {"progress", progress}}.dump());
       },

@@ -110,6 +110,7 @@ json job_json(const storage::JobRecord& j) {
           {"result_url", j.result_url.empty() ? json() : json(j.result_url)},
           {"error", parse_or_null(j.error_json)},
           {"object_id", j.object_id},
+          {"detail", parse_or_null(j.detail_json)},
           {"created_at", j.created_at},
           {"updated_at", j.updated_at}};
 }

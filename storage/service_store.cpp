@@ -153,13 +153,17 @@ DROP TABLE jobs;
 ALTER TABLE jobs_v2 RENAME TO jobs;
 CREATE INDEX jobs_by_state ON jobs (state, created_at);
 )sql"},
+    // What a running job is doing now (an NLP's iterate, a fit's stage), for its event stream.
+    {4, R"sql(
+ALTER TABLE jobs ADD COLUMN detail_json TEXT NOT NULL DEFAULT 'null';
+)sql"},
 };
 
 constexpr const char* kObjectColumns =
     "id, kind, inputs_hash, status, request_json, result_json, created_at, updated_at";
 constexpr const char* kJobColumns =
     "id, kind, state, progress_pct, done, total, eta_s, error_json, request_json, object_id, "
-    "result_url, created_at, updated_at";
+    "result_url, created_at, updated_at, detail_json";
 
 ObjectRecord read_object(const Statement& s) {
   ObjectRecord o;
@@ -189,6 +193,7 @@ JobRecord read_job(const Statement& s) {
   j.result_url = s.column_text(10);
   j.created_at = s.column_text(11);
   j.updated_at = s.column_text(12);
+  j.detail_json = s.column_text(13);
   return j;
 }
 
@@ -322,17 +327,19 @@ std::vector<JobRecord> ServiceStore::unfinished_jobs() {
 }
 
 void ServiceStore::update_job_progress(const std::string& id, std::int64_t done, std::int64_t total,
-                                       double progress_pct, std::optional<double> eta_s) {
+                                       double progress_pct, std::optional<double> eta_s,
+                                       const std::optional<std::string>& detail_json) {
   std::lock_guard lock(mutex_);
-  db_.prepare(
-         "UPDATE jobs SET done = ?, total = ?, progress_pct = ?, eta_s = ?, "
-         "updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?")
-      .bind(1, done)
-      .bind(2, total)
-      .bind(3, progress_pct)
-      .bind(4, eta_s)
-      .bind(5, id)
-      .run();
+  Statement st = db_.prepare(
+      "UPDATE jobs SET done = ?, total = ?, progress_pct = ?, eta_s = ?, "
+      "detail_json = COALESCE(?, detail_json), "
+      "updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
+  st.bind(1, done).bind(2, total).bind(3, progress_pct).bind(4, eta_s).bind(6, id);
+  if (detail_json)
+    st.bind(5, *detail_json);
+  else
+    st.bind_null(5);
+  st.run();
 }
 
 bool ServiceStore::set_job_state(const std::string& id, const std::string& state,

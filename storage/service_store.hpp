@@ -45,6 +45,7 @@ struct JobRecord {
   std::string result_url;           // set when succeeded
   std::string created_at;
   std::string updated_at;
+  std::string detail_json = "null";  // what it is doing now, when its kind says (JSON)
 };
 
 struct JobFilter {
@@ -92,8 +93,10 @@ class ServiceStore {
   std::vector<JobRecord> list_jobs(const JobFilter& filter);
   // Jobs not finished (queued or running), oldest first: re-queued at startup.
   std::vector<JobRecord> unfinished_jobs();
+  // detail_json: what the job is doing now (a JSON document); nullopt keeps the stored one.
   void update_job_progress(const std::string& id, std::int64_t done, std::int64_t total,
-                           double progress_pct, std::optional<double> eta_s);
+                           double progress_pct, std::optional<double> eta_s,
+                           const std::optional<std::string>& detail_json = std::nullopt);
   // Sets the state; a finished job (succeeded, failed, cancelled) is never changed again, so a
   // cancel that races with the end keeps whichever came first. Returns whether it changed.
   bool set_job_state(const std::string& id, const std::string& state,

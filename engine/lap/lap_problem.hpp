@@ -9,6 +9,7 @@
 #include "engine/model/error.hpp"
 #include "engine/model/limits.hpp"
 #include "engine/model/regulations.hpp"
+#include "engine/model/smooth_nlp.hpp"
 #include "engine/model/track.hpp"
 
 namespace pitwall::engine {
@@ -133,6 +134,9 @@ struct LapOptions {
   bool frontal_factorisation = true;
   // Expert: extra Ipopt options in ipopt.opt syntax ("name value" per line), applied last.
   std::string ipopt_options;
+  // Called after each Ipopt iteration of every run of the solve (progress of long solves, such
+  // as a whole race's); wall_time_s counts from that run's start. Empty: none.
+  NlpIterationCallback iteration_callback;
 
   // lap_options_limit_table() (engine/lap/lap_limits.hpp) and the values with gaps in their
   // range, named by `namer`; empty when valid.

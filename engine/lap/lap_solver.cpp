@@ -219,7 +219,9 @@ Phase run_phase(const LapProblem& problem, const Car& car, const lap::PowerLimit
 
   out.nlp = std::make_unique<lap::LapNlp>(std::move(setup));
   Ipopt::SmartPtr<IpoptAdapter> adapter =
-      new IpoptAdapter(*out.nlp, {.wall_time_limit_s = run.time_limit_s});
+      new IpoptAdapter(*out.nlp, {.wall_time_limit_s = run.time_limit_s,
+                                  .kkt_residuals = false,
+                                  .on_iteration = options.iteration_callback});
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   Ipopt::SmartPtr<IpoptCaptureJournal> capture;
   configure_ipopt(*app->Options(), options, out.warm ? Start::kWarm : Start::kCold,

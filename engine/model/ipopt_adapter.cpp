@@ -121,15 +121,16 @@ void IpoptAdapter::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
   nlp_.finalize(result_);
 }
 
-bool IpoptAdapter::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
-                                         Ipopt::Number inf_pr, Ipopt::Number inf_du,
-                                         Ipopt::Number mu, Ipopt::Number, Ipopt::Number,
-                                         Ipopt::Number, Ipopt::Number, Ipopt::Index,
+bool IpoptAdapter::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter,
+                                         Ipopt::Number obj_value, Ipopt::Number inf_pr,
+                                         Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number,
+                                         Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
                                          const Ipopt::IpoptData*,
                                          Ipopt::IpoptCalculatedQuantities*) {
   result_.iterations = iter;
   nlp_.on_iteration(iter, mu, inf_pr, inf_du);
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+  if (options_.on_iteration) options_.on_iteration({iter, obj_value, inf_pr, inf_du, mu, elapsed});
   if (elapsed > options_.wall_time_limit_s) {
     result_.stopped_by_time_limit = true;
     return false;

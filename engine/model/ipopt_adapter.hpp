@@ -17,6 +17,8 @@ struct IpoptAdapterOptions {
   // Ipopt's unscaled KKT residuals at the final point into the result (they may cost
   // evaluations there, so only for who reports them).
   bool kkt_residuals = false;
+  // Called after each iteration (progress reports); empty: none.
+  NlpIterationCallback on_iteration;
 };
 
 class IpoptAdapter : public Ipopt::TNLP {

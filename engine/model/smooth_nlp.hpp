@@ -4,6 +4,7 @@
 // problems are): the lap and race NLPs implement it, and one thin adapter
 // (engine/model/ipopt_adapter.hpp) hands it to Ipopt. Sparse matrices are coordinate lists with
 // 0-based indices; the Hessian of the Lagrangian holds the lower triangle only.
+#include <functional>
 #include <vector>
 
 namespace pitwall::engine {
@@ -28,6 +29,18 @@ struct NlpResult {
   double constraint_violation = 0.0;   // solver provides them
   double complementarity = 0.0;
 };
+
+// One iteration of a solve as the solver reports it: what progress reports show while a long
+// solve runs (an interior-point solver's barrier parameter mu falls towards its tolerance).
+struct NlpIteration {
+  int iteration = 0;  // the solver's count, from 0 (the starting point)
+  double objective = 0.0;
+  double inf_pr = 0.0;  // scaled primal infeasibility (max norm)
+  double inf_du = 0.0;  // scaled dual infeasibility (max norm)
+  double mu = 0.0;
+  double wall_time_s = 0.0;  // since the solve started
+};
+using NlpIterationCallback = std::function<void(const NlpIteration&)>;
 
 class SmoothNlp {
  public:

@@ -208,7 +208,8 @@ RaceSolution solve_race(const RaceProblem& problem, const RaceOptions& options,
   sol.diagnostics.warm_started = warm_ok;
 
   race::RaceNlp nlp(std::move(setup));
-  Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(nlp, {.kkt_residuals = true});
+  Ipopt::SmartPtr<IpoptAdapter> adapter =
+      new IpoptAdapter(nlp, {.kkt_residuals = true, .on_iteration = {}});
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   set_options(*app->Options(), options, warm_ok);
   if (!options.ipopt_options.empty()) {

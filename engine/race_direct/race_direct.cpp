@@ -138,8 +138,30 @@ DirectRaceSolution solve_race_direct(
   }
 
   WarmStart warm;
+  LapOptions lap_options = options.lap;
+  // The outer iteration running and its Ipopt iterations so far, over the runs of its solve
+  // (each run counts from 0 again), for the reports of the Ipopt iterations.
+  int outer = 0, outer_nlp_iterations = 0;
+  if (progress) {
+    lap_options.iteration_callback = [&](const NlpIteration& it) {
+      if (options.lap.iteration_callback) options.lap.iteration_callback(it);
+      if (it.iteration > 0) ++outer_nlp_iterations;
+      DirectRaceProgress p;
+      p.iteration = outer;
+      p.nlp_iteration = outer_nlp_iterations;
+      p.objective_s = it.objective;
+      p.inf_pr = it.inf_pr;
+      p.inf_du = it.inf_du;
+      p.mu = it.mu;
+      p.nlp_iterations = out.nlp_iterations + outer_nlp_iterations;
+      p.wall_time_s = elapsed();
+      progress(p);
+    };
+  }
   for (int k = 1; k <= options.max_mass_iterations; ++k) {
-    LapSolution s = solve_lap(run, options.lap, warm.empty() ? nullptr : &warm);
+    outer = k;
+    outer_nlp_iterations = 0;
+    LapSolution s = solve_lap(run, lap_options, warm.empty() ? nullptr : &warm);
     out.nlp_iterations += s.diagnostics.iterations;
     out.mass_iterations = k;
     if (!s.converged()) {
@@ -178,7 +200,16 @@ DirectRaceSolution solve_race_direct(
     out.constraints = s.diagnostics.constraints;
     warm = s.warm_start;
     out.run = std::move(s);
-    if (progress) progress({k, out.race_time_s, change, out.nlp_iterations, elapsed()});
+    if (progress) {
+      DirectRaceProgress p;
+      p.iteration = k;
+      p.iteration_done = true;
+      p.race_time_s = out.race_time_s;
+      p.mass_change_kg = change;
+      p.nlp_iterations = out.nlp_iterations;
+      p.wall_time_s = elapsed();
+      progress(p);
+    }
     if (change <= options.mass_tolerance_kg && price_change_s <= options.price_tolerance_s) break;
     run.interval_mass_kg = std::move(mass);
     run.fuel_price_s_per_j = std::move(price);

@@ -70,13 +70,24 @@ struct DirectRaceLap {
   double k_to_es_j = 0.0;       // MGU-K -> store DC energy (the per-lap harvest limit's)
 };
 
-// After each outer iteration (the NLP solved on one mass profile).
+// After each Ipopt iteration of the run's NLP, and after each outer iteration (the NLP solved on
+// one mass profile).
 struct DirectRaceProgress {
-  int iteration = 0;  // 1-based
+  int iteration = 0;            // the outer iteration, 1-based (running, or just ended)
+  bool iteration_done = false;  // false: an Ipopt iteration within it; true: its end
+  // Of the Ipopt iterate (iteration_done == false): its count within the outer iteration, the
+  // objective (the run's time plus the fuel's price, s), its scaled infeasibilities and the
+  // barrier parameter, which falls towards the tolerance as the solve nears its end.
+  int nlp_iteration = 0;
+  double objective_s = 0.0;
+  double inf_pr = 0.0;
+  double inf_du = 0.0;
+  double mu = 0.0;
+  // At an outer iteration's end (iteration_done == true).
   double race_time_s = 0.0;
   double mass_change_kg = 0.0;  // max over intervals of the profile's change
-  int nlp_iterations = 0;
-  double wall_time_s = 0.0;  // since the start
+  int nlp_iterations = 0;       // Ipopt iterations so far, over all outer iterations
+  double wall_time_s = 0.0;     // since the start
 };
 
 struct DirectRaceSolution {

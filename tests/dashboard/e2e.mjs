@@ -389,6 +389,28 @@ try {
   check('Fig. 5 has speed, powers and battery energy', (await page.locator('#lap-charts figure.panel').count()) === 3);
   await shot('5-one-lap');
 
+  // (6) The full race as one NLP (a job): one lap at 20 m against Problem 1 on the synthetic maps.
+  await page.click('#tabs button[data-view="direct"]');
+  await page.fill('#direct-laps', '1');
+  await page.fill('#direct-step', '0.1');
+  await page.click('#direct-submit');
+  const stepErr = page.locator('.field:has(#direct-step) .field-error[data-error-for="/direct_step_m"]');
+  await stepErr.waitFor();
+  check('a grid step out of range is named next to its field', /0\.5|range/.test(await stepErr.textContent()), await stepErr.textContent());
+  await page.fill('#direct-step', '20');
+  await page.click('#direct-submit');
+  await page.waitForFunction(() => ['succeeded', 'failed', 'cancelled', 'exists'].includes(document.querySelector('#direct-job')?.dataset.state), null, { timeout: 120000 });
+  const directStatus = await page.locator('#direct-job-status').textContent();
+  check('the full-race job succeeds and reports its last mass iteration', (await page.locator('#direct-job').getAttribute('data-state')) === 'succeeded' &&
+    /mass iteration \d+ done/.test(directStatus), directStatus);
+  await page.waitForSelector('#direct-result:not([hidden]) #direct-totals dd');
+  const directTime = num(await total('direct', 'direct_race_time_s'));
+  const mapTime = num(await total('direct', 'map_race_time_s'));
+  check('the full-race optimum is a plausible Bahrain lap', directTime > 85 && directTime < 110, String(directTime));
+  check('Problem 1 on the maps is shown beside it', Number.isFinite(mapTime) && mapTime > 0, String(mapTime));
+  check('Fig. 11 has fuel, battery and lap-time panels', (await page.locator('#direct-charts figure.panel').count()) === 3);
+  await shot('7-full-race');
+
   // Keyboard: the tab bar works with arrows and Enter; every form control has a label.
   await page.focus('#tabs button[data-view="setup"]');
   await page.keyboard.press('ArrowRight');

@@ -821,6 +821,11 @@ def exercise(c, spec_bytes, timing):
         job = wait_job(c, (r.json().get("job") or {}).get("id"), 120)
         if job is None or job.get("state") != "succeeded":
             c.fail(f"full-race job: {job}")
+        # Its last progress report is the end of its last mass-profile iteration.
+        detail = (job or {}).get("detail") or {}
+        if not (detail.get("iteration_done") is True and detail.get("iteration", 0) >= 1
+                and detail.get("nlp_iterations", 0) > 0):
+            c.fail(f"full-race job: its detail is not the end of a mass iteration: {detail}")
         c.call("GET", direct_url, template="/v1/races/direct/{id}", expect={200})
     c.call("GET", "/v1/races/direct/0123456789abcdef", expect={404})
 

@@ -7,9 +7,10 @@ import { initPlan } from './plan.js';
 import { initSweep } from './sweep.js';
 import { initLive } from './live.js';
 import { initLap, openLap } from './lap.js';
+import { initDirect } from './direct.js';
 import { onChange } from './state.js';
 
-const views = ['setup', 'plan', 'sweep', 'live', 'lap'];
+const views = ['setup', 'plan', 'sweep', 'live', 'lap', 'direct'];
 
 function show(name, focus = false) {
   if (!views.includes(name)) name = 'setup';
@@ -62,4 +63,5 @@ initPlan((lap, source) => {
 initSweep();
 initLive();
 initLap();
+initDirect();
 document.documentElement.dataset.ready = 'true';

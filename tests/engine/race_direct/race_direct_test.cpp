@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/lap/lap_solver.hpp"
 #include "engine/track/repeat_laps.hpp"
@@ -98,12 +99,45 @@ void expect_closed_and_consistent(const DirectRaceProblem& r, const DirectRaceSo
   }
 }
 
+// A report for every Ipopt iteration of every outer iteration, in order, and one at the end of
+// each outer iteration whose counts add up to the solution's.
+void expect_progress_of_every_iteration(const std::vector<DirectRaceProgress>& reports,
+                                        const DirectRaceSolution& s) {
+  int outer = 1, within = 0, ends = 0;
+  double wall = 0.0;
+  for (const DirectRaceProgress& p : reports) {
+    EXPECT_EQ(p.iteration, outer);
+    EXPECT_GE(p.wall_time_s, wall);
+    wall = p.wall_time_s;
+    if (p.iteration_done) {
+      ++ends;
+      ++outer;
+      EXPECT_GT(within, 0) << "outer iteration " << p.iteration << " reported no Ipopt iterate";
+      within = 0;
+      continue;
+    }
+    // Each run of the solve reports its starting point (Ipopt's iteration 0) and every iterate.
+    EXPECT_TRUE(p.nlp_iteration == within || p.nlp_iteration == within + 1);
+    within = p.nlp_iteration;
+    EXPECT_TRUE(std::isfinite(p.objective_s) && p.objective_s > 0.0);
+    EXPECT_GT(p.mu, 0.0);
+  }
+  EXPECT_EQ(ends, s.mass_iterations);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_TRUE(reports.back().iteration_done);
+  EXPECT_EQ(reports.back().nlp_iterations, s.nlp_iterations);
+  EXPECT_DOUBLE_EQ(reports.back().race_time_s, s.race_time_s);
+}
+
 TEST(DirectRace, TwoAndThreeLapsAreNoSlowerThanTheEvenSplitSolvedLapByLap) {
   for (int laps : {2, 3}) {
     SCOPED_TRACE(laps);
     const DirectRaceProblem r = race(laps);
-    const DirectRaceSolution s = solve_race_direct(r, options());
+    std::vector<DirectRaceProgress> reports;
+    const DirectRaceSolution s =
+        solve_race_direct(r, options(), [&](const DirectRaceProgress& p) { reports.push_back(p); });
     expect_closed_and_consistent(r, s);
+    expect_progress_of_every_iteration(reports, s);
     const double lap_by_lap = even_split_lap_by_lap_s(r);
     EXPECT_LE(s.race_time_s, lap_by_lap) << "direct " << s.race_time_s << " s";
     EXPECT_GT(s.race_time_s, lap_by_lap - 0.5 * laps) << "direct " << s.race_time_s << " s";

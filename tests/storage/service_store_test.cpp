@@ -1,0 +1,64 @@
+// The service database's jobs: a job's detail (what it is doing now) is stored with its
+// progress, kept when a progress update does not say, and survives reopening.
+#include "storage/service_store.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+namespace pitwall::storage {
+namespace {
+
+class ServiceStoreJobsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("pitwall-service-store-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string db() const { return (dir_ / "pitwall.db").string(); }
+  std::filesystem::path dir_;
+};
+
+JobRecord job(const std::string& id) {
+  JobRecord j;
+  j.id = id;
+  j.kind = "race_direct";
+  j.state = "running";
+  j.object_id = "0123";
+  return j;
+}
+
+TEST_F(ServiceStoreJobsTest, ANewJobHasNoDetail) {
+  ServiceStore store(db());
+  store.insert_job(job("a"));
+  EXPECT_EQ(store.find_job("a")->detail_json, "null");
+}
+
+TEST_F(ServiceStoreJobsTest, DetailIsStoredWithProgressAndKeptWhenAnUpdateDoesNotSay) {
+  const std::string detail = R"({"iteration":2,"iteration_done":false,"mu":1e-05})";
+  {
+    ServiceStore store(db());
+    store.insert_job(job("a"));
+    store.insert_job(job("b"));
+    store.update_job_progress("a", 1, 8, 12.5, std::nullopt, detail);
+    const auto a = store.find_job("a");
+    EXPECT_EQ(a->detail_json, detail);
+    EXPECT_EQ(a->done, 1);
+    // Progress without a detail keeps the last one; other jobs are untouched.
+    store.update_job_progress("a", 2, 8, 25.0, std::nullopt);
+    EXPECT_EQ(store.find_job("a")->detail_json, detail);
+    EXPECT_EQ(store.find_job("a")->done, 2);
+    EXPECT_EQ(store.find_job("b")->detail_json, "null");
+  }
+  ServiceStore reopened(db());
+  EXPECT_EQ(reopened.find_job("a")->detail_json, detail);
+  EXPECT_EQ(reopened.list_jobs({}).size(), 2u);
+}
+
+}  // namespace
+}  // namespace pitwall::storage
