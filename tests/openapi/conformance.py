@@ -1007,6 +1007,29 @@ def data_dir_without_maps(dest):
     return dest
 
 
+def synthetic_maps_env(tmp, synthetic_map_tool=None, **extra_env):
+    """The environment of a `pitwall` (server, its workers or the CLI) that sees only the
+    test's maps: a fresh cache `tmp/cache` (PITWALL_CACHE_DIR) into which the
+    openapi_synthetic_map tool, when given, writes its maps, and a data folder `tmp/data`
+    without the shipped maps (PITWALL_DATA_DIR). Returns (env, {variant: (map id, file)});
+    raises RuntimeError when the tool fails. rmtree of `tmp` removes the data folder's
+    symlinks, not what they point to."""
+    cache = os.path.join(tmp, "cache")
+    os.makedirs(os.path.join(cache, "maps"))
+    env = dict(os.environ, PITWALL_CACHE_DIR=cache, OPENBLAS_NUM_THREADS="1",
+               PITWALL_DATA_DIR=data_dir_without_maps(os.path.join(tmp, "data")), **extra_env)
+    synthetic = {}  # variant -> (map id, file)
+    if synthetic_map_tool:
+        out = subprocess.run([synthetic_map_tool, os.path.join(cache, "maps")], env=env,
+                             capture_output=True, text=True, timeout=60)
+        if out.returncode != 0:
+            raise RuntimeError(f"openapi_synthetic_map: {out.stderr.strip()}")
+        for line in out.stdout.splitlines():
+            variant, map_id, path = line.split(" ", 2)
+            synthetic[variant] = (map_id, path)
+    return env, synthetic
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--pitwall", help="the pitwall binary")
@@ -1034,25 +1057,15 @@ def main():
         ap.error("--pitwall is required unless --lint-only")
 
     tmp = tempfile.mkdtemp(prefix="pitwall-openapi-")
-    cache = os.path.join(tmp, "cache")
-    os.makedirs(os.path.join(cache, "maps"))
-    # Both servers (and their workers) see only the test's maps: a fresh cache, and a data
-    # folder without the shipped maps. rmtree removes the symlinks, not what they point to.
-    env = dict(os.environ, PITWALL_CACHE_DIR=cache, OPENBLAS_NUM_THREADS="1",
-               PITWALL_DATA_DIR=data_dir_without_maps(os.path.join(tmp, "data")))
-    synthetic = {}  # variant -> (map id, file)
-    if args.synthetic_map:
-        out = subprocess.run([args.synthetic_map, os.path.join(cache, "maps")], env=env,
-                             capture_output=True, text=True, timeout=60)
-        if out.returncode != 0:
-            log(f"FAIL openapi_synthetic_map: {out.stderr.strip()}")
-            shutil.rmtree(tmp, ignore_errors=True)
-            return 1
-        if args.verbose:
-            log(out.stdout.strip())
-        for line in out.stdout.splitlines():
-            variant, map_id, path = line.split(" ", 2)
-            synthetic[variant] = (map_id, path)
+    try:
+        env, synthetic = synthetic_maps_env(tmp, args.synthetic_map)
+    except RuntimeError as e:
+        log(f"FAIL {e}")
+        shutil.rmtree(tmp, ignore_errors=True)
+        return 1
+    if args.verbose:
+        for variant, (map_id, path) in synthetic.items():
+            log(f"{variant} {map_id} {path}")
     port = free_port()
     server_log = open(os.path.join(tmp, "server.log"), "wb")
     cmd = [args.pitwall, "serve", "--host", "127.0.0.1", "--port", str(port), "--db",

@@ -1174,18 +1174,14 @@ def main():
     tmp = tempfile.mkdtemp(prefix="pitwall-hostile-")
     s = Suite(args, spec, spec_bytes, tmp)
     os.makedirs(s.state)
-    cache = os.path.join(tmp, "cache")
-    os.makedirs(os.path.join(cache, "maps"))
     # As in the conformance test: the server sees only the synthetic maps (same ids as the
     # shipped ones, which it would otherwise find first in data/maps).
     os.makedirs(os.path.join(tmp, "tmpdir"))
-    s.env = dict(os.environ, PITWALL_CACHE_DIR=cache, OPENBLAS_NUM_THREADS="1",
-                 TMPDIR=os.path.join(tmp, "tmpdir"),
-                 PITWALL_DATA_DIR=oc.data_dir_without_maps(os.path.join(tmp, "data")))
-    out = subprocess.run([args.synthetic_map, os.path.join(cache, "maps")], env=s.env,
-                         capture_output=True, text=True, timeout=60)
-    if out.returncode != 0:
-        log(f"FAIL openapi_synthetic_map: {out.stderr.strip()}")
+    try:
+        s.env, _ = oc.synthetic_maps_env(tmp, args.synthetic_map,
+                                         TMPDIR=os.path.join(tmp, "tmpdir"))
+    except RuntimeError as e:
+        log(f"FAIL {e}")
         return 1
     s.server_log = open(os.path.join(tmp, "server.log"), "wb")
     passes, flood = [], {}
