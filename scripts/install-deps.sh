@@ -14,6 +14,9 @@ packages=(
   # only recommended by clang), and llvm-symbolizer for readable sanitizer reports.
   clang libclang-rt-14-dev libfuzzer-14-dev llvm
   python3-jsonschema python3-yaml wrk curl chromium
+  # clients/python's tests (ctest python_client): pytest, and pandas (to_dataframe() is tested,
+  # never skipped).
+  python3-pytest python3-pandas
 )
 missing=()
 # Node.js with npm runs the dashboard's end-to-end test and installs its plotting library. Take

@@ -88,6 +88,17 @@ add_test(NAME openapi_conformance
 set_tests_properties(openapi_lint PROPERTIES TIMEOUT 60)
 set_tests_properties(openapi_conformance PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 
+# The Python client (clients/python) against the real binary, with Debian's pytest and pandas
+# (to_dataframe() runs, never skips): a `pitwall serve` on a free loopback port with the synthetic
+# maps of openapi_conformance (whose setup functions it imports), a plan compared with the CLI's
+# for the same request, a small map build followed through its event stream, and a server with
+# one worker and a queue of one whose 503 + Retry-After the client waits out. About 20 s.
+add_test(NAME python_client
+         COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q
+                 ${PITWALL_SOURCE_DIR}/clients/python/tests
+                 --pitwall $<TARGET_FILE:pitwall> --synthetic-map $<TARGET_FILE:openapi_synthetic_map>)
+set_tests_properties(python_client PROPERTIES TIMEOUT 180 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+
 # Hostile clients against the real binary (docs/service.md, "Hostile-client suite"): reproducers
 # of known attacks, mutations of every request example of openapi.yaml in three identical passes
 # (RSS must not grow), and a slow-client flood while /healthz is probed. It opens 200 loopback
