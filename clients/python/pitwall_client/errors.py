@@ -79,7 +79,7 @@ class PitwallError(Exception):
         return [e.path for e in self.errors]
 
     def __str__(self) -> str:
-        head = f"{self.status} {self.title}"
+        head = f"{self.status} {self.title}" if self.status else self.title
         if self.method and self.url:
             head = f"{self.method} {self.url}: {head}"
         if self.detail:
@@ -110,4 +110,4 @@ class JobFailed(PitwallError):
             return cls(job, int(doc.get("status") or 0), str(doc.get("title", "")),
                        str(doc.get("detail", "")), type=doc.get("type"), errors=errors,
                        errors_total=doc.get("errors_total"), document=dict(doc))
-        return cls(job, 0, f"job {job.id} {job.state}", f"the {job.kind} job ended {job.state}")
+        return cls(job, 0, f"the {job.kind} job {job.id} ended {job.state}")
