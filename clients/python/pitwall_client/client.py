@@ -86,7 +86,11 @@ class Client:
         self.on_retry = on_retry
         self._sleep = sleep
         self.retries = 0  # retries made so far, over all requests
-        self._opener = urllib.request.build_opener()
+        # Proxies from the environment, but never for a server on this machine.
+        host = urllib.parse.urlsplit(self.base_url).hostname or ""
+        loopback = host in ("localhost", "::1") or host.startswith("127.")
+        self._opener = urllib.request.build_opener(
+            *([urllib.request.ProxyHandler({})] if loopback else []))
 
     # ------------------------------------------------------------------------------- HTTP
 
@@ -266,8 +270,7 @@ class Client:
     def request_map(self, request: Optional[MapRequest] = None, **fields: Any
                     ) -> Union[Map, Accepted]:
         """``POST /v1/maps``: the map if it exists, else the accepted ``map_build`` job."""
-        r = self._post("/v1/maps", self._body(request, fields))
-        return Accepted.from_json(r.json()) if r.status == 202 else self._object(Map, r)
+        return self._job_object(Map, "/v1/maps", self._body(request, fields), False, None, None)
 
     def build_map(self, request: Optional[MapRequest] = None, *,
                   on_progress: Optional[ProgressCallback] = None,
@@ -275,11 +278,10 @@ class Client:
         """Requests a map and, when it has to be built, follows its job's event stream
         (``on_progress(job)`` at every event) until the map is ready; raises
         :class:`JobFailed` if the build fails or is cancelled."""
-        answer = self.request_map(request, **fields)
-        if isinstance(answer, Map):
-            return answer
-        self._finish(answer, on_progress, timeout)
-        return self._object(Map, self._get(answer.url))
+        built = self._job_object(Map, "/v1/maps", self._body(request, fields), True,
+                                 on_progress, timeout)
+        assert isinstance(built, Map)
+        return built
 
     def get_map(self, id: str) -> Map:
         return self._object(Map, self._get(f"/v1/maps/{_seg(id)}"))
@@ -310,14 +312,8 @@ class Client:
         laps in a job: ``wait`` follows it and returns the finished plan (else the
         :class:`Accepted`). A fuel load too small to finish raises ``PitwallError`` 422
         ``infeasible`` whose ``errors[0].limit`` is the least that finishes."""
-        r = self._post("/v1/plans", self._body(request, fields))
-        if r.status != 202:
-            return self._object(Plan, r)
-        accepted = Accepted.from_json(r.json())
-        if not wait:
-            return accepted
-        self._finish(accepted, on_progress, timeout)
-        return self._object(Plan, self._get(accepted.url))
+        return self._job_object(Plan, "/v1/plans", self._body(request, fields), wait,
+                                on_progress, timeout)
 
     def get_plan(self, id: str) -> Plan:
         return self._object(Plan, self._get(f"/v1/plans/{_seg(id)}"))

@@ -319,7 +319,8 @@ def test_retries_are_bounded(scripted):
                         (429, dict(problem, **{"Retry-After": "1"}), OVERLOADED),
                         (201, {"Content-Type": "application/json"}, PLAN)]
     plan = c.create_plan(track="bahrain")
-    assert waits == [3.0, 1.0] and c.retries == 2 and plan.records() == [{"lap": 1, "fuel_mj": 80.0}]
+    assert waits == [3.0, 1.0] and c.retries == 2
+    assert plan.records() == [{"lap": 1, "fuel_mj": 80.0}]
     assert Scripted.seen == ["Bearer t"] * 3
 
     # More refusals than max_retries: the last one is raised.
