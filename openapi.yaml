@@ -3265,7 +3265,7 @@ components:
         - {$ref: "#/components/schemas/RaceBase"}
       properties:
         pit_laps: {$ref: "#/components/schemas/PitLaps"}
-        from_kg: {type: number, minimum: 0, maximum: 1000, description: Default 85 % of the fuel load limit.}
+        from_kg: {type: number, minimum: 0, maximum: 1000, description: "Default: the least fuel load that finishes, rounded up to 0.1 kg."}
         to_kg: {type: number, minimum: 0, maximum: 1000, description: Default the fuel load limit.}
         points: {type: integer, minimum: 2, maximum: 201, default: 21}
         refine: {type: boolean, default: true}
@@ -3686,6 +3686,14 @@ components:
             optimal_fuel_load_kg: {type: [number, "null"]}
             optimal_race_time_s: {type: [number, "null"]}
             optimum_at_edge: {type: boolean}
+            optimum_edge: {enum: [upper, lower, null], description: "The end of the range the best grid point is at, or null inside it."}
+            advice:
+              type: [string, "null"]
+              description: >-
+                What to make of an optimum at an end of the range: at the rules' or the tank's
+                limit, that the maximum allowed fuel load is optimal; at the least fuel load
+                that finishes, that it is optimal; at an end the request chose, to widen the
+                range. Null inside the range.
             sensitivity:
               oneOf:
                 - {type: "null"}
@@ -3749,6 +3757,8 @@ components:
           "optimal_fuel_load_kg": 110.0,
           "optimal_race_time_s": 5367.98,
           "optimum_at_edge": true,
+          "optimum_edge": "upper",
+          "advice": "the maximum allowed fuel load (110.00 kg) is optimal: the race is fastest with all the fuel the rules and the tank allow",
           "points": [
            {
             "fuel_load_kg": 100.0,

@@ -38,6 +38,36 @@ json sensitivity_json(const std::optional<engine::FuelLoadSensitivity>& c) {
 
 }  // namespace
 
+namespace {
+
+// What to make of an optimum at an end of the range: at the rules' or the tank's limit it is
+// the answer (more fuel is not allowed), at the least fuel that finishes too (less does not
+// finish); at an end the user chose, the range should be widened. Empty: inside the range.
+std::string sweep_advice(const SweepResult& r) {
+  const engine::FuelSweepResult& sweep = r.sweep;
+  const double limit = r.race.fuel_load_max_kg, to = r.options.fuel_max_kg;
+  const double least = sweep.minimum_fuel_load_kg, from = r.options.fuel_min_kg;
+  const auto kg = [](double v) { return fmt::format("{:.2f} kg", v); };
+  switch (sweep.optimum_edge) {
+    case engine::SweepEdge::kInside:
+      return {};
+    case engine::SweepEdge::kUpper:
+      if (to >= limit - 1e-6)
+        return "the maximum allowed fuel load (" + kg(limit) +
+               ") is optimal: the race is fastest with all the fuel the rules and the tank allow";
+      return "the best fuel load is at the top of the range (" + kg(to) +
+             "): widen it, up to the " + kg(limit) + " allowed";
+    case engine::SweepEdge::kLower:
+      if (std::isfinite(least) && from <= least + 0.1 + 1e-9)
+        return "the least fuel load that finishes (" + kg(least) + ") is optimal";
+      return "the best fuel load is at the bottom of the range (" + kg(from) + "): widen it" +
+             (std::isfinite(least) ? ", down to the " + kg(least) + " that finishes" : "");
+  }
+  return {};
+}
+
+}  // namespace
+
 Report sweep_report(const SweepResult& r) {
   const engine::FuelSweepResult& sweep = r.sweep;
   Report report;
@@ -63,6 +93,10 @@ Report sweep_report(const SweepResult& r) {
   d["optimal_fuel_load_kg"] = finite_or_null(sweep.optimal_fuel_load_kg);
   d["optimal_race_time_s"] = finite_or_null(sweep.optimal_race_time_s);
   d["optimum_at_edge"] = sweep.optimum_at_edge;
+  d["optimum_edge"] = sweep.optimum_edge == engine::SweepEdge::kUpper   ? json("upper")
+                      : sweep.optimum_edge == engine::SweepEdge::kLower ? json("lower")
+                                                                        : json();
+  d["advice"] = sweep_advice(r);
   d["sensitivity"] = sensitivity_json(r.sensitivity);
   d["warnings"] = sweep.warnings;
   d["wall_time_s"] = sweep.wall_time_s;
@@ -101,8 +135,7 @@ Report sweep_report(const SweepResult& r) {
   add_race_notes(r.race, report);
   report.notes.pop_back();  // the fuel load note: the sweep varies it
   for (const auto& w : sweep.warnings) report.notes.push_back("warning: " + w);
-  if (sweep.optimum_at_edge)
-    report.notes.push_back("the best fuel load is at an end of the range: widen it");
+  if (const std::string advice = sweep_advice(r); !advice.empty()) report.notes.push_back(advice);
   return report;
 }
 

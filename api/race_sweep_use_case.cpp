@@ -1,6 +1,7 @@
 // pitwall sweep: the race time against the fuel load, Problem 1 at each load (Fig. 13).
 #include <fmt/format.h>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 #include "api/race_use_cases.hpp"
 #include "engine/model/error.hpp"
 #include "engine/race/fuel_sweep.hpp"
+#include "engine/race/race_feasibility.hpp"
 #include "engine/race/race_limits.hpp"
 
 namespace pitwall::api {
@@ -41,7 +43,19 @@ SweepResult compute_sweep(const SweepRequest& req) {
     SweepResult r;
     r.race = resolve_race(probe, kinds, why);
     const double to = r.race.setup.fuel_load_kg;
-    const double from = req.from_kg.value_or(0.85 * r.race.fuel_load_max_kg);
+    // The problem is built (and validated) where the first lap's map has data, so that a range
+    // wholly below it still gives its infeasible points; the sweep sets each point's fuel load.
+    engine::RaceSetup at_top = r.race.setup;
+    const auto& mass = r.race.map_of(LapKind::kNormal)->model->ranges().mass_kg;
+    at_top.fuel_load_kg =
+        std::max(to, std::min(mass.min - at_top.car_mass_kg, at_top.fuel_load_max_kg));
+    const engine::RaceProblem problem = engine::race_problem(at_top, events);
+    // Default start: the least fuel load that finishes (rounded up to 0.1 kg, so that the first
+    // point is not a vertex of the feasible set), else 85 % of the limit (none finishes: every
+    // point says so).
+    const double least = engine::finishing_fuel_load_range(problem).min_kg;
+    const double from = req.from_kg.value_or(
+        std::isfinite(least) ? std::ceil(least * 10.0 + 1e-9) / 10.0 : 0.85 * to);
     if (!(from < to))
       throw InputError(f.from_kg,
                        "the sweep's range is empty: " + fmt::format("{:.4g}", from) +
@@ -50,13 +64,6 @@ SweepResult compute_sweep(const SweepRequest& req) {
     // A range starting below the least fuel load that finishes (even below the map's mass
     // range) is not an error: those points are infeasible, minimum_fuel_load_kg says where the
     // curve starts.
-    // The problem is built (and validated) where the first lap's map has data, so that a range
-    // wholly below it still gives its infeasible points; the sweep sets each point's fuel load.
-    engine::RaceSetup at_top = r.race.setup;
-    const auto& mass = r.race.map_of(LapKind::kNormal)->model->ranges().mass_kg;
-    at_top.fuel_load_kg =
-        std::max(to, std::min(mass.min - at_top.car_mass_kg, at_top.fuel_load_max_kg));
-    const engine::RaceProblem problem = engine::race_problem(at_top, events);
     r.options.fuel_min_kg = from;
     r.options.fuel_max_kg = to;
     r.options.points = req.points;

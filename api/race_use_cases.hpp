@@ -72,7 +72,7 @@ Report plan_race(const PlanRequest& request);
 struct SweepRequest {
   RaceBase race;
   std::vector<int> pit_laps;
-  std::optional<double> from_kg;  // default: 85 % of the fuel load limit
+  std::optional<double> from_kg;  // default: the least fuel load that finishes (0.1 kg up)
   std::optional<double> to_kg;    // default: the fuel load limit (tank / allowance)
   int points = 21;
   bool refine = true;

@@ -224,8 +224,11 @@ std::string render_svg(const Chart& chart) {
         << "\" y2=\"" << num(ay(h)) << "\" stroke=\"#000\" stroke-opacity=\"0.5\" "
         << "stroke-width=\"0.8\"/>\n";
     }
-    // Series.
+    // Series. Markers are drawn after the frame and unclipped (those whose centre is in the plot
+    // area), so that a point on the edge, e.g. an optimum at the end of a range, stays whole and
+    // above the axis line.
     std::vector<std::string> colours;
+    std::ostringstream markers;
     for (const Series& s : p.series) {
       const std::string c =
           s.color.empty() ? kPalette[colour++ % (sizeof kPalette / sizeof *kPalette)] : s.color;
@@ -251,11 +254,18 @@ std::string render_svg(const Chart& chart) {
         flush();
       }
       if (s.markers) {
+        markers << "<g class=\"markers\" data-label=\"" << esc(s.label) << "\">\n";
+        constexpr double kSlack = 0.01;  // px: a point on the edge is in
         for (std::size_t i = 0; i < s.x.size(); ++i) {
           if (!(std::isfinite(s.x[i]) && std::isfinite(s.y[i]))) continue;
-          o << "<circle cx=\"" << num(ax(s.x[i])) << "\" cy=\"" << num(ay(s.y[i]))
-            << "\" r=\"2.6\" fill=\"" << esc(c) << "\"/>\n";
+          const double cx = ax(s.x[i]), cy = ay(s.y[i]);
+          if (cx < ax.p0 - kSlack || cx > ax.p1 + kSlack || cy < plot_top - kSlack ||
+              cy > plot_bottom + kSlack)
+            continue;
+          markers << "<circle cx=\"" << num(cx) << "\" cy=\"" << num(cy) << "\" r=\"2.6\" fill=\""
+                  << esc(c) << "\"/>\n";
         }
+        markers << "</g>\n";
       }
       o << "</g>\n";
     }
@@ -264,6 +274,7 @@ std::string render_svg(const Chart& chart) {
     o << "<rect x=\"" << num(kLeft) << "\" y=\"" << num(plot_top) << "\" width=\""
       << num(ax.p1 - ax.p0) << "\" height=\"" << num(p.height_px)
       << "\" fill=\"none\" stroke=\"#333\" stroke-width=\"0.8\"/>\n";
+    o << markers.str();
     for (double t : yticks) {
       o << "<text x=\"" << num(kLeft - 5) << "\" y=\"" << num(ay(t) + 3.5)
         << "\" text-anchor=\"end\">" << esc(tick_text(t, ystep)) << "</text>\n";

@@ -230,7 +230,7 @@ std::vector<Command> race_commands() {
 
   auto sweep_flags = race_flags();
   sweep_flags.erase(sweep_flags.begin() + 4);  // --fuel-kg: the sweep varies it
-  sweep_flags.push_back({"from-kg", "M", "smallest fuel load, kg", "85 % of the largest"});
+  sweep_flags.push_back({"from-kg", "M", "smallest fuel load, kg", "the least that finishes"});
   sweep_flags.push_back({"to-kg", "M", "largest fuel load, kg", "the allowance (or the tank)"});
   sweep_flags.push_back({"points", "N", "fuel loads, evenly spaced, ends included", "21"});
   sweep_flags.push_back({"no-refine", "", "skip the golden-section refinement to 0.1 kg", ""});

@@ -106,8 +106,11 @@ FuelSweepResult sweep_fuel_load(const RaceProblem& base, const FuelSweepOptions&
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   }
-  out.optimum_at_edge =
-      best == 0 || best == sweep.points - 1 || !std::isfinite(out.points[best - 1].race_time_s);
+  out.optimum_edge = best == sweep.points - 1 ? SweepEdge::kUpper
+                     : best == 0 || !std::isfinite(out.points[best - 1].race_time_s)
+                         ? SweepEdge::kLower
+                         : SweepEdge::kInside;
+  out.optimum_at_edge = out.optimum_edge != SweepEdge::kInside;
   out.optimal_fuel_load_kg = out.points[best].fuel_load_kg;
   out.optimal_race_time_s = out.points[best].race_time_s;
 

@@ -33,6 +33,10 @@ struct FuelSweepPoint {
   double wall_time_s = 0.0;
 };
 
+// Where the best grid point lies: inside the range, or at its lower end (its first point, or
+// the first that finishes), or at its upper end.
+enum class SweepEdge { kInside, kLower, kUpper };
+
 struct FuelSweepResult {
   std::vector<FuelSweepPoint> points;      // the grid, ascending fuel load
   std::vector<FuelSweepPoint> refinement;  // the golden-section evaluations, in order
@@ -42,8 +46,9 @@ struct FuelSweepResult {
   double maximum_fuel_load_kg = std::numeric_limits<double>::quiet_NaN();
   double optimal_fuel_load_kg = std::numeric_limits<double>::quiet_NaN();
   double optimal_race_time_s = std::numeric_limits<double>::quiet_NaN();
-  bool optimum_at_edge = false;  // the best grid point is an end of the range: widen it
-  RaceSolution optimum;          // Problem 1 at optimal_fuel_load_kg
+  bool optimum_at_edge = false;  // the best grid point is an end of the range
+  SweepEdge optimum_edge = SweepEdge::kInside;
+  RaceSolution optimum;  // Problem 1 at optimal_fuel_load_kg
   std::vector<std::string> warnings;
   double wall_time_s = 0.0;
 };

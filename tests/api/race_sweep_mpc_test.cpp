@@ -37,6 +37,43 @@ TEST(SweepUseCase, TheCurveItsOptimumAndTheFuelThatCannotFinish) {
   EXPECT_LE(d["optimal_race_time_s"].get<double>(), last + 1e-6);
   EXPECT_TRUE(d["optimum_at_edge"].get<bool>());
   EXPECT_TRUE(d["sensitivity"]["minus_5pct_cost_s"].get<double>() > 0.0);
+  // 110 kg is the rules' allowance: that is the answer, not a range to widen.
+  EXPECT_EQ(d["optimum_edge"], "upper");
+  EXPECT_NE(d["advice"].get<std::string>().find("the maximum allowed fuel load (110.00 kg) is "
+                                                "optimal"),
+            std::string::npos)
+      << d["advice"];
+}
+
+TEST(SweepUseCase, ByDefaultTheRangeRunsFromTheLeastFuelThatFinishesToTheLimit) {
+  api::SweepRequest req;
+  req.race = bahrain();
+  req.points = 3;
+  req.refine = false;
+  const json d = api::sweep_fuel(req).document;
+  ASSERT_TRUE(d["ok"].get<bool>()) << d["failure"];
+  const double least = d["minimum_fuel_load_kg"].get<double>();
+  EXPECT_NEAR(d["sweep"]["from_kg"].get<double>(), std::ceil(least * 10.0) / 10.0, 1e-9);
+  EXPECT_GE(d["sweep"]["from_kg"].get<double>(), least);
+  EXPECT_DOUBLE_EQ(d["sweep"]["to_kg"].get<double>(), d["fuel_load_max_kg"].get<double>());
+  // Every point finishes: none is wasted below the least fuel load.
+  for (const json& p : d["points"]) EXPECT_NE(p["status"], "infeasible") << p;
+}
+
+TEST(SweepUseCase, AnOptimumAtAnEndTheUserChoseSaysToWidenTheRange) {
+  api::SweepRequest req;
+  req.race = bahrain();
+  req.from_kg = 95.0;
+  req.to_kg = 100.0;
+  req.points = 3;
+  req.refine = false;
+  const json d = api::sweep_fuel(req).document;
+  ASSERT_TRUE(d["ok"].get<bool>()) << d["failure"];
+  EXPECT_EQ(d["optimum_edge"], "upper");
+  const std::string advice = d["advice"].get<std::string>();
+  EXPECT_NE(advice.find("top of the range (100.00 kg): widen it, up to the 110.00 kg allowed"),
+            std::string::npos)
+      << advice;
 }
 
 TEST(SweepUseCase, BadRangesNameTheirEnd) {

@@ -54,6 +54,27 @@ TEST(SvgPlot, WritesWellFormedXmlWithPanelsSeriesAndBands) {
   EXPECT_NE(svg.find("#123456"), std::string::npos);
 }
 
+TEST(SvgPlot, AMarkerOnTheEdgeIsDrawnWholeAboveTheFrameAndOneOutsideIsNot) {
+  Chart c;
+  c.x_label = "m_f [kg]";
+  c.x_min = 90.0;
+  c.x_max = 110.0;
+  // The last point sits on the right edge (an optimum at the fuel limit); the first is outside.
+  Series s{"optimum", {80.0, 100.0, 110.0}, {1.0, 2.0, 3.0}, "#000000", false, true, false, 1.0};
+  c.panels.push_back({"T [s]", {s}, {}, {}, 120.0, {}});
+  const std::string svg = api::svg::render_svg(c);
+  EXPECT_TRUE(test::xml_error(svg).empty());
+  EXPECT_EQ(count_occurrences(svg, "<circle"), 2u);
+  // Drawn after the plot area's frame and out of its clip group, so the axis line does not
+  // cover half of it.
+  const auto frame = svg.find("fill=\"none\" stroke=\"#333\"");
+  const auto marker = svg.find("<g class=\"markers\"");
+  ASSERT_NE(frame, std::string::npos);
+  ASSERT_NE(marker, std::string::npos);
+  EXPECT_GT(marker, frame);
+  EXPECT_GT(marker, svg.find("</g>", svg.find("clip-path=")));
+}
+
 TEST(SvgPlot, NiceTicksAreRoundAndInsideTheRange) {
   const auto t = api::svg::nice_ticks(0.0, 5355.4, 10);
   ASSERT_GE(t.size(), 5u);

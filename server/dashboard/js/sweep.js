@@ -37,7 +37,7 @@ function render() {
     ['optimal_race_time_s', 'Race time at the optimum', `${fmt(r.optimal_race_time_s, 3)} s (${fmtTime(r.optimal_race_time_s)})`],
     ['minimum_fuel_load_kg', 'Least fuel that finishes', `${fmt(r.minimum_fuel_load_kg, 2)} kg`],
     ['maximum_fuel_load_kg', 'Most fuel allowed', `${fmt(r.maximum_fuel_load_kg, 2)} kg`],
-    ['optimum_at_edge', 'Optimum at the range’s edge', r.optimum_at_edge ? 'yes — widen the range' : 'no'],
+    ['optimum_at_edge', 'Optimum at the range’s edge', r.optimum_at_edge ? `yes — ${r.advice}` : 'no'],
     ['sensitivity', 'Cost of −5 % / +5 % fuel', `${cost(sens.minus_5pct_cost_s, sens.minus_5pct_fuel_kg)}; ${cost(sens.plus_5pct_cost_s, sens.plus_5pct_fuel_kg)}`],
     ['infeasible', 'Cannot finish with', infeasible.length ? `${infeasible.join(', ')} kg` : '–'],
   ]);
