@@ -32,11 +32,11 @@ using nlohmann::json;
 // stored build and map unusable.
 constexpr const char* kMapIdSolverKey = "lap-nlp-1";
 
-engine::PitVariant pit_variant(const std::string& name) {
+engine::PitVariant pit_variant(const std::string& name, const std::string& field) {
   if (name == "nominal" || name == "overtake") return engine::PitVariant::kNone;
   if (name == "in-lap") return engine::PitVariant::kInLap;
   if (name == "out-lap") return engine::PitVariant::kOutLap;
-  throw engine::InputError("variant",
+  throw engine::InputError(field,
                            "must be nominal, in-lap, out-lap or overtake, not '" + name + "'",
                            "nominal | in-lap | out-lap | overtake");
 }
@@ -77,8 +77,9 @@ Shard parse_shard(const std::string& text, const std::string& field) {
   return s;
 }
 
-std::string default_grid_of(const std::string& variant, const std::string& regulations) {
-  const MapGridNames grids = map_grids_of(regulations, "regulations");
+std::string default_grid_of(const std::string& variant, const std::string& regulations,
+                            const std::string& regulations_field) {
+  const MapGridNames grids = map_grids_of(regulations, regulations_field);
   // In-laps and out-laps are one or two laps of a race: the range, not the density. An Overtake
   // lap differs from a normal one by tenths at most (only above the taper's 290 km/h and where
   // the recharge cap binds), less than a sparse grid's fit error: the normal laps' grid.
@@ -86,33 +87,36 @@ std::string default_grid_of(const std::string& variant, const std::string& regul
 }
 
 std::string grid_of(const MapInputs& inputs) {
-  return inputs.grid.empty() ? default_grid_of(inputs.variant, inputs.regulations) : inputs.grid;
+  return inputs.grid.empty()
+             ? default_grid_of(inputs.variant, inputs.regulations, inputs.fields.regulations)
+             : inputs.grid;
 }
 
 ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
   ResolvedMapInputs r;
+  const MapInputFields& f = in.fields;
   if (!(in.step_m >= 0.5 && in.step_m <= 50.0)) {
-    throw engine::InputError("step_m", "is out of range", "0.5 <= step_m <= 50");
+    throw engine::InputError(f.step_m, "is out of range", "0.5 <= step_m <= 50");
   }
-  const auto pit = pit_variant(in.variant);
-  r.setup.track = resolve_track(in.track, in.step_m, "track");
-  r.setup.car = resolve_car(in.car, "car");
-  r.setup.rules = resolve_regulations(in.regulations, "regulations");
+  const auto pit = pit_variant(in.variant, f.variant);
+  r.setup.track = resolve_track(in.track, in.step_m, f.track);
+  r.setup.car = resolve_car(in.car, f.car);
+  r.setup.rules = resolve_regulations(in.regulations, f.regulations);
   check_car_against_regulations(r.setup.car, in.car, r.setup.rules, in.regulations);
   r.setup.variant.pit = pit;
   // An Overtake lap (2026 C5.2.8(ii), C5.2.10): the Overtake curve and the recharge bonus.
   r.setup.overtake = in.variant == "overtake";
   if (r.setup.overtake && r.setup.rules.mgu_k_overtake_taper.empty()) {
     throw engine::InputError(
-        "variant",
+        f.variant,
         "an overtake map needs rules with an Overtake curve; " + in.regulations + " has none",
         "rules with mgu_k.overtake_taper (f1-2026)");
   }
   if (pit != engine::PitVariant::kNone && !r.setup.track.has_pit_lane()) {
-    throw engine::InputError("variant", "track '" + in.track + "' has no pit lane",
+    throw engine::InputError(f.variant, "track '" + in.track + "' has no pit lane",
                              "a track with pit_entry_m and pit_exit_m");
   }
-  r.grid = resolve_grid(grid_of(in), "grid");
+  r.grid = resolve_grid(grid_of(in), f.grid);
   // A map point's budget: points converge in 20-60 iterations, those past the kink of Fig. 8 in
   // 80-250 (per run; a line stops once fuel costs more than full-power time,
   // api/rising_branch_stop.hpp). The iteration budget binds, not the clock, so that which points
@@ -315,6 +319,7 @@ Report build_map_points(const MapBuildRequest& request,
                           "points_failed", "complete", "wall_time_s", "points_per_s"}) {
     t.rows.push_back({key, report.document[key]});
   }
+  t.name = "build";
   report.tables.push_back(std::move(t));
   return report;
 }

@@ -26,6 +26,17 @@ struct Shard {
 // Parses "k/n" (1 <= k <= n <= 10000); InputError naming `field` otherwise.
 Shard parse_shard(const std::string& text, const std::string& field);
 
+// How the caller names each input in its errors: the request body's keys by default, a CLI's
+// flags ("--track"), or a race's (its --track and --car name the maps it looks up).
+struct MapInputFields {
+  std::string track = "track";
+  std::string car = "car";
+  std::string regulations = "regulations";
+  std::string grid = "grid";
+  std::string variant = "variant";
+  std::string step_m = "step_m";
+};
+
 struct MapInputs {
   std::string track = "bahrain";
   std::string car = "f1-2021";
@@ -33,6 +44,7 @@ struct MapInputs {
   std::string grid;                 // empty: the variant's default grid (default_grid_of)
   std::string variant = "nominal";  // nominal | in-lap | out-lap | overtake
   double step_m = 5.0;
+  MapInputFields fields = {};  // not an input: only how errors name them
 };
 
 // The grid a map of `variant` is built on unless one is named: the regulations' `map_grids`
@@ -42,7 +54,8 @@ struct MapInputs {
 // normal laps by less than a sparse grid's fit error). Each era has its own, since race fuel,
 // car mass and the battery rules set the ranges a race uses (f1-2026: "f1-2026" and
 // "f1-2026-pit").
-std::string default_grid_of(const std::string& variant, const std::string& regulations);
+std::string default_grid_of(const std::string& variant, const std::string& regulations,
+                            const std::string& regulations_field = "regulations");
 // inputs.grid, or the variant's default grid when it is empty.
 std::string grid_of(const MapInputs& inputs);
 

@@ -203,6 +203,9 @@ StoredMap find_race_map(const RaceBase& base, LapKind kind, const std::string& w
   in.grid = base.grid;
   in.variant = map_variant_of(kind);
   in.step_m = base.step_m;
+  // The race's own fields: a track, car or grid that is not found is the request's, not a map's.
+  in.fields = {base.fields.track, base.fields.car,    base.fields.regulations,
+               base.fields.grid,  std::string(field), base.fields.step_m};
   const auto resolved = resolve_map_inputs(in);
   if (auto m = find_map(resolved.id)) {
     how = "inputs";
