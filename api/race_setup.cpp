@@ -1,6 +1,7 @@
 #include "api/race_setup.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -131,7 +132,14 @@ ResolvedRace resolve_race(const RaceBase& base, const std::set<LapKind>& kinds,
       check_provenance(m.stored, kind, base, r.car, r.rules, track_hashes, problems);
       m.model = engine::make_map_model(m.stored.document.map);
     } catch (const InputError& e) {
-      problems.insert(problems.end(), e.problems().begin(), e.problems().end());
+      // Each map's lookup resolves the track, car and rules again: one problem of theirs (an
+      // unknown --track) is said once, not once per map.
+      for (const auto& p : e.problems()) {
+        const bool said = std::any_of(problems.begin(), problems.end(), [&](const auto& q) {
+          return q.field == p.field && q.message == p.message && q.limit == p.limit;
+        });
+        if (!said) problems.push_back(p);
+      }
       continue;
     }
     r.maps.push_back(std::move(m));
