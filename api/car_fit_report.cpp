@@ -178,6 +178,7 @@ void add_lap_tables(Report& report, std::size_t lap, const std::string& name,
       [](const ident::LapComparison& c) { return finite_or_null(c.speed_rms_mps * 3.6); });
   row("speed_bias_kph", nullptr,
       [](const ident::LapComparison& c) { return finite_or_null(c.speed_bias_mps * 3.6); });
+  t.name = "lap-" + std::to_string(lap);
   report.tables.push_back(std::move(t));
 
   Table corners{
@@ -190,6 +191,7 @@ void add_lap_tables(Report& report, std::size_t lap, const std::string& name,
     for (const auto& car : cars) r.push_back(value_or_null(model_at(*car.second, corner.s_m), 3.6));
     corners.rows.push_back(std::move(r));
   }
+  corners.name = "lap-" + std::to_string(lap) + "-corners";
   report.tables.push_back(std::move(corners));
 }
 
@@ -294,6 +296,7 @@ Report car_fit_report(const CarFitInputs& in, const ident::CarFitResult& r) {
     summary.rows.push_back({"start_" + key, value});
   for (const auto& [key, value] : provenance["metrics"]["fitted"].items())
     summary.rows.push_back({"fitted_" + key, value});
+  summary.name = "summary";
   report.tables.push_back(std::move(summary));
 
   Table parameters{"fitted parameters",
@@ -305,6 +308,7 @@ Report car_fit_report(const CarFitInputs& in, const ident::CarFitResult& r) {
          finite_or_null(p.std_error),
          p.start_value != 0.0 ? finite_or_null(100.0 * (p.value / p.start_value - 1.0)) : json()});
   }
+  parameters.name = "parameters";
   report.tables.push_back(std::move(parameters));
 
   for (std::size_t i = 0; i < in.problem.laps.size(); ++i) {
@@ -319,6 +323,7 @@ Report car_fit_report(const CarFitInputs& in, const ident::CarFitResult& r) {
     const auto& a = r.alignment[i];
     alignment.rows.push_back({json(i + 1), a.distance_scale, a.shift_m, a.correlation});
   }
+  alignment.name = "alignment";
   report.tables.push_back(std::move(alignment));
 
   Table stages{"stages",
@@ -329,6 +334,7 @@ Report car_fit_report(const CarFitInputs& in, const ident::CarFitResult& r) {
     stages.rows.push_back({s.name, s.iterations, s.lap_solves, finite_or_null(s.cost_start),
                            finite_or_null(s.cost_end), s.wall_time_s, s.converged, s.message});
   }
+  stages.name = "stages";
   report.tables.push_back(std::move(stages));
 
   for (const auto& w : r.warnings) report.notes.push_back("warning: " + w);
@@ -376,6 +382,7 @@ Report car_check_report(const CarFitInputs& in, const ident::CarCheckResult& r) 
   if (d["metrics"].is_object()) {
     for (const auto& [key, value] : d["metrics"].items()) summary.rows.push_back({key, value});
   }
+  summary.name = "summary";
   report.tables.push_back(std::move(summary));
   for (std::size_t i = 0; i < in.problem.laps.size() && i < r.comparison.size(); ++i) {
     add_lap_tables(report, i + 1, in.telemetry[i].lap.name,
@@ -386,6 +393,7 @@ Report car_check_report(const CarFitInputs& in, const ident::CarCheckResult& r) 
     const auto& a = r.alignment[i];
     alignment.rows.push_back({json(i + 1), a.distance_scale, a.shift_m, a.correlation});
   }
+  alignment.name = "alignment";
   report.tables.push_back(std::move(alignment));
   if (!ok)
     report.notes.push_back("a lap solve failed (" + d["status"].get<std::string>() +

@@ -170,7 +170,8 @@ LapTableView corners_view(const json& d) {
           {"corner", "s_m", "v_kph", "v_mps"},
           per_row({at("/corners/{i}/number"), at("/corners/{i}/s_m"), at("/corners/{i}/v_kph"),
                    at("/corners/{i}/v_mps")},
-                  array_size(d, "/corners"))};
+                  array_size(d, "/corners")),
+          "corners"};
 }
 
 // Row label, then the pointer below a lap's summary ("" or "/compare").
@@ -219,7 +220,8 @@ std::vector<LapTableView> nlp_views(const json& d, bool trajectory_table) {
   LapTableView summary{"summary: " + text_at(d, "/track/name") + ", " + text_at(d, "/car") + ", " +
                            text_at(d, "/regulations") + " (nlp, " + text_at(d, "/variant") + ")",
                        {"quantity", compare ? "lap" : "value"},
-                       {}};
+                       {},
+                       "summary"};
   if (compare) summary.columns.push_back("compare");
   for (const auto& [label, pointer] : kNlpSummaryRows) {
     std::vector<Cell> row{text(label), summary_cell(d, "", pointer)};
@@ -235,7 +237,7 @@ std::vector<LapTableView> nlp_views(const json& d, bool trajectory_table) {
         "s_m",    "t_s",           "v_kph",       "p_f_kw", "p_e_kw",           "p_k_kw",
         "p_h_kw", "p_b_kw",        "e_f_mj",      "e_b_mj", "p_brake_front_kw", "p_brake_rear_kw",
         "r_wg",   "grip_traction", "grip_braking"};
-    LapTableView t{"trajectory", {}, {}};
+    LapTableView t{"trajectory", {}, {}, "trajectory"};
     std::vector<Cell> cells;
     for (const char* c : columns) {
       t.columns.emplace_back(c);
@@ -251,7 +253,8 @@ std::vector<LapTableView> qss_views(const json& d, bool trajectory_table) {
   LapTableView summary{"summary: " + text_at(d, "/track/name") + ", " + text_at(d, "/car") + ", " +
                            text_at(d, "/regulations") + " (" + text_at(d, "/method") + ")",
                        {"quantity", "value"},
-                       {}};
+                       {},
+                       "summary"};
   const std::pair<const char*, const char*> rows[] = {
       {"lap_time_s", "/lap_time_s"},
       {"top_speed_kph", "/top_speed_kph"},
@@ -269,8 +272,10 @@ std::vector<LapTableView> qss_views(const json& d, bool trajectory_table) {
   for (const auto& [label, pointer] : rows) summary.rows.push_back({text(label), at(pointer)});
   std::vector<LapTableView> views{std::move(summary), corners_view(d)};
   if (trajectory_table) {
-    LapTableView t{
-        "trajectory", {"s_m", "v_kph", "t_s", "p_f_w", "p_k_w", "p_h_w", "p_brake_w"}, {}};
+    LapTableView t{"trajectory",
+                   {"s_m", "v_kph", "t_s", "p_f_w", "p_k_w", "p_h_w", "p_brake_w"},
+                   {},
+                   "trajectory"};
     std::vector<Cell> cells;
     for (const auto& c : t.columns) cells.push_back(at("/trajectory/" + c + "/{i}"));
     t.rows = per_row(cells, array_size(d, "/trajectory/s_m"));
@@ -295,8 +300,10 @@ std::vector<LapTableView> lap_table_views(const json& document, bool trajectory_
 Report present_lap(const LapResult& result) {
   Report report;
   report.document = lap_document(result);
-  for (const auto& v : lap_table_views(report.document, result.trajectory_table))
+  for (const auto& v : lap_table_views(report.document, result.trajectory_table)) {
     report.tables.push_back(rows_view(v.title, report.document, v.columns, v.rows));
+    report.tables.back().name = v.name;
+  }
   report.notes = result.notes;
   return report;
 }

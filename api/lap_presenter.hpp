@@ -53,6 +53,7 @@ struct LapTableView {
   std::string title;
   std::vector<std::string> columns;
   std::vector<std::vector<Cell>> rows;
+  std::string name = {};  // Table::name
 };
 // The tables of a lap document (nlp or qss), the trajectory's with `trajectory_table`.
 std::vector<LapTableView> lap_table_views(const nlohmann::json& document, bool trajectory_table);

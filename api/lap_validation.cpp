@@ -218,6 +218,7 @@ Report validate_lap(const LapValidationRequest& req) {
                      {"cases", run.cases()},
                      {"checks", checks_json},
                      {"files", files}};
+  checks.name = "checks";
   report.tables.push_back(std::move(checks));
   Table solves{"solves",
                {"solve", "track", "fuel_mj", "battery_mj", "mass_kg", "status", "lap_time_s",
@@ -227,6 +228,7 @@ Report validate_lap(const LapValidationRequest& req) {
     std::vector<json> row(r.begin(), r.end());
     solves.rows.push_back(row);
   }
+  solves.name = "solves";
   report.tables.push_back(std::move(solves));
   for (const auto& f : files) report.notes.push_back("wrote " + f);
   return report;

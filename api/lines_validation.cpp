@@ -452,6 +452,10 @@ Report validate_lines(const LinesValidationRequest& req) {
   for (const auto& x : failures)
     report.notes.push_back("did not converge: " + x.get<std::string>());
   report.document = std::move(doc);
+  table.name = "lines";
+  table.brief = {"line",         "length_km",        "race_laps",       "lap_time_a_s",
+                 "lap_time_b_s", "delta_lap_time_s", "top_speed_a_kph", "top_speed_b_kph",
+                 "status_a",     "status_b"};
   report.tables.push_back(std::move(table));
   return report;
 }

@@ -426,6 +426,7 @@ Report plot_map(const StoredMap& map, const MapPlotRequest& request) {
                      {"battery_delta_mj", inputs.battery_delta_j * kMj},
                      {"points", points.size()},
                      {"files", files}};
+  t.name = "plots";
   report.tables.push_back(std::move(t));
   report.notes.insert(report.notes.end(), inputs.notes.begin(), inputs.notes.end());
   return report;

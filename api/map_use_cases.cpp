@@ -393,6 +393,7 @@ Report show_map(const StoredMap& m) {
                      fmt::format("{:.1f}", map.ranges.mass_kg.max));
   row("battery_init_mj", fmt::format("{:.2f}", map.ranges.battery_init_j.min / 1e6) + " .. " +
                              fmt::format("{:.2f}", map.ranges.battery_init_j.max / 1e6));
+  t.name = "map";
   r.tables.push_back(std::move(t));
   if (!r.document["solver_revision"]["same"].get<bool>()) {
     r.notes.push_back(
@@ -434,6 +435,7 @@ Report evaluate_map_points(const StoredMap& m, const MapEvalRequest& request) {
                       e.lap_time_s, e.nominal.value, e.battery_correction_s, e.in_range});
   }
   r.document = {{"map_id", m.id}, {"points", list}};
+  t.name = "evaluation";
   r.tables.push_back(std::move(t));
   for (const auto& item : list) {
     if (!item["in_range"].get<bool>()) {

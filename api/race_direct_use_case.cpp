@@ -191,7 +191,6 @@ Report race_direct(const DirectRaceRequest& req,
     row("full-race NLP: Ipopt iterations", direct.nlp_iterations);
     row("full-race NLP: mass iterations", direct.mass_iterations);
     row("full-race NLP: wall time, s", direct.wall_time_s);
-    report.tables.push_back(summary);
     Table per_lap{
         "per lap: Problem 1 (maps; re-solved) and the full-race NLP",
         {"lap", "p1_fuel_mj", "direct_fuel_mj", "p1_battery_mj", "direct_battery_mj", "p1_mass_kg",
@@ -205,7 +204,17 @@ Report race_direct(const DirectRaceRequest& req,
                               i < resolved.size() ? finite_or_null(resolved[i]) : json(),
                               b.lap_time_s});
     }
-    report.tables.push_back(per_lap);
+    per_lap.name = "laps";
+    per_lap.brief = {"lap",
+                     "p1_fuel_mj",
+                     "direct_fuel_mj",
+                     "p1_battery_mj",
+                     "direct_battery_mj",
+                     "p1_resolved_lap_time_s",
+                     "direct_lap_time_s"};
+    report.tables.push_back(per_lap);  // the main table, as plan's
+    summary.name = "summary";
+    report.tables.push_back(summary);
     add_race_notes(race, report);
     for (const auto& w : direct.warnings) report.notes.push_back("warning: " + w);
     if (std::abs(step_m - map_step_m) > 1e-9)

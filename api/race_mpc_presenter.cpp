@@ -81,6 +81,7 @@ Report mpc_step_report(const MpcStepResult& r) {
                  {text("fuel_left_at_flag_kg"), at("/plan/fuel_left_kg")},
                  {text("battery_at_flag_mj"), at("/plan/battery_end_mj")},
                  {text("solver"), at("/plan/diagnostics/summary")}}));
+  report.tables.back().name = "targets";
   report.tables.push_back(plan_table(
       "plan for laps " + std::to_string(r.lap) + ".." + std::to_string(r.race.setup.laps), d,
       "/plan"));
@@ -132,13 +133,23 @@ Report simulate_report(const SimulateResult& r) {
                   {"mpc_battery_mj", at("/mpc/laps/{i}/battery_mj")},
                   {"mpc_battery_start_mj", at("/mpc/laps/{i}/battery_start_mj")},
                   {"mpc_lap_time_s", at("/mpc/laps/{i}/lap_time_s")},
-                  {"nc_fuel_mj", at("/non_causal/laps/{i}/fuel_mj")},
-                  {"nc_battery_mj", at("/non_causal/laps/{i}/battery_mj")},
-                  {"nc_battery_start_mj", at("/non_causal/laps/{i}/battery_start_mj")},
-                  {"nc_lap_time_s", at("/non_causal/laps/{i}/lap_time_s")},
-                  {"delta_lap_time_s", at("/comparison/laps/{i}/lap_time_diff_s")},
-                  {"delta_race_time_s", at("/comparison/laps/{i}/race_time_diff_s")},
+                  {"non_causal_fuel_mj", at("/non_causal/laps/{i}/fuel_mj")},
+                  {"non_causal_battery_mj", at("/non_causal/laps/{i}/battery_mj")},
+                  {"non_causal_battery_start_mj", at("/non_causal/laps/{i}/battery_start_mj")},
+                  {"non_causal_lap_time_s", at("/non_causal/laps/{i}/lap_time_s")},
+                  {"lap_time_diff_s", at("/comparison/laps/{i}/lap_time_diff_s")},
+                  {"race_time_diff_s", at("/comparison/laps/{i}/race_time_diff_s")},
                   {"update_ms", at("/steps/{i}/update_ms")}}));
+  report.tables.back().name = "laps";
+  // What the MPC did and what it cost against the non-causal optimum; --wide shows the rest.
+  report.tables.back().brief = {"lap",
+                                "kind",
+                                "mpc_fuel_mj",
+                                "mpc_battery_mj",
+                                "mpc_lap_time_s",
+                                "non_causal_lap_time_s",
+                                "race_time_diff_s",
+                                "update_ms"};
   std::vector<std::vector<Cell>> rows = {
       {text("race_time_mpc_s (map)"), at("/mpc/race_time_s")},
       {text("race_time_non_causal_s (map)"), at("/non_causal/race_time_s")},
@@ -152,6 +163,7 @@ Report simulate_report(const SimulateResult& r) {
   rows.push_back({text("mean_update_ms"), at("/mean_update_ms")});
   rows.push_back({text("completed"), at("/completed")});
   report.tables.push_back(rows_view("summary", d, {"quantity", "value"}, rows));
+  report.tables.back().name = "summary";
 
   for (const auto& w : run.mpc.warnings) report.notes.push_back("mpc: " + w);
   if (!failure.empty()) report.notes.push_back(failure);

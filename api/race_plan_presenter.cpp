@@ -42,26 +42,39 @@ Table laps_table(const json& d, bool post) {
   std::vector<Column> columns = {
       {"lap", at("/optimal/laps/{i}/lap")},
       {"kind", at("/optimal/laps/{i}/kind")},
-      {"opt_fuel_mj", at("/optimal/laps/{i}/fuel_mj")},
-      {"opt_battery_mj", at("/optimal/laps/{i}/battery_mj")},
-      {"opt_battery_start_mj", at("/optimal/laps/{i}/battery_start_mj")},
-      {"opt_mass_kg", at("/optimal/laps/{i}/mass_kg")},
-      {"opt_lap_time_s", at("/optimal/laps/{i}/lap_time_s")},
-      {"heur_fuel_mj", at("/heuristic/laps/{i}/fuel_mj")},
-      {"heur_battery_mj", at("/heuristic/laps/{i}/battery_mj")},
-      {"heur_battery_start_mj", at("/heuristic/laps/{i}/battery_start_mj")},
-      {"heur_lap_time_s", at("/heuristic/laps/{i}/lap_time_s")},
-      {"delta_lap_time_s", at("/comparison/laps/{i}/lap_time_diff_s")},
-      {"delta_race_time_s", at("/comparison/laps/{i}/race_time_diff_s")},
+      {"optimal_fuel_mj", at("/optimal/laps/{i}/fuel_mj")},
+      {"optimal_battery_mj", at("/optimal/laps/{i}/battery_mj")},
+      {"optimal_battery_start_mj", at("/optimal/laps/{i}/battery_start_mj")},
+      {"optimal_mass_kg", at("/optimal/laps/{i}/mass_kg")},
+      {"optimal_lap_time_s", at("/optimal/laps/{i}/lap_time_s")},
+      {"heuristic_fuel_mj", at("/heuristic/laps/{i}/fuel_mj")},
+      {"heuristic_battery_mj", at("/heuristic/laps/{i}/battery_mj")},
+      {"heuristic_battery_start_mj", at("/heuristic/laps/{i}/battery_start_mj")},
+      {"heuristic_mass_kg", at("/heuristic/laps/{i}/mass_kg")},
+      {"heuristic_lap_time_s", at("/heuristic/laps/{i}/lap_time_s")},
+      {"lap_time_diff_s", at("/comparison/laps/{i}/lap_time_diff_s")},
+      {"race_time_diff_s", at("/comparison/laps/{i}/race_time_diff_s")},
   };
   if (post) {
     columns.push_back(
-        {"opt_solver_lap_time_s", at("/post_evaluation/optimal/laps/{i}/solver_lap_time_s")});
-    columns.push_back(
-        {"heur_solver_lap_time_s", at("/post_evaluation/heuristic/laps/{i}/solver_lap_time_s")});
+        {"optimal_solver_lap_time_s", at("/post_evaluation/optimal/laps/{i}/solver_lap_time_s")});
+    columns.push_back({"heuristic_solver_lap_time_s",
+                       at("/post_evaluation/heuristic/laps/{i}/solver_lap_time_s")});
   }
-  return array_view("optimal vs heuristic per lap (Δ := heuristic - optimal)", d, "/optimal/laps",
-                    columns);
+  Table t = array_view("optimal vs heuristic per lap (Δ := heuristic - optimal)", d,
+                       "/optimal/laps", columns);
+  t.name = "laps";
+  // The optimal plan and what it gains lap by lap; the heuristic's allocation is the same every
+  // lap (eq. 69), so --wide shows it.
+  t.brief = {"lap",
+             "kind",
+             "optimal_fuel_mj",
+             "optimal_battery_mj",
+             "optimal_lap_time_s",
+             "heuristic_lap_time_s",
+             "race_time_diff_s"};
+  if (post) t.brief.push_back("optimal_solver_lap_time_s");
+  return t;
 }
 
 Table summary_table(const json& d, bool post) {
@@ -87,8 +100,10 @@ Table summary_table(const json& d, bool post) {
   }
   rows.push_back(
       {text("solver"), at("/optimal/diagnostics/summary"), at("/heuristic_rule"), text(nullptr)});
-  return rows_view("race summary", d,
-                   {"quantity", "optimal", "heuristic", "heuristic_minus_optimal"}, rows);
+  Table t = rows_view("race summary", d,
+                      {"quantity", "optimal", "heuristic", "heuristic_minus_optimal"}, rows);
+  t.name = "summary";
+  return t;
 }
 
 }  // namespace
@@ -110,6 +125,7 @@ Report plan_report(const PlanResult& r) {
   if (!r.comparison) {
     d["gain_s"] = nullptr;
     report.tables.push_back(plan_table("heuristic plan, map lap times", d, "/heuristic"));
+    report.tables.back().name = "heuristic";
     return report;
   }
   const engine::PlanComparison& diff = *r.comparison;

@@ -116,14 +116,16 @@ std::string solution_failure(const std::string& what, const engine::RaceSolution
 
 Table plan_table(const std::string& title, const json& document, const std::string& plan_pointer) {
   const std::string lap = plan_pointer + "/laps/{i}/";
-  return array_view(title, document, plan_pointer + "/laps",
-                    {{"lap", at(lap + "lap")},
-                     {"kind", at(lap + "kind")},
-                     {"fuel_mj", at(lap + "fuel_mj")},
-                     {"battery_mj", at(lap + "battery_mj")},
-                     {"battery_start_mj", at(lap + "battery_start_mj")},
-                     {"mass_kg", at(lap + "mass_kg")},
-                     {"lap_time_s", at(lap + "lap_time_s")}});
+  Table t = array_view(title, document, plan_pointer + "/laps",
+                       {{"lap", at(lap + "lap")},
+                        {"kind", at(lap + "kind")},
+                        {"fuel_mj", at(lap + "fuel_mj")},
+                        {"battery_mj", at(lap + "battery_mj")},
+                        {"battery_start_mj", at(lap + "battery_start_mj")},
+                        {"mass_kg", at(lap + "mass_kg")},
+                        {"lap_time_s", at(lap + "lap_time_s")}});
+  t.name = "plan";
+  return t;
 }
 
 void add_race_notes(const ResolvedRace& race, Report& report) {

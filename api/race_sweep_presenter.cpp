@@ -84,6 +84,7 @@ Report sweep_report(const SweepResult& r) {
                                       {"vs_optimum_s", at("/points/{i}/vs_optimum_s")},
                                       {"vs_optimum_pct", at("/points/{i}/vs_optimum_pct")},
                                       {"iterations", at("/points/{i}/iterations")}}));
+  report.tables.back().name = "points";
   std::vector<std::vector<Cell>> rows = {
       {text("optimal_fuel_load_kg"), at("/optimal_fuel_load_kg")},
       {text("optimal_race_time_s"), at("/optimal_race_time_s")},
@@ -97,6 +98,7 @@ Report sweep_report(const SweepResult& r) {
   rows.push_back({text("solves"), at("/solves")});
   rows.push_back({text("wall_time_s"), at("/wall_time_s")});
   report.tables.push_back(rows_view("optimum", d, {"quantity", "value"}, rows));
+  report.tables.back().name = "optimum";
 
   add_race_notes(r.race, report);
   report.notes.pop_back();  // the fuel load note: the sweep varies it

@@ -151,6 +151,8 @@ Report summary_report(const LoadedTrack& t) {
     info.rows.push_back({"line has widths", t.line->has_widths ? "yes" : "no"});
     info.rows.push_back({"line has slope", t.line->has_slope ? "yes" : "no"});
   }
+  info.name = "summary";
+  corner_table.name = "corners";
   r.tables.push_back(std::move(info));
   r.tables.push_back(std::move(corner_table));
   return r;
@@ -275,6 +277,7 @@ Report derive_track(const TrackDeriveRequest& request) {
             {"max curvature error_per_m", dv.quality.max_abs_error_per_m},
             {"heading change line_deg", doc["fit"]["heading_change_line_deg"]},
             {"heading change segments_deg", doc["fit"]["heading_change_segments_deg"]}};
+  t.name = "summary";
   r.tables.push_back(std::move(t));
   if (!request.out_json.empty()) {
     write_text_file(request.out_json, to_json_text(d), "out");

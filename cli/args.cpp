@@ -1,5 +1,6 @@
 #include "cli/args.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -10,10 +11,19 @@
 namespace pitwall::cli {
 namespace {
 
-const FlagSpec kFormatFlag{"format", "table|json|csv", "output format", "table"};
+// The flags every command takes: how its report is printed (cli/output.hpp).
+const FlagSpec kCommonFlags[] = {
+    {"format", "table|json|csv", "output format; errors too are JSON with json (on stdout)",
+     "table"},
+    {"table", "NAME",
+     "only this table of the report (csv writes one table: by default the main one)", ""},
+    {"wide", "", "every column of a table, however wide (default: within 120 characters)", ""},
+};
 
 const FlagSpec* find_flag(const CommandSpec& spec, const std::string& name) {
-  if (name == kFormatFlag.name) return &kFormatFlag;
+  for (const auto& f : kCommonFlags) {
+    if (f.name == name) return &f;
+  }
   for (const auto& f : spec.flags) {
     if (f.name == name) return &f;
   }
@@ -21,6 +31,37 @@ const FlagSpec* find_flag(const CommandSpec& spec, const std::string& name) {
 }
 
 }  // namespace
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  // Optimal string alignment: insertions, deletions, substitutions and adjacent swaps.
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  // Close enough to be a typo: a third of the word's letters, at least one, at most three.
+  const std::size_t allowed = std::clamp<std::size_t>(word.size() / 3, 1, 3);
+  std::string best;
+  std::size_t best_distance = allowed + 1;
+  for (const auto& c : candidates) {
+    const std::size_t dist = edit_distance(word, c);
+    if (dist < best_distance) {
+      best = c;
+      best_distance = dist;
+    }
+  }
+  return best;
+}
 
 Args Args::parse(const CommandSpec& spec, const std::vector<std::string>& argv) {
   Args args;
@@ -47,8 +88,15 @@ Args Args::parse(const CommandSpec& spec, const std::vector<std::string>& argv) 
     }
     const FlagSpec* flag = find_flag(spec, name);
     if (flag == nullptr) {
-      throw engine::InputError("--" + name, "unknown flag for 'pitwall " + spec.path + "'",
-                               "see 'pitwall " + spec.path + " --help'");
+      std::vector<std::string> names;
+      for (const auto& f : kCommonFlags) names.push_back(f.name);
+      for (const auto& f : spec.flags) names.push_back(f.name);
+      const std::string guess = nearest(name, names);
+      throw engine::InputError(
+          "--" + name,
+          "unknown flag for 'pitwall " + spec.path + "'" +
+              (guess.empty() ? std::string() : ": did you mean '--" + guess + "'?"),
+          "see 'pitwall " + spec.path + " --help'");
     }
     if (flag->placeholder.empty()) {
       if (inline_value) throw engine::InputError("--" + name, "is a switch and takes no value");
@@ -118,7 +166,7 @@ std::string help_text(const CommandSpec& spec) {
   std::ostringstream out;
   out << spec.summary << "\n\nUsage: " << spec.usage << "\n\nFlags:\n";
   std::vector<FlagSpec> flags = spec.flags;
-  flags.push_back(kFormatFlag);
+  for (const auto& f : kCommonFlags) flags.push_back(f);
   flags.push_back({"help", "", "show this help", ""});
   for (const auto& f : flags) {
     std::string left = "  --" + f.name + (f.placeholder.empty() ? "" : " " + f.placeholder);

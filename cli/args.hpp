@@ -28,8 +28,9 @@ struct CommandSpec {
 
 class Args {
  public:
-  // Parses argv after the command path. Throws engine::InputError on unknown flags, missing
-  // values or too many positional arguments. "--format" is accepted by every command.
+  // Parses argv after the command path. Throws engine::InputError on unknown flags (naming the
+  // nearest known one), missing values or too many positional arguments. "--format", "--table"
+  // and "--wide" are accepted by every command (cli/output.hpp).
   static Args parse(const CommandSpec& spec, const std::vector<std::string>& argv);
 
   bool help() const { return help_; }
@@ -55,5 +56,10 @@ class Args {
 };
 
 std::string help_text(const CommandSpec& spec);
+
+// The edit distance of two words (insertions, deletions, substitutions, adjacent swaps).
+std::size_t edit_distance(const std::string& a, const std::string& b);
+// The candidate a mistyped word most likely meant ("did you mean"), or empty when none is close.
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace pitwall::cli

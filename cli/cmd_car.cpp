@@ -111,10 +111,9 @@ api::CarFitRequest request_from_flags(const Args& args, bool fit) {
 
 int run_car(const Args& args, std::ostream& out, bool fit) {
   const api::CarFitRequest req = request_from_flags(args, fit);
-  const std::string format = args.get_or("format", "table");
   const api::Report report = fit ? api::run_car_fit(req) : api::run_car_check(req);
   const std::string failure = api::car_fit_failure(report);
-  print_report(report, format, out);
+  print_report(report, output_options(args), out);
   if (!failure.empty()) {
     std::cerr << "pitwall car " << (fit ? "fit" : "check") << ": "
               << (fit ? "the fit did not converge, no car file written: " : "a lap solve failed: ")

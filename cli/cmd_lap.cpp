@@ -81,17 +81,17 @@ int run_lap_command(const Args& args, std::ostream& out) {
   }
   req.plot_file = args.get_or("plot", "");
   req.trajectory_table = args.has("trajectory");
-  const std::string format = args.get_or("format", "table");
+  const OutputOptions output = output_options(args);
 
   const api::Report report = api::run_lap(req);
   const std::string failure = api::lap_failure(report);
   if (!failure.empty()) {
     // A failed solve: the JSON document still tells what happened; tables would mislead.
-    if (format == "json") print_report(report, format, out);
+    if (output.format == "json") print_report(report, output, out);
     std::cerr << "pitwall lap: the solve failed: " << failure << "\n";
     return 1;
   }
-  print_report(report, format, out);
+  print_report(report, output, out);
   return 0;
 }
 

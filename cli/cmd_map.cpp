@@ -33,6 +33,7 @@ std::string clock_text(double seconds) {
 
 api::MapInputs map_inputs(const Args& args) {
   api::MapInputs in;
+  in.fields = {"--track", "--car", "--regulations", "--grid", "--variant", "--step-m"};
   in.track = args.get_or("track", in.track);
   in.car = args.get_or("car", in.car);
   in.regulations = args.get_or("regulations", in.regulations);
@@ -45,13 +46,12 @@ api::MapInputs map_inputs(const Args& args) {
 int run_map_build(const Args& args, std::ostream& out) {
   api::MapBuildRequest req;
   req.inputs = map_inputs(args);
-  const auto format = args.get_or("format", "table");
   // A map is identified by its inputs: one that exists is returned without a single solve.
   if (!args.has("force")) {
     if (auto existing = api::find_map(api::resolve_map_inputs(req.inputs).id)) {
       auto report = api::show_map(*existing);
       report.notes.push_back("map already built: no solve needed (use --force to rebuild)");
-      print_report(report, format, out);
+      print_report(report, output_options(args), out);
       return 0;
     }
   }
@@ -81,14 +81,14 @@ int run_map_build(const Args& args, std::ostream& out) {
     report.notes.push_back(
         "interrupted: the points solved so far are stored; run the same "
         "command again to resume");
-    print_report(report, format, out);
+    print_report(report, output_options(args), out);
     return 130;
   }
   const bool complete = report.document.value("complete", false);
   if (!complete || args.has("no-fit") || req.shard.n > 1) {
     if (req.shard.n > 1)
       report.notes.push_back("shard done: merge shards with `pitwall map merge`");
-    print_report(report, format, out);
+    print_report(report, output_options(args), out);
     return 0;
   }
   api::MapFitRequest fit;
@@ -101,7 +101,7 @@ int run_map_build(const Args& args, std::ostream& out) {
   fitted.notes.insert(fitted.notes.begin(),
                       "built " + report.document["points_solved"].dump() + " points in " +
                           clock_text(report.document["wall_time_s"].get<double>()));
-  print_report(fitted, format, out);
+  print_report(fitted, output_options(args), out);
   return 0;
 }
 
@@ -111,7 +111,7 @@ int run_map_fit(const Args& args, std::ostream& out) {
   req.db_path = args.get_or("db", "");
   req.out_dir = args.get_or("out-dir", "");
   req.name = args.get_or("name", "");
-  print_report(api::fit_map(req), args.get_or("format", "table"), out);
+  print_report(api::fit_map(req), output_options(args), out);
   return 0;
 }
 
@@ -127,7 +127,7 @@ int run_map_merge(const Args& args, std::ostream& out) {
     report.tables.back().rows.push_back({shard, n});
   }
   report.document = {{"map_id", inputs.id}, {"database", into}, {"points_added", added}};
-  print_report(report, args.get_or("format", "table"), out);
+  print_report(report, output_options(args), out);
   return 0;
 }
 
@@ -137,7 +137,7 @@ api::StoredMap selected_map(const Args& args) {
 }
 
 int run_map_show(const Args& args, std::ostream& out) {
-  print_report(api::show_map(selected_map(args)), args.get_or("format", "table"), out);
+  print_report(api::show_map(selected_map(args)), output_options(args), out);
   return 0;
 }
 
@@ -153,7 +153,7 @@ int run_map_eval(const Args& args, std::ostream& out) {
   p.battery_init_j = args.number_or("battery-init-mj", 2.0) * 1e6;
   req.points.push_back(p);
   req.derivatives = args.has("derivatives");
-  print_report(api::evaluate_map_points(map, req), args.get_or("format", "table"), out);
+  print_report(api::evaluate_map_points(map, req), output_options(args), out);
   return 0;
 }
 
@@ -164,7 +164,7 @@ int run_map_plot(const Args& args, std::ostream& out) {
   if (const auto b = args.number("battery-mj")) req.options.battery_delta_j = *b * 1e6;
   if (const auto n = args.whole("samples", api::kMapPlotSamplesLimit)) req.options.samples = *n;
   req.out_dir = args.get_or("out-dir", "");
-  print_report(api::plot_map(map, req), args.get_or("format", "table"), out);
+  print_report(api::plot_map(map, req), output_options(args), out);
   return 0;
 }
 

@@ -86,7 +86,7 @@ api::PostEvalOptions post_evaluation(const Args& args) {
 
 // Prints the report; a failed solve still prints what happened, then exits 1.
 int finish(const char* command, const api::Report& report, const Args& args, std::ostream& out) {
-  print_report(report, args.get_or("format", "table"), out);
+  print_report(report, output_options(args), out);
   const std::string failure = api::race_failure(report);
   if (failure.empty()) return 0;
   std::cerr << "pitwall " << command << ": " << failure << "\n";

@@ -54,7 +54,7 @@ int run_import(const Args& args, std::ostream& out) {
   read_pits(args, q.pit_entry_m, q.pit_exit_m);
   q.curvature = read_curvature(args);
   q.out_csv = args.get_or("out", "");
-  print_report(api::import_track(q), args.get_or("format", "table"), out);
+  print_report(api::import_track(q), output_options(args), out);
   return 0;
 }
 
@@ -62,7 +62,7 @@ int run_show(const Args& args, std::ostream& out) {
   api::TrackShowRequest q;
   q.track = positional(args, "TRACK");
   q.step_m = args.number_or("step-m", q.step_m);
-  print_report(api::show_track(q), args.get_or("format", "table"), out);
+  print_report(api::show_track(q), output_options(args), out);
   return 0;
 }
 
@@ -77,7 +77,7 @@ int run_derive(const Args& args, std::ostream& out) {
   q.fit.apex_weight = non_negative(args, "apex-weight", q.fit.apex_weight);
   q.out_json = args.get_or("out", "");
   q.line_file_label = args.get_or("source", "");
-  print_report(api::derive_track(q), args.get_or("format", "table"), out);
+  print_report(api::derive_track(q), output_options(args), out);
   return 0;
 }
 

@@ -33,7 +33,7 @@ int run_validate_lap(const Args& args, std::ostream& out) {
     req.progress = [](const std::string& line) { std::cerr << line << std::endl; };
   }
   const api::Report report = api::validate_lap(req);
-  print_report(report, args.get_or("format", "table"), out);
+  print_report(report, output_options(args), out);
   if (!api::validation_passed(report)) {
     std::cerr << "pitwall validate lap: some checks failed (see the checks table)\n";
     return 1;
@@ -79,7 +79,7 @@ int run_validate_lines(const Args& args, std::ostream& out) {
     req.progress = [](const std::string& line) { std::cerr << line << std::endl; };
   }
   const api::Report report = api::validate_lines(req);
-  print_report(report, args.get_or("format", "table"), out);
+  print_report(report, output_options(args), out);
   return 0;
 }
 

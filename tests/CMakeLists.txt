@@ -67,6 +67,15 @@ pitwall_test_group(server FILES server/*.cpp)
 # Formatting is part of the quality bar: every C++ file must match .clang-format.
 add_test(NAME clang_format COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-format.sh)
 
+# The CLI's CSV as pandas.read_csv reads it, checked with Python's csv module: one table per
+# command, a header, the same fields in every row, no comments (tests/cli/csv_output.py); and the
+# table format within 120 characters. Runs each command with tables once, on the shipped maps.
+add_test(NAME cli_csv_output
+         COMMAND /usr/bin/python3 ${PITWALL_SOURCE_DIR}/tests/cli/csv_output.py
+                 --pitwall $<TARGET_FILE:pitwall> --shared ${PITWALL_SHARED_DIR}
+                 --source ${PITWALL_SOURCE_DIR})
+set_tests_properties(cli_csv_output PROPERTIES TIMEOUT 120 LABELS cli)
+
 # The installed tree (docs/building.md): installed, moved, and run from elsewhere with no setting,
 # it finds its data, dashboard and openapi.yaml; no path of the checkout is compiled in.
 add_test(NAME install_tree COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-install.sh ${CMAKE_BINARY_DIR})

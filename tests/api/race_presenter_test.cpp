@@ -49,17 +49,18 @@ TEST(RacePresenters, APlanTableCellIsTheDocumentValueOfItsLap) {
   const std::map<std::string, std::pair<std::string, std::string>> source = {
       {"lap", {"optimal", "lap"}},
       {"kind", {"optimal", "kind"}},
-      {"opt_fuel_mj", {"optimal", "fuel_mj"}},
-      {"opt_battery_mj", {"optimal", "battery_mj"}},
-      {"opt_battery_start_mj", {"optimal", "battery_start_mj"}},
-      {"opt_mass_kg", {"optimal", "mass_kg"}},
-      {"opt_lap_time_s", {"optimal", "lap_time_s"}},
-      {"heur_fuel_mj", {"heuristic", "fuel_mj"}},
-      {"heur_battery_mj", {"heuristic", "battery_mj"}},
-      {"heur_battery_start_mj", {"heuristic", "battery_start_mj"}},
-      {"heur_lap_time_s", {"heuristic", "lap_time_s"}},
-      {"delta_lap_time_s", {"comparison", "lap_time_diff_s"}},
-      {"delta_race_time_s", {"comparison", "race_time_diff_s"}},
+      {"optimal_fuel_mj", {"optimal", "fuel_mj"}},
+      {"optimal_battery_mj", {"optimal", "battery_mj"}},
+      {"optimal_battery_start_mj", {"optimal", "battery_start_mj"}},
+      {"optimal_mass_kg", {"optimal", "mass_kg"}},
+      {"optimal_lap_time_s", {"optimal", "lap_time_s"}},
+      {"heuristic_fuel_mj", {"heuristic", "fuel_mj"}},
+      {"heuristic_battery_mj", {"heuristic", "battery_mj"}},
+      {"heuristic_battery_start_mj", {"heuristic", "battery_start_mj"}},
+      {"heuristic_mass_kg", {"heuristic", "mass_kg"}},
+      {"heuristic_lap_time_s", {"heuristic", "lap_time_s"}},
+      {"lap_time_diff_s", {"comparison", "lap_time_diff_s"}},
+      {"race_time_diff_s", {"comparison", "race_time_diff_s"}},
   };
   ASSERT_EQ(laps.columns.size(), source.size());
   ASSERT_EQ(laps.rows.size(), d["optimal"]["laps"].size());
@@ -117,7 +118,7 @@ TEST(RacePresenters, TheTablesShowWhatTheResultSays) {
   result.heuristic.race_time_s = 6000.0;
   const api::Report r = api::plan_report(result);
   EXPECT_EQ(r.document["optimal"]["laps"][3]["fuel_mj"].get<double>(), 12.5);
-  EXPECT_EQ(r.tables[0].rows[3][column(r.tables[0], "opt_fuel_mj")].get<double>(), 12.5);
+  EXPECT_EQ(r.tables[0].rows[3][column(r.tables[0], "optimal_fuel_mj")].get<double>(), 12.5);
   const auto* row = row_of(r.tables[1], "race_time_s (map)");
   ASSERT_NE(row, nullptr);
   EXPECT_EQ((*row)[2].get<double>(), 6000.0);

@@ -2,6 +2,7 @@
 // formats, the plots, exit codes (2 bad input naming the flag and its limit).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "tests/api/race_api_support.hpp"
@@ -41,10 +42,17 @@ TEST(RaceCli, PlanJsonTableCsvAndPlot) {
   EXPECT_NE(r.out.find("race summary"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("race-time gain"), std::string::npos) << r.out;
 
+  // CSV: one table, the laps (the main one), or the summary with --table.
   r = pitwall("plan --laps 57 --pit-laps 10,35 --format csv" + maps());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("# race summary"), std::string::npos);
+  EXPECT_EQ(r.out.rfind("lap,kind,optimal_fuel_mj,", 0), 0u) << r.out.substr(0, 600);
+  EXPECT_EQ(r.out.find('#'), std::string::npos) << r.out.substr(0, 600);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 58) << r.out.substr(0, 600);
   EXPECT_NE(r.out.find("\n10,in_lap,"), std::string::npos) << r.out.substr(0, 600);
+  r = pitwall("plan --laps 57 --pit-laps 10,35 --format csv --table summary" + maps());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("quantity,optimal,heuristic,heuristic_minus_optimal\n", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\nrace_time_s (map),"), std::string::npos) << r.out;
 }
 
 TEST(RaceCli, BadInputExitsTwoNamingTheFlagAndLimit) {
@@ -147,7 +155,10 @@ TEST(RaceCli, SweepMpcStepAndSimulate) {
 
   r = pitwall("mpc simulate --laps 57 --format csv --plot " + (dir / "mpc.svg").string() + maps());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("# summary"), std::string::npos);
+  // One table, the laps: a header and 57 rows.
+  EXPECT_EQ(r.out.rfind("lap,kind,overridden,mpc_fuel_mj,", 0), 0u) << r.out.substr(0, 600);
+  EXPECT_EQ(r.out.find('#'), std::string::npos) << r.out.substr(0, 600);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 58) << r.out.substr(0, 600);
   EXPECT_NE(read(dir / "mpc.svg").find("non-causal"), std::string::npos);
 }
 

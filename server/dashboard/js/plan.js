@@ -90,11 +90,13 @@ function render() {
 export function planCsv(p) {
   const r = p.result;
   const header = ['lap', 'kind', 'optimal_fuel_mj', 'optimal_battery_mj', 'optimal_battery_start_mj', 'optimal_mass_kg', 'optimal_lap_time_s',
-    'heuristic_fuel_mj', 'heuristic_battery_mj', 'heuristic_battery_start_mj', 'heuristic_mass_kg', 'heuristic_lap_time_s', 'race_time_diff_s'];
+    'heuristic_fuel_mj', 'heuristic_battery_mj', 'heuristic_battery_start_mj', 'heuristic_mass_kg', 'heuristic_lap_time_s', 'lap_time_diff_s',
+    'race_time_diff_s'];
   const rows = r.optimal.laps.map((l, i) => {
     const hl = r.heuristic.laps[i];
     return [l.lap, l.kind, l.fuel_mj, l.battery_mj, l.battery_start_mj, l.mass_kg, l.lap_time_s,
-      hl.fuel_mj, hl.battery_mj, hl.battery_start_mj, hl.mass_kg, hl.lap_time_s, r.comparison.laps[i].race_time_diff_s];
+      hl.fuel_mj, hl.battery_mj, hl.battery_start_mj, hl.mass_kg, hl.lap_time_s, r.comparison.laps[i].lap_time_diff_s,
+      r.comparison.laps[i].race_time_diff_s];
   });
   return csvOf(header, rows);
 }
