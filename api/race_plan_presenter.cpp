@@ -64,16 +64,16 @@ Table laps_table(const json& d, bool post) {
   Table t = array_view("optimal vs heuristic per lap (Δ := heuristic - optimal)", d,
                        "/optimal/laps", columns);
   t.name = "laps";
-  // The optimal plan and what it gains lap by lap; the heuristic's allocation is the same every
-  // lap (eq. 69), so --wide shows it.
+  // The optimal plan and what it gains lap by lap (post-evaluated: its map lap times against
+  // the lap solver's); the heuristic's allocation is the same every lap (eq. 69), so --wide
+  // shows it.
   t.brief = {"lap",
              "kind",
              "optimal_fuel_mj",
              "optimal_battery_mj",
              "optimal_lap_time_s",
-             "heuristic_lap_time_s",
+             post ? "optimal_solver_lap_time_s" : "heuristic_lap_time_s",
              "race_time_diff_s"};
-  if (post) t.brief.push_back("optimal_solver_lap_time_s");
   return t;
 }
 
