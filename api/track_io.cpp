@@ -51,6 +51,9 @@ engine::Track resolve_track(const std::string& name_or_path, double step_m,
 std::optional<int> track_race_laps(const std::string& name_or_path, const std::string& field) {
   int laps = 0;
   if (ends_with(name_or_path, ".csv")) {
+    // The line itself first: a file that is missing or not a racing line is the track's fault,
+    // not a missing race distance's (the laps would be blamed for it).
+    read_line_file(name_or_path, field);
     laps = race_laps_or_line(0, std::filesystem::path(name_or_path).stem().string());
   } else {
     const auto d = read_segment_file(description_file(name_or_path, field), field);

@@ -100,6 +100,12 @@ TEST(Cli, AMistypedTrackIsBlamedOnTrack) {
     EXPECT_EQ(r.out.find("no built-in tracks"), r.out.rfind("no built-in tracks")) << r.out;
     EXPECT_EQ(r.out.find("--laps"), std::string::npos) << c << "\n" << r.out;
   }
+  // A racing line that is not there: without --laps the race distance was looked up by the
+  // file's name alone, and the missing distance blamed on --laps.
+  const auto r = pitwall("plan --track /nonexistent/Sakir.csv");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--track: no such file"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("--laps"), std::string::npos) << r.out;
 }
 
 TEST(Cli, EveryCommandHasHelp) {
