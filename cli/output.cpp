@@ -12,8 +12,9 @@
 namespace pitwall::cli {
 namespace {
 
-// Values smaller than this are solver noise in every unit the reports use (the race and lap
-// solvers converge to 1e-8 and hold constraints to 1e-9 .. 1e-6): a table shows them as 0.
+// Values smaller than this are solver noise in every unit the reports use (Ipopt's tolerance is
+// 1e-8 for the race, 1e-6 for the lap; constraints hold to 1e-9 .. 1e-6): a table shows them
+// as 0.
 constexpr double kSolverNoise = 1e-6;
 
 // The unit of a quantity named as the reports name them: the last part of "race_time_s" or of

@@ -133,8 +133,10 @@ TEST(LapCli, FormatsAndExitCodes) {
 
   r = run_cli(base + " --format csv");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(r.out.rfind("# summary", 0), 0u) << r.out.substr(0, 200);
-  EXPECT_NE(r.out.find("\n# corners\ncorner,s_m,v_kph,v_mps\n"), std::string::npos);
+  EXPECT_EQ(r.out.rfind("quantity,value\nlap_time_s,", 0), 0u) << r.out.substr(0, 200);
+  r = run_cli(base + " --format csv --table corners");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("corner,s_m,v_kph,v_mps\n1,", 0), 0u) << r.out.substr(0, 200);
 
   r = run_cli(base);
   ASSERT_EQ(r.code, 0) << r.out;

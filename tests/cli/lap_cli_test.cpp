@@ -338,12 +338,16 @@ TEST_F(NominalBahrain, PlotIsWellFormedSvgWithTheFigureFivePanels) {
 }
 
 TEST(LapCli, TableAndCsvFormats) {
+  // CSV: one table, the summary (the main one), or the trajectory with --table.
   auto r = pitwall("lap --track bahrain --step-m 10 --format csv --trajectory");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out.rfind("# summary", 0), 0u) << r.out.substr(0, 200);
+  EXPECT_EQ(r.out.rfind("quantity,value\n", 0), 0u) << r.out.substr(0, 200);
   EXPECT_NE(r.out.find("\nlap_time_s,"), std::string::npos);
   EXPECT_NE(r.out.find("\ndt_dmass_s_per_kg,"), std::string::npos);
-  EXPECT_NE(r.out.find("# trajectory\ns_m,t_s,v_kph,p_f_kw,p_e_kw"), std::string::npos);
+  EXPECT_EQ(r.out.find("s_m,t_s,v_kph"), std::string::npos) << "one table only";
+  r = pitwall("lap --track bahrain --step-m 10 --format csv --trajectory --table trajectory");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("s_m,t_s,v_kph,p_f_kw,p_e_kw", 0), 0u) << r.out.substr(0, 200);
   r = pitwall("lap --track bahrain --step-m 10");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* row :

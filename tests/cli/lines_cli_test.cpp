@@ -204,7 +204,8 @@ TEST(ValidateLines, CsvAndTableHaveTheColumns) {
   EXPECT_EQ(rows[0][0], "Norisring");
   EXPECT_EQ(rows[0][2], "135");
 
-  r = run_cli(kTwoLines, testing::Stderr::kDiscarded);
+  // Every column with --wide (by default the table keeps within 120 characters).
+  r = run_cli(kTwoLines + " --wide", testing::Stderr::kDiscarded);
   ASSERT_EQ(r.code, 0) << r.out;
   std::stringstream table(r.out);
   std::string title, head;

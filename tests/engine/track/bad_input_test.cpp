@@ -277,7 +277,11 @@ TEST_F(CliBadInput, ImportOfABadFileExitsNonZeroNamingFileAndLine) {
   for (const char* format : {"table", "json", "csv"}) {
     EXPECT_NE(run_cli("track import " + path + " --format " + format, out), 0);
     EXPECT_NE(out.find(path + ":11"), std::string::npos) << out;
-    EXPECT_NE(out.find("limit:"), std::string::npos) << out;
+    // With --format json the error is a JSON object, its limit a member.
+    EXPECT_NE(
+        out.find(std::string(format) == "json" ? "\"limit\": \"consecutive points" : "limit:"),
+        std::string::npos)
+        << out;
   }
   EXPECT_NE(run_cli("track show " + path, out), 0);
   EXPECT_NE(run_cli("track derive " + path, out), 0);
