@@ -12,9 +12,10 @@
 namespace pitwall::cli {
 namespace {
 
-// Values smaller than this are solver noise in every unit the reports use (Ipopt's tolerance is
-// 1e-8 for the race, 1e-6 for the lap; constraints hold to 1e-9 .. 1e-6): a table shows them
-// as 0.
+// A quantity with a unit smaller than this is solver noise in every unit the reports use
+// (Ipopt's tolerance is 1e-8 for the race, 1e-6 for the lap; constraints hold to 1e-9 .. 1e-6):
+// a table shows it as 0. Values without a unit (a constraint violation, a fitted parameter or
+// its standard error) keep their four significant digits.
 constexpr double kSolverNoise = 1e-6;
 
 // The unit of a quantity named as the reports name them: the last part of "race_time_s" or of
@@ -42,9 +43,9 @@ std::optional<int> decimals_of(const std::string& unit) {
 }
 
 std::string number_text(double d, const std::string& unit) {
-  if (std::abs(d) < kSolverNoise) d = 0.0;
   char buf[64];
   if (const auto decimals = decimals_of(unit)) {
+    if (std::abs(d) < kSolverNoise) d = 0.0;
     std::snprintf(buf, sizeof buf, "%.*f", *decimals, d);
     std::string s = buf;
     // A value that rounds to zero is zero, not "-0.000".

@@ -142,7 +142,8 @@ def main():
         check(dashboard == cli_header,
               f"the dashboard's plan CSV columns {dashboard} differ from the CLI's {cli_header}")
 
-    # Tables within 120 characters by default, every column with --wide.
+    # Tables within 120 characters by default, every column with --wide; in the race tables,
+    # whose every number has a unit, no solver noise (2.919e-05 MJ, -1.279e-13 kg).
     for args in (["plan", "--track", "bahrain", "--laps", "57", "--pit-laps", "20"],
                  ["sweep", "--track", "bahrain", "--points", "3", "--no-refine"],
                  ["mpc", "simulate", "--track", "bahrain"],
@@ -150,8 +151,9 @@ def main():
                  ["map", "show", "--track", "bahrain"]):
         out = run(p, args).stdout
         check(width(out) <= 120, f"{' '.join(args)}: {width(out)} characters wide")
-        check(not re.search(r"\de-\d\d", out), f"{' '.join(args)}: solver noise shown: "
-              + (re.search(r".*\de-\d\d.*", out) or [""])[0])
+        if args[0] in ("plan", "sweep", "mpc"):
+            noise = re.search(r".*\de-\d\d.*", out)
+            check(noise is None, f"{' '.join(args)}: solver noise shown: {noise and noise[0]}")
     narrow = run(p, ["plan", "--track", "bahrain", "--laps", "57"]).stdout
     wide = run(p, ["plan", "--track", "bahrain", "--laps", "57", "--wide"]).stdout
     check("(7 more columns: --wide)" in narrow, "plan's table says how many columns --wide adds")
