@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-project(pitwall VERSION 0.1.0 LANGUAGES CXX)
+# The one version of the software (api/version.hpp.in): `pitwall --version`, /healthz, the
+# metrics and openapi.yaml's info.version (checked by ctest openapi_lint) all say it.
+project(pitwall VERSION 0.7.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

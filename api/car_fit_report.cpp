@@ -11,6 +11,7 @@
 
 #include "api/car_io.hpp"
 #include "api/race_report.hpp"
+#include "api/version.hpp"
 #include "engine/model/physics.hpp"
 
 namespace pitwall::api {
@@ -233,7 +234,7 @@ json car_fit_provenance(const CarFitInputs& in, const ident::CarFitResult& r) {
             {"wall_time_s", r.wall_time_s}}},
           {"stages", stages_json(r.stages)},
           {"options", options_json(in.options)},
-          {"software", std::string("pitwall ") + PITWALL_VERSION},
+          {"software", "pitwall " + std::string(kVersion)},
           {"solver", solver_json(in)}};
 }
 
@@ -355,7 +356,7 @@ Report car_check_report(const CarFitInputs& in, const ident::CarCheckResult& r) 
   d["conditions"] = conditions_json(in);
   d["alignment"] = alignment_json(r.alignment);
   d["metrics"] = metrics_json(r.comparison);
-  d["software"] = std::string("pitwall ") + PITWALL_VERSION;
+  d["software"] = "pitwall " + std::string(kVersion);
   d["solver"] = solver_json(in);
   json laps = json::array();
   for (std::size_t i = 0; i < in.problem.laps.size(); ++i) {

@@ -13,6 +13,7 @@
 #include "api/json_fields.hpp"
 #include "api/lap_json.hpp"
 #include "api/rising_branch_stop.hpp"
+#include "api/version.hpp"
 #include "engine/map/curvature.hpp"
 #include "engine/map/map_fit.hpp"
 #include "engine/map/ripple.hpp"
@@ -299,7 +300,7 @@ Report fit_map(const MapFitRequest& request) {
       // fitting binary's (docs/maps.md, "Shipped maps and staleness").
       {"solver", recorded_solver_revision(store.inputs_json())},
       {"solver_options_hash", content_hash(in.inputs.at("options"))},
-      {"software", std::string("pitwall ") + PITWALL_VERSION},
+      {"software", "pitwall " + std::string(kVersion)},
       {"data_points",
        {{"total", points.size()},
         {"failed", failed},

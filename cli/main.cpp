@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "api/version.hpp"
 #include "cli/command.hpp"
 #include "engine/model/error.hpp"
 
@@ -27,7 +28,8 @@ std::vector<pitwall::cli::Command> all_commands() {
 
 void print_overview(const std::vector<pitwall::cli::Command>& commands, std::ostream& out) {
   out << "pitwall - minimum-race-time energy allocation for hybrid race cars\n\n"
-         "Usage: pitwall COMMAND [flags]   (pitwall COMMAND --help for its flags)\n\nCommands:\n";
+         "Usage: pitwall COMMAND [flags]   (pitwall COMMAND --help for its flags)\n"
+         "       pitwall --version\n\nCommands:\n";
   for (const auto& c : commands) {
     std::string left = "  " + c.spec.path;
     if (left.size() < 20) left.resize(20, ' ');
@@ -43,6 +45,10 @@ int main(int argc, char** argv) {
   if (words.empty() || words[0] == "--help" || words[0] == "-h" || words[0] == "help") {
     print_overview(commands, std::cout);
     return words.empty() ? 2 : 0;
+  }
+  if (words[0] == "--version") {
+    std::cout << "pitwall " << pitwall::api::kVersion << "\n";
+    return 0;
   }
   // Longest matching command path wins ("track import" before "track").
   const pitwall::cli::Command* match = nullptr;

@@ -7,4 +7,3 @@ add_library(pitwall_server STATIC ${sources})
 target_include_directories(pitwall_server PUBLIC ${PITWALL_SOURCE_DIR})
 target_link_libraries(pitwall_server PUBLIC pitwall_api pitwall_storage PkgConfig::HTTPLIB
                       Threads::Threads PRIVATE pitwall_warnings)
-target_compile_definitions(pitwall_server PRIVATE PITWALL_VERSION="${PROJECT_VERSION}")

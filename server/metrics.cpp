@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "api/version.hpp"
+
 namespace pitwall::server {
 namespace {
 
@@ -45,6 +47,10 @@ void Metrics::count_rejected(const std::string& reason) {
 std::string Metrics::render(const Gauges& g) {
   std::lock_guard lock(mutex_);
   std::ostringstream out;
+  out << "# HELP pitwall_build_info The running software's version (always 1).\n"
+         "# TYPE pitwall_build_info gauge\n"
+         "pitwall_build_info{version=\""
+      << label(std::string(api::kVersion)) << "\"} 1\n";
   out << "# HELP pitwall_http_requests_total HTTP requests answered, by route pattern and status.\n"
          "# TYPE pitwall_http_requests_total counter\n";
   for (const auto& [key, n] : requests_) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "api/content_hash.hpp"
+#include "api/version.hpp"
 
 namespace pitwall::server {
 
@@ -115,8 +116,9 @@ json job_json(const storage::JobRecord& j) {
 }
 
 std::string inputs_hash_of(const std::string& kind, const json& request) {
-  return api::content_hash(
-      {{"kind", kind}, {"request", request}, {"software", "pitwall " PITWALL_VERSION}});
+  return api::content_hash({{"kind", kind},
+                            {"request", request},
+                            {"software", "pitwall " + std::string(api::kVersion)}});
 }
 
 bool job_finished(const std::string& state) {

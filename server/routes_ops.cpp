@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "api/data_dir.hpp"
+#include "api/version.hpp"
 #include "server/http_util.hpp"
 #include "server/references.hpp"
 #include "server/routes.hpp"
@@ -37,7 +38,7 @@ std::string openapi_text(const Context& ctx) {
 void register_ops_routes(httplib::Server& http, Context& ctx) {
   add_route(http, ctx, Method::kGet, "/healthz", "/healthz",
             [](const httplib::Request&, httplib::Response& res) {
-              send_json(res, 200, {{"status", "ok"}});
+              send_json(res, 200, {{"status", "ok"}, {"version", api::kVersion}});
             });
   add_route(http, ctx, Method::kGet, "/readyz", "/readyz",
             [&ctx](const httplib::Request&, httplib::Response& res) {

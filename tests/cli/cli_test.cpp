@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 
+#include "api/version.hpp"
 #include "tests/support/run_cli.hpp"
 
 namespace {
@@ -17,6 +19,15 @@ TEST(Cli, HelpListsCommandsAndExitsZero) {
   for (const char* c : {"track import", "track show", "track derive", "lap", "map build"}) {
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
   }
+}
+
+TEST(Cli, VersionIsTheProjectVersion) {
+  const auto r = pitwall("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "pitwall " + std::string(pitwall::api::kVersion) + "\n");
+  // A release version: MAJOR.MINOR.PATCH, as CMake's project(VERSION) gives it.
+  EXPECT_TRUE(std::regex_match(std::string(pitwall::api::kVersion), std::regex(R"(\d+\.\d+\.\d+)")))
+      << pitwall::api::kVersion;
 }
 
 TEST(Cli, NoCommandOrUnknownCommandIsAnError) {

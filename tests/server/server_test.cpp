@@ -10,6 +10,7 @@
 // First: it includes Eigen before httplib.h (see there).
 #include "tests/server/server_support.hpp"
 
+#include "api/version.hpp"
 #include "server/problem.hpp"
 #include "server/request_limits.hpp"
 
@@ -55,6 +56,7 @@ TEST_F(ServiceTest, HealthReadinessAndMetrics) {
   auto r = c.Get("/healthz");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(body_json(r), json({{"status", "ok"}, {"version", api::kVersion}})) << r->body;
   r = c.Get("/readyz");
   EXPECT_EQ(r->status, 200);
   EXPECT_EQ(body_json(r)["status"], "ready");
@@ -68,6 +70,10 @@ TEST_F(ServiceTest, HealthReadinessAndMetrics) {
             std::string::npos);
   EXPECT_NE(r->body.find("pitwall_jobs{state=\"running\"}"), std::string::npos);
   EXPECT_NE(r->body.find("pitwall_queue_depth 0"), std::string::npos);
+  EXPECT_NE(
+      r->body.find("\npitwall_build_info{version=\"" + std::string(api::kVersion) + "\"} 1\n"),
+      std::string::npos)
+      << r->body;
   EXPECT_FALSE(r->get_header_value("X-Request-Id").empty());
   // A client's plain request id is kept; anything else is replaced, never echoed.
   r = c.Get("/healthz", {{"X-Request-Id", "abc-123"}});
