@@ -2,7 +2,7 @@ openapi: 3.1.0
 jsonSchemaDialect: https://json-schema.org/draft/2020-12/schema
 info:
   title: Pitwall strategy service
-  version: 0.6.0
+  version: 0.7.0
   summary: Minimum-race-time energy allocation for the hybrid-electric F1 power unit, as a service.
   description: |
     The REST/JSON API of `pitwall serve`. It calls the same use cases as the
@@ -29,16 +29,18 @@ info:
     - With a bearer token configured (`pitwall serve --token`, `PITWALL_TOKEN`), every write
       (POST) needs `Authorization: Bearer <token>`; reads stay open.
     - Computations run in solver worker processes behind a bounded queue; when it is full the
-      server answers 429 or 503 with `Retry-After`.
+      server answers 503 `overloaded` with `Retry-After`.
     - `Host` must name the server (against DNS rebinding; the port is ignored). Bound to a
       loopback address (the default) it answers `localhost`, `127.0.0.1`, `[::1]` and the bound
       address; bound to another address, that address and the loopback names; bound to
       `0.0.0.0` or `::`, any name. `--allowed-host` (`PITWALL_ALLOWED_HOSTS`) names more, `*`
-      any. Another name is 421 `host-not-allowed` (the `HostNotAllowed` response), an HTTP/1.1
+      any. Another name is 421 `host-not-allowed` (`errors[0].field` is `Host`), an HTTP/1.1
       request without exactly one `Host` of the form host[:port] is 400; both close the
-      connection and the value is never repeated.
+      connection and the value is never repeated. Answered before any operation, so no
+      operation lists 421.
     - A path asked with a method it does not have is 405 `method-not-allowed` with `Allow`
-      (`MethodNotAllowed`); `OPTIONS` on any path below is 204 with `Allow` and runs nothing.
+      listing the methods it has (e.g. `GET, HEAD, POST, OPTIONS`); `OPTIONS` on any path below
+      is 204 with `Allow` and runs nothing.
       `HEAD` is answered wherever `GET` is. Neither appears as an operation below.
     - Cross-origin (CORS): none unless origins are named with `--cors-origin`
       (`PITWALL_CORS_ORIGINS`), matched exactly. Their requests get
@@ -48,7 +50,8 @@ info:
       `Access-Control-Request-Method`) is 204 with `Access-Control-Allow-Methods` (the path's),
       `-Allow-Headers: Authorization, Content-Type, X-Request-Id` and `-Max-Age: 600`. An
       `OPTIONS` or a write whose `Origin` is neither named nor the server's own is 403
-      `origin-not-allowed` (`OriginNotAllowed`); reads from such origins get no CORS headers.
+      `origin-not-allowed`, and the connection closes (before any operation, so none lists
+      403); reads from such origins get no CORS headers.
       The bearer token is still needed for writes; an `OPTIONS` never stands in for one.
     - A write the server cannot store (the database refuses writes, the stored files' folder
       cannot be written, the disk is full) is 503 `storage-unavailable` with `Retry-After`;
@@ -102,7 +105,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Health"}
-              example: {status: ok}
+              example: {status: ok, version: 0.7.0}
         "400": {$ref: "#/components/responses/BadRequest"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
   /readyz:
@@ -377,7 +380,6 @@ paths:
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
   /v1/cars/fits/{id}:
@@ -526,7 +528,6 @@ paths:
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
         "504": {$ref: "#/components/responses/Timeout"}
@@ -600,7 +601,6 @@ paths:
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
     get:
@@ -681,7 +681,6 @@ paths:
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
         "504": {$ref: "#/components/responses/Timeout"}
@@ -728,7 +727,6 @@ paths:
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
   /v1/races/direct/{id}:
@@ -801,7 +799,6 @@ paths:
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
         "504": {$ref: "#/components/responses/Timeout"}
@@ -871,7 +868,6 @@ paths:
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
         "504": {$ref: "#/components/responses/Timeout"}
@@ -943,7 +939,6 @@ paths:
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
         "504": {$ref: "#/components/responses/Timeout"}
@@ -988,12 +983,10 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
-        "409": {$ref: "#/components/responses/Conflict"}
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
         "504": {$ref: "#/components/responses/Timeout"}
@@ -1044,7 +1037,6 @@ paths:
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
-        "429": {$ref: "#/components/responses/TooManyRequests"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
         "503": {$ref: "#/components/responses/Unavailable"}
   /v1/batches/{id}:
@@ -1139,11 +1131,6 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Job"}
-        "200":
-          description: Cancelled.
-          content:
-            application/json:
-              schema: {$ref: "#/components/schemas/Job"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
@@ -1198,10 +1185,6 @@ components:
         `hit` when the answer came from the server's in-memory cache of finished plans and sweeps
         (the same bytes the stored object serialises to), `miss` when it was read from the store.
       schema: {type: string, enum: [hit, miss]}
-    RetryAfter:
-      description: Seconds to wait before retrying.
-      required: true
-      schema: {type: integer, minimum: 1}
 
   parameters:
     Id:
@@ -1319,13 +1302,6 @@ components:
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
-    TooManyRequests:
-      description: The compute queue is full; retry after `Retry-After` seconds.
-      headers:
-        Retry-After: {$ref: "#/components/headers/RetryAfter"}
-      content:
-        application/problem+json:
-          schema: {$ref: "#/components/schemas/Problem"}
     Unavailable:
       description: |
         Overloaded (`overloaded`: the compute queue is full; retry after `Retry-After` seconds),
@@ -1336,34 +1312,6 @@ components:
           description: Seconds to wait before retrying (always sent with `overloaded` and
             `storage-unavailable`).
           schema: {type: integer, minimum: 1}
-      content:
-        application/problem+json:
-          schema: {$ref: "#/components/schemas/Problem"}
-    MethodNotAllowed:
-      description: |
-        A path of the API asked with a method it does not have (`method-not-allowed`); `Allow`
-        lists the methods it has. Answered for every path, so no operation lists it.
-      headers:
-        Allow:
-          description: The path's methods, e.g. `GET, HEAD, POST, OPTIONS`.
-          required: true
-          schema: {type: string}
-      content:
-        application/problem+json:
-          schema: {$ref: "#/components/schemas/Problem"}
-    HostNotAllowed:
-      description: |
-        A `Host` the server does not answer for (`host-not-allowed`, 421; see the conventions
-        above): `errors[0].field` is `Host`, the value is not repeated, and the connection
-        closes. Answered before any operation, so none lists it.
-      content:
-        application/problem+json:
-          schema: {$ref: "#/components/schemas/Problem"}
-    OriginNotAllowed:
-      description: |
-        An `OPTIONS` or a write from a page of an origin the server was not started with
-        (`origin-not-allowed`, 403); the connection closes. Answered before any operation, so
-        none lists it.
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -1418,9 +1366,14 @@ components:
 
     Health:
       type: object
-      required: [status]
+      required: [status, version]
       properties:
         status: {const: ok}
+        version:
+          type: string
+          pattern: "^[0-9]+\\.[0-9]+\\.[0-9]+$"
+          description: The software's version, as `pitwall --version` prints it; info.version above.
+      additionalProperties: false
     Readiness:
       type: object
       required: [status]
@@ -1501,7 +1454,9 @@ components:
         updated_at: {$ref: "#/components/schemas/Timestamp"}
         request: {type: object}
         url: {type: string}
-      not: {required: [result]}
+        result:
+          not: {}
+          description: Never present (a list entry has no result).
     ObjectPage:
       example:
         {
@@ -1543,7 +1498,7 @@ components:
         kind: {$ref: "#/components/schemas/JobKind"}
         state: {$ref: "#/components/schemas/JobState"}
         progress_pct: {type: number, minimum: 0, maximum: 100}
-        done: {type: integer, minimum: 0, description: Units of work done (lap solves, items).}
+        done: {type: integer, minimum: 0, description: "Units of work done (lap solves, items)."}
         total: {type: integer, minimum: 0}
         eta_s: {type: [number, "null"], minimum: 0}
         result_url: {type: [string, "null"], description: Set when the job succeeded.}
@@ -1695,9 +1650,7 @@ components:
         segments: {$ref: "#/components/schemas/SegmentDescription"}
       oneOf:
         - required: [csv]
-          not: {required: [segments]}
         - required: [segments]
-          not: {required: [csv]}
       additionalProperties: false
     TrackSummary:
       type: object
@@ -1747,7 +1700,9 @@ components:
               turn: {enum: [left, right]}
               s_start_m: {type: number}
               s_end_m: {type: number}
-      not: {required: [file]}
+        file:
+          not: {}
+          description: Never present (results show no file paths).
     TrackResult:
       type: object
       required: [source, summary]
@@ -2291,6 +2246,21 @@ components:
       minLength: 1
       pattern: "^[A-Za-z0-9._-]{1,100}$"
       description: A built-in name or the id of an object stored through this API (never a path).
+    LapVariant:
+      description: >-
+        The lap problem's variant (api/lap_resolve.cpp): nominal, with the battery path bounds
+        (40)-(41) (bounds), or a pit-lane lap (in-lap, out-lap), optionally with the bounds.
+      enum: [nominal, bounds, in-lap, out-lap, in-lap-bounds, out-lap-bounds]
+    MapVariant:
+      description: >-
+        A lap-time map's variant (api/map_build.cpp): normal laps, pit-lane laps, or laps with
+        Overtake (2026).
+      enum: [nominal, in-lap, out-lap, overtake]
+    LapKind:
+      description: >-
+        A race lap's kind (engine/race/race_validate.cpp), as the race plans, the full-race
+        solve and the maps of race requests (RaceMaps) name it.
+      enum: [normal, in_lap, out_lap, safety_car, overtake]
     LapRequest:
       type: object
       description: |
@@ -2341,7 +2311,7 @@ components:
           maximum: 100
           description: E_b,init; also within the rules' battery window.
         variant:
-          enum: [nominal, bounds, in-lap, out-lap, in-lap-bounds, out-lap-bounds]
+          $ref: "#/components/schemas/LapVariant"
           default: nominal
           description: Battery path bounds (40)-(41) and pit-lane variants (nlp only).
         laps:
@@ -2467,7 +2437,7 @@ components:
         track: {$ref: "#/components/schemas/LapTrack"}
         car: {type: string}
         regulations: {type: string}
-        variant: {type: string}
+        variant: {$ref: "#/components/schemas/LapVariant"}
         parameters:
           type: object
           required: [fuel_mj, battery_mj, mass_kg, battery_init_mj]
@@ -2518,14 +2488,21 @@ components:
           required: [iterations, wall_time_s]
           properties:
             iterations: {type: integer}
-            wall_time_s: {type: number}
-            ipopt_time_s: {type: number}
+            wall_time_s: {type: number, description: "The whole solve: setup, initial guess, Ipopt, post-processing."}
+            ipopt_time_s: {type: number, description: Inside Ipopt.}
+            evaluation_time_s: {type: number, description: Inside the problem's function and derivative callbacks.}
             variables: {type: integer}
             constraints: {type: integer}
             warm_started: {type: boolean}
+            max_constraint_violation: {type: number, description: "Ipopt's unscaled constraint violation at the solution."}
+            complementarity_max_w: {type: number, description: "Max over nodes of min(P_brk,f + P_brk,r, eps), the brake complementarity (54), W."}
+            mgu_k_split_max_w: {type: number, description: "Max over nodes of min(P_k+, -P_k-), W: 0 when the MGU-K never drives and harvests at once."}
+            penalty_s: {type: number, description: The relaxation penalties in the objective.}
             fuel_residual_j:
               type: [number, "null"]
               description: 'Burned minus allocated fuel, J; null for the free-fuel lap.'
+            battery_residual_j: {type: number, description: Battery delta minus the allocation ΔE_b.}
+            max_grip_usage: {type: number, description: "The largest grip usage over nodes and intervals (1: at the friction limit)."}
         corners:
           type: array
           items: {$ref: "#/components/schemas/LapCorner"}
@@ -2792,7 +2769,7 @@ components:
           oneOf:
             - {$ref: "#/components/schemas/NameOrId"}
             - {$ref: "#/components/schemas/Grid"}
-        variant: {enum: [nominal, in-lap, out-lap, overtake], default: nominal}
+        variant: {$ref: "#/components/schemas/MapVariant", default: nominal}
         step_m: {type: number, minimum: 0.5, maximum: 50, default: 5}
       additionalProperties: false
     Range2:
@@ -2863,7 +2840,7 @@ components:
             car: {$ref: "#/components/schemas/NamedHash"}
             regulations: {$ref: "#/components/schemas/NamedHash"}
             grid: {$ref: "#/components/schemas/NamedHash"}
-            variant: {type: string}
+            variant: {$ref: "#/components/schemas/MapVariant"}
             step_m: {type: number}
             software: {type: string}
             solver:
@@ -2992,7 +2969,7 @@ components:
       additionalProperties: false
       properties:
         track: {type: string, maxLength: 64, description: A built-in track (GET /v1/tracks).}
-        car: {type: string, maxLength: 64, default: f1-2021, description: The start car, built-in.}
+        car: {type: string, maxLength: 64, default: f1-2021, description: "The start car, built-in."}
         regulations: {type: string, maxLength: 64, default: f1-2014-2021}
         laps:
           type: array
@@ -3008,7 +2985,7 @@ components:
                 type: string
                 maxLength: 4194304
                 description: A FastF1 get_telemetry() CSV (Time, Distance, Speed columns).
-              mass_kg: {type: number, exclusiveMinimum: 0, maximum: 5000, description: Car, driver and fuel during the lap; also within the car's mass and tank.}
+              mass_kg: {type: number, exclusiveMinimum: 0, maximum: 5000, description: "Car, driver and fuel during the lap; also within the car's mass and tank."}
               battery_mj: {type: number, minimum: -100, maximum: 100, description: Delta E_b of the lap (< 0 discharges); also within ± the rules' battery window.}
               battery_init_mj: {type: number, minimum: 0, maximum: 100, description: E_b at the lap's start; also within the rules' battery window.}
               overtake: {type: boolean, default: false, description: "A lap with Overtake (2026 C5.2.8(ii), C5.2.10); rules with an Overtake curve only."}
@@ -3037,8 +3014,25 @@ components:
         status: {enum: [converged, not_converged, lap_failed, invalid_input]}
         reason: {type: string}
         car: {type: [object, "null"]}
-        parameters: {type: array}
-        laps: {type: array}
+        parameters:
+          type: array
+          items:
+            type: object
+            description: One fitted parameter of the car.
+            required: [name, start, step1, fitted, std_error]
+            properties:
+              name: {type: string}
+              start: {type: number, description: The start car's value.}
+              step1: {type: number, description: The value after the first fitting step.}
+              fitted: {type: number}
+              std_error: {type: [number, "null"], description: null where it cannot be estimated.}
+        laps:
+          type: array
+          items:
+            type: object
+            description: >-
+              One measured lap: `lap` (from 1), `name`, `conditions`, and `start` and `fitted`,
+              how the start and the fitted car drive it against the measurement.
         job_id: {type: string}
         progress: {type: object}
         error: {}
@@ -3363,7 +3357,13 @@ components:
             required: [map_id, variant, found_by]
             properties:
               map_id: {$ref: "#/components/schemas/Hash"}
-              variant: {type: string}
+              variant:
+                description: >-
+                  The map variant the lap kind is planned on (api/race_maps.cpp): a map build's
+                  variant, or safety-car for the safety-car laps' map (named by file or id).
+                anyOf:
+                  - {$ref: "#/components/schemas/MapVariant"}
+                  - {const: safety-car}
               found_by: {enum: [file, id, inputs, loaded]}
         ok: {type: boolean}
         failure: {type: string, description: Empty when ok.}
@@ -3373,7 +3373,7 @@ components:
       required: [lap, kind, fuel_mj, battery_mj, battery_start_mj, mass_kg, lap_time_s]
       properties:
         lap: {type: integer, minimum: 1}
-        kind: {type: string, description: "normal, in_lap, out_lap, safety_car or overtake."}
+        kind: {$ref: "#/components/schemas/LapKind"}
         fuel_mj: {type: number}
         battery_mj: {type: number}
         battery_start_mj: {type: number}
@@ -3408,6 +3408,17 @@ components:
         diagnostics:
           type: object
           properties:
+            iterations: {type: integer}
+            wall_time_s: {type: number}
+            ipopt_time_s: {type: number}
+            variables: {type: integer}
+            constraints: {type: integer}
+            warm_started: {type: boolean}
+            objective_s: {type: number}
+            dual_infeasibility: {type: number, description: "Ipopt's unscaled KKT measure at the returned point."}
+            constraint_violation: {type: number, description: "Ipopt's unscaled KKT measure at the returned point."}
+            complementarity: {type: number, description: "Ipopt's unscaled KKT measure at the returned point."}
+            epigraph_gap_s: {type: number, minimum: 0, description: "Max over laps of T_nom + ΔT_b - M_i (65)."}
             summary: {type: string, description: "The solve in one line, e.g. optimal, 19 iterations, 177.5 ms."}
     PlanDocument:
       description: What `pitwall plan --format json` prints.
@@ -3416,6 +3427,7 @@ components:
         - type: object
           required: [fuel_load_kg, pit_laps, optimal, heuristic, gain_s]
           properties:
+            fuel_load_kg: {$ref: "#/components/schemas/RaceHeader/properties/fuel_load_kg"}
             pit_laps: {type: array, items: {type: integer}}
             optimal: {$ref: "#/components/schemas/RacePlanDoc"}
             heuristic: {$ref: "#/components/schemas/RacePlanDoc"}
@@ -4138,7 +4150,11 @@ components:
       properties:
         n: {type: integer, minimum: 0}
         kind: {enum: [plan, sweep]}
-        state: {enum: [queued, running, succeeded, failed, cancelled, done]}
+        state:
+          enum: [queued, succeeded, failed]
+          description: >-
+            An item is solved in one go (server/job_runner.cpp): queued until then, and stays
+            queued when its batch is cancelled first.
         result_url: {type: [string, "null"]}
         error:
           oneOf:

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the dashboard's npm packages exactly as tests/dashboard/package-lock.json
-# pins them (uPlot, and playwright-core for the end-to-end test, which downloads no browser) and
+# Installs the project's npm packages exactly as tests/dashboard/package-lock.json pins them, in
+# one `npm ci` (uPlot; playwright-core for the dashboard's end-to-end test, which downloads no
+# browser; @redocly/cli and @stoplight/spectral-cli, which lint openapi.yaml in ctest
+# openapi_redocly and openapi_spectral) and
 # copies the plotting library into server/dashboard/vendor/, where `pitwall serve` serves it:
 # the dashboard loads nothing from a CDN. Debian's chromium, which the end-to-end test drives,
 # is a Debian package (scripts/install-deps.sh). Idempotent; needs node and npm.
@@ -15,7 +17,9 @@ if ! command -v npm >/dev/null 2>&1; then
   exit 1
 fi
 # npm ci: exactly the lock file's versions; no browser download (playwright-core has none).
-(cd "$tests" && npm ci --no-audit --no-fund --loglevel=error)
+# --prefer-offline: packages already in npm's cache (the lock file pins their integrity) are not
+# revalidated against the registry, which halves a repeated install.
+(cd "$tests" && npm ci --prefer-offline --no-audit --no-fund --loglevel=error)
 
 mkdir -p "$vendor"
 for f in uPlot.esm.js uPlot.min.css; do

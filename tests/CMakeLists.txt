@@ -80,12 +80,26 @@ add_executable(openapi_synthetic_map ${CMAKE_CURRENT_SOURCE_DIR}/openapi/synthet
 target_link_libraries(openapi_synthetic_map PRIVATE pitwall_api pitwall_engine pitwall_warnings)
 add_test(NAME openapi_lint
          COMMAND /usr/bin/python3 ${PITWALL_SOURCE_DIR}/tests/openapi/conformance.py --lint-only
-                 --spec ${PITWALL_SOURCE_DIR}/openapi.yaml)
+                 --spec ${PITWALL_SOURCE_DIR}/openapi.yaml --version ${PROJECT_VERSION})
 add_test(NAME openapi_conformance
          COMMAND /usr/bin/python3 ${PITWALL_SOURCE_DIR}/tests/openapi/conformance.py
                  --pitwall $<TARGET_FILE:pitwall> --spec ${PITWALL_SOURCE_DIR}/openapi.yaml
                  --synthetic-map $<TARGET_FILE:openapi_synthetic_map>)
 set_tests_properties(openapi_lint PROPERTIES TIMEOUT 60)
+# The contract's lint by the two common OpenAPI linters, from the npm packages that
+# scripts/install-dashboard.sh installs (tests/dashboard/package-lock.json): Redocly's
+# recommended rules with warnings as errors (redocly.yaml) and Spectral's spectral:oas
+# (.spectral.yaml), failing on warnings too. Both FAIL (never skip) without the packages. Neither
+# sends telemetry or looks for updates.
+set(pitwall_npm_bin ${PITWALL_SOURCE_DIR}/tests/dashboard/node_modules/.bin)
+add_test(NAME openapi_redocly
+         COMMAND ${pitwall_npm_bin}/redocly lint --config ${PITWALL_SOURCE_DIR}/redocly.yaml
+                 ${PITWALL_SOURCE_DIR}/openapi.yaml)
+add_test(NAME openapi_spectral
+         COMMAND ${pitwall_npm_bin}/spectral lint --ruleset ${PITWALL_SOURCE_DIR}/.spectral.yaml
+                 --fail-severity warn ${PITWALL_SOURCE_DIR}/openapi.yaml)
+set_tests_properties(openapi_redocly openapi_spectral PROPERTIES TIMEOUT 60
+                     ENVIRONMENT "REDOCLY_TELEMETRY=off;REDOCLY_SUPPRESS_UPDATE_NOTICE=true")
 set_tests_properties(openapi_conformance PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 
 # Hostile clients against the real binary (docs/service.md, "Hostile-client suite"): reproducers

@@ -17,8 +17,8 @@ Two steps, both failing the test on any problem:
    have been called, or be listed in SKIPPED with the reason. Also checked: a body the spec's
    request schema refuses is never accepted; the server runs with a bearer token (writes
    without it are 401, reads open); GET /openapi.yaml is this file byte for byte; a second
-   server with one worker and a queue of one answers concurrent solves beyond that with 503 (or
-   429) and Retry-After; after SIGTERM no solver process the servers started outlives them
+   server with one worker and a queue of one answers concurrent solves beyond that with 503
+   overloaded and Retry-After; after SIGTERM no solver process the servers started outlives them
    (a cancelled job must stop its solvers).
 
 Plans, sweeps and MPC sessions need lap-time maps; building a real one takes hours, so the test
@@ -133,7 +133,63 @@ def validator_for(spec, schema):
     return Draft202012Validator(schema, resolver=resolver)
 
 
-def lint(spec):
+def undeclared(spec, schema, value, at=""):
+    """The JSON pointers of the properties in `value` that no schema applying to it declares.
+
+    JSON Schema lets an object carry properties its schema does not name (unless the schema says
+    additionalProperties: false), so an example can drift from its schema and still validate:
+    a field renamed in the server's answers, or documented only in the example, passes, and
+    clients generated from the spec never see the field. As Redocly's example rules do, an
+    example property counts only when a schema that applies to it (the schema itself, its
+    allOf, and those of its oneOf/anyOf branches that the value matches) names it in
+    `properties`. Objects whose schemas name no properties (free-form) or allow more
+    (additionalProperties, patternProperties, unevaluatedProperties) are not checked."""
+    found = []
+    applying = []
+
+    def collect(node):
+        try:
+            node = deref(spec, node)
+        except KeyError:
+            return  # a broken $ref is reported by lint()
+        if not isinstance(node, dict):
+            return
+        applying.append(node)
+        for sub in node.get("allOf", []):
+            collect(sub)
+        for key in ("oneOf", "anyOf"):
+            for sub in node.get(key, []):
+                try:
+                    if validator_for(spec, deref(spec, sub)).is_valid(value):
+                        collect(sub)
+                except (KeyError, RefResolutionError):
+                    pass
+
+    collect(schema)
+    if isinstance(value, dict):
+        declared = {}
+        open_ = False
+        for node in applying:
+            for name, sub in (node.get("properties") or {}).items():
+                declared.setdefault(name, []).append(sub)
+            if node.get("additionalProperties", False) is not False or "patternProperties" in node \
+                    or node.get("unevaluatedProperties", False) is not False:
+                open_ = True
+        if declared and not open_:
+            found += [f"{at}/{name}" for name in value if name not in declared]
+        for name, subs in declared.items():
+            if name in value:
+                for sub in subs:
+                    found += undeclared(spec, sub, value[name], f"{at}/{name}")
+    elif isinstance(value, list):
+        for node in applying:
+            if isinstance(node.get("items"), dict):
+                for i, item in enumerate(value):
+                    found += undeclared(spec, node["items"], item, f"{at}/{i}")
+    return sorted(set(found))
+
+
+def lint(spec, software_version=None):
     problems = []
     version = str(spec.get("openapi", ""))
     if not version.startswith("3.1"):
@@ -143,6 +199,17 @@ def lint(spec):
     for key in ("title", "version"):
         if not spec.get("info", {}).get(key):
             problems.append(f"info.{key} is missing")
+    # One version: the build's (CMake's project version, what `pitwall --version` and /healthz
+    # say) is the contract's.
+    info_version = str(spec.get("info", {}).get("version"))
+    if software_version is not None and info_version != software_version:
+        problems.append(f"info.version is {info_version!r}, the software (CMakeLists.txt "
+                        f"project VERSION) is {software_version!r}")
+    health = (spec.get("paths", {}).get("/healthz", {}).get("get", {}).get("responses", {})
+              .get("200", {}).get("content", {}).get("application/json", {}).get("example", {}))
+    if str(health.get("version")) != info_version:
+        problems.append(f"GET /healthz: the example's version {health.get('version')!r} is not "
+                        f"info.version {info_version!r}")
 
     for where, node in walk(spec):
         if isinstance(node, dict) and "$ref" in node and isinstance(node["$ref"], str):
@@ -231,12 +298,16 @@ def lint(spec):
                 try:
                     for err in validator_for(spec, schema).iter_errors(value):
                         problems.append(f"{where}/{label}: {error_text(err)}")
+                    for at in undeclared(spec, schema, value):
+                        problems.append(f"{where}/{label}: at {at or '/'}: not in the schema")
                 except RefResolutionError:
                     pass  # the broken $ref is reported above
         if where.startswith("/components/schemas/") and "example" in node and "schema" not in node:
             try:
                 for err in validator_for(spec, node).iter_errors(node["example"]):
                     problems.append(f"{where}/example: {error_text(err)}")
+                for at in undeclared(spec, node, node["example"]):
+                    problems.append(f"{where}/example: at {at or '/'}: not in the schema")
             except RefResolutionError:
                 pass
         if where.startswith("/components/schemas/") and isinstance(node.get("examples"), list):
@@ -245,6 +316,9 @@ def lint(spec):
                     try:
                         for err in validator_for(spec, node).iter_errors(value):
                             problems.append(f"{where}/examples/{i}: {error_text(err)}")
+                        for at in undeclared(spec, node, value):
+                            problems.append(f"{where}/examples/{i}: at {at or '/'}: not in the "
+                                            "schema")
                     except RefResolutionError:
                         pass
     return problems
@@ -599,10 +673,17 @@ def oval_csv(straight_m=400.0, radius_m=80.0, step_m=5.0):
     return "# x_m,y_m\n" + "".join(f"{x:.4f},{y:.4f}\n" for x, y in pts)
 
 
+def spec_version(spec_bytes):
+    return str(yaml.load(spec_bytes, Loader=SpecLoader)["info"]["version"])
+
+
 def exercise(c, spec_bytes, timing):
     """Calls every endpoint. `c` is the Checker."""
     # ---- Ops.
-    c.call("GET", "/healthz", expect={200})
+    r = c.call("GET", "/healthz", expect={200})
+    if r is not None and r.status == 200 and r.json().get("version") != spec_version(spec_bytes):
+        c.fail(f"GET /healthz: version {r.json().get('version')!r} is not the spec's "
+               f"info.version {spec_version(spec_bytes)!r}")
     c.call("GET", "/readyz", expect={200})
     c.call("GET", "/", expect={200, 404})  # the dashboard may not be installed
     r = c.call("GET", "/openapi.yaml", expect={200})
@@ -956,7 +1037,7 @@ def stop_server(proc, checker):
 
 def overload(args, spec, env, tmp):
     """A second server with one worker and a queue of one: concurrent lap solves beyond that are
-    refused with 503 overloaded (or 429) and Retry-After, never queued without bound."""
+    refused with 503 overloaded and Retry-After, never queued without bound."""
     import threading
     port = free_port()
     log_file = open(os.path.join(tmp, "server-overload.log"), "wb")
@@ -975,14 +1056,14 @@ def overload(args, spec, env, tmp):
         def solve(i):
             r = c.call("POST", "/v1/laps", {"track": "bahrain", "step_m": 25.0, "samples": 2,
                                             "fuel_mj": 80.0 + i * 0.5},
-                       expect={200, 201, 429, 503}, timeout=90)
+                       expect={200, 201, 503}, timeout=90)
             answers.append(r)
         threads = [threading.Thread(target=solve, args=(i,)) for i in range(5)]
         for t in threads:
             t.start()
         for t in threads:
             t.join()
-        refused = [r for r in answers if r is not None and r.status in (429, 503)]
+        refused = [r for r in answers if r is not None and r.status == 503]
         if not refused:
             c.fail("5 concurrent lap solves on 1 worker with a queue of 1: none was refused")
         for r in refused:
@@ -1013,6 +1094,7 @@ def main():
     ap.add_argument("--spec", required=True, help="openapi.yaml")
     ap.add_argument("--synthetic-map", help="the openapi_synthetic_map tool")
     ap.add_argument("--lint-only", action="store_true")
+    ap.add_argument("--version", help="the software's version, which info.version must equal")
     ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
     ap.add_argument("-v", "--verbose", action="store_true")
     args = ap.parse_args()
@@ -1022,7 +1104,7 @@ def main():
     except (OSError, yaml.YAMLError) as e:
         log(f"LINT {args.spec} does not parse: {e}")
         return 1
-    problems = lint(spec)
+    problems = lint(spec, args.version)
     for p in problems:
         log(f"LINT {p}")
     n_ops = sum(1 for _ in operations(spec))
