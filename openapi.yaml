@@ -180,13 +180,7 @@ paths:
               schema: {type: string}
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
-        "416":
-          description: |
-            More than one byte range, or one outside the document (`range-not-satisfiable`;
-            `Content-Range: bytes */<size>`).
-          content:
-            application/problem+json:
-              schema: {$ref: "#/components/schemas/Problem"}
+        "416": {$ref: "#/components/responses/RangeNotSatisfiable"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
   /:
     get:
@@ -200,8 +194,16 @@ paths:
           content:
             text/html:
               schema: {type: string}
+        "206":
+          description: One byte range of the page (`Range`, as for /openapi.yaml).
+          content:
+            text/html:
+              schema: {type: string}
+        "304":
+          description: "`If-None-Match` named the page's `ETag`: unchanged, no body."
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
+        "416": {$ref: "#/components/responses/RangeNotSatisfiable"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
 
   # ---------------------------------------------------------------------------------------
@@ -1297,6 +1299,13 @@ components:
                   allocations over laps 1..57 need 88 kg and the reserve is 0 kg; the least fuel
                   load that finishes is 88.000 kg"
                 limit: ">= 88.00 kg"
+    RangeNotSatisfiable:
+      description: |
+        More than one byte range, or one outside the file (`range-not-satisfiable`;
+        `Content-Range: bytes */<size>`).
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
     HeadersTooLarge:
       description: Too many request headers or too many bytes of them.
       content:
