@@ -11,6 +11,8 @@ info:
     Allocation Strategies for the Hybrid-Electric F1 Power Unit", IEEE TVT 2023.
 
     Conventions
+    - This document's version is the software's: `GET /healthz` and `pitwall --version` say
+      which one a server runs.
     - Field names carry their units: `fuel_mj`, `mass_kg`, `lap_time_s`, `step_m`, `v_mps`.
       Summaries use MJ, kW and km/h; per-node trajectories are SI (J, W, m/s).
     - Request bodies are strict: an unknown member, a wrong type or a value outside its range is
