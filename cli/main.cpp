@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/version.hpp"
 #include "cli/command.hpp"
 #include "engine/model/error.hpp"
 
@@ -52,7 +53,8 @@ void print_commands(const std::vector<const Command*>& commands, std::ostream& o
 
 void print_overview(const std::vector<Command>& commands, std::ostream& out) {
   out << "pitwall - minimum-race-time energy allocation for hybrid race cars\n\n"
-         "Usage: pitwall COMMAND [flags]   (pitwall COMMAND --help for its flags)\n\nCommands:\n";
+         "Usage: pitwall COMMAND [flags]   (pitwall COMMAND --help for its flags)\n"
+         "       pitwall --version\n\nCommands:\n";
   std::vector<const Command*> all;
   for (const auto& c : commands) all.push_back(&c);
   print_commands(all, out);
@@ -178,6 +180,10 @@ int main(int argc, char** argv) {
   if (words.empty() || words[0] == "--help" || words[0] == "-h" || words[0] == "help") {
     print_overview(commands, std::cout);
     return words.empty() ? 2 : 0;
+  }
+  if (words[0] == "--version") {
+    std::cout << "pitwall " << pitwall::api::kVersion << "\n";
+    return 0;
   }
   // Longest matching command path wins ("track import" before "track").
   const Command* match = nullptr;
