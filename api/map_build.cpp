@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <map>
 #include <set>
-#include <thread>
 
 #include "api/car_io.hpp"
 #include "api/content_hash.hpp"
+#include "api/cpu_budget.hpp"
 #include "api/data_dir.hpp"
 #include "api/lap_json.hpp"
 #include "api/rising_branch_stop.hpp"
@@ -217,7 +217,7 @@ Report build_map_points(const MapBuildRequest& request,
     if (!is_answered(r.status) && r.status != "inadmissible") ++prog.failed;
   }
 
-  std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t hardware = available_cpus();
   WorkerPoolOptions pool_options;
   pool_options.argv = request.worker_command;
   pool_options.task_timeout = request.chain_timeout;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
+#include "api/cpu_budget.hpp"
 #include "api/lap_json.hpp"
 #include "api/map_grid.hpp"
 #include "api/worker_pool.hpp"
@@ -106,7 +106,7 @@ PostEvaluation post_evaluate(const PostEvalRequest& req, const std::function<boo
   for (const auto& [kind, setup] : req.setups)
     setups[static_cast<int>(kind)] = lap_setup_to_json(setup);
 
-  const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t hardware = available_cpus();
   const std::size_t workers = req.workers ? req.workers : hardware;
   std::vector<Chain> pending = make_chains(req, workers);
   out.chains = pending.size();

@@ -1,7 +1,6 @@
 #include "server/context.hpp"
 
-#include <thread>
-
+#include "api/cpu_budget.hpp"
 #include "api/data_dir.hpp"
 #include "server/job_runner.hpp"
 #include "server/objects.hpp"
@@ -16,7 +15,7 @@ std::filesystem::path files_dir_of(const ServerConfig& c) {
   return dir;
 }
 std::size_t worker_count(const ServerConfig& c) {
-  return c.workers ? c.workers : std::max(1u, std::thread::hardware_concurrency());
+  return c.workers ? c.workers : api::available_cpus();
 }
 }  // namespace
 
