@@ -1,8 +1,10 @@
 #include "api/map_build.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <regex>
 #include <set>
 
 #include "api/car_io.hpp"
@@ -11,6 +13,7 @@
 #include "api/data_dir.hpp"
 #include "api/lap_json.hpp"
 #include "api/rising_branch_stop.hpp"
+#include "api/service_requests.hpp"
 #include "api/track_io.hpp"
 #include "api/worker_pool.hpp"
 #include "api/worker_protocol.hpp"
@@ -77,6 +80,32 @@ Shard parse_shard(const std::string& text, const std::string& field) {
   return s;
 }
 
+Shard shard_of_job_index(std::size_t count, const char* index) {
+  const std::string field = "JOB_COMPLETION_INDEX";
+  const std::string limit = "0 <= JOB_COMPLETION_INDEX < " + std::to_string(count) +
+                            " (--shard-count; the Job's completions)";
+  if (index == nullptr || *index == '\0') {
+    throw engine::InputError(field,
+                             "is not set: --shard-count takes the shard from an Indexed Job's "
+                             "JOB_COMPLETION_INDEX (else give --shard K/N)",
+                             limit);
+  }
+  const std::string text(index);
+  std::size_t value = 0;
+  try {
+    if (text.find_first_not_of("0123456789") != std::string::npos) throw std::invalid_argument("");
+    value = std::stoul(text);
+  } catch (const std::exception&) {
+    throw engine::InputError(field, "must be a whole number, not '" + text + "'", limit);
+  }
+  if (value >= count) {
+    throw engine::InputError(
+        field, "is " + text + ", beyond the " + std::to_string(count) + " shards of --shard-count",
+        limit);
+  }
+  return Shard{value + 1, count};
+}
+
 std::string default_grid_of(const std::string& variant, const std::string& regulations) {
   const MapGridNames grids = map_grids_of(regulations, "regulations");
   // In-laps and out-laps are one or two laps of a race: the range, not the density. An Overtake
@@ -128,13 +157,57 @@ ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {
               {"solver", kMapIdSolverKey}};
   r.id = content_hash(r.inputs);
   r.solver_revision = std::string(engine::lap_solver_revision());
+  r.request = in;
   return r;
 }
 
 nlohmann::json build_record(const ResolvedMapInputs& inputs) {
   auto record = inputs.inputs;
   record["solver_revision"] = inputs.solver_revision;
+  const auto& in = inputs.request;
+  record["request"] = {
+      {"track", in.track}, {"car", in.car},         {"regulations", in.regulations},
+      {"grid", in.grid},   {"variant", in.variant}, {"step_m", in.step_m}};
   return record;
+}
+
+ResolvedMapInputs recorded_map_inputs(const std::string& db_path, const std::string& field) {
+  const auto record = storage::MapBuildStore::read_record(db_path);
+  if (!record) {
+    throw engine::InputError(field, db_path + " is not a map build database",
+                             "a database written by `pitwall map build`");
+  }
+  auto doc = json::parse(record->inputs_json, nullptr, false);
+  if (!doc.is_object() || !doc.contains("request")) {
+    throw engine::InputError(
+        field,
+        db_path +
+            " records no request (written before build databases recorded theirs): name "
+            "its build with the flags it was built with (--track, --car, --regulations, "
+            "--grid, --variant, --step-m)",
+        "a build database with a recorded request");
+  }
+  ResolvedMapInputs r;
+  try {
+    r.request = map_inputs_from_json(doc.at("request"), db_path + ": request");
+    r.solver_revision = recorded_solver_revision(record->inputs_json);
+    doc.erase("request");
+    doc.erase("solver_revision");
+    r.inputs = std::move(doc);
+    r.id = content_hash(r.inputs);
+    if (r.id != record->inputs_hash) throw std::invalid_argument("hash");
+    r.setup = lap_setup_from_json(r.inputs.at("setup"), db_path + ": setup");
+    r.grid = grid_from_json(r.inputs.at("grid"), db_path + ": grid");
+    r.options = lap_options_from_json(r.inputs.at("options"), db_path + ": options");
+  } catch (const engine::InputError&) {
+    throw;
+  } catch (const std::exception&) {
+    throw engine::InputError(field,
+                             db_path + " records inputs that do not hash to its build's id " +
+                                 record->inputs_hash + ": the file is damaged",
+                             "a database written by `pitwall map build`");
+  }
+  return r;
 }
 
 std::string recorded_solver_revision(const std::string& build_record_json) {
@@ -166,6 +239,127 @@ std::size_t merge_build_shard(const ResolvedMapInputs& inputs, const std::string
   } catch (const storage::StorageError& e) {
     throw engine::InputError(shard_path, e.what());
   }
+}
+
+namespace {
+
+// The shard databases a merge names: files as given, a folder's <id>.shard-K-of-N.db files in
+// name order. `shards` maps each to its K/N when its name tells.
+std::vector<std::string> shard_files(const std::vector<std::string>& given,
+                                     std::map<std::string, Shard>& shards) {
+  static const std::regex shard_name(R"(.*\.shard-([0-9]+)-of-([0-9]+)\.db)");
+  std::vector<std::string> files;
+  for (const auto& g : given) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(g, ec)) {
+      files.push_back(g);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& e : std::filesystem::directory_iterator(g, ec)) {
+      if (e.is_regular_file() && std::regex_match(e.path().filename().string(), shard_name))
+        found.push_back(e.path().string());
+    }
+    if (found.empty()) {
+      throw engine::InputError("shards", "folder " + g + " holds no shard database",
+                               "files named <map id>.shard-K-of-N.db");
+    }
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  for (const auto& f : files) {
+    std::smatch m;
+    const auto name = std::filesystem::path(f).filename().string();
+    if (std::regex_match(name, m, shard_name)) {
+      try {
+        shards[f] = parse_shard(m[1].str() + "/" + m[2].str(), f);
+      } catch (const engine::InputError&) {
+        // A name that only looks like a shard's: its points still merge.
+      }
+    }
+  }
+  return files;
+}
+
+}  // namespace
+
+MapMerge merge_map_shards(const MapMergeRequest& request) {
+  if (request.shards.empty()) {
+    throw engine::InputError("shards", "no shard database given",
+                             "shard databases or folders of them");
+  }
+  std::map<std::string, Shard> names;
+  const auto files = shard_files(request.shards, names);
+  MapMerge out;
+  out.inputs = request.inputs ? resolve_map_inputs(*request.inputs)
+                              : recorded_map_inputs(files.front(), "shards");
+  // Every shard of this build, checked before anything is written.
+  for (const auto& f : files) {
+    const auto record = storage::MapBuildStore::read_record(f);
+    if (!record) {
+      throw engine::InputError("shards", f + " is not a map build database",
+                               "databases written by `pitwall map build --shard`");
+    }
+    if (record->inputs_hash != out.inputs.id) {
+      throw engine::InputError(
+          "shards",
+          f + " is a shard of map build " + record->inputs_hash.substr(0, 16) + ", not of " +
+              out.inputs.id.substr(0, 16) +
+              (request.inputs ? std::string(" (the build the input flags name)")
+                              : " (the build of " + files.front() + ")") +
+              ": merge the shards of one build at a time",
+          "shards of one build");
+    }
+  }
+  out.db_path =
+      request.db_path.empty() ? default_build_db(out.inputs.id, Shard{}) : request.db_path;
+  Report& report = out.report;
+  report.tables.push_back({"merge", {"shard", "points_added"}, {}});
+  std::size_t added = 0;
+  for (const auto& f : files) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(f, out.db_path, ec)) continue;  // merging into itself
+    const auto n = merge_build_shard(out.inputs, out.db_path, f);
+    added += n;
+    report.tables.back().rows.push_back({f, n});
+  }
+  storage::MapBuildStore store(out.db_path, out.inputs.id, build_record(out.inputs).dump());
+  const auto stored = store.stored_indices();
+  const auto total = out.inputs.grid.points.size();
+  out.complete = stored.size() >= total;
+  // The shards that lack points, when the files' names tell how many shards the build has.
+  std::set<std::size_t> counts;
+  for (const auto& [file, shard] : names) counts.insert(shard.n);
+  json lacking = json::array();
+  if (!out.complete && counts.size() == 1) {
+    const auto n = *counts.begin();
+    std::set<std::size_t> ks;
+    for (const auto& chain : out.inputs.grid.chains) {
+      for (const auto i : chain.points) {
+        if (!stored.count(out.inputs.grid.points[i].index)) {
+          ks.insert(chain.index % n + 1);
+          break;
+        }
+      }
+    }
+    for (const auto k : ks) lacking.push_back(std::to_string(k) + "/" + std::to_string(n));
+  }
+  report.document = {{"map_id", out.inputs.id},        {"database", out.db_path},
+                     {"shards", files.size()},         {"points_added", added},
+                     {"points_stored", stored.size()}, {"points_total", total},
+                     {"complete", out.complete},       {"shards_lacking_points", lacking}};
+  if (!out.complete && request.require_complete) {
+    std::string which;
+    for (const auto& k : lacking) which += (which.empty() ? "" : ", ") + k.get<std::string>();
+    throw engine::InputError(
+        "shards",
+        "the merged build has " + std::to_string(stored.size()) + " of " + std::to_string(total) +
+            " points" +
+            (which.empty() ? std::string() : ": shards " + which + " are missing or unfinished") +
+            "; run their `pitwall map build` to the end and merge again",
+        "all grid points");
+  }
+  return out;
 }
 
 Report build_map_points(const MapBuildRequest& request,

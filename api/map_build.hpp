@@ -1,8 +1,10 @@
 #pragma once
 // The map-build use case (paper §V, "Data generation"): run the lap solver over a grid in
 // worker processes and store every point durably as it finishes. Resumable (a restarted build
-// solves only what is not stored), shardable (--shard k/n runs every n-th chain), and the
-// same code path for the CLI and the server's map jobs.
+// solves only what is not stored), shardable (--shard k/n runs every n-th chain, or an Indexed
+// Job's pods each their own: shard_of_job_index), and the same code path for the CLI and the
+// server's map jobs. Every build database records the build's inputs, so that its shards merge
+// and fit without being told them again (merge_map_shards).
 #include <chrono>
 #include <cstddef>
 #include <functional>
@@ -16,6 +18,7 @@
 #include "api/report.hpp"
 #include "engine/lap/lap_problem.hpp"
 #include "engine/map/map_fit_options.hpp"
+#include "engine/model/limits.hpp"
 
 namespace pitwall::api {
 
@@ -25,6 +28,15 @@ struct Shard {
 };
 // Parses "k/n" (1 <= k <= n <= 10000); InputError naming `field` otherwise.
 Shard parse_shard(const std::string& text, const std::string& field);
+
+// The number of shards of a build (`--shard-count`).
+inline constexpr engine::FieldLimit kShardCountLimit{
+    "shard-count", "1", 1.0, 10000.0, true, true, false, "shards of one build, as in --shard k/n"};
+// The shard of one pod of a Kubernetes Indexed Job with `count` completions: the Job numbers its
+// pods from 0 (JOB_COMPLETION_INDEX), shards count from 1, so index i is shard i+1 of `count`.
+// `index` is the variable's value (nullptr: unset); InputError naming JOB_COMPLETION_INDEX when
+// it is unset or not a whole number in 0..count-1.
+Shard shard_of_job_index(std::size_t count, const char* index);
 
 struct MapInputs {
   std::string track = "bahrain";
@@ -55,14 +67,24 @@ struct ResolvedMapInputs {
   nlohmann::json inputs;  // hashed: track samples, car, rules, grid, variant, solver settings
   std::string id;         // content_hash(inputs)
   // engine::lap_solver_revision() of this binary: recorded, not hashed (docs/maps.md, "Shipped
-  // maps and staleness").
+  // maps and staleness"). For inputs read back from a build database, the revision it records.
   std::string solver_revision;
+  // The names the inputs were resolved from, which a fitted map's provenance shows.
+  MapInputs request;
 };
 ResolvedMapInputs resolve_map_inputs(const MapInputs& inputs);
 
 // What a build database records as its build's inputs when it is created: the hashed inputs and,
-// beside them, the solver revision of the binary that started the build.
+// beside them, the solver revision of the binary that started the build and the request that
+// named the inputs ("request": track, car, regulations, grid, variant, step_m).
 nlohmann::json build_record(const ResolvedMapInputs& inputs);
+// The inputs of the build database at `db_path`, recovered from its record alone: the track,
+// car, rules, grid and solver options as they were hashed (no file or built-in is read again,
+// so a shard built from a local file merges where that file is not), the request's names and
+// the recorded solver revision. InputError naming `field` when the file is not a build
+// database, when its record does not hash to the build's id, or when it was written before
+// build databases recorded their request (merge such shards with the build's input flags).
+ResolvedMapInputs recorded_map_inputs(const std::string& db_path, const std::string& field);
 // The solver revision a build database's record names; kUnrecordedSolverRevision for one
 // written before revisions were recorded (or an empty record).
 inline constexpr const char* kUnrecordedSolverRevision = "unrecorded";
@@ -105,6 +127,28 @@ Report build_map_points(
 // both must belong to the build `inputs` identifies. Returns the number of points added.
 std::size_t merge_build_shard(const ResolvedMapInputs& inputs, const std::string& into,
                               const std::string& shard_path);
+
+struct MapMergeRequest {
+  // Shard databases, or folders standing for the shard databases in them (the files named
+  // <id>.shard-K-of-N.db, as `map build --shard` names them).
+  std::vector<std::string> shards;
+  // The build, when named by its inputs: every shard must be of it. None: the inputs are the
+  // first shard's record (recorded_map_inputs) and every other shard must be of the same build.
+  std::optional<MapInputs> inputs;
+  std::string db_path;  // empty: the build's default database (default_build_db)
+  // Refuse a merged build with points missing, naming the shards that lack them (InputError
+  // naming "shards"), as a fit would.
+  bool require_complete = false;
+};
+struct MapMerge {
+  ResolvedMapInputs inputs;
+  std::string db_path;
+  bool complete = false;  // every grid point is stored
+  Report report;          // the shards, points added, stored and missing
+};
+// Merges the shards into one build database, refusing shards of different builds (InputError
+// naming "shards" and both ids).
+MapMerge merge_map_shards(const MapMergeRequest& request);
 
 // The default database file of a build (and shard).
 std::string default_build_db(const std::string& id, const Shard& shard);

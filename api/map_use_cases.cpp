@@ -226,8 +226,12 @@ std::vector<engine::MapPoint> read_map_points(const StoredMap& map) {
 }
 
 Report fit_map(const MapFitRequest& request) {
+  return fit_map(resolve_map_inputs(request.inputs), request);
+}
+
+Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
   const auto started = std::chrono::steady_clock::now();
-  const auto in = resolve_map_inputs(request.inputs);
+  const auto& names = in.request;
   const auto db_path = request.db_path.empty() ? default_build_db(in.id, Shard{}) : request.db_path;
   if (!fs::exists(db_path)) {
     throw engine::InputError("db", "no build database " + db_path + ": run `pitwall map build`");
@@ -288,13 +292,13 @@ Report fit_map(const MapFitRequest& request) {
   json provenance{
       {"map_id", in.id},
       {"inputs_hash", in.id},
-      {"track", {{"name", request.inputs.track}, {"hash", content_hash(setup.at("track"))}}},
-      {"car", {{"name", request.inputs.car}, {"hash", content_hash(setup.at("car"))}}},
+      {"track", {{"name", names.track}, {"hash", content_hash(setup.at("track"))}}},
+      {"car", {{"name", names.car}, {"hash", content_hash(setup.at("car"))}}},
       {"regulations",
-       {{"name", request.inputs.regulations}, {"hash", content_hash(setup.at("regulations"))}}},
+       {{"name", names.regulations}, {"hash", content_hash(setup.at("regulations"))}}},
       {"grid", {{"name", in.grid.name}, {"hash", content_hash(in.grid.spec)}}},
-      {"variant", request.inputs.variant},
-      {"step_m", request.inputs.step_m},
+      {"variant", names.variant},
+      {"step_m", names.step_m},
       // The revision of the binary that started the build, which solved its points; not the
       // fitting binary's (docs/maps.md, "Shipped maps and staleness").
       {"solver", recorded_solver_revision(store.inputs_json())},

@@ -48,6 +48,9 @@ struct MapFitRequest {
 // Fits the build's points and writes the artifact. InputError when the build has too few
 // successful points, naming how many and how many are needed.
 Report fit_map(const MapFitRequest& request);
+// The same for inputs already resolved (request.inputs is not read): a merged build's, which
+// recorded_map_inputs recovers from its shards.
+Report fit_map(const ResolvedMapInputs& inputs, const MapFitRequest& request);
 
 Report show_map(const StoredMap& map);
 

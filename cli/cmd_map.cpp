@@ -6,6 +6,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -42,6 +43,30 @@ api::MapInputs map_inputs(const Args& args) {
   return in;
 }
 
+// Whether the input flags name the build (else `map merge` reads it from the shards).
+bool names_inputs(const Args& args) {
+  for (const auto* flag : {"track", "car", "regulations", "grid", "variant", "step-m"}) {
+    if (args.has(flag)) return true;
+  }
+  return false;
+}
+
+// --shard K/N, or --shard-count N with the shard from an Indexed Job's JOB_COMPLETION_INDEX.
+api::Shard shard_of(const Args& args) {
+  if (args.has("shard") && args.has("shard-count")) {
+    throw engine::InputError("--shard-count",
+                             "give either --shard K/N or --shard-count N (the shard from "
+                             "JOB_COMPLETION_INDEX), not both",
+                             "one of --shard, --shard-count");
+  }
+  if (const auto shard = args.get("shard")) return api::parse_shard(*shard, "--shard");
+  if (const auto count = args.whole("shard-count", api::kShardCountLimit)) {
+    return api::shard_of_job_index(static_cast<std::size_t>(*count),
+                                   std::getenv("JOB_COMPLETION_INDEX"));
+  }
+  return {};
+}
+
 int run_map_build(const Args& args, std::ostream& out) {
   api::MapBuildRequest req;
   req.inputs = map_inputs(args);
@@ -57,7 +82,7 @@ int run_map_build(const Args& args, std::ostream& out) {
   }
   if (const auto jobs = args.whole("jobs", api::kWorkerCountLimit))
     req.jobs = static_cast<std::size_t>(*jobs);
-  if (const auto shard = args.get("shard")) req.shard = api::parse_shard(*shard, "--shard");
+  req.shard = shard_of(args);
   req.db_path = args.get_or("db", "");
   req.worker_command = {self_exe(), "worker"};
   // Ctrl-C stops the workers; every point finished so far is stored and the next run resumes.
@@ -116,18 +141,28 @@ int run_map_fit(const Args& args, std::ostream& out) {
 }
 
 int run_map_merge(const Args& args, std::ostream& out) {
-  const auto inputs = api::resolve_map_inputs(map_inputs(args));
-  const auto into = args.get_or("db", api::default_build_db(inputs.id, api::Shard{}));
-  api::Report report;
-  std::size_t added = 0;
-  report.tables.push_back({"merge", {"shard", "points_added"}, {}});
-  for (const auto& shard : args.positionals()) {
-    const auto n = api::merge_build_shard(inputs, into, shard);
-    added += n;
-    report.tables.back().rows.push_back({shard, n});
+  api::MapMergeRequest req;
+  req.shards = args.positionals();
+  if (names_inputs(args)) req.inputs = map_inputs(args);
+  req.db_path = args.get_or("db", "");
+  req.require_complete = !args.has("no-fit");
+  const auto format = args.get_or("format", "table");
+  auto merged = api::merge_map_shards(req);
+  if (args.has("no-fit")) {
+    print_report(merged.report, format, out);
+    return 0;
   }
-  report.document = {{"map_id", inputs.id}, {"database", into}, {"points_added", added}};
-  print_report(report, args.get_or("format", "table"), out);
+  api::MapFitRequest fit;
+  fit.db_path = merged.db_path;
+  fit.out_dir = args.get_or("out-dir", "");
+  fit.name = args.get_or("name", "");
+  auto fitted = api::fit_map(merged.inputs, fit);
+  fitted.document["merge"] = merged.report.document;
+  fitted.notes.insert(fitted.notes.begin(), "merged " + merged.report.document["shards"].dump() +
+                                                " shards (" +
+                                                merged.report.document["points_added"].dump() +
+                                                " points added) into " + merged.db_path);
+  print_report(fitted, format, out);
   return 0;
 }
 
@@ -187,9 +222,13 @@ std::vector<FlagSpec> input_flags() {
 
 std::vector<Command> map_commands() {
   auto build_flags = input_flags();
-  build_flags.push_back({"jobs", "N", "worker processes", "one per core"});
+  build_flags.push_back({"jobs", "N", "worker processes", "one per CPU the process may use"});
   build_flags.push_back(
       {"shard", "K/N", "solve only every N-th chain of the grid, from the K-th", "1/1"});
+  build_flags.push_back({"shard-count", "N",
+                         "N shards, this one JOB_COMPLETION_INDEX + 1 (a Kubernetes Indexed "
+                         "Job's pod; not with --shard)",
+                         ""});
   build_flags.push_back({"db", "FILE", "build database (resumed if it exists)",
                          "$PITWALL_CACHE_DIR/builds/<map id>.db"});
   build_flags.push_back({"no-fit", "", "only solve the points; fit later with `map fit`", ""});
@@ -203,8 +242,13 @@ std::vector<Command> map_commands() {
       {"out-dir", "DIR", "where to write the fitted map", "$PITWALL_CACHE_DIR/maps"});
   fit_flags.push_back({"name", "STEM", "file name of the fitted map", "the map id"});
   auto merge_flags = input_flags();
+  for (auto& f : merge_flags) f.default_value = "the shards' recorded inputs";
   merge_flags.push_back(
       {"db", "FILE", "database to merge into", "$PITWALL_CACHE_DIR/builds/<map id>.db"});
+  merge_flags.push_back({"no-fit", "", "only merge; fit later with `map fit` or `map merge`", ""});
+  merge_flags.push_back(
+      {"out-dir", "DIR", "where to write the fitted map", "$PITWALL_CACHE_DIR/maps"});
+  merge_flags.push_back({"name", "STEM", "file name of the fitted map", "the map id"});
   auto show_flags = input_flags();
   show_flags.push_back({"map", "FILE|ID", "a map file or id (instead of the inputs)", ""});
   auto eval_flags = show_flags;
@@ -223,15 +267,17 @@ std::vector<Command> map_commands() {
       Command{{"map build",
                "solve the lap problem over a grid in worker processes (resumable), then fit",
                "pitwall map build [--track T] [--car C] [--grid G] [--variant V] [--jobs N] "
-               "[--shard K/N] [--db FILE]",
+               "[--shard K/N | --shard-count N] [--db FILE]",
                build_flags, 0},
               run_map_build},
       Command{{"map fit", "fit the map (eqs. 56-62) to a finished build's points",
                "pitwall map fit [--track T] [--car C] [--grid G] [--variant V] [--db FILE]",
                fit_flags, 0},
               run_map_fit},
-      Command{{"map merge", "merge shard databases of one build into one",
-               "pitwall map merge SHARD.db... [--track T] [--car C] [--grid G] [--variant V]",
+      Command{{"map merge",
+               "merge the shard databases of one build (their inputs from their records), then fit",
+               "pitwall map merge SHARD.db|DIR... [--db FILE] [--no-fit] [--out-dir DIR] "
+               "[--name STEM]",
                merge_flags, 1000},
               run_map_merge},
       Command{{"map show", "a map's metrics, ranges and provenance",

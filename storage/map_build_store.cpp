@@ -73,6 +73,19 @@ MapBuildStore::MapBuildStore(const std::string& path, const std::string& inputs_
   tx.commit();
 }
 
+std::optional<MapBuildRecord> MapBuildStore::read_record(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  try {
+    Database db(path);
+    auto s = db.prepare("SELECT inputs_hash, inputs_json FROM build WHERE id = 1");
+    if (!s.step()) return std::nullopt;
+    return MapBuildRecord{s.column_text(0), s.column_text(1)};
+  } catch (const StorageError&) {
+    return std::nullopt;  // not SQLite, or no build table
+  }
+}
+
 std::string MapBuildStore::inputs_json() {
   auto s = db_.prepare("SELECT inputs_json FROM build WHERE id = 1");
   return s.step() ? s.column_text(0) : std::string();

@@ -27,8 +27,18 @@ struct MapPointRecord {
   double solve_time_s = 0.0;
 };
 
+// What a build database records about its build, as written when it was created.
+struct MapBuildRecord {
+  std::string inputs_hash;
+  std::string inputs_json;
+};
+
 class MapBuildStore {
  public:
+  // The record of the build database at `path`, read without opening it as a build (nothing is
+  // created or migrated): nullopt when there is no such file or it is not a build database.
+  static std::optional<MapBuildRecord> read_record(const std::string& path);
+
   // Opens or creates the build file. `inputs_json` describes everything the points depend
   // on (track, car, rules, solver settings, grid); `inputs_hash` identifies it. Opening a file
   // that holds another build's points is refused, naming both hashes.

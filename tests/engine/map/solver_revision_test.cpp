@@ -44,8 +44,11 @@ TEST(SolverRevision, IsRecordedBesideTheInputsNotInTheMapId) {
   EXPECT_FALSE(in.inputs.contains("solver_revision"));
   const auto record = api::build_record(in);
   EXPECT_EQ(record.at("solver_revision"), in.solver_revision);
+  // Beside the revision, the request that named the inputs (api/map_build.hpp, build_record).
+  EXPECT_EQ(record.at("request").at("track"), "bahrain");
   auto without = record;
   without.erase("solver_revision");
+  without.erase("request");
   EXPECT_EQ(without, in.inputs);
   EXPECT_EQ(api::recorded_solver_revision(record.dump()), in.solver_revision);
   // Databases written before revisions were recorded, and the empty record some tests write.
