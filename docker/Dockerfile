@@ -35,7 +35,7 @@ RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends coinor-libipopt1v5 libmumps-seq-5.5 \
       libopenblas0-serial libsqlite3-0 libssl3 libcpp-httplib0.11 libfmt9 curl ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --system --create-home --home-dir /var/lib/pitwall pitwall
+ && useradd --system --uid 10001 --user-group --create-home --home-dir /var/lib/pitwall pitwall
 COPY --from=build /out/ /
 # /usr/local/bin/pitwall finds the built-in cars, rules, tracks, grids and maps in
 # /usr/local/share/pitwall/data, openapi.yaml (GET /openapi.yaml) and the dashboard's static files
@@ -43,7 +43,8 @@ COPY --from=build /out/ /
 # override them). PITWALL_CACHE_DIR: computed artifacts (map builds and fitted maps), on the volume.
 ENV PITWALL_CACHE_DIR=/var/lib/pitwall/cache \
     OPENBLAS_NUM_THREADS=1
-USER pitwall
+# Numeric, so that Kubernetes' runAsNonRoot can check it (deploy/k8s runs as 10001 too).
+USER 10001:10001
 WORKDIR /var/lib/pitwall
 VOLUME /var/lib/pitwall
 EXPOSE 8080

@@ -2,7 +2,8 @@
 # Installs the dashboard's npm packages exactly as tests/dashboard/package-lock.json
 # pins them (uPlot, and playwright-core for the end-to-end test, which downloads no browser) and
 # copies the plotting library into server/dashboard/vendor/, where `pitwall serve` serves it:
-# the dashboard loads nothing from a CDN. Debian's chromium, which the end-to-end test drives,
+# the dashboard loads nothing from a CDN. Then the deployment check's packages, as
+# tests/deploy/package-lock.json pins them. Debian's chromium, which the end-to-end test drives,
 # is a Debian package (scripts/install-deps.sh). Idempotent; needs node and npm.
 set -euo pipefail
 
@@ -23,3 +24,12 @@ for f in uPlot.esm.js uPlot.min.css; do
 done
 install -m 0644 "$tests/node_modules/uplot/LICENSE" "$vendor/uPlot.LICENSE"
 echo "install-dashboard: uPlot $(node -p "require('$tests/node_modules/uplot/package.json').version") in $vendor"
+
+# The deployment check's packages (tests/deploy/k8s.mjs: the Kubernetes schemas and a YAML
+# reader), as tests/deploy/package-lock.json pins them. The image's build stage runs this script
+# before the rest of the checkout is copied in (docker/Dockerfile), and needs none of them.
+deploy="$root/tests/deploy"
+if [ -f "$deploy/package-lock.json" ]; then
+  (cd "$deploy" && npm ci --no-audit --no-fund --loglevel=error)
+  echo "install-dashboard: kubernetes-models $(node -p "require('$deploy/node_modules/kubernetes-models/package.json').version") in $deploy"
+fi

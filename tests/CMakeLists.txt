@@ -108,3 +108,12 @@ add_test(NAME dashboard_e2e
                  --synthetic-map $<TARGET_FILE:openapi_synthetic_map>
                  --out ${CMAKE_BINARY_DIR}/dashboard-screenshots)
 set_tests_properties(dashboard_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# deploy/k8s without a cluster (docs/deploy.md): every kustomization rendered, every object
+# validated against the Kubernetes schemas (kubernetes-models, installed by
+# scripts/install-dashboard.sh) and against what the image and the service need, then the map
+# build's Indexed Job run pod by pod on a tiny grid and its merge Job, whose map must be the
+# single-process build's. Needs node; FAILS (never skips) without the packages.
+add_test(NAME deploy_k8s
+         COMMAND node ${PITWALL_SOURCE_DIR}/tests/deploy/k8s.mjs --pitwall $<TARGET_FILE:pitwall>)
+set_tests_properties(deploy_k8s PROPERTIES TIMEOUT 120)
