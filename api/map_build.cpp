@@ -293,6 +293,12 @@ MapMerge merge_map_shards(const MapMergeRequest& request) {
   MapMerge out;
   out.inputs = request.inputs ? resolve_map_inputs(*request.inputs)
                               : recorded_map_inputs(files.front(), "shards");
+  // The revision that solved the points, not this binary's, is the merged build's.
+  if (const auto first = storage::MapBuildStore::read_record(files.front())) {
+    if (const auto solved_by = recorded_solver_revision(first->inputs_json);
+        solved_by != kUnrecordedSolverRevision)
+      out.inputs.solver_revision = solved_by;
+  }
   // Every shard of this build, checked before anything is written.
   for (const auto& f : files) {
     const auto record = storage::MapBuildStore::read_record(f);

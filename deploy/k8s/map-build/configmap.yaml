@@ -5,5 +5,5 @@ kind: ConfigMap
 metadata:
   name: pitwall-map-build
 data:
-  PITWALL_CACHE_DIR: /var/lib/pitwall/cache/map-builds/bahrain-default
+  PITWALL_CACHE_DIR: /var/lib/pitwall/cache/map-builds/bahrain-paper
   OPENBLAS_NUM_THREADS: "1"

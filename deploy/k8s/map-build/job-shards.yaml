@@ -44,9 +44,11 @@ spec:
       containers:
         - name: pitwall
           image: pitwall
-          # The build's inputs, as for `pitwall map build` on one machine; --no-fit: the merge
-          # Job fits. Workers: one per CPU of the limit below (no --jobs).
-          args: [map, build, --track, bahrain, --grid, default, --shard-count, "4", --no-fit]
+          # The build's inputs, as for `pitwall map build` on one machine: the paper's grid
+          # (17 880 points, ~58 worker-minutes); --no-fit: the merge Job fits. Workers: one per
+          # CPU of the limit below (no --jobs). A map that exists already (shipped, like the
+          # default grid's, or in this build's folder) is not rebuilt without --force.
+          args: [map, build, --track, bahrain, --grid, paper, --shard-count, "4", --no-fit]
           envFrom:
             - configMapRef:
                 name: pitwall-map-build

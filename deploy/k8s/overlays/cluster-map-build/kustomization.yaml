@@ -1,4 +1,4 @@
-# The default Bahrain map built by 16 pods, 8 at a time, 2 CPUs each (16 workers), beside the
+# The paper-grid Bahrain map built by 16 pods, 8 at a time, 2 CPUs each (16 workers), beside the
 # service of overlays/cluster. Steps as in deploy/k8s/map-build/kustomization.yaml.
 #
 #   kubectl apply -k deploy/k8s/overlays/cluster-map-build

@@ -10,4 +10,4 @@ spec:
     spec:
       containers:
         - name: pitwall
-          args: [map, build, --track, bahrain, --grid, default, --shard-count, "16", --no-fit]
+          args: [map, build, --track, bahrain, --grid, paper, --shard-count, "16", --no-fit]
