@@ -70,6 +70,7 @@ api::Shard shard_of(const Args& args) {
 int run_map_build(const Args& args, std::ostream& out) {
   api::MapBuildRequest req;
   req.inputs = map_inputs(args);
+  req.shard = shard_of(args);  // refused even when the map exists
   const auto format = args.get_or("format", "table");
   // A map is identified by its inputs: one that exists is returned without a single solve.
   if (!args.has("force")) {
@@ -82,7 +83,6 @@ int run_map_build(const Args& args, std::ostream& out) {
   }
   if (const auto jobs = args.whole("jobs", api::kWorkerCountLimit))
     req.jobs = static_cast<std::size_t>(*jobs);
-  req.shard = shard_of(args);
   req.db_path = args.get_or("db", "");
   req.worker_command = {self_exe(), "worker"};
   // Ctrl-C stops the workers; every point finished so far is stored and the next run resumes.

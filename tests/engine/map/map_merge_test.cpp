@@ -197,13 +197,16 @@ TEST(ShardOfJobIndex, CountsFromZeroToTheShardsFromOne) {
 }
 
 // The flags of `map build` in an Indexed Job: --shard-count with the Job's index; with --shard
-// it is ambiguous, without the index it cannot know its shard. All refused before a solve.
+// it is ambiguous, without the index it cannot know its shard. All refused before a solve, and
+// also when the map exists (the shipped default map's inputs: no --grid).
 TEST(ShardOfJobIndex, MapBuildRefusesAmbiguousOrMissingShards) {
   map_test::scratch_dir();
   ::unsetenv("JOB_COMPLETION_INDEX");
-  auto run = testing::pitwall("map build --grid pit --shard 1/2 --shard-count 2");
+  auto run = testing::pitwall("map build --shard 1/2 --shard-count 2");
   EXPECT_EQ(run.code, 2) << run.out;
   EXPECT_NE(run.out.find("--shard-count"), std::string::npos) << run.out;
+  run = testing::pitwall("map build --grid pit --shard 1/2 --shard-count 2");
+  EXPECT_EQ(run.code, 2) << run.out;
   run = testing::pitwall("map build --grid pit --shard-count 2");
   EXPECT_EQ(run.code, 2) << run.out;
   EXPECT_NE(run.out.find("JOB_COMPLETION_INDEX: is not set"), std::string::npos) << run.out;
