@@ -101,7 +101,7 @@ bool is_answered(const std::string& status);
 
 struct MapBuildRequest {
   MapInputs inputs;
-  std::size_t jobs = 0;  // worker processes; 0: one per core
+  std::size_t jobs = 0;  // worker processes; 0: available_cpus()
   Shard shard;
   std::string db_path;                      // empty: <cache>/builds/<id>[.shard-k-of-n].db
   std::vector<std::string> worker_command;  // e.g. {"/usr/bin/pitwall", "worker"}

@@ -41,7 +41,7 @@ struct PostEvalRequest {
   std::map<engine::LapKind, engine::LapProblem> setups;
   engine::LapOptions options;
   std::vector<std::string> worker_command;  // e.g. {"/usr/bin/pitwall", "worker"}
-  std::size_t workers = 0;                  // worker processes; 0: one per core
+  std::size_t workers = 0;                  // worker processes; 0: available_cpus()
   std::size_t chain_laps = 0;  // laps per chain; 0: each group spread evenly over the workers
   std::chrono::milliseconds task_timeout{std::chrono::minutes(20)};
 };

@@ -53,7 +53,7 @@ namespace pitwall::api {
 struct PostEvalOptions {
   bool enabled = false;
   std::vector<std::string> worker_command;  // {"/path/pitwall", "worker"}; required if enabled
-  std::size_t workers = 0;                  // 0: one per core
+  std::size_t workers = 0;                  // 0: available_cpus()
 };
 
 struct PlanRequest {

@@ -16,7 +16,7 @@
 
 namespace pitwall::api {
 
-// How many worker processes a front end may ask for (`--jobs`; 0 is not asked: one per core).
+// How many worker processes a front end may ask for (`--jobs`; not asked: available_cpus()).
 inline constexpr engine::FieldLimit kWorkerCountLimit{
     "jobs", "1",
     1.0,    256.0,

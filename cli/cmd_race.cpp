@@ -208,7 +208,8 @@ std::vector<Command> race_commands() {
   plan_flags.push_back({"post-evaluate", "",
                         "re-solve every lap of both plans with the lap solver (worker processes)",
                         ""});
-  plan_flags.push_back({"jobs", "N", "worker processes for --post-evaluate", "one per core"});
+  plan_flags.push_back(
+      {"jobs", "N", "worker processes for --post-evaluate", "one per available CPU"});
   plan_flags.push_back({"heuristic", "equal-split|hold-mid-window",
                         "the heuristic's battery rule: eq. (69)'s equal split, or the store held "
                         "mid-window",
@@ -244,7 +245,8 @@ std::vector<Command> race_commands() {
   sim_flags.push_back({"post-evaluate", "",
                        "re-solve every lap of both races with the lap solver (worker processes)",
                        ""});
-  sim_flags.push_back({"jobs", "N", "worker processes for --post-evaluate", "one per core"});
+  sim_flags.push_back(
+      {"jobs", "N", "worker processes for --post-evaluate", "one per available CPU"});
   sim_flags.push_back({"plot", "FILE.svg", "write the paper's Fig. 14 (MPC vs non-causal)", ""});
 
   auto direct_flags = race_flags();
@@ -262,7 +264,8 @@ std::vector<Command> race_commands() {
                           "the car's mass burning off as it goes, or held at each lap's start "
                           "mass as the maps take it",
                           "continuous"});
-  direct_flags.push_back({"jobs", "N", "worker processes for --post-evaluate", "one per core"});
+  direct_flags.push_back(
+      {"jobs", "N", "worker processes for --post-evaluate", "one per available CPU"});
   direct_flags.push_back(
       {"plot", "FILE.svg", "write the paper's Fig. 11 (Problem 1 against the full race)", ""});
 

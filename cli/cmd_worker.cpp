@@ -1,6 +1,6 @@
 // pitwall worker: the solver worker process (api/worker_protocol.hpp). Started by map builds
-// and the server, one per core; not meant to be run by hand, but harmless if it is: it reads
-// JSON tasks on stdin until EOF.
+// and the server, one per available CPU; not meant to be run by hand, but harmless if it is: it
+// reads JSON tasks on stdin until EOF.
 #include <iostream>
 
 #include "api/worker_protocol.hpp"

@@ -25,7 +25,7 @@ services:
       # user, so a new named volume starts out writable by it.
       - pitwall-data:/var/lib/pitwall
     environment:
-      PITWALL_WORKERS: ${PITWALL_WORKERS:-0}          # solver worker processes; 0: one per core
+      PITWALL_WORKERS: ${PITWALL_WORKERS:-0}          # solver worker processes; 0: one per CPU of the container's limit
       PITWALL_QUEUE_LIMIT: ${PITWALL_QUEUE_LIMIT:-16}  # waiting computations before 503
       PITWALL_TIME_LIMIT_S: ${PITWALL_TIME_LIMIT_S:-120}
       PITWALL_TOKEN: ${PITWALL_TOKEN:-}                # non-empty: every POST needs the bearer token

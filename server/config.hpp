@@ -51,7 +51,7 @@ struct ServerConfig {
   // <db_path>.files
   std::string files_dir;
   std::vector<std::string> worker_argv;  // {"/path/pitwall", "worker"}
-  std::size_t workers = 0;               // solver worker processes; 0: one per core
+  std::size_t workers = 0;               // solver worker processes; 0: available_cpus()
   std::size_t queue_limit = 16;          // compute tasks that may wait
   std::size_t http_threads = 0;          // 0: workers + queue_limit + 64 (server.cpp says why)
   std::size_t job_threads = 1;           // durable jobs run at once (each holds a compute slot)
