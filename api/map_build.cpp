@@ -107,18 +107,26 @@ Shard shard_of_job_index(std::size_t count, const char* index) {
 }
 
 std::string default_grid_of(const std::string& variant, const std::string& regulations,
-                            const std::string& regulations_field) {
+                            const std::string& regulations_field, const std::string& track) {
   const MapGridNames grids = map_grids_of(regulations, regulations_field);
   // In-laps and out-laps are one or two laps of a race: the range, not the density. An Overtake
   // lap differs from a normal one by tenths at most (only above the taper's 290 km/h and where
   // the recharge cap binds), less than a sparse grid's fit error: the normal laps' grid.
-  return variant == "in-lap" || variant == "out-lap" ? grids.pit : grids.nominal;
+  const std::string grid = variant == "in-lap" || variant == "out-lap" ? grids.pit : grids.nominal;
+  // A track whose laps burn other fuel than the grid's (race fuel over more or fewer laps) has
+  // its own copy of the grid, scaled to its nominal allocation: data/grids/<track>-<grid>.json.
+  if (is_plain_name(track) && is_plain_name(track + "-" + grid)) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(data_dir() / "grids" / (track + "-" + grid + ".json"), ec))
+      return track + "-" + grid;
+  }
+  return grid;
 }
 
 std::string grid_of(const MapInputs& inputs) {
-  return inputs.grid.empty()
-             ? default_grid_of(inputs.variant, inputs.regulations, inputs.fields.regulations)
-             : inputs.grid;
+  return inputs.grid.empty() ? default_grid_of(inputs.variant, inputs.regulations,
+                                               inputs.fields.regulations, inputs.track)
+                             : inputs.grid;
 }
 
 ResolvedMapInputs resolve_map_inputs(const MapInputs& in) {

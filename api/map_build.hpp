@@ -65,9 +65,12 @@ struct MapInputs {
 // density, of the normal laps' grid; Overtake laps take the normal laps' grid (they differ from
 // normal laps by less than a sparse grid's fit error). Each era has its own, since race fuel,
 // car mass and the battery rules set the ranges a race uses (f1-2026: "f1-2026" and
-// "f1-2026-pit").
+// "f1-2026-pit"). A built-in track whose laps burn other fuel than the grid is made for (the
+// race fuel over another number of laps) has its own copy of it, scaled to its nominal
+// allocation, as data/grids/<track>-<grid>.json (spa-default, spa-pit), taken when it exists.
 std::string default_grid_of(const std::string& variant, const std::string& regulations,
-                            const std::string& regulations_field = "regulations");
+                            const std::string& regulations_field = "regulations",
+                            const std::string& track = "");
 // inputs.grid, or the variant's default grid when it is empty.
 std::string grid_of(const MapInputs& inputs);
 

@@ -267,6 +267,38 @@ TEST(ShippedMap, Bahrain2026IsConsistentAndWithinTwiceThe2021Errors) {
   EXPECT_LE(map.metrics.rmse_full_s, 2.0 * m2021.document.map.metrics.rmse_full_s);
 }
 
+// Spa, the second built-in track, ships its maps for the default car and rules: each variant
+// is found by its inputs alone, its metrics reproduce on its points, its provenance is the
+// built-in inputs; a 44-lap race with a stop plans on them out of the box.
+TEST(ShippedMap, SpaMapsAreConsistentAndAPlanNeedsNoBuild) {
+  map_test::scratch_dir();
+  for (const char* variant : {"nominal", "in-lap", "out-lap"}) {
+    SCOPED_TRACE(variant);
+    api::MapInputs inputs = shipped_inputs();
+    inputs.track = "spa";
+    inputs.variant = variant;
+    api::StoredMap m;
+    try {
+      m = api::map_for_inputs(inputs);
+    } catch (const engine::InputError& e) {
+      FAIL() << "no shipped Spa map: " << e.what();
+    }
+    const auto bad = metric_mismatches(m);
+    EXPECT_TRUE(bad.empty()) << m.path << joined(bad);
+    const auto wrong = provenance_mismatches(m, inputs);
+    EXPECT_TRUE(wrong.empty()) << m.path << joined(wrong);
+  }
+  api::PlanRequest req;
+  req.race.track = "spa";
+  req.race.laps = 44;
+  req.pit_laps = {22};
+  const json d = api::plan_race(req).document;
+  ASSERT_TRUE(d["optimal"]["ok"].get<bool>()) << d["optimal"]["reason"];
+  EXPECT_LE(d["optimal"]["race_time_s"].get<double>(), d["heuristic"]["race_time_s"].get<double>());
+  for (const char* kind : {"normal", "in_lap", "out_lap"})
+    EXPECT_EQ(d["maps"][kind]["found_by"], "inputs") << kind;
+}
+
 // A 2026 race plan on the shipped 2026 maps (found by the inputs alone, with a pit stop): the
 // store stays within its 4 MJ window at every lap's start and end, no lap moves more than the
 // window, the heuristic is the 2026 one, and the optimal plan is not slower than it.
