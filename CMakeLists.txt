@@ -10,6 +10,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PITWALL_BUILD_TESTS "Build the test suite" ON)
 option(PITWALL_BUILD_BENCH "Build the benchmarks" ON)
+# The service's own tests (tests/server, test_server) run under the sanitizers of the hardened
+# build (scripts/test-hardened.sh); the ci preset, whose tests skip them, does not build them.
+option(PITWALL_SERVER_TESTS "Build the service's tests (tests/server)" ON)
 option(PITWALL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(PITWALL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 # For the hardened preset, whose builds must stay short: libraries compiled without the

@@ -114,7 +114,7 @@ std::string default_grid_of(const std::string& variant, const std::string& regul
   // the recharge cap binds), less than a sparse grid's fit error: the normal laps' grid.
   const std::string grid = variant == "in-lap" || variant == "out-lap" ? grids.pit : grids.nominal;
   // A track whose laps burn other fuel than the grid's (race fuel over more or fewer laps) has
-  // its own copy of the grid, scaled to its nominal allocation: data/grids/<track>-<grid>.json.
+  // its own version of the grid, dense where its races lie: data/grids/<track>-<grid>.json.
   if (is_plain_name(track) && is_plain_name(track + "-" + grid)) {
     std::error_code ec;
     if (std::filesystem::is_regular_file(data_dir() / "grids" / (track + "-" + grid + ".json"), ec))

@@ -66,8 +66,8 @@ struct MapInputs {
 // normal laps by less than a sparse grid's fit error). Each era has its own, since race fuel,
 // car mass and the battery rules set the ranges a race uses (f1-2026: "f1-2026" and
 // "f1-2026-pit"). A built-in track whose laps burn other fuel than the grid is made for (the
-// race fuel over another number of laps) has its own copy of it, scaled to its nominal
-// allocation, as data/grids/<track>-<grid>.json (spa-default, spa-pit), taken when it exists.
+// race fuel over another number of laps) has its own version of it, dense where its races lie,
+// as data/grids/<track>-<grid>.json (spa-default, spa-pit), taken when it exists.
 std::string default_grid_of(const std::string& variant, const std::string& regulations,
                             const std::string& regulations_field = "regulations",
                             const std::string& track = "");

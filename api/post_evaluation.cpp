@@ -102,6 +102,17 @@ PostEvaluation post_evaluate(const PostEvalRequest& req, const std::function<boo
   PostEvaluation out;
   out.laps.resize(req.laps.size());
   if (req.laps.empty()) return out;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t answered_laps = 0;
+  const auto report = [&] {
+    if (!req.progress) return;
+    PostEvalProgress p;
+    p.done = std::min(++answered_laps, req.laps.size());
+    p.total = req.laps.size();
+    p.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    p.eta_s = p.wall_time_s * static_cast<double>(p.total - p.done) / static_cast<double>(p.done);
+    req.progress(p);
+  };
   std::map<int, json> setups;
   for (const auto& [kind, setup] : req.setups)
     setups[static_cast<int>(kind)] = lap_setup_to_json(setup);
@@ -151,6 +162,7 @@ PostEvaluation post_evaluate(const PostEvalRequest& req, const std::function<boo
             if (!r.ok()) r.lap_time_s = std::numeric_limits<double>::quiet_NaN();
             r.error_s = req.laps[i].map_lap_time_s - r.lap_time_s;
             ++answered[line.task];
+            report();
           } else if (type == "error") {
             refused[line.task] = msg.value("message", std::string("worker error"));
           }

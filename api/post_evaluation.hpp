@@ -34,6 +34,14 @@ struct PostEvalLap {
   double map_lap_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
+// After each lap re-solved: laps answered (solved or failed) of the request's, and the time.
+struct PostEvalProgress {
+  std::size_t done = 0;
+  std::size_t total = 0;
+  double wall_time_s = 0.0;  // since the start
+  double eta_s = 0.0;        // at the rate so far; 0 before the first lap
+};
+
 struct PostEvalRequest {
   std::vector<PostEvalLap> laps;
   // The lap solver's setup for each lap kind in use (track, car, rules, variant); the four
@@ -44,6 +52,7 @@ struct PostEvalRequest {
   std::size_t workers = 0;                  // worker processes; 0: available_cpus()
   std::size_t chain_laps = 0;  // laps per chain; 0: each group spread evenly over the workers
   std::chrono::milliseconds task_timeout{std::chrono::minutes(20)};
+  std::function<void(const PostEvalProgress&)> progress;  // empty: none
 };
 
 struct PostEvalResult {

@@ -123,6 +123,7 @@ PostEvalRun run_post_evaluation(const ResolvedRace& race, const PostEvalOptions&
   PostEvalRun run;
   run.request.worker_command = options.worker_command;
   run.request.workers = options.workers;
+  run.request.progress = options.progress;
   for (std::size_t i = 0; i < plans.size(); ++i) add_plan_laps(run.request, *plans[i], i);
   for (const auto& l : run.request.laps) {
     if (!run.request.setups.count(l.kind)) run.request.setups[l.kind] = lap_setup_for(race, l.kind);

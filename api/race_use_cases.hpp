@@ -35,6 +35,7 @@
 // exits 1). A fuel load too small to finish a plan is bad input (InputError naming the fuel
 // load and the least fuel that finishes); in a sweep it is a point of the curve. compute_*
 // throws the same InputErrors, so a caller of a typed result sees what the Report's caller sees.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,7 @@ struct PostEvalOptions {
   bool enabled = false;
   std::vector<std::string> worker_command;  // {"/path/pitwall", "worker"}; required if enabled
   std::size_t workers = 0;                  // 0: available_cpus()
+  std::function<void(const PostEvalProgress&)> progress;  // after each lap re-solved
 };
 
 struct PlanRequest {

@@ -24,14 +24,6 @@ namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
 
-std::string clock_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds <= 0) return "-";
-  const long s = std::lround(seconds);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ldh%02ldm%02lds", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
-}
-
 api::MapInputs map_inputs(const Args& args) {
   api::MapInputs in;
   in.fields = {"--track", "--car", "--regulations", "--grid", "--variant", "--step-m"};

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
 
 #include <fmt/format.h>
 
@@ -82,6 +83,12 @@ api::PostEvalOptions post_evaluation(const Args& args) {
   if (o.enabled) o.worker_command = {self_path(), "worker"};
   if (const auto jobs = args.whole("jobs", api::kWorkerCountLimit))
     o.workers = static_cast<std::size_t>(*jobs);
+  // Long work (a lap solve each, 57 laps per plan): a line every few seconds and at the end.
+  o.progress = [pacer = std::make_shared<api::ProgressPacer>(3.0)](const api::PostEvalProgress& p) {
+    if (!pacer->due(p.done == p.total)) return;
+    std::cerr << "pitwall: post-evaluation: " << p.done << "/" << p.total << " laps re-solved, "
+              << clock_text(p.wall_time_s) << ", ETA " << clock_text(p.eta_s) << "\n";
+  };
   return o;
 }
 

@@ -215,4 +215,12 @@ void print_report(const api::Report& report, const OutputOptions& options, std::
   for (const auto& n : report.notes) print_note(n, out);
 }
 
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds <= 0) return "-";
+  const long s = std::lround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ldh%02ldm%02lds", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
 }  // namespace pitwall::cli

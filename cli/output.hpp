@@ -29,4 +29,7 @@ inline constexpr std::size_t kTableWidth = 120;
 // An unknown --table is an InputError listing the report's table names.
 void print_report(const api::Report& report, const OutputOptions& options, std::ostream& out);
 
+// "0h04m41s" for progress lines' elapsed times and ETAs; "-" when unknown (not finite or <= 0).
+std::string clock_text(double seconds);
+
 }  // namespace pitwall::cli

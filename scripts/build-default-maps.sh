@@ -30,7 +30,7 @@ for variant in nominal in-lap out-lap; do
   build_and_fit f1-2026 f1-2026 "$variant" "bahrain-2026-$suffix" "$@"
 done
 # Spa, the second built-in track, for the default car and rules, on its own grids
-# (data/grids/spa-default.json and spa-pit.json: the default grids scaled to its 108.6 MJ laps).
+# (data/grids/spa-default.json and spa-pit.json: dense where its 108.6 MJ laps and their kink lie).
 for variant in nominal in-lap out-lap; do
   build_and_fit f1-2021 f1-2014-2021 "$variant" "spa-${variant/nominal/default}" "$@"
 done

@@ -62,7 +62,9 @@ pitwall_test_group(race_api RUNS_CLI FILES api/race_*_test.cpp cli/race_cli_test
 pitwall_test_group(api FILES api/*.cpp)
 pitwall_test_group(cli RUNS_CLI FILES cli/*.cpp)
 pitwall_test_group(storage FILES storage/*.cpp)
-pitwall_test_group(server FILES server/*.cpp)
+if(PITWALL_SERVER_TESTS)
+  pitwall_test_group(server FILES server/*.cpp)
+endif()
 
 # Formatting is part of the quality bar: every C++ file must match .clang-format.
 add_test(NAME clang_format COMMAND ${PITWALL_SOURCE_DIR}/scripts/check-format.sh)

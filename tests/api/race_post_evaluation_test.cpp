@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "api/post_evaluation.hpp"
 #include "engine/lap/lap_solver.hpp"
@@ -48,8 +49,18 @@ PostEvalRequest three_laps() {
 }
 
 TEST(PostEvaluation, EqualsIndividualLapSolves) {
-  const PostEvalRequest req = three_laps();
+  PostEvalRequest req = three_laps();
+  // Progress: once per lap answered, counting up to all of them, the ETA 0 at the end.
+  std::vector<PostEvalProgress> reports;
+  req.progress = [&](const PostEvalProgress& p) { reports.push_back(p); };
   const PostEvaluation res = post_evaluate(req);
+  ASSERT_EQ(reports.size(), req.laps.size());
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    EXPECT_EQ(reports[k].done, k + 1);
+    EXPECT_EQ(reports[k].total, req.laps.size());
+    EXPECT_GE(reports[k].eta_s, 0.0);
+  }
+  EXPECT_EQ(reports.back().eta_s, 0.0);
   ASSERT_EQ(res.laps.size(), req.laps.size());
   EXPECT_EQ(res.failed, 0u);
   EXPECT_GE(res.chains, 3u);  // (plan 0, normal), (plan 0, in-lap), (plan 1, normal)
