@@ -157,6 +157,24 @@ CREATE INDEX jobs_by_state ON jobs (state, created_at);
     {4, R"sql(
 ALTER TABLE jobs ADD COLUMN detail_json TEXT NOT NULL DEFAULT 'null';
 )sql"},
+    // Idempotency keys of POSTs that create (the Idempotency-Key header): the answer given to
+    // the first request, replayed to its retries; status 0 while that request is being answered.
+    // The listings page by (created_at, id): indexes for the keyset cursors.
+    {5, R"sql(
+CREATE TABLE idempotency_keys (
+  route TEXT NOT NULL,
+  key TEXT NOT NULL,
+  body_hash TEXT NOT NULL,
+  status INTEGER NOT NULL DEFAULT 0,
+  location TEXT NOT NULL DEFAULT '',
+  response TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  PRIMARY KEY (route, key)
+);
+CREATE INDEX idempotency_keys_by_age ON idempotency_keys (created_at);
+CREATE INDEX objects_by_kind_created ON objects (kind, created_at, id);
+CREATE INDEX jobs_by_created ON jobs (created_at, id);
+)sql"},
 };
 
 constexpr const char* kObjectColumns =
@@ -209,6 +227,8 @@ const std::string& child_table(const std::string& table) {
 
 ServiceStore::ServiceStore(const std::string& path, int busy_timeout_ms) : db_(path, kMigrations) {
   db_.set_busy_timeout(busy_timeout_ms);
+  // A key claimed by a request the server never answered (it was killed meanwhile) is free.
+  db_.exec("DELETE FROM idempotency_keys WHERE status = 0");
 }
 
 bool ServiceStore::insert_object(const ObjectRecord& o) {
@@ -254,13 +274,52 @@ std::optional<ObjectRecord> ServiceStore::find_object_by_hash(const std::string&
 
 std::vector<ObjectRecord> ServiceStore::list_objects(const std::string& kind, std::int64_t limit,
                                                      std::int64_t offset) {
+  return list_objects(kind, limit, offset, std::nullopt);
+}
+
+std::vector<ObjectRecord> ServiceStore::list_objects(const std::string& kind, std::int64_t limit,
+                                                     std::int64_t offset,
+                                                     const std::optional<ListCursor>& after) {
   std::lock_guard lock(mutex_);
+  // Keyset order: (created_at, id) only grows for new objects, so a cursor never skips or
+  // repeats one when others are created meanwhile.
   auto s = db_.prepare(std::string("SELECT ") + kObjectColumns +
-                       " FROM objects WHERE kind = ? ORDER BY created_at, id LIMIT ? OFFSET ?");
-  s.bind(1, kind).bind(2, limit).bind(3, offset);
+                       " FROM objects WHERE kind = ? AND (? = 0 OR created_at > ? OR "
+                       "(created_at = ? AND id > ?)) ORDER BY created_at, id LIMIT ? OFFSET ?");
+  const auto at = after.value_or(ListCursor{});
+  s.bind(1, kind)
+      .bind(2, after ? 1 : 0)
+      .bind(3, at.created_at)
+      .bind(4, at.created_at)
+      .bind(5, at.id)
+      .bind(6, limit)
+      .bind(7, offset);
   std::vector<ObjectRecord> out;
   while (s.step()) out.push_back(read_object(s));
   return out;
+}
+
+DeleteOutcome ServiceStore::delete_object(const std::string& kind, const std::string& id) {
+  {
+    std::lock_guard lock(mutex_);
+    Database::Transaction tx(db_);
+    auto exists = db_.prepare("SELECT 1 FROM objects WHERE kind = ? AND id = ?");
+    exists.bind(1, kind).bind(2, id);
+    if (!exists.step()) return DeleteOutcome::kNotFound;
+    auto busy = db_.prepare(
+        "SELECT 1 FROM jobs WHERE object_id = ? AND state IN ('queued', 'running') LIMIT 1");
+    busy.bind(1, id);
+    if (busy.step()) return DeleteOutcome::kJobRunning;
+    // An MPC session's laps and a batch's items go with it, in the same transaction.
+    if (kind == "mpc_session")
+      db_.prepare("DELETE FROM mpc_laps WHERE parent_id = ?").bind(1, id).run();
+    if (kind == "batch")
+      db_.prepare("DELETE FROM batch_items WHERE parent_id = ?").bind(1, id).run();
+    db_.prepare("DELETE FROM objects WHERE kind = ? AND id = ?").bind(1, kind).bind(2, id).run();
+    tx.commit();
+  }
+  if (object_listener_) object_listener_(kind, id);
+  return DeleteOutcome::kDeleted;
 }
 
 void ServiceStore::update_object(const std::string& kind, const std::string& id,
@@ -308,10 +367,21 @@ std::optional<JobRecord> ServiceStore::find_job(const std::string& id) {
 
 std::vector<JobRecord> ServiceStore::list_jobs(const JobFilter& f) {
   std::lock_guard lock(mutex_);
+  // Newest first; a cursor continues with the older ones (new jobs come before it).
   auto s = db_.prepare(std::string("SELECT ") + kJobColumns +
                        " FROM jobs WHERE (? = '' OR state = ?) AND (? = '' OR kind = ?) "
+                       "AND (? = 0 OR created_at < ? OR (created_at = ? AND id > ?)) "
                        "ORDER BY created_at DESC, id LIMIT ?");
-  s.bind(1, f.state).bind(2, f.state).bind(3, f.kind).bind(4, f.kind).bind(5, f.limit);
+  const auto at = f.after.value_or(ListCursor{});
+  s.bind(1, f.state)
+      .bind(2, f.state)
+      .bind(3, f.kind)
+      .bind(4, f.kind)
+      .bind(5, f.after ? 1 : 0)
+      .bind(6, at.created_at)
+      .bind(7, at.created_at)
+      .bind(8, at.id)
+      .bind(9, f.limit);
   std::vector<JobRecord> out;
   while (s.step()) out.push_back(read_job(s));
   return out;
@@ -413,6 +483,64 @@ std::vector<ChildRecord> ServiceStore::children(const std::string& table,
     out.push_back(std::move(c));
   }
   return out;
+}
+
+IdempotencyClaim ServiceStore::claim_idempotency_key(const std::string& route,
+                                                     const std::string& key,
+                                                     const std::string& body_hash,
+                                                     std::int64_t expiry_s) {
+  std::lock_guard lock(mutex_);
+  Database::Transaction tx(db_);
+  db_.prepare(
+         "DELETE FROM idempotency_keys WHERE created_at < "
+         "strftime('%Y-%m-%dT%H:%M:%fZ', 'now', '-' || ? || ' seconds')")
+      .bind(1, expiry_s)
+      .run();
+  auto s = db_.prepare(
+      "SELECT body_hash, status, location, response FROM idempotency_keys "
+      "WHERE route = ? AND key = ?");
+  s.bind(1, route).bind(2, key);
+  IdempotencyClaim claim;
+  if (s.step()) {
+    claim.status = static_cast<int>(s.column_int(1));
+    claim.location = s.column_text(2);
+    claim.response = s.column_text(3);
+    claim.outcome = s.column_text(0) != body_hash ? IdempotencyClaim::kOtherBody
+                    : claim.status == 0           ? IdempotencyClaim::kInProgress
+                                                  : IdempotencyClaim::kReplay;
+    return claim;
+  }
+  db_.prepare("INSERT INTO idempotency_keys (route, key, body_hash) VALUES (?, ?, ?)")
+      .bind(1, route)
+      .bind(2, key)
+      .bind(3, body_hash)
+      .run();
+  tx.commit();
+  claim.outcome = IdempotencyClaim::kClaimed;
+  return claim;
+}
+
+void ServiceStore::complete_idempotency_key(const std::string& route, const std::string& key,
+                                            int status, const std::string& location,
+                                            const std::string& response) {
+  std::lock_guard lock(mutex_);
+  db_.prepare(
+         "UPDATE idempotency_keys SET status = ?, location = ?, response = ? "
+         "WHERE route = ? AND key = ?")
+      .bind(1, status)
+      .bind(2, location)
+      .bind(3, response)
+      .bind(4, route)
+      .bind(5, key)
+      .run();
+}
+
+void ServiceStore::release_idempotency_key(const std::string& route, const std::string& key) {
+  std::lock_guard lock(mutex_);
+  db_.prepare("DELETE FROM idempotency_keys WHERE route = ? AND key = ? AND status = 0")
+      .bind(1, route)
+      .bind(2, key)
+      .run();
 }
 
 std::string ServiceStore::integrity_check() {

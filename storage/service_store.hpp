@@ -48,10 +48,28 @@ struct JobRecord {
   std::string detail_json = "null";  // what it is doing now, when its kind says (JSON)
 };
 
+// Where a listing's page ended: the (created_at, id) of its last row.
+struct ListCursor {
+  std::string created_at;
+  std::string id;
+};
+
 struct JobFilter {
   std::string state;  // empty: any
   std::string kind;
   std::int64_t limit = 100;
+  std::optional<ListCursor> after;  // the jobs after (older than) this one
+};
+
+enum class DeleteOutcome { kDeleted, kNotFound, kJobRunning };
+
+// What an Idempotency-Key names: the first request's answer (replayed), a request still being
+// answered, another body, or nothing yet (claimed now for this request).
+struct IdempotencyClaim {
+  enum Outcome { kClaimed, kReplay, kInProgress, kOtherBody } outcome = kClaimed;
+  int status = 0;
+  std::string location;
+  std::string response;
 };
 
 struct ChildRecord {  // an MPC session's lap or a batch's item
@@ -77,8 +95,15 @@ class ServiceStore {
   std::optional<ObjectRecord> find_object(const std::string& kind, const std::string& id);
   std::optional<ObjectRecord> find_object_by_hash(const std::string& kind,
                                                   const std::string& inputs_hash);
+  // Oldest first, by (created_at, id); `after`: those after that position (a page's cursor).
   std::vector<ObjectRecord> list_objects(const std::string& kind, std::int64_t limit,
                                          std::int64_t offset);
+  std::vector<ObjectRecord> list_objects(const std::string& kind, std::int64_t limit,
+                                         std::int64_t offset,
+                                         const std::optional<ListCursor>& after);
+  // Removes the object with its MPC laps or batch items, in one transaction, unless a queued
+  // or running job computes it (kJobRunning: nothing removed). The listener is told.
+  DeleteOutcome delete_object(const std::string& kind, const std::string& id);
   void update_object(const std::string& kind, const std::string& id, const std::string& status,
                      const std::string& result_json);
   // Called after every change of a stored object (update_object), once it is committed, so
@@ -106,6 +131,15 @@ class ServiceStore {
   // MPC session laps and batch items.
   void put_child(const std::string& table, const ChildRecord& child);  // insert or replace
   std::vector<ChildRecord> children(const std::string& table, const std::string& parent_id);
+
+  // Idempotency keys (per route): claim_idempotency_key first drops the keys older than
+  // `expiry_s`, then answers what the key names, claiming it when it names nothing. The claim
+  // is completed with the answer to replay, or released when the request stored nothing.
+  IdempotencyClaim claim_idempotency_key(const std::string& route, const std::string& key,
+                                         const std::string& body_hash, std::int64_t expiry_s);
+  void complete_idempotency_key(const std::string& route, const std::string& key, int status,
+                                const std::string& location, const std::string& response);
+  void release_idempotency_key(const std::string& route, const std::string& key);
 
   std::string integrity_check();
   int schema_version();
