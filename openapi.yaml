@@ -258,16 +258,23 @@ paths:
                 value:
                   name: my-line
                   csv: "# x_m,y_m\n0,0\n5,0\n10,0.2\n..."
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
         "201":
           description: Stored.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/TrackObject"}
         "200":
           description: An equal track was stored before; it is answered.
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/TrackObject"}
@@ -285,9 +292,15 @@ paths:
       operationId: getTrack
       tags: [catalog]
       summary: Get a track (a built-in name or a stored track's id)
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The track and its summary.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/TrackObject"}
@@ -322,16 +335,23 @@ paths:
         content:
           application/json:
             schema: {$ref: "#/components/schemas/Car"}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
         "201":
           description: Stored.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/CarObject"}
         "200":
           description: An equal car was stored before.
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/CarObject"}
@@ -367,15 +387,22 @@ paths:
             example: {track: bahrain, car: f1-2021, regulations: f1-2014-2021, nlp: false,
                       laps: [{name: lap56, mass_kg: 760, battery_mj: -2, battery_init_mj: 4,
                               telemetry_csv: "Time,Distance,Speed\n0.0,0.3,293.6\n..."}]}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
         "200":
           description: The fit exists (ready).
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/CarFitObject"}
         "202":
           description: The fit is running; follow the job.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
@@ -394,18 +421,41 @@ paths:
       operationId: getCarFit
       tags: [cars]
       summary: A car fit's status, progress, or report with the fitted car
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: |
             The fit: pending (result {job_id, progress {stage, iteration, cost}}), ready (the
             report with the fitted car and its provenance) or failed (result {job_id, error,
             report}).
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/CarFitObject"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
+    delete:
+      operationId: deleteCarFit
+      tags: [cars]
+      summary: Delete a car fit
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/cars/{id}:
     parameters:
       - {$ref: "#/components/parameters/CatalogId"}
@@ -413,9 +463,15 @@ paths:
       operationId: getCar
       tags: [catalog]
       summary: Get a car (a built-in name or a stored car's id)
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The car.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/CarObject"}
@@ -449,16 +505,23 @@ paths:
         content:
           application/json:
             schema: {$ref: "#/components/schemas/Regulations"}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
         "201":
           description: Stored.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/RegulationsObject"}
         "200":
           description: An equal regulation set was stored before.
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/RegulationsObject"}
@@ -476,9 +539,15 @@ paths:
       operationId: getRegulations
       tags: [catalog]
       summary: Get a regulation set (a built-in name or a stored set's id)
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The regulation set.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/RegulationsObject"}
@@ -514,16 +583,22 @@ paths:
               free-fuel:
                 summary: The free-fuel lap (only the fuel-flow limit binds), coarse grid
                 value: {track: bahrain, fuel_mj: free, step_m: 10, samples: 100}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
         "201":
           description: Solved and stored.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/LapObject"}
         "200":
           description: An equal lap was solved before; it is answered without a solve.
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/LapObject"}
@@ -541,6 +616,7 @@ paths:
       tags: [laps]
       summary: List stored laps (newest first, without results)
       parameters:
+        - {$ref: "#/components/parameters/Cursor"}
         - {$ref: "#/components/parameters/Limit"}
         - {$ref: "#/components/parameters/Offset"}
       responses:
@@ -559,10 +635,15 @@ paths:
       tags: [laps]
       summary: Get a stored lap
       parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
         - {$ref: "#/components/parameters/Samples"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The lap.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/LapObject"}
@@ -570,6 +651,23 @@ paths:
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
 
+    delete:
+      operationId: deleteLap
+      tags: [laps]
+      summary: Delete a lap
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   # ---------------------------------------------------------------------------------------
   /v1/maps:
     post:
@@ -588,15 +686,22 @@ paths:
             schema: {$ref: "#/components/schemas/MapRequest"}
             example: {track: bahrain, car: f1-2021, regulations: f1-2014-2021, grid: default,
                       variant: nominal}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
         "200":
           description: The map exists.
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/MapObject"}
         "202":
           description: The map is being built; follow the job.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
@@ -613,6 +718,7 @@ paths:
       tags: [maps]
       summary: List maps (ready and being built, without results)
       parameters:
+        - {$ref: "#/components/parameters/Cursor"}
         - {$ref: "#/components/parameters/Limit"}
         - {$ref: "#/components/parameters/Offset"}
       responses:
@@ -630,15 +736,39 @@ paths:
       operationId: getMap
       tags: [maps]
       summary: A map's status, metrics, input ranges and provenance
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The map (status `pending` while its job runs).
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/MapObject"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
+    delete:
+      operationId: deleteMap
+      tags: [maps]
+      summary: Delete a map
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first. A built-in (shipped) map is 403.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/maps/{id}/download:
     parameters:
       - {$ref: "#/components/parameters/Id"}
@@ -646,10 +776,15 @@ paths:
       operationId: downloadMap
       tags: [maps]
       summary: The map artifact (the JSON file `pitwall map fit` writes)
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The map artifact, as a download.
           headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
             Content-Disposition:
               schema: {type: string}
               example: attachment; filename="map-0123456789abcdef.json"
@@ -714,15 +849,22 @@ paths:
           application/json:
             schema: {$ref: "#/components/schemas/DirectRaceRequest"}
             example: {track: bahrain, laps: 3, fuel_kg: 6, post_evaluate: true}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
         "200":
           description: The solve exists (ready).
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/DirectRaceObject"}
         "202":
           description: The solve is running; follow the job.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
@@ -741,18 +883,41 @@ paths:
       operationId: getDirectRace
       tags: [race]
       summary: A full-race solve's status, progress, or report
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: |
             The solve: pending (result {job_id, progress {iteration, race_time_s,
             mass_change_kg, nlp_iterations, wall_time_s}}), ready (the report) or failed
             (result {job_id, error, report}).
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/DirectRaceObject"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
+    delete:
+      operationId: deleteDirectRace
+      tags: [race]
+      summary: Delete a full-race solve
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/plans:
     post:
       operationId: createPlan
@@ -776,10 +941,14 @@ paths:
               pit_stops:
                 summary: Two stops and less fuel
                 value: {track: bahrain, laps: 57, fuel_kg: 105, pit_laps: [10, 35]}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
         "201":
           description: Planned and stored.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
@@ -787,6 +956,7 @@ paths:
         "200":
           description: An equal plan was computed before.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
@@ -794,6 +964,7 @@ paths:
         "202":
           description: The plan is being post-evaluated; follow the job.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
@@ -812,6 +983,7 @@ paths:
       tags: [race]
       summary: List plans (newest first, without results)
       parameters:
+        - {$ref: "#/components/parameters/Cursor"}
         - {$ref: "#/components/parameters/Limit"}
         - {$ref: "#/components/parameters/Offset"}
       responses:
@@ -829,10 +1001,15 @@ paths:
       operationId: getPlan
       tags: [race]
       summary: Get a plan
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The plan (status `pending` while a post-evaluation runs).
           headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
             X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
@@ -841,6 +1018,23 @@ paths:
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
 
+    delete:
+      operationId: deletePlan
+      tags: [race]
+      summary: Delete a plan
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/sweeps:
     post:
       operationId: createSweep
@@ -852,10 +1046,14 @@ paths:
           application/json:
             schema: {$ref: "#/components/schemas/SweepRequest"}
             example: {track: bahrain, laps: 57, from_kg: 95, to_kg: 110, points: 16}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
         "201":
           description: Swept and stored.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
@@ -863,6 +1061,7 @@ paths:
         "200":
           description: An equal sweep was computed before.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
@@ -881,6 +1080,7 @@ paths:
       tags: [race]
       summary: List sweeps (newest first, without results)
       parameters:
+        - {$ref: "#/components/parameters/Cursor"}
         - {$ref: "#/components/parameters/Limit"}
         - {$ref: "#/components/parameters/Offset"}
       responses:
@@ -898,10 +1098,15 @@ paths:
       operationId: getSweep
       tags: [race]
       summary: Get a sweep
+      parameters:
+        - {$ref: "#/components/parameters/IfNoneMatch"}
       responses:
+        "304": {$ref: "#/components/responses/NotModified"}
         "200":
           description: The sweep.
           headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
             X-Pitwall-Cache: {$ref: "#/components/headers/CacheStatus"}
           content:
             application/json:
@@ -910,6 +1115,23 @@ paths:
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
 
+    delete:
+      operationId: deleteSweep
+      tags: [race]
+      summary: Delete a sweep
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/mpc/sessions:
     post:
       operationId: createMpcSession
@@ -925,16 +1147,22 @@ paths:
           application/json:
             schema: {$ref: "#/components/schemas/MpcSessionRequest"}
             example: {track: bahrain, laps: 57, fuel_kg: 110}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
         "201":
           description: Started.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/MpcSessionObject"}
         "200":
           description: An equal session exists.
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/MpcSessionObject"}
@@ -963,6 +1191,23 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
+    delete:
+      operationId: deleteMpcSession
+      tags: [race]
+      summary: Delete an MPC session (with its laps)
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/mpc/sessions/{id}/laps:
     parameters:
       - {$ref: "#/components/parameters/Id"}
@@ -1024,16 +1269,23 @@ paths:
               items:
                 - {kind: plan, request: {track: bahrain, laps: 57, fuel_kg: 105}}
                 - {kind: sweep, request: {track: bahrain, laps: 57, points: 5}}
+      parameters:
+        - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
+        "409": {$ref: "#/components/responses/Conflict"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
         "202":
           description: Accepted; the items run in a batch job.
           headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/BatchAccepted"}
         "200":
           description: An equal batch was submitted before.
+          headers:
+            Idempotent-Replayed: {$ref: "#/components/headers/IdempotentReplayed"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/BatchAccepted"}
@@ -1060,6 +1312,23 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
         "431": {$ref: "#/components/responses/HeadersTooLarge"}
+    delete:
+      operationId: deleteBatch
+      tags: [batches]
+      summary: Delete a batch (with its items; their plans and sweeps stay)
+      description: |
+        Removes the stored object in one transaction (nothing else is removed); a request
+        for the same inputs computes it again. Refused with 409 while a queued or running
+        job computes it: cancel the job first.
+      security: [{bearerAuth: []}]
+      responses:
+        "204": {description: Deleted.}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "431": {$ref: "#/components/responses/HeadersTooLarge"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/batches/{id}/items/{n}:
     parameters:
       - {$ref: "#/components/parameters/Id"}
@@ -1089,6 +1358,7 @@ paths:
       tags: [jobs]
       summary: List jobs, newest first, with filters
       parameters:
+        - {$ref: "#/components/parameters/Cursor"}
         - name: state
           in: query
           schema: {$ref: "#/components/schemas/JobState"}
@@ -1185,6 +1455,24 @@ components:
     Location:
       description: The URL of the stored object or job.
       schema: {type: string}
+    ETag:
+      description: >-
+        A strong entity tag of the answer's bytes (a hash of them); send it back in
+        `If-None-Match` to get 304 while it is unchanged.
+      schema: {type: string, pattern: '^"[0-9a-f]{32}"$'}
+    CacheControl:
+      description: >-
+        `public, max-age=31536000, immutable` for a content-addressed object that is ready (its id
+        is the hash of its inputs and it never changes: stored tracks, cars and regulation sets,
+        laps, maps, plans, sweeps, car fits, full-race solves, map artifacts); `no-cache`
+        (revalidate with the ETag) for a pending or failed one and for built-in tracks, cars and
+        regulation sets, whose files may change with the installation.
+      schema: {type: string, enum: ["public, max-age=31536000, immutable", no-cache]}
+    IdempotentReplayed:
+      description: >-
+        `true` when the answer is the one stored for the request's `Idempotency-Key` (a retry):
+        the first request's status, Location and body, nothing run again.
+      schema: {const: "true"}
     CacheStatus:
       description: >-
         `hit` when the answer came from the server's in-memory cache of finished plans and sweeps
@@ -1211,7 +1499,39 @@ components:
     Offset:
       name: offset
       in: query
+      deprecated: true
+      description: >-
+        Deprecated: skips this many objects (a page shifts when objects are created or deleted
+        meanwhile); follow `next` instead. Not with `cursor` (400).
       schema: {type: integer, minimum: 0, maximum: 1000000000, default: 0}
+    Cursor:
+      name: cursor
+      in: query
+      description: >-
+        Where the page starts: the position after the last item of the page whose `next` link
+        carried it (opaque; 400 naming `?cursor` when it is not one the server gave). Pages in
+        the list's order continue stably: objects created meanwhile are listed after the pages
+        already read (jobs, newest first: before them), none twice and none skipped.
+      schema: {type: string, pattern: "^[0-9a-f]{2,512}$"}
+    IdempotencyKey:
+      name: Idempotency-Key
+      in: header
+      description: >-
+        Makes a retried POST safe: a request with the key of an earlier one (on the same
+        endpoint) and the same body bytes is answered the first answer (its status, Location and
+        body, with `Idempotent-Replayed: true`) and creates nothing; with another body it is 422
+        `idempotency-key-reused`, and while the first is still being answered 409 `conflict`
+        (with Retry-After). Only 2xx answers are kept; a refused request frees its key. Keys are
+        kept 24 hours, durably (a restarted server still knows them); 1-255 characters of
+        `[A-Za-z0-9._:-]` (a UUID fits), 400 naming the header otherwise.
+      schema: {type: string, pattern: "^[A-Za-z0-9._:-]{1,255}$"}
+    IfNoneMatch:
+      name: If-None-Match
+      in: header
+      description: >-
+        Entity tags (RFC 9110 §13.1.2: a comma-separated list, weak or strong, compared weakly,
+        or `*`): 304 without a body when one names the answer's ETag.
+      schema: {type: string}
     Samples:
       name: samples
       in: query
@@ -1219,6 +1539,16 @@ components:
       schema: {type: integer, minimum: 0, maximum: 100000, default: 200}
 
   responses:
+    NotModified:
+      description: "`If-None-Match` named the answer's `ETag`: unchanged, no body."
+      headers:
+        ETag: {$ref: "#/components/headers/ETag"}
+        Cache-Control: {$ref: "#/components/headers/CacheControl"}
+    Forbidden:
+      description: The object is built in (`builtin`, e.g. a map shipped in data/maps) and cannot be deleted.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
     BadRequest:
       description: |
         Malformed JSON (`malformed-json`), a malformed request (`malformed-request`: a body on a
@@ -1258,7 +1588,10 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     Conflict:
-      description: The request conflicts with the object's state (e.g. cancelling an ended job).
+      description: >-
+        The request conflicts with the object's state (`conflict`: cancelling an ended job,
+        deleting an object a queued or running job computes, an `Idempotency-Key` whose first
+        request is still being answered, with Retry-After).
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -1283,8 +1616,9 @@ components:
     Unprocessable:
       description: |
         Physically impossible (`infeasible`, e.g. a fuel load that cannot finish the race, the
-        least one that does in `errors[].limit`) or the solver failed (`solver-failed`, with
-        its status and reason in `detail`).
+        least one that does in `errors[].limit`), the solver failed (`solver-failed`, with
+        its status and reason in `detail`), or an `Idempotency-Key` sent before with another
+        body (`idempotency-key-reused`, `errors[0].field` `Idempotency-Key`).
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -1432,9 +1766,17 @@ components:
         status: {$ref: "#/components/schemas/ObjectStatus"}
         created_at: {$ref: "#/components/schemas/Timestamp"}
         updated_at: {$ref: "#/components/schemas/Timestamp"}
-        request: {type: object}
+        request:
+          type: [object, "null"]
+          description: Null for a built-in (a map shipped in data/maps).
         result: {}
         url: {type: string}
+        builtin:
+          type: boolean
+          description: Maps only; true for a map shipped with the server (data/maps).
+        name:
+          type: string
+          description: A built-in map's name (its file in data/maps).
     CatalogObject:
       type: object
       description: |
@@ -1455,16 +1797,23 @@ components:
         url: {type: string}
     ObjectSummary:
       type: object
-      description: "A list entry: the envelope without its result."
+      description: >-
+        A list entry: the envelope without its result. `builtin`: a map shipped with the server
+        (data/maps; its times the file's, request null), listed on the first page before the
+        stored objects and not counted in `limit`.
       required: [id, kind, inputs_hash, status, created_at, updated_at, url]
       properties:
         id: {$ref: "#/components/schemas/Hash"}
         kind: {$ref: "#/components/schemas/ObjectKind"}
+        builtin: {type: boolean}
+        name:
+          type: string
+          description: A built-in map's name (its file in data/maps, e.g. `bahrain-default`).
         inputs_hash: {$ref: "#/components/schemas/Hash"}
         status: {$ref: "#/components/schemas/ObjectStatus"}
         created_at: {$ref: "#/components/schemas/Timestamp"}
         updated_at: {$ref: "#/components/schemas/Timestamp"}
-        request: {type: object}
+        request: {type: [object, "null"]}
         url: {type: string}
         result:
           not: {}
@@ -1488,16 +1837,20 @@ components:
           }
          ],
          "limit": 50,
-         "offset": 0
+         "offset": 0,
+         "next": null
         }
       type: object
-      required: [items, limit, offset]
+      required: [items, limit, offset, next]
       properties:
         items:
           type: array
           items: {$ref: "#/components/schemas/ObjectSummary"}
         limit: {type: integer, minimum: 1, maximum: 1000}
         offset: {type: integer, minimum: 0}
+        next:
+          type: [string, "null"]
+          description: The next page (same limit, a cursor); null on the last page.
 
     JobKind: {enum: [map_build, post_evaluation, batch, car_fit, race_direct]}
     JobState: {enum: [queued, running, succeeded, failed, cancelled]}
@@ -1562,11 +1915,15 @@ components:
         updated_at: "2025-05-01T13:10:21Z"
     JobList:
       type: object
-      required: [items]
+      required: [items, limit, next]
       properties:
         items:
           type: array
           items: {$ref: "#/components/schemas/Job"}
+        limit: {type: integer, minimum: 1, maximum: 1000}
+        next:
+          type: [string, "null"]
+          description: The next page (older jobs; same filters and limit); null on the last page.
     JobAccepted:
       example:
         {

@@ -1,4 +1,5 @@
 #include "api/map_use_cases.hpp"
+#include <algorithm>
 
 #include <chrono>
 #include <cmath>
@@ -155,6 +156,18 @@ std::optional<StoredMap> find_map(const std::string& id) {
     }
   }
   return std::nullopt;
+}
+
+std::vector<StoredMap> shipped_maps() {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(map_dirs().front(), ec)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::vector<StoredMap> out;
+  for (const auto& f : files) {
+    if (auto m = load_if_map(f)) out.push_back(std::move(*m));
+  }
+  return out;
 }
 
 StoredMap resolve_map(const std::string& file_or_id, const std::string& field) {

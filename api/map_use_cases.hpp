@@ -26,6 +26,8 @@ struct StoredMap {
 
 // The map with this id, if one is stored (shipped or cached).
 std::optional<StoredMap> find_map(const std::string& id);
+// The maps shipped in data/maps, by file name.
+std::vector<StoredMap> shipped_maps();
 // A map named by a file path, an id (or a unique id prefix of at least 8 characters), or the
 // inputs that identify it. InputError naming `field` when there is none, saying how to build it.
 StoredMap resolve_map(const std::string& file_or_id, const std::string& field);

@@ -169,7 +169,8 @@ std::optional<Problem> check_request(const httplib::Request& req, const ServerCo
                         "at most " + std::to_string(limits.max_header_count) + " headers and " +
                             std::to_string(limits.max_header_bytes) + " bytes of headers");
   }
-  const bool write = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
+  const bool write = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+                     req.method == "DELETE";
   if (req.has_header("Transfer-Encoding")) {
     return make_problem(411, "length-required", "Length required",
                         "request bodies must have a Content-Length; Transfer-Encoding is refused");

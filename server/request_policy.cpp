@@ -16,9 +16,11 @@ using nlohmann::json;
 // from the cache, why a write was refused and what part of a file was sent.
 constexpr const char* kExposedHeaders =
     "X-Request-Id, Location, Retry-After, X-Pitwall-Cache, WWW-Authenticate, Content-Range, "
-    "Content-Disposition";
-// The request headers a page may send: the token, a JSON body's type, its own request id.
-constexpr const char* kAllowedRequestHeaders = "Authorization, Content-Type, X-Request-Id";
+    "Content-Disposition, ETag, Idempotent-Replayed";
+// The request headers a page may send: the token, a JSON body's type, its own request id, a
+// retry's idempotency key and a revalidation's entity tags.
+constexpr const char* kAllowedRequestHeaders =
+    "Authorization, Content-Type, X-Request-Id, Idempotency-Key, If-None-Match";
 // How long a browser may keep a preflight's answer (Chromium keeps at most 2 h).
 constexpr const char* kPreflightMaxAgeS = "600";
 
@@ -115,7 +117,7 @@ std::optional<RouteTable::Match> RouteTable::find(const std::string& path) const
 
 std::string allow_header(const RouteTable::Match& match) {
   std::string out;
-  for (const char* m : {"GET", "HEAD", "POST"}) {
+  for (const char* m : {"GET", "HEAD", "POST", "DELETE"}) {
     const bool has =
         contains(match.methods, m) || (m == std::string("HEAD") && contains(match.methods, "GET"));
     if (has) out += std::string(m) + ", ";

@@ -116,7 +116,12 @@ void register_batch_routes(httplib::Server& http, Context& ctx) {
                   {{"batch_id", hash},
                    {"url", "/v1/batches/" + hash},
                    {"job", job_json(*ctx.store.find_job(job_id))}});
-      });
+      },
+      Creates::kYes);
+  add_route(http, ctx, Method::kDelete, "/v1/batches/([0-9a-f]{1,64})", "/v1/batches/{id}",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              delete_stored_object(ctx, res, "batch", req.matches[1], "batch");
+            });
   add_route(http, ctx, Method::kGet, "/v1/batches/([0-9a-f]{1,64})", "/v1/batches/{id}",
             [&ctx](const httplib::Request& req, httplib::Response& res) {
               const std::string id = req.matches[1];

@@ -76,22 +76,11 @@ json catalog_json(const storage::ObjectRecord& o) {
   return doc;
 }
 
-std::string file_time(const fs::path& path) {
-  struct stat st {};
-  std::time_t t = 0;
-  if (::stat(path.c_str(), &st) == 0) t = st.st_mtime;
-  std::tm tm{};
-  ::gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
 // A built-in (a file of data/): its id is its name, its inputs_hash that of the file's
 // content, its times the file's; it was not requested, so "request" is null.
 json builtin_json(const std::string& kind, const std::string& id, const fs::path& file,
                   json result) {
-  const auto stamp = file_time(file);
+  const auto stamp = file_time_text(file);
   return {{"id", id},
           {"kind", kind},
           {"builtin", true},
@@ -143,90 +132,94 @@ void register_track_routes(httplib::Server& http, Context& ctx) {
             [&ctx](const httplib::Request& req, httplib::Response& res) {
               const std::string id = req.matches[1];
               if (auto o = ctx.store.find_object("track", id)) {
-                send_json(res, 200, catalog_json(*o));
+                send_object_text(req, res, json_text(catalog_json(*o)), true);
               } else if (is_builtin("tracks", id)) {
-                send_json(
-                    res, 200,
-                    builtin_json("track", id, api::data_dir() / "tracks" / (id + ".json"),
-                                 {{"source", "built-in"}, {"summary", builtin_track_summary(id)}}));
+                // A built-in's file may change with the installation: revalidated.
+                send_object_text(
+                    req, res,
+                    json_text(builtin_json(
+                        "track", id, api::data_dir() / "tracks" / (id + ".json"),
+                        {{"source", "built-in"}, {"summary", builtin_track_summary(id)}})),
+                    false);
               } else {
                 not_found("track", id);
               }
             });
-  add_route(http, ctx, Method::kPost, "/v1/tracks", "/v1/tracks",
-            [&ctx](const httplib::Request& req, httplib::Response& res) {
-              const auto body = json_body(req);
-              std::vector<engine::FieldProblem> problems;
-              api::JsonFields top(&body, "request body", "", problems);
-              const auto name = top.text("name");
-              const auto csv = top.optional_text("csv");
-              const json* segments = top.member("segments");
-              top.finish();
-              if (csv.has_value() == (segments != nullptr)) {
-                top.problem("csv", "give exactly one of csv (racing-line CSV text) and segments",
-                            "csv | segments");
-              }
-              if (segments != nullptr && !segments->is_object()) {
-                top.problem("segments", "must be a segment description object", "an object");
-              }
-              if (!problems.empty()) throw engine::InputError(problems);
-              check_stored_name(body.value("name", json()), "request body: name");
-              const auto hash = inputs_hash_of("track", body);
-              if (auto o = ctx.store.find_object_by_hash("track", hash)) {
-                send_json(res, 200, catalog_json(*o));
-                return;
-              }
-              const std::string ext = csv ? ".csv" : ".json";
-              const auto file = stored_file(ctx, "track", hash, ext);
-              // Compact: the file is read by the server, not by people.
-              write_stored_file(ctx, file, csv ? *csv : segments->dump() + "\n",
-                                csv ? "/csv" : "/segments");
-              json summary;
-              try {
-                summary = track_summary(file.string());
-              } catch (const engine::InputError& e) {
-                std::error_code ec;
-                fs::remove(file, ec);
-                // Problems name the stored file ("<hash>.json: segments[0].length_m",
-                // "<hash>.csv:17 column x_m"): say the request's member instead, a CSV line
-                // in the message.
-                const std::string stored_name = file.filename().string();
-                std::vector<engine::FieldProblem> named;
-                for (auto p : e.problems()) {
-                  const auto at = p.field.find(stored_name);
-                  const std::string rest = at == std::string::npos
-                                               ? std::string()
-                                               : p.field.substr(at + stored_name.size());
-                  if (csv) {
-                    p.field = "request body: csv";
-                    if (rest.size() > 1 && rest[0] == ':')
-                      p.message = "line " + rest.substr(1) + ": " + p.message;
-                  } else {
-                    p.field = "request body: segments" +
-                              (rest.rfind(": ", 0) == 0 ? "/" + rest.substr(2) : std::string());
-                  }
-                  named.push_back(p);
-                }
-                throw engine::InputError(named);
-              } catch (...) {
-                // Not a track: no file stays behind for it.
-                std::error_code ec;
-                fs::remove(file, ec);
-                throw;
-              }
-              summary["name"] = name;
-              storage::ObjectRecord o;
-              o.id = hash;
-              o.kind = "track";
-              o.inputs_hash = hash;
-              o.request_json = body.dump();
-              o.result_json = json{
-                  {"source", csv ? "racing-line csv" : "segment description"},
-                  {"file_extension", ext},
-                  {"summary",
-                   summary}}.dump();
-              store_and_answer(ctx, res, o);
-            });
+  add_route(
+      http, ctx, Method::kPost, "/v1/tracks", "/v1/tracks",
+      [&ctx](const httplib::Request& req, httplib::Response& res) {
+        const auto body = json_body(req);
+        std::vector<engine::FieldProblem> problems;
+        api::JsonFields top(&body, "request body", "", problems);
+        const auto name = top.text("name");
+        const auto csv = top.optional_text("csv");
+        const json* segments = top.member("segments");
+        top.finish();
+        if (csv.has_value() == (segments != nullptr)) {
+          top.problem("csv", "give exactly one of csv (racing-line CSV text) and segments",
+                      "csv | segments");
+        }
+        if (segments != nullptr && !segments->is_object()) {
+          top.problem("segments", "must be a segment description object", "an object");
+        }
+        if (!problems.empty()) throw engine::InputError(problems);
+        check_stored_name(body.value("name", json()), "request body: name");
+        const auto hash = inputs_hash_of("track", body);
+        if (auto o = ctx.store.find_object_by_hash("track", hash)) {
+          send_json(res, 200, catalog_json(*o));
+          return;
+        }
+        const std::string ext = csv ? ".csv" : ".json";
+        const auto file = stored_file(ctx, "track", hash, ext);
+        // Compact: the file is read by the server, not by people.
+        write_stored_file(ctx, file, csv ? *csv : segments->dump() + "\n",
+                          csv ? "/csv" : "/segments");
+        json summary;
+        try {
+          summary = track_summary(file.string());
+        } catch (const engine::InputError& e) {
+          std::error_code ec;
+          fs::remove(file, ec);
+          // Problems name the stored file ("<hash>.json: segments[0].length_m",
+          // "<hash>.csv:17 column x_m"): say the request's member instead, a CSV line
+          // in the message.
+          const std::string stored_name = file.filename().string();
+          std::vector<engine::FieldProblem> named;
+          for (auto p : e.problems()) {
+            const auto at = p.field.find(stored_name);
+            const std::string rest =
+                at == std::string::npos ? std::string() : p.field.substr(at + stored_name.size());
+            if (csv) {
+              p.field = "request body: csv";
+              if (rest.size() > 1 && rest[0] == ':')
+                p.message = "line " + rest.substr(1) + ": " + p.message;
+            } else {
+              p.field = "request body: segments" +
+                        (rest.rfind(": ", 0) == 0 ? "/" + rest.substr(2) : std::string());
+            }
+            named.push_back(p);
+          }
+          throw engine::InputError(named);
+        } catch (...) {
+          // Not a track: no file stays behind for it.
+          std::error_code ec;
+          fs::remove(file, ec);
+          throw;
+        }
+        summary["name"] = name;
+        storage::ObjectRecord o;
+        o.id = hash;
+        o.kind = "track";
+        o.inputs_hash = hash;
+        o.request_json = body.dump();
+        o.result_json = json{
+            {"source", csv ? "racing-line csv" : "segment description"},
+            {"file_extension", ext},
+            {"summary",
+             summary}}.dump();
+        store_and_answer(ctx, res, o);
+      },
+      Creates::kYes);
 }
 
 // Cars and regulation sets: the body is the file's content.
@@ -249,43 +242,47 @@ void register_document_routes(httplib::Server& http, Context& ctx, const std::st
             [&ctx, kind, plural](const httplib::Request& req, httplib::Response& res) {
               const std::string id = req.matches[1];
               if (auto o = ctx.store.find_object(kind, id)) {
-                send_json(res, 200, catalog_json(*o));
+                send_object_text(req, res, json_text(catalog_json(*o)), true);
               } else if (is_builtin(plural, id)) {
                 const auto path = api::data_dir() / plural / (id + ".json");
-                send_json(res, 200,
-                          builtin_json(kind, id, path,
-                                       {{"source", "built-in"},
-                                        {"document", api::read_json_file(path, id)}}));
+                send_object_text(
+                    req, res,
+                    json_text(builtin_json(
+                        kind, id, path,
+                        {{"source", "built-in"}, {"document", api::read_json_file(path, id)}})),
+                    false);
               } else {
                 not_found(kind == "car" ? "car" : "regulation set", id);
               }
             });
-  add_route(http, ctx, Method::kPost, "/v1/" + plural, "/v1/" + plural,
-            [&ctx, kind](const httplib::Request& req, httplib::Response& res) {
-              const auto body = json_body(req);
-              json canonical;
-              if (kind == "car") {
-                canonical = api::to_json(api::car_from_json(body, "request body"));
-              } else {
-                canonical = api::to_json(api::regulations_from_json(body, "request body"));
-              }
-              check_stored_name(body.value("name", json()), "request body: name");
-              const auto hash = inputs_hash_of(kind, body);
-              if (auto o = ctx.store.find_object_by_hash(kind, hash)) {
-                send_json(res, 200, catalog_json(*o));
-                return;
-              }
-              write_stored_file(ctx, stored_file(ctx, kind, hash, ".json"), body.dump() + "\n", "");
-              storage::ObjectRecord o;
-              o.id = hash;
-              o.kind = kind;
-              o.inputs_hash = hash;
-              o.request_json = body.dump();
-              o.result_json =
-                  json{{"source", "request"}, {"file_extension", ".json"}, {"document", canonical}}
-                      .dump();
-              store_and_answer(ctx, res, o);
-            });
+  add_route(
+      http, ctx, Method::kPost, "/v1/" + plural, "/v1/" + plural,
+      [&ctx, kind](const httplib::Request& req, httplib::Response& res) {
+        const auto body = json_body(req);
+        json canonical;
+        if (kind == "car") {
+          canonical = api::to_json(api::car_from_json(body, "request body"));
+        } else {
+          canonical = api::to_json(api::regulations_from_json(body, "request body"));
+        }
+        check_stored_name(body.value("name", json()), "request body: name");
+        const auto hash = inputs_hash_of(kind, body);
+        if (auto o = ctx.store.find_object_by_hash(kind, hash)) {
+          send_json(res, 200, catalog_json(*o));
+          return;
+        }
+        write_stored_file(ctx, stored_file(ctx, kind, hash, ".json"), body.dump() + "\n", "");
+        storage::ObjectRecord o;
+        o.id = hash;
+        o.kind = kind;
+        o.inputs_hash = hash;
+        o.request_json = body.dump();
+        o.result_json =
+            json{{"source", "request"}, {"file_extension", ".json"}, {"document", canonical}}
+                .dump();
+        store_and_answer(ctx, res, o);
+      },
+      Creates::kYes);
 }
 
 }  // namespace

@@ -38,10 +38,31 @@ void register_job_routes(httplib::Server& http, Context& ctx) {
               storage::JobFilter f;
               f.state = checked_filter(req, "state", kStates);
               f.kind = checked_filter(req, "kind", kKinds);
-              f.limit = query_int(req, "limit", 100, 1, 1000);
+              const auto page = query_page(req, 100);
+              if (page.offset > 0) {
+                Problem p = make_problem(400, "invalid-field", "Invalid query parameter",
+                                         "jobs are paged by cursor: follow next");
+                p.errors = json::array({{{"path", ""},
+                                         {"field", "?offset"},
+                                         {"message", "is not a parameter of the job list"},
+                                         {"limit", "cursor"}}});
+                throw HttpError(p);
+              }
+              f.limit = page.limit + 1;  // one more tells whether a next page exists
+              f.after = page.after;
+              auto jobs = ctx.store.list_jobs(f);
+              const bool more = static_cast<std::int64_t>(jobs.size()) > page.limit;
+              if (more) jobs.pop_back();
               json items = json::array();
-              for (const auto& j : ctx.store.list_jobs(f)) items.push_back(job_json(j));
-              send_json(res, 200, {{"items", items}});
+              for (const auto& j : jobs) items.push_back(job_json(j));
+              const auto last = jobs.empty()
+                                    ? storage::ListCursor{}
+                                    : storage::ListCursor{jobs.back().created_at, jobs.back().id};
+              send_json(
+                  res, 200,
+                  {{"items", items},
+                   {"limit", page.limit},
+                   {"next", next_link(req, "/v1/jobs", {"state", "kind"}, page, more, last)}});
             });
   add_route(http, ctx, Method::kGet, "/v1/jobs/([0-9a-f]{1,64})", "/v1/jobs/{id}",
             [&ctx](const httplib::Request& req, httplib::Response& res) {

@@ -2,7 +2,8 @@
 // measurement runs one shrinking-horizon MPC step in a worker (use case "mpc_lap":
 // api/race_use_cases.hpp's mpc_lap_request_from_json and mpc_step) and answers the lap's
 // targets and the updated plan. Sessions are stateful, so each POST /v1/mpc/sessions makes a
-// new one (its inputs_hash is that of the definition).
+// new one (its inputs_hash is that of the definition); a retry that repeats its Idempotency-Key
+// gets the session the first request made.
 #include "api/race_use_cases.hpp"
 #include "server/http_util.hpp"
 #include "server/objects.hpp"
@@ -15,35 +16,41 @@ namespace pitwall::server {
 using nlohmann::json;
 
 void register_mpc_routes(httplib::Server& http, Context& ctx) {
-  add_route(http, ctx, Method::kPost, "/v1/mpc/sessions", "/v1/mpc/sessions",
-            [&ctx](const httplib::Request& req, httplib::Response& res) {
-              auto definition = json_body(req);
-              if (definition.contains("post_evaluate") && definition["post_evaluate"] == true) {
-                fail(400, "invalid-field", "The request has invalid fields",
-                     "post_evaluate is not available for MPC sessions");
-              }
-              auto resolved = definition;
-              resolve_references(ctx, resolved);
-              api::plan_request_from_json(resolved, "request body");
-              UseCaseCall call;
-              call.use_case = "plan";
-              call.body = resolved;
-              call.time_limit_s = ctx.config.sync_time_limit_s;
-              const auto plan = run_use_case(ctx, call);
-              require_solved("plan", plan);
-              storage::ObjectRecord o;
-              o.id = random_id();
-              o.kind = "mpc_session";
-              // Sessions are not shared: the stored hash is the definition's and the session's.
-              o.inputs_hash = inputs_hash_of("mpc_session", definition) + ":" + o.id;
-              o.request_json = definition.dump();
-              o.result_json = json{{"definition", resolved}, {"plan", plan}, {"laps", 0}}.dump();
-              ctx.store.insert_object(o);
-              res.set_header("Location", "/v1/mpc/sessions/" + o.id);
-              auto doc = object_json(*ctx.store.find_object("mpc_session", o.id));
-              doc["inputs_hash"] = inputs_hash_of("mpc_session", definition);
-              doc["result"].erase("definition");
-              send_json(res, 201, doc);
+  add_route(
+      http, ctx, Method::kPost, "/v1/mpc/sessions", "/v1/mpc/sessions",
+      [&ctx](const httplib::Request& req, httplib::Response& res) {
+        auto definition = json_body(req);
+        if (definition.contains("post_evaluate") && definition["post_evaluate"] == true) {
+          fail(400, "invalid-field", "The request has invalid fields",
+               "post_evaluate is not available for MPC sessions");
+        }
+        auto resolved = definition;
+        resolve_references(ctx, resolved);
+        api::plan_request_from_json(resolved, "request body");
+        UseCaseCall call;
+        call.use_case = "plan";
+        call.body = resolved;
+        call.time_limit_s = ctx.config.sync_time_limit_s;
+        const auto plan = run_use_case(ctx, call);
+        require_solved("plan", plan);
+        storage::ObjectRecord o;
+        o.id = random_id();
+        o.kind = "mpc_session";
+        // Sessions are not shared: the stored hash is the definition's and the session's.
+        o.inputs_hash = inputs_hash_of("mpc_session", definition) + ":" + o.id;
+        o.request_json = definition.dump();
+        o.result_json = json{{"definition", resolved}, {"plan", plan}, {"laps", 0}}.dump();
+        ctx.store.insert_object(o);
+        res.set_header("Location", "/v1/mpc/sessions/" + o.id);
+        auto doc = object_json(*ctx.store.find_object("mpc_session", o.id));
+        doc["inputs_hash"] = inputs_hash_of("mpc_session", definition);
+        doc["result"].erase("definition");
+        send_json(res, 201, doc);
+      },
+      Creates::kYes);
+  add_route(http, ctx, Method::kDelete, "/v1/mpc/sessions/([0-9a-f]{1,64})",
+            "/v1/mpc/sessions/{id}", [&ctx](const httplib::Request& req, httplib::Response& res) {
+              delete_stored_object(ctx, res, "mpc_session", req.matches[1], "MPC session");
             });
   add_route(http, ctx, Method::kGet, "/v1/mpc/sessions/([0-9a-f]{1,64})", "/v1/mpc/sessions/{id}",
             [&ctx](const httplib::Request& req, httplib::Response& res) {

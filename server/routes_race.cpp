@@ -33,6 +33,16 @@ bool send_cached(Context& ctx, httplib::Response& res, const std::string& kind,
   return true;
 }
 
+// The same for GET, with its ETag (kept answers are of ready objects: immutable).
+bool send_cached_get(Context& ctx, const httplib::Request& req, httplib::Response& res,
+                     const std::string& kind, const std::string& id) {
+  const auto body = ctx.responses.find(kind, id);
+  if (!body) return false;
+  res.set_header("X-Pitwall-Cache", "hit");
+  send_object_text(req, res, *body, true);
+  return true;
+}
+
 void register_kind(httplib::Server& http, Context& ctx, const std::string& kind,
                    const std::string& plural) {
   const std::string base = "/v1/" + plural;
@@ -85,29 +95,25 @@ void register_kind(httplib::Server& http, Context& ctx, const std::string& kind,
         const auto filled = ctx.responses.ticket();
         send_json_text(res, created ? 201 : 200,
                        object_text(ctx, *ctx.store.find_object(kind, hash), filled));
-      });
+      },
+      Creates::kYes);
   add_route(http, ctx, Method::kGet, base + "/([0-9a-f]{1,64})", base + "/{id}",
             [&ctx, kind](const httplib::Request& req, httplib::Response& res) {
               const std::string id = req.matches[1];
-              if (send_cached(ctx, res, kind, id)) return;
+              if (send_cached_get(ctx, req, res, kind, id)) return;
               res.set_header("X-Pitwall-Cache", "miss");
               const auto ticket = ctx.responses.ticket();
               auto o = ctx.store.find_object(kind, id);
               if (!o) not_found(kind, id);
-              send_json_text(res, 200, object_text(ctx, *o, ticket));
+              send_object_text(req, res, object_text(ctx, *o, ticket), o->status == "ready");
+            });
+  add_route(http, ctx, Method::kDelete, base + "/([0-9a-f]{1,64})", base + "/{id}",
+            [&ctx, kind](const httplib::Request& req, httplib::Response& res) {
+              delete_stored_object(ctx, res, kind, req.matches[1], kind);
             });
   add_route(http, ctx, Method::kGet, base, base,
             [&ctx, kind, base](const httplib::Request& req, httplib::Response& res) {
-              const auto limit = query_int(req, "limit", 50, 1, 1000);
-              const auto offset = query_int(req, "offset", 0, 0, 1'000'000'000);
-              json items = json::array();
-              for (const auto& o : ctx.store.list_objects(kind, limit, offset)) {
-                auto v = object_json(o);
-                v.erase("result");
-                v["url"] = base + "/" + o.id;
-                items.push_back(v);
-              }
-              send_json(res, 200, {{"items", items}, {"limit", limit}, {"offset", offset}});
+              send_object_page(ctx, req, res, kind, base);
             });
 }
 

@@ -86,7 +86,6 @@ void serve_file(const fs::path& root, const std::string& rel, const httplib::Req
   // files are revalidated on every load (cheap with the ETag), so an update shows at once.
   const bool vendored = rel.rfind("vendor/", 0) == 0;
   res.set_header("Cache-Control", vendored ? "public, max-age=86400" : "no-cache");
-  res.set_header("ETag", etag.str());
   res.set_header("X-Content-Type-Options", "nosniff");
   if (rel == "index.html") {
     // Everything the page loads comes from this server; the API is same-origin.
@@ -95,10 +94,7 @@ void serve_file(const fs::path& root, const std::string& rel, const httplib::Req
                    "'unsafe-inline'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'");
     res.set_header("Referrer-Policy", "no-referrer");
   }
-  if (req.get_header_value("If-None-Match") == etag.str()) {
-    res.status = 304;
-    return;
-  }
+  if (answer_not_modified(req, res, etag.str())) return;
   std::ifstream in(*file, std::ios::binary);
   std::ostringstream body;
   body << in.rdbuf();

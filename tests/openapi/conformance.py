@@ -976,6 +976,7 @@ def exercise(c, spec_bytes, timing):
     c.call("GET", "/v1/mpc/sessions/ffffffffffffffffffffffffffffffff", expect={404})
 
     # ---- Batches.
+    batch_id = None
     r = c.call("POST", "/v1/batches", {"items": [
         {"kind": "plan", "request": {"track": "bahrain", "laps": 57, "fuel_kg": 105.0}},
         {"kind": "sweep", "request": dict(sweep_body, points=2)}]}, expect={202, 200, 201})
@@ -984,7 +985,7 @@ def exercise(c, spec_bytes, timing):
            expect={400, 413})
     if r is not None and r.status in (200, 201, 202):
         doc = r.json()
-        batch = doc.get("batch_id")
+        batch = batch_id = doc.get("batch_id")
         job = (doc.get("job") or {}).get("id")
         if job:
             done = wait_job(c, job, 30)
@@ -1004,6 +1005,50 @@ def exercise(c, spec_bytes, timing):
     c.call("GET", "/v1/jobs/ffffffffffffffffffffffffffffffff", expect={404})
     c.call("POST", "/v1/jobs/ffffffffffffffffffffffffffffffff/cancel", expect={404})
     c.call("GET", "/v1/jobs/ffffffffffffffffffffffffffffffff/events", expect={404})
+
+    # ---- HTTP conventions: conditional GETs, idempotency keys, cursors, DELETE.
+    if plan_id:
+        r = c.call("GET", f"/v1/plans/{plan_id}", expect={200})
+        etag = r.headers.get("etag") if r is not None else None
+        if not etag or "immutable" not in r.headers.get("cache-control", ""):
+            c.fail(f"GET /v1/plans/{{id}}: ETag {etag!r}, Cache-Control "
+                   f"{r.headers.get('cache-control') if r else None!r}")
+        else:
+            c.call("GET", f"/v1/plans/{plan_id}", expect={304},
+                   headers={"If-None-Match": f'"other", W/{etag}'})
+    key = {"Idempotency-Key": "conformance-session-1"}
+    first = c.call("POST", "/v1/mpc/sessions", {"track": "bahrain", "laps": 57}, expect={201},
+                   headers=key, timeout=60)
+    retry = c.call("POST", "/v1/mpc/sessions", {"track": "bahrain", "laps": 57}, expect={201},
+                   headers=key, timeout=60)
+    if first is not None and retry is not None and first.status == retry.status == 201:
+        if first.json().get("id") != retry.json().get("id") or \
+                retry.headers.get("idempotent-replayed") != "true":
+            c.fail("POST /v1/mpc/sessions: a retry with the same Idempotency-Key made another")
+    c.call("POST", "/v1/mpc/sessions", {"track": "bahrain", "laps": 56}, expect={422},
+           headers=key)
+    c.call("POST", "/v1/mpc/sessions", {"track": "bahrain", "laps": 57}, expect={400},
+           headers={"Idempotency-Key": "not a key"})
+    listed, page, pages = [], "/v1/jobs?limit=1", 0
+    while page and pages < 200:
+        r = c.call("GET", page, expect={200})
+        if r is None or r.status != 200:
+            break
+        listed += [j["id"] for j in r.json().get("items", [])]
+        page, pages = r.json().get("next"), pages + 1
+    r = c.call("GET", "/v1/jobs?limit=1000", expect={200})
+    if r is not None and r.status == 200 and listed != [j["id"] for j in r.json()["items"]]:
+        c.fail("GET /v1/jobs: following next did not list every job once, in order")
+    c.call("GET", "/v1/plans?limit=1&cursor=zz", expect={400})
+    c.call("DELETE", f"/v1/plans/{plan_id or 'ff' * 16}", expect={401},
+           headers={"Authorization": "Bearer wrong"})
+    for template, object_id in (("/v1/laps/{}", lap_id), ("/v1/plans/{}", plan_id),
+                                ("/v1/mpc/sessions/{}", session), ("/v1/batches/{}", batch_id),
+                                ("/v1/maps/{}", None), ("/v1/sweeps/{}", None),
+                                ("/v1/cars/fits/{}", None), ("/v1/races/direct/{}", None)):
+        if object_id:
+            c.call("DELETE", template.format(object_id), expect={204, 409})
+        c.call("DELETE", template.format("ff" * 16), expect={404})
 
     # ---- Metrics last: the counters of everything above.
     r = c.call("GET", "/metrics", expect={200})

@@ -259,6 +259,11 @@ TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
        "POST /v1/plans HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
        "Content-Length: " +
            length + "\r\n\r\n"},
+      // DELETE is a write: the token first.
+      {401, "DELETE /v1/plans/" + std::string(64, 'a') +
+                " HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                "Content-Length: " +
+                length + "\r\n\r\n"},
       {400, "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: " + length + "\r\n\r\n"},
       {400, "HEAD /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: " + length + "\r\n\r\n"},
       {411, "POST /v1/plans HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\n"},
@@ -304,6 +309,12 @@ TEST(HostileDesync, RefusedRequestAnswersOnceAndCloses) {
   }
   ::close(fd);
   EXPECT_EQ(answers_in(got), 2u) << got;
+  // With the token a DELETE reaches its route: no such plan.
+  auto c = s.client();
+  c.set_bearer_token_auth("secret");
+  const auto gone = c.Delete(("/v1/plans/" + std::string(64, 'a')).c_str());
+  ASSERT_TRUE(gone);
+  EXPECT_EQ(gone->status, 404) << gone->body;
   expect_alive(s);
 }
 

@@ -315,7 +315,7 @@ TEST(Methods, OptionsAnswersEveryDescribedPathWithItsMethods) {
     EXPECT_TRUE(
         std::includes(methods.begin(), methods.end(), own_methods.begin(), own_methods.end()));
     std::string allow;
-    for (const char* m : {"GET", "HEAD", "POST"}) {
+    for (const char* m : {"GET", "HEAD", "POST", "DELETE"}) {
       if (methods.count(m) || (std::string(m) == "HEAD" && methods.count("GET")))
         allow += std::string(m) + ", ";
     }
@@ -390,13 +390,13 @@ TEST(Cors, NamedOriginsExactly) {
   EXPECT_EQ(r->get_header_value("Vary"), "Origin");
   EXPECT_EQ(r->get_header_value("Access-Control-Allow-Methods"), "GET, HEAD, POST");
   EXPECT_EQ(r->get_header_value("Access-Control-Allow-Headers"),
-            "Authorization, Content-Type, X-Request-Id");
+            "Authorization, Content-Type, X-Request-Id, Idempotency-Key, If-None-Match");
   EXPECT_EQ(r->get_header_value("Access-Control-Max-Age"), "600");
   EXPECT_EQ(r->get_header_value("Allow"), "GET, HEAD, POST, OPTIONS");
   EXPECT_TRUE(r->body.empty());
   r = c.Options("/v1/cars/fits/0123abcd",
                 {{"Origin", origin}, {"Access-Control-Request-Method", "GET"}});
-  EXPECT_EQ(r->get_header_value("Access-Control-Allow-Methods"), "GET, HEAD");
+  EXPECT_EQ(r->get_header_value("Access-Control-Allow-Methods"), "GET, HEAD, DELETE");
   // The preflight needs no token (browsers never send one with it) and runs nothing: an
   // OPTIONS cannot stand in for the POST.
   r = c.Options("/v1/tracks", {{"Origin", origin},

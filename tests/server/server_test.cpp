@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <memory>
+#include <thread>
 
 // First: it includes Eigen before httplib.h (see there).
 #include "tests/server/server_support.hpp"
@@ -471,6 +473,262 @@ TEST(ServiceUnits, WritesNeedTheTokenWhenOneIsSet) {
   httplib::Request get;
   get.method = "GET";
   EXPECT_FALSE(server::check_request(get, c));  // reads stay open
+}
+
+// Stored objects put straight into the store: listing, caching and deleting need no solve.
+storage::ObjectRecord stored_record(const std::string& kind, const std::string& id,
+                                    const std::string& status = "ready") {
+  storage::ObjectRecord o;
+  o.id = id;
+  o.kind = kind;
+  o.inputs_hash = id;
+  o.status = status;
+  o.result_json = status == "pending" ? R"({"job_id": ""})" : R"({"ok": true})";
+  return o;
+}
+
+std::string hex_id(char fill, int n) {
+  const std::string digits = "0123456789abcdef";
+  return std::string(60, fill) + digits[(n / 16) % 16] + digits[n % 16] + "00";
+}
+
+// The HTTP conventions of the stored objects, in one server start (each costs seconds under the
+// sanitizers): conditional GETs, idempotency keys, cursor pagination, DELETE, built-in maps.
+TEST_F(ServiceTest, StoredObjectsFollowTheHttpConventions) {
+  {
+    SCOPED_TRACE("ETag, Cache-Control and 304");
+    auto& store = srv().ctx().store;
+    const auto ready = stored_record("sweep", hex_id('e', 1));
+    ASSERT_TRUE(store.insert_object(ready));
+    auto c = srv().client();
+    const std::string url = "/v1/sweeps/" + ready.id;
+    auto r = c.Get(url.c_str());
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(r->get_header_value("X-Pitwall-Cache"), "miss");
+    const auto etag = r->get_header_value("ETag");
+    ASSERT_EQ(etag.size(), 34u) << etag;
+    EXPECT_EQ(etag.front(), '"');
+    EXPECT_EQ(r->get_header_value("Cache-Control"), "public, max-age=31536000, immutable");
+    // RFC 9110 §13.1.2: any listed tag, compared weakly, or "*".
+    for (const std::string& tags :
+         {etag, "W/" + etag, "\"other\", " + etag, "\"a,b\",W/" + etag, std::string("*")}) {
+      auto n = c.Get(url.c_str(), {{"If-None-Match", tags}});
+      ASSERT_TRUE(n);
+      EXPECT_EQ(n->status, 304) << tags;
+      EXPECT_TRUE(n->body.empty());
+      EXPECT_EQ(n->get_header_value("ETag"), etag);
+      EXPECT_EQ(n->get_header_value("Cache-Control"), "public, max-age=31536000, immutable");
+    }
+    for (const std::string& tags : {std::string("\"other\""), etag.substr(0, 10) + "\"",
+                                    etag.substr(1, 32), std::string("")}) {
+      EXPECT_EQ(c.Get(url.c_str(), {{"If-None-Match", tags}})->status, 200) << tags;
+    }
+    // The answer kept in memory is the same bytes with the same tag.
+    auto cached = c.Get(url.c_str());
+    EXPECT_EQ(cached->get_header_value("X-Pitwall-Cache"), "hit");
+    EXPECT_EQ(cached->get_header_value("ETag"), etag);
+    EXPECT_EQ(cached->body, r->body);
+    EXPECT_EQ(c.Get(url.c_str(), {{"If-None-Match", etag}})->status, 304);
+    // A pending object will change: revalidated every time.
+    const auto pending = stored_record("sweep", hex_id('e', 2), "pending");
+    ASSERT_TRUE(store.insert_object(pending));
+    auto p = c.Get(("/v1/sweeps/" + pending.id).c_str());
+    ASSERT_EQ(p->status, 200) << p->body;
+    EXPECT_EQ(p->get_header_value("Cache-Control"), "no-cache");
+    EXPECT_FALSE(p->get_header_value("ETag").empty());
+  }
+  {
+    SCOPED_TRACE("cursor pagination");
+    auto& store = srv().ctx().store;
+    for (int i = 0; i < 7; ++i)
+      ASSERT_TRUE(store.insert_object(stored_record("lap", hex_id('c', i))));
+    auto c = srv().client();
+    std::vector<std::string> seen;
+    std::string next = "/v1/laps?limit=3";
+    int pages = 0;
+    while (!next.empty() && pages < 20) {
+      auto r = c.Get(next.c_str());
+      ASSERT_EQ(r->status, 200) << next << ": " << r->body;
+      const auto page = body_json(r);
+      EXPECT_LE(page["items"].size(), 3u);
+      for (const auto& item : page["items"]) seen.push_back(item["id"]);
+      if (++pages == 1) {
+        // Objects created meanwhile come after the pages already read: still seen once.
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        ASSERT_TRUE(store.insert_object(stored_record("lap", hex_id('c', 99))));
+      }
+      next = page["next"].is_null() ? "" : page["next"].get<std::string>();
+    }
+    std::vector<std::string> all;
+    for (const auto& o : store.list_objects("lap", 1000, 0)) all.push_back(o.id);
+    EXPECT_EQ(seen, all);
+    EXPECT_GE(all.size(), 8u);
+    EXPECT_EQ(pages, static_cast<int>((all.size() + 2) / 3));
+    // offset (deprecated) still pages; not with a cursor; a cursor is the server's own.
+    const auto by_offset = body_json(c.Get("/v1/laps?limit=2&offset=2"));
+    ASSERT_EQ(by_offset["items"].size(), 2u);
+    EXPECT_EQ(by_offset["items"][0]["id"], all[2]);
+    const auto first = body_json(c.Get("/v1/laps?limit=2"));
+    const std::string cursor_link = first["next"];
+    expect_problem(c.Get((cursor_link + "&offset=1").c_str()), 400, "invalid-field");
+    auto bad = c.Get("/v1/laps?cursor=zz");
+    expect_problem(bad, 400, "invalid-field");
+    EXPECT_EQ(first_error(bad)["field"], "?cursor");
+
+    // Jobs: newest first, the filters kept in the link.
+    for (int i = 0; i < 5; ++i) {
+      storage::JobRecord j;
+      j.id = hex_id('b', i).substr(32);
+      j.kind = "batch";
+      j.state = "cancelled";
+      j.object_id = hex_id('b', i);
+      store.insert_job(j);
+    }
+    std::vector<std::string> jobs;
+    next = "/v1/jobs?kind=batch&state=cancelled&limit=2";
+    for (pages = 0; !next.empty() && pages < 10; ++pages) {
+      const auto page = body_json(c.Get(next.c_str()));
+      for (const auto& j : page["items"]) {
+        EXPECT_EQ(j["state"], "cancelled");
+        jobs.push_back(j["id"]);
+      }
+      next = page["next"].is_null() ? "" : page["next"].get<std::string>();
+      if (!next.empty()) EXPECT_NE(next.find("state=cancelled&kind=batch&"), std::string::npos);
+    }
+    EXPECT_EQ(jobs.size(), 5u);
+    std::sort(jobs.begin(), jobs.end());
+    EXPECT_EQ(std::unique(jobs.begin(), jobs.end()), jobs.end());
+  }
+  {
+    SCOPED_TRACE("Idempotency-Key");
+    auto& store = srv().ctx().store;
+    const auto sessions = [&] { return store.list_objects("mpc_session", 1000, 0).size(); };
+    const auto before = sessions();
+    const json body = {{"track", "bahrain"}, {"laps", 20}, {"fuel_kg", 40.0}};
+    auto c = srv().client();
+    const httplib::Headers key = {{"Idempotency-Key", "session-retry-1"}};
+    auto first = c.Post("/v1/mpc/sessions", key, body.dump(), "application/json");
+    ASSERT_EQ(first->status, 201) << first->body;
+    auto retry = c.Post("/v1/mpc/sessions", key, body.dump(), "application/json");
+    ASSERT_EQ(retry->status, 201) << retry->body;
+    EXPECT_EQ(body_json(retry)["id"], body_json(first)["id"]);
+    EXPECT_EQ(retry->get_header_value("Location"), first->get_header_value("Location"));
+    EXPECT_EQ(retry->get_header_value("Idempotent-Replayed"), "true");
+    EXPECT_EQ(sessions(), before + 1);
+    // The same key with another body: 422 naming the header, nothing made.
+    json other = body;
+    other["fuel_kg"] = 41.0;
+    auto reused = c.Post("/v1/mpc/sessions", key, other.dump(), "application/json");
+    expect_problem(reused, 422, "idempotency-key-reused");
+    EXPECT_EQ(first_error(reused)["field"], "Idempotency-Key");
+    EXPECT_EQ(sessions(), before + 1);
+    // Keys are bounded: 400 naming the header.
+    for (const std::string& k : {std::string(256, 'k'), std::string("a b"), std::string("ключ")}) {
+      auto bad =
+          c.Post("/v1/mpc/sessions", {{"Idempotency-Key", k}}, body.dump(), "application/json");
+      expect_problem(bad, 400, "invalid-field");
+      EXPECT_EQ(first_error(bad)["field"], "Idempotency-Key");
+    }
+    EXPECT_EQ(sessions(), before + 1);
+    // A request refused for its body keeps nothing under its key.
+    const httplib::Headers track_key = {{"Idempotency-Key", "track-1"}};
+    auto refused = c.Post("/v1/tracks", track_key, json{{"name", "k"}}.dump(), "application/json");
+    expect_problem(refused, 400, "invalid-field");
+    const double arc = 3.141592653589793 * 80.0;
+    const json oval = {
+        {"name", "idempotent-oval"},
+        {"segments",
+         {{{"kind", "straight"}, {"length_m", 400.0}},
+          {{"kind", "arc"}, {"length_m", arc}, {"radius_m", 80.0}, {"turn", "left"}},
+          {{"kind", "straight"}, {"length_m", 400.0}},
+          {{"kind", "arc"}, {"length_m", arc}, {"radius_m", 80.0}, {"turn", "left"}}}}};
+    const json track = {{"name", "idempotent-oval"}, {"segments", oval}};
+    auto made = c.Post("/v1/tracks", track_key, track.dump(), "application/json");
+    ASSERT_EQ(made->status, 201) << made->body;
+    auto again = c.Post("/v1/tracks", track_key, track.dump(), "application/json");
+    EXPECT_EQ(again->status, 201);
+    EXPECT_EQ(again->body, made->body);
+    // Without the key the equal track is found by its inputs: 200.
+    EXPECT_EQ(c.Post("/v1/tracks", track.dump(), "application/json")->status, 200);
+  }
+  {
+    SCOPED_TRACE("DELETE");
+    auto& store = srv().ctx().store;
+    auto c = srv().client();
+    const auto plan = stored_record("plan", hex_id('d', 1));
+    ASSERT_TRUE(store.insert_object(plan));
+    const std::string url = "/v1/plans/" + plan.id;
+    ASSERT_EQ(c.Get(url.c_str())->status, 200);  // and kept in memory
+    auto gone = c.Delete(url.c_str());
+    ASSERT_TRUE(gone);
+    EXPECT_EQ(gone->status, 204) << gone->body;
+    EXPECT_TRUE(gone->body.empty());
+    expect_problem(c.Get(url.c_str()), 404, "not-found");
+    expect_problem(c.Delete(url.c_str()), 404, "not-found");
+    // An MPC session goes with its laps; other objects stay.
+    const auto session = stored_record("mpc_session", hex_id('d', 2));
+    ASSERT_TRUE(store.insert_object(session));
+    storage::ChildRecord lap;
+    lap.parent_id = session.id;
+    lap.n = 1;
+    lap.kind = "mpc_lap";
+    store.put_child("mpc_laps", lap);
+    const auto kept = stored_record("plan", hex_id('d', 3));
+    ASSERT_TRUE(store.insert_object(kept));
+    EXPECT_EQ(c.Delete(("/v1/mpc/sessions/" + session.id).c_str())->status, 204);
+    EXPECT_TRUE(store.children("mpc_laps", session.id).empty());
+    EXPECT_TRUE(store.find_object("plan", kept.id));
+    // A running job's object: 409, nothing removed.
+    const auto pending = stored_record("race_direct", hex_id('d', 4), "pending");
+    ASSERT_TRUE(store.insert_object(pending));
+    storage::JobRecord job;
+    job.id = hex_id('d', 4).substr(32);
+    job.kind = "race_direct";
+    job.state = "running";
+    job.object_id = pending.id;
+    store.insert_job(job);
+    expect_problem(c.Delete(("/v1/races/direct/" + pending.id).c_str()), 409, "conflict");
+    EXPECT_TRUE(store.find_object("race_direct", pending.id));
+    store.set_job_state(job.id, "cancelled");
+    EXPECT_EQ(c.Delete(("/v1/races/direct/" + pending.id).c_str())->status, 204);
+    EXPECT_EQ(store.integrity_check(), "ok");
+  }
+  {
+    SCOPED_TRACE("built-in maps listed");
+    // A shipped map of another track (the fixture's data folder ships none: a Bahrain one would
+    // shadow the tests' own), removed at the end.
+    const auto maps = fs::path(std::getenv("PITWALL_DATA_DIR")) / "maps";
+    ASSERT_FALSE(fs::exists(maps));
+    fs::create_directories(maps);
+    const std::shared_ptr<void> cleanup(nullptr, [&](void*) { fs::remove_all(maps); });
+    const auto prov = race_api_test::provenance("spa", "f1-2021", "nominal");
+    race_api_test::write_map(maps, "spa-default", prov);
+    const std::string id = prov["map_id"];
+    auto c = srv().client();
+    const auto list = body_json(c.Get("/v1/maps"));
+    json found;
+    for (const auto& item : list["items"]) {
+      if (item["id"] == id)
+        found = item;
+      else
+        EXPECT_EQ(item["builtin"], false) << item;
+    }
+    ASSERT_TRUE(found.is_object()) << list;
+    EXPECT_EQ(found["builtin"], true);
+    EXPECT_EQ(found["name"], "spa-default");
+    EXPECT_TRUE(found["request"].is_null());
+    EXPECT_EQ(found["status"], "ready");
+    EXPECT_EQ(found["url"], "/v1/maps/" + id);
+    auto got = c.Get(("/v1/maps/" + id).c_str());
+    ASSERT_EQ(got->status, 200) << got->body;
+    EXPECT_EQ(body_json(got)["builtin"], true);
+    EXPECT_EQ(got->get_header_value("Cache-Control"), "public, max-age=31536000, immutable");
+    EXPECT_EQ(c.Get(("/v1/maps/" + id + "/download").c_str())->status, 200);
+    expect_problem(c.Delete(("/v1/maps/" + id).c_str()), 403, "builtin");
+    // Built-ins are on the first page only, not counted in the limit.
+    const auto later = body_json(c.Get("/v1/maps?offset=1"));
+    for (const auto& item : later["items"]) EXPECT_NE(item["id"], id);
+  }
 }
 
 }  // namespace

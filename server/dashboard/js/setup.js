@@ -15,6 +15,7 @@ function fillSelect(select, items, value, labelOf = (x) => x.name || x.id) {
 }
 
 function mapLabel(m) {
+  if (m.builtin && m.name) return `${m.id.slice(0, 12)} · ${m.name} (built-in)`;
   const r = m.request || {};
   const grid = typeof r.grid === 'object' ? r.grid.name || 'custom' : r.grid || 'default';
   return `${m.id.slice(0, 12)} · ${r.track || 'bahrain'} · ${r.variant || 'nominal'} · ${grid}`;
@@ -29,12 +30,14 @@ function renderMaps() {
           const grid = typeof r.grid === 'object' ? r.grid.name || 'custom' : r.grid || 'default';
           return h('tr', { 'data-map-id': m.id },
             h('td', { class: 'mono', title: m.id }, m.id.slice(0, 16)),
-            h('td', {}, h('span', { class: `badge ${m.status}` }, m.status)),
-            h('td', {}, r.track || 'bahrain'), h('td', {}, r.car || 'f1-2021'),
-            h('td', {}, r.variant || 'nominal'), h('td', {}, grid),
+            h('td', {}, h('span', { class: `badge ${m.status}` }, m.builtin ? 'built-in' : m.status)),
+            ...(m.builtin && m.name
+              ? [h('td', { colspan: 4 }, m.name)]
+              : [h('td', {}, r.track || 'bahrain'), h('td', {}, r.car || 'f1-2021'),
+                 h('td', {}, r.variant || 'nominal'), h('td', {}, grid)]),
             h('td', {}, (m.created_at || '').replace('T', ' ').slice(0, 19)));
         })
-      : [h('tr', {}, h('td', { colspan: 7, class: 'hint' }, 'No map requested on this server yet.'))]),
+      : [h('tr', {}, h('td', { colspan: 7, class: 'hint' }, 'No map on this server yet.'))]),
   );
   for (const [key, variant] of Object.entries(kinds)) {
     const sel = $(`#setup-map-${key}`);
