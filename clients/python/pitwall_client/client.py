@@ -8,6 +8,7 @@ import http.client
 import json
 import os
 import time
+import uuid
 import urllib.error
 import urllib.parse
 import urllib.request
@@ -96,22 +97,25 @@ class Client:
 
     def _http(self, method: str, path: str, body: Any = None, *,
               query: Optional[Mapping[str, Any]] = None, timeout: Optional[float] = None,
-              stream: bool = False) -> Tuple[int, Dict[str, str], Any]:
+              stream: bool = False, headers: Optional[Mapping[str, str]] = None
+              ) -> Tuple[int, Dict[str, str], Any]:
         """One exchange: (status, headers, body bytes or, with ``stream``, the open response)."""
         url = self.base_url + path
         if query:
             q = {k: v for k, v in query.items() if v is not None}
             if q:
                 url += "?" + urllib.parse.urlencode(q)
+        extra = headers
         headers = {"Accept": "text/event-stream" if stream else "application/json",
                    "User-Agent": f"pitwall-client/{__version__}"}
+        headers.update(extra or {})
         data = None
         if body is not None:
             data = json.dumps(body, allow_nan=False).encode("utf-8")
             headers["Content-Type"] = "application/json"
         elif method == "POST":
             data = b""  # Content-Length: 0 (e.g. cancel)
-        if method == "POST" and self.token:
+        if method in ("POST", "DELETE") and self.token:
             headers["Authorization"] = f"Bearer {self.token}"
         req = urllib.request.Request(url, data=data, headers=headers, method=method)
         try:
@@ -126,16 +130,19 @@ class Client:
 
     def _send(self, method: str, path: str, body: Any = None, *,
               query: Optional[Mapping[str, Any]] = None, timeout: Optional[float] = None,
-              stream: bool = False) -> Tuple[int, Dict[str, str], Any]:
+              stream: bool = False, headers: Optional[Mapping[str, str]] = None
+              ) -> Tuple[int, Dict[str, str], Any]:
         """``_http`` with the retries: an answer 503 or 429 with ``Retry-After`` is sent again
-        after that many seconds (bounded); any other answer >= 400 raises."""
+        after that many seconds (bounded), with the same headers (so the same
+        ``Idempotency-Key``); any other answer >= 400 raises."""
         attempt = 0
         while True:
-            status, headers, raw = self._http(method, path, body, query=query, timeout=timeout,
-                                              stream=stream)
+            status, headers_in, raw = self._http(method, path, body, query=query,
+                                                 timeout=timeout, stream=stream, headers=headers)
+            status_headers = headers_in
             if status < 400:
-                return status, headers, raw
-            error = self._error(method, path, status, headers, raw)
+                return status, status_headers, raw
+            error = self._error(method, path, status, status_headers, raw)
             wait = error.retry_after_s
             if (status not in RETRY_STATUSES or wait is None or attempt >= self.max_retries
                     or wait > self.max_retry_wait_s):
@@ -148,10 +155,12 @@ class Client:
 
     def request(self, method: str, path: str, body: Any = None, *,
                 query: Optional[Mapping[str, Any]] = None,
-                timeout: Optional[float] = None) -> Response:
+                timeout: Optional[float] = None,
+                headers: Optional[Mapping[str, str]] = None) -> Response:
         """Sends one request (retrying 503/429 as the constructor says); raises
         :class:`PitwallError` for any other answer >= 400. ``path`` starts with ``/``."""
-        return Response(*self._send(method, path, body, query=query, timeout=timeout))
+        return Response(*self._send(method, path, body, query=query, timeout=timeout,
+                                    headers=headers))
 
     @staticmethod
     def _error(method: str, path: str, status: int, headers: Mapping[str, str],
@@ -175,6 +184,15 @@ class Client:
     def _post(self, path: str, body: Any = None) -> Response:
         return self.request("POST", path, body)
 
+    def _create(self, path: str, body: Any = None) -> Response:
+        """A POST that creates, with a fresh ``Idempotency-Key``: its retries (503/429) carry
+        the same key, so the server answers them the first answer instead of making another
+        object (an MPC session, a job)."""
+        return self.request("POST", path, body, headers={"Idempotency-Key": str(uuid.uuid4())})
+
+    def _delete(self, path: str) -> None:
+        self.request("DELETE", path)
+
     @staticmethod
     def _object(cls: Type[O], r: Response) -> O:
         return cls.from_json(r.json(), http_status=r.status, cache=r.headers.get("x-pitwall-cache"))
@@ -188,8 +206,33 @@ class Client:
     def _page(self, cls: Type[O], path: str, limit: Optional[int],
               offset: Optional[int]) -> "RecordList[O]":
         doc = self._get(path, limit=limit, offset=offset).json()
-        return RecordList((cls.from_json(i) for i in doc.get("items") or []),
-                          limit=doc.get("limit"), offset=doc.get("offset"))
+        return self._records(cls, doc)
+
+    @staticmethod
+    def _records(cls: Type[O], doc: Mapping[str, Any], index: Optional[str] = None
+                 ) -> "RecordList[O]":
+        page: RecordList[O] = RecordList((cls.from_json(i) for i in doc.get("items") or []),
+                                         index=index, limit=doc.get("limit"),
+                                         offset=doc.get("offset"), next=doc.get("next"))
+        page.item_type = cls
+        return page
+
+    def next_page(self, page: "RecordList[O]") -> "Optional[RecordList[O]]":
+        """The page after ``page`` (its ``next`` link: a cursor, stable while objects are
+        created), or None after the last one."""
+        if not page.next or page.item_type is None:
+            return None
+        return self._records(page.item_type, self.request("GET", page.next).json(), page.index)
+
+    def all_pages(self, page: "RecordList[O]") -> "RecordList[O]":
+        """Every item of ``page`` and of the pages after it, each once."""
+        out: RecordList[O] = RecordList(page, index=page.index)
+        current: Optional[RecordList[O]] = page
+        while current is not None and current.next:
+            current = self.next_page(current)
+            if current is not None:
+                out.extend(current)
+        return out
 
     # -------------------------------------------------------------------------------- ops
 
@@ -226,7 +269,7 @@ class Client:
             body["csv"] = csv
         if segments is not None:
             body["segments"] = segments
-        return self._object(CatalogObject, self._post("/v1/tracks", body))
+        return self._object(CatalogObject, self._create("/v1/tracks", body))
 
     def list_cars(self) -> "RecordList[CatalogEntry]":
         return self._catalog("/v1/cars")
@@ -237,7 +280,7 @@ class Client:
 
     def create_car(self, document: Mapping[str, Any]) -> CatalogObject:
         """Stores a car (a data/cars file's content), validated as the files are."""
-        return self._object(CatalogObject, self._post("/v1/cars", dict(document)))
+        return self._object(CatalogObject, self._create("/v1/cars", dict(document)))
 
     def list_regulations(self) -> "RecordList[CatalogEntry]":
         return self._catalog("/v1/regulations")
@@ -247,14 +290,14 @@ class Client:
 
     def create_regulations(self, document: Mapping[str, Any]) -> CatalogObject:
         """Stores a regulation set (a data/regulations file's content)."""
-        return self._object(CatalogObject, self._post("/v1/regulations", dict(document)))
+        return self._object(CatalogObject, self._create("/v1/regulations", dict(document)))
 
     # ------------------------------------------------------------------------------- laps
 
     def solve_lap(self, request: Optional[LapRequest] = None, **fields: Any) -> Lap:
         """Solves one lap (``pitwall lap``; paper Problem 2), synchronously. The body is
         ``request`` updated by ``fields``, e.g. ``solve_lap(track="bahrain", fuel_mj=80)``."""
-        return self._object(Lap, self._post("/v1/laps", self._body(request, fields)))
+        return self._object(Lap, self._create("/v1/laps", self._body(request, fields)))
 
     def get_lap(self, id: str, samples: Optional[int] = None) -> Lap:
         """A stored lap, its trajectory downsampled to ``samples`` nodes (0: all)."""
@@ -262,8 +305,12 @@ class Client:
 
     def list_laps(self, limit: Optional[int] = None, offset: Optional[int] = None
                   ) -> "RecordList[Lap]":
-        """A page of stored laps, newest first, without results."""
+        """A page of stored laps, oldest first, without results (``client.next_page(page)``
+        or ``client.all_pages(page)`` for the rest)."""
         return self._page(Lap, "/v1/laps", limit, offset)
+
+    def delete_lap(self, id: str) -> None:
+        self._delete(f"/v1/laps/{_seg(id)}")
 
     # ------------------------------------------------------------------------------- maps
 
@@ -285,6 +332,10 @@ class Client:
 
     def get_map(self, id: str) -> Map:
         return self._object(Map, self._get(f"/v1/maps/{_seg(id)}"))
+
+    def delete_map(self, id: str) -> None:
+        """Deletes a stored map (a built-in one is 403; one being built 409)."""
+        self._delete(f"/v1/maps/{_seg(id)}")
 
     def list_maps(self, limit: Optional[int] = None, offset: Optional[int] = None
                   ) -> "RecordList[Map]":
@@ -322,9 +373,27 @@ class Client:
                    ) -> "RecordList[Plan]":
         return self._page(Plan, "/v1/plans", limit, offset)
 
+    def delete_plan(self, id: str) -> None:
+        self._delete(f"/v1/plans/{_seg(id)}")
+
+    def delete_sweep(self, id: str) -> None:
+        self._delete(f"/v1/sweeps/{_seg(id)}")
+
+    def delete_mpc_session(self, id: str) -> None:
+        self._delete(f"/v1/mpc/sessions/{_seg(id)}")
+
+    def delete_batch(self, id: str) -> None:
+        self._delete(f"/v1/batches/{_seg(id)}")
+
+    def delete_car_fit(self, id: str) -> None:
+        self._delete(f"/v1/cars/fits/{_seg(id)}")
+
+    def delete_direct_race(self, id: str) -> None:
+        self._delete(f"/v1/races/direct/{_seg(id)}")
+
     def create_sweep(self, request: Optional[SweepRequest] = None, **fields: Any) -> Sweep:
         """Sweeps the race time over the fuel load (``pitwall sweep``, Fig. 13)."""
-        return self._object(Sweep, self._post("/v1/sweeps", self._body(request, fields)))
+        return self._object(Sweep, self._create("/v1/sweeps", self._body(request, fields)))
 
     def get_sweep(self, id: str) -> Sweep:
         return self._object(Sweep, self._get(f"/v1/sweeps/{_seg(id)}"))
@@ -336,8 +405,8 @@ class Client:
     def create_mpc_session(self, request: Optional[MpcSessionRequest] = None,
                            **fields: Any) -> MpcSession:
         """Starts an MPC session (paper §VII) for a race (a plan request); post each lap's
-        measurement with ``session.step(...)``. Every call makes a new session."""
-        s = self._object(MpcSession, self._post("/v1/mpc/sessions", self._body(request, fields)))
+        measurement with ``session.step(...)``. Every call makes a new session (its retries, one)."""
+        s = self._object(MpcSession, self._create("/v1/mpc/sessions", self._body(request, fields)))
         s.client = self
         return s
 
@@ -397,7 +466,7 @@ class Client:
         """Up to 100 plan or sweep requests (``{"kind": "plan", "request": {...}}``) in one
         ``batch`` job: ``wait`` follows it and returns the batch (its items' states and
         result links; ``get_batch_item`` fetches one with its plan or sweep)."""
-        r = self._post("/v1/batches", {"items": [dict(i) for i in items]})
+        r = self._create("/v1/batches", {"items": [dict(i) for i in items]})
         accepted = Accepted.from_json(r.json())
         if wait:
             if accepted.job is not None:
@@ -417,7 +486,7 @@ class Client:
                   limit: Optional[int] = None) -> "RecordList[Job]":
         """Jobs, newest first, filtered by ``state`` and ``kind``."""
         doc = self._get("/v1/jobs", state=state, kind=kind, limit=limit).json()
-        return RecordList((Job.from_json(j) for j in doc.get("items") or []), index="id")
+        return self._records(Job, doc, index="id")
 
     def get_job(self, id: str) -> Job:
         return Job.from_json(self._get(f"/v1/jobs/{_seg(id)}").json())
@@ -484,7 +553,7 @@ class Client:
     def _job_object(self, cls: Type[O], path: str, body: Dict[str, Any], wait: bool,
                     on_progress: Optional[ProgressCallback],
                     timeout: Optional[float]) -> Union[O, Accepted]:
-        r = self._post(path, body)
+        r = self._create(path, body)
         if r.status != 202:
             return self._object(cls, r)
         accepted = Accepted.from_json(r.json())

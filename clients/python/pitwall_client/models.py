@@ -89,14 +89,18 @@ class Tabular:
 
 class RecordList(List[T]):
     """A list of results (catalog entries, jobs, stored-object summaries, MPC laps) with
-    ``to_dataframe()``; a page of a listing also has its ``limit`` and ``offset``."""
+    ``to_dataframe()``; a page of a listing also has its ``limit``, ``offset`` and ``next``
+    (``Client.next_page``, ``Client.all_pages``)."""
 
     def __init__(self, items: Iterable[T] = (), index: Optional[str] = None,
-                 limit: Optional[int] = None, offset: Optional[int] = None) -> None:
+                 limit: Optional[int] = None, offset: Optional[int] = None,
+                 next: Optional[str] = None) -> None:
         super().__init__(items)
         self.index = index
         self.limit = limit
         self.offset = offset
+        self.next = next  # the next page's link; None on the last page
+        self.item_type: Optional[type] = None  # what the next page's items are read as
 
     def records(self) -> Records:
         """One dict per item (a dataclass item gives its ``row()``)."""

@@ -197,11 +197,21 @@ def test_lap_batch_and_jobs(server):
     item = c.get_batch_item(batch.id, 0)
     assert isinstance(item.object, Plan) and len(item.object.to_dataframe()) == 57
 
+    # Pages by cursor: following next lists every job once, as one long page does.
+    paged = c.all_pages(c.list_jobs(limit=1))
+    assert [j.id for j in paged] == [j.id for j in c.list_jobs(limit=1000)]
+    assert c.list_jobs(limit=1000).next is None
+
     jobs = c.list_jobs(kind="batch").to_dataframe()
     assert batch.job.id in jobs.index and jobs.loc[batch.job.id, "state"] == "succeeded"
     with pytest.raises(PitwallError) as ended:
         c.cancel_job(batch.job.id)
     assert ended.value.status == 409
+
+    c.delete_lap(lap.id)
+    with pytest.raises(PitwallError) as gone:
+        c.get_lap(lap.id)
+    assert gone.value.status == 404
 
     tracks = c.list_tracks().to_dataframe()
     assert "bahrain" in tracks.index
@@ -278,10 +288,12 @@ class Scripted(http.server.BaseHTTPRequestHandler):
 
     answers = []
     seen = []
+    keys = []
 
     def do_POST(self):
         self.rfile.read(int(self.headers.get("Content-Length") or 0))
         self.seen.append(self.headers.get("Authorization"))
+        self.keys.append(self.headers.get("Idempotency-Key"))
         status, headers, body = self.answers.pop(0)
         self.send_response(status)
         for k, v in headers.items():
@@ -299,7 +311,7 @@ def scripted():
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Scripted)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)
     thread.start()
-    Scripted.answers, Scripted.seen = [], []
+    Scripted.answers, Scripted.seen, Scripted.keys = [], [], []
     yield f"http://127.0.0.1:{httpd.server_address[1]}"
     httpd.shutdown()
     httpd.server_close()
@@ -322,6 +334,8 @@ def test_retries_are_bounded(scripted):
     assert waits == [3.0, 1.0] and c.retries == 2
     assert plan.records() == [{"lap": 1, "fuel_mj": 80.0}]
     assert Scripted.seen == ["Bearer t"] * 3
+    # The retries of a POST that creates carry its Idempotency-Key: one plan, however many tries.
+    assert Scripted.keys[0] and Scripted.keys == [Scripted.keys[0]] * 3
 
     # More refusals than max_retries: the last one is raised.
     Scripted.answers = [(503, dict(problem, **{"Retry-After": "1"}), OVERLOADED)] * 3
