@@ -60,5 +60,44 @@ TEST_F(ServiceStoreJobsTest, DetailIsStoredWithProgressAndKeptWhenAnUpdateDoesNo
   EXPECT_EQ(reopened.list_jobs({}).size(), 2u);
 }
 
+// Idempotency keys: claimed once, replayed after completion, another body told apart, freed by a
+// release, by their expiry and (an unanswered claim) by a restart.
+TEST_F(ServiceStoreJobsTest, AnIdempotencyKeyIsClaimedOnceAndReplayed) {
+  {
+    ServiceStore store(db());
+    EXPECT_EQ(store.claim_idempotency_key("/v1/plans", "k", "h1", 3600).outcome,
+              IdempotencyClaim::kClaimed);
+    EXPECT_EQ(store.claim_idempotency_key("/v1/plans", "k", "h1", 3600).outcome,
+              IdempotencyClaim::kInProgress);
+    EXPECT_EQ(store.claim_idempotency_key("/v1/sweeps", "k", "h1", 3600).outcome,
+              IdempotencyClaim::kClaimed);  // keys are per route
+    store.complete_idempotency_key("/v1/plans", "k", 201, "/v1/plans/ab", "{\"id\":\"ab\"}");
+    const auto replay = store.claim_idempotency_key("/v1/plans", "k", "h1", 3600);
+    EXPECT_EQ(replay.outcome, IdempotencyClaim::kReplay);
+    EXPECT_EQ(replay.status, 201);
+    EXPECT_EQ(replay.location, "/v1/plans/ab");
+    EXPECT_EQ(replay.response, "{\"id\":\"ab\"}");
+    EXPECT_EQ(store.claim_idempotency_key("/v1/plans", "k", "h2", 3600).outcome,
+              IdempotencyClaim::kOtherBody);
+    store.release_idempotency_key("/v1/plans", "k");  // a completed key is not released
+    EXPECT_EQ(store.claim_idempotency_key("/v1/plans", "k", "h1", 3600).outcome,
+              IdempotencyClaim::kReplay);
+    EXPECT_EQ(store.claim_idempotency_key("/v1/plans", "r", "h1", 3600).outcome,
+              IdempotencyClaim::kClaimed);
+    store.release_idempotency_key("/v1/plans", "r");
+    EXPECT_EQ(store.claim_idempotency_key("/v1/plans", "r", "h1", 3600).outcome,
+              IdempotencyClaim::kClaimed);
+  }
+  ServiceStore reopened(db());  // the answered key survives, the unanswered claim is freed
+  EXPECT_EQ(reopened.claim_idempotency_key("/v1/plans", "k", "h1", 3600).outcome,
+            IdempotencyClaim::kReplay);
+  EXPECT_EQ(reopened.claim_idempotency_key("/v1/plans", "r", "h2", 3600).outcome,
+            IdempotencyClaim::kClaimed);
+  usleep(5000);  // older than an expiry of 0 s: dropped
+  EXPECT_EQ(reopened.claim_idempotency_key("/v1/plans", "k", "h2", 0).outcome,
+            IdempotencyClaim::kClaimed);
+  EXPECT_EQ(reopened.integrity_check(), "ok");
+}
+
 }  // namespace
 }  // namespace pitwall::storage
