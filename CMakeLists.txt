@@ -13,6 +13,10 @@ option(PITWALL_BUILD_BENCH "Build the benchmarks" ON)
 # The service's own tests (tests/server, test_server) run under the sanitizers of the hardened
 # build (scripts/test-hardened.sh); the ci preset, whose tests skip them, does not build them.
 option(PITWALL_SERVER_TESTS "Build the service's tests (tests/server)" ON)
+# CI's budget: the glue libraries (api, storage, server, cli: JSON, SQL, HTTP and the use cases'
+# plumbing, no numerics) at -O1 in a Release build, a third less of their compile time; the
+# engine keeps -O3. The release preset (what users and the benchmarks run) leaves it off.
+option(PITWALL_GLUE_O1 "Compile api, storage, server and cli at -O1 in Release builds" OFF)
 option(PITWALL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(PITWALL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 # For the hardened preset, whose builds must stay short: libraries compiled without the
@@ -79,6 +83,11 @@ add_subdirectory(storage)
 add_subdirectory(api)
 add_subdirectory(server)
 add_subdirectory(cli)
+if(PITWALL_GLUE_O1)
+  foreach(glue pitwall_api pitwall_storage pitwall_server pitwall_cli pitwall)
+    target_compile_options(${glue} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endforeach()
+endif()
 
 if(PITWALL_BUILD_TESTS)
   enable_testing()

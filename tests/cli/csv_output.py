@@ -3,7 +3,8 @@
 one table that pandas.read_csv reads with its defaults: a header row of distinct, non-empty
 names, the same number of fields in every row, no comment, title or blank lines, missing values
 as empty cells (never "null"). Checked with the csv module, as strictly as pandas' default C
-parser. Then what goes with it: --table picks another table and an unknown name lists the
+parser, and read by pandas.read_csv itself (Debian's python3-pandas), which must give the same
+columns and rows. Then what goes with it: --table picks another table and an unknown name lists the
 names; the table format keeps within 120 characters unless --wide; the dashboard's plan export
 has the CLI's column names.
 
@@ -18,6 +19,8 @@ import re
 import subprocess
 import sys
 import tempfile
+
+import pandas
 
 FAILURES = []
 
@@ -60,6 +63,15 @@ def strict_csv(text, what):
         check(len(row) == len(header),
               f"{what}: row {n} has {len(row)} fields, the header {len(header)}")
         check("null" not in row, f"{what}: row {n} has a 'null' cell (missing is empty)")
+    # What a notebook does with it: no options, the same table.
+    try:
+        frame = pandas.read_csv(io.StringIO(text))
+        check(list(frame.columns) == header,
+              f"{what}: pandas.read_csv reads the columns {list(frame.columns)}, not {header}")
+        check(len(frame) == len(rows) - 1,
+              f"{what}: pandas.read_csv reads {len(frame)} rows, not {len(rows) - 1}")
+    except Exception as e:  # pandas' parser errors have no common base class but Exception
+        check(False, f"{what}: pandas.read_csv fails: {e}")
     return rows
 
 
