@@ -2,7 +2,6 @@
 // which the server's map jobs call too.
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include "api/map_build.hpp"
 #include "api/map_plots.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/progress_pacer.hpp"
 #include "api/worker_pool.hpp"
 #include "cli/command.hpp"
 #include "cli/output.hpp"
@@ -81,12 +81,10 @@ int run_map_build(const Args& args, std::ostream& out) {
   std::signal(SIGINT, [](int) { g_interrupted = 1; });
   std::signal(SIGTERM, [](int) { g_interrupted = 1; });
   const bool tty = ::isatty(STDERR_FILENO);
-  auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+  api::ProgressPacer pacer(tty ? 1.0 : 10.0);  // a log file gets a line every 10 s
   auto progress = [&](const api::MapBuildProgress& p) {
-    const auto now = std::chrono::steady_clock::now();
     const bool finished = p.stored + p.done == p.total;
-    if (!finished && now - last < std::chrono::seconds(tty ? 1 : 10)) return;
-    last = now;
+    if (!pacer.due(finished)) return;
     std::fprintf(stderr,
                  "%smap build: %zu/%zu points (%zu resumed), %zu failed, %.2f points/s, ETA %s%s",
                  tty ? "\r" : "", p.stored + p.done, p.total, p.stored, p.failed, p.points_per_s,

@@ -536,7 +536,7 @@ class Client:
                 raise TimeoutError(f"job {id} is still {job.state} after {timeout} s")
             self._sleep(0.2)
 
-    # --------------------------------------------------------------------------- helpers
+    # --------------------------------------------------------------------------- internals
 
     def _finish(self, accepted: Accepted, on_progress: Optional[ProgressCallback],
                 timeout: Optional[float]) -> Job:
