@@ -473,6 +473,13 @@ Report build_map_points(const MapBuildRequest& request,
             r.status = msg.at("status").get<std::string>();
             r.reason = msg.at("reason").get<std::string>();
             if (!msg.at("lap_time_s").is_null()) r.lap_time_s = msg.at("lap_time_s").get<double>();
+            for (auto [key, field] :
+                 {std::pair{"dt_dfuel_s_per_j", &storage::MapPointRecord::dt_dfuel_s_per_j},
+                  std::pair{"dt_dbattery_s_per_j", &storage::MapPointRecord::dt_dbattery_s_per_j},
+                  std::pair{"dt_dmass_s_per_kg", &storage::MapPointRecord::dt_dmass_s_per_kg}}) {
+              if (const auto it = msg.find(key); it != msg.end() && it->is_number())
+                r.*field = it->get<double>();
+            }
             r.iterations = msg.at("iterations").get<std::int64_t>();
             r.solve_time_s = msg.at("solve_time_s").get<double>();
             store.put(r);

@@ -58,6 +58,9 @@ engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
   p.ok = is_answered(r.status) && r.lap_time_s.has_value();
   p.lower_bound = p.ok && r.status == kFarRisingBoundStatus;
   p.lap_time_s = p.ok ? *r.lap_time_s : 0.0;
+  p.has_gradient = p.is_lap() && r.dt_dfuel_s_per_j && r.dt_dbattery_s_per_j && r.dt_dmass_s_per_kg;
+  if (p.has_gradient)
+    p.gradient = {*r.dt_dfuel_s_per_j, *r.dt_dbattery_s_per_j, *r.dt_dmass_s_per_kg};
   return p;
 }
 
@@ -219,9 +222,11 @@ std::vector<engine::MapPoint> read_map_points(const StoredMap& map) {
     std::vector<std::string> cells;
     std::stringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();  // a last empty cell
     engine::MapPoint p;
     try {
-      if (cells.size() != 7) throw std::invalid_argument("columns");
+      // 7 columns, or 10 with the sensitivities (empty where a point has none).
+      if (cells.size() != 7 && cells.size() != 10) throw std::invalid_argument("columns");
       p.nominal = cells[0] == "nominal";
       p.fuel_j = std::stod(cells[1]);
       p.battery_delta_j = std::stod(cells[2]);
@@ -230,9 +235,13 @@ std::vector<engine::MapPoint> read_map_points(const StoredMap& map) {
       p.lap_time_s = std::stod(cells[5]);
       p.ok = cells[6] == "1" || cells[6] == "bound";
       p.lower_bound = cells[6] == "bound";
+      if (cells.size() == 10 && !cells[7].empty() && !cells[8].empty() && !cells[9].empty()) {
+        p.has_gradient = true;
+        p.gradient = {std::stod(cells[7]), std::stod(cells[8]), std::stod(cells[9])};
+      }
     } catch (const std::exception&) {
       throw engine::InputError(path.string() + ":" + std::to_string(number),
-                               "malformed row (7 columns expected)");
+                               "malformed row (7 columns, or 10 with the sensitivities)");
     }
     out.push_back(p);
   }
@@ -338,13 +347,22 @@ Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
   {
     std::ofstream csv(points_path(map_path));
     // ok: 1 a solved lap, 0 a failed solve, "bound" a lower bound only (MapPoint::lower_bound).
-    csv << "dataset,fuel_j,battery_delta_j,mass_kg,battery_init_j,lap_time_s,ok\n";
-    char buf[256];
+    // dt_*: the lap solver's sensitivities (MapPoint::gradient), empty where a point has none.
+    csv << "dataset,fuel_j,battery_delta_j,mass_kg,battery_init_j,lap_time_s,ok,"
+           "dt_dfuel_s_per_j,dt_dbattery_s_per_j,dt_dmass_s_per_kg\n";
+    char buf[320];
     for (const auto& p : points) {
-      std::snprintf(buf, sizeof buf, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n",
+      std::snprintf(buf, sizeof buf, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%s",
                     p.nominal ? "nominal" : "battery", p.fuel_j, p.battery_delta_j, p.mass_kg,
                     p.battery_init_j, p.lap_time_s, p.lower_bound ? "bound" : (p.ok ? "1" : "0"));
       csv << buf;
+      if (p.has_gradient) {
+        std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g\n", p.gradient(0), p.gradient(1),
+                      p.gradient(2));
+        csv << buf;
+      } else {
+        csv << ",,,\n";
+      }
     }
     if (!csv) throw engine::InputError("out", "cannot write " + points_path(map_path).string());
   }

@@ -44,6 +44,18 @@ double number_at(const json& point, const char* key) {
   return it->get<double>();
 }
 
+// A point message's sensitivities dT/dΔE_f, dT/dΔE_b, dT/dm (null where the solve gives none),
+// which the build stores for a gradient-enhanced fit.
+json with_sensitivities(json message, const engine::LapSolution* solution) {
+  const auto* s = solution && solution->converged() && solution->sensitivities.valid
+                      ? &solution->sensitivities
+                      : nullptr;
+  message["dt_dfuel_s_per_j"] = s && s->fuel_priced ? json(s->dt_dfuel_s_per_j) : json();
+  message["dt_dbattery_s_per_j"] = s ? json(s->dt_dbattery_s_per_j) : json();
+  message["dt_dmass_s_per_kg"] = s ? json(s->dt_dmass_s_per_kg) : json();
+  return message;
+}
+
 // A battery-limit point's nominal counterpart (same Delta E_f, Delta E_b, m, no path bounds):
 // one solve answers every E_b,init of the line for which the bounds stay inactive
 // (engine/lap/battery_bounds.hpp).
@@ -109,17 +121,20 @@ void run_lap_chain(const json& task, std::ostream& out) {
       const auto& sol = nominal.solution;
       const bool first = !nominal.reported;
       nominal.reported = true;
-      write_line(out, {{"type", "point"},
-                       {"index", point.at("index")},
-                       {"status", engine::to_string(sol.status)},
-                       {"reason",
-                        "battery bounds (40)-(41) inactive: the nominal lap keeps E_b "
-                        "within [0, " +
-                            mj(window_j) + "] from any E_b,init in [" + mj(nominal.inactive.lo_j) +
-                            ", " + mj(nominal.inactive.hi_j) + "], so it is this point's solution"},
-                       {"lap_time_s", sol.lap_time_s},
-                       {"iterations", first ? sol.diagnostics.iterations : 0},
-                       {"solve_time_s", first ? nominal.seconds : elapsed()}});
+      write_line(out,
+                 with_sensitivities(
+                     {{"type", "point"},
+                      {"index", point.at("index")},
+                      {"status", engine::to_string(sol.status)},
+                      {"reason",
+                       "battery bounds (40)-(41) inactive: the nominal lap keeps E_b "
+                       "within [0, " +
+                           mj(window_j) + "] from any E_b,init in [" + mj(nominal.inactive.lo_j) +
+                           ", " + mj(nominal.inactive.hi_j) + "], so it is this point's solution"},
+                      {"lap_time_s", sol.lap_time_s},
+                      {"iterations", first ? sol.diagnostics.iterations : 0},
+                      {"solve_time_s", first ? nominal.seconds : elapsed()}},
+                     &sol));
       ++done;
       continue;
     }
@@ -154,13 +169,15 @@ void run_lap_chain(const json& task, std::ostream& out) {
     // Warm-start the next point from the last converged one only: a failed solve's iterate
     // is a worse start than an older good one.
     if (solution.converged()) warm = solution.warm_start;
-    write_line(out, {{"type", "point"},
-                     {"index", point.at("index")},
-                     {"status", engine::to_string(solution.status)},
-                     {"reason", solution.reason},
-                     {"lap_time_s", solution.converged() ? json(solution.lap_time_s) : json()},
-                     {"iterations", solution.diagnostics.iterations},
-                     {"solve_time_s", seconds}});
+    write_line(out, with_sensitivities(
+                        {{"type", "point"},
+                         {"index", point.at("index")},
+                         {"status", engine::to_string(solution.status)},
+                         {"reason", solution.reason},
+                         {"lap_time_s", solution.converged() ? json(solution.lap_time_s) : json()},
+                         {"iterations", solution.diagnostics.iterations},
+                         {"solve_time_s", seconds}},
+                        &solution));
     ++done;
   }
   write_line(out, {{"type", "result"}, {"points", done}});

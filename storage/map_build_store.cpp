@@ -27,11 +27,19 @@ CREATE TABLE points (
   stored_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
 );
 )sql"},
+    // The sensitivities dT/dΔE_f, dT/dΔE_b, dT/dm, which a gradient-enhanced fit uses. Points
+    // stored before have none (NULL) and are fitted by their lap time alone.
+    {2, R"sql(
+ALTER TABLE points ADD COLUMN dt_dfuel_s_per_j REAL;
+ALTER TABLE points ADD COLUMN dt_dbattery_s_per_j REAL;
+ALTER TABLE points ADD COLUMN dt_dmass_s_per_kg REAL;
+)sql"},
 };
 
 constexpr const char* kPointColumns =
     "grid_index, dataset, fuel_j, battery_delta_j, mass_kg, battery_init_j, status, reason, "
-    "lap_time_s, iterations, solve_time_s";
+    "lap_time_s, iterations, solve_time_s, dt_dfuel_s_per_j, dt_dbattery_s_per_j, "
+    "dt_dmass_s_per_kg";
 
 MapPointRecord read_point(const Statement& s) {
   MapPointRecord p;
@@ -46,6 +54,9 @@ MapPointRecord read_point(const Statement& s) {
   p.lap_time_s = s.column_optional_double(8);
   p.iterations = s.column_int(9);
   p.solve_time_s = s.column_double(10);
+  p.dt_dfuel_s_per_j = s.column_optional_double(11);
+  p.dt_dbattery_s_per_j = s.column_optional_double(12);
+  p.dt_dmass_s_per_kg = s.column_optional_double(13);
   return p;
 }
 
@@ -106,7 +117,7 @@ std::size_t MapBuildStore::count() {
 
 void MapBuildStore::put(const MapPointRecord& p) {
   db_.prepare(std::string("INSERT OR IGNORE INTO points (") + kPointColumns +
-              ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+              ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
       .bind(1, p.index)
       .bind(2, p.dataset)
       .bind(3, p.fuel_j)
@@ -118,6 +129,9 @@ void MapBuildStore::put(const MapPointRecord& p) {
       .bind(9, p.lap_time_s)
       .bind(10, p.iterations)
       .bind(11, p.solve_time_s)
+      .bind(12, p.dt_dfuel_s_per_j)
+      .bind(13, p.dt_dbattery_s_per_j)
+      .bind(14, p.dt_dmass_s_per_kg)
       .run();
 }
 

@@ -25,6 +25,12 @@ struct MapPointRecord {
   std::optional<double> lap_time_s;  // set when the solve succeeded
   std::int64_t iterations = 0;
   double solve_time_s = 0.0;
+  // The lap solver's sensitivities at the point (engine::LapSensitivities): set for a converged
+  // solve, absent for a failed one, a lower bound, a point stored before builds kept them, and
+  // dT/dΔE_f for a lap without the fuel constraint (36).
+  std::optional<double> dt_dfuel_s_per_j;
+  std::optional<double> dt_dbattery_s_per_j;
+  std::optional<double> dt_dmass_s_per_kg;
 };
 
 // What a build database records about its build, as written when it was created.

@@ -83,6 +83,26 @@ TEST_F(MapBuildTest, EveryPointIsStoredWithItsStatus) {
   EXPECT_EQ(points[4].status, "inadmissible");
   EXPECT_EQ(points[4].iterations, 0);
   EXPECT_EQ(points[3].dataset, "battery");
+  // Every converged point is stored with the lap solver's sensitivities, and they are the slopes
+  // of the stored lap times: on the falling branch the lap time is convex in ΔE_f, so a secant's
+  // slope lies between the tangent slopes dT/dΔE_f at its ends (to the multipliers' 2.6 %
+  // accuracy against finite differences); more battery charge and more mass cost time.
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_EQ(points[i].status, "optimal") << points[i].reason;
+    ASSERT_TRUE(points[i].dt_dfuel_s_per_j && points[i].dt_dbattery_s_per_j &&
+                points[i].dt_dmass_s_per_kg)
+        << "point " << i;
+    EXPECT_LT(*points[i].dt_dfuel_s_per_j, 0.0);
+    EXPECT_GT(*points[i].dt_dbattery_s_per_j, 0.0);
+    EXPECT_GT(*points[i].dt_dmass_s_per_kg, 0.0);
+  }
+  for (int i = 0; i + 1 < 3; ++i) {
+    const double secant = (*points[i + 1].lap_time_s - *points[i].lap_time_s) /
+                          (points[i + 1].fuel_j - points[i].fuel_j);
+    EXPECT_LE(*points[i].dt_dfuel_s_per_j * 1.026, secant) << "secant " << i;
+    EXPECT_GE(*points[i + 1].dt_dfuel_s_per_j * 0.974, secant) << "secant " << i;
+  }
+  EXPECT_FALSE(points[4].dt_dfuel_s_per_j.has_value());  // inadmissible: not solved
 }
 
 TEST_F(MapBuildTest, ResumeSolvesNothingTwice) {

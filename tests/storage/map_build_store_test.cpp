@@ -36,7 +36,12 @@ MapPointRecord point(std::int64_t i) {
   p.battery_init_j = 2e6;
   p.status = i % 5 == 4 ? "infeasible" : "optimal";
   p.reason = i % 5 == 4 ? "fuel allocation below the periodic-lap minimum" : "";
-  if (p.status == "optimal") p.lap_time_s = 95.0 + 0.001 * static_cast<double>(i);
+  if (p.status == "optimal") {
+    p.lap_time_s = 95.0 + 0.001 * static_cast<double>(i);
+    p.dt_dfuel_s_per_j = -1.2e-7 * static_cast<double>(i + 1);
+    p.dt_dbattery_s_per_j = 4e-7;
+    p.dt_dmass_s_per_kg = 0.03;
+  }
   p.iterations = 30 + i;
   p.solve_time_s = 0.25;
   return p;
@@ -61,6 +66,9 @@ TEST_F(MapBuildStoreTest, PointsRoundTripAndSurviveReopening) {
     EXPECT_EQ(points[i].reason, want.reason);
     EXPECT_EQ(points[i].lap_time_s, want.lap_time_s);
     EXPECT_EQ(points[i].iterations, want.iterations);
+    EXPECT_EQ(points[i].dt_dfuel_s_per_j, want.dt_dfuel_s_per_j);
+    EXPECT_EQ(points[i].dt_dbattery_s_per_j, want.dt_dbattery_s_per_j);
+    EXPECT_EQ(points[i].dt_dmass_s_per_kg, want.dt_dmass_s_per_kg);
   }
   EXPECT_EQ(store.integrity_check(), "ok");
 }
@@ -87,6 +95,35 @@ TEST_F(MapBuildStoreTest, ShardsMergeWithoutDuplicates) {
   EXPECT_THROW(main.merge_from(file("missing.db")), StorageError);
   { MapBuildStore other(file("other.db"), "not-h", "{}"); }
   EXPECT_THROW(main.merge_from(file("other.db")), StorageError);
+}
+
+// A build stored before points kept their sensitivities opens, keeps its points and reads them
+// with none, and a point stored after has them.
+TEST_F(MapBuildStoreTest, ABuildWithoutSensitivitiesMigratesAndKeepsItsPoints) {
+  {
+    Database db(file("old.db"), {});
+    db.exec(R"sql(
+CREATE TABLE build (id INTEGER PRIMARY KEY CHECK (id = 1), inputs_hash TEXT NOT NULL,
+                    inputs_json TEXT NOT NULL);
+CREATE TABLE points (grid_index INTEGER PRIMARY KEY, dataset TEXT NOT NULL, fuel_j REAL NOT NULL,
+  battery_delta_j REAL NOT NULL, mass_kg REAL NOT NULL, battery_init_j REAL NOT NULL,
+  status TEXT NOT NULL, reason TEXT NOT NULL, lap_time_s REAL, iterations INTEGER NOT NULL,
+  solve_time_s REAL NOT NULL, stored_at TEXT NOT NULL DEFAULT 'then');
+INSERT INTO build VALUES (1, 'h', '{}');
+INSERT INTO points (grid_index, dataset, fuel_j, battery_delta_j, mass_kg, battery_init_j, status,
+  reason, lap_time_s, iterations, solve_time_s) VALUES (0, 'nominal', 8e7, 0, 800, 2e6, 'optimal',
+  '', 95.5, 31, 0.2);
+PRAGMA user_version=1;)sql");
+  }
+  MapBuildStore store(file("old.db"), "h", "{}");
+  store.put(point(1));
+  const auto points = store.points();
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].lap_time_s, 95.5);
+  EXPECT_FALSE(points[0].dt_dfuel_s_per_j.has_value());
+  EXPECT_FALSE(points[0].dt_dmass_s_per_kg.has_value());
+  EXPECT_EQ(points[1].dt_dfuel_s_per_j, point(1).dt_dfuel_s_per_j);
+  EXPECT_EQ(store.integrity_check(), "ok");
 }
 
 TEST_F(MapBuildStoreTest, NewerSchemaIsRefused) {

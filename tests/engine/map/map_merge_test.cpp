@@ -8,8 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "api/map_build.hpp"
 #include "api/map_use_cases.hpp"
@@ -109,6 +111,22 @@ TEST_F(MapMergeTest, ShardsMergeAndFitIntoTheWholeBuildsMap) {
   EXPECT_EQ(m.id, in_.id);
   EXPECT_EQ(m.document.provenance.at("track").at("name"), "bahrain");
   EXPECT_EQ(m.document.provenance.at("grid").at("name"), "merge");
+  // The points file keeps each solved lap's sensitivities exactly as the build stored them.
+  storage::MapBuildStore merged((dir_ / "merged.db").string(), in_.id,
+                                api::build_record(in_).dump());
+  std::map<std::tuple<double, double, double, double>, storage::MapPointRecord> stored;
+  for (const auto& r : merged.points())
+    stored[{r.fuel_j, r.battery_delta_j, r.mass_kg, r.battery_init_j}] = r;
+  const auto points = api::read_map_points(m);
+  ASSERT_FALSE(points.empty());
+  for (const auto& p : points) {
+    ASSERT_EQ(p.has_gradient, p.is_lap());
+    if (!p.has_gradient) continue;
+    const auto& r = stored.at({p.fuel_j, p.battery_delta_j, p.mass_kg, p.battery_init_j});
+    EXPECT_EQ(p.gradient(0), *r.dt_dfuel_s_per_j);
+    EXPECT_EQ(p.gradient(1), *r.dt_dbattery_s_per_j);
+    EXPECT_EQ(p.gradient(2), *r.dt_dmass_s_per_kg);
+  }
 }
 
 TEST_F(MapMergeTest, TheRecordHoldsTheRequestBesideTheHashedInputs) {

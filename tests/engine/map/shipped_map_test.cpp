@@ -411,13 +411,14 @@ TEST_F(ShippedMapChecks, FailOnAChangedPointOrForeignInputs) {
     std::ofstream out(path_.parent_path() / "tampered.points.csv");
     std::string line;
     for (int n = 0; std::getline(in, line); ++n) {
-      if (n == 16) {
-        const auto comma = line.rfind(',', line.rfind(',') - 1);
-        const auto last = line.rfind(',');
-        const double t = std::stod(line.substr(comma + 1, last - comma - 1)) + 0.1;
+      if (n == 16) {  // lap_time_s is the sixth column
+        std::size_t start = 0;
+        for (int column = 0; column < 5; ++column) start = line.find(',', start) + 1;
+        const auto end = line.find(',', start);
+        const double t = std::stod(line.substr(start, end - start)) + 0.1;
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.17g", t);
-        line = line.substr(0, comma + 1) + buf + line.substr(last);
+        line = line.substr(0, start) + buf + line.substr(end);
       }
       out << line << "\n";
     }

@@ -12,7 +12,8 @@ namespace pitwall::map_test {
 
 // Every grid point of `in` into the build database at `db_path` (recorded with `record`, the
 // build's record): points outside the battery window as inadmissible, point `failed_index` (if
-// any) as a numerical failure, the others optimal with the synthetic surface's lap time.
+// any) as a numerical failure, the others optimal with the synthetic surface's lap time and
+// slopes.
 inline void store_synthetic_points(const api::ResolvedMapInputs& in, const std::string& db_path,
                                    const std::string& record, int failed_index = -1) {
   engine::SyntheticSurface surface;
@@ -33,7 +34,18 @@ inline void store_synthetic_points(const api::ResolvedMapInputs& in, const std::
       r.status = "numerical_failure";
     } else {
       r.status = "optimal";
-      r.lap_time_s = surface.lap_time_s({g.fuel_j, g.battery_delta_j, g.mass_kg, g.battery_init_j});
+      const engine::MapInput at{g.fuel_j, g.battery_delta_j, g.mass_kg, g.battery_init_j};
+      r.lap_time_s = surface.lap_time_s(at);
+      // Sensitivities as a build stores them: here central differences of the surface.
+      auto slope = [&](double engine::MapInput::*input, double h) {
+        auto hi = at, lo = at;
+        hi.*input += h;
+        lo.*input -= h;
+        return (surface.lap_time_s(hi) - surface.lap_time_s(lo)) / (2.0 * h);
+      };
+      r.dt_dfuel_s_per_j = slope(&engine::MapInput::fuel_j, 1e3);
+      r.dt_dbattery_s_per_j = slope(&engine::MapInput::battery_delta_j, 1e3);
+      r.dt_dmass_s_per_kg = slope(&engine::MapInput::mass_kg, 1e-3);
     }
     store.put(r);
   }
