@@ -22,6 +22,13 @@ void CurvatureSamples::add(const double* values, double min_curvature_si, double
   weight.push_back(w);
 }
 
+void GradientSamples::add(const double* values, Eigen::Index i, double derivative_si, double w) {
+  x.insert(x.end(), values, values + inputs);
+  input.push_back(i);
+  target.push_back(derivative_si);
+  weight.push_back(w);
+}
+
 namespace {
 
 // Curvature bounds in normalised units, columns = collocation points.
@@ -105,6 +112,75 @@ double curvature_loss(const TanhNetwork& net, const NormalisedCurvature& cs) {
   return cs.x.cols() > 0 ? curvature_terms(net, cs, nullptr, nullptr).squaredNorm() : 0.0;
 }
 
+// Gradient samples in normalised units, columns = samples.
+struct NormalisedGradients {
+  Eigen::MatrixXd x;  // n x M
+  std::vector<Eigen::Index> input;
+  Eigen::VectorXd g;   // M, dy_n/dx_n,i target
+  Eigen::VectorXd sw;  // sqrt(weight)
+};
+
+NormalisedGradients normalise(const TanhNetwork& net, const GradientSamples& s) {
+  const Eigen::Index n = net.inputs();
+  const auto count = static_cast<Eigen::Index>(s.size());
+  NormalisedGradients out;
+  out.x.resize(n, count);
+  out.input = s.input;
+  out.g.resize(count);
+  out.sw.resize(count);
+  for (Eigen::Index j = 0; j < count; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double v = s.x[static_cast<std::size_t>(j * n + i)];
+      out.x(i, j) = (v - net.input_center(i)) / net.input_scale(i);
+    }
+    // dy/dx_i = (s_y / s_i) dy_n/dx_n,i.
+    const Eigen::Index i = s.input[static_cast<std::size_t>(j)];
+    out.g(j) = s.target[static_cast<std::size_t>(j)] * net.input_scale(i) / net.output_scale;
+    out.sw(j) = std::sqrt(s.weight[static_cast<std::size_t>(j)]);
+  }
+  return out;
+}
+
+// Residuals sqrt(w) (G - g) with G = dy_n/dx_i = sum_k w2_k W1_ki tanh'(a_k), and, when `jac` is
+// given, their Jacobian:
+//   dG/dw2_k  = W1_ki tanh'(a_k)
+//   dG/db1_k  = w2_k W1_ki tanh''(a_k)
+//   dG/dW1_kl = w2_k W1_ki tanh''(a_k) x_l + [l = i] w2_k tanh'(a_k)
+//   dG/db2    = 0
+// with tanh' = 1 - t^2 and tanh'' = -2 t (1 - t^2).
+Eigen::VectorXd gradient_terms(const TanhNetwork& net, const NormalisedGradients& gs,
+                               Eigen::MatrixXd* jac) {
+  const Eigen::Index m = gs.x.cols();
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(m);
+  if (jac != nullptr) jac->setZero(m, net.parameter_count());
+  if (m == 0) return r;
+  const Eigen::Index n = net.inputs();
+  const Eigen::Index h = net.hidden();
+  const Eigen::ArrayXXd t = ((net.w1 * gs.x).colwise() + net.b1).array().tanh();
+  const Eigen::ArrayXXd dt = 1.0 - t.square();
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Index in = gs.input[static_cast<std::size_t>(j)];
+    double g = 0.0;
+    for (Eigen::Index k = 0; k < h; ++k) g += net.w2(k) * net.w1(k, in) * dt(k, j);
+    r(j) = gs.sw(j) * (g - gs.g(j));
+    if (jac == nullptr) continue;
+    const double sw = gs.sw(j);
+    for (Eigen::Index k = 0; k < h; ++k) {
+      const double d2 = -2.0 * t(k, j) * dt(k, j);
+      const double c = sw * net.w2(k) * net.w1(k, in) * d2;  // dG/da_k
+      for (Eigen::Index i = 0; i < n; ++i) (*jac)(j, k * (n + 1) + i) = c * gs.x(i, j);
+      (*jac)(j, k * (n + 1) + in) += sw * net.w2(k) * dt(k, j);
+      (*jac)(j, k * (n + 1) + n) = c;
+      (*jac)(j, h * (n + 1) + k) = sw * net.w1(k, in) * dt(k, j);
+    }
+  }
+  return r;
+}
+
+double gradient_loss(const TanhNetwork& net, const NormalisedGradients& gs) {
+  return gs.x.cols() > 0 ? gradient_terms(net, gs, nullptr).squaredNorm() : 0.0;
+}
+
 // Samples in normalised units, columns = samples.
 struct NormalisedSet {
   Eigen::MatrixXd x;   // n x N
@@ -113,6 +189,7 @@ struct NormalisedSet {
   std::vector<SampleKind> kind;
   double weight_sum = 0.0;
   NormalisedCurvature curvature;  // shape bounds (training set only)
+  NormalisedGradients gradients;  // derivative samples of this split
 };
 
 NormalisedSet normalise(const TanhNetwork& net, const TrainingSamples& s) {
@@ -173,17 +250,21 @@ double data_loss(const TanhNetwork& net, const NormalisedSet& set) {
 
 double loss(const TanhNetwork& net, const NormalisedSet& set, double weight_decay) {
   if (set.t.size() == 0) return 0.0;
-  double sse = data_loss(net, set) + curvature_loss(net, set.curvature);
+  double sse =
+      data_loss(net, set) + curvature_loss(net, set.curvature) + gradient_loss(net, set.gradients);
   if (weight_decay > 0.0) sse += weight_decay * net.parameters().squaredNorm();
   return sse;
 }
 
-// What picks the kept weights: the validation data's loss plus the shape bounds (which hold on
-// collocation points, not data, and so are the same for both splits), or the training loss.
+// What picks the kept weights: the validation data's loss (values and derivatives) plus the
+// shape bounds (which hold on collocation points, not data, and so are the same for both splits),
+// or the training loss.
 double score(const TanhNetwork& net, const NormalisedSet& train, const NormalisedSet& validation,
              double weight_decay) {
-  return validation.t.size() > 0 ? data_loss(net, validation) + curvature_loss(net, train.curvature)
-                                 : loss(net, train, weight_decay);
+  return validation.t.size() > 0
+             ? data_loss(net, validation) + gradient_loss(net, validation.gradients) +
+                   curvature_loss(net, train.curvature)
+             : loss(net, train, weight_decay);
 }
 
 double to_rmse(const TanhNetwork& net, double sse, double weight_sum) {
@@ -285,6 +366,13 @@ void normal_equations(const TanhNetwork& net, const NormalisedSet& set, Eigen::M
       jtj.selfadjointView<Eigen::Lower>().rankUpdate(cjac.transpose());
       jte.noalias() += cjac.transpose() * ra;
     }
+  }
+  if (set.gradients.x.cols() > 0) {
+    Eigen::MatrixXd gjac;
+    const Eigen::VectorXd rg = gradient_terms(net, set.gradients, &gjac);
+    sse += rg.squaredNorm();
+    jtj.selfadjointView<Eigen::Lower>().rankUpdate(gjac.transpose());
+    jte.noalias() += gjac.transpose() * rg;
   }
   jtj.triangularView<Eigen::StrictlyUpper>() = jtj.transpose();
 }
@@ -399,25 +487,43 @@ void advance(LmRun& run, const NormalisedSet& train, const NormalisedSet& valida
 
 LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
                        const TrainingSamples& validation, const LmOptions& options) {
-  return train_network(net, train, validation, options, CurvatureSamples(net.inputs()));
+  return train_network(net, train, validation, options, CurvatureSamples(net.inputs()),
+                       GradientSamples(net.inputs()), GradientSamples(net.inputs()));
 }
 
 LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
                        const TrainingSamples& validation, const LmOptions& options,
                        const CurvatureSamples& shape) {
+  return train_network(net, train, validation, options, shape, GradientSamples(net.inputs()),
+                       GradientSamples(net.inputs()));
+}
+
+LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
+                       const TrainingSamples& validation, const LmOptions& options,
+                       const CurvatureSamples& shape, const GradientSamples& gradients,
+                       const GradientSamples& validation_gradients) {
   if (train.size() == 0) throw InputError("training samples", "no samples to fit", ">= 1");
   if (train.inputs != net.inputs() || (validation.size() > 0 && validation.inputs != net.inputs()))
     throw InputError("training samples", "input count differs from the network's");
   if (shape.size() > 0 &&
       (shape.inputs != net.inputs() || shape.input < 0 || shape.input >= net.inputs()))
     throw InputError("curvature samples", "input count or input index differs from the network's");
+  for (const GradientSamples* g : {&gradients, &validation_gradients}) {
+    if (g->size() == 0) continue;
+    bool bad = g->inputs != net.inputs();
+    for (const Eigen::Index i : g->input) bad = bad || i < 0 || i >= net.inputs();
+    if (bad)
+      throw InputError("gradient samples", "input count or input index differs from the network's");
+  }
   if (options.restarts < 1 || options.max_epochs < 1 || options.patience < 1 ||
       options.screen_epochs < 1)
     throw InputError("lm options", "restarts, patience, screen_epochs and max_epochs must be >= 1",
                      ">= 1");
   NormalisedSet tr = normalise(net, train);
   if (shape.size() > 0) tr.curvature = normalise(net, shape);
-  const NormalisedSet va = normalise(net, validation);
+  tr.gradients = normalise(net, gradients);
+  NormalisedSet va = normalise(net, validation);
+  va.gradients = normalise(net, validation_gradients);
   LmReport report;
   // Screening: every restart runs screen_epochs epochs; the best continues to the end.
   std::vector<LmRun> runs;
@@ -460,6 +566,11 @@ Eigen::VectorXd curvature_residuals(const TanhNetwork& net, const CurvatureSampl
   for (std::size_t a = 0; a < active.size(); ++a)
     jacobian->row(active[a]) = active_rows.row(static_cast<Eigen::Index>(a));
   return r;
+}
+
+Eigen::VectorXd gradient_residuals(const TanhNetwork& net, const GradientSamples& gradients,
+                                   Eigen::MatrixXd* jacobian) {
+  return gradient_terms(net, normalise(net, gradients), jacobian);
 }
 
 }  // namespace pitwall::engine

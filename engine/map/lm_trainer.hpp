@@ -14,6 +14,10 @@
 // Shape samples (CurvatureSamples) bound the network's second derivative in one input from
 // below at collocation points, e.g. convexity of N1 and N2 in ΔE_b (nominal_fit.cpp).
 //
+// Gradient samples (GradientSamples) fit the network's first derivative in one input to a known
+// derivative at data points (Sobolev training): the lap solver gives dT/dΔE_f, dT/dΔE_b and dT/dm
+// at every solved lap from its multipliers, three more numbers per lap at no extra solve.
+//
 // Determinism: the initial weights come from FitRng (raw mt19937_64 words), restarts use derived
 // seeds, and everything else is plain sequential arithmetic: two runs give identical weights.
 #include <cstddef>
@@ -60,6 +64,29 @@ struct CurvatureSamples {
   void add(const double* values, double min_curvature_si, double w);
 };
 
+// Points where the network's first derivative in one input is fitted to a target:
+//   residual  sqrt(w) (dy_n/dx_n,i - g_n)   (normalised units, g_n = g s_i / s_y)
+// with s_i the input's scale and s_y the output's: the derivative with respect to the input
+// scaled to the network's range, in output units per half-range, commensurate with a value
+// residual, so w is relative to a data point's weight 1. One entry is one (point, input) pair,
+// so that a point may carry any subset of its derivatives.
+//
+// Training entries count in the training loss and, like the values, held-out entries count in
+// the validation score that picks the kept weights (early stopping, restarts): the kept network
+// is the one that best predicts the held-out laps' values and slopes together, the objective it
+// was trained on. The reported RMSEs stay the data's values only.
+struct GradientSamples {
+  Eigen::Index inputs = 0;
+  std::vector<double> x;            // inputs * size(), sample-major, SI units
+  std::vector<Eigen::Index> input;  // the derivative is taken in this input
+  std::vector<double> target;       // dy/dx_input, output units per input unit (SI)
+  std::vector<double> weight;
+
+  explicit GradientSamples(Eigen::Index n = 0) : inputs(n) {}
+  std::size_t size() const { return weight.size(); }
+  void add(const double* values, Eigen::Index i, double derivative_si, double w);
+};
+
 struct LmOptions {
   int max_epochs = 400;  // LM iterations per restart
   int patience = 12;     // early stopping: epochs without a validation improvement
@@ -100,6 +127,12 @@ LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
 LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
                        const TrainingSamples& validation, const LmOptions& options,
                        const CurvatureSamples& shape);
+// The same with gradient samples on the training and validation splits (either may be empty).
+// The one implementation; the overloads above forward to it.
+LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
+                       const TrainingSamples& validation, const LmOptions& options,
+                       const CurvatureSamples& shape, const GradientSamples& gradients,
+                       const GradientSamples& validation_gradients);
 
 // The residuals of `shape` for `net` (normalised units, 0 where a bound holds) and, when
 // `jacobian` is given, their derivatives with respect to net.parameters() (the rows of the
@@ -107,7 +140,12 @@ LmReport train_network(TanhNetwork& net, const TrainingSamples& train,
 Eigen::VectorXd curvature_residuals(const TanhNetwork& net, const CurvatureSamples& shape,
                                     Eigen::MatrixXd* jacobian = nullptr);
 
-// Weighted RMSE of the residuals above, in output (SI) units.
+// The residuals of `gradients` for `net` (normalised units) and, when `jacobian` is given, their
+// derivatives with respect to net.parameters() (exposed for the derivative test).
+Eigen::VectorXd gradient_residuals(const TanhNetwork& net, const GradientSamples& gradients,
+                                   Eigen::MatrixXd* jacobian = nullptr);
+
+// Weighted RMSE of the value residuals of `samples` (equality and bound), in output (SI) units.
 double samples_rmse(const TanhNetwork& net, const TrainingSamples& samples);
 
 }  // namespace pitwall::engine

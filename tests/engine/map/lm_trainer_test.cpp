@@ -167,6 +167,90 @@ TEST(LmTrainer, CurvatureResidualsAndTheirJacobianMatchFiniteDifferences) {
   net.set_parameters(p);
 }
 
+// The gradient samples' residuals are sqrt(w) (dy_n/dx_n,i - g s_i / s_y): the network's central
+// difference in the input, scaled to the network's range; their Jacobian matches central finite
+// differences in every weight.
+TEST(LmTrainer, GradientResidualsAndTheirJacobianMatchFiniteDifferences) {
+  TanhNetwork net = make_tanh_network(3, 5);
+  set_scalings(net, Eigen::Vector3d(60e6, -4e6, 750), Eigen::Vector3d(92e6, 2e6, 862), 95, 104);
+  FitRng rng(23);
+  Eigen::VectorXd p(net.parameter_count());
+  for (Eigen::Index k = 0; k < p.size(); ++k) p(k) = rng.uniform(-1.5, 1.5);
+  net.set_parameters(p);
+  GradientSamples gs(3);
+  const double target_scale[3] = {1e-6, 1e-6, 0.05};  // s/J, s/J, s/kg
+  for (int j = 0; j < 30; ++j) {
+    const double x[3] = {rng.uniform(60e6, 92e6), rng.uniform(-4e6, 2e6), rng.uniform(750, 862)};
+    const int i = j % 3;
+    gs.add(x, i, rng.uniform(-1.0, 1.0) * target_scale[i], 0.5 + 0.05 * j);
+  }
+  Eigen::MatrixXd jac;
+  const Eigen::VectorXd r = gradient_residuals(net, gs, &jac);
+  ASSERT_EQ(r.size(), 30);
+  ASSERT_EQ(jac.rows(), 30);
+  ASSERT_EQ(jac.cols(), net.parameter_count());
+  for (int j = 0; j < 30; ++j) {
+    const Eigen::Vector3d x(gs.x[3 * j], gs.x[3 * j + 1], gs.x[3 * j + 2]);
+    const auto i = gs.input[static_cast<std::size_t>(j)];
+    const double s_i = net.input_scale(i);
+    Eigen::Vector3d up = x, down = x;
+    up(i) += 1e-5 * s_i;
+    down(i) -= 1e-5 * s_i;
+    const double fd = (net.value(up) - net.value(down)) / (2e-5 * s_i);  // SI
+    const double expected = std::sqrt(gs.weight[static_cast<std::size_t>(j)]) *
+                            (fd - gs.target[static_cast<std::size_t>(j)]) * s_i / net.output_scale;
+    EXPECT_NEAR(r(j), expected, 1e-6 * (1.0 + std::abs(expected))) << j;
+    EXPECT_NE(r(j), 0.0) << j;
+  }
+  const double h = 1e-6;
+  for (Eigen::Index k = 0; k < p.size(); ++k) {
+    Eigen::VectorXd up = p, down = p;
+    up(k) += h;
+    down(k) -= h;
+    net.set_parameters(up);
+    const Eigen::VectorXd r_up = gradient_residuals(net, gs);
+    net.set_parameters(down);
+    const Eigen::VectorXd r_down = gradient_residuals(net, gs);
+    const Eigen::VectorXd fd = (r_up - r_down) / (2.0 * h);
+    EXPECT_LT((fd - jac.col(k)).norm(), 1e-6 * (1.0 + jac.col(k).norm())) << "weight " << k;
+  }
+  EXPECT_EQ(jac.col(p.size() - 1).norm(), 0.0);  // b2 does not move a derivative
+  net.set_parameters(p);
+}
+
+// Fitted with its derivatives, a network learns f = sin(x) + 0.5 y^2 from far fewer samples:
+// 12 values with gradients against 12 values alone, on the same inputs.
+TEST(LmTrainer, GradientSamplesTeachTheShapeBetweenSparseData) {
+  FitRng rng(31);
+  TrainingSamples train(2), validation(2), clean(2);
+  GradientSamples g_train(2), g_validation(2);
+  for (int i = 0; i < 16; ++i) {
+    const double x[2] = {rng.uniform(-2, 2), rng.uniform(-1, 1)};
+    const double f = std::sin(x[0]) + 0.5 * x[1] * x[1];
+    const bool val = i % 4 == 0;
+    (val ? validation : train).add(x, f, 1.0, SampleKind::kEquality);
+    GradientSamples& g = val ? g_validation : g_train;
+    g.add(x, 0, std::cos(x[0]), 1.0);
+    g.add(x, 1, x[1], 1.0);
+  }
+  for (int i = 0; i < 400; ++i) {
+    const double x[2] = {rng.uniform(-2, 2), rng.uniform(-1, 1)};
+    clean.add(x, std::sin(x[0]) + 0.5 * x[1] * x[1], 1.0, SampleKind::kEquality);
+  }
+  LmOptions o;
+  o.seed = 4;
+  TanhNetwork plain = shaped(6);
+  train_network(plain, train, validation, o);
+  TanhNetwork sobolev = shaped(6);
+  train_network(sobolev, train, validation, o, CurvatureSamples(2), g_train, g_validation);
+  const double e_plain = samples_rmse(plain, clean);
+  const double e_sobolev = samples_rmse(sobolev, clean);
+  std::printf("[ gradient ] rmse vs truth on 12 samples: values %.4f, with gradients %.4f\n",
+              e_plain, e_sobolev);
+  EXPECT_LT(e_sobolev, 0.5 * e_plain);
+  EXPECT_LT(e_sobolev, 0.05);
+}
+
 // Sparse data in y of a function convex in y (f = sin(1.5 x) + 0.1 y^2, 5 values of y, noise):
 // a fit without curvature bounds bends the wrong way between the data's y somewhere; with
 // d2y/dy^2 >= 0 at collocation points it is convex everywhere in the box, at the same accuracy.
