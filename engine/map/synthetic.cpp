@@ -43,6 +43,50 @@ double SyntheticSurface::nominal_s(double fuel_j, double battery_delta_j, double
   return t0 + 2.5 * d + 0.5 * d * d;
 }
 
+Eigen::Vector3d SyntheticSurface::nominal_gradient(double fuel_j, double battery_delta_j,
+                                                   double mass_kg) const {
+  const double b = battery_delta_j / kMJ;
+  // t0 and the kink's ΔE_f as in nominal_s, and their derivatives in (ΔE_b, m).
+  const Eigen::Vector3d dt0(0.0, (0.55 + 0.04 * b) / kMJ, 0.035);
+  const Eigen::Vector3d dk(0.0, nominal_fuel_j * 0.01 / (2.0 * kMJ), 2e4);
+  const double k = kink_fuel_j(battery_delta_j, mass_kg);
+  const Eigen::Vector3d df(1.0, 0.0, 0.0);
+  if (fuel_j <= k) {
+    const double ref = 0.24 * nominal_fuel_j;
+    const double d = (k - fuel_j) / ref;
+    const double a = 3.5 * (1.0 + 0.001 * (mass_kg - 750.0));
+    const Eigen::Vector3d dd = (dk - df) / ref;
+    const Eigen::Vector3d da(0.0, 0.0, 3.5 * 0.001);
+    return dt0 + a * (2.0 * d + 0.9 * d * d) * dd + (d * d * (1.0 + 0.3 * d)) * da;
+  }
+  const double scale = 0.03 * nominal_fuel_j;
+  const double d = (fuel_j - k) / scale;
+  return dt0 + (2.5 + d) * (df - dk) / scale;
+}
+
+Eigen::Vector3d SyntheticSurface::lap_gradient(const MapInput& in) const {
+  Eigen::Vector3d g = nominal_gradient(in.fuel_j, in.battery_delta_j, in.mass_kg);
+  const double lower = lower_penalty_s(in.battery_delta_j, in.battery_init_j);
+  const double upper = upper_penalty_s(in.battery_delta_j, in.battery_init_j);
+  if (lower <= 0.0 && upper <= 0.0) return g;
+  if (lower >= upper) {
+    // s = (threshold - E_b,init) / MJ with threshold = 0.6 MJ + 0.7 max(0, -ΔE_b).
+    const double s =
+        std::max(0.0, 0.6 * kMJ + 0.7 * std::max(0.0, -in.battery_delta_j) - in.battery_init_j) /
+        kMJ;
+    const double ds = in.battery_delta_j < 0.0 ? -0.7 / kMJ : 0.0;
+    g(1) += (0.12 + 0.08 * s) * ds;
+  } else {
+    // s = (E_b,init - threshold) / MJ with threshold = 3.4 MJ - 0.8 max(0, ΔE_b).
+    const double s =
+        std::max(0.0, in.battery_init_j - 3.4 * kMJ + 0.8 * std::max(0.0, in.battery_delta_j)) /
+        kMJ;
+    const double ds = in.battery_delta_j > 0.0 ? 0.8 / kMJ : 0.0;
+    g(1) += (0.3 + 0.2 * s) * ds;
+  }
+  return g;
+}
+
 double SyntheticSurface::lower_penalty_s(double battery_delta_j, double battery_init_j) const {
   const double threshold = 0.6 * kMJ + 0.7 * std::max(0.0, -battery_delta_j);
   const double s = std::max(0.0, threshold - battery_init_j) / kMJ;
@@ -92,6 +136,10 @@ std::vector<MapPoint> synthetic_points(const SyntheticSurface& s, const Syntheti
         p.battery_init_j = 0.5 * s.battery_max_j;
         p.lap_time_s = s.nominal_s(p.fuel_j, b, m) + g.noise_s * normal(rng);
         p.nominal = true;
+        if (g.gradients) {
+          p.has_gradient = true;
+          p.gradient = s.nominal_gradient(p.fuel_j, b, m);
+        }
         out.push_back(p);
       }
   const auto e_init = linspace(0.0, s.battery_max_j, g.battery_init);
@@ -109,6 +157,10 @@ std::vector<MapPoint> synthetic_points(const SyntheticSurface& s, const Syntheti
           p.battery_init_j = e;
           p.lap_time_s = s.lap_time_s({p.fuel_j, b, m, e}) + g.noise_s * normal(rng);
           p.nominal = false;
+          if (g.gradients) {
+            p.has_gradient = true;
+            p.gradient = s.lap_gradient({p.fuel_j, b, m, e});
+          }
           out.push_back(p);
         }
   return out;

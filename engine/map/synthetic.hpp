@@ -17,6 +17,11 @@ struct SyntheticSurface {
 
   double kink_fuel_j(double battery_delta_j, double mass_kg) const;
   double nominal_s(double fuel_j, double battery_delta_j, double mass_kg) const;
+  // d nominal_s / d(ΔE_f, ΔE_b, m) in SI units (s/J, s/J, s/kg), analytic; at the kink (where
+  // the surface has one) the falling branch's.
+  Eigen::Vector3d nominal_gradient(double fuel_j, double battery_delta_j, double mass_kg) const;
+  // d lap_time_s / d(ΔE_f, ΔE_b, m): nominal_gradient plus the active bound penalty's dΔE_b.
+  Eigen::Vector3d lap_gradient(const MapInput& in) const;
   double lower_penalty_s(double battery_delta_j, double battery_init_j) const;
   double upper_penalty_s(double battery_delta_j, double battery_init_j) const;
   double lap_time_s(const MapInput& in) const;
@@ -42,6 +47,9 @@ struct SyntheticGrid {
   int battery_fuel = 3;   // uniform ΔE_f over [0.90, 1.04] * nominal
   int battery_mass = 2;   // uniform m over [mass_lo, mass_hi]
   double noise_s = 0.01;  // Gaussian noise on every lap time
+  // true: every point carries the surface's exact gradient (MapPoint::gradient), as a lap
+  // solve's sensitivities do; the noise is on lap times only.
+  bool gradients = false;
   std::uint64_t seed = 7;
 };
 
