@@ -84,6 +84,36 @@ double local_fuel_slope(const std::vector<MapPoint>& points, std::size_t i, int 
   return g(1);  // sign is all that matters; scaled units
 }
 
+// An estimate from above of the kink lap time min_f T(f, ΔE_b, m) at point i's (ΔE_b, m): the
+// least first-order transport T_j + dT/dΔE_b,j (ΔE_b - ΔE_b,j) + dT/dm_j (m - m_j) of the
+// `k` falling-branch points j with a gradient nearest in (ΔE_b, m) (scaled to the data range).
+// Each transport estimates T(f_j, ΔE_b, m) >= the kink's lap time there, so the least of them is
+// still an over-estimate (to first order): a floor derived from it floors fewer points than the
+// true kink's would. NaN when no such point exists.
+double kink_estimate(const std::vector<MapPoint>& points, const std::vector<Branch>& branch,
+                     std::size_t i, int k, const Eigen::Vector3d& scale) {
+  const MapPoint& p = points[i];
+  std::vector<std::pair<double, std::size_t>> dist;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    const MapPoint& q = points[j];
+    if (j == i || !q.is_lap() || !q.has_gradient || !on_falling(branch[j])) continue;
+    const double db = (q.battery_delta_j - p.battery_delta_j) / scale(1);
+    const double dm = (q.mass_kg - p.mass_kg) / scale(2);
+    dist.emplace_back(db * db + dm * dm, j);
+  }
+  const std::size_t kk =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(k, 1)), dist.size());
+  std::partial_sort(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(kk), dist.end());
+  double best = NAN;
+  for (std::size_t r = 0; r < kk; ++r) {
+    const MapPoint& q = points[dist[r].second];
+    const double t = q.lap_time_s + q.gradient(1) * (p.battery_delta_j - q.battery_delta_j) +
+                     q.gradient(2) * (p.mass_kg - q.mass_kg);
+    if (std::isnan(best) || t < best) best = t;
+  }
+  return best;
+}
+
 }  // namespace
 
 BranchAssignment assign_branches(const std::vector<MapPoint>& points,
@@ -131,9 +161,31 @@ BranchAssignment assign_branches(const std::vector<MapPoint>& points,
       ++out.far;
       continue;
     }
-    const double slope = local_fuel_slope(points, i, options.neighbours, scale);
+    // The lap solver's own dT/dΔE_f (the fuel multiplier) is exact where a neighbours' plane
+    // may straddle the kink.
+    const bool own = points[i].has_gradient;
+    const double slope =
+        own ? points[i].gradient(0) : local_fuel_slope(points, i, options.neighbours, scale);
     out.branch[i] = slope < 0.0 ? Branch::kFalling : slope > 0.0 ? Branch::kRising : Branch::kBoth;
     ++out.by_slope;
+    out.by_gradient += own ? 1 : 0;
+  }
+  // Far rising points off the lines: as on a line, but against an estimate of the kink's lap
+  // time transported from the falling neighbours' gradients (kink_estimate). A bound is held at
+  // the lower of its bound and that floor, as on a line.
+  if (options.far_rising_cap_s > 0.0) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (assigned[i] || out.branch[i] != Branch::kRising) continue;
+      const double kink_s = kink_estimate(points, out.branch, i, options.neighbours, scale);
+      if (std::isnan(kink_s)) continue;
+      const double floor_s = kink_s + options.far_rising_cap_s;
+      if (points[i].lower_bound) {
+        out.far_floor_s[i] = std::min(out.far_floor_s[i], floor_s);
+      } else if (points[i].lap_time_s > floor_s) {
+        out.far_floor_s[i] = floor_s;
+        ++out.far;
+      }
+    }
   }
   return out;
 }

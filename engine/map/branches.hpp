@@ -12,7 +12,12 @@
 // or the kink + cap if that is lower; it never sets a line's kink.
 // Off a grid (a point whose (ΔE_b, m) line is too short): the sign of the local slope
 // dT/dΔE_f of a least-squares plane through the point's `neighbours` nearest neighbours
-// (distances in inputs scaled to their data range): < 0 -> N1, > 0 -> N2, 0 -> both.
+// (distances in inputs scaled to their data range): < 0 -> N1, > 0 -> N2, 0 -> both; a point
+// with a gradient (MapPoint::has_gradient) uses the sign of its own dT/dΔE_f instead.
+// Such a rising point is far when its lap time exceeds by more than far_rising_cap_s an
+// estimate from above of its (ΔE_b, m)'s kink lap time: the least first-order transport
+// T_j + dT/dΔE_b,j (ΔE_b - ΔE_b,j) + dT/dm_j (m - m_j) over the `neighbours` falling points j
+// with a gradient nearest in (ΔE_b, m). Without such points no point off the lines is far.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -37,10 +42,11 @@ struct BranchAssignment {
   // One per point: the floor of a far rising point (its line's kink lap time + cap), NaN for
   // every other point.
   std::vector<double> far_floor_s;
-  std::size_t far = 0;       // far rising points
-  std::size_t lines = 0;     // lines of constant (ΔE_b, m) used
-  std::size_t on_lines = 0;  // points assigned by their line's kink
-  std::size_t by_slope = 0;  // points assigned by the local-slope rule
+  std::size_t far = 0;          // far rising points
+  std::size_t lines = 0;        // lines of constant (ΔE_b, m) used
+  std::size_t on_lines = 0;     // points assigned by their line's kink
+  std::size_t by_slope = 0;     // points assigned by the local-slope rule
+  std::size_t by_gradient = 0;  // of which by their own dT/dΔE_f (MapPoint::gradient)
 };
 
 // Groups points into lines of constant (ΔE_b, m) (equal to 1e-6 of the data range), each line
