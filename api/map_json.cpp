@@ -81,6 +81,7 @@ json fit_options_to_json(const engine::MapFitOptions& o) {
               {"min_curvature_s_per_j2", n.convexity.min_curvature_s_per_j2},
               {"battery_points", n.convexity.battery_points},
               {"max_values", n.convexity.max_values}}},
+            {"gradient", {{"weight", n.gradient.weight}}},
             {"lm", lm_json(n.lm)}}},
           {"battery",
            {{"affected_min_s", b.affected_min_s},
@@ -273,6 +274,13 @@ engine::MapFitOptions read_options(Reader r) {
       o.nominal.convexity.battery_points = cv.integer("battery_points");
       o.nominal.convexity.max_values = cv.integer("max_values");
       cv.finish();
+    }
+    // A map without "gradient" was fitted on lap times only.
+    o.nominal.gradient.weight = 0.0;
+    if (n.has("gradient")) {
+      Reader gr = n.object("gradient");
+      o.nominal.gradient.weight = gr.number("weight");
+      gr.finish();
     }
     o.nominal.lm = read_lm(n.object("lm"));
     n.finish();

@@ -44,6 +44,10 @@ void validate_options(const MapFitOptions& o) {
   if (!(cap >= 0.0 && std::isfinite(cap)))
     throw InputError("nominal.branches.far_rising_cap_s", "must be finite and >= 0 (0 = no cap)",
                      ">= 0");
+  const double gw = o.nominal.gradient.weight;
+  if (!(gw >= 0.0 && std::isfinite(gw)))
+    throw InputError("nominal.gradient.weight", "must be finite and >= 0 (0 = lap times only)",
+                     ">= 0");
 }
 
 InputRange range_of(const std::vector<MapPoint>& pts, double MapPoint::*field) {

@@ -44,6 +44,18 @@ struct ConvexityOptions {
   int max_values = 24;
 };
 
+// Sobolev (gradient-enhanced) training of N1 and N2: a solved lap's sensitivities dT/dΔE_f,
+// dT/dΔE_b, dT/dm (MapPoint::gradient, the multipliers of (36), (39) and the mass constraint)
+// are fitted as well as its lap time, on the training points each network fits (lm_trainer.hpp,
+// GradientSamples; docs/maps.md, "Gradient-enhanced fit"). Points without a gradient, hinges and
+// far or lower-bound points add none, so a map whose points carry no gradients is fitted as
+// without this.
+struct GradientOptions {
+  // Per derivative component in normalised units (output per half-range of the input), relative
+  // to a data point's weight 1; 0 = lap times only (maps fitted before points carried gradients).
+  double weight = 0.0;
+};
+
 struct NominalFitOptions {
   int hidden = 20;  // neurons per network, as in the paper
   // Weight of the one-sided hinge that keeps each network at or below the data of the other
@@ -54,6 +66,7 @@ struct NominalFitOptions {
   double min_points_per_weight = 2.0;
   BranchOptions branches;
   ConvexityOptions convexity;
+  GradientOptions gradient;
   LmOptions lm;
 };
 

@@ -22,6 +22,8 @@ std::vector<double> evenly(double lo, double hi, int count) {
 struct BranchSets {
   TrainingSamples train{3};
   TrainingSamples validation{3};
+  GradientSamples train_gradients{3};
+  GradientSamples validation_gradients{3};
   std::size_t own = 0;        // least-squares points of this branch
   std::size_t own_train = 0;  // of which in the training split
 };
@@ -29,15 +31,21 @@ struct BranchSets {
 // The paper's 20 neurons (101 weights) need a few hundred points. A branch with fewer training
 // points (typically the narrow rising branch of a coarse grid) gets fewer neurons, so that
 // there are at least min_points_per_weight points per weight; N has H (n + 2) + 1 weights.
-Eigen::Index capped_hidden(const NominalFitOptions& o, std::size_t train_points,
+// A fitted derivative is one more equation like a lap time: a point with its gradient counts
+// as four (GradientOptions).
+Eigen::Index capped_hidden(const NominalFitOptions& o, const BranchSets& s,
                            std::vector<std::string>& warnings, const char* name) {
+  const std::size_t train_points = s.own_train + s.train_gradients.size();
   const double weights =
       static_cast<double>(train_points) / std::max(o.min_points_per_weight, 1e-9);
   const auto cap = static_cast<Eigen::Index>(std::floor((weights - 1.0) / 5.0));
   const Eigen::Index h = std::min<Eigen::Index>(std::max<Eigen::Index>(cap, 2), o.hidden);
   if (h < o.hidden)
-    warnings.push_back(std::string(name) + ": " + std::to_string(train_points) +
-                       " training points, " + std::to_string(h) + " neurons instead of " +
+    warnings.push_back(std::string(name) + ": " + std::to_string(s.own_train) + " training points" +
+                       (s.train_gradients.size() > 0
+                            ? " and " + std::to_string(s.train_gradients.size()) + " derivatives"
+                            : std::string()) +
+                       ", " + std::to_string(h) + " neurons instead of " +
                        std::to_string(o.hidden));
   return h;
 }
@@ -46,8 +54,11 @@ Eigen::Index capped_hidden(const NominalFitOptions& o, std::size_t train_points,
 // point (BranchOptions::far_rising_cap_s) is not fitted: it stands for its floor, which N2 is
 // held at or above (lower-bound hinge) and N1 at or below, in training whatever the split says:
 // a bound held out of training would not be held at all.
+// A fitted point with a gradient also fits the network's derivatives in ΔE_f, ΔE_b and m to
+// it (GradientOptions), in the same split as its lap time; a hinge says nothing about slopes.
 BranchSets branch_samples(const std::vector<MapPoint>& points, const std::vector<bool>& is_val,
-                          const BranchAssignment& assignment, bool falling, double hinge_weight) {
+                          const BranchAssignment& assignment, bool falling, double hinge_weight,
+                          double gradient_weight) {
   BranchSets s;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const MapPoint& p = points[i];
@@ -67,6 +78,12 @@ BranchSets branch_samples(const std::vector<MapPoint>& points, const std::vector
     TrainingSamples& dst = is_val[i] ? s.validation : s.train;
     if (own) {
       dst.add(x, p.lap_time_s, 1.0, SampleKind::kEquality);
+      // Not at a kink fitted by both networks: its two sides' slopes differ, and the gradient
+      // is one side's.
+      if (p.has_gradient && gradient_weight > 0.0 && b != Branch::kBoth) {
+        GradientSamples& g = is_val[i] ? s.validation_gradients : s.train_gradients;
+        for (Eigen::Index k = 0; k < 3; ++k) g.add(x, k, p.gradient(k), gradient_weight);
+      }
       ++s.own;
       s.own_train += is_val[i] ? 0 : 1;
     } else if (hinge_weight > 0.0) {
@@ -173,17 +190,18 @@ NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bo
     return net;
   };
   LmOptions lm = options.lm;
-  const BranchSets falling =
-      branch_samples(points, is_validation, fit.report.assignment, true, options.hinge_weight);
-  const BranchSets rising =
-      branch_samples(points, is_validation, fit.report.assignment, false, options.hinge_weight);
-  fit.n1 = scaled(true, capped_hidden(options, falling.own_train, fit.report.warnings, "N1"));
+  const BranchSets falling = branch_samples(points, is_validation, fit.report.assignment, true,
+                                            options.hinge_weight, options.gradient.weight);
+  const BranchSets rising = branch_samples(points, is_validation, fit.report.assignment, false,
+                                           options.hinge_weight, options.gradient.weight);
+  fit.n1 = scaled(true, capped_hidden(options, falling, fit.report.warnings, "N1"));
   if (falling.own < static_cast<std::size_t>(std::max(options.min_branch_points, 1)))
     throw InputError("nominal points", "too few points on the falling branch to fit N1",
                      ">= " + std::to_string(options.min_branch_points));
   lm.seed = derive_seed(seed, 1);
   fit.report.n1 = train_network(fit.n1, falling.train, falling.validation, lm,
-                                convexity_samples(points, branch, true, options.convexity));
+                                convexity_samples(points, branch, true, options.convexity),
+                                falling.train_gradients, falling.validation_gradients);
   if (rising.own < static_cast<std::size_t>(options.min_branch_points)) {
     // No rising branch in the data (the grid stops before the kink): T_nom = N1.
     fit.n2 = fit.n1;
@@ -192,13 +210,14 @@ NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bo
                                   " points on the rising branch: N2 = N1");
     return fit;
   }
-  fit.n2 = scaled(false, capped_hidden(options, rising.own_train, fit.report.warnings, "N2"));
+  fit.n2 = scaled(false, capped_hidden(options, rising, fit.report.warnings, "N2"));
   lm.seed = derive_seed(seed, 2);
   TrainingSamples n2_train = rising.train;
   if (options.hinge_weight > 0.0)
     add_virtual_hinges(points, is_validation, branch, fit.n1, options.hinge_weight, n2_train);
   fit.report.n2 = train_network(fit.n2, n2_train, rising.validation, lm,
-                                convexity_samples(points, branch, false, options.convexity));
+                                convexity_samples(points, branch, false, options.convexity),
+                                rising.train_gradients, rising.validation_gradients);
   return fit;
 }
 

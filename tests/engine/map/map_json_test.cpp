@@ -69,6 +69,20 @@ TEST(MapJson, MapsFittedBeforeTheFarRisingCapReadAsFittedWithout) {
                InputError);
 }
 
+// The gradient weight round-trips; a map without the field was fitted on lap times only and
+// reads back with weight 0, so a refit of its points reproduces it.
+TEST(MapJson, MapsFittedBeforeGradientsReadAsFittedOnLapTimes) {
+  json doc = fitted_doc();
+  ASSERT_TRUE(doc["fit"]["nominal"].contains("gradient"));
+  doc["fit"]["nominal"]["gradient"]["weight"] = 0.25;
+  EXPECT_EQ(api::map_from_json(doc, "map.json").map.fit_options.nominal.gradient.weight, 0.25);
+  doc["fit"]["nominal"].erase("gradient");
+  EXPECT_EQ(api::map_from_json(doc, "map.json").map.fit_options.nominal.gradient.weight, 0.0);
+  doc = fitted_doc();
+  doc["fit"]["nominal"]["gradient"]["scale"] = 1.0;
+  EXPECT_EQ(error_field(doc), "map.json.fit.nominal.gradient.scale");
+}
+
 TEST(MapJson, MissingFieldIsNamed) {
   json doc = fitted_doc();
   doc["nominal"]["n2"].erase("b2");
