@@ -50,10 +50,17 @@ struct ConvexityOptions {
 // GradientSamples; docs/maps.md, "Gradient-enhanced fit"). Points without a gradient, hinges and
 // far or lower-bound points add none, so a map whose points carry no gradients is fitted as
 // without this.
+//
+// Weight 0.3: on the synthetic surface (noise 0.01 s on lap times, exact gradients) it brings
+// the truth RMSE of T_nom on the compact test grid from 0.0137 s to 0.0085 s (weight 1: 0.0110,
+// 3: 0.0186, the grid's noisy kinks pull harder on a stiffer slope fit), and on 100-800
+// scattered points 3-7x lower than lap times alone (weights 0.3-3 alike, 0.1 worse); docs/maps.md.
+// Points stored before builds kept the sensitivities carry none, so the shipped maps refit as
+// before.
 struct GradientOptions {
   // Per derivative component in normalised units (output per half-range of the input), relative
   // to a data point's weight 1; 0 = lap times only (maps fitted before points carried gradients).
-  double weight = 0.0;
+  double weight = 0.3;
 };
 
 struct NominalFitOptions {

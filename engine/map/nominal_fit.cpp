@@ -78,9 +78,15 @@ BranchSets branch_samples(const std::vector<MapPoint>& points, const std::vector
     TrainingSamples& dst = is_val[i] ? s.validation : s.train;
     if (own) {
       dst.add(x, p.lap_time_s, 1.0, SampleKind::kEquality);
-      // Not at a kink fitted by both networks: its two sides' slopes differ, and the gradient
-      // is one side's.
-      if (p.has_gradient && gradient_weight > 0.0 && b != Branch::kBoth) {
+      // Only where the point's own dT/dΔE_f has its branch's sign (<= 0 falling, >= 0 rising):
+      // a line's kink is its fastest lap, which may lie just past the true kink (or a point
+      // just before it go to N2), and there the slope is the other branch's, up to 2.5 s per
+      // 3 % of fuel on the synthetic surface, which would bend the network across the kink.
+      // Such a point's lap time is fitted all the same; a point fitted by both networks (kBoth)
+      // has two slopes and fits none.
+      const bool slope_fits =
+          b != Branch::kBoth && (falling ? p.gradient(0) <= 0.0 : p.gradient(0) >= 0.0);
+      if (p.has_gradient && gradient_weight > 0.0 && slope_fits) {
         GradientSamples& g = is_val[i] ? s.validation_gradients : s.train_gradients;
         for (Eigen::Index k = 0; k < 3; ++k) g.add(x, k, p.gradient(k), gradient_weight);
       }

@@ -245,6 +245,24 @@ TEST(GradientFit, DISABLED_Table) {
     }
     std::printf("\n");
   }
+  // The compact test grid (13 + 13 ΔE_f x 7 ΔE_b x 5 m, the branches by its lines).
+  for (const double w : {0.0, 0.3, 1.0, 3.0}) {
+    SyntheticGrid g = test::test_grid(noise);
+    g.gradients = true;
+    g.battery_init = 2;
+    std::vector<MapPoint> pts;
+    for (const MapPoint& p : synthetic_points(surface(), g))
+      if (p.nominal) pts.push_back(p);
+    std::vector<bool> is_val(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) is_val[i] = i % 4 == 3;
+    NominalFitOptions o;
+    o.gradient.weight = w;
+    const auto t0 = std::chrono::steady_clock::now();
+    const NominalFit fit = fit_nominal(pts, is_val, o, 2023);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("grid %zu points w %.1f: %.4f s (%.1f s)\n", pts.size(), w,
+                truth_rmse(fit, o.branches.far_rising_cap_s), s);
+  }
 }
 
 }  // namespace
