@@ -1,0 +1,469 @@
+#include "engine/map/adaptive_sampling.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <future>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "engine/map/map_fit.hpp"
+#include "engine/map/rng.hpp"
+#include "engine/model/error.hpp"
+
+namespace pitwall::engine {
+
+namespace {
+
+constexpr int kPrimes[8] = {2, 3, 5, 7, 11, 13, 17, 19};
+
+// Streams of derive_seed(design.seed, .): each use of randomness has its own.
+constexpr std::uint64_t kNominalDesignStream = 1;
+constexpr std::uint64_t kBatteryDesignStream = 2;
+constexpr std::uint64_t kCommitteeStream = 500;
+constexpr std::uint64_t kNominalPoolStream = 1000;
+constexpr std::uint64_t kBatteryPoolStream = 100000;
+
+// Fuel values at which a candidate's line (its ΔE_b, m) is evaluated to find the fit's minimum
+// along ΔE_f: 1 % of the default box's 42 MJ is well within the kink's flat bottom.
+constexpr int kLineSamples = 81;
+
+double radical_inverse(std::size_t n, int base) {
+  double inv = 1.0 / base, f = inv, x = 0.0;
+  while (n > 0) {
+    x += f * static_cast<double>(n % static_cast<std::size_t>(base));
+    n /= static_cast<std::size_t>(base);
+    f *= inv;
+  }
+  return x;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+double width(const InputRange& r) {
+  return r.max - r.min > 0.0 ? r.max - r.min : 1.0;
+}
+
+bool admissible(const AdaptiveDesign& d, double battery_delta_j, double battery_init_j) {
+  const double end_j = battery_init_j + battery_delta_j;
+  return battery_init_j <= d.battery_window_j && end_j >= 0.0 && end_j <= d.battery_window_j;
+}
+
+DesignBox nominal_box(const AdaptiveDesign& d) {
+  return {{d.fuel_j.min, d.battery_delta_j.min, d.mass_kg.min},
+          {d.fuel_j.max, d.battery_delta_j.max, d.mass_kg.max}};
+}
+
+DesignBox battery_box(const AdaptiveDesign& d) {
+  return {{d.battery_set_delta_j.min, d.battery_init_j.min},
+          {d.battery_set_delta_j.max, d.battery_init_j.max}};
+}
+
+MapInput nominal_input(const AdaptiveDesign& d, const std::vector<double>& x) {
+  return {x[0], x[1], x[2], d.nominal_battery_init_j};
+}
+
+// `count` admissible battery-limit inputs from a shifted Halton sequence over (ΔE_b, E_b,init),
+// the k-th at the k-th of the (ΔE_f, m) combinations, cycled through.
+std::vector<MapInput> battery_inputs(const AdaptiveDesign& d, std::size_t count,
+                                     std::uint64_t seed) {
+  std::vector<MapInput> out;
+  const DesignBox box = battery_box(d);
+  const std::size_t combos = d.battery_fuel_j.size() * d.battery_mass_kg.size();
+  std::size_t offset = 0;
+  // The window's admissible share of the box is at least a quarter for any sensible window; a
+  // bounded loop all the same, in case a box lies wholly outside it.
+  while (out.size() < count && offset < 64 * count + 64) {
+    const std::size_t chunk = count;
+    for (const auto& x : halton_design(box, chunk, offset, seed)) {
+      if (out.size() >= count) break;
+      if (!admissible(d, x[0], x[1])) continue;
+      const std::size_t k = out.size() % combos;
+      out.push_back({d.battery_fuel_j[k % d.battery_fuel_j.size()], x[0],
+                     d.battery_mass_kg[k / d.battery_fuel_j.size()], x[1]});
+    }
+    offset += chunk;
+  }
+  return out;
+}
+
+// Inputs normalised to the design's boxes, for distances: (ΔE_f, ΔE_b, m) of nominal points,
+// (ΔE_f, ΔE_b, m, E_b,init) of battery-limit points (ΔE_b and E_b,init over the battery box).
+Eigen::Vector4d normalised(const AdaptiveDesign& d, bool nominal, const MapInput& in) {
+  const InputRange& b = nominal ? d.battery_delta_j : d.battery_set_delta_j;
+  return {(in.fuel_j - d.fuel_j.min) / width(d.fuel_j), (in.battery_delta_j - b.min) / width(b),
+          (in.mass_kg - d.mass_kg.min) / width(d.mass_kg),
+          nominal ? 0.0 : (in.battery_init_j - d.battery_init_j.min) / width(d.battery_init_j)};
+}
+
+struct Scored {
+  MapInput input;
+  double score = 0.0;
+};
+
+// Greedy by score: each pick at least `min_distance` (normalised) from every point of `taken`
+// and every earlier pick; the distance is halved until `count` are picked or it is negligible.
+// Ties in score keep the pool's order, so the choice is deterministic.
+std::vector<MapInput> pick_spread(const AdaptiveDesign& d, bool nominal, std::vector<Scored> pool,
+                                  const std::vector<MapInput>& taken, std::size_t count,
+                                  double min_distance) {
+  std::stable_sort(pool.begin(), pool.end(),
+                   [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  std::vector<Eigen::Vector4d> near;
+  for (const MapInput& t : taken) near.push_back(normalised(d, nominal, t));
+  std::vector<MapInput> out;
+  std::vector<bool> used(pool.size(), false);
+  for (double dist = min_distance; out.size() < count && dist > 1e-4; dist *= 0.5) {
+    const double d2 = dist * dist;
+    for (std::size_t i = 0; i < pool.size() && out.size() < count; ++i) {
+      if (used[i]) continue;
+      const Eigen::Vector4d x = normalised(d, nominal, pool[i].input);
+      bool far_enough = true;
+      for (const Eigen::Vector4d& y : near)
+        if ((x - y).squaredNorm() < d2) {
+          far_enough = false;
+          break;
+        }
+      if (!far_enough) continue;
+      used[i] = true;
+      near.push_back(x);
+      out.push_back(pool[i].input);
+    }
+  }
+  return out;
+}
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+double stddev(const std::vector<double>& v) {
+  const double m = mean(v);
+  double sq = 0.0;
+  for (double x : v) sq += (x - m) * (x - m);
+  return v.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(v.size()));
+}
+
+// The committee's predictions of T_nom at (ΔE_f, ΔE_b, m).
+std::vector<double> nominal_predictions(const std::vector<MapFit>& committee, double f, double b,
+                                        double m) {
+  std::vector<double> out;
+  for (const MapFit& fit : committee) out.push_back(nominal_lap_time_s(fit.map, f, b, m));
+  return out;
+}
+
+// Nominal candidates scored by the committee's disagreement, without those far up the rising
+// branch: their predicted T_nom is more than far_rising_cap_s above the committee's minimum
+// along ΔE_f at their (ΔE_b, m). The fit only floors such laps (BranchOptions) and they are
+// slow, noisy solves, so disagreement there is no reason to solve them.
+std::vector<Scored> score_nominal(const AdaptiveOptions& o, const std::vector<MapFit>& committee,
+                                  int round) {
+  const AdaptiveDesign& d = o.design;
+  const double cap = o.fit.nominal.branches.far_rising_cap_s;
+  const auto pool = halton_design(nominal_box(d), static_cast<std::size_t>(d.candidates), 0,
+                                  derive_seed(d.seed, kNominalPoolStream + round));
+  std::vector<Scored> out;
+  for (const auto& x : pool) {
+    const double t = mean(nominal_predictions(committee, x[0], x[1], x[2]));
+    if (cap > 0.0) {
+      double t_min = std::numeric_limits<double>::infinity(), f_min = d.fuel_j.min;
+      for (int k = 0; k < kLineSamples; ++k) {
+        const double f = d.fuel_j.min + width(d.fuel_j) * k / (kLineSamples - 1);
+        const double tk = mean(nominal_predictions(committee, f, x[1], x[2]));
+        if (tk < t_min) {
+          t_min = tk;
+          f_min = f;
+        }
+      }
+      if (x[0] > f_min && t > t_min + cap) continue;
+    }
+    out.push_back({nominal_input(d, x), stddev(nominal_predictions(committee, x[0], x[1], x[2]))});
+  }
+  return out;
+}
+
+// Battery-limit candidates scored by the disagreement of the whole map's T_lap.
+std::vector<Scored> score_battery(const AdaptiveOptions& o, const std::vector<MapFit>& committee,
+                                  int round) {
+  std::vector<Scored> out;
+  for (const MapInput& in :
+       battery_inputs(o.design, static_cast<std::size_t>(o.design.candidates),
+                      derive_seed(o.design.seed, kBatteryPoolStream + round))) {
+    std::vector<double> t;
+    for (const MapFit& fit : committee) t.push_back(map_lap_time_s(fit.map, in));
+    out.push_back({in, stddev(t)});
+  }
+  return out;
+}
+
+std::vector<MapFit> fit_committee(const AdaptiveOptions& o, const std::vector<MapPoint>& points) {
+  // The members are independent: fitted side by side (the map fit is pure computation and
+  // shares nothing), so a round's fit costs one member's wall time on two cores.
+  std::vector<std::future<MapFit>> futures;
+  for (int k = 0; k < o.design.committee; ++k) {
+    MapFitOptions fo = o.fit;
+    fo.seed = derive_seed(o.design.seed, kCommitteeStream + static_cast<std::uint64_t>(k));
+    futures.push_back(
+        std::async(std::launch::async, [&points, fo] { return fit_lap_time_map(points, fo); }));
+  }
+  std::vector<MapFit> out;
+  for (auto& f : futures) out.push_back(f.get());
+  return out;
+}
+
+std::string stop_text(AdaptiveStop stop, double estimate_s, double target_s, int solves,
+                      int max_solves) {
+  char text[200];
+  switch (stop) {
+    case AdaptiveStop::kTargetReached:
+      std::snprintf(text, sizeof text, "estimated rmse %.4f s <= target %.4f s after %d solves",
+                    estimate_s, target_s, solves);
+      break;
+    case AdaptiveStop::kBudgetSpent:
+      std::snprintf(text, sizeof text,
+                    "solve budget of %d spent; estimated rmse %.4f s (target %.4f s)", max_solves,
+                    estimate_s, target_s);
+      break;
+    case AdaptiveStop::kCandidatesExhausted:
+      std::snprintf(text, sizeof text,
+                    "no candidate left to solve after %d solves; estimated rmse %.4f s", solves,
+                    estimate_s);
+      break;
+    case AdaptiveStop::kCancelled:
+      std::snprintf(text, sizeof text, "cancelled after %d solves", solves);
+      break;
+  }
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> halton_design(const DesignBox& box, std::size_t count,
+                                               std::size_t offset, std::uint64_t seed) {
+  const int dims = box.dims();
+  if (dims < 1 || dims > 8 || box.hi.size() != box.lo.size())
+    throw InputError("box", "needs 1 to 8 dimensions with lo and hi each", "1 <= dims <= 8");
+  FitRng rng(seed);
+  std::vector<double> shift;
+  for (int k = 0; k < dims; ++k) shift.push_back(rng.uniform01());
+  std::vector<std::vector<double>> out;
+  out.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    std::vector<double> x(static_cast<std::size_t>(dims));
+    for (int k = 0; k < dims; ++k) {
+      double u = radical_inverse(offset + i + 1, kPrimes[k]) + shift[static_cast<std::size_t>(k)];
+      u -= std::floor(u);
+      const auto kk = static_cast<std::size_t>(k);
+      x[kk] = box.lo[kk] + (box.hi[kk] - box.lo[kk]) * u;
+    }
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
+MapFitOptions committee_fit_options() {
+  MapFitOptions o;
+  // One initialisation instead of three (each screened for 25 epochs) and an earlier stop: a
+  // member's job is an error estimate and a prediction to compare with the others', and the
+  // members' different seeds already are the restarts.
+  o.nominal.lm.restarts = 1;
+  o.nominal.lm.max_epochs = 200;
+  o.battery.zeta_lm.restarts = 1;
+  o.battery.zeta_lm.max_epochs = 150;
+  // The paper's ζ_x only: fitting both forms and keeping the better doubles the battery fit.
+  o.battery.zeta_form = BatteryZetaForm::kPaper;
+  return o;
+}
+
+const char* adaptive_stop_name(AdaptiveStop stop) {
+  switch (stop) {
+    case AdaptiveStop::kTargetReached:
+      return "target_reached";
+    case AdaptiveStop::kBudgetSpent:
+      return "budget_spent";
+    case AdaptiveStop::kCandidatesExhausted:
+      return "candidates_exhausted";
+    case AdaptiveStop::kCancelled:
+      return "cancelled";
+  }
+  return "unknown";
+}
+
+const std::vector<LimitRow<AdaptiveOptions>>& adaptive_options_limit_table() {
+  using O = AdaptiveOptions;
+  static const std::vector<LimitRow<O>> table = {
+      {{"target_rmse_s", "s", 0.0, 10.0, false, true, false,
+        "a lap-time error; 0 would never stop before the budget"},
+       [](const O& o) { return o.target_rmse_s; }},
+      {{"max_solves", "1", 1.0, 100000.0, true, true, false,
+        "lap solves of one build (the paper grid has 17 880 points)"},
+       [](const O& o) { return static_cast<double>(o.max_solves); }},
+      {{"design.initial_nominal", "1", 20.0, 20000.0, true, true, false,
+        "the map fit needs at least 20 nominal points"},
+       [](const O& o) { return static_cast<double>(o.design.initial_nominal); }},
+      {{"design.initial_battery", "1", 0.0, 20000.0, true, true, false,
+        "battery-limit points of the initial design (0: no battery correction)"},
+       [](const O& o) { return static_cast<double>(o.design.initial_battery); }},
+      {{"design.batch_nominal", "1", 1.0, 10000.0, true, true, false,
+        "nominal points chosen per round"},
+       [](const O& o) { return static_cast<double>(o.design.batch_nominal); }},
+      {{"design.batch_battery", "1", 0.0, 10000.0, true, true, false,
+        "battery-limit points chosen per round"},
+       [](const O& o) { return static_cast<double>(o.design.batch_battery); }},
+      {{"design.committee", "1", 2.0, 16.0, true, true, false,
+        "fits per round: a disagreement needs two, each costs a fit"},
+       [](const O& o) { return static_cast<double>(o.design.committee); }},
+      {{"design.candidates", "1", 10.0, 200000.0, true, true, false,
+        "candidates scored per round and data set"},
+       [](const O& o) { return static_cast<double>(o.design.candidates); }},
+      {{"design.min_distance", "1", 0.0, 1.0, true, true, false,
+        "in inputs normalised to the box, whose diagonal is at most 2"},
+       [](const O& o) { return o.design.min_distance; }},
+      {{"design.battery_window_j", "J", 0.0, 20e6, false, true, false,
+        "the battery window of eqs. (10)-(11)"},
+       [](const O& o) { return o.design.battery_window_j; }},
+  };
+  return table;
+}
+
+std::vector<FieldProblem> AdaptiveOptions::problems() const {
+  std::vector<FieldProblem> out;
+  apply_limits(adaptive_options_limit_table(), *this, {}, "", out);
+  const auto box = [&](const char* name, const InputRange& r) {
+    if (!(std::isfinite(r.min) && std::isfinite(r.max) && r.max > r.min))
+      out.push_back(
+          {std::string("design.") + name, "must be a finite range with max > min", "min < max"});
+  };
+  box("fuel_j", design.fuel_j);
+  box("battery_delta_j", design.battery_delta_j);
+  box("mass_kg", design.mass_kg);
+  if (!(design.fuel_j.min > 0.0)) out.push_back({"design.fuel_j", "must be positive", "min > 0"});
+  if (!(design.mass_kg.min > 0.0)) out.push_back({"design.mass_kg", "must be positive", "min > 0"});
+  const int battery = design.initial_battery + design.batch_battery;
+  if (battery > 0) {
+    box("battery_set_delta_j", design.battery_set_delta_j);
+    box("battery_init_j", design.battery_init_j);
+    if (design.battery_fuel_j.empty() || design.battery_mass_kg.empty())
+      out.push_back({"design.battery_fuel_j", "battery-limit points need a ΔE_f and an m value",
+                     "at least one each"});
+  }
+  return out;
+}
+
+void AdaptiveOptions::validate() const {
+  auto p = problems();
+  if (!p.empty()) throw InputError(std::move(p));
+}
+
+std::vector<SamplePoint> initial_design(const AdaptiveDesign& d) {
+  std::vector<SamplePoint> out;
+  for (const auto& x : halton_design(nominal_box(d), static_cast<std::size_t>(d.initial_nominal), 0,
+                                     derive_seed(d.seed, kNominalDesignStream)))
+    out.push_back({static_cast<std::int64_t>(out.size()), true, nominal_input(d, x)});
+  if (d.initial_battery > 0)
+    for (const MapInput& in : battery_inputs(d, static_cast<std::size_t>(d.initial_battery),
+                                             derive_seed(d.seed, kBatteryDesignStream)))
+      out.push_back({static_cast<std::int64_t>(out.size()), false, in});
+  return out;
+}
+
+AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSolve& solve,
+                                     const AdaptiveRoundCallback& on_round) {
+  o.validate();
+  const AdaptiveDesign& d = o.design;
+  AdaptiveResult result;
+  const auto solve_batch = [&](std::vector<SamplePoint> batch) {
+    // The budget cuts a batch to its first points: picks are in score order, so a cut batch is
+    // a prefix of the full one and a continuation with a larger budget solves the rest.
+    const auto left = static_cast<std::size_t>(o.max_solves) - result.chosen.size();
+    if (batch.size() > left) batch.resize(left);
+    if (batch.empty()) return 0;
+    std::vector<MapPoint> answers = solve(batch);
+    if (answers.size() != batch.size())
+      throw std::logic_error("adaptive sampling: the solve callback answered " +
+                             std::to_string(answers.size()) + " of " +
+                             std::to_string(batch.size()) + " points");
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      answers[i].nominal = batch[i].nominal;  // the data set is the design's, whatever came back
+      result.chosen.push_back(batch[i]);
+      result.points.push_back(answers[i]);
+    }
+    return static_cast<int>(batch.size());
+  };
+
+  int new_points = solve_batch(initial_design(d));
+  for (int round = 0;; ++round) {
+    AdaptiveRound r;
+    r.round = round;
+    r.new_points = new_points;
+    r.solves = static_cast<int>(result.chosen.size());
+    for (const MapPoint& p : result.points) r.ok_points += p.ok ? 1 : 0;
+    const auto fit_started = std::chrono::steady_clock::now();
+    const std::vector<MapFit> committee = fit_committee(o, result.points);
+    r.fit_time_s = seconds_since(fit_started);
+    std::vector<double> nominal, full;
+    for (const MapFit& f : committee) {
+      nominal.push_back(f.map.metrics.rmse_nominal_s);
+      full.push_back(f.map.metrics.rmse_full_s);
+    }
+    r.rmse_nominal_s = mean(nominal);
+    r.rmse_full_s = mean(full);
+    r.estimate_s = std::max(r.rmse_nominal_s, r.rmse_full_s);
+    result.estimate_s = r.estimate_s;
+
+    std::optional<AdaptiveStop> stop;
+    if (r.estimate_s <= o.target_rmse_s)
+      stop = AdaptiveStop::kTargetReached;
+    else if (r.solves >= o.max_solves)
+      stop = AdaptiveStop::kBudgetSpent;
+
+    std::vector<SamplePoint> batch;
+    if (!stop) {
+      const auto select_started = std::chrono::steady_clock::now();
+      std::vector<MapInput> taken_nominal, taken_battery;
+      for (const SamplePoint& s : result.chosen)
+        (s.nominal ? taken_nominal : taken_battery).push_back(s.input);
+      // Both sets' picks, interleaved in the batches' proportion: a batch the budget cuts (to
+      // its first points) keeps that proportion and stays a prefix of the full batch.
+      const auto nominal_picks =
+          pick_spread(d, true, score_nominal(o, committee, round), taken_nominal,
+                      static_cast<std::size_t>(d.batch_nominal), d.min_distance);
+      const auto battery_picks =
+          d.batch_battery > 0
+              ? pick_spread(d, false, score_battery(o, committee, round), taken_battery,
+                            static_cast<std::size_t>(d.batch_battery), d.min_distance)
+              : std::vector<MapInput>{};
+      std::vector<std::pair<double, SamplePoint>> order;
+      for (std::size_t i = 0; i < nominal_picks.size(); ++i)
+        order.push_back({(static_cast<double>(i) + 0.5) / static_cast<double>(nominal_picks.size()),
+                         {0, true, nominal_picks[i]}});
+      for (std::size_t i = 0; i < battery_picks.size(); ++i)
+        order.push_back({(static_cast<double>(i) + 0.5) / static_cast<double>(battery_picks.size()),
+                         {0, false, battery_picks[i]}});
+      std::stable_sort(order.begin(), order.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (auto& [key, point] : order) {
+        point.index = static_cast<std::int64_t>(result.chosen.size() + batch.size());
+        batch.push_back(point);
+      }
+      r.select_time_s = seconds_since(select_started);
+      if (batch.empty()) stop = AdaptiveStop::kCandidatesExhausted;
+    }
+    result.rounds.push_back(r);
+    if (on_round && on_round(r) && !stop) stop = AdaptiveStop::kCancelled;
+    if (stop) {
+      result.stop = *stop;
+      result.stop_reason = stop_text(*stop, r.estimate_s, o.target_rmse_s, r.solves, o.max_solves);
+      return result;
+    }
+    new_points = solve_batch(std::move(batch));
+  }
+}
+
+}  // namespace pitwall::engine
