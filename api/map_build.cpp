@@ -12,6 +12,7 @@
 #include "api/cpu_budget.hpp"
 #include "api/data_dir.hpp"
 #include "api/lap_json.hpp"
+#include "api/map_chains.hpp"
 #include "api/rising_branch_stop.hpp"
 #include "api/service_requests.hpp"
 #include "api/track_io.hpp"
@@ -44,6 +45,8 @@ engine::PitVariant pit_variant(const std::string& name, const std::string& field
                            "nominal | in-lap | out-lap | overtake");
 }
 
+}  // namespace
+
 storage::MapPointRecord record_of(const GridPoint& p) {
   storage::MapPointRecord r;
   r.index = p.index;
@@ -54,8 +57,6 @@ storage::MapPointRecord record_of(const GridPoint& p) {
   r.battery_init_j = p.battery_init_j;
   return r;
 }
-
-}  // namespace
 
 bool is_answered(const std::string& status) {
   return status == "optimal" || status == "acceptable" || status == kFarRisingBoundStatus;
@@ -380,6 +381,66 @@ MapMerge merge_map_shards(const MapMergeRequest& request) {
   return out;
 }
 
+void solve_point_chains(std::vector<std::vector<GridPoint>> pending, const PointChainRun& run,
+                        storage::MapBuildStore& store,
+                        const std::function<void(const storage::MapPointRecord&)>& on_stored,
+                        const std::function<bool()>& cancelled) {
+  WorkerPoolOptions pool_options;
+  pool_options.argv = run.worker_command;
+  pool_options.task_timeout = run.chain_timeout;
+  // Rounds: a chain whose worker died or failed is resumed after the point it was on, which is
+  // stored as failed with the reason, so one point that crashes the solver cannot stall a build.
+  while (!pending.empty() && !cancelled()) {
+    pool_options.workers =
+        std::min<std::size_t>(std::max<std::size_t>(run.jobs, 1), pending.size());
+    WorkerPool pool(pool_options);
+    std::vector<std::string> tasks;
+    for (const auto& chain : pending)
+      tasks.push_back(lap_chain_task(run.setup, run.options, chain, run.policy).dump());
+    std::vector<std::size_t> finished(pending.size(), 0);  // points answered per chain
+    std::map<std::size_t, std::string> broken;             // chain -> why it ended early
+    pool.run(
+        tasks,
+        [&](const WorkerLine& line) {
+          const auto msg = json::parse(line.json);
+          const auto type = msg.at("type").get<std::string>();
+          if (type == "point") {
+            auto r = record_of(pending[line.task][finished[line.task]]);
+            if (msg.at("index").get<std::int64_t>() != r.index) {
+              broken[line.task] = "worker answered point " + msg.at("index").dump() +
+                                  " instead of " + std::to_string(r.index);
+              return;
+            }
+            r.status = msg.at("status").get<std::string>();
+            r.reason = msg.at("reason").get<std::string>();
+            if (!msg.at("lap_time_s").is_null()) r.lap_time_s = msg.at("lap_time_s").get<double>();
+            r.iterations = msg.at("iterations").get<std::int64_t>();
+            r.solve_time_s = msg.at("solve_time_s").get<double>();
+            store.put(r);
+            ++finished[line.task];
+            on_stored(r);
+          } else if (type == "error") {
+            broken[line.task] = msg.value("message", std::string("worker error"));
+          }
+        },
+        [&](const WorkerFailure& f) { broken[f.task] = f.reason; }, cancelled);
+    std::vector<std::vector<GridPoint>> next;
+    for (const auto& [chain, reason] : broken) {
+      auto& points = pending[chain];
+      if (finished[chain] >= points.size()) continue;
+      auto r = record_of(points[finished[chain]]);
+      r.status = "worker_failure";
+      r.reason = reason;
+      store.put(r);
+      on_stored(r);
+      std::vector<GridPoint> rest(points.begin() + static_cast<long>(finished[chain]) + 1,
+                                  points.end());
+      if (!rest.empty()) next.push_back(std::move(rest));
+    }
+    pending = std::move(next);
+  }
+}
+
 Report build_map_points(const MapBuildRequest& request,
                         const std::function<void(const MapBuildProgress&)>& progress,
                         const std::function<bool()>& cancelled) {
@@ -429,10 +490,6 @@ Report build_map_points(const MapBuildRequest& request,
     if (!is_answered(r.status) && r.status != "inadmissible") ++prog.failed;
   }
 
-  const std::size_t hardware = available_cpus();
-  WorkerPoolOptions pool_options;
-  pool_options.argv = request.worker_command;
-  pool_options.task_timeout = request.chain_timeout;
   const auto run_started = std::chrono::steady_clock::now();
   auto report_progress = [&] {
     const double elapsed =
@@ -444,64 +501,22 @@ Report build_map_points(const MapBuildRequest& request,
   };
   report_progress();
 
-  // Rounds: a chain whose worker died or failed is resumed after the point it was on, which is
-  // stored as failed with the reason, so one point that crashes the solver cannot stall a build.
-  while (!pending.empty() && !cancelled()) {
-    pool_options.workers =
-        std::min<std::size_t>(request.jobs ? request.jobs : hardware, pending.size());
-    WorkerPool pool(pool_options);
-    std::vector<std::string> tasks;
-    for (const auto& chain : pending)
-      tasks.push_back(lap_chain_task(setup_json, in.options, chain,
-                                     {.nominal_answers_inactive_bounds = true,
-                                      .stop_after_rising_failure = true})
-                          .dump());
-    std::vector<std::size_t> finished(pending.size(), 0);  // points answered per chain
-    std::map<std::size_t, std::string> broken;             // chain -> why it ended early
-    pool.run(
-        tasks,
-        [&](const WorkerLine& line) {
-          const auto msg = json::parse(line.json);
-          const auto type = msg.at("type").get<std::string>();
-          if (type == "point") {
-            auto r = record_of(pending[line.task][finished[line.task]]);
-            if (msg.at("index").get<std::int64_t>() != r.index) {
-              broken[line.task] = "worker answered point " + msg.at("index").dump() +
-                                  " instead of " + std::to_string(r.index);
-              return;
-            }
-            r.status = msg.at("status").get<std::string>();
-            r.reason = msg.at("reason").get<std::string>();
-            if (!msg.at("lap_time_s").is_null()) r.lap_time_s = msg.at("lap_time_s").get<double>();
-            r.iterations = msg.at("iterations").get<std::int64_t>();
-            r.solve_time_s = msg.at("solve_time_s").get<double>();
-            store.put(r);
-            ++finished[line.task];
-            ++prog.done;
-            if (!is_answered(r.status)) ++prog.failed;
-            report_progress();
-          } else if (type == "error") {
-            broken[line.task] = msg.value("message", std::string("worker error"));
-          }
-        },
-        [&](const WorkerFailure& f) { broken[f.task] = f.reason; }, cancelled);
-    std::vector<std::vector<GridPoint>> next;
-    for (const auto& [chain, reason] : broken) {
-      auto& points = pending[chain];
-      if (finished[chain] >= points.size()) continue;
-      auto r = record_of(points[finished[chain]]);
-      r.status = "worker_failure";
-      r.reason = reason;
-      store.put(r);
-      ++prog.done;
-      ++prog.failed;
-      std::vector<GridPoint> rest(points.begin() + static_cast<long>(finished[chain]) + 1,
-                                  points.end());
-      if (!rest.empty()) next.push_back(std::move(rest));
-    }
-    report_progress();
-    pending = std::move(next);
-  }
+  PointChainRun run;
+  run.setup = setup_json;
+  run.options = in.options;
+  run.policy = {.nominal_answers_inactive_bounds = true, .stop_after_rising_failure = true};
+  run.jobs = request.jobs ? request.jobs : available_cpus();
+  run.worker_command = request.worker_command;
+  run.chain_timeout = request.chain_timeout;
+  solve_point_chains(
+      std::move(pending), run, store,
+      [&](const storage::MapPointRecord& r) {
+        ++prog.done;
+        if (!is_answered(r.status)) ++prog.failed;
+        report_progress();
+      },
+      cancelled);
+  report_progress();
 
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -48,19 +48,6 @@ std::optional<StoredMap> load_if_map(const fs::path& path) {
   return m;
 }
 
-engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
-  engine::MapPoint p;
-  p.fuel_j = r.fuel_j;
-  p.battery_delta_j = r.battery_delta_j;
-  p.mass_kg = r.mass_kg;
-  p.battery_init_j = r.battery_init_j;
-  p.nominal = r.dataset == "nominal";
-  p.ok = is_answered(r.status) && r.lap_time_s.has_value();
-  p.lower_bound = p.ok && r.status == kFarRisingBoundStatus;
-  p.lap_time_s = p.ok ? *r.lap_time_s : 0.0;
-  return p;
-}
-
 json metrics_json(const engine::MapMetrics& m) {
   return {{"rmse_nominal_s", m.rmse_nominal_s},
           {"max_abs_nominal_s", m.max_abs_nominal_s},
@@ -145,6 +132,19 @@ std::string solver_revision_text(const json& prov) {
 }
 
 }  // namespace
+
+engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
+  engine::MapPoint p;
+  p.fuel_j = r.fuel_j;
+  p.battery_delta_j = r.battery_delta_j;
+  p.mass_kg = r.mass_kg;
+  p.battery_init_j = r.battery_init_j;
+  p.nominal = r.dataset == "nominal";
+  p.ok = is_answered(r.status) && r.lap_time_s.has_value();
+  p.lower_bound = p.ok && r.status == kFarRisingBoundStatus;
+  p.lap_time_s = p.ok ? *r.lap_time_s : 0.0;
+  return p;
+}
 
 std::optional<StoredMap> find_map(const std::string& id) {
   for (const auto& dir : map_dirs()) {
@@ -245,22 +245,18 @@ Report fit_map(const MapFitRequest& request) {
 
 Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
   const auto started = std::chrono::steady_clock::now();
-  const auto& names = in.request;
   const auto db_path = request.db_path.empty() ? default_build_db(in.id, Shard{}) : request.db_path;
   if (!fs::exists(db_path)) {
     throw engine::InputError("db", "no build database " + db_path + ": run `pitwall map build`");
   }
   storage::MapBuildStore store(db_path, in.id, in.inputs.dump());
-  std::vector<engine::MapPoint> points;
-  std::size_t failed = 0, inadmissible = 0, bounds = 0;
+  MapFitData data;
   for (const auto& r : store.points()) {
     if (r.status == "inadmissible") {
-      ++inadmissible;
+      ++data.inadmissible;
       continue;
     }
-    points.push_back(to_map_point(r));
-    if (!points.back().ok) ++failed;
-    if (points.back().lower_bound) ++bounds;
+    data.points.push_back(to_map_point(r));
   }
   if (store.count() < in.grid.points.size()) {
     throw engine::InputError("db",
@@ -269,6 +265,23 @@ Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
                                  " points stored; run `pitwall map build` again to finish it",
                              "all grid points");
   }
+  // The revision of the binary that started the build, which solved its points; not the
+  // fitting binary's (docs/maps.md, "Shipped maps and staleness").
+  data.solver_revision = recorded_solver_revision(store.inputs_json());
+  data.started = started;
+  return fit_map_points(in, data, request);
+}
+
+Report fit_map_points(const ResolvedMapInputs& in, const MapFitData& data,
+                      const MapFitRequest& request) {
+  const auto& names = in.request;
+  const auto& points = data.points;
+  std::size_t failed = 0, bounds = 0;
+  for (const auto& p : points) {
+    if (!p.ok) ++failed;
+    if (p.lower_bound) ++bounds;
+  }
+  const std::size_t inadmissible = data.inadmissible;
   const engine::MapFitOptions options = build_fit_options();
   engine::RippleCheckOptions ro;
   ro.nominal_fuel_j = in.grid.nominal_fuel_j;
@@ -313,9 +326,7 @@ Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
       {"grid", {{"name", in.grid.name}, {"hash", content_hash(in.grid.spec)}}},
       {"variant", names.variant},
       {"step_m", names.step_m},
-      // The revision of the binary that started the build, which solved its points; not the
-      // fitting binary's (docs/maps.md, "Shipped maps and staleness").
-      {"solver", recorded_solver_revision(store.inputs_json())},
+      {"solver", data.solver_revision},
       {"solver_options_hash", content_hash(in.inputs.at("options"))},
       {"software", "pitwall " + std::string(kVersion)},
       {"data_points",
@@ -330,6 +341,7 @@ Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
       // The map id names the build inputs (the data); the fit's options change the map as well.
       {"fit_options_hash", content_hash(fit_options_to_json(fit.map.fit_options))},
       {"fit_warnings", fit.report.warnings}};
+  for (const auto& [key, value] : data.provenance.items()) provenance[key] = value;
 
   const fs::path dir = request.out_dir.empty() ? cache_dir() / "maps" : fs::path(request.out_dir);
   fs::create_directories(dir);
@@ -354,7 +366,7 @@ Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
     if (!out) throw engine::InputError("out", "cannot write " + map_path.string());
   }
   const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - data.started).count();
   StoredMap stored;
   stored.document = MapDocument{fit.map, provenance};
   stored.path = map_path;

@@ -6,6 +6,7 @@
 // Artifacts: <name>.json (api/map_json.hpp, provenance filled here) and <name>.points.csv (the
 // solved points it was fitted on, so its metrics can be recomputed). They are looked up first in
 // data/maps/ (shipped) and then in <cache>/maps/.
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "api/map_json.hpp"
 #include "api/report.hpp"
 #include "engine/map/map_point.hpp"
+#include "storage/map_build_store.hpp"
 
 namespace pitwall::api {
 
@@ -53,6 +55,24 @@ Report fit_map(const MapFitRequest& request);
 // The same for inputs already resolved (request.inputs is not read): a merged build's, which
 // recorded_map_inputs recovers from its shards.
 Report fit_map(const ResolvedMapInputs& inputs, const MapFitRequest& request);
+
+// What a fit is made of: the points (inadmissible ones left out, counted), the solver revision
+// that solved them and provenance members to add to (or replace in) the map's.
+struct MapFitData {
+  std::vector<engine::MapPoint> points;
+  std::size_t inadmissible = 0;
+  std::string solver_revision = kUnrecordedSolverRevision;
+  nlohmann::json provenance = nlohmann::json::object();
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+};
+// The fit of fit_map (ripple-checked where the grid names a nominal fuel energy) and the artifact
+// it writes, on points a caller gathered: a grid build's stored points, an adaptive build's.
+Report fit_map_points(const ResolvedMapInputs& inputs, const MapFitData& data,
+                      const MapFitRequest& request);
+
+// A stored point as the fit reads it: ok when answered (api::is_answered) with a lap time, a
+// lower bound when it is a tangent bound of the far rising branch.
+engine::MapPoint to_map_point(const storage::MapPointRecord& record);
 
 Report show_map(const StoredMap& map);
 

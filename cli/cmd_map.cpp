@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "api/map_adaptive_build.hpp"
 #include "api/map_build.hpp"
 #include "api/map_plots.hpp"
 #include "api/map_use_cases.hpp"
@@ -60,7 +61,79 @@ api::Shard shard_of(const Args& args) {
   return {};
 }
 
+// `map build --adaptive`: the points the adaptive loop chooses instead of a grid's
+// (api/map_adaptive_build.hpp), resumable like a grid build, then fitted and validated.
+int run_map_build_adaptive(const Args& args, std::ostream& out) {
+  api::AdaptiveBuildRequest req;
+  req.inputs = map_inputs(args);
+  const auto& limits = engine::adaptive_options_limit_table();
+  if (const auto target = args.number("target-rmse")) {
+    const auto& limit = engine::limit_named(limits, "target_rmse_s");
+    const engine::FieldNamer flag = [](const std::string&) {
+      return engine::FieldName{"--target-rmse", "--target-rmse", 1.0};
+    };
+    if (auto problem = engine::limit_problem(limit, *target, flag, "target_rmse_s"))
+      throw engine::InputError({*problem});
+    req.target_rmse_s = *target;
+  }
+  if (const auto n = args.whole("max-solves", engine::limit_named(limits, "max_solves")))
+    req.max_solves = *n;
+  if (const auto jobs = args.whole("jobs", api::kWorkerCountLimit))
+    req.jobs = static_cast<std::size_t>(*jobs);
+  const auto validation = args.get_or("validation-grid", api::kDefaultValidationGrid);
+  req.validation_grid = validation == "none" ? "" : validation;
+  req.db_path = args.get_or("db", "");
+  req.out_dir = args.get_or("out-dir", "");
+  req.name = args.get_or("name", "");
+  req.worker_command = {self_exe(), "worker"};
+  std::signal(SIGINT, [](int) { g_interrupted = 1; });
+  std::signal(SIGTERM, [](int) { g_interrupted = 1; });
+  const bool tty = ::isatty(STDERR_FILENO);
+  api::ProgressPacer pacer(tty ? 1.0 : 10.0);
+  auto progress = [&](const api::AdaptiveBuildProgress& p) {
+    if (!pacer.due(p.round_done)) return;
+    char estimate[48] = "not yet fitted";
+    if (p.estimate_s >= 0)
+      std::snprintf(estimate, sizeof estimate, "estimated rmse %.4f s", p.estimate_s);
+    std::fprintf(stderr,
+                 "%smap build (adaptive): round %d, %zu/%d solves (%zu resumed), %zu failed, "
+                 "%.2f points/s, %s%s",
+                 tty ? "\r" : "", p.round, p.solves, req.max_solves, p.resumed, p.failed,
+                 p.points_per_s, estimate, tty && !p.round_done ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  api::ProgressPacer validation_pacer(tty ? 1.0 : 10.0);
+  auto validation_progress = [&](const api::MapBuildProgress& p) {
+    const bool finished = p.stored + p.done == p.total;
+    if (!validation_pacer.due(finished)) return;
+    std::fprintf(stderr, "%svalidation grid: %zu/%zu points (%zu resumed), %zu failed, ETA %s%s",
+                 tty ? "\r" : "", p.stored + p.done, p.total, p.stored, p.failed,
+                 clock_text(p.eta_s).c_str(), tty && !finished ? "   " : "\n");
+    std::fflush(stderr);
+  };
+  auto report = api::build_adaptive_map(req, progress, validation_progress,
+                                        [] { return g_interrupted != 0; });
+  if (g_interrupted) {
+    report.notes.push_back(
+        "interrupted: the points solved so far are stored; run the same command again to "
+        "resume");
+    print_report(report, output_options(args), out);
+    return 130;
+  }
+  report.notes.insert(report.notes.begin(),
+                      "adaptive build: " + report.document["solves_used"].dump() + " solves in " +
+                          std::to_string(report.document["rounds"].get<int>()) + " rounds, " +
+                          clock_text(report.document["wall_time_s"].get<double>()));
+  print_report(report, output_options(args), out);
+  return 0;
+}
+
 int run_map_build(const Args& args, std::ostream& out) {
+  if (args.has("adaptive")) return run_map_build_adaptive(args, out);
+  for (const auto* flag : {"target-rmse", "max-solves", "validation-grid"})
+    if (args.has(flag))
+      throw engine::InputError(std::string("--") + flag, "applies to adaptive builds only",
+                               "with --adaptive");
   api::MapBuildRequest req;
   req.inputs = map_inputs(args);
   req.shard = shard_of(args);  // refused even when the map exists
@@ -225,6 +298,17 @@ std::vector<Command> map_commands() {
   build_flags.push_back(
       {"out-dir", "DIR", "where to write the fitted map", "$PITWALL_CACHE_DIR/maps"});
   build_flags.push_back({"name", "STEM", "file name of the fitted map", "the map id"});
+  build_flags.push_back({"adaptive", "",
+                         "solve the points an adaptive loop chooses (where fits disagree) in "
+                         "the grid's box, not the grid's",
+                         ""});
+  build_flags.push_back({"target-rmse", "S",
+                         "adaptive: stop once the estimated held-out rmse is at most S seconds",
+                         "0.03"});
+  build_flags.push_back({"max-solves", "N", "adaptive: solve at most N points", "420"});
+  build_flags.push_back({"validation-grid", "NAME|FILE|none",
+                         "adaptive: grid both the adaptive and the grid map are measured on",
+                         "validation"});
   auto fit_flags = input_flags();
   fit_flags.push_back({"db", "FILE", "build database", "$PITWALL_CACHE_DIR/builds/<map id>.db"});
   fit_flags.push_back(
@@ -256,7 +340,8 @@ std::vector<Command> map_commands() {
       Command{{"map build",
                "solve the lap problem over a grid in worker processes (resumable), then fit",
                "pitwall map build [--track T] [--car C] [--grid G] [--variant V] [--jobs N] "
-               "[--shard K/N | --shard-count N] [--db FILE]",
+               "[--shard K/N | --shard-count N] [--db FILE] | [--adaptive --target-rmse S "
+               "--max-solves N [--validation-grid G|none]]",
                build_flags, 0},
               run_map_build},
       Command{{"map fit", "fit the map (eqs. 56-62) to a finished build's points",
