@@ -1,0 +1,144 @@
+// The adaptive map build end to end with real worker processes and lap solves (Bahrain at a
+// coarse step, a tiny budget): killed with SIGKILL mid-way, it resumes without losing or
+// solving again a stored point and ends with the points of an uninterrupted build.
+#include "api/map_adaptive_build.hpp"
+
+#include <gtest/gtest.h>
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "storage/map_build_store.hpp"
+
+namespace pitwall::api {
+namespace {
+
+namespace fs = std::filesystem;
+
+class AdaptiveBuildTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pitwall-adaptive-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    ::setenv("PITWALL_CACHE_DIR", (dir_ / "cache").c_str(), 1);
+    // The box: the falling branch (76-84 MJ) around the default car's nominal lap.
+    std::ofstream(dir_ / "grid.json") << R"({
+      "name": "box",
+      "nominal": {"fuel_mj": [76, 84], "battery_delta_mj": [-1, 1], "mass_kg": [790, 810]},
+      "battery": {"fuel_mj": [80], "battery_delta_mj": [0, 1], "mass_kg": [800],
+                  "battery_init_mj": [1, 3]}})";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  AdaptiveBuildRequest request(const std::string& db) const {
+    AdaptiveBuildRequest r;
+    r.inputs.grid = (dir_ / "grid.json").string();
+    r.inputs.step_m = 50.0;  // a coarse lap: solves of a few tenths of a second
+    r.design.initial_nominal = 22;
+    r.design.initial_battery = 2;
+    r.design.batch_nominal = 3;
+    r.design.batch_battery = 1;
+    r.design.committee = 2;
+    r.design.candidates = 200;
+    r.target_rmse_s = 1e-6;  // the budget stops it: one round after the initial design
+    r.max_solves = 28;
+    r.jobs = 2;
+    r.db_path = (dir_ / db).string();
+    r.out_dir = (dir_ / ("maps-" + db)).string();
+    r.validation_grid = "";
+    r.worker_command = {PITWALL_CLI_PATH, "worker"};
+    return r;
+  }
+  std::map<std::int64_t, storage::MapPointRecord> stored(const std::string& db) const {
+    const auto r = request(db);
+    const auto in = resolve_adaptive_inputs(r.inputs, r.design);
+    storage::MapBuildStore store((dir_ / db).string(), in.id, build_record(in).dump());
+    EXPECT_EQ(store.integrity_check(), "ok");
+    std::map<std::int64_t, storage::MapPointRecord> out;
+    for (auto& p : store.points()) out.emplace(p.index, std::move(p));
+    return out;
+  }
+  fs::path dir_;
+};
+
+TEST_F(AdaptiveBuildTest, SigkilledBuildResumesWithNoLostPointAndTheSamePoints) {
+  const auto whole_report = build_adaptive_map(request("whole.db"), {});
+  EXPECT_EQ(whole_report.document["stop"], "budget_spent");
+  EXPECT_EQ(whole_report.document["solves_used"].get<std::size_t>(), 28u);
+  EXPECT_EQ(whole_report.document["rounds"].get<std::size_t>(), 2u);
+  EXPECT_TRUE(fs::exists(whole_report.document["map"]["file"].get<std::string>()));
+  const auto whole = stored("whole.db");
+  ASSERT_EQ(whole.size(), 28u);
+
+  // Killed once three points of the initial design are stored (the child blocks in its
+  // progress callback, so nothing more is stored), as the grid build's test does.
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::setpgid(0, 0);
+    ::close(ready[0]);
+    try {
+      build_adaptive_map(request("k.db"), [&](const AdaptiveBuildProgress& p) {
+        if (p.solved < 3) return;
+        const char stored_some = 1;
+        if (::write(ready[1], &stored_some, 1) != 1) _exit(126);
+        for (;;) ::pause();
+      });
+    } catch (...) {
+    }
+    _exit(127);
+  }
+  ::setpgid(child, child);
+  ::close(ready[1]);
+  pollfd p{ready[0], POLLIN, 0};
+  char byte = 0;
+  const bool stored_some = ::poll(&p, 1, 300'000) == 1 && ::read(ready[0], &byte, 1) == 1;
+  ::close(ready[0]);
+  ::kill(-child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(stored_some) << "the build stored no point (exit status " << status << ")";
+  const auto before = stored("k.db");
+  ASSERT_GE(before.size(), 3u);
+  ASSERT_LT(before.size(), 28u);
+
+  const auto report = build_adaptive_map(request("k.db"), {});
+  EXPECT_EQ(report.document["solves_resumed"].get<std::size_t>(), before.size());
+  EXPECT_EQ(report.document["solves_this_run"].get<std::size_t>(), 28u - before.size());
+  const auto after = stored("k.db");
+  ASSERT_EQ(after.size(), 28u);
+  for (const auto& [index, r] : before) {
+    EXPECT_EQ(after.at(index).lap_time_s, r.lap_time_s) << "point " << index << " solved again";
+    EXPECT_EQ(after.at(index).solve_time_s, r.solve_time_s) << "point " << index;
+  }
+  // The same points as the uninterrupted build, in the same order. A point solved after the
+  // resume starts its chain without its predecessor's warm start: its lap time may move by
+  // ~1e-10 s, far below what would change the loop's choices.
+  for (const auto& [index, w] : whole) {
+    const auto& a = after.at(index);
+    EXPECT_EQ(a.dataset, w.dataset) << "point " << index;
+    EXPECT_DOUBLE_EQ(a.fuel_j, w.fuel_j) << "point " << index;
+    EXPECT_DOUBLE_EQ(a.battery_delta_j, w.battery_delta_j) << "point " << index;
+    EXPECT_DOUBLE_EQ(a.mass_kg, w.mass_kg) << "point " << index;
+    EXPECT_DOUBLE_EQ(a.battery_init_j, w.battery_init_j) << "point " << index;
+    EXPECT_EQ(a.status, w.status) << "point " << index;
+    if (a.lap_time_s && w.lap_time_s) {
+      EXPECT_NEAR(*a.lap_time_s, *w.lap_time_s, 1e-6) << "point " << index;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pitwall::api
