@@ -65,37 +65,38 @@ json lm_json(const engine::LmOptions& o) {
 json fit_options_to_json(const engine::MapFitOptions& o) {
   const auto& n = o.nominal;
   const auto& b = o.battery;
-  return {{"seed", o.seed},
-          {"validation_fraction", o.validation_fraction},
-          {"nominal",
-           {{"hidden", n.hidden},
-            {"hinge_weight", n.hinge_weight},
-            {"min_branch_points", n.min_branch_points},
-            {"min_points_per_weight", n.min_points_per_weight},
-            {"branches",
-             {{"min_line_points", n.branches.min_line_points},
-              {"neighbours", n.branches.neighbours},
-              {"far_rising_cap_s", n.branches.far_rising_cap_s}}},
-            {"convexity",
-             {{"weight", n.convexity.weight},
-              {"min_curvature_s_per_j2", n.convexity.min_curvature_s_per_j2},
-              {"battery_points", n.convexity.battery_points},
-              {"max_values", n.convexity.max_values}}},
-            {"gradient", {{"weight", n.gradient.weight}}},
-            {"lm", lm_json(n.lm)}}},
-          {"battery",
-           {{"affected_min_s", b.affected_min_s},
-            {"affected_rmse_factor", b.affected_rmse_factor},
-            {"affected_rmse_local", b.affected_rmse_local},
-            {"affected_weight", b.affected_weight},
-            {"underestimate_factor", b.underestimate_factor},
-            {"unaffected_weight", b.unaffected_weight},
-            {"min_affected_points", b.min_affected_points},
-            {"max_slices", b.max_slices},
-            {"zeta_hidden", b.zeta_hidden},
-            {"zeta_lm", lm_json(b.zeta_lm)},
-            {"zeta_form", engine::battery_zeta_form_name(b.zeta_form)},
-            {"network_hidden", b.network_hidden}}}};
+  return {
+      {"seed", o.seed},
+      {"validation_fraction", o.validation_fraction},
+      {"nominal",
+       {{"hidden", n.hidden},
+        {"hinge_weight", n.hinge_weight},
+        {"min_branch_points", n.min_branch_points},
+        {"min_points_per_weight", n.min_points_per_weight},
+        {"branches",
+         {{"min_line_points", n.branches.min_line_points},
+          {"neighbours", n.branches.neighbours},
+          {"far_rising_cap_s", n.branches.far_rising_cap_s}}},
+        {"convexity",
+         {{"weight", n.convexity.weight},
+          {"min_curvature_s_per_j2", n.convexity.min_curvature_s_per_j2},
+          {"battery_points", n.convexity.battery_points},
+          {"max_values", n.convexity.max_values}}},
+        {"gradient", {{"weight", n.gradient.weight}, {"rising_branch", n.gradient.rising_branch}}},
+        {"lm", lm_json(n.lm)}}},
+      {"battery",
+       {{"affected_min_s", b.affected_min_s},
+        {"affected_rmse_factor", b.affected_rmse_factor},
+        {"affected_rmse_local", b.affected_rmse_local},
+        {"affected_weight", b.affected_weight},
+        {"underestimate_factor", b.underestimate_factor},
+        {"unaffected_weight", b.unaffected_weight},
+        {"min_affected_points", b.min_affected_points},
+        {"max_slices", b.max_slices},
+        {"zeta_hidden", b.zeta_hidden},
+        {"zeta_lm", lm_json(b.zeta_lm)},
+        {"zeta_form", engine::battery_zeta_form_name(b.zeta_form)},
+        {"network_hidden", b.network_hidden}}}};
 }
 
 namespace {
@@ -280,6 +281,7 @@ engine::MapFitOptions read_options(Reader r) {
     if (n.has("gradient")) {
       Reader gr = n.object("gradient");
       o.nominal.gradient.weight = gr.number("weight");
+      o.nominal.gradient.rising_branch = gr.boolean("rising_branch");
       gr.finish();
     }
     o.nominal.lm = read_lm(n.object("lm"));

@@ -61,6 +61,13 @@ struct GradientOptions {
   // Per derivative component in normalised units (output per half-range of the input), relative
   // to a data point's weight 1; 0 = lap times only (maps fitted before points carried gradients).
   double weight = 0.3;
+  // Whether N2 fits the rising branch's sensitivities too. Off: on solved laps they disagree with
+  // the branch's own lap times, since up the branch the solver's minima come in families
+  // (docs/lap-solver.md): default car, 810 kg, ΔE_b 0, dT/dΔE_f is +2.97 s/MJ at 89 MJ between
+  // secants of +1.24 and +0.83 s/MJ, and fitting them made the default grid's map 1.8x worse on
+  // the validation grid (docs/maps.md, "Gradient-enhanced fit"). The falling branch's agree
+  // with its secants to the multipliers' accuracy (tests/api/map_build_test.cpp).
+  bool rising_branch = false;
 };
 
 struct NominalFitOptions {

@@ -58,7 +58,8 @@ Eigen::Index capped_hidden(const NominalFitOptions& o, const BranchSets& s,
 // it (GradientOptions), in the same split as its lap time; a hinge says nothing about slopes.
 BranchSets branch_samples(const std::vector<MapPoint>& points, const std::vector<bool>& is_val,
                           const BranchAssignment& assignment, bool falling, double hinge_weight,
-                          double gradient_weight) {
+                          const GradientOptions& gradient) {
+  const double gradient_weight = falling || gradient.rising_branch ? gradient.weight : 0.0;
   BranchSets s;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const MapPoint& p = points[i];
@@ -197,9 +198,9 @@ NominalFit fit_nominal(const std::vector<MapPoint>& points, const std::vector<bo
   };
   LmOptions lm = options.lm;
   const BranchSets falling = branch_samples(points, is_validation, fit.report.assignment, true,
-                                            options.hinge_weight, options.gradient.weight);
+                                            options.hinge_weight, options.gradient);
   const BranchSets rising = branch_samples(points, is_validation, fit.report.assignment, false,
-                                           options.hinge_weight, options.gradient.weight);
+                                           options.hinge_weight, options.gradient);
   fit.n1 = scaled(true, capped_hidden(options, falling, fit.report.warnings, "N1"));
   if (falling.own < static_cast<std::size_t>(std::max(options.min_branch_points, 1)))
     throw InputError("nominal points", "too few points on the falling branch to fit N1",

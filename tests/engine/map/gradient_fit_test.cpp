@@ -210,6 +210,7 @@ Trial fit_scattered(int n, double weight, double noise_s) {
   for (std::size_t i = 0; i < pts.size(); ++i) is_val[i] = i % 4 == 3;
   NominalFitOptions o;
   o.gradient.weight = weight;
+  o.gradient.rising_branch = true;  // the synthetic surface's gradients are exact on both
   const auto t0 = std::chrono::steady_clock::now();
   const NominalFit fit = fit_nominal(pts, is_val, o, 2023);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -257,6 +258,7 @@ TEST(GradientFit, DISABLED_Table) {
     for (std::size_t i = 0; i < pts.size(); ++i) is_val[i] = i % 4 == 3;
     NominalFitOptions o;
     o.gradient.weight = w;
+    o.gradient.rising_branch = true;
     const auto t0 = std::chrono::steady_clock::now();
     const NominalFit fit = fit_nominal(pts, is_val, o, 2023);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -69,13 +69,16 @@ TEST(MapJson, MapsFittedBeforeTheFarRisingCapReadAsFittedWithout) {
                InputError);
 }
 
-// The gradient weight round-trips; a map without the field was fitted on lap times only and
+// The gradient options round-trip; a map without the field was fitted on lap times only and
 // reads back with weight 0, so a refit of its points reproduces it.
 TEST(MapJson, MapsFittedBeforeGradientsReadAsFittedOnLapTimes) {
   json doc = fitted_doc();
   ASSERT_TRUE(doc["fit"]["nominal"].contains("gradient"));
   doc["fit"]["nominal"]["gradient"]["weight"] = 0.25;
-  EXPECT_EQ(api::map_from_json(doc, "map.json").map.fit_options.nominal.gradient.weight, 0.25);
+  doc["fit"]["nominal"]["gradient"]["rising_branch"] = true;
+  const auto read = api::map_from_json(doc, "map.json").map.fit_options.nominal.gradient;
+  EXPECT_EQ(read.weight, 0.25);
+  EXPECT_TRUE(read.rising_branch);
   doc["fit"]["nominal"].erase("gradient");
   EXPECT_EQ(api::map_from_json(doc, "map.json").map.fit_options.nominal.gradient.weight, 0.0);
   doc = fitted_doc();
