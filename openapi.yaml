@@ -679,13 +679,27 @@ paths:
         variant, step and solver settings): that hash is its id. An existing map is answered
         with 200; otherwise a `map_build` job solves the grid's laps in worker processes,
         stores every point durably (a restarted server resumes from them) and fits the map.
+        With `adaptive` the job is the adaptive build of `pitwall map build --adaptive`
+        (docs/maps.md, "Adaptive builds"): the points an adaptive loop chooses in the grid's
+        box, solved and stored the same way, fitted, and measured with the grid map of the
+        same inputs on a validation grid. Its id is the hash of the inputs without the grid
+        and of the adaptive design, not of the target or the budget: a map of that id that
+        exists is answered as it is.
       requestBody:
         required: true
         content:
           application/json:
             schema: {$ref: "#/components/schemas/MapRequest"}
-            example: {track: bahrain, car: f1-2021, regulations: f1-2014-2021, grid: default,
-                      variant: nominal}
+            examples:
+              grid:
+                summary: A map built on a grid
+                value: {track: bahrain, car: f1-2021, regulations: f1-2014-2021, grid: default,
+                        variant: nominal}
+              adaptive:
+                summary: An adaptive build in the default grid's box
+                value: {track: bahrain, variant: nominal,
+                        adaptive: {target_rmse_s: 0.03, max_solves: 420,
+                                   validation_grid: validation}}
       parameters:
         - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:
@@ -1882,7 +1896,11 @@ components:
             inf_du, mu, which falls towards the tolerance as the solve nears its end) or that
             iteration's end (iteration_done true; race_time_s, mass_change_kg), with
             nlp_iterations and wall_time_s in both, a few times a second at most; a car fit its
-            stage, iteration and cost. Null for the other kinds.
+            stage, iteration and cost; an adaptive map build its phase: sampling (round,
+            solves against max_solves, which done and total count, resumed, solved, failed,
+            points_per_s, estimated_rmse_s once a round was fitted, round_done at a round's
+            end) or validation (grid, points of total, resumed, failed, points_per_s, eta_s).
+            Null for the other kinds.
           properties:
             iteration: {type: integer, minimum: 0}
             iteration_done: {type: boolean}
@@ -1897,6 +1915,20 @@ components:
             wall_time_s: {type: number, minimum: 0}
             stage: {type: string}
             cost: {type: [number, "null"]}
+            phase: {enum: [sampling, validation]}
+            round: {type: integer, minimum: 0}
+            solves: {type: integer, minimum: 0}
+            max_solves: {type: integer, minimum: 1}
+            resumed: {type: integer, minimum: 0}
+            solved: {type: integer, minimum: 0}
+            failed: {type: integer, minimum: 0}
+            points_per_s: {type: number, minimum: 0}
+            estimated_rmse_s: {type: [number, "null"], minimum: 0}
+            round_done: {type: boolean}
+            grid: {type: string}
+            points: {type: integer, minimum: 0}
+            total: {type: integer, minimum: 0}
+            eta_s: {type: [number, "null"]}
         created_at: {$ref: "#/components/schemas/Timestamp"}
         updated_at: {$ref: "#/components/schemas/Timestamp"}
       example:
@@ -3165,7 +3197,100 @@ components:
             - {$ref: "#/components/schemas/Grid"}
         variant: {$ref: "#/components/schemas/MapVariant", default: nominal}
         step_m: {type: number, minimum: 0.5, maximum: 50, default: 5}
+        adaptive:
+          description: >-
+            Build the map adaptively (`pitwall map build --adaptive`) instead of on the grid,
+            whose box (each axis from its least to its largest value) bounds the points chosen.
+            Omitted or null: a grid build.
+          oneOf:
+            - {type: "null"}
+            - {$ref: "#/components/schemas/AdaptiveMapBuild"}
       additionalProperties: false
+    AdaptiveMapBuild:
+      type: object
+      description: >-
+        The options of an adaptive map build, those of `pitwall map build --adaptive`, each
+        optional with the CLI's default. The loop solves a space-filling initial design, then
+        round by round where a committee of fits disagrees, until the committee's estimated
+        held-out error is at most target_rmse_s or max_solves points were chosen (failed solves
+        count); then the map is fitted on them and, unless validation_grid is null, it and the
+        grid map of the same inputs are measured on the validation grid's points (built, and
+        kept, like any grid build).
+      properties:
+        target_rmse_s:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 10
+          default: 0.03
+          description: Stop once the estimated held-out rmse is at most this many seconds.
+        max_solves:
+          type: integer
+          minimum: 1
+          maximum: 100000
+          default: 420
+          description: Solve at most this many points.
+        validation_grid:
+          type: [string, "null"]
+          minLength: 1
+          pattern: "^[A-Za-z0-9._-]{1,100}$"
+          default: validation
+          description: >-
+            A built-in grid both maps are measured on; null (or "none") for no validation.
+      additionalProperties: false
+      example: {target_rmse_s: 0.03, max_solves: 420, validation_grid: validation}
+    AdaptiveMapBuildReport:
+      type: object
+      description: >-
+        An adaptive build's report: what `pitwall map build --adaptive --format json` prints,
+        without the server's file paths (its database, the map's file).
+      required: [map_id, adaptive, solves_used, rounds, stop, stop_reason, per_round]
+      properties:
+        map_id: {$ref: "#/components/schemas/Hash"}
+        adaptive: {const: true}
+        box_grid: {type: string, description: The grid whose box the points were chosen in.}
+        variant: {$ref: "#/components/schemas/MapVariant"}
+        target_rmse_s: {type: number}
+        max_solves: {type: integer}
+        solves_used: {type: integer, minimum: 0, description: "Points chosen (failed ones too)."}
+        solves_resumed: {type: integer, minimum: 0, description: "Of them, read back from the build database."}
+        solves_this_run: {type: integer, minimum: 0}
+        solves_failed: {type: integer, minimum: 0}
+        rounds: {type: integer, minimum: 0}
+        stop: {enum: [target_reached, budget_spent, candidates_exhausted, cancelled]}
+        stop_reason: {type: string}
+        estimated_rmse_s: {type: number, minimum: 0}
+        fit_time_s: {type: number, minimum: 0}
+        sampling_wall_time_s: {type: number, minimum: 0}
+        wall_time_s: {type: number, minimum: 0}
+        complete: {type: boolean}
+        cancelled: {type: boolean}
+        per_round:
+          type: array
+          description: One row per round (0 is the initial design), after its committee's fit.
+          items:
+            type: object
+            properties:
+              round: {type: integer, minimum: 0}
+              solves: {type: integer, minimum: 0}
+              new_points: {type: integer, minimum: 0}
+              ok_points: {type: integer, minimum: 0}
+              rmse_nominal_s: {type: number, minimum: 0}
+              rmse_full_s: {type: number, minimum: 0}
+              estimate_s: {type: number, minimum: 0}
+              fit_time_s: {type: number, minimum: 0}
+              select_time_s: {type: number, minimum: 0}
+        map: {type: object, description: "The fit's report (`pitwall map fit`)."}
+        validation:
+          type: [object, "null"]
+          description: >-
+            Both maps' errors on the validation grid's points (absent without a validation grid;
+            null when its build was stopped). `grid` is null when no grid map of these inputs
+            is stored.
+          properties:
+            grid: {type: [object, "string", "null"]}
+            points: {type: integer, minimum: 0}
+            solved_laps: {type: integer, minimum: 0}
+            adaptive: {type: object}
     Range2:
       type: array
       description: "[min, max]"
@@ -3269,13 +3394,22 @@ components:
           properties:
             map: {$ref: "#/components/schemas/MapSummary"}
             download_url: {type: string}
-            build: {type: object, description: "The map build's report (points, failures, time)."}
-            fit: {type: object, description: "The fit's report (`pitwall map fit`)."}
+            build:
+              description: >-
+                The map build's report (points, failures, time); an adaptive build's is the
+                adaptive report, whose `map` is the fit's.
+              anyOf:
+                - {$ref: "#/components/schemas/AdaptiveMapBuildReport"}
+                - {type: object}
+            fit: {type: object, description: "The fit's report (`pitwall map fit`); not for adaptive builds."}
         - type: object
           description: A map being built.
           required: [job_id]
           properties:
             job_id: {$ref: "#/components/schemas/Hash"}
+            progress:
+              type: object
+              description: An adaptive build's last progress (the job's detail).
     MapObject:
       example:
         {

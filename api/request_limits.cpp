@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/lap/lap_limits.hpp"
+#include "engine/map/adaptive_sampling.hpp"
 #include "engine/map/grid_limits.hpp"
 #include "engine/model/track_sampling.hpp"
 #include "engine/race/race_limits.hpp"
@@ -33,6 +34,7 @@ std::map<std::string, std::vector<LimitedMember>> request_limited_members() {
   const auto& sc = engine::safety_car_limit_table();
   const auto& forced = engine::forced_allocation_limit_table();
   const auto& grid_range = engine::grid_axis_range_limit_table();
+  const auto& adaptive = engine::adaptive_options_limit_table();
   return {
       // time_limit_s of a lap is bounded in openapi.yaml by the server's configured maximum
       // (--lap-time-limit-max-s), below the engine's.
@@ -43,7 +45,10 @@ std::map<std::string, std::vector<LimitedMember>> request_limited_members() {
         member("/compare/fuel_mj", lap, "fuel_j", kMjPerJ),
         member("/compare/battery_mj", lap, "battery_delta_j", kMjPerJ),
         member("/compare/mass_kg", lap, "mass_kg")}},
-      {"MapRequest", {member("/step_m", step, "step_m")}},
+      {"MapRequest",
+       {member("/step_m", step, "step_m"),
+        member("/adaptive/target_rmse_s", adaptive, "target_rmse_s"),
+        member("/adaptive/max_solves", adaptive, "max_solves")}},
       {"MapEvalRequest",
        {member("/points/*/fuel_mj", lap, "fuel_j", kMjPerJ),
         member("/points/*/battery_mj", lap, "battery_delta_j", kMjPerJ),

@@ -13,10 +13,10 @@ using engine::FieldProblem;
 using engine::InputError;
 using nlohmann::json;
 
-MapInputs map_inputs_from_json(const json& body, const std::string& source) {
-  std::vector<FieldProblem> problems;
-  JsonFields top(&body, source, "", problems);
-  if (!top.valid()) throw InputError(source, "must be a JSON object (a map request)");
+namespace {
+
+// The inputs' members of a map request; the caller finishes `top`.
+MapInputs read_map_inputs(JsonFields& top, std::vector<FieldProblem>& problems) {
   MapInputs in;
   if (auto v = top.optional_text("track")) in.track = *v;
   if (auto v = top.optional_text("car")) in.car = *v;
@@ -28,11 +28,71 @@ MapInputs map_inputs_from_json(const json& body, const std::string& source) {
           "step_m", engine::limit_named(engine::track_sampling_limit_table(), "step_m"), "step_m",
           paths))
     in.step_m = *v;
-  top.finish();
   for (auto& p : engine::TrackSampling{in.step_m}.problems(paths.bound_namer()))
     problems.push_back(std::move(p));
+  return in;
+}
+
+// The "adaptive" member: the options `map build --adaptive` takes as flags, checked against
+// the adaptive loop's limits (the engine's one table) at their members.
+AdaptiveBuildRequest read_adaptive(JsonFields& a, const MapInputs& inputs,
+                                   std::vector<FieldProblem>& problems) {
+  AdaptiveBuildRequest req;
+  req.inputs = inputs;
+  const auto& limits = engine::adaptive_options_limit_table();
+  FieldPaths paths;
+  if (auto v = a.optional_engine_number(
+          "target_rmse_s", engine::limit_named(limits, "target_rmse_s"), "target_rmse_s", paths))
+    req.target_rmse_s = *v;
+  if (auto v = a.optional_engine_whole("max_solves", engine::limit_named(limits, "max_solves"),
+                                       "max_solves", paths))
+    req.max_solves = *v;
+  if (const json* g = a.member("validation_grid")) {
+    if (g->is_null()) {
+      req.validation_grid.clear();
+    } else if (g->is_string() && !g->get<std::string>().empty()) {
+      const auto name = g->get<std::string>();
+      req.validation_grid = name == "none" ? "" : name;
+    } else {
+      a.problem("validation_grid", "must be a grid name or null",
+                "a built-in grid name, or null (or \"none\") for no validation");
+    }
+  }
+  engine::AdaptiveOptions options;
+  options.target_rmse_s = req.target_rmse_s;
+  options.max_solves = req.max_solves;
+  engine::apply_limits(limits, options, paths.bound_namer(), "", problems);
+  return req;
+}
+
+}  // namespace
+
+MapInputs map_inputs_from_json(const json& body, const std::string& source) {
+  std::vector<FieldProblem> problems;
+  JsonFields top(&body, source, "", problems);
+  if (!top.valid()) throw InputError(source, "must be a JSON object (a map request)");
+  auto in = read_map_inputs(top, problems);
+  top.finish();
   if (!problems.empty()) throw InputError(std::move(problems));
   return in;
+}
+
+MapRequestBody map_request_from_json(const json& body, const std::string& source) {
+  std::vector<FieldProblem> problems;
+  JsonFields top(&body, source, "", problems);
+  if (!top.valid()) throw InputError(source, "must be a JSON object (a map request)");
+  MapRequestBody out;
+  out.inputs = read_map_inputs(top, problems);
+  if (const json* a = top.member("adaptive"); a != nullptr && !a->is_null()) {
+    JsonFields fields = top.object("adaptive");
+    if (fields.valid()) {
+      out.adaptive = read_adaptive(fields, out.inputs, problems);
+      fields.finish();
+    }
+  }
+  top.finish();
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return out;
 }
 
 MapEvalRequest map_eval_request_from_json(const json& body, const std::string& source) {

@@ -9,6 +9,7 @@
 #include "api/car_fit_use_case.hpp"
 #include "api/lap_json.hpp"
 #include "api/lap_use_case.hpp"
+#include "api/map_adaptive_build.hpp"
 #include "api/map_use_cases.hpp"
 #include "api/progress_pacer.hpp"
 #include "api/race_direct_use_case.hpp"
@@ -191,6 +192,34 @@ std::string self_binary() {
   return p.string();
 }
 
+// The progress lines of an adaptive map build: its sampling rounds, then the validation grid's
+// build (server/job_runner.cpp shows them as the job's progress and detail).
+json adaptive_sampling_progress_json(const AdaptiveBuildProgress& p, int max_solves) {
+  return {{"type", "progress"},
+          {"phase", "sampling"},
+          {"round", p.round},
+          {"solves", p.solves},
+          {"max_solves", max_solves},
+          {"resumed", p.resumed},
+          {"solved", p.solved},
+          {"failed", p.failed},
+          {"points_per_s", p.points_per_s},
+          {"estimated_rmse_s", p.estimate_s >= 0 ? json(p.estimate_s) : json()},
+          {"round_done", p.round_done}};
+}
+
+json adaptive_validation_progress_json(const MapBuildProgress& p, const std::string& grid) {
+  return {{"type", "progress"},
+          {"phase", "validation"},
+          {"grid", grid},
+          {"points", p.stored + p.done},
+          {"total", p.total},
+          {"resumed", p.stored},
+          {"failed", p.failed},
+          {"points_per_s", p.points_per_s},
+          {"eta_s", p.points_per_s > 0 ? json(p.eta_s) : json()}};
+}
+
 void run_use_case(const json& task, std::ostream& out) {
   const auto name = task.at("use_case").get<std::string>();
   const json& body = task.at("body");
@@ -237,6 +266,30 @@ void run_use_case(const json& task, std::ostream& out) {
       line["type"] = "progress";
       write_line(out, line);
     });
+  } else if (name == "map_build_adaptive") {
+    // A map request with "adaptive" (POST /v1/maps): the CLI's `map build --adaptive`, its
+    // lap solves in worker processes of this one, its database where the server keeps builds
+    // (the task's db_path; the body never names a file). Cancelled by ending this process:
+    // every point stored so far stays, and the same request resumes from them.
+    auto parsed = map_request_from_json(body, source);
+    if (!parsed.adaptive)
+      throw engine::InputError(source + ": adaptive", "is missing", "an adaptive build's options");
+    auto req = std::move(*parsed.adaptive);
+    req.jobs = task.value("workers", std::size_t{1});
+    req.db_path = task.value("db_path", std::string());
+    req.worker_command = {self_binary(), "worker"};
+    ProgressPacer pacer(0.25);
+    ProgressPacer validation_pacer(0.25);
+    report = build_adaptive_map(
+        req,
+        [&](const AdaptiveBuildProgress& p) {
+          if (pacer.due(p.round_done))
+            write_line(out, adaptive_sampling_progress_json(p, req.max_solves));
+        },
+        [&](const MapBuildProgress& p) {
+          if (validation_pacer.due(p.stored + p.done == p.total))
+            write_line(out, adaptive_validation_progress_json(p, req.validation_grid));
+        });
   } else if (name == "map_eval") {
     json points = body;
     const auto id = points.value("map_id", std::string());
@@ -246,7 +299,8 @@ void run_use_case(const json& task, std::ostream& out) {
   } else {
     throw engine::InputError(
         "task: use_case", "unknown use case '" + name + "'",
-        "lap | plan | sweep | mpc_step | mpc_lap | map_eval | car_fit | race_direct");
+        "lap | plan | sweep | mpc_step | mpc_lap | map_eval | map_build_adaptive | car_fit | "
+        "race_direct");
   }
   write_line(out, {{"type", "result"}, {"document", report.document}});
 }

@@ -209,6 +209,7 @@ void JobRunner::run(const storage::JobRecord& job) {
 
 json JobRunner::run_map_build(const storage::JobRecord& job, const std::function<bool()>& stop) {
   const auto request = json::parse(job.request_json);
+  if (request.contains("adaptive")) return run_adaptive_map_build(job, stop);
   const auto inputs = api::map_inputs_from_json(request.at("inputs"), "request body");
   const auto db = build_db_path(job.object_id);
   json build, fit, shown;
@@ -254,6 +255,51 @@ json JobRunner::run_map_build(const storage::JobRecord& job, const std::function
                            json{{"job_id", job.id},
                                 {"build", build},
                                 {"fit", fit},
+                                {"map", shown},
+                                {"download_url", "/v1/maps/" + job.object_id + "/download"}}
+                               .dump());
+  return "/v1/maps/" + job.object_id;
+}
+
+json JobRunner::run_adaptive_map_build(const storage::JobRecord& job,
+                                       const std::function<bool()>& stop) {
+  const auto request = json::parse(job.request_json);
+  json body = request.at("inputs");
+  body["adaptive"] = request.at("adaptive");
+  // Progress: while sampling, the points chosen against the solve budget (the target may stop
+  // it sooner); then the validation grid's points against its size. The detail is the last
+  // progress line (its phase, round, estimated rmse, ...).
+  const std::int64_t budget = request["adaptive"].value("max_solves", std::int64_t{1});
+  ctx_.store.update_job_progress(job.id, 0, budget, 0.0, std::nullopt);
+  const json document = run_worker_use_case(
+      job, "map_build_adaptive", body, "The adaptive map build",
+      [&](const json& m) {
+        json progress = m;
+        progress.erase("type");
+        const bool validation = m.value("phase", "") == "validation";
+        const std::int64_t total =
+            std::max<std::int64_t>(1, validation ? m.value("total", std::int64_t{1}) : budget);
+        const std::int64_t done = std::clamp<std::int64_t>(
+            m.value(validation ? "points" : "solves", std::int64_t{0}), 0, total);
+        const json eta = m.value("eta_s", json());
+        ctx_.store.update_job_progress(
+            job.id, done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total),
+            eta.is_number() ? std::optional<double>(eta.get<double>()) : std::nullopt,
+            progress.dump());
+        ctx_.store.update_object("map", job.object_id, "pending",
+                                 json{{"job_id", job.id}, {"progress", progress}}.dump());
+      },
+      stop, {{"db_path", build_db_path(job.object_id)}, {"workers", 1}});
+  json shown;
+  if (auto m = api::find_map(job.object_id)) shown = api::show_map(*m).document;
+  if (shown.is_null())
+    fail(500, "internal-error", "The adaptive map build failed", "no map was written");
+  const auto done = document.value("solves_used", std::int64_t{0});
+  ctx_.store.update_job_progress(job.id, done, std::max<std::int64_t>(done, 1), 100.0,
+                                 std::nullopt);
+  ctx_.store.update_object("map", job.object_id, "ready",
+                           json{{"job_id", job.id},
+                                {"build", document},
                                 {"map", shown},
                                 {"download_url", "/v1/maps/" + job.object_id + "/download"}}
                                .dump());
@@ -332,7 +378,7 @@ json JobRunner::run_batch(const storage::JobRecord& job, const std::function<boo
 json JobRunner::run_worker_use_case(const storage::JobRecord& job, const std::string& use_case,
                                     const json& body, const std::string& what,
                                     const std::function<void(const json&)>& on_progress,
-                                    const std::function<bool()>& stop) {
+                                    const std::function<bool()>& stop, const json& task_fields) {
   json document;
   json worker_error;
   ComputeTask task;
@@ -348,8 +394,9 @@ json JobRunner::run_worker_use_case(const storage::JobRecord& job, const std::st
     api::WorkerPool pool(options);
     ComputeOutcome out;
     out.kind = ComputeOutcome::Kind::kCancelled;
-    const std::string line =
-        json{{"kind", "use_case"}, {"use_case", use_case}, {"body", body}}.dump();
+    json line_json = task_fields;
+    line_json.update(json{{"kind", "use_case"}, {"use_case", use_case}, {"body", body}});
+    const std::string line = line_json.dump();
     pool.run(
         {line},
         [&](const api::WorkerLine& l) {

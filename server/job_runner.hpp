@@ -42,16 +42,23 @@ class JobRunner {
   void loop();
   void run(const storage::JobRecord& job);
   nlohmann::json run_map_build(const storage::JobRecord& job, const std::function<bool()>& stop);
+  // A map build with "adaptive": the use case in a worker process, which solves its points in
+  // worker processes of its own and stores them in the build database kept here.
+  nlohmann::json run_adaptive_map_build(const storage::JobRecord& job,
+                                        const std::function<bool()>& stop);
   nlohmann::json run_post_evaluation(const storage::JobRecord& job,
                                      const std::function<bool()>& stop);
   nlohmann::json run_batch(const storage::JobRecord& job, const std::function<bool()>& stop);
   // Runs `use_case` on `body` in a worker process of its own, holding one compute slot; its
-  // progress lines go to on_progress. The report's document, or HttpError (the use case's
-  // error; a worker that ended: "<what> failed"), or Stopped when cancelled or shut down.
+  // progress lines go to on_progress; `task_fields` are added to the worker's task (what the
+  // server decides, never the body: a build database's path). The report's document, or
+  // HttpError (the use case's error; a worker that ended: "<what> failed"), or Stopped when
+  // cancelled or shut down.
   nlohmann::json run_worker_use_case(const storage::JobRecord& job, const std::string& use_case,
                                      const nlohmann::json& body, const std::string& what,
                                      const std::function<void(const nlohmann::json&)>& on_progress,
-                                     const std::function<bool()>& stop);
+                                     const std::function<bool()>& stop,
+                                     const nlohmann::json& task_fields = nlohmann::json::object());
   nlohmann::json run_car_fit(const storage::JobRecord& job, const std::function<bool()>& stop);
   nlohmann::json run_race_direct(const storage::JobRecord& job, const std::function<bool()>& stop);
   bool cancel_requested(const std::string& id);

@@ -164,6 +164,14 @@ void resolve_references(Context& ctx, json& body, const std::string& path) {
       bad_name(path + "/grid", "file paths are not accepted over HTTP; give a name or the grid");
     }
   }
+  // An adaptive map build's validation grid: a built-in grid's name.
+  if (body.contains("adaptive") && body["adaptive"].is_object()) {
+    const auto& v = body["adaptive"];
+    if (v.contains("validation_grid") && v["validation_grid"].is_string() &&
+        looks_like_path(v["validation_grid"].get<std::string>()))
+      bad_name(path + "/adaptive/validation_grid",
+               "file paths are not accepted over HTTP; give a built-in grid's name");
+  }
 }
 
 }  // namespace pitwall::server

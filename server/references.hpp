@@ -36,7 +36,8 @@ bool files_dir_writable(const Context& ctx);
 // lists is bounded and plain. `field` names it in the InputError ("request body: grid/name").
 void check_stored_name(const nlohmann::json& name, const std::string& field);
 
-// Rewrites body["track" | "car" | "regulations" | "maps"/* | "grid"] in place; `path` is the
+// Rewrites body["track" | "car" | "regulations" | "maps"/* | "grid"] in place (and refuses a
+// path as body["adaptive"]["validation_grid"]); `path` is the
 // body's JSON pointer for error messages ("" for the top level).
 void resolve_references(Context& ctx, nlohmann::json& body, const std::string& path = "");
 

@@ -1,12 +1,15 @@
 // Lap-time maps: a map is identified by the hash of its inputs (api/map_build.hpp). POST
 // answers an existing map at once, else starts a map_build job (solve the grid in a worker,
-// store every point, fit). GET shows status, metrics, ranges and provenance; download gives the
-// map artifact; eval evaluates it at points (in a worker, like every computation).
+// store every point, fit; with "adaptive", the adaptive build of api/map_adaptive_build.hpp,
+// whose id is the hash of its inputs and design). GET shows status, metrics, ranges and provenance;
+// download gives the map artifact; eval evaluates it at points (in a worker, like every
+// computation).
 #include <algorithm>
 #include <fstream>
 #include <optional>
 #include <sstream>
 
+#include "api/map_adaptive_build.hpp"
 #include "api/map_build.hpp"
 #include "api/map_use_cases.hpp"
 #include "api/service_requests.hpp"
@@ -25,6 +28,13 @@ using nlohmann::json;
 json inputs_json(const api::MapInputs& in) {
   return {{"track", in.track},        {"car", in.car},         {"regulations", in.regulations},
           {"grid", api::grid_of(in)}, {"variant", in.variant}, {"step_m", in.step_m}};
+}
+
+// An adaptive build's options as its job runs them (the body's, with the defaults filled in).
+json adaptive_json(const api::AdaptiveBuildRequest& a) {
+  return {{"target_rmse_s", a.target_rmse_s},
+          {"max_solves", a.max_solves},
+          {"validation_grid", a.validation_grid.empty() ? json() : json(a.validation_grid)}};
 }
 
 JobObjectAddress map_address(const std::string& id) {
@@ -75,8 +85,11 @@ void register_map_routes(httplib::Server& http, Context& ctx) {
         const auto body = json_body(req);
         auto resolved = body;
         resolve_references(ctx, resolved);
-        const auto inputs = api::map_inputs_from_json(resolved, "request body");
-        const auto id = api::resolve_map_inputs(inputs).id;
+        const auto request = api::map_request_from_json(resolved, "request body");
+        const auto& inputs = request.inputs;
+        const auto id = request.adaptive
+                            ? api::resolve_adaptive_inputs(inputs, request.adaptive->design).id
+                            : api::resolve_map_inputs(inputs).id;
         const auto at = map_address(id);
         if (answer_stored_object(
                 ctx, res, ctx.store.find_object("map", id), at,
@@ -95,7 +108,9 @@ void register_map_routes(httplib::Server& http, Context& ctx) {
           send_json(res, 200, object_json(*ctx.store.find_object("map", id)));
           return;
         }
-        start_job_object(ctx, res, at, body.dump(), "map_build", {{"inputs", inputs_json(inputs)}});
+        json job = {{"inputs", inputs_json(inputs)}};
+        if (request.adaptive) job["adaptive"] = adaptive_json(*request.adaptive);
+        start_job_object(ctx, res, at, body.dump(), "map_build", job);
       },
       Creates::kYes);
   add_route(http, ctx, Method::kGet, "/v1/maps", "/v1/maps",

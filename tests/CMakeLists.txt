@@ -55,7 +55,8 @@ pitwall_test_group(lap FILES engine/lap/*.cpp)
 pitwall_test_group(map RUNS_CLI FILES engine/map/*.cpp)
 pitwall_test_group(race FILES engine/race/*.cpp engine/race_direct/*.cpp)
 pitwall_test_group(ident FILES engine/ident/*.cpp)
-pitwall_test_group(mapbuild FILES api/map_build_test.cpp api/map_adaptive_build_test.cpp)
+pitwall_test_group(mapbuild FILES api/map_build_test.cpp api/map_adaptive_build_test.cpp
+                   api/map_adaptive_worker_test.cpp)
 pitwall_test_group(lap_cli RUNS_CLI FILES cli/lap_cli_test.cpp cli/lines_cli_test.cpp
                    api/svg_plot_test.cpp)
 pitwall_test_group(race_api RUNS_CLI FILES api/race_*_test.cpp cli/race_cli_test.cpp)

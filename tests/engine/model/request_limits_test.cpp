@@ -101,8 +101,8 @@ TEST(RequestLimits, EachRaceRequestMemberIsRefusedOutsideTheEngineLimit) {
 }
 
 TEST(RequestLimits, EachMapRequestMemberIsRefusedOutsideTheEngineLimit) {
-  check_members("MapRequest", json::object(), "",
-                [](const json& doc) { api::map_inputs_from_json(doc, "body"); });
+  check_members("MapRequest", json::parse(R"({"adaptive": {}})"), "",
+                [](const json& doc) { api::map_request_from_json(doc, "body"); });
   check_members(
       "MapEvalRequest",
       json::parse(
