@@ -690,16 +690,8 @@ paths:
         content:
           application/json:
             schema: {$ref: "#/components/schemas/MapRequest"}
-            examples:
-              grid:
-                summary: A map built on a grid
-                value: {track: bahrain, car: f1-2021, regulations: f1-2014-2021, grid: default,
-                        variant: nominal}
-              adaptive:
-                summary: An adaptive build in the default grid's box
-                value: {track: bahrain, variant: nominal,
-                        adaptive: {target_rmse_s: 0.03, max_solves: 420,
-                                   validation_grid: validation}}
+            example: {track: bahrain, car: f1-2021, regulations: f1-2014-2021, grid: default,
+                      variant: nominal}
       parameters:
         - {$ref: "#/components/parameters/IdempotencyKey"}
       responses:

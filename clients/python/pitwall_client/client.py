@@ -20,8 +20,9 @@ from .errors import JobFailed, PitwallError
 from .models import (Accepted, Batch, BatchItem, CarFit, CatalogEntry, CatalogObject, DirectRace,
                      Job, JobEvent, Lap, Map, MapEval, MpcLap, MpcSession, MpcStep, Plan,
                      RecordList, StoredObject, Sweep)
-from .schema import (BatchItemRequest, CarFitRequest, DirectRaceRequest, LapRequest, MapPoint,
-                     MapRequest, MpcSessionRequest, PlanRequest, RaceEvents, SweepRequest)
+from .schema import (AdaptiveMapBuild, BatchItemRequest, CarFitRequest, DirectRaceRequest,
+                     LapRequest, MapPoint, MapRequest, MpcSessionRequest, PlanRequest, RaceEvents,
+                     SweepRequest)
 from .sse import iter_events
 
 O = TypeVar("O", bound=StoredObject)
@@ -314,19 +315,34 @@ class Client:
 
     # ------------------------------------------------------------------------------- maps
 
-    def request_map(self, request: Optional[MapRequest] = None, **fields: Any
+    @staticmethod
+    def _map_body(request: Optional[MapRequest], fields: Mapping[str, Any],
+                  adaptive: Optional[AdaptiveMapBuild]) -> Dict[str, Any]:
+        body = Client._body(request, fields)
+        if adaptive is not None:
+            body["adaptive"] = dict(adaptive)
+        return body
+
+    def request_map(self, request: Optional[MapRequest] = None, *,
+                    adaptive: Optional[AdaptiveMapBuild] = None, **fields: Any
                     ) -> Union[Map, Accepted]:
-        """``POST /v1/maps``: the map if it exists, else the accepted ``map_build`` job."""
-        return self._job_object(Map, "/v1/maps", self._body(request, fields), False, None, None)
+        """``POST /v1/maps``: the map if it exists, else the accepted ``map_build`` job;
+        ``adaptive`` (e.g. ``{"target_rmse_s": 0.03, "max_solves": 420}``) asks for the
+        adaptive build of ``pitwall map build --adaptive`` in the grid's box."""
+        return self._job_object(Map, "/v1/maps", self._map_body(request, fields, adaptive),
+                                False, None, None)
 
     def build_map(self, request: Optional[MapRequest] = None, *,
+                  adaptive: Optional[AdaptiveMapBuild] = None,
                   on_progress: Optional[ProgressCallback] = None,
                   timeout: Optional[float] = None, **fields: Any) -> Map:
         """Requests a map and, when it has to be built, follows its job's event stream
-        (``on_progress(job)`` at every event) until the map is ready; raises
-        :class:`JobFailed` if the build fails or is cancelled."""
-        built = self._job_object(Map, "/v1/maps", self._body(request, fields), True,
-                                 on_progress, timeout)
+        (``on_progress(job)`` at every event; an adaptive build's round and estimated rmse
+        are ``job.detail``) until the map is ready; raises :class:`JobFailed` if the build
+        fails or is cancelled. ``adaptive``: as for :meth:`request_map`; the map's
+        ``build`` is then the adaptive build's report (rounds, stop reason, validation)."""
+        built = self._job_object(Map, "/v1/maps", self._map_body(request, fields, adaptive),
+                                 True, on_progress, timeout)
         assert isinstance(built, Map)
         return built
 

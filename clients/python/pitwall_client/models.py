@@ -138,6 +138,13 @@ class Job:
     updated_at: Optional[str] = None
     raw: Dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
+    @property
+    def detail(self) -> Optional[Dict[str, Any]]:
+        """What the job is doing now, for the kinds that say (an adaptive map build's phase,
+        round and estimated rmse; a full-race solve's iteration; a car fit's stage)."""
+        d = self.raw.get("detail")
+        return d if isinstance(d, dict) else None
+
     @classmethod
     def from_json(cls, doc: Mapping[str, Any]) -> "Job":
         return cls(id=doc["id"], kind=doc.get("kind", ""), state=doc.get("state", ""),
@@ -288,6 +295,17 @@ class Map(StoredObject):
     @property
     def map_id(self) -> str:
         return str((self.doc.get("map") or {}).get("map_id") or self.id)
+
+    @property
+    def build(self) -> Dict[str, Any]:
+        """The build's report ({} for a map found built): for an adaptive build its solves,
+        rounds (``per_round``), stop reason and validation."""
+        return dict(self.doc.get("build") or {})
+
+    def _rounds(self) -> Records:
+        return list(self.build.get("per_round") or [])
+
+    _TABLES = {"rounds": (_rounds, "round")}
 
 
 @dataclass

@@ -97,8 +97,20 @@ class LapRequest(TypedDict, total=False):
     samples: int
 
 
+class AdaptiveMapBuild(TypedDict, total=False):
+    """``adaptive`` of a map request (``pitwall map build --adaptive``): stop at an estimated
+    held-out rmse of ``target_rmse_s`` (0 < s <= 10, default 0.03) or after ``max_solves``
+    points (1..100000, default 420); ``validation_grid`` a built-in grid both the adaptive and
+    the grid map are measured on (default ``validation``; None for no validation)."""
+
+    target_rmse_s: float
+    max_solves: int
+    validation_grid: Optional[str]
+
+
 class MapRequest(TypedDict, total=False):
-    """``POST /v1/maps`` (``pitwall map build``); ``grid`` is a name or a grid inline."""
+    """``POST /v1/maps`` (``pitwall map build``); ``grid`` is a name or a grid inline; with
+    ``adaptive``, the adaptive build in the grid's box."""
 
     track: NameOrId
     car: NameOrId
@@ -106,6 +118,7 @@ class MapRequest(TypedDict, total=False):
     grid: Union[NameOrId, Dict[str, Any]]
     variant: str
     step_m: float
+    adaptive: Optional[AdaptiveMapBuild]
 
 
 class MapPoint(TypedDict):

@@ -100,6 +100,39 @@ def test_map_build_reports_progress(server):
     assert artifact["provenance"]["map_id"] == built.map_id
 
 
+def test_adaptive_map_build_reports_rounds(server):
+    """An adaptive build (`map build --adaptive`) with a budget of 24 solves at 50 m in a small
+    box: the job's detail says the phase and round while it runs, the map's build is the
+    adaptive report, and a bad budget is refused naming the member and its limit."""
+    c = client_of(server)
+    grid = {"name": "client-adaptive", "nominal": {
+        "fuel_mj": [76, 84], "battery_delta_mj": [-1, 1], "mass_kg": [790, 810]},
+        "battery": {"fuel_mj": [80], "mass_kg": [800], "battery_delta_mj": [0, 1],
+                    "battery_init_mj": [1, 3]}}
+    seen = []
+    built = c.build_map(track="bahrain", grid=grid, step_m=50, on_progress=seen.append,
+                        adaptive={"max_solves": 24, "validation_grid": None})
+    assert isinstance(built, Map) and built.status == "ready"
+    assert built.request["adaptive"] == {"max_solves": 24, "validation_grid": None}
+    report = built.build
+    assert report["adaptive"] is True and report["stop"] == "budget_spent"
+    assert report["solves_used"] == 24 and report["map_id"] == built.map_id == built.id
+    assert "database" not in report and "validation" not in report
+    rounds = built.to_dataframe("rounds")
+    assert list(rounds.index) == [0] and rounds["solves"].tolist() == [24]
+    assert seen[-1].state == "succeeded" and seen[-1].done == 24
+    details = [j.detail for j in seen if j.detail]
+    assert details and all(d["phase"] == "sampling" for d in details), seen
+    assert details[-1]["max_solves"] == 24
+    assert c.download_map(built.map_id)["provenance"]["map_id"] == built.map_id
+
+    with pytest.raises(PitwallError) as bad:
+        c.request_map(track="bahrain", adaptive={"max_solves": 0})
+    assert bad.value.status == 400
+    fields = {e.field: e.limit for e in bad.value.errors}
+    assert fields == {"request body: adaptive/max_solves": "1 <= max_solves <= 100000"}
+
+
 def test_overloaded_server_is_retried_after_retry_after(overloaded_server):
     """One worker and a queue of one: of four concurrent lap solves two are refused with
     503 + Retry-After; the client waits that long and sends them again, and all four end."""
