@@ -271,7 +271,8 @@ std::vector<FlagSpec> input_flags() {
       {"car", "NAME|FILE", "built-in car or car JSON file", "f1-2021"},
       {"regulations", "NAME|FILE", "built-in regulation set or JSON file", "f1-2014-2021"},
       {"grid", "NAME|FILE",
-       "built-in grid (data/grids: default, paper, pit, f1-2026, f1-2026-pit, validation) or grid file",
+       "built-in grid (data/grids: default, paper, pit, f1-2026, f1-2026-pit, validation) or grid "
+       "file",
        "the regulations' map_grids: default and pit (in-/out-laps) for f1-2014-2021, f1-2026 and "
        "f1-2026-pit for f1-2026"},
       {"variant", "nominal|in-lap|out-lap|overtake",
