@@ -11,6 +11,7 @@
 #include "api/lap_json.hpp"
 #include "api/map_chains.hpp"
 #include "api/map_use_cases.hpp"
+#include "api/rising_branch_stop.hpp"
 #include "engine/map/map_fit.hpp"
 #include "storage/map_build_store.hpp"
 
@@ -37,6 +38,7 @@ json design_json(const engine::AdaptiveDesign& d) {
           {"battery_set_delta_j", range_json(d.battery_set_delta_j)},
           {"battery_init_j", range_json(d.battery_init_j)},
           {"battery_window_j", d.battery_window_j},
+          {"line_points", d.line_points},
           {"initial_nominal", d.initial_nominal},
           {"initial_battery", d.initial_battery},
           {"batch_nominal", d.batch_nominal},
@@ -67,52 +69,69 @@ bool same_point(const storage::MapPointRecord& r, const engine::SamplePoint& s) 
          near(r.battery_init_j, s.input.battery_init_j);
 }
 
-// Chains for warm starts: per data set a nearest-neighbour path through the points (inputs
-// normalised to the design's box), from its lowest-fuel point, cut into one piece per worker.
-// Scattered points have no line to run along; a near neighbour is the best warm start there is.
+// Chains for warm starts. Nominal points: one chain per line (the points of one ΔE_b and m,
+// ascending in ΔE_f), which the worker stops up the rising branch as a grid build's lines
+// (api/rising_branch_stop.hpp). Battery-limit points: a nearest-neighbour path through them
+// (inputs normalised to the design's box), from the lowest-ΔE_b point, cut into one piece per
+// worker; scattered points have no line to run along, a near neighbour is the best warm start.
 std::vector<std::vector<GridPoint>> warm_start_chains(const std::vector<GridPoint>& points,
                                                       const engine::AdaptiveDesign& d,
                                                       std::size_t workers) {
+  std::vector<std::vector<GridPoint>> out;
+  std::map<std::pair<double, double>, std::vector<GridPoint>> lines;
+  std::vector<std::pair<double, double>> line_order;  // first appearance, for a stable order
+  std::vector<GridPoint> left;
+  for (const auto& p : points) {
+    if (p.battery_bounds) {
+      left.push_back(p);
+      continue;
+    }
+    const std::pair key{p.battery_delta_j, p.mass_kg};
+    if (!lines.count(key)) line_order.push_back(key);
+    lines[key].push_back(p);
+  }
+  for (const auto& key : line_order) {
+    auto& line = lines[key];
+    std::stable_sort(line.begin(), line.end(),
+                     [](const auto& a, const auto& b) { return a.fuel_j < b.fuel_j; });
+    out.push_back(std::move(line));
+  }
+  if (left.empty()) return out;
   const auto scaled = [&](const GridPoint& p) {
     const auto w = [](const engine::InputRange& r) { return r.max > r.min ? r.max - r.min : 1.0; };
-    return std::array<double, 4>{(p.fuel_j - d.fuel_j.min) / w(d.fuel_j),
-                                 (p.battery_delta_j - d.battery_delta_j.min) / w(d.battery_delta_j),
-                                 (p.mass_kg - d.mass_kg.min) / w(d.mass_kg),
-                                 (p.battery_init_j - d.battery_init_j.min) / w(d.battery_init_j)};
+    return std::array<double, 4>{
+        (p.fuel_j - d.fuel_j.min) / w(d.fuel_j),
+        (p.battery_delta_j - d.battery_set_delta_j.min) / w(d.battery_set_delta_j),
+        (p.mass_kg - d.mass_kg.min) / w(d.mass_kg),
+        (p.battery_init_j - d.battery_init_j.min) / w(d.battery_init_j)};
   };
-  std::vector<std::vector<GridPoint>> out;
-  for (const bool bounds : {false, true}) {
-    std::vector<GridPoint> left;
-    for (const auto& p : points)
-      if (p.battery_bounds == bounds) left.push_back(p);
-    if (left.empty()) continue;
-    std::vector<GridPoint> path;
-    auto start = std::min_element(left.begin(), left.end(), [](const auto& a, const auto& b) {
-      return a.fuel_j != b.fuel_j ? a.fuel_j < b.fuel_j : a.index < b.index;
-    });
-    path.push_back(*start);
-    left.erase(start);
-    while (!left.empty()) {
-      const auto x = scaled(path.back());
-      std::size_t best = 0;
-      double best_d = INFINITY;
-      for (std::size_t i = 0; i < left.size(); ++i) {
-        const auto y = scaled(left[i]);
-        double dist = 0.0;
-        for (int k = 0; k < 4; ++k) dist += (x[k] - y[k]) * (x[k] - y[k]);
-        if (dist < best_d) {
-          best_d = dist;
-          best = i;
-        }
+  std::vector<GridPoint> path;
+  auto start = std::min_element(left.begin(), left.end(), [](const auto& a, const auto& b) {
+    return a.battery_delta_j != b.battery_delta_j ? a.battery_delta_j < b.battery_delta_j
+                                                  : a.index < b.index;
+  });
+  path.push_back(*start);
+  left.erase(start);
+  while (!left.empty()) {
+    const auto x = scaled(path.back());
+    std::size_t best = 0;
+    double best_d = INFINITY;
+    for (std::size_t i = 0; i < left.size(); ++i) {
+      const auto y = scaled(left[i]);
+      double dist = 0.0;
+      for (int k = 0; k < 4; ++k) dist += (x[k] - y[k]) * (x[k] - y[k]);
+      if (dist < best_d) {
+        best_d = dist;
+        best = i;
       }
-      path.push_back(left[best]);
-      left.erase(left.begin() + static_cast<long>(best));
     }
-    const std::size_t pieces = std::clamp<std::size_t>(workers, 1, path.size());
-    for (std::size_t k = 0; k < pieces; ++k) {
-      const std::size_t lo = path.size() * k / pieces, hi = path.size() * (k + 1) / pieces;
-      out.emplace_back(path.begin() + static_cast<long>(lo), path.begin() + static_cast<long>(hi));
-    }
+    path.push_back(left[best]);
+    left.erase(left.begin() + static_cast<long>(best));
+  }
+  const std::size_t pieces = std::clamp<std::size_t>(workers, 1, path.size());
+  for (std::size_t k = 0; k < pieces; ++k) {
+    const std::size_t lo = path.size() * k / pieces, hi = path.size() * (k + 1) / pieces;
+    out.emplace_back(path.begin() + static_cast<long>(lo), path.begin() + static_cast<long>(hi));
   }
   return out;
 }
@@ -214,6 +233,11 @@ ResolvedMapInputs resolve_adaptive_inputs(const MapInputs& inputs,
                                           const engine::AdaptiveDesign& sizes) {
   ResolvedMapInputs r = resolve_map_inputs(inputs);
   const auto design = adaptive_design_for(r, sizes);
+  // A smaller iteration budget than a grid point's 250: a line's points converge in 20-60
+  // iterations from its warm starts and in 80-150 past the kink; what does not converge in 150
+  // is a line's last point, up the rising branch, and costs a third less this way.
+  r.options.max_iterations = kAdaptiveMaxIterations;
+  r.inputs["options"] = to_json(r.options);
   r.inputs.erase("grid");
   r.inputs["format"] = "pitwall-adaptive-map-inputs/1";
   r.inputs["adaptive"] = design_json(design);
@@ -242,12 +266,10 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
   PointChainRun run;
   run.setup = lap_setup_to_json(in.setup);
   run.options = in.options;
-  // Scattered points: no chain is a line. The rising-branch stop reads a chain as one line up
-  // ΔE_f (its next point further up the same line), and the nominal-lap lookup answers
-  // battery-limit points that share ΔE_f, ΔE_b and m, which scattered ones do not (it would
-  // add a nominal solve to nearly every one). The loop keeps its candidates off the far rising
-  // branch instead.
-  run.policy = {.nominal_answers_inactive_bounds = false, .stop_after_rising_failure = false};
+  // Nominal chains are lines up ΔE_f and stop up the rising branch as a grid build's do. The
+  // nominal-lap lookup answers battery-limit points that share ΔE_f, ΔE_b and m, which the
+  // scattered battery-limit points do not (it would add a nominal solve to nearly every one).
+  run.policy = {.nominal_answers_inactive_bounds = false, .stop_after_rising_failure = true};
   run.jobs = request.jobs ? request.jobs : available_cpus();
   run.worker_command = request.worker_command;
   run.chain_timeout = request.chain_timeout;
@@ -260,6 +282,12 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
     prog.points_per_s = s > 0 ? static_cast<double>(prog.solved) / s : 0.0;
     prog.round_done = round_done;
     if (progress) progress(prog);
+  };
+  const auto count_outcome = [&](const storage::MapPointRecord& r) {
+    if (r.status == "skipped" || r.status == kFarRisingBoundStatus)
+      ++prog.unsolved;
+    else if (!is_answered(r.status))
+      ++prog.failed;
   };
   const auto solve = [&](const std::vector<engine::SamplePoint>& batch) {
     std::vector<GridPoint> todo;
@@ -276,7 +304,7 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
                                      "file is damaged",
                                  "a database written by `pitwall map build --adaptive`");
       ++prog.resumed;
-      if (!is_answered(it->second.status)) ++prog.failed;
+      count_outcome(it->second);
     }
     prog.solves += batch.size() - todo.size();
     report_progress(false);
@@ -287,7 +315,7 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
             stored[r.index] = r;
             ++prog.solved;
             ++prog.solves;
-            if (!is_answered(r.status)) ++prog.failed;
+            count_outcome(r);
             report_progress(false);
           },
           cancelled);
@@ -296,7 +324,11 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
     for (const auto& s : batch) out.push_back(to_map_point(stored.at(s.index)));
     return out;
   };
+  // The rounds as they complete: a build cancelled mid-batch leaves the loop by an exception,
+  // without its result, and reports the rounds fitted before.
+  std::vector<engine::AdaptiveRound> rounds_done;
   const auto on_round = [&](const engine::AdaptiveRound& r) {
+    rounds_done.push_back(r);
     prog.round = r.round;
     prog.estimate_s = r.estimate_s;
     report_progress(true);
@@ -317,15 +349,16 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
   Report report;
   json rounds = json::array();
   Table rt{"rounds",
-           {"round", "solves", "new", "ok", "est_rmse_nominal_s", "est_rmse_full_s", "fit_time_s",
-            "select_time_s"},
+           {"round", "solves", "chosen", "new", "ok", "est_rmse_nominal_s", "est_rmse_full_s",
+            "fit_time_s", "select_time_s"},
            {}};
   rt.name = "rounds";
   double fit_time_s = 0.0;
-  for (const auto& r : result.rounds) {
+  for (const auto& r : rounds_done) {
     fit_time_s += r.fit_time_s;
     rounds.push_back({{"round", r.round},
                       {"solves", r.solves},
+                      {"chosen", r.chosen},
                       {"new_points", r.new_points},
                       {"ok_points", r.ok_points},
                       {"rmse_nominal_s", r.rmse_nominal_s},
@@ -333,7 +366,7 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
                       {"estimate_s", r.estimate_s},
                       {"fit_time_s", r.fit_time_s},
                       {"select_time_s", r.select_time_s}});
-    rt.rows.push_back({r.round, r.solves, r.new_points, r.ok_points, r.rmse_nominal_s,
+    rt.rows.push_back({r.round, r.solves, r.chosen, r.new_points, r.ok_points, r.rmse_nominal_s,
                        r.rmse_full_s, r.fit_time_s, r.select_time_s});
   }
   report.document = {
@@ -344,14 +377,16 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
       {"variant", request.inputs.variant},
       {"target_rmse_s", request.target_rmse_s},
       {"max_solves", request.max_solves},
-      {"solves_used", prog.solves},
+      {"points_chosen", prog.solves},
+      {"solves_used", prog.solves - prog.unsolved},
+      {"points_unsolved", prog.unsolved},
       {"solves_resumed", prog.resumed},
       {"solves_this_run", prog.solved},
       {"solves_failed", prog.failed},
-      {"rounds", result.rounds.size()},
+      {"rounds", rounds_done.size()},
       {"stop", was_cancelled ? "cancelled" : engine::adaptive_stop_name(result.stop)},
       {"stop_reason", was_cancelled ? "cancelled" : result.stop_reason},
-      {"estimated_rmse_s", result.estimate_s},
+      {"estimated_rmse_s", rounds_done.empty() ? -1.0 : rounds_done.back().estimate_s},
       {"fit_time_s", fit_time_s},
       {"sampling_wall_time_s", sampling_s},
       {"complete", !was_cancelled},
@@ -360,9 +395,9 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
   Table t{"adaptive map build", {"quantity", "value"}, {}};
   t.name = "build";
   for (const auto* key :
-       {"map_id", "database", "box_grid", "variant", "target_rmse_s", "max_solves", "solves_used",
-        "solves_resumed", "solves_this_run", "solves_failed", "rounds", "stop", "stop_reason",
-        "estimated_rmse_s", "fit_time_s", "sampling_wall_time_s"})
+       {"map_id", "database", "box_grid", "variant", "target_rmse_s", "max_solves", "points_chosen",
+        "solves_used", "points_unsolved", "solves_resumed", "solves_this_run", "solves_failed",
+        "rounds", "stop", "stop_reason", "estimated_rmse_s", "fit_time_s", "sampling_wall_time_s"})
     t.rows.push_back({key, report.document[key]});
   report.tables.push_back(std::move(t));
   report.tables.push_back(std::move(rt));
@@ -378,7 +413,8 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
   data.provenance = {{"grid", {{"name", "adaptive"}, {"box_from", in.grid.name}}},
                      {"build",
                       {{"kind", "adaptive"},
-                       {"solves", prog.solves},
+                       {"solves", prog.solves - prog.unsolved},
+                       {"points", prog.solves},
                        {"rounds", result.rounds.size()},
                        {"stop", engine::adaptive_stop_name(result.stop)},
                        {"estimated_rmse_s", result.estimate_s},

@@ -27,6 +27,9 @@ namespace pitwall::api {
 // measured on (data/grids/validation.json), unless a request names another or none.
 inline constexpr const char* kDefaultValidationGrid = "validation";
 
+// The lap solver's iteration budget for an adaptive build's points (part of its identity).
+inline constexpr int kAdaptiveMaxIterations = 150;
+
 struct AdaptiveBuildRequest {
   // The inputs; their grid (by default the variant's, default_grid_of) gives the design's box:
   // each axis from its least to its largest value, the battery-limit set at its ΔE_f and m.
@@ -48,10 +51,13 @@ struct AdaptiveBuildRequest {
 
 struct AdaptiveBuildProgress {
   int round = 0;
-  std::size_t solves = 0;   // points chosen so far
+  std::size_t solves = 0;   // points chosen so far (solves - unsolved ran the lap solver)
   std::size_t resumed = 0;  // of them, read back from the database in this run
   std::size_t solved = 0;   // of them, solved in this run
   std::size_t failed = 0;   // not answered (failed solves)
+  // Stored without a solve: skipped or bounded up the rising branch (api/rising_branch_stop.hpp);
+  // they do not count against the solve budget.
+  std::size_t unsolved = 0;
   double points_per_s = 0.0;
   double estimate_s = -1.0;  // the last round's estimated rmse; < 0 before the first fit
   bool round_done = false;   // a round's fit finished (a milestone)

@@ -142,6 +142,7 @@ engine::MapPoint to_map_point(const storage::MapPointRecord& r) {
   p.nominal = r.dataset == "nominal";
   p.ok = is_answered(r.status) && r.lap_time_s.has_value();
   p.lower_bound = p.ok && r.status == kFarRisingBoundStatus;
+  p.skipped = r.status == "skipped";
   p.lap_time_s = p.ok ? *r.lap_time_s : 0.0;
   p.has_gradient = p.is_lap() && r.dt_dfuel_s_per_j && r.dt_dbattery_s_per_j && r.dt_dmass_s_per_kg;
   if (p.has_gradient)

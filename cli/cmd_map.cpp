@@ -96,10 +96,11 @@ int run_map_build_adaptive(const Args& args, std::ostream& out) {
     if (p.estimate_s >= 0)
       std::snprintf(estimate, sizeof estimate, "estimated rmse %.4f s", p.estimate_s);
     std::fprintf(stderr,
-                 "%smap build (adaptive): round %d, %zu/%d solves (%zu resumed), %zu failed, "
-                 "%.2f points/s, %s%s",
-                 tty ? "\r" : "", p.round, p.solves, req.max_solves, p.resumed, p.failed,
-                 p.points_per_s, estimate, tty && !p.round_done ? "   " : "\n");
+                 "%smap build (adaptive): round %d, %zu/%d solves (%zu resumed, %zu more points "
+                 "not solved), %zu failed, %.2f points/s, %s%s",
+                 tty ? "\r" : "", p.round, p.solves - p.unsolved, req.max_solves, p.resumed,
+                 p.unsolved, p.failed, p.points_per_s, estimate,
+                 tty && !p.round_done ? "   " : "\n");
     std::fflush(stderr);
   };
   api::ProgressPacer validation_pacer(tty ? 1.0 : 10.0);
@@ -271,7 +272,8 @@ std::vector<FlagSpec> input_flags() {
       {"car", "NAME|FILE", "built-in car or car JSON file", "f1-2021"},
       {"regulations", "NAME|FILE", "built-in regulation set or JSON file", "f1-2014-2021"},
       {"grid", "NAME|FILE",
-       "built-in grid (data/grids: default, paper, pit, f1-2026, f1-2026-pit, validation) or grid file",
+       "built-in grid (data/grids: default, paper, pit, f1-2026, f1-2026-pit, validation) or grid "
+       "file",
        "the regulations' map_grids: default and pit (in-/out-laps) for f1-2014-2021, f1-2026 and "
        "f1-2026-pit for f1-2026"},
       {"variant", "nominal|in-lap|out-lap|overtake",

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "engine/map/map_fit.hpp"
@@ -55,18 +56,9 @@ bool admissible(const AdaptiveDesign& d, double battery_delta_j, double battery_
   return battery_init_j <= d.battery_window_j && end_j >= 0.0 && end_j <= d.battery_window_j;
 }
 
-DesignBox nominal_box(const AdaptiveDesign& d) {
-  return {{d.fuel_j.min, d.battery_delta_j.min, d.mass_kg.min},
-          {d.fuel_j.max, d.battery_delta_j.max, d.mass_kg.max}};
-}
-
 DesignBox battery_box(const AdaptiveDesign& d) {
   return {{d.battery_set_delta_j.min, d.battery_init_j.min},
           {d.battery_set_delta_j.max, d.battery_init_j.max}};
-}
-
-MapInput nominal_input(const AdaptiveDesign& d, const std::vector<double>& x) {
-  return {x[0], x[1], x[2], d.nominal_battery_init_j};
 }
 
 // `count` admissible battery-limit inputs from a shifted Halton sequence over (ΔE_b, E_b,init),
@@ -158,32 +150,100 @@ std::vector<double> nominal_predictions(const std::vector<MapFit>& committee, do
   return out;
 }
 
-// Nominal candidates scored by the committee's disagreement, without those far up the rising
-// branch: their predicted T_nom is more than far_rising_cap_s above the committee's minimum
-// along ΔE_f at their (ΔE_b, m). The fit only floors such laps (BranchOptions) and they are
-// slow, noisy solves, so disagreement there is no reason to solve them.
-std::vector<Scored> score_nominal(const AdaptiveOptions& o, const std::vector<MapFit>& committee,
-                                  int round) {
+// A round's line's ΔE_f offsets from the committee's minimum along it, as fractions of the box's
+// ΔE_f width, for `count` points: from 0.19 below to 0.11 above, spaced closest (~1 % of the
+// width) about the minimum, where the kink is, and widening away from it.
+std::vector<double> line_offsets(int count) {
+  std::vector<double> out;
+  for (int k = 0; k < count; ++k) {
+    const double u = count > 1 ? -1.0 + 1.7 * k / (count - 1) : 0.0;
+    out.push_back(0.19 * u * (0.35 + 0.65 * std::abs(u)));
+  }
+  return out;
+}
+
+int lines_of(int points, int line_points) {
+  return std::max(1, points / std::max(1, line_points));
+}
+
+struct Line {
+  double battery_delta_j = 0.0;
+  double mass_kg = 0.0;
+  std::vector<double> fuel_j;  // ascending
+  double score = 0.0;
+};
+
+// Nominal candidate lines at space-filling (ΔE_b, m), scored by the committee's disagreement
+// summed over the line's points. A line's points lie about the committee's minimum along ΔE_f
+// (line_offsets, shifted by the pool's third coordinate by up to ±0.5 % of the width), without
+// those outside the box and those far up the rising branch: their predicted T_nom is more than
+// far_rising_cap_s above the minimum. The fit only floors such laps (BranchOptions) and they
+// are slow, noisy solves, so disagreement there is no reason to solve them.
+std::vector<Line> score_lines(const AdaptiveOptions& o, const std::vector<MapFit>& committee,
+                              int round) {
   const AdaptiveDesign& d = o.design;
   const double cap = o.fit.nominal.branches.far_rising_cap_s;
-  const auto pool = halton_design(nominal_box(d), static_cast<std::size_t>(d.candidates), 0,
+  const DesignBox box{{d.battery_delta_j.min, d.mass_kg.min, -0.5},
+                      {d.battery_delta_j.max, d.mass_kg.max, 0.5}};
+  const auto pool = halton_design(box, static_cast<std::size_t>(d.candidates), 0,
                                   derive_seed(d.seed, kNominalPoolStream + round));
-  std::vector<Scored> out;
+  const auto offsets = line_offsets(d.line_points);
+  std::vector<Line> out;
   for (const auto& x : pool) {
-    const double t = mean(nominal_predictions(committee, x[0], x[1], x[2]));
-    if (cap > 0.0) {
-      double t_min = std::numeric_limits<double>::infinity(), f_min = d.fuel_j.min;
-      for (int k = 0; k < kLineSamples; ++k) {
-        const double f = d.fuel_j.min + width(d.fuel_j) * k / (kLineSamples - 1);
-        const double tk = mean(nominal_predictions(committee, f, x[1], x[2]));
-        if (tk < t_min) {
-          t_min = tk;
-          f_min = f;
-        }
+    double t_min = std::numeric_limits<double>::infinity(), f_min = d.fuel_j.min;
+    for (int k = 0; k < kLineSamples; ++k) {
+      const double f = d.fuel_j.min + width(d.fuel_j) * k / (kLineSamples - 1);
+      const double tk = mean(nominal_predictions(committee, f, x[0], x[1]));
+      if (tk < t_min) {
+        t_min = tk;
+        f_min = f;
       }
-      if (x[0] > f_min && t > t_min + cap) continue;
     }
-    out.push_back({nominal_input(d, x), stddev(nominal_predictions(committee, x[0], x[1], x[2]))});
+    Line line{x[0], x[1], {}, 0.0};
+    for (const double off : offsets) {
+      const double f = f_min + width(d.fuel_j) * (off + 0.01 * x[2]);
+      if (f < d.fuel_j.min || f > d.fuel_j.max) continue;
+      const auto t = nominal_predictions(committee, f, x[0], x[1]);
+      if (cap > 0.0 && f > f_min && mean(t) > t_min + cap) continue;
+      line.fuel_j.push_back(f);
+      line.score += stddev(t);
+    }
+    if (!line.fuel_j.empty()) out.push_back(std::move(line));
+  }
+  return out;
+}
+
+// Greedy by score, as pick_spread, in (ΔE_b, m) normalised to the box: each line at least
+// `min_distance` from every solved nominal point's (ΔE_b, m) and every earlier pick.
+std::vector<Line> pick_lines(const AdaptiveDesign& d, std::vector<Line> pool,
+                             const std::vector<MapInput>& taken, std::size_t count,
+                             double min_distance) {
+  std::stable_sort(pool.begin(), pool.end(),
+                   [](const Line& a, const Line& b) { return a.score > b.score; });
+  const auto at = [&](double b, double m) {
+    return Eigen::Vector2d{(b - d.battery_delta_j.min) / width(d.battery_delta_j),
+                           (m - d.mass_kg.min) / width(d.mass_kg)};
+  };
+  std::vector<Eigen::Vector2d> near;
+  for (const MapInput& t : taken) near.push_back(at(t.battery_delta_j, t.mass_kg));
+  std::vector<Line> out;
+  std::vector<bool> used(pool.size(), false);
+  for (double dist = min_distance; out.size() < count && dist > 1e-4; dist *= 0.5) {
+    const double d2 = dist * dist;
+    for (std::size_t i = 0; i < pool.size() && out.size() < count; ++i) {
+      if (used[i]) continue;
+      const Eigen::Vector2d x = at(pool[i].battery_delta_j, pool[i].mass_kg);
+      bool far_enough = true;
+      for (const Eigen::Vector2d& y : near)
+        if ((x - y).squaredNorm() < d2) {
+          far_enough = false;
+          break;
+        }
+      if (!far_enough) continue;
+      used[i] = true;
+      near.push_back(x);
+      out.push_back(pool[i]);
+    }
   }
   return out;
 }
@@ -310,6 +370,9 @@ const std::vector<LimitRow<AdaptiveOptions>>& adaptive_options_limit_table() {
       {{"design.initial_battery", "1", 0.0, 20000.0, true, true, false,
         "battery-limit points of the initial design (0: no battery correction)"},
        [](const O& o) { return static_cast<double>(o.design.initial_battery); }},
+      {{"design.line_points", "1", 1.0, 1000.0, true, true, false,
+        "nominal points per line along ΔE_f"},
+       [](const O& o) { return static_cast<double>(o.design.line_points); }},
       {{"design.batch_nominal", "1", 1.0, 10000.0, true, true, false,
         "nominal points chosen per round"},
        [](const O& o) { return static_cast<double>(o.design.batch_nominal); }},
@@ -363,9 +426,19 @@ void AdaptiveOptions::validate() const {
 
 std::vector<SamplePoint> initial_design(const AdaptiveDesign& d) {
   std::vector<SamplePoint> out;
-  for (const auto& x : halton_design(nominal_box(d), static_cast<std::size_t>(d.initial_nominal), 0,
-                                     derive_seed(d.seed, kNominalDesignStream)))
-    out.push_back({static_cast<std::int64_t>(out.size()), true, nominal_input(d, x)});
+  // Lines at space-filling (ΔE_b, m), each over the whole ΔE_f range at an even spacing shifted
+  // by the design's third coordinate, so that the lines together cover ΔE_f densely.
+  const int per_line = std::max(1, d.line_points);
+  const DesignBox box{{d.battery_delta_j.min, d.mass_kg.min, 0.0},
+                      {d.battery_delta_j.max, d.mass_kg.max, 1.0}};
+  for (const auto& x :
+       halton_design(box, static_cast<std::size_t>(lines_of(d.initial_nominal, per_line)), 0,
+                     derive_seed(d.seed, kNominalDesignStream)))
+    for (int k = 0; k < per_line; ++k) {
+      const double f = d.fuel_j.min + width(d.fuel_j) * (k + x[2]) / per_line;
+      out.push_back({static_cast<std::int64_t>(out.size()), true, {f, x[0], x[1], 0.0}});
+      out.back().input.battery_init_j = d.nominal_battery_init_j;
+    }
   if (d.initial_battery > 0)
     for (const MapInput& in : battery_inputs(d, static_cast<std::size_t>(d.initial_battery),
                                              derive_seed(d.seed, kBatteryDesignStream)))
@@ -378,31 +451,37 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSol
   o.validate();
   const AdaptiveDesign& d = o.design;
   AdaptiveResult result;
+  int solves = 0;  // chosen points the solver ran on
   const auto solve_batch = [&](std::vector<SamplePoint> batch) {
-    // The budget cuts a batch to its first points: picks are in score order, so a cut batch is
-    // a prefix of the full one and a continuation with a larger budget solves the rest.
-    const auto left = static_cast<std::size_t>(o.max_solves) - result.chosen.size();
+    // The budget cuts a batch to its first points (as if each cost a solve): picks are in score
+    // order, so a cut batch is a prefix of the full one and a continuation with a larger budget
+    // solves the rest.
+    const auto left = static_cast<std::size_t>(std::max(0, o.max_solves - solves));
     if (batch.size() > left) batch.resize(left);
-    if (batch.empty()) return 0;
+    if (batch.empty()) return std::pair{0, 0};
     std::vector<MapPoint> answers = solve(batch);
     if (answers.size() != batch.size())
       throw std::logic_error("adaptive sampling: the solve callback answered " +
                              std::to_string(answers.size()) + " of " +
                              std::to_string(batch.size()) + " points");
+    int solved = 0;
     for (std::size_t i = 0; i < batch.size(); ++i) {
       answers[i].nominal = batch[i].nominal;  // the data set is the design's, whatever came back
+      solved += answers[i].solved() ? 1 : 0;
       result.chosen.push_back(batch[i]);
       result.points.push_back(answers[i]);
     }
-    return static_cast<int>(batch.size());
+    solves += solved;
+    return std::pair{static_cast<int>(batch.size()), solved};
   };
 
-  int new_points = solve_batch(initial_design(d));
+  auto [new_points, new_solves] = solve_batch(initial_design(d));
   for (int round = 0;; ++round) {
     AdaptiveRound r;
     r.round = round;
     r.new_points = new_points;
-    r.solves = static_cast<int>(result.chosen.size());
+    r.solves = solves;
+    r.chosen = static_cast<int>(result.chosen.size());
     for (const MapPoint& p : result.points) r.ok_points += p.ok ? 1 : 0;
     const auto fit_started = std::chrono::steady_clock::now();
     const std::vector<MapFit> committee = fit_committee(o, result.points);
@@ -422,6 +501,8 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSol
       stop = AdaptiveStop::kTargetReached;
     else if (r.solves >= o.max_solves)
       stop = AdaptiveStop::kBudgetSpent;
+    else if (round > 0 && new_solves == 0)
+      stop = AdaptiveStop::kCandidatesExhausted;  // the last batch was stored without a solve
 
     std::vector<SamplePoint> batch;
     if (!stop) {
@@ -431,27 +512,34 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSol
         (s.nominal ? taken_nominal : taken_battery).push_back(s.input);
       // Both sets' picks, interleaved in the batches' proportion: a batch the budget cuts (to
       // its first points) keeps that proportion and stays a prefix of the full batch.
-      const auto nominal_picks =
-          pick_spread(d, true, score_nominal(o, committee, round), taken_nominal,
-                      static_cast<std::size_t>(d.batch_nominal), d.min_distance);
+      const auto lines = pick_lines(
+          d, score_lines(o, committee, round), taken_nominal,
+          static_cast<std::size_t>(lines_of(d.batch_nominal, d.line_points)), d.min_distance);
       const auto battery_picks =
           d.batch_battery > 0
               ? pick_spread(d, false, score_battery(o, committee, round), taken_battery,
                             static_cast<std::size_t>(d.batch_battery), d.min_distance)
               : std::vector<MapInput>{};
-      std::vector<std::pair<double, SamplePoint>> order;
-      for (std::size_t i = 0; i < nominal_picks.size(); ++i)
-        order.push_back({(static_cast<double>(i) + 0.5) / static_cast<double>(nominal_picks.size()),
-                         {0, true, nominal_picks[i]}});
+      // Lines whole, each ascending in ΔE_f, with the battery-limit picks between them.
+      std::vector<std::pair<double, std::vector<SamplePoint>>> order;
+      for (std::size_t i = 0; i < lines.size(); ++i) {
+        std::vector<SamplePoint> points;
+        for (const double f : lines[i].fuel_j)
+          points.push_back(
+              {0, true, {f, lines[i].battery_delta_j, lines[i].mass_kg, d.nominal_battery_init_j}});
+        order.push_back(
+            {(static_cast<double>(i) + 0.5) / static_cast<double>(lines.size()), points});
+      }
       for (std::size_t i = 0; i < battery_picks.size(); ++i)
         order.push_back({(static_cast<double>(i) + 0.5) / static_cast<double>(battery_picks.size()),
-                         {0, false, battery_picks[i]}});
+                         {{0, false, battery_picks[i]}}});
       std::stable_sort(order.begin(), order.end(),
                        [](const auto& a, const auto& b) { return a.first < b.first; });
-      for (auto& [key, point] : order) {
-        point.index = static_cast<std::int64_t>(result.chosen.size() + batch.size());
-        batch.push_back(point);
-      }
+      for (auto& [key, points] : order)
+        for (SamplePoint& point : points) {
+          point.index = static_cast<std::int64_t>(result.chosen.size() + batch.size());
+          batch.push_back(point);
+        }
       r.select_time_s = seconds_since(select_started);
       if (batch.empty()) stop = AdaptiveStop::kCandidatesExhausted;
     }
@@ -462,7 +550,7 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSol
       result.stop_reason = stop_text(*stop, r.estimate_s, o.target_rmse_s, r.solves, o.max_solves);
       return result;
     }
-    new_points = solve_batch(std::move(batch));
+    std::tie(new_points, new_solves) = solve_batch(std::move(batch));
   }
 }
 

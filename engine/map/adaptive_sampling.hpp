@@ -58,6 +58,15 @@ struct AdaptiveDesign {
   InputRange battery_set_delta_j{-3e6, 2e6};
   InputRange battery_init_j{0.0, 4e6};
   double battery_window_j = 4e6;
+  // Nominal points come as lines along ΔE_f at one (ΔE_b, m), as a grid's do: a build solves a
+  // line as a warm-started chain up ΔE_f that stops on the rising branch of Fig. 8 (after a
+  // failure past the kink, or with a tangent bound once a lap prices fuel above 1 / P_f,max),
+  // so its points past the stop cost no solve. The initial design's lines (at space-filling
+  // (ΔE_b, m)) span the box's ΔE_f evenly, each shifted by its own fraction of the spacing;
+  // a round's lines sit where the committee disagrees, their ΔE_f dense about the committee's
+  // minimum along the line (the kink, where a map's error is: the sensitivities carry the
+  // smooth falling branch). Each set's size in points is divided into lines of this many.
+  int line_points = 10;
   // Sizes: the initial design, then each round's batch, of each set.
   int initial_nominal = 160;
   int initial_battery = 40;
@@ -80,7 +89,9 @@ MapFitOptions committee_fit_options();
 struct AdaptiveOptions {
   AdaptiveDesign design;
   double target_rmse_s = 0.03;  // stop once the committee's held-out error is at most this
-  int max_solves = 420;         // stop once this many points are chosen (failed ones count)
+  // Stop once this many points cost a solve (failed ones count; points a build stored without
+  // solving them, MapPoint::solved() false, do not).
+  int max_solves = 420;
   MapFitOptions fit = committee_fit_options();  // seeds are derived per member from design.seed
 
   std::vector<FieldProblem> problems() const;
@@ -101,7 +112,8 @@ struct SamplePoint {
 
 struct AdaptiveRound {
   int round = 0;                // 0: the initial design
-  int solves = 0;               // points chosen so far (this round's included)
+  int solves = 0;               // points solved so far (this round's included; failed count)
+  int chosen = 0;               // points chosen so far, solved or not
   int new_points = 0;           // chosen in this round
   int ok_points = 0;            // of all chosen so far: answered laps the fits use
   double rmse_nominal_s = 0.0;  // committee mean of the held-out errors after this round's fit
@@ -129,7 +141,7 @@ struct AdaptiveResult {
 };
 
 // Solves a batch (in the given order) and returns one MapPoint per point, same order (a failed
-// solve: ok == false).
+// solve: ok == false; a point stored without a solve: skipped or lower_bound).
 using AdaptiveSolve = std::function<std::vector<MapPoint>(const std::vector<SamplePoint>&)>;
 // Called after each round's fit; returning true stops the loop (kCancelled) before the next
 // batch is solved.
@@ -139,8 +151,9 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& options, const Adapt
                                      const AdaptiveRoundCallback& on_round = {});
 
 // The pieces of a round, exposed for tests.
-// The initial design: `initial_nominal` nominal points, then `initial_battery` admissible
-// battery-limit points, numbered from 0.
+// The initial design: initial_nominal / line_points lines of line_points nominal points each
+// (ascending ΔE_f per line), then `initial_battery` admissible battery-limit points, numbered
+// from 0.
 std::vector<SamplePoint> initial_design(const AdaptiveDesign& design);
 
 }  // namespace pitwall::engine

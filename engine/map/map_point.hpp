@@ -20,13 +20,17 @@ struct MapPoint {
   // holds the map above it as it does a far rising point (engine/map/branches.hpp); nothing
   // reads it as a lap time.
   bool lower_bound = false;
+  // true: not solved and no data (a map build skipped it up the rising branch after a failure
+  // there, api/rising_branch_stop.hpp); ok is false. Unlike a failed solve it cost nothing.
+  bool skipped = false;
   // The lap solver's sensitivities at the point (LapSensitivities: the multipliers of the
   // fuel (36), battery (39) and mass constraints), in SI units: dT/dΔE_f (s/J), dT/dΔE_b (s/J),
   // dT/dm (s/kg). has_gradient is false where a solve gave none (a point stored before builds
   // kept them, a lower bound, a failed solve); the fit then uses the lap time alone.
   bool has_gradient = false;
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-  bool is_lap() const { return ok && !lower_bound; }  // a solved lap the fit may fit
+  bool is_lap() const { return ok && !lower_bound; }        // a solved lap the fit may fit
+  bool solved() const { return !skipped && !lower_bound; }  // the lap solver ran on it
 };
 
 // The map's four inputs in the order used by gradients and Hessians.

@@ -44,13 +44,14 @@ class AdaptiveBuildTest : public ::testing::Test {
     AdaptiveBuildRequest r;
     r.inputs.grid = (dir_ / "grid.json").string();
     r.inputs.step_m = 50.0;  // a coarse lap: solves of a few tenths of a second
-    r.design.initial_nominal = 22;
-    r.design.initial_battery = 2;
-    r.design.batch_nominal = 3;
+    r.design.line_points = 4;
+    r.design.initial_nominal = 20;  // 5 lines of 4
+    r.design.initial_battery = 4;
+    r.design.batch_nominal = 4;  // a line a round
     r.design.batch_battery = 1;
     r.design.committee = 2;
     r.design.candidates = 200;
-    r.target_rmse_s = 1e-6;  // the budget stops it: one round after the initial design
+    r.target_rmse_s = 1e-6;  // the budget stops it: a round or two after the initial design
     r.max_solves = 28;
     r.jobs = 2;
     r.db_path = (dir_ / db).string();
@@ -75,7 +76,12 @@ TEST_F(AdaptiveBuildTest, SigkilledBuildResumesWithNoLostPointAndTheSamePoints) 
   const auto whole_report = build_adaptive_map(request("whole.db"), {});
   EXPECT_EQ(whole_report.document["stop"], "budget_spent");
   EXPECT_EQ(whole_report.document["solves_used"].get<std::size_t>(), 28u);
-  EXPECT_EQ(whole_report.document["rounds"].get<std::size_t>(), 2u);
+  // A round's line keeps only its points inside the box, so how many rounds the budget allows
+  // depends on where the committee puts them; every round is reported, the last at the budget.
+  const auto& per_round = whole_report.document["per_round"];
+  EXPECT_GE(per_round.size(), 2u);
+  EXPECT_EQ(per_round.size(), whole_report.document["rounds"].get<std::size_t>());
+  EXPECT_EQ(per_round.back()["solves"].get<int>(), 28);
   EXPECT_TRUE(fs::exists(whole_report.document["map"]["file"].get<std::string>()));
   const auto whole = stored("whole.db");
   ASSERT_EQ(whole.size(), 28u);
@@ -138,6 +144,31 @@ TEST_F(AdaptiveBuildTest, SigkilledBuildResumesWithNoLostPointAndTheSamePoints) 
       EXPECT_NEAR(*a.lap_time_s, *w.lap_time_s, 1e-6) << "point " << index;
     }
   }
+}
+
+// Cancelled while round 1's batch is being solved: the loop leaves without a result, and the
+// report still gives round 0, which was fitted.
+TEST_F(AdaptiveBuildTest, CancelledMidBatchReportsTheRoundsFitted) {
+  bool fitted = false, cancel = false;
+  std::size_t solved_at_fit = 0;
+  const auto report = build_adaptive_map(
+      request("c.db"),
+      [&](const AdaptiveBuildProgress& p) {
+        if (p.round_done && !fitted) {
+          fitted = true;
+          solved_at_fit = p.solved;
+        } else if (fitted && p.solved > solved_at_fit) {
+          cancel = true;
+        }
+      },
+      {}, [&] { return cancel; });
+  ASSERT_TRUE(cancel);
+  EXPECT_EQ(report.document["stop"], "cancelled");
+  ASSERT_EQ(report.document["per_round"].size(), 1u);
+  EXPECT_EQ(report.document["per_round"][0]["round"].get<int>(), 0);
+  EXPECT_EQ(report.document["per_round"][0]["solves"].get<int>(), 24);
+  EXPECT_EQ(report.document["rounds"].get<std::size_t>(), 1u);
+  EXPECT_GT(report.document["estimated_rmse_s"].get<double>(), 0.0);
 }
 
 }  // namespace

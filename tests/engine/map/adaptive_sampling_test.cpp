@@ -120,7 +120,7 @@ TEST(AdaptiveSampling, TwoRunsChooseTheSamePoints) {
 
 TEST(AdaptiveSampling, ALargerBudgetContinuesTheSameSequence) {
   AdaptiveOptions o = small_options();
-  o.max_solves = 120;  // the initial 76, one full round of 28, then a cut one
+  o.max_solves = 120;  // the initial 76, one full round of 24 (2 lines + 4), then a cut one
   const AdaptiveResult shorter = run_adaptive_sampling(o, oracle);
   const AdaptiveResult& longer = small_run();
   ASSERT_EQ(shorter.chosen.size(), 120u);
@@ -151,6 +151,56 @@ TEST(AdaptiveSampling, RoundsSampleTheKinkDenserThanTheFlatPart) {
   const double near_density = near / (2 * band);
   const double flat_density = flat / flat_width;
   EXPECT_GT(near_density, 3.0 * flat_density) << near << " near the kink, " << flat << " flat";
+}
+
+// Points a build stores without a solve (a line skipped up the rising branch) cost none of the
+// budget: the loop goes on choosing until `max_solves` points were solved.
+TEST(AdaptiveSampling, SkippedPointsDoNotSpendTheBudget) {
+  const auto skipping = [](const std::vector<SamplePoint>& batch) {
+    auto out = oracle(batch);
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const MapInput& in = batch[i].input;
+      if (batch[i].nominal &&
+          in.fuel_j > surface().kink_fuel_j(in.battery_delta_j, in.mass_kg) + 1.5 * kMJ) {
+        out[i].ok = false;
+        out[i].skipped = true;
+      }
+    }
+    return out;
+  };
+  const AdaptiveResult r = run_adaptive_sampling(small_options(), skipping);
+  int solved = 0, skipped = 0;
+  for (const MapPoint& p : r.points) (p.solved() ? solved : skipped) += 1;
+  EXPECT_GT(skipped, 0);
+  EXPECT_EQ(solved, 160);
+  EXPECT_EQ(r.rounds.back().solves, 160);
+  EXPECT_EQ(r.rounds.back().chosen, static_cast<int>(r.chosen.size()));
+  EXPECT_EQ(r.stop, AdaptiveStop::kBudgetSpent);
+}
+
+// The nominal design is lines: every point of a line shares ΔE_b and m, ascending in ΔE_f.
+TEST(AdaptiveSampling, NominalPointsComeAsLinesAscendingInFuel) {
+  const AdaptiveResult& r = small_run();
+  const AdaptiveOptions o = small_options();
+  std::size_t i = 0;
+  int lines = 0;
+  while (i < r.chosen.size()) {
+    if (!r.chosen[i].nominal) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    while (j < r.chosen.size() && r.chosen[j].nominal &&
+           r.chosen[j].input.battery_delta_j == r.chosen[i].input.battery_delta_j &&
+           r.chosen[j].input.mass_kg == r.chosen[i].input.mass_kg) {
+      EXPECT_GT(r.chosen[j].input.fuel_j, r.chosen[j - 1].input.fuel_j) << "point " << j;
+      ++j;
+    }
+    EXPECT_LE(j - i, static_cast<std::size_t>(o.design.line_points));
+    ++lines;
+    i = j;
+  }
+  EXPECT_GE(lines, o.design.initial_nominal / o.design.line_points + 3);
 }
 
 TEST(AdaptiveSampling, OptionsOutOfRangeAreRefusedNamingTheField) {
