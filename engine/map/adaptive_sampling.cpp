@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <future>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
@@ -150,17 +151,23 @@ std::vector<double> nominal_predictions(const std::vector<MapFit>& committee, do
   return out;
 }
 
-// A round's line's ΔE_f offsets from the committee's minimum along it, as fractions of the box's
-// ΔE_f width, for `count` points: from 0.19 below to 0.11 above, spaced closest (~1 % of the
-// width) about the minimum, where the kink is, and widening away from it.
+// A round's line's ΔE_f offsets from where the committee's T_nom starts to rise along it, as
+// fractions of the box's ΔE_f width, for `count` points: from 0.19 below to about 0.05 above,
+// closest (under 1 % of the width for 10 points) at the rise: up the rising branch of Fig. 8
+// T_nom climbs seconds within a megajoule from a flat bottom, and where that cliff starts, which
+// moves with ΔE_b and m, is what a map built from lines gets wrong between them. The falling
+// branch below is smooth, and its laps' sensitivities carry it.
 std::vector<double> line_offsets(int count) {
   std::vector<double> out;
   for (int k = 0; k < count; ++k) {
-    const double u = count > 1 ? -1.0 + 1.7 * k / (count - 1) : 0.0;
-    out.push_back(0.19 * u * (0.35 + 0.65 * std::abs(u)));
+    const double u = count > 1 ? -1.0 + 1.6 * k / (count - 1) : 0.0;
+    out.push_back(0.19 * (0.1 * u + 0.9 * u * u * u));
   }
   return out;
 }
+
+// Within this much of the committee's minimum along a line, T_nom is the line's flat bottom.
+constexpr double kFlatBottomS = 0.03;
 
 int lines_of(int points, int line_points) {
   return std::max(1, points / std::max(1, line_points));
@@ -173,14 +180,58 @@ struct Line {
   double score = 0.0;
 };
 
+// A solved line's (ΔE_b, m), normalised to the box, and the highest ΔE_f of a lap solved on it.
+struct SolvedLine {
+  Eigen::Vector2d at;
+  double top_fuel_j = 0.0;
+};
+
+Eigen::Vector2d line_position(const AdaptiveDesign& d, double battery_delta_j, double mass_kg) {
+  return {(battery_delta_j - d.battery_delta_j.min) / width(d.battery_delta_j),
+          (mass_kg - d.mass_kg.min) / width(d.mass_kg)};
+}
+
+// The nominal points' lines with at least one solved lap, in the order of their first point.
+std::vector<SolvedLine> solved_lines(const AdaptiveDesign& d, const std::vector<MapPoint>& points) {
+  std::vector<SolvedLine> out;
+  std::map<std::pair<double, double>, std::size_t> at;
+  for (const MapPoint& p : points) {
+    if (!p.nominal || !p.is_lap()) continue;
+    const auto [it, added] = at.try_emplace({p.battery_delta_j, p.mass_kg}, out.size());
+    if (added) out.push_back({line_position(d, p.battery_delta_j, p.mass_kg), p.fuel_j});
+    out[it->second].top_fuel_j = std::max(out[it->second].top_fuel_j, p.fuel_j);
+  }
+  return out;
+}
+
+// The highest ΔE_f of a solved lap on the (at most) three solved lines nearest (ΔE_b, m): where
+// a new line's laps stop converging, about its kink. A fit extrapolates past it (up the
+// rising branch only bounds and failures are stored), so its minimum along ΔE_f may lie far
+// above it: a line placed there would be all cold, failing solves.
+std::optional<double> nearby_top_fuel(const std::vector<SolvedLine>& lines,
+                                      const Eigen::Vector2d& at) {
+  std::vector<std::pair<double, double>> by_distance;  // (squared distance, top ΔE_f)
+  for (const SolvedLine& l : lines)
+    by_distance.push_back({(l.at - at).squaredNorm(), l.top_fuel_j});
+  if (by_distance.empty()) return std::nullopt;
+  const std::size_t n = std::min<std::size_t>(3, by_distance.size());
+  std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<long>(n),
+                    by_distance.end());
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, by_distance[i].second);
+  return top;
+}
+
 // Nominal candidate lines at space-filling (ΔE_b, m), scored by the committee's disagreement
-// summed over the line's points. A line's points lie about the committee's minimum along ΔE_f
-// (line_offsets, shifted by the pool's third coordinate by up to ±0.5 % of the width), without
+// summed over the line's points. A line's points lie about where the committee's T_nom starts to
+// rise along ΔE_f (the largest ΔE_f within kFlatBottomS of its minimum, at most the nearby
+// lines' highest solved ΔE_f, nearby_top_fuel) as line_offsets says, shifted by the pool's third
+// coordinate by up to ±0.2 % of the width, without
 // those outside the box and those far up the rising branch: their predicted T_nom is more than
 // far_rising_cap_s above the minimum. The fit only floors such laps (BranchOptions) and they
 // are slow, noisy solves, so disagreement there is no reason to solve them.
 std::vector<Line> score_lines(const AdaptiveOptions& o, const std::vector<MapFit>& committee,
-                              int round) {
+                              const std::vector<SolvedLine>& solved, int round) {
   const AdaptiveDesign& d = o.design;
   const double cap = o.fit.nominal.branches.far_rising_cap_s;
   const DesignBox box{{d.battery_delta_j.min, d.mass_kg.min, -0.5},
@@ -199,9 +250,18 @@ std::vector<Line> score_lines(const AdaptiveOptions& o, const std::vector<MapFit
         f_min = f;
       }
     }
+    // The rise: the largest sampled ΔE_f still on the flat bottom.
+    double f_rise = f_min;
+    for (int k = 0; k < kLineSamples; ++k) {
+      const double f = d.fuel_j.min + width(d.fuel_j) * k / (kLineSamples - 1);
+      if (f > f_rise && mean(nominal_predictions(committee, f, x[0], x[1])) <= t_min + kFlatBottomS)
+        f_rise = f;
+    }
+    if (const auto top = nearby_top_fuel(solved, line_position(d, x[0], x[1])))
+      f_rise = std::min(f_rise, *top);
     Line line{x[0], x[1], {}, 0.0};
     for (const double off : offsets) {
-      const double f = f_min + width(d.fuel_j) * (off + 0.01 * x[2]);
+      const double f = f_rise + width(d.fuel_j) * (off + 0.004 * x[2]);
       if (f < d.fuel_j.min || f > d.fuel_j.max) continue;
       const auto t = nominal_predictions(committee, f, x[0], x[1]);
       if (cap > 0.0 && f > f_min && mean(t) > t_min + cap) continue;
@@ -262,18 +322,66 @@ std::vector<Scored> score_battery(const AdaptiveOptions& o, const std::vector<Ma
   return out;
 }
 
-std::vector<MapFit> fit_committee(const AdaptiveOptions& o, const std::vector<MapPoint>& points) {
+// The committee: member k is fitted without the k-th fold of the points and measured on it.
+// Nominal points fold by line (lines numbered in the order of their first point, line i in fold
+// i mod committee), battery-limit points by their own order: a point's neighbours along its
+// line are held out with it, so a member's error on its fold is the error of a map between
+// lines, where a map built from lines is weakest, not that of a point between two fitted
+// neighbours (a split by points, the fit's own, reads about a tenth of the error off-line).
+struct Committee {
+  std::vector<MapFit> fits;
+  std::vector<MapMetrics> held_out;  // per member, on its fold
+};
+
+Committee fit_committee(const AdaptiveOptions& o, const std::vector<MapPoint>& points) {
+  const int members = o.design.committee;
+  std::vector<int> fold(points.size(), 0);
+  std::map<std::pair<double, double>, int> line_of;
+  int battery = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const MapPoint& p = points[i];
+    if (p.nominal) {
+      const auto [it, added] =
+          line_of.try_emplace({p.battery_delta_j, p.mass_kg}, static_cast<int>(line_of.size()));
+      fold[i] = it->second % members;
+    } else {
+      fold[i] = battery++ % members;
+    }
+  }
+  // A fit needs 20 nominal laps: while a fold's complement has fewer, every member fits every
+  // point and its error is its own split's (an optimistic estimate, but the only one there is).
+  constexpr int kLeastNominalLaps = 20;
+  std::vector<int> laps_without(static_cast<std::size_t>(members), 0);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (points[i].nominal && points[i].is_lap())
+      for (int k = 0; k < members; ++k) laps_without[static_cast<std::size_t>(k)] += fold[i] != k;
+  if (*std::min_element(laps_without.begin(), laps_without.end()) < kLeastNominalLaps)
+    std::fill(fold.begin(), fold.end(), -1);
   // The members are independent: fitted side by side (the map fit is pure computation and
-  // shares nothing), so a round's fit costs one member's wall time on two cores.
+  // shares nothing), so a round's fit costs about one member's wall time per core.
   std::vector<std::future<MapFit>> futures;
-  for (int k = 0; k < o.design.committee; ++k) {
+  std::vector<std::vector<MapPoint>> training(static_cast<std::size_t>(members));
+  for (int k = 0; k < members; ++k)
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (fold[i] != k) training[static_cast<std::size_t>(k)].push_back(points[i]);
+  for (int k = 0; k < members; ++k) {
     MapFitOptions fo = o.fit;
     fo.seed = derive_seed(o.design.seed, kCommitteeStream + static_cast<std::uint64_t>(k));
+    const auto& train = training[static_cast<std::size_t>(k)];
     futures.push_back(
-        std::async(std::launch::async, [&points, fo] { return fit_lap_time_map(points, fo); }));
+        std::async(std::launch::async, [&train, fo] { return fit_lap_time_map(train, fo); }));
   }
-  std::vector<MapFit> out;
-  for (auto& f : futures) out.push_back(f.get());
+  Committee out;
+  for (int k = 0; k < members; ++k) {
+    out.fits.push_back(futures[static_cast<std::size_t>(k)].get());
+    if (fold.empty() || fold.front() < 0) {
+      out.held_out.push_back(out.fits.back().map.metrics);
+      continue;
+    }
+    std::vector<bool> held(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) held[i] = fold[i] == k;
+    out.held_out.push_back(map_metrics(out.fits.back().map, points, held));
+  }
   return out;
 }
 
@@ -426,14 +534,22 @@ void AdaptiveOptions::validate() const {
 
 std::vector<SamplePoint> initial_design(const AdaptiveDesign& d) {
   std::vector<SamplePoint> out;
-  // Lines at space-filling (ΔE_b, m), each over the whole ΔE_f range at an even spacing shifted
-  // by the design's third coordinate, so that the lines together cover ΔE_f densely.
+  // Lines at the four corners of the (ΔE_b, m) box, where a fit would otherwise extrapolate the
+  // kink's position, then at space-filling (ΔE_b, m); each over the whole ΔE_f range at an even
+  // spacing shifted by the design's third coordinate, so that the lines together cover ΔE_f
+  // densely.
   const int per_line = std::max(1, d.line_points);
+  const auto lines = static_cast<std::size_t>(lines_of(d.initial_nominal, per_line));
   const DesignBox box{{d.battery_delta_j.min, d.mass_kg.min, 0.0},
                       {d.battery_delta_j.max, d.mass_kg.max, 1.0}};
-  for (const auto& x :
-       halton_design(box, static_cast<std::size_t>(lines_of(d.initial_nominal, per_line)), 0,
-                     derive_seed(d.seed, kNominalDesignStream)))
+  std::vector<std::vector<double>> at;
+  const std::size_t corners = lines >= 8 ? 4 : 0;
+  for (std::size_t c = 0; c < corners; ++c)
+    at.push_back({c & 1 ? d.battery_delta_j.max : d.battery_delta_j.min,
+                  c & 2 ? d.mass_kg.max : d.mass_kg.min, radical_inverse(c + 1, 2)});
+  for (auto& x : halton_design(box, lines - corners, 0, derive_seed(d.seed, kNominalDesignStream)))
+    at.push_back(std::move(x));
+  for (const auto& x : at)
     for (int k = 0; k < per_line; ++k) {
       const double f = d.fuel_j.min + width(d.fuel_j) * (k + x[2]) / per_line;
       out.push_back({static_cast<std::int64_t>(out.size()), true, {f, x[0], x[1], 0.0}});
@@ -484,12 +600,13 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSol
     r.chosen = static_cast<int>(result.chosen.size());
     for (const MapPoint& p : result.points) r.ok_points += p.ok ? 1 : 0;
     const auto fit_started = std::chrono::steady_clock::now();
-    const std::vector<MapFit> committee = fit_committee(o, result.points);
+    const Committee fitted = fit_committee(o, result.points);
+    const std::vector<MapFit>& committee = fitted.fits;
     r.fit_time_s = seconds_since(fit_started);
     std::vector<double> nominal, full;
-    for (const MapFit& f : committee) {
-      nominal.push_back(f.map.metrics.rmse_nominal_s);
-      full.push_back(f.map.metrics.rmse_full_s);
+    for (const MapMetrics& m : fitted.held_out) {
+      nominal.push_back(m.rmse_nominal_s);
+      full.push_back(m.rmse_full_s);
     }
     r.rmse_nominal_s = mean(nominal);
     r.rmse_full_s = mean(full);
@@ -513,7 +630,7 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSol
       // Both sets' picks, interleaved in the batches' proportion: a batch the budget cuts (to
       // its first points) keeps that proportion and stays a prefix of the full batch.
       const auto lines = pick_lines(
-          d, score_lines(o, committee, round), taken_nominal,
+          d, score_lines(o, committee, solved_lines(d, result.points), round), taken_nominal,
           static_cast<std::size_t>(lines_of(d.batch_nominal, d.line_points)), d.min_distance);
       const auto battery_picks =
           d.batch_battery > 0

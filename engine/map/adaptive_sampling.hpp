@@ -72,7 +72,9 @@ struct AdaptiveDesign {
   int initial_battery = 40;
   int batch_nominal = 40;
   int batch_battery = 8;
-  int committee = 3;  // fits per round, each with its own seed (split and initialisation)
+  // Fits per round, each with its own seed (split and initialisation), member k fitted without
+  // the k-th fold of the lines (and battery-limit points) and measured on it.
+  int committee = 3;
   // Candidates scored per round and set: a denser space-filling set than the batch.
   int candidates = 3000;
   // The least distance, in inputs normalised to the box, from a picked point to every solved
@@ -111,12 +113,13 @@ struct SamplePoint {
 };
 
 struct AdaptiveRound {
-  int round = 0;                // 0: the initial design
-  int solves = 0;               // points solved so far (this round's included; failed count)
-  int chosen = 0;               // points chosen so far, solved or not
-  int new_points = 0;           // chosen in this round
-  int ok_points = 0;            // of all chosen so far: answered laps the fits use
-  double rmse_nominal_s = 0.0;  // committee mean of the held-out errors after this round's fit
+  int round = 0;       // 0: the initial design
+  int solves = 0;      // points solved so far (this round's included; failed count)
+  int chosen = 0;      // points chosen so far, solved or not
+  int new_points = 0;  // chosen in this round
+  int ok_points = 0;   // of all chosen so far: answered laps the fits use
+  // Committee means of the members' errors on their held-out folds after this round's fit.
+  double rmse_nominal_s = 0.0;
   double rmse_full_s = 0.0;
   double estimate_s = 0.0;     // max of the two: what the stop rule compares with the target
   double fit_time_s = 0.0;     // the committee's fits (wall clock)
