@@ -152,17 +152,21 @@ std::vector<double> nominal_predictions(const std::vector<MapFit>& committee, do
 }
 
 // A round's line's ΔE_f offsets from where the committee's T_nom starts to rise along it, as
-// fractions of the box's ΔE_f width, for `count` points: from 0.19 below to about 0.05 above,
-// closest (under 1 % of the width for 10 points) at the rise: up the rising branch of Fig. 8
+// fractions of the box's ΔE_f width, for `count` points: from 0.19 below to 0.06 above (10
+// points), closest (under 1 % of the width) just below the rise: up the rising branch of Fig. 8
 // T_nom climbs seconds within a megajoule from a flat bottom, and where that cliff starts, which
 // moves with ΔE_b and m, is what a map built from lines gets wrong between them. The falling
 // branch below is smooth, and its laps' sensitivities carry it.
 std::vector<double> line_offsets(int count) {
+  // 60 % of the points at and below the rise, closing in on it cubically; the rest above it at
+  // 1.5 % of the width each, so that the line's last lap before the stop lands up the cliff.
+  const int below = std::max(1, (3 * count + 4) / 5);
   std::vector<double> out;
-  for (int k = 0; k < count; ++k) {
-    const double u = count > 1 ? -1.0 + 1.6 * k / (count - 1) : 0.0;
+  for (int k = 0; k < below; ++k) {
+    const double u = below > 1 ? -1.0 + static_cast<double>(k) / (below - 1) : 0.0;
     out.push_back(0.19 * (0.1 * u + 0.9 * u * u * u));
   }
+  for (int k = 1; k <= count - below; ++k) out.push_back(0.015 * k);
   return out;
 }
 
