@@ -96,10 +96,11 @@ int run_map_build_adaptive(const Args& args, std::ostream& out) {
     if (p.estimate_s >= 0)
       std::snprintf(estimate, sizeof estimate, "estimated rmse %.4f s", p.estimate_s);
     std::fprintf(stderr,
-                 "%smap build (adaptive): round %d, %zu/%d solves (%zu resumed), %zu failed, "
-                 "%.2f points/s, %s%s",
-                 tty ? "\r" : "", p.round, p.solves, req.max_solves, p.resumed, p.failed,
-                 p.points_per_s, estimate, tty && !p.round_done ? "   " : "\n");
+                 "%smap build (adaptive): round %d, %zu/%d solves (%zu resumed, %zu more points "
+                 "not solved), %zu failed, %.2f points/s, %s%s",
+                 tty ? "\r" : "", p.round, p.solves - p.unsolved, req.max_solves, p.resumed,
+                 p.unsolved, p.failed, p.points_per_s, estimate,
+                 tty && !p.round_done ? "   " : "\n");
     std::fflush(stderr);
   };
   api::ProgressPacer validation_pacer(tty ? 1.0 : 10.0);
