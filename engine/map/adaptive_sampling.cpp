@@ -559,10 +559,27 @@ std::vector<SamplePoint> initial_design(const AdaptiveDesign& d) {
       out.push_back({static_cast<std::int64_t>(out.size()), true, {f, x[0], x[1], 0.0}});
       out.back().input.battery_init_j = d.nominal_battery_init_j;
     }
-  if (d.initial_battery > 0)
-    for (const MapInput& in : battery_inputs(d, static_cast<std::size_t>(d.initial_battery),
-                                             derive_seed(d.seed, kBatteryDesignStream)))
-      out.push_back({static_cast<std::int64_t>(out.size()), false, in});
+  // The battery-limit set starts at the edges of E_b,init: a map's E_b,init range is that of its
+  // battery data (MapRanges), a race starts from a full store (or an empty one), and a Halton
+  // point never lies on the box's edge, so without them a race from 4 MJ would be outside the
+  // map. At each edge, the extremes of ΔE_b and ΔE_b = 0 where the lap stays in the window.
+  std::vector<MapInput> battery;
+  const std::size_t combos = d.battery_fuel_j.size() * d.battery_mass_kg.size();
+  const auto wanted = static_cast<std::size_t>(std::max(d.initial_battery, 0));
+  for (const double init_j : {d.battery_init_j.max, d.battery_init_j.min})
+    for (const double delta_j : {d.battery_set_delta_j.min, d.battery_set_delta_j.max, 0.0}) {
+      if (battery.size() >= wanted || !admissible(d, delta_j, init_j)) continue;
+      if (delta_j < d.battery_set_delta_j.min || delta_j > d.battery_set_delta_j.max) continue;
+      const std::size_t k = battery.size() % combos;
+      battery.push_back({d.battery_fuel_j[k % d.battery_fuel_j.size()], delta_j,
+                         d.battery_mass_kg[k / d.battery_fuel_j.size()], init_j});
+    }
+  if (battery.size() < wanted)
+    for (const MapInput& in :
+         battery_inputs(d, wanted - battery.size(), derive_seed(d.seed, kBatteryDesignStream)))
+      battery.push_back(in);
+  for (const MapInput& in : battery)
+    out.push_back({static_cast<std::int64_t>(out.size()), false, in});
   return out;
 }
 

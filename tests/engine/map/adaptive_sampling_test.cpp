@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -87,12 +89,17 @@ TEST(AdaptiveSampling, HaltonDesignIsDeterministicInTheBoxAndSeeded) {
   for (int n : octants) EXPECT_NEAR(n, 25, 4);
 }
 
+// ... and reaches both edges of E_b,init, so that the map's range holds a race from a full (or an
+// empty) store.
 TEST(AdaptiveSampling, BatteryDesignStaysInTheWindow) {
   const AdaptiveOptions o = small_options();
   int battery = 0;
+  double init_lo = 1e300, init_hi = -1e300;
   for (const SamplePoint& s : initial_design(o.design)) {
     if (s.nominal) continue;
     ++battery;
+    init_lo = std::min(init_lo, s.input.battery_init_j);
+    init_hi = std::max(init_hi, s.input.battery_init_j);
     const double end = s.input.battery_init_j + s.input.battery_delta_j;
     EXPECT_GE(end, 0.0);
     EXPECT_LE(end, o.design.battery_window_j);
@@ -100,6 +107,8 @@ TEST(AdaptiveSampling, BatteryDesignStaysInTheWindow) {
     EXPECT_EQ(s.input.fuel_j, o.design.battery_fuel_j[0]);
   }
   EXPECT_EQ(battery, o.design.initial_battery);
+  EXPECT_EQ(init_lo, o.design.battery_init_j.min);
+  EXPECT_EQ(init_hi, o.design.battery_init_j.max);
 }
 
 TEST(AdaptiveSampling, TwoRunsChooseTheSamePoints) {
