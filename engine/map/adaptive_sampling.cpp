@@ -589,27 +589,39 @@ AdaptiveResult run_adaptive_sampling(const AdaptiveOptions& o, const AdaptiveSol
   const AdaptiveDesign& d = o.design;
   AdaptiveResult result;
   int solves = 0;  // chosen points the solver ran on
-  const auto solve_batch = [&](std::vector<SamplePoint> batch) {
-    // The budget cuts a batch to its first points (as if each cost a solve): picks are in score
-    // order, so a cut batch is a prefix of the full one and a continuation with a larger budget
-    // solves the rest.
-    const auto left = static_cast<std::size_t>(std::max(0, o.max_solves - solves));
-    if (batch.size() > left) batch.resize(left);
-    if (batch.empty()) return std::pair{0, 0};
-    std::vector<MapPoint> answers = solve(batch);
-    if (answers.size() != batch.size())
-      throw std::logic_error("adaptive sampling: the solve callback answered " +
-                             std::to_string(answers.size()) + " of " +
-                             std::to_string(batch.size()) + " points");
-    int solved = 0;
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      answers[i].nominal = batch[i].nominal;  // the data set is the design's, whatever came back
-      solved += answers[i].solved() ? 1 : 0;
-      result.chosen.push_back(batch[i]);
-      result.points.push_back(answers[i]);
+  const auto solve_batch = [&](const std::vector<SamplePoint>& batch) {
+    // A batch is solved in order, in pieces of at most the budget left (as if each point cost a
+    // solve), until the budget is spent or the batch ends: picks are in score order, so what a
+    // budget solves of a batch is a prefix of what a larger one solves, a continuation with a
+    // larger budget solves the rest, and a build resumed with a smaller budget than it ran with
+    // replays a prefix of its own stored points. Points stored without a solve (a line skipped
+    // up the rising branch) spend none of it.
+    int added = 0, solved = 0;
+    std::size_t next = 0;
+    while (next < batch.size()) {
+      const auto left = static_cast<std::size_t>(std::max(0, o.max_solves - solves));
+      if (left == 0) break;  // spent: the round's check stops the loop
+      const std::size_t take = std::min(left, batch.size() - next);
+      const std::vector<SamplePoint> piece(
+          batch.begin() + static_cast<std::ptrdiff_t>(next),
+          batch.begin() + static_cast<std::ptrdiff_t>(next + take));
+      next += take;
+      std::vector<MapPoint> answers = solve(piece);
+      if (answers.size() != piece.size())
+        throw std::logic_error("adaptive sampling: the solve callback answered " +
+                               std::to_string(answers.size()) + " of " +
+                               std::to_string(piece.size()) + " points");
+      for (std::size_t i = 0; i < piece.size(); ++i) {
+        answers[i].nominal = piece[i].nominal;  // the data set is the design's, whatever came back
+        const int one = answers[i].solved() ? 1 : 0;
+        solved += one;
+        solves += one;
+        result.chosen.push_back(piece[i]);
+        result.points.push_back(answers[i]);
+      }
+      added += static_cast<int>(piece.size());
     }
-    solves += solved;
-    return std::pair{static_cast<int>(batch.size()), solved};
+    return std::pair{added, solved};
   };
 
   auto [new_points, new_solves] = solve_batch(initial_design(d));

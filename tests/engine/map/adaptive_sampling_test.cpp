@@ -162,21 +162,24 @@ TEST(AdaptiveSampling, RoundsSampleTheKinkDenserThanTheFlatPart) {
   EXPECT_GT(near_density, 3.0 * flat_density) << near << " near the kink, " << flat << " flat";
 }
 
+// An oracle that stores the points far up the rising branch unsolved, as a build's line stop
+// does.
+std::vector<MapPoint> skipping(const std::vector<SamplePoint>& batch) {
+  auto out = oracle(batch);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const MapInput& in = batch[i].input;
+    if (batch[i].nominal &&
+        in.fuel_j > surface().kink_fuel_j(in.battery_delta_j, in.mass_kg) + 1.5 * kMJ) {
+      out[i].ok = false;
+      out[i].skipped = true;
+    }
+  }
+  return out;
+}
+
 // Points a build stores without a solve (a line skipped up the rising branch) cost none of the
 // budget: the loop goes on choosing until `max_solves` points were solved.
 TEST(AdaptiveSampling, SkippedPointsDoNotSpendTheBudget) {
-  const auto skipping = [](const std::vector<SamplePoint>& batch) {
-    auto out = oracle(batch);
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      const MapInput& in = batch[i].input;
-      if (batch[i].nominal &&
-          in.fuel_j > surface().kink_fuel_j(in.battery_delta_j, in.mass_kg) + 1.5 * kMJ) {
-        out[i].ok = false;
-        out[i].skipped = true;
-      }
-    }
-    return out;
-  };
   const AdaptiveResult r = run_adaptive_sampling(small_options(), skipping);
   int solved = 0, skipped = 0;
   for (const MapPoint& p : r.points) (p.solved() ? solved : skipped) += 1;
@@ -185,6 +188,25 @@ TEST(AdaptiveSampling, SkippedPointsDoNotSpendTheBudget) {
   EXPECT_EQ(r.rounds.back().solves, 160);
   EXPECT_EQ(r.rounds.back().chosen, static_cast<int>(r.chosen.size()));
   EXPECT_EQ(r.stop, AdaptiveStop::kBudgetSpent);
+}
+
+// With points that cost no solve, too, what a smaller budget chooses is a prefix of what a larger
+// one chooses, so a build resumed with a smaller budget than it ran with replays its own stored
+// points (and stops), and a larger one continues them.
+TEST(AdaptiveSampling, ASmallerBudgetChoosesAPrefixWhereSkippedPointsCostNothing) {
+  const AdaptiveResult longer = run_adaptive_sampling(small_options(), skipping);
+  for (const int budget : {70, 100, 130}) {
+    AdaptiveOptions o = small_options();
+    o.max_solves = budget;
+    const AdaptiveResult shorter = run_adaptive_sampling(o, skipping);
+    int solved = 0;
+    for (const MapPoint& p : shorter.points) solved += p.solved() ? 1 : 0;
+    EXPECT_EQ(solved, budget);
+    ASSERT_LE(shorter.chosen.size(), longer.chosen.size()) << "budget " << budget;
+    for (std::size_t i = 0; i < shorter.chosen.size(); ++i)
+      ASSERT_EQ(shorter.chosen[i].input.vector(), longer.chosen[i].input.vector())
+          << "budget " << budget << ", point " << i;
+  }
 }
 
 // The nominal design is lines: every point of a line shares ΔE_b and m, ascending in ΔE_f.
