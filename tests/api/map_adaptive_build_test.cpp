@@ -16,6 +16,7 @@
 #include <map>
 
 #include "storage/map_build_store.hpp"
+#include "tests/api/adaptive_test_box.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -28,15 +29,7 @@ class AdaptiveBuildTest : public ::testing::Test {
     dir_ = fs::temp_directory_path() /
            ("pitwall-adaptive-" + std::to_string(::getpid()) + "-" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    ::setenv("PITWALL_CACHE_DIR", (dir_ / "cache").c_str(), 1);
-    // The box: the falling branch (76-84 MJ) around the default car's nominal lap.
-    std::ofstream(dir_ / "grid.json") << R"({
-      "name": "box",
-      "nominal": {"fuel_mj": [76, 84], "battery_delta_mj": [-1, 1], "mass_kg": [790, 810]},
-      "battery": {"fuel_mj": [80], "battery_delta_mj": [0, 1], "mass_kg": [800],
-                  "battery_init_mj": [1, 3]}})";
+    test::make_adaptive_test_box(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
 

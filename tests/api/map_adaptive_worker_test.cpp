@@ -16,6 +16,7 @@
 #include "api/map_adaptive_build.hpp"
 #include "api/service_requests.hpp"
 #include "api/worker_pool.hpp"
+#include "tests/api/adaptive_test_box.hpp"
 
 namespace pitwall::api {
 namespace {
@@ -27,15 +28,7 @@ class AdaptiveWorkerTaskTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("pitwall-adaptive-task-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    ::setenv("PITWALL_CACHE_DIR", (dir_ / "cache").c_str(), 1);
-    // A small box on the falling branch, a coarse step: solves of a few tenths of a second.
-    std::ofstream(dir_ / "grid.json") << R"({
-      "name": "box",
-      "nominal": {"fuel_mj": [76, 84], "battery_delta_mj": [-1, 1], "mass_kg": [790, 810]},
-      "battery": {"fuel_mj": [80], "battery_delta_mj": [0, 1], "mass_kg": [800],
-                  "battery_init_mj": [1, 3]}})";
+    test::make_adaptive_test_box(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
 
