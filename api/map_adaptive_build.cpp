@@ -290,11 +290,11 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
       ++prog.failed;
   };
   const auto solve = [&](const std::vector<engine::SamplePoint>& batch) {
-    std::vector<GridPoint> todo;
+    std::vector<GridPoint> to_solve;
     for (const auto& s : batch) {
       const auto it = stored.find(s.index);
       if (it == stored.end()) {
-        todo.push_back(grid_point_of(s));
+        to_solve.push_back(grid_point_of(s));
         continue;
       }
       if (!same_point(it->second, s))
@@ -306,11 +306,11 @@ Report build_adaptive_map(const AdaptiveBuildRequest& request,
       ++prog.resumed;
       count_outcome(it->second);
     }
-    prog.solves += batch.size() - todo.size();
+    prog.solves += batch.size() - to_solve.size();
     report_progress(false);
-    if (!todo.empty())
+    if (!to_solve.empty())
       solve_point_chains(
-          warm_start_chains(todo, options.design, run.jobs), run, store,
+          warm_start_chains(to_solve, options.design, run.jobs), run, store,
           [&](const storage::MapPointRecord& r) {
             stored[r.index] = r;
             ++prog.solved;
