@@ -161,9 +161,7 @@ json validate_maps(const AdaptiveBuildRequest& request, const engine::LapTimeMap
   const auto vin = resolve_map_inputs(v.inputs);
   storage::MapBuildStore store(built.document.value("database", ""), vin.id,
                                build_record(vin).dump());
-  std::vector<engine::MapPoint> points;
-  for (const auto& r : store.points())
-    if (r.status != "inadmissible") points.push_back(to_map_point(r));
+  const std::vector<engine::MapPoint> points = fit_points_of(store.points());
   const std::vector<bool> all(points.size(), true);
   std::size_t ok = 0;
   for (const auto& p : points) ok += p.is_lap() ? 1 : 0;

@@ -249,6 +249,19 @@ std::vector<engine::MapPoint> read_map_points(const StoredMap& map) {
   return out;
 }
 
+std::vector<engine::MapPoint> fit_points_of(const std::vector<storage::MapPointRecord>& records,
+                                            std::size_t* inadmissible) {
+  std::vector<engine::MapPoint> out;
+  for (const auto& r : records) {
+    if (r.status == "inadmissible") {
+      if (inadmissible) ++*inadmissible;
+      continue;
+    }
+    out.push_back(to_map_point(r));
+  }
+  return out;
+}
+
 Report fit_map(const MapFitRequest& request) {
   return fit_map(resolve_map_inputs(request.inputs), request);
 }
@@ -261,13 +274,7 @@ Report fit_map(const ResolvedMapInputs& in, const MapFitRequest& request) {
   }
   storage::MapBuildStore store(db_path, in.id, in.inputs.dump());
   MapFitData data;
-  for (const auto& r : store.points()) {
-    if (r.status == "inadmissible") {
-      ++data.inadmissible;
-      continue;
-    }
-    data.points.push_back(to_map_point(r));
-  }
+  data.points = fit_points_of(store.points(), &data.inadmissible);
   if (store.count() < in.grid.points.size()) {
     throw engine::InputError("db",
                              "the build is incomplete: " + std::to_string(store.count()) + " of " +

@@ -73,6 +73,10 @@ Report fit_map_points(const ResolvedMapInputs& inputs, const MapFitData& data,
 // A stored point as the fit reads it: ok when answered (api::is_answered) with a lap time, a
 // lower bound when it is a tangent bound of the far rising branch.
 engine::MapPoint to_map_point(const storage::MapPointRecord& record);
+// A build's stored points as the fit reads them (to_map_point), inadmissible ones left out and,
+// with `inadmissible`, counted there.
+std::vector<engine::MapPoint> fit_points_of(const std::vector<storage::MapPointRecord>& records,
+                                            std::size_t* inadmissible = nullptr);
 
 Report show_map(const StoredMap& map);
 

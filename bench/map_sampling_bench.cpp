@@ -80,15 +80,12 @@ Build read_build(const std::string& db) {
   return b;
 }
 
+// The points a fit reads, and how many of them ran the lap solver.
 std::vector<engine::MapPoint> fit_points(const std::vector<storage::MapPointRecord>& records,
                                          std::size_t* solves) {
-  std::vector<engine::MapPoint> out;
   *solves = 0;
-  for (const auto& r : records) {
-    if (r.iterations > 0) ++*solves;
-    if (r.status != "inadmissible") out.push_back(api::to_map_point(r));
-  }
-  return out;
+  for (const auto& r : records) *solves += r.iterations > 0 ? 1 : 0;
+  return api::fit_points_of(records);
 }
 
 struct Result {
